@@ -1,0 +1,324 @@
+//! The RGoal agent: the paper's Fig. 3, line by line.
+//!
+//! This is the plain reference implementation. It favours reading like the pseudo code over speed, and
+//! every faster kernel is tested against it. The comments `# Take action.`, `# Choose action.` and
+//! `# Update.` mark the three blocks of Fig. 3.
+//!
+//! The augmented state is (s, g): the agent's cell and its current subgoal, a landmark. The augmented
+//! actions are the 8 moves, a call C_m per landmark m (push g, subgoal := m, reward Rc), and RET, taken
+//! whenever s == g (pop the stack, reward 0, no update). The episode ends as soon as s is the episode's
+//! goal G, also inside a subroutine.
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::env::{Env, N_MOVES};
+use crate::maze::{Cell, Landmark};
+use crate::policy;
+use crate::qtable::{Action, QInit, QTable};
+
+/// The learning parameters of one agent.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct AgentParams {
+    /// Learning rate alpha.
+    pub alpha: f32,
+    /// Softmax inverse temperature beta.
+    pub beta: f32,
+    /// Rc, the reward of every subroutine call (the paper's -1).
+    pub call_cost: f32,
+    /// S, the stack depth limit: calls are available only while the stack holds fewer than S subgoals.
+    /// S = 0 is flat Sarsa.
+    pub depth: u32,
+}
+
+impl Default for AgentParams {
+    fn default() -> Self {
+        AgentParams {
+            alpha: 0.1,
+            beta: 1.0,
+            call_cost: -1.0,
+            depth: 100,
+        }
+    }
+}
+
+/// Whether an episode is lived in the maze or simulated in thought-mode.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Real episodes: primitive moves act on the maze and are steps.
+    Real,
+    /// Thought-mode: a primitive move teleports s to the current subgoal with no update; calls and
+    /// returns behave and update as in real episodes.
+    Thought,
+}
+
+/// What bounds one episode.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct EpisodeLimits {
+    /// Whether calls may be chosen at all (false in pre-training).
+    pub calls: bool,
+    /// Real steps left in the run's budget; the episode stops when it has taken them.
+    pub budget: u64,
+    /// The per-episode step cap (thought episodes count their teleports against it).
+    pub max_steps: u64,
+    /// The per-episode cap on virtual transitions (calls, returns and teleports).
+    pub max_virtual: u64,
+}
+
+/// Why an episode ended.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum EpisodeEnd {
+    /// s reached the goal G.
+    Goal,
+    /// The step cap was hit: the episode is truncated (and still counts in the score).
+    StepCap,
+    /// The virtual-transition cap was hit: the episode is truncated (and still counts in the score).
+    VirtualCap,
+    /// The run's step budget ran out mid-episode: the run is over and the episode does not count.
+    Budget,
+}
+
+/// What one episode did.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct EpisodeOutcome {
+    pub end: EpisodeEnd,
+    /// Real steps (moves and wall hits); in thought-mode, teleports.
+    pub steps: u64,
+    /// Calls, returns and teleports.
+    pub virtual_transitions: u64,
+    /// Subroutine calls made.
+    pub calls: u64,
+}
+
+/// One transition (s, g, a) -> (s', g', a') with its reward, as Fig. 3 takes it.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Transition {
+    pub mode: Mode,
+    pub s: Cell,
+    pub g: Landmark,
+    pub a: Action,
+    pub r: f32,
+    pub s2: Cell,
+    pub g2: Landmark,
+    pub a2: Action,
+    /// The stack depth after the transition.
+    pub depth: usize,
+    /// Whether Q(s, g, a) was updated.
+    pub updated: bool,
+}
+
+/// Where an episode begins, as the run's schedule drew it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct EpisodeStart {
+    pub mode: Mode,
+    /// True in the pre-training phase.
+    pub pretrain: bool,
+    pub start: Landmark,
+    pub goal: Landmark,
+    /// Real steps taken in the run before this episode.
+    pub step: u64,
+}
+
+/// Sees what an agent does: every transition, every episode's start and end, and the table at the start
+/// and end of a run. Every method does nothing by default, and `()` is the observer that sees nothing and
+/// costs nothing (the calls compile away).
+pub trait Observer {
+    #[inline]
+    fn transition(&mut self, _t: &Transition) {}
+    #[inline]
+    fn episode_start(&mut self, _e: &EpisodeStart) {}
+    #[inline]
+    fn episode_end(&mut self, _e: &EpisodeStart, _outcome: &EpisodeOutcome) {}
+    #[inline]
+    fn run_start(&mut self, _q: &QTable) {}
+    #[inline]
+    fn run_end(&mut self, _q: &QTable) {}
+}
+
+impl Observer for () {}
+
+/// One agent: its Q table, its stack and its parameters, on one environment.
+#[derive(Clone, Debug)]
+pub struct Agent<'e> {
+    env: &'e Env,
+    q: QTable,
+    stack: Vec<Landmark>,
+    params: AgentParams,
+}
+
+impl<'e> Agent<'e> {
+    /// A new agent whose table is initialised from `init`, drawing its noise from `rng`.
+    pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Agent<'e> {
+        Agent {
+            env,
+            q: QTable::new(env, init, rng),
+            stack: Vec::with_capacity(params.depth.min(1024) as usize),
+            params,
+        }
+    }
+
+    /// An agent with a given table (for hand-worked examples and tests).
+    pub fn with_table(env: &'e Env, params: AgentParams, q: QTable) -> Agent<'e> {
+        Agent {
+            env,
+            q,
+            stack: Vec::new(),
+            params,
+        }
+    }
+
+    pub fn q(&self) -> &QTable {
+        &self.q
+    }
+
+    pub fn q_mut(&mut self) -> &mut QTable {
+        &mut self.q
+    }
+
+    pub fn params(&self) -> &AgentParams {
+        &self.params
+    }
+
+    /// The subgoals on the stack, bottom first.
+    pub fn stack(&self) -> &[Landmark] {
+        &self.stack
+    }
+
+    /// Fig. 3's EPISODE(S, G, think-flag).
+    pub fn episode<O: Observer>(
+        &mut self,
+        start: Cell,
+        goal: Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> EpisodeOutcome {
+        let env = self.env;
+        let goal_cell = env.landmark_cell(goal);
+        let think = mode == Mode::Thought;
+        let mut out = EpisodeOutcome {
+            end: EpisodeEnd::Goal,
+            steps: 0,
+            virtual_transitions: 0,
+            calls: 0,
+        };
+        // s <- S; g <- G; stack <- empty
+        let (mut s, mut g) = (start, goal);
+        self.stack.clear();
+        // A start on the goal is an episode of 0 steps: nothing to choose.
+        if s == goal_cell {
+            return out;
+        }
+        // Choose a from s, g using the policy derived from Q.
+        let mut a = self.choose(s, g, limits.calls, rng);
+        // while s != G
+        loop {
+            // # Take action.
+            let (s2, g2, r) = match a {
+                Action::Ret => {
+                    out.virtual_transitions += 1;
+                    let popped = self.stack.pop().expect("RET is chosen only inside a subroutine");
+                    (s, popped, 0.0)
+                }
+                Action::Call(m) => {
+                    out.virtual_transitions += 1;
+                    out.calls += 1;
+                    self.stack.push(g);
+                    (s, m, self.params.call_cost)
+                }
+                Action::Move(mv) => {
+                    out.steps += 1;
+                    if think {
+                        // A primitive move in thought-mode: s jumps to the current subgoal.
+                        out.virtual_transitions += 1;
+                        (env.landmark_cell(g), g, 0.0)
+                    } else {
+                        let (s2, r) = env.step(s, mv);
+                        (s2, g, r)
+                    }
+                }
+            };
+            // # Choose action.
+            let a2 = if s2 == env.landmark_cell(g2) {
+                Action::Ret
+            } else {
+                self.choose(s2, g2, limits.calls, rng)
+            };
+            // # Update.
+            let is_call = matches!(a, Action::Call(_));
+            let updated = !(s == env.landmark_cell(g) || (think && !is_call));
+            if updated {
+                self.update(s, g, a, r, s2, g2, a2);
+            }
+            observer.transition(&Transition {
+                mode,
+                s,
+                g,
+                a,
+                r,
+                s2,
+                g2,
+                a2,
+                depth: self.stack.len(),
+                updated,
+            });
+            (s, g, a) = (s2, g2, a2);
+
+            if s == goal_cell {
+                out.end = EpisodeEnd::Goal;
+                return out;
+            }
+            if !think && out.steps >= limits.budget {
+                out.end = EpisodeEnd::Budget;
+                return out;
+            }
+            if out.steps >= limits.max_steps {
+                out.end = EpisodeEnd::StepCap;
+                return out;
+            }
+            if out.virtual_transitions >= limits.max_virtual {
+                out.end = EpisodeEnd::VirtualCap;
+                return out;
+            }
+        }
+    }
+
+    /// Whether calls are available in state s: s is a landmark, the stack holds fewer than S subgoals,
+    /// and calls are enabled for this episode (they are not in pre-training).
+    pub fn calls_available(&self, s: Cell, calls_enabled: bool) -> bool {
+        calls_enabled && self.env.landmark_at(s).is_some() && (self.stack.len() as u64) < u64::from(self.params.depth)
+    }
+
+    /// Chooses an action in (s, g) from the softmax policy over the available actions: the 8 moves, and
+    /// the calls when they are available.
+    pub fn choose(&self, s: Cell, g: Landmark, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
+        let row = self.q.row(s, g);
+        let live = if self.calls_available(s, calls_enabled) {
+            row
+        } else {
+            &row[..N_MOVES]
+        };
+        Action::from_column(policy::sample(live, self.params.beta, rng))
+    }
+
+    /// V_g(g'): the expected value of the row (g', g) under the policy, 0 when g' == g. Every finite entry
+    /// of the row takes part, calls included, whatever the stack depth.
+    pub fn v_term(&self, g: Landmark, g2: Landmark) -> f32 {
+        if g2 == g {
+            0.0
+        } else {
+            policy::expectation(self.q.row(self.env.landmark_cell(g2), g), self.params.beta)
+        }
+    }
+
+    /// Eq. (9): Q(s,g,a) <- Q(s,g,a) + alpha (r + Q(s',g',a') - Q(s,g,a) + V_g(g')), with Q(x,x,RET) = 0.
+    /// The sum is evaluated left to right, ((r + Q') - Q) + V, and every faster kernel must do the same.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) {
+        let q_next = self.q.get(s2, g2, a2);
+        let v = self.v_term(g, g2);
+        let q_sa = self.q.get(s, g, a);
+        let td = r + q_next - q_sa + v;
+        self.q.set(s, g, a, q_sa + self.params.alpha * td);
+    }
+}

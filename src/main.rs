@@ -1,0 +1,217 @@
+//! The `rgoal` command line.
+//!
+//! Design: this file only turns arguments into the library's config structs, calls the library, and
+//! writes what it returns. Every flag of `rgoal run` is a field of [`rgoal::run::RunConfig`] under the
+//! same name with dashes (`--call-cost` is `call_cost`), and its default is read from
+//! `RunConfig::default()`, so the paper's values live in one place. Errors go to stderr as one line that
+//! names the culprit; the exit status is 2 for bad input (flags, map, paths) and 1 for any other failure.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::{Args, Parser, Subcommand};
+
+use rgoal::env::Env;
+use rgoal::error::{ConfigError, Error};
+use rgoal::mapgen::{MapSpec, generate};
+use rgoal::maze::Maze;
+use rgoal::qtable::QTable;
+use rgoal::report::{RunSummary, windows_csv};
+use rgoal::run::{RunConfig, RunSeed, run};
+use rgoal::seed::DEFAULT_BASE_SEED;
+
+#[derive(Parser)]
+#[command(
+    name = "rgoal",
+    version,
+    about = "RGoal: hierarchical RL with recursive subroutine calls (ICANN 2019)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Train one agent on a maze and print its score.
+    Run(RunArgs),
+    /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
+    Genmap(GenmapArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The map file (see the README for the format).
+    #[arg(long)]
+    map: PathBuf,
+    /// S, the stack depth limit (0 = flat Sarsa; the paper's "unlimited" is 100).
+    #[arg(long, default_value_t = RunConfig::default().depth)]
+    depth: u32,
+    /// T, thought episodes before each real episode of the main phase.
+    #[arg(long, default_value_t = RunConfig::default().think)]
+    think: u32,
+    /// P, pre-training length in thousands of real steps.
+    #[arg(long, default_value_t = RunConfig::default().pretrain)]
+    pretrain: u64,
+    /// Real steps in the run.
+    #[arg(long, default_value_t = RunConfig::default().steps)]
+    steps: u64,
+    /// The seed index: run K of a sweep with the same parameters and base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The base seed (the sweep's default unless changed).
+    #[arg(long, default_value_t = DEFAULT_BASE_SEED)]
+    base_seed: u64,
+    /// Softmax inverse temperature.
+    #[arg(long, default_value_t = RunConfig::default().beta)]
+    beta: f32,
+    /// Learning rate, in (0, 1].
+    #[arg(long, default_value_t = RunConfig::default().alpha)]
+    alpha: f32,
+    /// Rc, the reward of a subroutine call.
+    #[arg(long, default_value_t = RunConfig::default().call_cost, allow_negative_numbers = true)]
+    call_cost: f32,
+    /// The width of the uniform noise in the initial Q values.
+    #[arg(long, default_value_t = RunConfig::default().init_noise)]
+    init_noise: f32,
+    /// The initial Q value where s != g.
+    #[arg(long, default_value_t = RunConfig::default().init_value, allow_negative_numbers = true)]
+    init_value: f32,
+    /// W, the score window in real steps.
+    #[arg(long, default_value_t = RunConfig::default().bin)]
+    bin: u64,
+    /// Pre-training draws landmark pairs within this Euclidean distance.
+    #[arg(long, default_value_t = RunConfig::default().near_distance)]
+    near_distance: f64,
+    /// Step cap per episode.
+    #[arg(long, default_value_t = RunConfig::default().max_episode_steps)]
+    max_episode_steps: u64,
+    /// Virtual-transition (calls, returns, teleports) cap per episode.
+    #[arg(long, default_value_t = RunConfig::default().max_episode_virtual)]
+    max_episode_virtual: u64,
+    /// Write the score windows here as CSV: phase,step,episodes,episodes_per_step.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print exactly one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct GenmapArgs {
+    #[arg(long)]
+    width: u32,
+    #[arg(long)]
+    height: u32,
+    #[arg(long)]
+    landmarks: u32,
+    /// The fraction of the interior turned into wall segments.
+    #[arg(long, default_value_t = 0.25)]
+    wall_density: f64,
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Where to write the map (stdout if absent).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => cmd_run(args),
+        Command::Genmap(args) => cmd_genmap(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// Renames a config key to the flag the user typed: `call_cost` -> `--call-cost`.
+fn as_flag(e: ConfigError) -> Error {
+    Error::Config(ConfigError {
+        key: format!("--{}", e.key.replace('_', "-")),
+        message: e.message,
+    })
+}
+
+/// Opens an output file before any work starts, so that an unwritable path is refused at once.
+fn create_output(path: &Path) -> Result<std::fs::File, Error> {
+    std::fs::File::create(path).map_err(|e| Error::Path {
+        path: path.to_path_buf(),
+        message: format!("cannot create the output file: {e}"),
+    })
+}
+
+fn cmd_run(a: RunArgs) -> Result<(), Error> {
+    let config = RunConfig {
+        steps: a.steps,
+        bin: a.bin,
+        depth: a.depth,
+        think: a.think,
+        pretrain: a.pretrain,
+        alpha: a.alpha,
+        beta: a.beta,
+        call_cost: a.call_cost,
+        init_value: a.init_value,
+        init_noise: a.init_noise,
+        near_distance: a.near_distance,
+        max_episode_steps: a.max_episode_steps,
+        max_episode_virtual: a.max_episode_virtual,
+    };
+    config.validate().map_err(as_flag)?;
+    let maze = Maze::load(&a.map)?;
+    config.validate_for(&maze).map_err(as_flag)?;
+    let mut out_file = a.out.as_deref().map(create_output).transpose()?;
+
+    let q_bytes = QTable::bytes_for(&maze) as usize;
+    let env = Env::new(maze);
+    let seed = RunSeed {
+        base: a.base_seed,
+        index: a.seed,
+    };
+    let t0 = Instant::now();
+    let result = run(&env, &config, seed).map_err(as_flag)?;
+    let wall = t0.elapsed().as_secs_f64();
+
+    if let (Some(file), Some(path)) = (out_file.as_mut(), a.out.as_ref()) {
+        file.write_all(&windows_csv(&result))
+            .and_then(|()| file.sync_all())
+            .map_err(|source| Error::Write {
+                path: path.clone(),
+                source,
+            })?;
+    }
+    let summary = RunSummary::new(a.map.display().to_string(), config, seed, &result, q_bytes, wall);
+    if a.json {
+        println!("{}", summary.to_json());
+    } else {
+        print!("{}", summary.to_human());
+    }
+    Ok(())
+}
+
+fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
+    let spec = MapSpec {
+        width: a.width,
+        height: a.height,
+        landmarks: a.landmarks,
+        wall_density: a.wall_density,
+        seed: a.seed,
+    };
+    let text = generate(&spec).map_err(as_flag)?;
+    match a.out {
+        Some(path) => {
+            let mut f = create_output(&path)?;
+            f.write_all(text.as_bytes())
+                .map_err(|source| Error::Write { path, source })?;
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
