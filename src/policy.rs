@@ -20,7 +20,8 @@ pub fn exp(x: f32) -> f32 {
     if x < -87.0 {
         return 0.0;
     }
-    let x = x.min(0.0);
+    // Not f32::min, which would turn NaN into 0.
+    let x = if x > 0.0 { 0.0 } else { x };
     // n = round(x / ln 2), exactly, by the 1.5 * 2^23 trick (ties to even, no rounding instruction).
     const ROUND: f32 = 12_582_912.0;
     let n = (x * std::f32::consts::LOG2_E + ROUND) - ROUND;
