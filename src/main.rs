@@ -107,8 +107,11 @@ struct GenmapArgs {
     height: u32,
     #[arg(long)]
     landmarks: u32,
-    /// The fraction of the interior turned into wall segments.
-    #[arg(long, default_value_t = 0.25)]
+    /// The side of a room in cells, walls included.
+    #[arg(long, default_value_t = 10)]
+    room: u32,
+    /// The fraction of the room interiors turned into short wall stubs.
+    #[arg(long, default_value_t = 0.1)]
     wall_density: f64,
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -201,6 +204,7 @@ fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
         width: a.width,
         height: a.height,
         landmarks: a.landmarks,
+        room: a.room,
         wall_density: a.wall_density,
         seed: a.seed,
     };
