@@ -47,49 +47,49 @@ struct RunArgs {
     #[arg(long)]
     map: PathBuf,
     /// S, the stack depth limit (0 = flat Sarsa; the paper's "unlimited" is 100).
-    #[arg(long, default_value_t = RunConfig::default().depth)]
+    #[arg(long, default_value_t = RunConfig::default().depth, allow_negative_numbers = true)]
     depth: u32,
     /// T, thought episodes before each real episode of the main phase.
-    #[arg(long, default_value_t = RunConfig::default().think)]
+    #[arg(long, default_value_t = RunConfig::default().think, allow_negative_numbers = true)]
     think: u32,
     /// P, pre-training length in thousands of real steps.
-    #[arg(long, default_value_t = RunConfig::default().pretrain)]
+    #[arg(long, default_value_t = RunConfig::default().pretrain, allow_negative_numbers = true)]
     pretrain: u64,
     /// Real steps in the run.
-    #[arg(long, default_value_t = RunConfig::default().steps)]
+    #[arg(long, default_value_t = RunConfig::default().steps, allow_negative_numbers = true)]
     steps: u64,
     /// The seed index: run K of a sweep with the same parameters and base seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u64,
     /// The base seed (the sweep's default unless changed).
-    #[arg(long, default_value_t = DEFAULT_BASE_SEED)]
+    #[arg(long, default_value_t = DEFAULT_BASE_SEED, allow_negative_numbers = true)]
     base_seed: u64,
     /// Softmax inverse temperature.
-    #[arg(long, default_value_t = RunConfig::default().beta)]
+    #[arg(long, default_value_t = RunConfig::default().beta, allow_negative_numbers = true)]
     beta: f32,
     /// Learning rate, in (0, 1].
-    #[arg(long, default_value_t = RunConfig::default().alpha)]
+    #[arg(long, default_value_t = RunConfig::default().alpha, allow_negative_numbers = true)]
     alpha: f32,
     /// Rc, the reward of a subroutine call.
     #[arg(long, default_value_t = RunConfig::default().call_cost, allow_negative_numbers = true)]
     call_cost: f32,
     /// The width of the uniform noise in the initial Q values.
-    #[arg(long, default_value_t = RunConfig::default().init_noise)]
+    #[arg(long, default_value_t = RunConfig::default().init_noise, allow_negative_numbers = true)]
     init_noise: f32,
     /// The initial Q value where s != g.
     #[arg(long, default_value_t = RunConfig::default().init_value, allow_negative_numbers = true)]
     init_value: f32,
     /// W, the score window in real steps.
-    #[arg(long, default_value_t = RunConfig::default().bin)]
+    #[arg(long, default_value_t = RunConfig::default().bin, allow_negative_numbers = true)]
     bin: u64,
     /// Pre-training draws landmark pairs within this Euclidean distance.
-    #[arg(long, default_value_t = RunConfig::default().near_distance)]
+    #[arg(long, default_value_t = RunConfig::default().near_distance, allow_negative_numbers = true)]
     near_distance: f64,
     /// Step cap per episode.
-    #[arg(long, default_value_t = RunConfig::default().max_episode_steps)]
+    #[arg(long, default_value_t = RunConfig::default().max_episode_steps, allow_negative_numbers = true)]
     max_episode_steps: u64,
     /// Virtual-transition (calls, returns, teleports) cap per episode.
-    #[arg(long, default_value_t = RunConfig::default().max_episode_virtual)]
+    #[arg(long, default_value_t = RunConfig::default().max_episode_virtual, allow_negative_numbers = true)]
     max_episode_virtual: u64,
     /// Write the score windows here as CSV: phase,step,episodes,episodes_per_step.
     #[arg(long)]
@@ -108,12 +108,12 @@ struct GenmapArgs {
     #[arg(long)]
     landmarks: u32,
     /// The side of a room in cells, walls included.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
     room: u32,
     /// The fraction of the room interiors turned into short wall stubs.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     wall_density: f64,
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     seed: u64,
     /// Where to write the map (stdout if absent).
     #[arg(long)]

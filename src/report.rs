@@ -110,11 +110,11 @@ impl RunSummary {
             ));
         }
         s.push_str(&format!(
-            "  {:.3} s, {:.2} M steps/s, {:.2} M virtual transitions/s, Q table {} KB\n",
+            "  {:.3} s, {:.2} M steps/s, {:.2} M virtual transitions/s, Q table {:.1} KiB\n",
             self.wall_seconds,
             self.steps_per_second / 1e6,
             self.virtual_transitions_per_second / 1e6,
-            self.q_table_bytes / 1024
+            self.q_table_bytes as f64 / 1024.0
         ));
         s
     }
