@@ -75,10 +75,12 @@ pub enum EpisodeEnd {
     VirtualCap,
     /// The run's step budget ran out mid-episode: the run is over and the episode does not count.
     Budget,
+    /// An update made a Q value NaN or infinite (see [`EpisodeOutcome::fault`]); the run must stop.
+    NonFinite,
 }
 
 /// What one episode did.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq)]
 pub struct EpisodeOutcome {
     pub end: EpisodeEnd,
     /// Real steps (moves and wall hits); in thought-mode, teleports.
@@ -87,6 +89,8 @@ pub struct EpisodeOutcome {
     pub virtual_transitions: u64,
     /// Subroutine calls made.
     pub calls: u64,
+    /// With [`EpisodeEnd::NonFinite`]: the entry that became NaN or infinite, and its value.
+    pub fault: Option<(Cell, Landmark, Action, f32)>,
 }
 
 /// One transition (s, g, a) -> (s', g', a') with its reward, as Fig. 3 takes it.
@@ -201,6 +205,7 @@ impl<'e> Agent<'e> {
             steps: 0,
             virtual_transitions: 0,
             calls: 0,
+            fault: None,
         };
         // s <- S; g <- G; stack <- empty
         let (mut s, mut g) = (start, goal);
@@ -248,7 +253,12 @@ impl<'e> Agent<'e> {
             let is_call = matches!(a, Action::Call(_));
             let updated = !(s == env.landmark_cell(g) || (think && !is_call));
             if updated {
-                self.update(s, g, a, r, s2, g2, a2);
+                let q = self.update(s, g, a, r, s2, g2, a2);
+                if !q.is_finite() {
+                    out.end = EpisodeEnd::NonFinite;
+                    out.fault = Some((s, g, a, q));
+                    return out;
+                }
             }
             observer.transition(&Transition {
                 mode,
@@ -313,12 +323,15 @@ impl<'e> Agent<'e> {
 
     /// Eq. (9): Q(s,g,a) <- Q(s,g,a) + alpha (r + Q(s',g',a') - Q(s,g,a) + V_g(g')), with Q(x,x,RET) = 0.
     /// The sum is evaluated left to right, ((r + Q') - Q) + V, and every faster kernel must do the same.
+    /// Returns the new value.
     #[allow(clippy::too_many_arguments)]
-    pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) {
+    pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) -> f32 {
         let q_next = self.q.get(s2, g2, a2);
         let v = self.v_term(g, g2);
         let q_sa = self.q.get(s, g, a);
         let td = r + q_next - q_sa + v;
-        self.q.set(s, g, a, q_sa + self.params.alpha * td);
+        let q = q_sa + self.params.alpha * td;
+        self.q.set(s, g, a, q);
+        q
     }
 }

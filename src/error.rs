@@ -88,6 +88,9 @@ pub enum Error {
     /// An input or output path that is unusable before any work starts: bad input.
     #[error("{}: {message}", path.display())]
     Path { path: PathBuf, message: String },
+    /// A run that could not finish (its learning diverged).
+    #[error("{0}")]
+    Run(crate::run::RunError),
     /// Writing results failed after work was done.
     #[error("writing {}: {source}", path.display())]
     Write {
@@ -103,7 +106,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Map(_) | Error::Config(_) | Error::Path { .. } => 2,
-            Error::Write { .. } => 1,
+            Error::Run(_) | Error::Write { .. } => 1,
         }
     }
 }

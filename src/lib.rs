@@ -3,17 +3,22 @@
 //!
 //! Data flows one way: [`maze`] (a parsed map) -> [`env`] (transition and reward tables) -> [`agent`]
 //! (Fig. 3 over a [`qtable`] with the [`policy`]) -> [`run`] (the schedule and the score) -> [`report`]
-//! (CSV and JSON bytes). Only the binary touches files.
+//! (CSV and JSON bytes), and for many runs [`sweep`] (a grid of seeded runs in parallel, its journal and
+//! its CSV files). Only the command layer and the sweep driver touch files.
 
 pub mod agent;
 pub mod env;
 pub mod error;
 pub mod mapgen;
 pub mod maze;
+pub mod param;
 pub mod policy;
 pub mod qtable;
+pub mod record;
 pub mod report;
 pub mod run;
 pub mod seed;
+pub mod sweep;
+pub mod sys;
 
 pub use error::{ConfigError, Error, MapError};

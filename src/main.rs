@@ -18,9 +18,12 @@ use rgoal::error::{ConfigError, Error};
 use rgoal::mapgen::{MapSpec, generate};
 use rgoal::maze::Maze;
 use rgoal::qtable::QTable;
+use rgoal::record::run_record;
 use rgoal::report::{RunSummary, windows_csv};
-use rgoal::run::{RunConfig, RunSeed, run};
+use rgoal::run::{RunConfig, RunError, RunSeed};
 use rgoal::seed::DEFAULT_BASE_SEED;
+use rgoal::sweep::config::SweepSpec;
+use rgoal::sweep::{Shard, SweepOptions, merge, sweep};
 
 #[derive(Parser)]
 #[command(
@@ -37,8 +40,47 @@ struct Cli {
 enum Command {
     /// Train one agent on a maze and print its score.
     Run(RunArgs),
+    /// Run every (grid point, seed) of a TOML config in parallel; resumes when run again on the same DIR.
+    Sweep(SweepArgs),
+    /// Join the directories of a sharded sweep into one, byte-identical to an unsharded sweep.
+    Merge(MergeArgs),
     /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
     Genmap(GenmapArgs),
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    /// The sweep config (TOML): every `rgoal run` parameter is a key; a list makes it a grid axis.
+    #[arg(long)]
+    config: PathBuf,
+    /// The output directory (created if needed; an existing sweep there is resumed).
+    #[arg(long)]
+    out: PathBuf,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only shard K of N: the runs with run_id % N == K (K = a Slurm array task id).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// No progress bar and no summary on stderr.
+    #[arg(long)]
+    quiet: bool,
+    /// Stop at the first failed run (exit status 1).
+    #[arg(long)]
+    fail_fast: bool,
+    /// Run at most this many of the remaining runs, then stop; running the command again resumes.
+    #[arg(long)]
+    limit: Option<u64>,
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// The shard directories.
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// The merged output directory.
+    #[arg(long)]
+    out: PathBuf,
 }
 
 #[derive(Args)]
@@ -124,6 +166,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => cmd_run(args),
+        Command::Sweep(args) => cmd_sweep(args),
+        Command::Merge(args) => cmd_merge(args),
         Command::Genmap(args) => cmd_genmap(args),
     };
     match result {
@@ -179,8 +223,12 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
         index: a.seed,
     };
     let t0 = Instant::now();
-    let result = run(&env, &config, seed).map_err(as_flag)?;
+    let record = run_record(&env, &config, seed).map_err(|e| match e {
+        RunError::Config(e) => as_flag(e),
+        other => Error::Run(other),
+    })?;
     let wall = t0.elapsed().as_secs_f64();
+    let result = record.result;
 
     if let (Some(file), Some(path)) = (out_file.as_mut(), a.out.as_ref()) {
         file.write_all(&windows_csv(&result))
@@ -216,6 +264,87 @@ fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
                 .map_err(|source| Error::Write { path, source })?;
         }
         None => print!("{text}"),
+    }
+    Ok(())
+}
+
+/// The command line as typed, for manifests.
+fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if a.contains(char::is_whitespace) {
+                format!("{a:?}")
+            } else {
+                a
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
+    if a.threads == Some(0) {
+        return Err(Error::Config(ConfigError::new("--threads", "must be at least 1")));
+    }
+    let spec = SweepSpec::load(&a.config)?;
+    let opts = SweepOptions {
+        out: a.out.clone(),
+        threads: a.threads,
+        shard,
+        quiet: a.quiet,
+        fail_fast: a.fail_fast,
+        limit: a.limit,
+        command: command_line(),
+    };
+    let report = sweep(&spec, &opts)?;
+    if !a.quiet {
+        let rss = report
+            .peak_rss_bytes
+            .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
+        eprintln!(
+            "sweep: {} runs in this invocation ({} already done, {} of {} in shard {} now done, {} failed) in {:.2} s",
+            report.ran,
+            report.done_before,
+            report.done_before + report.ran,
+            report.runs_in_shard,
+            shard.name(),
+            report.failed,
+            report.wall_seconds
+        );
+        eprintln!(
+            "  {:.2} M real steps/s on {} threads, peak memory {rss}; files in {}",
+            report.steps as f64 / report.wall_seconds.max(1e-9) / 1e6,
+            report.threads,
+            a.out.display()
+        );
+        if !report.complete {
+            eprintln!("  incomplete: run the same command again to resume");
+        }
+    }
+    if let Some(failure) = &report.first_failure {
+        eprintln!("warning: {} run(s) failed; the first: {failure}", report.failed);
+        if a.fail_fast {
+            return Err(Error::Run(RunError::Failed(failure.clone())));
+        }
+    }
+    Ok(())
+}
+
+fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
+    let report = merge(&a.dirs, &a.out, &command_line())?;
+    eprintln!(
+        "merge: {} of {} runs ({} failed) into {}",
+        report.runs_done,
+        report.runs_total,
+        report.runs_failed,
+        a.out.display()
+    );
+    if !report.missing.is_empty() {
+        eprintln!(
+            "warning: runs missing from every directory, among them: {:?}",
+            report.missing
+        );
     }
     Ok(())
 }

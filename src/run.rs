@@ -239,7 +239,7 @@ impl Window {
 }
 
 /// Totals over a run. Truncations are counted, never silent.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Counters {
     /// Real steps taken (moves and wall hits).
     pub steps: u64,
@@ -278,7 +278,7 @@ impl RunResult {
 }
 
 /// Runs one agent. The config must be valid for the map (see [`RunConfig::validate_for`]).
-pub fn run(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunResult, ConfigError> {
+pub fn run(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunResult, RunError> {
     run_observed(env, config, seed, &mut ())
 }
 
@@ -288,7 +288,7 @@ pub fn run_observed<O: Observer>(
     config: &RunConfig,
     seed: RunSeed,
     observer: &mut O,
-) -> Result<RunResult, ConfigError> {
+) -> Result<RunResult, RunError> {
     let maze = env.maze();
     config.validate_for(maze)?;
     let mut rng = run_rng(seed.base, config.fingerprint(maze), seed.index);
@@ -345,6 +345,9 @@ pub fn run_observed<O: Observer>(
                 observer.episode_start(&info);
                 let out = agent.episode(start, goal, Mode::Thought, limits, &mut rng, observer);
                 observer.episode_end(&info, &out);
+                if out.end == EpisodeEnd::NonFinite {
+                    return Err(RunError::non_finite(env, &out, counters.steps, counters.episodes));
+                }
                 counters.thought_episodes += 1;
                 counters.virtual_transitions += out.virtual_transitions;
                 counters.calls += out.calls;
@@ -366,6 +369,9 @@ pub fn run_observed<O: Observer>(
             EpisodeEnd::StepCap => counters.truncated_episodes += 1,
             EpisodeEnd::VirtualCap => counters.virtual_capped_episodes += 1,
             EpisodeEnd::Goal => {}
+            EpisodeEnd::NonFinite => {
+                return Err(RunError::non_finite(env, &out, counters.steps, counters.episodes));
+            }
         }
         counters.episodes += 1;
         if phase == Phase::Pretrain {
@@ -377,13 +383,22 @@ pub fn run_observed<O: Observer>(
     }
 
     observer.run_end(agent.q());
-    let windows = window_episodes
+    Ok(RunResult {
+        windows: windows_from(config, &window_episodes, main_start),
+        counters,
+        main_start,
+    })
+}
+
+/// The score windows of a run from its episode counts per window and the step at which its main phase
+/// began: a window is `main` if its last step came after the main phase began.
+pub fn windows_from(config: &RunConfig, episodes: &[u64], main_start: Option<u64>) -> Vec<Window> {
+    episodes
         .iter()
         .enumerate()
         .map(|(i, &episodes)| {
             let begin = i as u64 * config.bin;
             let end = (begin + config.bin).min(config.steps);
-            // The window is main if its last step came after the main phase began.
             let phase = match main_start {
                 Some(m) if m < end => Phase::Main,
                 _ => Phase::Pretrain,
@@ -395,10 +410,46 @@ pub fn run_observed<O: Observer>(
                 episodes,
             }
         })
-        .collect();
-    Ok(RunResult {
-        windows,
-        counters,
-        main_start,
-    })
+        .collect()
+}
+
+/// Why a run could not finish.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    #[error(
+        "Q({cell}, subgoal {subgoal}, {action}) became {value} after {step} real steps ({episodes} episodes); \
+         the learning diverged: use a smaller |init_value|, |call_cost| or alpha"
+    )]
+    NonFinite {
+        /// The cell as `line:column` of the map.
+        cell: String,
+        subgoal: u32,
+        action: String,
+        value: f32,
+        step: u64,
+        episodes: u64,
+    },
+    /// A sweep stopped by `--fail-fast`: the failed run and its error.
+    #[error("stopped at the first failure (--fail-fast): {0}")]
+    Failed(String),
+}
+
+impl RunError {
+    fn non_finite(env: &Env, out: &crate::agent::EpisodeOutcome, step: u64, episodes: u64) -> RunError {
+        let (s, g, a, value) = out.fault.expect("a NonFinite episode carries its fault");
+        RunError::NonFinite {
+            cell: env.maze().pos(s).to_string(),
+            subgoal: g.0,
+            action: match a {
+                crate::qtable::Action::Move(m) => format!("move {m:?}"),
+                crate::qtable::Action::Call(l) => format!("call {}", l.0),
+                crate::qtable::Action::Ret => "RET".into(),
+            },
+            value,
+            step: step + out.steps,
+            episodes,
+        }
+    }
 }

@@ -1,0 +1,55 @@
+//! A run with everything a report needs: the score windows, the totals, and the distribution of real
+//! steps per episode in each phase. `rgoal run` and every run of a sweep go through [`run_record`], so a
+//! sweep of one point and one seed gives the same curve as `rgoal run` with the same parameters and seed.
+
+use hdrhistogram::Histogram;
+
+use crate::agent::{EpisodeEnd, EpisodeOutcome, EpisodeStart, Mode, Observer};
+use crate::env::Env;
+use crate::run::{RunConfig, RunError, RunResult, RunSeed, run_observed};
+
+/// Real steps per episode, one histogram per phase (3 significant digits).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeLengths {
+    pub pretrain: Histogram<u64>,
+    pub main: Histogram<u64>,
+}
+
+impl Default for EpisodeLengths {
+    fn default() -> Self {
+        EpisodeLengths {
+            pretrain: new_histogram(),
+            main: new_histogram(),
+        }
+    }
+}
+
+/// An empty auto-resizing histogram with 3 significant digits.
+pub fn new_histogram() -> Histogram<u64> {
+    Histogram::new(3).expect("3 significant digits is a valid precision")
+}
+
+impl Observer for EpisodeLengths {
+    fn episode_end(&mut self, e: &EpisodeStart, out: &EpisodeOutcome) {
+        // Thought episodes take no real steps, and an episode cut by the end of the run does not count.
+        if e.mode == Mode::Real && out.end != EpisodeEnd::Budget {
+            let h = if e.pretrain { &mut self.pretrain } else { &mut self.main };
+            h.record(out.steps)
+                .expect("an auto-resizing histogram records any step count");
+        }
+    }
+}
+
+/// A finished run and its episode lengths.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRecord {
+    pub result: RunResult,
+    pub lengths: EpisodeLengths,
+}
+
+/// Runs one agent and records its episode lengths.
+pub fn run_record(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunRecord, RunError> {
+    let mut lengths = EpisodeLengths::default();
+    let result = run_observed(env, config, seed, &mut lengths)?;
+    Ok(RunRecord { result, lengths })
+}
