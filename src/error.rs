@@ -91,6 +91,9 @@ pub enum Error {
     /// A run that could not finish (its learning diverged).
     #[error("{0}")]
     Run(crate::run::RunError),
+    /// A figure could not be drawn.
+    #[error("{0}")]
+    Plot(#[from] crate::plot::PlotError),
     /// Writing results failed after work was done.
     #[error("writing {}: {source}", path.display())]
     Write {
@@ -106,7 +109,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Map(_) | Error::Config(_) | Error::Path { .. } => 2,
-            Error::Run(_) | Error::Write { .. } => 1,
+            Error::Run(_) | Error::Plot(_) | Error::Write { .. } => 1,
         }
     }
 }

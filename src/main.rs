@@ -16,10 +16,11 @@ use clap::{Args, Parser, Subcommand};
 use rgoal::env::Env;
 use rgoal::error::{ConfigError, Error};
 use rgoal::mapgen::{MapSpec, generate};
-use rgoal::maze::Maze;
+use rgoal::maze::{Landmark, Maze};
 use rgoal::qtable::QTable;
 use rgoal::record::run_record;
 use rgoal::report::{RunSummary, windows_csv};
+use rgoal::reproduce::{ReproduceOptions, render_sweep_dir, reproduce};
 use rgoal::run::{RunConfig, RunError, RunSeed};
 use rgoal::seed::DEFAULT_BASE_SEED;
 use rgoal::sweep::config::SweepSpec;
@@ -44,6 +45,14 @@ enum Command {
     Sweep(SweepArgs),
     /// Join the directories of a sharded sweep into one, byte-identical to an unsharded sweep.
     Merge(MergeArgs),
+    /// Run the paper's three experiments and draw their figures, the maze and a route.
+    Reproduce(ReproduceArgs),
+    /// Redraw the learning curves of a sweep directory from its CSV files, without running anything.
+    Plot(PlotArgs),
+    /// Draw a map with its numbered landmarks.
+    Maze(MazeArgs),
+    /// Train an agent, then draw its greedy route from one landmark to another with its calls.
+    Route(RouteArgs),
     /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
     Genmap(GenmapArgs),
 }
@@ -84,7 +93,7 @@ struct MergeArgs {
 }
 
 #[derive(Args)]
-struct RunArgs {
+struct ParamArgs {
     /// The map file (see the README for the format).
     #[arg(long)]
     map: PathBuf,
@@ -133,12 +142,73 @@ struct RunArgs {
     /// Virtual-transition (calls, returns, teleports) cap per episode.
     #[arg(long, default_value_t = RunConfig::default().max_episode_virtual, allow_negative_numbers = true)]
     max_episode_virtual: u64,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    #[command(flatten)]
+    params: ParamArgs,
     /// Write the score windows here as CSV: phase,step,episodes,episodes_per_step.
     #[arg(long)]
     out: Option<PathBuf>,
     /// Print exactly one JSON object on stdout instead of the human summary.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Args)]
+struct RouteArgs {
+    #[command(flatten)]
+    params: ParamArgs,
+    /// The start landmark (numbered in reading order from 0).
+    #[arg(long)]
+    from: u32,
+    /// The goal landmark.
+    #[arg(long)]
+    to: u32,
+    /// The greedy route's step cap.
+    #[arg(long, default_value_t = 10_000)]
+    max_route_steps: u64,
+    /// Where to write the picture.
+    #[arg(long, default_value = "route.png")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct MazeArgs {
+    #[arg(long)]
+    map: PathBuf,
+    /// Where to write the picture.
+    #[arg(long, default_value = "maze.png")]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    /// The sweep directory (its manifest.toml and summary.csv are read).
+    dir: PathBuf,
+    /// Where to write the figure (default DIR/curves.png).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+struct ReproduceArgs {
+    /// The output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// The same figures with fewer steps and seeds (the scripts/sweeps/*-quick.toml configs).
+    #[arg(long)]
+    quick: bool,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Where the experiments' sweep configs are.
+    #[arg(long, default_value = "scripts/sweeps")]
+    configs: PathBuf,
+    /// No progress bars and no summaries on stderr.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Args)]
@@ -168,6 +238,10 @@ fn main() -> ExitCode {
         Command::Run(args) => cmd_run(args),
         Command::Sweep(args) => cmd_sweep(args),
         Command::Merge(args) => cmd_merge(args),
+        Command::Reproduce(args) => cmd_reproduce(args),
+        Command::Plot(args) => cmd_plot(args),
+        Command::Maze(args) => cmd_maze(args),
+        Command::Route(args) => cmd_route(args),
         Command::Genmap(args) => cmd_genmap(args),
     };
     match result {
@@ -195,38 +269,54 @@ fn create_output(path: &Path) -> Result<std::fs::File, Error> {
     })
 }
 
+impl ParamArgs {
+    /// The run config of these flags, checked, with the map it is checked against.
+    fn load(&self) -> Result<(RunConfig, Maze), Error> {
+        let config = RunConfig {
+            steps: self.steps,
+            bin: self.bin,
+            depth: self.depth,
+            think: self.think,
+            pretrain: self.pretrain,
+            alpha: self.alpha,
+            beta: self.beta,
+            call_cost: self.call_cost,
+            init_value: self.init_value,
+            init_noise: self.init_noise,
+            near_distance: self.near_distance,
+            max_episode_steps: self.max_episode_steps,
+            max_episode_virtual: self.max_episode_virtual,
+        };
+        config.validate().map_err(as_flag)?;
+        let maze = Maze::load(&self.map)?;
+        config.validate_for(&maze).map_err(as_flag)?;
+        Ok((config, maze))
+    }
+
+    fn seed(&self) -> RunSeed {
+        RunSeed {
+            base: self.base_seed,
+            index: self.seed,
+        }
+    }
+}
+
+fn run_error(e: RunError) -> Error {
+    match e {
+        RunError::Config(e) => as_flag(e),
+        other => Error::Run(other),
+    }
+}
+
 fn cmd_run(a: RunArgs) -> Result<(), Error> {
-    let config = RunConfig {
-        steps: a.steps,
-        bin: a.bin,
-        depth: a.depth,
-        think: a.think,
-        pretrain: a.pretrain,
-        alpha: a.alpha,
-        beta: a.beta,
-        call_cost: a.call_cost,
-        init_value: a.init_value,
-        init_noise: a.init_noise,
-        near_distance: a.near_distance,
-        max_episode_steps: a.max_episode_steps,
-        max_episode_virtual: a.max_episode_virtual,
-    };
-    config.validate().map_err(as_flag)?;
-    let maze = Maze::load(&a.map)?;
-    config.validate_for(&maze).map_err(as_flag)?;
+    let (config, maze) = a.params.load()?;
     let mut out_file = a.out.as_deref().map(create_output).transpose()?;
 
     let q_bytes = QTable::bytes_for(&maze) as usize;
     let env = Env::new(maze);
-    let seed = RunSeed {
-        base: a.base_seed,
-        index: a.seed,
-    };
+    let seed = a.params.seed();
     let t0 = Instant::now();
-    let record = run_record(&env, &config, seed).map_err(|e| match e {
-        RunError::Config(e) => as_flag(e),
-        other => Error::Run(other),
-    })?;
+    let record = run_record(&env, &config, seed).map_err(run_error)?;
     let wall = t0.elapsed().as_secs_f64();
     let result = record.result;
 
@@ -238,7 +328,7 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
                 source,
             })?;
     }
-    let summary = RunSummary::new(a.map.display().to_string(), config, seed, &result, q_bytes, wall);
+    let summary = RunSummary::new(a.params.map.display().to_string(), config, seed, &result, q_bytes, wall);
     if a.json {
         println!("{}", summary.to_json());
     } else {
@@ -346,5 +436,118 @@ fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
             report.missing
         );
     }
+    Ok(())
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    create_output(path)?;
+    rgoal::sys::write_atomic(path, bytes).map_err(|source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
+    if a.threads == Some(0) {
+        return Err(Error::Config(ConfigError::new("--threads", "must be at least 1")));
+    }
+    let opts = ReproduceOptions {
+        out: a.out.clone(),
+        quick: a.quick,
+        threads: a.threads,
+        configs: a.configs,
+        quiet: a.quiet,
+        command: command_line(),
+    };
+    let t0 = Instant::now();
+    let reports = reproduce(&opts)?;
+    if !a.quiet {
+        for r in &reports {
+            let s = &r.sweep;
+            eprintln!(
+                "{}: {} runs ({} run now, {} failed), {:.2} M real steps/s on {} threads; figure {}",
+                r.name,
+                s.runs_in_shard,
+                s.ran,
+                s.failed,
+                s.steps as f64 / s.wall_seconds.max(1e-9) / 1e6,
+                s.threads,
+                r.figure.display()
+            );
+        }
+        eprintln!(
+            "reproduce: done in {:.1} s; also {} and {}",
+            t0.elapsed().as_secs_f64(),
+            a.out.join("maze.png").display(),
+            a.out.join("route.png").display()
+        );
+    }
+    Ok(())
+}
+
+fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
+    let png = render_sweep_dir(&a.dir)?;
+    let out = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    write_file(&out, &png)?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
+    let maze = Maze::load(&a.map)?;
+    let title = format!(
+        "{}: {} x {}, {} landmarks",
+        a.map.display(),
+        maze.width(),
+        maze.height(),
+        maze.n_landmarks()
+    );
+    write_file(&a.out, &rgoal::plot::render_maze(&maze, &title, None)?)?;
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}
+
+fn cmd_route(a: RouteArgs) -> Result<(), Error> {
+    let (config, maze) = a.params.load()?;
+    for (flag, l) in [("--from", a.from), ("--to", a.to)] {
+        if l as usize >= maze.n_landmarks() {
+            return Err(Error::Config(ConfigError::new(
+                flag,
+                format!("the map has landmarks 0 to {}, got {l}", maze.n_landmarks() - 1),
+            )));
+        }
+    }
+    create_output(&a.out)?;
+    let env = Env::new(maze);
+    let q = rgoal::route::train(&env, &config, a.params.seed()).map_err(run_error)?;
+    let trace = rgoal::route::greedy_route(
+        &env,
+        q,
+        config.depth,
+        Landmark(a.from),
+        Landmark(a.to),
+        a.max_route_steps,
+    );
+    let title = format!(
+        "Greedy route after {:.1}M steps (S = {}, T = {}, P = {}): landmark {} to {}",
+        config.steps as f64 / 1e6,
+        config.depth,
+        config.think,
+        config.pretrain,
+        a.from,
+        a.to
+    );
+    write_file(&a.out, &rgoal::plot::render_maze(env.maze(), &title, Some(&trace))?)?;
+    eprintln!(
+        "route: {} in {} real steps with {} calls; wrote {}",
+        if trace.reached {
+            "reached the goal"
+        } else {
+            "did not reach the goal"
+        },
+        trace.steps,
+        trace.calls.len(),
+        a.out.display()
+    );
     Ok(())
 }

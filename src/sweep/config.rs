@@ -2,10 +2,13 @@
 //! the grid. The grid is the Cartesian product of the axes, in the order of [`crate::param::PARAMS`]
 //! after `map` (the last key varies fastest), each point run with `seeds` seeds.
 //!
-//! Map paths are relative to the config file's directory, so a config works from any directory; the
-//! CSV columns show them as written.
+//! Map paths are taken as written, relative to the directory rgoal runs in (like the paths given as
+//! flags), and the CSV columns show them as written; the manifest records each map's fingerprint, so a
+//! resume that finds another map under the same name is refused.
 
 use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
 
 use crate::error::ConfigError;
 use crate::param::{PARAMS, Param, Value};
@@ -13,17 +16,33 @@ use crate::run::RunConfig;
 use crate::seed::DEFAULT_BASE_SEED;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 4] = ["map", "seeds", "base_seed", "bootstrap"];
+const SWEEP_KEYS: [&str; 5] = ["map", "seeds", "base_seed", "bootstrap", "plot"];
 
 /// The default number of bootstrap resamples behind each confidence interval.
 pub const DEFAULT_BOOTSTRAP: u64 = 1000;
+
+/// The `[plot]` table of a sweep config: how `rgoal plot` and `rgoal reproduce` draw its curves. It does
+/// not change any run, so a resume ignores it.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlotSpec {
+    /// The figure's title; the number of seeds is added to it.
+    pub title: Option<String>,
+    /// The legend label of a grid point, with `{key}` replaced by the point's value of `key`, e.g.
+    /// "S = {depth}". By default the axes with their values.
+    pub legend: Option<String>,
+    /// Draw only the windows of the main phase (the paper's Fig. 7).
+    pub after_pretrain: bool,
+    /// Draw no dashed line for the best score possible.
+    pub no_best: bool,
+}
 
 /// A parsed sweep config.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
     /// The maps as written in the config.
     pub maps: Vec<String>,
-    /// The maps resolved against the config file's directory.
+    /// The maps as paths to open.
     pub map_paths: Vec<PathBuf>,
     /// Whether `map` was written as a list.
     pub map_is_axis: bool,
@@ -34,6 +53,8 @@ pub struct SweepSpec {
     pub base_seed: u64,
     /// Bootstrap resamples per confidence interval.
     pub bootstrap: u64,
+    /// How to draw the curves (`None` if the config has no `[plot]` table).
+    pub plot: Option<PlotSpec>,
 }
 
 /// One point of the grid.
@@ -50,8 +71,8 @@ impl SweepSpec {
     pub fn load(path: &Path) -> Result<SweepSpec, ConfigError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| ConfigError::new(path.display().to_string(), format!("cannot read the sweep config: {e}")))?;
-        let base = path.parent().unwrap_or(Path::new("."));
-        SweepSpec::parse(&text, base).map_err(|e| ConfigError::new(format!("{}: {}", path.display(), e.key), e.message))
+        SweepSpec::parse(&text, Path::new(""))
+            .map_err(|e| ConfigError::new(format!("{}: {}", path.display(), e.key), e.message))
     }
 
     /// Parses config text; relative map paths are resolved against `base`.
@@ -130,6 +151,13 @@ impl SweepSpec {
             seeds: scalar("seeds", 10, 1)?,
             base_seed: scalar("base_seed", DEFAULT_BASE_SEED, 0)?,
             bootstrap: scalar("bootstrap", DEFAULT_BOOTSTRAP, 1)?,
+            plot: match table.get("plot") {
+                None => None,
+                Some(v) => Some(
+                    PlotSpec::deserialize(v.clone())
+                        .map_err(|e| ConfigError::new("plot", e.to_string().trim_end().to_string()))?,
+                ),
+            },
         };
         // Check every point now, so that no run starts before every bad value is known.
         for point in spec.points() {
@@ -210,6 +238,12 @@ impl SweepSpec {
             t.insert(
                 p.name.into(),
                 list_or_scalar(vals.iter().map(Value::to_toml).collect(), *axis),
+            );
+        }
+        if let Some(plot) = &self.plot {
+            t.insert(
+                "plot".into(),
+                toml::Value::try_from(plot).expect("a plot spec serialises"),
             );
         }
         t
@@ -335,7 +369,10 @@ mod tests {
 
     #[test]
     fn resolved_config_round_trips() {
-        let spec = parse("map = \"m.txt\"\nseeds = 2\ndepth = [0, 4]\nalpha = 0.2\n").unwrap();
+        let spec =
+            parse("map = \"m.txt\"\nseeds = 2\ndepth = [0, 4]\nalpha = 0.2\n[plot]\ntitle = \"T\"\nlegend = \"S = {depth}\"\n")
+                .unwrap();
+        assert_eq!(spec.plot.as_ref().unwrap().legend.as_deref(), Some("S = {depth}"));
         let text = toml::to_string(&spec.resolved()).unwrap();
         let again = SweepSpec::parse(&text, Path::new("base")).unwrap();
         assert_eq!(again, spec);

@@ -78,17 +78,21 @@ impl Manifest {
         })
     }
 
-    /// Checks that `other` describes the same runs: the same resolved config and maps. Names the first
-    /// difference.
+    /// Checks that `other` describes the same runs: the same resolved config (the `[plot]` table aside,
+    /// which changes no run) and maps. Names the first difference.
     pub fn same_runs(&self, other: &Manifest) -> Result<(), String> {
-        for (key, mine) in &self.config {
+        for (key, mine) in self.config.iter().filter(|(k, _)| *k != "plot") {
             match other.config.get(key) {
                 Some(theirs) if theirs == mine => {}
                 Some(theirs) => return Err(format!("key `{key}` is {theirs} there but {mine} here")),
                 None => return Err(format!("key `{key}` is missing there")),
             }
         }
-        if let Some(key) = other.config.keys().find(|k| !self.config.contains_key(*k)) {
+        if let Some(key) = other
+            .config
+            .keys()
+            .find(|k| *k != "plot" && !self.config.contains_key(*k))
+        {
             return Err(format!("key `{key}` is set there but not here"));
         }
         if self.maps != other.maps {

@@ -1,0 +1,138 @@
+//! Learning curves: x = real steps, y = episodes per step, one line per setting (the mean over seeds)
+//! with its shaded 95% band, and a dashed line for the best score possible.
+
+use plotters::prelude::*;
+
+use super::{FONT, PlotError, colour, encode_png, register_fonts};
+
+/// One setting's curve: (step, mean, ci_low, ci_high) per window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+/// A learning-curve figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveFigure {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Dashed horizontal reference lines and their legend labels (the best scores possible).
+    pub references: Vec<(f64, String)>,
+    /// Put the legend in the lower right corner instead of the upper left.
+    pub legend_lower_right: bool,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl CurveFigure {
+    pub fn new(title: impl Into<String>, series: Vec<Series>) -> CurveFigure {
+        CurveFigure {
+            title: title.into(),
+            x_label: "real steps (millions)".into(),
+            y_label: "episodes per step (mean over seeds, 95% CI)".into(),
+            series,
+            references: Vec::new(),
+            legend_lower_right: false,
+            width: 1600,
+            height: 1000,
+        }
+    }
+}
+
+/// Draws a learning-curve figure as PNG bytes.
+pub fn render_curves(fig: &CurveFigure) -> Result<Vec<u8>, PlotError> {
+    register_fonts();
+    let (w, h) = (fig.width, fig.height);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let all = fig.series.iter().flat_map(|s| s.points.iter());
+        let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for &(x, m, _, hi) in all {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y1 = y1.max(hi).max(m);
+        }
+        for (best, _) in &fig.references {
+            y1 = y1.max(*best);
+        }
+        if !x0.is_finite() {
+            (x0, x1) = (0.0, 1.0);
+        }
+        // Curves start at step 0 unless the figure shows only a later part of the runs.
+        let x0 = if x0 <= (x1 - x0) * 0.05 + 1.0 { 0.0 } else { x0 };
+        let y1 = if y1 > 0.0 { y1 * 1.1 } else { 1.0 };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&fig.title, (FONT, 40).into_font())
+            .margin(30)
+            .x_label_area_size(80)
+            .y_label_area_size(120)
+            .build_cartesian_2d(x0 / 1e6..x1 / 1e6, 0.0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc(&fig.x_label)
+            .y_desc(&fig.y_label)
+            .axis_desc_style((FONT, 28))
+            .label_style((FONT, 24))
+            .x_label_formatter(&|x| format!("{x:.1}"))
+            .y_label_formatter(&|y| format!("{y:.3}"))
+            .light_line_style(RGBColor(235, 235, 235))
+            .bold_line_style(RGBColor(210, 210, 210))
+            .draw()?;
+
+        for (i, s) in fig.series.iter().enumerate() {
+            let c = colour(i);
+            let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / 1e6, hi)).collect();
+            band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / 1e6, lo)));
+            chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
+        }
+        for (i, s) in fig.series.iter().enumerate() {
+            let c = colour(i);
+            chart
+                .draw_series(LineSeries::new(
+                    s.points.iter().map(|&(x, m, _, _)| (x / 1e6, m)),
+                    c.stroke_width(3),
+                ))?
+                .label(&s.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 40, y)], c.stroke_width(5)));
+        }
+        for (k, (best, label)) in fig.references.iter().enumerate() {
+            // The first line black with long dashes, the next grey with short ones.
+            let (style, dash) = if k == 0 {
+                (BLACK.stroke_width(2), 14)
+            } else {
+                (RGBColor(110, 110, 110).stroke_width(2), 5)
+            };
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0 / 1e6, *best), (x1 / 1e6, *best)],
+                    dash,
+                    8,
+                    style,
+                ))?
+                .label(label)
+                .legend(move |(x, y)| {
+                    plotters::element::DashedPathElement::new(vec![(x, y), (x + 40, y)], dash.min(10), 5, style)
+                });
+        }
+        chart
+            .configure_series_labels()
+            .position(if fig.legend_lower_right {
+                SeriesLabelPosition::LowerRight
+            } else {
+                SeriesLabelPosition::UpperLeft
+            })
+            .label_font((FONT, 26))
+            .legend_area_size(56)
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(160, 160, 160))
+            .margin(16)
+            .draw()?;
+        root.present()?;
+    }
+    Ok(encode_png(&buf, w, h))
+}

@@ -1,0 +1,68 @@
+//! Figures as PNG bytes: learning curves with their confidence bands, the maze, and a route on it.
+//!
+//! Every renderer is a pure function from data to PNG bytes; only the command layer writes files. Text is
+//! drawn with an embedded DejaVu Sans (see `fonts/LICENSE-DejaVu.txt`) through plotters' ab_glyph
+//! backend, so the figures render on a machine with no fonts and no fontconfig. Colours are the
+//! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
+
+pub mod curves;
+pub mod maze;
+
+use plotters::style::{FontStyle, RGBColor};
+
+pub use curves::{CurveFigure, Series, render_curves};
+pub use maze::{RouteTrace, render_maze};
+
+/// The font family name the figures use.
+pub const FONT: &str = "sans-serif";
+
+static DEJAVU_SANS: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
+
+/// Registers the embedded font with plotters, once per process.
+pub fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        for style in [FontStyle::Normal, FontStyle::Bold] {
+            plotters::style::register_font(FONT, style, DEJAVU_SANS)
+                .unwrap_or_else(|_| panic!("the embedded DejaVu Sans is a valid font"));
+        }
+    });
+}
+
+/// Okabe and Ito's colour-blind-safe palette, black last.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),   // blue
+    RGBColor(213, 94, 0),    // vermillion
+    RGBColor(0, 158, 115),   // bluish green
+    RGBColor(204, 121, 167), // reddish purple
+    RGBColor(230, 159, 0),   // orange
+    RGBColor(86, 180, 233),  // sky blue
+    RGBColor(240, 228, 66),  // yellow
+    RGBColor(0, 0, 0),       // black
+];
+
+/// The colour of series `i`.
+pub fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// A figure that could not be drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw the figure: {0}")]
+pub struct PlotError(pub String);
+
+impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErrorKind<E>> for PlotError {
+    fn from(e: plotters::drawing::DrawingAreaErrorKind<E>) -> Self {
+        PlotError(e.to_string())
+    }
+}
+
+/// Encodes an RGB buffer as PNG.
+pub fn encode_png(rgb: &[u8], width: u32, height: u32) -> Vec<u8> {
+    use image::ImageEncoder;
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgb, width, height, image::ColorType::Rgb8)
+        .expect("encoding a well-sized RGB buffer to memory cannot fail");
+    out
+}

@@ -1,0 +1,178 @@
+//! The paper's experiments end to end: their sweeps (configs in `scripts/sweeps/`), their figures, the
+//! maze and a route. Also the figure of any sweep directory, for `rgoal plot`.
+
+use std::path::{Path, PathBuf};
+
+use crate::env::Env;
+use crate::error::{ConfigError, Error};
+use crate::figures::{Best, parse_summary, sweep_figure};
+use crate::maze::{Landmark, Maze};
+use crate::plot::{render_curves, render_maze};
+use crate::route::{greedy_route, train};
+use crate::run::{RunConfig, RunSeed};
+use crate::sweep::config::SweepSpec;
+use crate::sweep::manifest::Manifest;
+use crate::sweep::{SUMMARY_FILE, Shard, SweepOptions, SweepReport, sweep};
+use crate::sys::write_atomic;
+
+/// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
+pub const EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
+
+/// The map of the paper's experiments.
+pub const PAPER_MAP: &str = "maps/paper-fig4.txt";
+
+/// How to reproduce.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    pub out: PathBuf,
+    /// Use the `-quick` configs: fewer steps and seeds.
+    pub quick: bool,
+    pub threads: Option<usize>,
+    /// Where the sweep configs are.
+    pub configs: PathBuf,
+    pub quiet: bool,
+    pub command: String,
+}
+
+/// What one experiment did.
+#[derive(Clone, Debug)]
+pub struct ExperimentReport {
+    pub name: String,
+    pub sweep: SweepReport,
+    pub figure: PathBuf,
+}
+
+/// The config file of an experiment.
+pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
+    configs.join(if quick {
+        format!("{name}-quick.toml")
+    } else {
+        format!("{name}.toml")
+    })
+}
+
+/// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
+/// `out/maze.png` and `out/route.png`.
+pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error> {
+    // Every config is read and checked before the first run starts.
+    let specs = EXPERIMENTS
+        .iter()
+        .map(|name| {
+            let path = config_path(&opts.configs, name, opts.quick);
+            if !path.exists() {
+                return Err(Error::Path {
+                    path: path.clone(),
+                    message: "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR"
+                        .into(),
+                });
+            }
+            Ok((*name, SweepSpec::load(&path)?))
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    std::fs::create_dir_all(&opts.out).map_err(|e| Error::Path {
+        path: opts.out.clone(),
+        message: format!("cannot create the output directory: {e}"),
+    })?;
+    let mut reports = Vec::new();
+    for (name, spec) in specs {
+        let dir = opts.out.join(name);
+        let report = sweep(
+            &spec,
+            &SweepOptions {
+                out: dir.clone(),
+                threads: opts.threads,
+                shard: Shard::ALL,
+                quiet: opts.quiet,
+                fail_fast: false,
+                limit: None,
+                command: opts.command.clone(),
+            },
+        )?;
+        let figure = opts.out.join(format!("{name}.png"));
+        write_png(&figure, &render_sweep_dir(&dir)?)?;
+        reports.push(ExperimentReport {
+            name: name.to_string(),
+            sweep: report,
+            figure,
+        });
+    }
+    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
+    write_png(
+        &opts.out.join("maze.png"),
+        &render_maze(env.maze(), "The maze of the paper's Fig. 4: 20 landmarks", None)?,
+    )?;
+    // Training one agent takes about a second, so the quick version draws the same route.
+    write_png(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
+    Ok(reports)
+}
+
+fn write_png(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    write_atomic(path, bytes).map_err(|source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The route picture of `reproduce`: an agent trained with S = 4 for `steps` real steps, seed 0, and its
+/// greedy route between the two landmarks whose optimal route is longest.
+pub fn route_figure(env: &Env, steps: u64) -> Result<Vec<u8>, Error> {
+    let config = RunConfig {
+        steps,
+        depth: 4,
+        ..RunConfig::default()
+    };
+    let seed = RunSeed {
+        base: crate::seed::DEFAULT_BASE_SEED,
+        index: 0,
+    };
+    let q = train(env, &config, seed).map_err(Error::Run)?;
+    let routes = crate::paths::landmark_routes(env);
+    let (mut from, mut to, mut longest) = (0, 1, 0.0);
+    for (a, row) in routes.iter().enumerate() {
+        for (b, r) in row.iter().enumerate() {
+            if r.cost() > longest {
+                (from, to, longest) = (a, b, r.cost());
+            }
+        }
+    }
+    let trace = greedy_route(env, q, config.depth, Landmark(from as u32), Landmark(to as u32), 10_000);
+    let title = format!(
+        "Greedy route after {:.0}M steps of training (S = 4): landmark {from} to {to} (optimal cost {:.1})",
+        steps as f64 / 1e6,
+        longest
+    );
+    Ok(render_maze(env.maze(), &title, Some(&trace))?)
+}
+
+/// The learning-curve figure of a sweep directory, from its manifest and `summary.csv`, with the best
+/// score possible when the sweep has one map and it can be loaded.
+pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, Error> {
+    let manifest = Manifest::read(dir)?.ok_or_else(|| Error::Path {
+        path: dir.to_path_buf(),
+        message: "no manifest.toml here: not a sweep directory".into(),
+    })?;
+    let text = toml::to_string(&manifest.config).expect("a table serialises");
+    let spec = SweepSpec::parse(&text, Path::new(""))
+        .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
+    let summary_path = dir.join(SUMMARY_FILE);
+    let bytes = std::fs::read(&summary_path).map_err(|e| Error::Path {
+        path: summary_path.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    let rows = parse_summary(&bytes, &summary_path.display().to_string())?;
+    // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
+    let best = match spec.map_paths.as_slice() {
+        [one] => Maze::load(one).ok().map(|m| {
+            let env = Env::new(m);
+            let near = env
+                .maze()
+                .near_pairs(spec.points().next().map_or(8.0, |p| p.config.near_distance));
+            Best {
+                main: crate::paths::best_episodes_per_step(&env),
+                pretrain: (!near.is_empty()).then(|| crate::paths::best_pretrain_episodes_per_step(&env, &near)),
+            }
+        }),
+        _ => None,
+    };
+    Ok(render_curves(&sweep_figure(&spec, &rows, best))?)
+}

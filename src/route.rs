@@ -1,0 +1,100 @@
+//! A trained agent's greedy route from one landmark to another, with its subroutine calls: the data of
+//! the route picture.
+
+use crate::agent::{Agent, AgentParams, EpisodeEnd, EpisodeLimits, Mode, Observer, Transition};
+use crate::env::Env;
+use crate::maze::Landmark;
+use crate::plot::maze::{CallMark, RouteTrace, Stretch};
+use crate::qtable::{Action, QTable};
+use crate::run::{RunConfig, RunError, RunSeed, run_observed};
+use crate::seed::run_rng;
+
+/// Keeps the table an agent ends its run with.
+struct FinalTable(Option<QTable>);
+
+impl Observer for FinalTable {
+    fn run_end(&mut self, q: &QTable) {
+        self.0 = Some(q.clone());
+    }
+}
+
+/// Trains an agent as `rgoal run` would and returns its final Q table.
+pub fn train(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<QTable, RunError> {
+    let mut keep = FinalTable(None);
+    run_observed(env, config, seed, &mut keep)?;
+    Ok(keep.0.expect("a finished run shows its final table"))
+}
+
+/// Builds the stretches and calls of a route from its transitions.
+struct Tracer {
+    stretches: Vec<Stretch>,
+    calls: Vec<CallMark>,
+}
+
+impl Observer for Tracer {
+    fn transition(&mut self, t: &Transition) {
+        match t.a {
+            Action::Move(_) => self
+                .stretches
+                .last_mut()
+                .expect("a route starts with a stretch")
+                .cells
+                .push(t.s2),
+            Action::Call(m) => {
+                self.calls.push(CallMark {
+                    cell: t.s,
+                    callee: m,
+                    depth: t.depth,
+                });
+                self.stretches.push(Stretch {
+                    subgoal: m,
+                    depth: t.depth,
+                    cells: vec![t.s],
+                });
+            }
+            Action::Ret => self.stretches.push(Stretch {
+                subgoal: t.g2,
+                depth: t.depth,
+                cells: vec![t.s],
+            }),
+        }
+    }
+}
+
+/// The greedy episode of table `q` from `from` to `to`: at every state the best available action (the
+/// softmax at an infinite inverse temperature), with calls available up to stack depth `depth`, and no
+/// learning. Stops after `max_steps` real steps or 10,000 virtual transitions if it does not arrive.
+pub fn greedy_route(env: &Env, q: QTable, depth: u32, from: Landmark, to: Landmark, max_steps: u64) -> RouteTrace {
+    let params = AgentParams {
+        alpha: 0.0,
+        beta: f32::MAX,
+        call_cost: -1.0,
+        depth,
+    };
+    let mut agent = Agent::with_table(env, params, q);
+    let start = env.landmark_cell(from);
+    let mut tracer = Tracer {
+        stretches: vec![Stretch {
+            subgoal: to,
+            depth: 0,
+            cells: vec![start],
+        }],
+        calls: Vec::new(),
+    };
+    let limits = EpisodeLimits {
+        calls: true,
+        budget: max_steps,
+        max_steps,
+        max_virtual: 10_000,
+    };
+    let out = agent.episode(start, to, Mode::Real, limits, &mut run_rng(0, 0, 0), &mut tracer);
+    tracer.stretches.retain(|s| s.cells.len() > 1 || s.depth == 0);
+    RouteTrace {
+        start: from,
+        goal: to,
+        stretches: tracer.stretches,
+        calls: tracer.calls,
+        reached: out.end == EpisodeEnd::Goal,
+        steps: out.steps,
+    }
+}
