@@ -126,6 +126,15 @@ pub struct EpisodeStart {
 /// and end of a run. Every method does nothing by default, and `()` is the observer that sees nothing and
 /// costs nothing (the calls compile away).
 pub trait Observer {
+    /// Whether [`Observer::transition`] wants to be called. `()` says no, so that the fast kernel does not
+    /// even build the transitions.
+    const TRANSITIONS: bool = true;
+
+    /// Whether [`Observer::run_start`] and [`Observer::run_end`] want the table (a copy is made for them).
+    #[inline]
+    fn wants_tables(&self) -> bool {
+        false
+    }
     #[inline]
     fn transition(&mut self, _t: &Transition) {}
     #[inline]
@@ -138,7 +147,45 @@ pub trait Observer {
     fn run_end(&mut self, _q: &QTable) {}
 }
 
-impl Observer for () {}
+impl Observer for () {
+    const TRANSITIONS: bool = false;
+}
+
+/// An implementation of the agent that the run schedule can drive: the plain reference [`Agent`] or the
+/// fast [`crate::kernel::Kernel`], which give the same trajectories.
+pub trait Learner {
+    /// Fig. 3's EPISODE(S, G, think-flag).
+    fn episode<O: Observer>(
+        &mut self,
+        start: Cell,
+        goal: Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> EpisodeOutcome;
+
+    /// The Q values, in the reference layout.
+    fn table(&self) -> QTable;
+}
+
+impl Learner for Agent<'_> {
+    fn episode<O: Observer>(
+        &mut self,
+        start: Cell,
+        goal: Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> EpisodeOutcome {
+        Agent::episode(self, start, goal, mode, limits, rng, observer)
+    }
+
+    fn table(&self) -> QTable {
+        self.q.clone()
+    }
+}
 
 /// One agent: its Q table, its stack and its parameters, on one environment.
 #[derive(Clone, Debug)]

@@ -30,6 +30,9 @@ pub fn new_histogram() -> Histogram<u64> {
 }
 
 impl Observer for EpisodeLengths {
+    // Only episode ends are needed, so the kernel's fast path stays on.
+    const TRANSITIONS: bool = false;
+
     fn episode_end(&mut self, e: &EpisodeStart, out: &EpisodeOutcome) {
         // Thought episodes take no real steps, and an episode cut by the end of the run does not count.
         if e.mode == Mode::Real && out.end != EpisodeEnd::Budget {

@@ -13,6 +13,10 @@ use crate::seed::run_rng;
 struct FinalTable(Option<QTable>);
 
 impl Observer for FinalTable {
+    fn wants_tables(&self) -> bool {
+        true
+    }
+
     fn run_end(&mut self, q: &QTable) {
         self.0 = Some(q.clone());
     }

@@ -9,9 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{Agent, AgentParams, EpisodeEnd, EpisodeLimits, EpisodeStart, Mode, Observer};
+use crate::agent::{Agent, AgentParams, EpisodeEnd, EpisodeLimits, EpisodeStart, Learner, Mode, Observer};
 use crate::env::Env;
 use crate::error::ConfigError;
+use crate::kernel::Kernel;
 use crate::maze::{Landmark, Maze};
 use crate::qtable::QInit;
 use crate::seed::{Fnv1a, run_rng, uniform_below};
@@ -277,7 +278,8 @@ impl RunResult {
     }
 }
 
-/// Runs one agent. The config must be valid for the map (see [`RunConfig::validate_for`]).
+/// Runs one agent with the fast kernel. The config must be valid for the map (see
+/// [`RunConfig::validate_for`]).
 pub fn run(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunResult, RunError> {
     run_observed(env, config, seed, &mut ())
 }
@@ -289,11 +291,38 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
+    run_with(env, config, seed, observer, |rng| {
+        Kernel::new(env, config.agent_params(), config.q_init(), rng)
+    })
+}
+
+/// [`run_observed`] with the plain reference agent of [`crate::agent`]: the same result, slower.
+pub fn run_reference<O: Observer>(
+    env: &Env,
+    config: &RunConfig,
+    seed: RunSeed,
+    observer: &mut O,
+) -> Result<RunResult, RunError> {
+    run_with(env, config, seed, observer, |rng| {
+        Agent::new(env, config.agent_params(), config.q_init(), rng)
+    })
+}
+
+/// The schedule, for any implementation of the agent.
+fn run_with<O: Observer, L: Learner>(
+    env: &Env,
+    config: &RunConfig,
+    seed: RunSeed,
+    observer: &mut O,
+    make: impl FnOnce(&mut rand_xoshiro::Xoshiro256PlusPlus) -> L,
+) -> Result<RunResult, RunError> {
     let maze = env.maze();
     config.validate_for(maze)?;
     let mut rng = run_rng(seed.base, config.fingerprint(maze), seed.index);
-    let mut agent = Agent::new(env, config.agent_params(), config.q_init(), &mut rng);
-    observer.run_start(agent.q());
+    let mut agent = make(&mut rng);
+    if observer.wants_tables() {
+        observer.run_start(&agent.table());
+    }
     let near = maze.near_pairs(config.near_distance);
     let n_landmarks = maze.n_landmarks() as u32;
     let pretrain_budget = config.pretrain * 1000;
@@ -382,7 +411,9 @@ pub fn run_observed<O: Observer>(
         window_episodes[window as usize] += 1;
     }
 
-    observer.run_end(agent.q());
+    if observer.wants_tables() {
+        observer.run_end(&agent.table());
+    }
     Ok(RunResult {
         windows: windows_from(config, &window_episodes, main_start),
         counters,

@@ -24,6 +24,10 @@ struct Checker<'e> {
 }
 
 impl Observer for Checker<'_> {
+    fn wants_tables(&self) -> bool {
+        true
+    }
+
     fn episode_start(&mut self, e: &EpisodeStart) {
         if e.pretrain {
             assert_eq!(e.mode, Mode::Real, "a thought episode in pre-training");

@@ -1,0 +1,572 @@
+//! The fast kernel: the same agent as [`crate::agent`] (Fig. 3, transition for transition, random draw
+//! for random draw), laid out and specialised for speed. `rgoal run`, `sweep` and `reproduce` use it;
+//! `tests/kernel.rs` checks that it gives bit-identical trajectories and tables to the reference.
+//!
+//! What differs from the reference, and why:
+//! - **Layout.** The 8 move values of every (s, g) are one 32-byte aligned block at index s * L + g, so
+//!   the row of the next state is one multiply-add away from (s', g') with no table lookup on the
+//!   critical path, and is one SIMD load. The call values of landmark cells live in a second block,
+//!   (landmark, g, m). Together they are the reference table's entries (242,560 bytes on the paper maze).
+//! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
+//!   one 8-lane block: [`sample8`], the reference's [`policy::sample_with`] specialised to 8 live
+//!   lanes, built from the same [`policy`] lane functions, so the same bits come out.
+//! - **The rare paths** (a choice with calls available, the V term of a call) copy the split row into a
+//!   scratch row and call the reference's own policy functions on it.
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::agent::{AgentParams, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, Transition};
+use crate::env::{Env, Move, N_MOVES};
+use crate::maze::{Cell, Landmark};
+use crate::policy::{self, LANES, Lanes};
+use crate::qtable::{Action, QInit, QTable};
+use crate::seed::uniform_f32;
+
+/// The 8 move values of one (s, g), aligned so that they are one SIMD load.
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[repr(C, align(32))]
+struct Block(Lanes);
+
+/// An action encoded as a small integer: 0..8 the moves, 8 + m the call of landmark m, RET.
+type Code = u32;
+const RET: Code = u32::MAX;
+
+/// No landmark on this cell.
+const NONE: u32 = u32::MAX;
+
+/// One agent of the fast kernel.
+#[derive(Clone, Debug)]
+pub struct Kernel<'e> {
+    env: &'e Env,
+    params: AgentParams,
+    n_landmarks: usize,
+    /// `moves[s * L + g]`: the move values of (s, g).
+    moves: Vec<Block>,
+    /// `calls[(landmark(s) * L + g) * L + m]`: Q(s, g, C_m) for landmark cells s.
+    calls: Vec<f32>,
+    /// Per cell: its landmark, or NONE.
+    landmark_of: Vec<u32>,
+    /// Per landmark: its cell.
+    cell_of: Vec<u32>,
+    /// `step[s * 8 + m]`: the next cell and the reward of move m from s (the environment's tables, packed
+    /// together so that a move is one load).
+    step: Vec<(u32, f32)>,
+    stack: Vec<u32>,
+    /// A whole row (moves then calls) for the rare paths that use the reference's policy functions.
+    scratch: Vec<f32>,
+}
+
+/// Softmax draw over 8 live lanes with uniform `u`: [`policy::sample_with`] for a row of 8 finite
+/// entries, bit for bit (the total is the scan's last lane, the same tree as `sum8`, and 0 + x = x).
+/// This is the definition; [`sample8`] is the same in SIMD registers.
+#[inline(always)]
+pub fn sample8_lanes(q: Lanes, beta: f32, u: f32) -> usize {
+    let max = policy::max8_lanes(q);
+    let w = policy::weights8(q, LANES, max, beta);
+    let p = policy::scan8_lanes(w);
+    let target = u * p[LANES - 1];
+    let mut above = 0u32;
+    let mut live = 0u32;
+    for i in 0..LANES {
+        above |= u32::from(w[i] > 0.0 && p[i] > target) << i;
+        live |= u32::from(w[i] > 0.0) << i;
+    }
+    if above != 0 {
+        above.trailing_zeros() as usize
+    } else {
+        31 - live.leading_zeros() as usize
+    }
+}
+
+/// The softmax weights of one move row: [`policy::weights8`] of 8 finite lanes.
+#[inline(always)]
+pub fn move_weights(q: &Lanes, beta: f32) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::*;
+        use policy::simd;
+        let (lo, hi) = simd::load(q);
+        // SAFETY: SSE2 is always available on x86_64.
+        unsafe {
+            let max = simd::max8v(lo, hi);
+            let max = _mm_shuffle_ps::<0>(max, max);
+            let b = _mm_set1_ps(beta);
+            simd::store(
+                simd::exp4(_mm_mul_ps(b, _mm_sub_ps(lo, max))),
+                simd::exp4(_mm_mul_ps(b, _mm_sub_ps(hi, max))),
+            )
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        policy::weights8(*q, LANES, policy::max8(*q), beta)
+    }
+}
+
+/// The draw of [`sample8_lanes`] from a row's weights, kept in SIMD registers.
+#[inline(always)]
+pub fn sample_weights8(w: &Lanes, u: f32) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::*;
+        use policy::simd;
+        let (wl, wh) = simd::load(w);
+        // SAFETY: SSE2 is always available on x86_64.
+        unsafe {
+            let (pl, ph) = simd::scan8v(wl, wh);
+            let total = _mm_shuffle_ps::<0b11_11_11_11>(ph, ph);
+            let target = _mm_mul_ps(_mm_set1_ps(u), total);
+            let zero = _mm_setzero_ps();
+            let live_l = _mm_cmpgt_ps(wl, zero);
+            let live_h = _mm_cmpgt_ps(wh, zero);
+            let above_l = _mm_and_ps(live_l, _mm_cmpgt_ps(pl, target));
+            let above_h = _mm_and_ps(live_h, _mm_cmpgt_ps(ph, target));
+            let above = (_mm_movemask_ps(above_l) | (_mm_movemask_ps(above_h) << 4)) as u32;
+            if above != 0 {
+                return above.trailing_zeros() as usize;
+            }
+            let live = (_mm_movemask_ps(live_l) | (_mm_movemask_ps(live_h) << 4)) as u32;
+            31 - live.leading_zeros() as usize
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let p = policy::scan8(*w);
+        let target = u * p[LANES - 1];
+        (0..LANES)
+            .find(|&i| w[i] > 0.0 && p[i] > target)
+            .unwrap_or_else(|| (0..LANES).rev().find(|&i| w[i] > 0.0).unwrap_or(0))
+    }
+}
+
+/// [`sample8_lanes`] in SIMD registers: the weights, then the draw.
+#[inline(always)]
+pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
+    sample_weights8(&move_weights(q, beta), u)
+}
+
+/// The most chunks a row may have for the split-row functions to work on the stack (8 moves and up to
+/// 248 calls); larger rows use the reference's functions on a scratch copy.
+const MAX_CHUNKS: usize = 32;
+
+/// Chunk k of the row [moves | calls]: chunk 0 is the moves, chunk k the calls 8(k-1).., padded with -inf.
+#[inline(always)]
+fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> (Lanes, usize) {
+    if k == 0 {
+        return (*moves, LANES);
+    }
+    let part = &calls[(k - 1) * LANES..calls.len().min(k * LANES)];
+    let mut q = [f32::NEG_INFINITY; LANES];
+    q[..part.len()].copy_from_slice(part);
+    (q, part.len())
+}
+
+/// The weights of every chunk of [moves | calls] and the row's total, as [`policy::sample_with`] and
+/// [`policy::expectation`] compute them: the same max, the same chunks, the same sums in the same order.
+#[inline(always)]
+fn split_weights(
+    moves: &Lanes,
+    calls: &[f32],
+    beta: f32,
+    w: &mut [Lanes; MAX_CHUNKS],
+    q: &mut [Lanes; MAX_CHUNKS],
+) -> (usize, f32) {
+    let chunks = 1 + calls.len().div_ceil(LANES);
+    let mut max = f32::NEG_INFINITY;
+    let mut lens = [0usize; MAX_CHUNKS];
+    for k in 0..chunks {
+        let (qk, len) = split_chunk(moves, calls, k);
+        q[k] = qk;
+        lens[k] = len;
+        let m = policy::max8(qk);
+        max = if m > max { m } else { max };
+    }
+    let mut total = 0.0f32;
+    for k in 0..chunks {
+        w[k] = policy::weights8(q[k], lens[k], max, beta);
+        total += policy::sum8(w[k]);
+    }
+    (chunks, total)
+}
+
+/// [`policy::sample_with`] over the row [moves | calls], computing each weight once.
+fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
+    let mut w = [[0.0; LANES]; MAX_CHUNKS];
+    let mut q = [[0.0; LANES]; MAX_CHUNKS];
+    let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
+    let target = u * total;
+    let mut carry = 0.0f32;
+    let mut last_live = 0;
+    for (k, wk) in w.iter().enumerate().take(chunks) {
+        let p = policy::scan8(*wk);
+        for i in 0..LANES {
+            if wk[i] > 0.0 {
+                if carry + p[i] > target {
+                    return k * LANES + i;
+                }
+                last_live = k * LANES + i;
+            }
+        }
+        carry += p[LANES - 1];
+    }
+    last_live
+}
+
+/// [`policy::expectation`] over the row [moves | calls].
+fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
+    let mut w = [[0.0; LANES]; MAX_CHUNKS];
+    let mut q = [[0.0; LANES]; MAX_CHUNKS];
+    let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
+    let mut weighted = 0.0f32;
+    for k in 0..chunks {
+        let mut wq = [0.0; LANES];
+        for i in 0..LANES {
+            wq[i] = if w[k][i] > 0.0 { w[k][i] * q[k][i] } else { 0.0 };
+        }
+        weighted += policy::sum8(wq);
+    }
+    weighted / total
+}
+
+impl<'e> Kernel<'e> {
+    /// A new agent whose table is initialised exactly as the reference's, from the same draws.
+    pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
+        Kernel::from_table(env, params, &QTable::new(env, init, rng))
+    }
+
+    /// An agent with the values of a reference-layout table.
+    pub fn from_table(env: &'e Env, params: AgentParams, q: &QTable) -> Kernel<'e> {
+        let maze = env.maze();
+        let l = maze.n_landmarks();
+        let mut moves = Vec::with_capacity(maze.n_cells() * l);
+        let mut calls = Vec::with_capacity(l * l * l);
+        for s in maze.cells() {
+            for g in maze.landmarks() {
+                let row = q.row(s, g);
+                moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
+                if maze.landmark_at(s).is_some() {
+                    calls.extend_from_slice(&row[N_MOVES..]);
+                }
+            }
+        }
+        Kernel {
+            env,
+            params,
+            n_landmarks: l,
+            moves,
+            calls,
+            landmark_of: maze
+                .cells()
+                .map(|c| maze.landmark_at(c).map_or(NONE, |l| l.0))
+                .collect(),
+            cell_of: maze.landmarks().map(|l| maze.landmark_cell(l).0).collect(),
+            step: maze
+                .cells()
+                .flat_map(|c| Move::ALL.map(|m| env.step(c, m)))
+                .map(|(c, r)| (c.0, r))
+                .collect(),
+            stack: Vec::with_capacity(params.depth.min(1024) as usize),
+            scratch: Vec::with_capacity(N_MOVES + l),
+        }
+    }
+
+    /// The values in the reference layout.
+    pub fn to_table(&self) -> QTable {
+        let maze = self.env.maze();
+        let mut q = QTable::new(
+            self.env,
+            QInit { value: 0.0, noise: 0.0 },
+            &mut crate::seed::run_rng(0, 0, 0),
+        );
+        for s in maze.cells() {
+            for g in maze.landmarks() {
+                let row = q.row_mut(s, g);
+                row[..N_MOVES].copy_from_slice(&self.moves[self.block(s.0, g.0)].0);
+                if let Some(lm) = maze.landmark_at(s) {
+                    row[N_MOVES..].copy_from_slice(self.call_row(lm.0, g.0));
+                }
+            }
+        }
+        q
+    }
+
+    #[inline(always)]
+    fn block(&self, s: u32, g: u32) -> usize {
+        s as usize * self.n_landmarks + g as usize
+    }
+
+    /// The move values of (s, g).
+    #[inline(always)]
+    fn move_row(&self, s: u32, g: u32) -> &Block {
+        let b = self.block(s, g);
+        debug_assert!(b < self.moves.len());
+        // SAFETY: every s the kernel holds is a cell of the map (from `step` or `cell_of`, both built from
+        // it) and every g a landmark (< L), so s * L + g < cells * L = moves.len().
+        unsafe { self.moves.get_unchecked(b) }
+    }
+
+    #[inline(always)]
+    fn move_row_mut(&mut self, s: u32, g: u32) -> &mut Block {
+        let b = self.block(s, g);
+        debug_assert!(b < self.moves.len());
+        // SAFETY: as in `move_row`.
+        unsafe { self.moves.get_unchecked_mut(b) }
+    }
+
+    #[inline(always)]
+    fn call_row(&self, lm: u32, g: u32) -> &[f32] {
+        let l = self.n_landmarks;
+        let o = (lm as usize * l + g as usize) * l;
+        &self.calls[o..o + l]
+    }
+
+    /// Q(s, g, a) for an encoded action (RET is 0).
+    #[inline(always)]
+    fn value(&self, s: u32, g: u32, a: Code) -> f32 {
+        if a == RET {
+            0.0
+        } else if (a as usize) < N_MOVES {
+            self.move_row(s, g).0[a as usize]
+        } else {
+            self.call_row(self.landmark_of[s as usize], g)[a as usize - N_MOVES]
+        }
+    }
+
+    #[inline(always)]
+    fn value_mut(&mut self, s: u32, g: u32, a: Code) -> &mut f32 {
+        if (a as usize) < N_MOVES {
+            let b = self.block(s, g);
+            &mut self.moves[b].0[a as usize]
+        } else {
+            let l = self.n_landmarks;
+            let o = (self.landmark_of[s as usize] as usize * l + g as usize) * l;
+            &mut self.calls[o + a as usize - N_MOVES]
+        }
+    }
+
+    /// Copies the whole row (s, g) of a landmark cell into the scratch row.
+    fn fill_scratch(&mut self, s: u32, g: u32) {
+        let lm = self.landmark_of[s as usize];
+        let b = self.block(s, g);
+        let l = self.n_landmarks;
+        let o = (lm as usize * l + g as usize) * l;
+        self.scratch.clear();
+        self.scratch.extend_from_slice(&self.moves[b].0);
+        self.scratch.extend_from_slice(&self.calls[o..o + l]);
+    }
+
+    /// The reference's `choose`: the softmax over the available actions of (s, g).
+    #[inline(always)]
+    fn choose(&mut self, s: u32, g: u32, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Code {
+        let u = uniform_f32(rng);
+        let calls = calls_enabled
+            && self.landmark_of[s as usize] != NONE
+            && (self.stack.len() as u64) < u64::from(self.params.depth);
+        if !calls {
+            return sample8(&self.move_row(s, g).0, self.params.beta, u) as Code;
+        }
+        if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
+            let lm = self.landmark_of[s as usize];
+            return sample_split(&self.move_row(s, g).0, self.call_row(lm, g), self.params.beta, u) as Code;
+        }
+        self.fill_scratch(s, g);
+        policy::sample_with(&self.scratch, self.params.beta, u) as Code
+    }
+
+    /// V_g(g'), as the reference computes it.
+    fn v_term(&mut self, g: u32, g2: u32) -> f32 {
+        if g2 == g {
+            return 0.0;
+        }
+        let cell = self.cell_of[g2 as usize];
+        if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
+            return expectation_split(&self.move_row(cell, g).0, self.call_row(g2, g), self.params.beta);
+        }
+        self.fill_scratch(cell, g);
+        policy::expectation(&self.scratch, self.params.beta)
+    }
+
+    fn decode(a: Code) -> Action {
+        if a == RET {
+            Action::Ret
+        } else {
+            Action::from_column(a as usize)
+        }
+    }
+
+    /// Fig. 3's EPISODE(S, G, think-flag), as [`crate::agent::Agent::episode`].
+    #[inline(never)]
+    pub fn episode<O: Observer>(
+        &mut self,
+        start: Cell,
+        goal: Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> EpisodeOutcome {
+        let goal_cell = self.cell_of[goal.index()];
+        let think = mode == Mode::Thought;
+        let (alpha, call_cost) = (self.params.alpha, self.params.call_cost);
+        let mut out = EpisodeOutcome {
+            end: EpisodeEnd::Goal,
+            steps: 0,
+            virtual_transitions: 0,
+            calls: 0,
+            fault: None,
+        };
+        let (mut s, mut g) = (start.0, goal.0);
+        self.stack.clear();
+        if s == goal_cell {
+            return out;
+        }
+        let mut a = self.choose(s, g, limits.calls, rng);
+        loop {
+            // The common case first: real moves between cells that are not landmarks. There g, the stack
+            // and the available actions cannot change, no virtual transition happens, and only the budget
+            // and the step cap can end the episode, so this loop does just that. A move onto a landmark
+            // leaves it with the move taken, for the general body to finish.
+            let mut landed = None;
+            if !O::TRANSITIONS && !think && (a as usize) < N_MOVES {
+                let beta = self.params.beta;
+                loop {
+                    let i = s as usize * N_MOVES + a as usize;
+                    debug_assert!(i < self.step.len());
+                    // SAFETY: s is a cell of the map and a < 8, so i < cells * 8 = step.len().
+                    let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+                    out.steps += 1;
+                    if self.landmark_of[s2 as usize] != NONE {
+                        landed = Some((s2, r));
+                        break;
+                    }
+                    // The choice sees the values before this step's update (Fig. 3), also after a wall hit.
+                    let a2 = sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code;
+                    // Eq. (9) exactly as the general body computes it (V = 0 for a move).
+                    let q_next = self.move_row(s2, g).0[a2 as usize];
+                    let q_sa = self.move_row(s, g).0[a as usize];
+                    let q = q_sa + alpha * (r + q_next - q_sa + 0.0);
+                    self.move_row_mut(s, g).0[a as usize] = q;
+                    if !q.is_finite() {
+                        out.end = EpisodeEnd::NonFinite;
+                        out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                        return out;
+                    }
+                    (s, a) = (s2, a2);
+                    if out.steps >= limits.budget {
+                        out.end = EpisodeEnd::Budget;
+                        return out;
+                    }
+                    if out.steps >= limits.max_steps {
+                        out.end = EpisodeEnd::StepCap;
+                        return out;
+                    }
+                }
+            }
+            // # Take action.
+            let (s2, g2, r) = if let Some((s2, r)) = landed {
+                (s2, g, r)
+            } else if a == RET {
+                out.virtual_transitions += 1;
+                (
+                    s,
+                    self.stack.pop().expect("RET is chosen only inside a subroutine"),
+                    0.0,
+                )
+            } else if (a as usize) >= N_MOVES {
+                out.virtual_transitions += 1;
+                out.calls += 1;
+                self.stack.push(g);
+                (s, a - N_MOVES as u32, call_cost)
+            } else {
+                out.steps += 1;
+                if think {
+                    out.virtual_transitions += 1;
+                    (self.cell_of[g as usize], g, 0.0)
+                } else {
+                    let i = s as usize * N_MOVES + a as usize;
+                    debug_assert!(i < self.step.len());
+                    // SAFETY: s is a cell of the map and a < 8 here, so i < cells * 8 = step.len().
+                    let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+                    (s2, g, r)
+                }
+            };
+            // # Choose action.
+            let a2 = if s2 == self.cell_of[g2 as usize] {
+                RET
+            } else {
+                self.choose(s2, g2, limits.calls, rng)
+            };
+            // # Update.
+            let is_call = a != RET && (a as usize) >= N_MOVES;
+            let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
+            if updated {
+                let q_next = self.value(s2, g2, a2);
+                let v = self.v_term(g, g2);
+                let q_sa = self.value(s, g, a);
+                let td = r + q_next - q_sa + v;
+                let q = q_sa + alpha * td;
+                *self.value_mut(s, g, a) = q;
+                if !q.is_finite() {
+                    out.end = EpisodeEnd::NonFinite;
+                    out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                    return out;
+                }
+            }
+            if O::TRANSITIONS {
+                observer.transition(&Transition {
+                    mode,
+                    s: Cell(s),
+                    g: Landmark(g),
+                    a: Self::decode(a),
+                    r,
+                    s2: Cell(s2),
+                    g2: Landmark(g2),
+                    a2: Self::decode(a2),
+                    depth: self.stack.len(),
+                    updated,
+                });
+            }
+            (s, g, a) = (s2, g2, a2);
+
+            if s == goal_cell {
+                out.end = EpisodeEnd::Goal;
+                return out;
+            }
+            if !think && out.steps >= limits.budget {
+                out.end = EpisodeEnd::Budget;
+                return out;
+            }
+            if out.steps >= limits.max_steps {
+                out.end = EpisodeEnd::StepCap;
+                return out;
+            }
+            if out.virtual_transitions >= limits.max_virtual {
+                out.end = EpisodeEnd::VirtualCap;
+                return out;
+            }
+        }
+    }
+
+    /// The bytes of Q values this agent holds.
+    pub fn table_bytes(&self) -> usize {
+        (self.moves.len() * LANES + self.calls.len()) * std::mem::size_of::<f32>()
+    }
+}
+
+impl Learner for Kernel<'_> {
+    fn episode<O: Observer>(
+        &mut self,
+        start: Cell,
+        goal: Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> EpisodeOutcome {
+        Kernel::episode(self, start, goal, mode, limits, rng, observer)
+    }
+
+    fn table(&self) -> QTable {
+        self.to_table()
+    }
+}
