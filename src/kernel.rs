@@ -42,8 +42,12 @@ pub struct Kernel<'e> {
     n_landmarks: usize,
     /// `moves[s * L + g]`: the move values of (s, g).
     moves: Vec<Block>,
-    /// `calls[(landmark(s) * L + g) * L + m]`: Q(s, g, C_m) for landmark cells s.
+    /// `calls[(landmark(s) * L + g) * stride + m]`: Q(s, g, C_m) for landmark cells s. Each row is padded
+    /// with -inf to `stride`, a multiple of 8, so that it is whole 8-lane chunks; the reference pads its
+    /// last chunk with -inf in the same way.
     calls: Vec<f32>,
+    /// The padded length of a call row.
+    stride: usize,
     /// Per cell: its landmark, or NONE.
     landmark_of: Vec<u32>,
     /// Per landmark: its cell.
@@ -149,20 +153,21 @@ pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
 /// 248 calls); larger rows use the reference's functions on a scratch copy.
 const MAX_CHUNKS: usize = 32;
 
-/// Chunk k of the row [moves | calls]: chunk 0 is the moves, chunk k the calls 8(k-1).., padded with -inf.
+/// Chunk k of the row [moves | calls] for a call row padded to whole chunks with -inf.
 #[inline(always)]
-fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> (Lanes, usize) {
+fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> Lanes {
     if k == 0 {
-        return (*moves, LANES);
+        *moves
+    } else {
+        calls[(k - 1) * LANES..k * LANES]
+            .try_into()
+            .expect("call rows are whole chunks")
     }
-    let part = &calls[(k - 1) * LANES..calls.len().min(k * LANES)];
-    let mut q = [f32::NEG_INFINITY; LANES];
-    q[..part.len()].copy_from_slice(part);
-    (q, part.len())
 }
 
 /// The weights of every chunk of [moves | calls] and the row's total, as [`policy::sample_with`] and
-/// [`policy::expectation`] compute them: the same max, the same chunks, the same sums in the same order.
+/// [`policy::expectation`] compute them: the same max, the same chunks (the padding is -inf, weight 0,
+/// as the reference pads), the same sums in the same order.
 #[inline(always)]
 fn split_weights(
     moves: &Lanes,
@@ -171,26 +176,24 @@ fn split_weights(
     w: &mut [Lanes; MAX_CHUNKS],
     q: &mut [Lanes; MAX_CHUNKS],
 ) -> (usize, f32) {
-    let chunks = 1 + calls.len().div_ceil(LANES);
+    let chunks = 1 + calls.len() / LANES;
     let mut max = f32::NEG_INFINITY;
-    let mut lens = [0usize; MAX_CHUNKS];
-    for k in 0..chunks {
-        let (qk, len) = split_chunk(moves, calls, k);
-        q[k] = qk;
-        lens[k] = len;
-        let m = policy::max8(qk);
+    for (k, qk) in q.iter_mut().enumerate().take(chunks) {
+        *qk = split_chunk(moves, calls, k);
+        let m = policy::max8(*qk);
         max = if m > max { m } else { max };
     }
     let mut total = 0.0f32;
-    for k in 0..chunks {
-        w[k] = policy::weights8(q[k], lens[k], max, beta);
-        total += policy::sum8(w[k]);
+    for (wk, qk) in w.iter_mut().zip(q.iter()).take(chunks) {
+        *wk = policy::weights8(*qk, LANES, max, beta);
+        total += policy::sum8(*wk);
     }
     (chunks, total)
 }
 
-/// [`policy::sample_with`] over the row [moves | calls], computing each weight once.
-fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
+/// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), computing
+/// each weight once and choosing within a chunk without branches.
+pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     let mut w = [[0.0; LANES]; MAX_CHUNKS];
     let mut q = [[0.0; LANES]; MAX_CHUNKS];
     let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
@@ -199,21 +202,24 @@ fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     let mut last_live = 0;
     for (k, wk) in w.iter().enumerate().take(chunks) {
         let p = policy::scan8(*wk);
+        let (mut above, mut live) = (0u32, 0u32);
         for i in 0..LANES {
-            if wk[i] > 0.0 {
-                if carry + p[i] > target {
-                    return k * LANES + i;
-                }
-                last_live = k * LANES + i;
-            }
+            above |= u32::from(wk[i] > 0.0 && carry + p[i] > target) << i;
+            live |= u32::from(wk[i] > 0.0) << i;
+        }
+        if above != 0 {
+            return k * LANES + above.trailing_zeros() as usize;
+        }
+        if live != 0 {
+            last_live = k * LANES + 31 - live.leading_zeros() as usize;
         }
         carry += p[LANES - 1];
     }
     last_live
 }
 
-/// [`policy::expectation`] over the row [moves | calls].
-fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
+/// [`policy::expectation`] over the row [moves | calls] (call row padded to whole chunks).
+pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
     let mut w = [[0.0; LANES]; MAX_CHUNKS];
     let mut q = [[0.0; LANES]; MAX_CHUNKS];
     let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
@@ -238,14 +244,16 @@ impl<'e> Kernel<'e> {
     pub fn from_table(env: &'e Env, params: AgentParams, q: &QTable) -> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
+        let stride = l.div_ceil(LANES) * LANES;
         let mut moves = Vec::with_capacity(maze.n_cells() * l);
-        let mut calls = Vec::with_capacity(l * l * l);
+        let mut calls = Vec::with_capacity(l * l * stride);
         for s in maze.cells() {
             for g in maze.landmarks() {
                 let row = q.row(s, g);
                 moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
                 if maze.landmark_at(s).is_some() {
                     calls.extend_from_slice(&row[N_MOVES..]);
+                    calls.extend(std::iter::repeat_n(f32::NEG_INFINITY, stride - l));
                 }
             }
         }
@@ -255,6 +263,7 @@ impl<'e> Kernel<'e> {
             n_landmarks: l,
             moves,
             calls,
+            stride,
             landmark_of: maze
                 .cells()
                 .map(|c| maze.landmark_at(c).map_or(NONE, |l| l.0))
@@ -313,11 +322,17 @@ impl<'e> Kernel<'e> {
         unsafe { self.moves.get_unchecked_mut(b) }
     }
 
+    /// The call values of (landmark lm, g), without the padding.
     #[inline(always)]
     fn call_row(&self, lm: u32, g: u32) -> &[f32] {
-        let l = self.n_landmarks;
-        let o = (lm as usize * l + g as usize) * l;
-        &self.calls[o..o + l]
+        &self.padded_call_row(lm, g)[..self.n_landmarks]
+    }
+
+    /// The call values of (landmark lm, g) with their -inf padding: whole chunks.
+    #[inline(always)]
+    fn padded_call_row(&self, lm: u32, g: u32) -> &[f32] {
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
+        &self.calls[o..o + self.stride]
     }
 
     /// Q(s, g, a) for an encoded action (RET is 0).
@@ -338,8 +353,7 @@ impl<'e> Kernel<'e> {
             let b = self.block(s, g);
             &mut self.moves[b].0[a as usize]
         } else {
-            let l = self.n_landmarks;
-            let o = (self.landmark_of[s as usize] as usize * l + g as usize) * l;
+            let o = (self.landmark_of[s as usize] as usize * self.n_landmarks + g as usize) * self.stride;
             &mut self.calls[o + a as usize - N_MOVES]
         }
     }
@@ -348,11 +362,10 @@ impl<'e> Kernel<'e> {
     fn fill_scratch(&mut self, s: u32, g: u32) {
         let lm = self.landmark_of[s as usize];
         let b = self.block(s, g);
-        let l = self.n_landmarks;
-        let o = (lm as usize * l + g as usize) * l;
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
         self.scratch.clear();
         self.scratch.extend_from_slice(&self.moves[b].0);
-        self.scratch.extend_from_slice(&self.calls[o..o + l]);
+        self.scratch.extend_from_slice(&self.calls[o..o + self.n_landmarks]);
     }
 
     /// The reference's `choose`: the softmax over the available actions of (s, g).
@@ -367,7 +380,7 @@ impl<'e> Kernel<'e> {
         }
         if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
             let lm = self.landmark_of[s as usize];
-            return sample_split(&self.move_row(s, g).0, self.call_row(lm, g), self.params.beta, u) as Code;
+            return sample_split(&self.move_row(s, g).0, self.padded_call_row(lm, g), self.params.beta, u) as Code;
         }
         self.fill_scratch(s, g);
         policy::sample_with(&self.scratch, self.params.beta, u) as Code
@@ -380,7 +393,7 @@ impl<'e> Kernel<'e> {
         }
         let cell = self.cell_of[g2 as usize];
         if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
-            return expectation_split(&self.move_row(cell, g).0, self.call_row(g2, g), self.params.beta);
+            return expectation_split(&self.move_row(cell, g).0, self.padded_call_row(g2, g), self.params.beta);
         }
         self.fill_scratch(cell, g);
         policy::expectation(&self.scratch, self.params.beta)
@@ -550,6 +563,13 @@ impl<'e> Kernel<'e> {
     /// The bytes of Q values this agent holds.
     pub fn table_bytes(&self) -> usize {
         (self.moves.len() * LANES + self.calls.len()) * std::mem::size_of::<f32>()
+    }
+
+    /// The bytes of Q values a kernel agent holds on `maze`, without building one: 8 moves per (cell,
+    /// landmark), and a call row padded to a multiple of 8 per (landmark, landmark).
+    pub fn bytes_for(maze: &crate::maze::Maze) -> u64 {
+        let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
+        (n * l * LANES as u64 + l * l * l.div_ceil(LANES as u64) * LANES as u64) * std::mem::size_of::<f32>() as u64
     }
 }
 

@@ -26,5 +26,6 @@ pub mod run;
 pub mod seed;
 pub mod sweep;
 pub mod sys;
+pub mod throughput;
 
 pub use error::{ConfigError, Error, MapError};

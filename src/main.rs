@@ -17,7 +17,6 @@ use rgoal::env::Env;
 use rgoal::error::{ConfigError, Error};
 use rgoal::mapgen::{MapSpec, generate};
 use rgoal::maze::{Landmark, Maze};
-use rgoal::qtable::QTable;
 use rgoal::record::run_record;
 use rgoal::report::{RunSummary, windows_csv};
 use rgoal::reproduce::{ReproduceOptions, render_sweep_dir, reproduce};
@@ -25,6 +24,7 @@ use rgoal::run::{RunConfig, RunError, RunSeed};
 use rgoal::seed::DEFAULT_BASE_SEED;
 use rgoal::sweep::config::SweepSpec;
 use rgoal::sweep::{Shard, SweepOptions, merge, sweep};
+use rgoal::throughput::{Engine, throughput};
 
 #[derive(Parser)]
 #[command(
@@ -53,6 +53,8 @@ enum Command {
     Maze(MazeArgs),
     /// Train an agent, then draw its greedy route from one landmark to another with its calls.
     Route(RouteArgs),
+    /// Time N independent agents of M real steps each and print real steps per second.
+    Throughput(ThroughputArgs),
     /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
     Genmap(GenmapArgs),
 }
@@ -175,6 +177,24 @@ struct RouteArgs {
 }
 
 #[derive(Args)]
+struct ThroughputArgs {
+    #[command(flatten)]
+    params: ParamArgs,
+    /// Independent agents (seed indices 0..N); default: 2 per thread.
+    #[arg(long)]
+    agents: Option<u64>,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Time the plain reference implementation instead of the fast kernel.
+    #[arg(long)]
+    reference: bool,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
 struct MazeArgs {
     #[arg(long)]
     map: PathBuf,
@@ -242,6 +262,7 @@ fn main() -> ExitCode {
         Command::Plot(args) => cmd_plot(args),
         Command::Maze(args) => cmd_maze(args),
         Command::Route(args) => cmd_route(args),
+        Command::Throughput(args) => cmd_throughput(args),
         Command::Genmap(args) => cmd_genmap(args),
     };
     match result {
@@ -312,7 +333,7 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
     let (config, maze) = a.params.load()?;
     let mut out_file = a.out.as_deref().map(create_output).transpose()?;
 
-    let q_bytes = QTable::bytes_for(&maze) as usize;
+    let q_bytes = rgoal::kernel::Kernel::bytes_for(&maze) as usize;
     let env = Env::new(maze);
     let seed = a.params.seed();
     let t0 = Instant::now();
@@ -549,5 +570,26 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         trace.calls.len(),
         a.out.display()
     );
+    Ok(())
+}
+
+fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
+    if a.threads == Some(0) {
+        return Err(Error::Config(ConfigError::new("--threads", "must be at least 1")));
+    }
+    if a.agents == Some(0) {
+        return Err(Error::Config(ConfigError::new("--agents", "must be at least 1")));
+    }
+    let (config, maze) = a.params.load()?;
+    let env = Env::new(maze);
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    let agents = a.agents.unwrap_or(2 * threads as u64);
+    let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
+    let report = throughput(&env, &config, agents, Some(threads), engine, a.params.base_seed).map_err(run_error)?;
+    if a.json {
+        println!("{}", serde_json::to_string(&report).expect("a report serialises"));
+    } else {
+        print!("{}", report.to_human());
+    }
     Ok(())
 }

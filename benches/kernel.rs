@@ -1,0 +1,130 @@
+//! Per-step throughput of the pieces of an RGoal step and of whole runs, kernel against reference.
+//!
+//! `cargo bench` runs them all (about 2 minutes on a 2-core machine); `cargo bench -- run` only the
+//! whole runs. Throughput is in elements per second: draws, updates, push/pop pairs, or real steps.
+
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+
+use rgoal::agent::{Agent, AgentParams};
+use rgoal::env::{Env, Move};
+use rgoal::kernel::{sample8, sample8_lanes};
+use rgoal::maze::{Cell, Landmark, Maze};
+use rgoal::policy;
+use rgoal::qtable::{Action, QInit, QTable};
+use rgoal::run::{RunConfig, RunSeed, run, run_reference};
+use rgoal::seed::{run_rng, uniform_f32};
+
+fn paper() -> Env {
+    Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).expect("run cargo bench from the repository"))
+}
+
+/// Rows like a learning agent's: values around -20 with a spread of a few units.
+fn rows(n: usize, width: usize) -> Vec<Vec<f32>> {
+    let mut rng = run_rng(1, 2, 3);
+    (0..n)
+        .map(|_| (0..width).map(|_| -20.0 - 5.0 * uniform_f32(&mut rng)).collect())
+        .collect()
+}
+
+fn softmax(c: &mut Criterion) {
+    let mut g = c.benchmark_group("softmax");
+    g.throughput(Throughput::Elements(1));
+    let eight = rows(256, 8);
+    let eight: Vec<[f32; 8]> = eight.iter().map(|r| r.as_slice().try_into().unwrap()).collect();
+    let wide = rows(256, 28);
+    let mut i = 0usize;
+    g.bench_function("draw, 8 live actions (kernel, SIMD)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            sample8(black_box(&eight[i]), 1.0, 0.37)
+        })
+    });
+    g.bench_function("draw, 8 live actions (definition, lane loops)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            sample8_lanes(black_box(eight[i]), 1.0, 0.37)
+        })
+    });
+    g.bench_function("draw, 28 live actions (landmark row)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            policy::sample_with(black_box(&wide[i]), 1.0, 0.37)
+        })
+    });
+    g.bench_function("V expectation, 28 actions", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            policy::expectation(black_box(&wide[i]), 1.0)
+        })
+    });
+    g.finish();
+}
+
+fn update_and_stack(c: &mut Criterion) {
+    let env = paper();
+    let mut g = c.benchmark_group("update");
+    g.throughput(Throughput::Elements(1));
+    let q = QTable::new(&env, QInit::default(), &mut run_rng(1, 1, 1));
+    let mut agent = Agent::with_table(&env, AgentParams::default(), q);
+    let (s, s2, g0) = (Cell(30), Cell(31), Landmark(7));
+    let e = Action::Move(Move::E);
+    g.bench_function("Eq. 9 for a move (reference)", |b| {
+        b.iter(|| agent.update(black_box(s), g0, e, -1.0, black_box(s2), g0, e))
+    });
+    let call = Action::Call(Landmark(3));
+    let on_landmark = env.landmark_cell(Landmark(0));
+    g.bench_function("Eq. 9 for a call, V term included (reference)", |b| {
+        b.iter(|| agent.update(black_box(on_landmark), g0, call, -1.0, on_landmark, Landmark(3), e))
+    });
+    let mut stack: Vec<Landmark> = Vec::with_capacity(100);
+    g.bench_function("stack push and pop", |b| {
+        b.iter(|| {
+            stack.push(black_box(Landmark(5)));
+            black_box(stack.pop())
+        })
+    });
+    g.finish();
+}
+
+fn runs(c: &mut Criterion) {
+    let env = paper();
+    let mut g = c.benchmark_group("run");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(8));
+    let seed = RunSeed { base: 1, index: 0 };
+    let short = RunConfig {
+        steps: 100_000,
+        depth: 4,
+        ..RunConfig::default()
+    };
+    g.throughput(Throughput::Elements(short.steps));
+    g.bench_function("agent step: 100,000 steps, S = 4 (kernel)", |b| {
+        b.iter(|| run(&env, &short, seed).unwrap())
+    });
+    let long = RunConfig {
+        steps: 1_000_000,
+        depth: 4,
+        ..RunConfig::default()
+    };
+    g.throughput(Throughput::Elements(long.steps));
+    g.bench_function("1,000,000 steps, paper maze, S = 4 (kernel)", |b| {
+        b.iter(|| run(&env, &long, seed).unwrap())
+    });
+    g.bench_function("1,000,000 steps, paper maze, S = 4 (reference)", |b| {
+        b.iter(|| run_reference(&env, &long, seed, &mut ()).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    // No HTML plots: they need system fonts, and the numbers are what matters here.
+    config = Criterion::default().without_plots();
+    targets = softmax, update_and_stack, runs
+}
+criterion_main!(benches);
