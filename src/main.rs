@@ -189,6 +189,9 @@ struct ThroughputArgs {
     /// Time the plain reference implementation instead of the fast kernel.
     #[arg(long)]
     reference: bool,
+    /// Agents interleaved on each thread (1: one at a time).
+    #[arg(long, default_value_t = rgoal::run::BATCH)]
+    batch: usize,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -583,9 +586,21 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
     let (config, maze) = a.params.load()?;
     let env = Env::new(maze);
     let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    let agents = a.agents.unwrap_or(2 * threads as u64);
+    let agents = a.agents.unwrap_or((2 * threads * a.batch.max(1)) as u64);
     let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
-    let report = throughput(&env, &config, agents, Some(threads), engine, a.params.base_seed).map_err(run_error)?;
+    if a.batch == 0 {
+        return Err(Error::Config(ConfigError::new("--batch", "must be at least 1")));
+    }
+    let report = throughput(
+        &env,
+        &config,
+        agents,
+        Some(threads),
+        engine,
+        a.batch,
+        a.params.base_seed,
+    )
+    .map_err(run_error)?;
     if a.json {
         println!("{}", serde_json::to_string(&report).expect("a report serialises"));
     } else {

@@ -6,7 +6,7 @@ use hdrhistogram::Histogram;
 
 use crate::agent::{EpisodeEnd, EpisodeOutcome, EpisodeStart, Mode, Observer};
 use crate::env::Env;
-use crate::run::{RunConfig, RunError, RunResult, RunSeed, run_observed};
+use crate::run::{RunConfig, RunError, RunResult, RunSeed, run_batch};
 
 /// Real steps per episode, one histogram per phase (3 significant digits).
 #[derive(Clone, Debug, PartialEq)]
@@ -50,9 +50,24 @@ pub struct RunRecord {
     pub lengths: EpisodeLengths,
 }
 
-/// Runs one agent and records its episode lengths.
+/// Runs one agent and records its episode lengths: a batch of one.
 pub fn run_record(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunRecord, RunError> {
-    let mut lengths = EpisodeLengths::default();
-    let result = run_observed(env, config, seed, &mut lengths)?;
-    Ok(RunRecord { result, lengths })
+    let mut record = None;
+    run_records(vec![(env, config, seed)], |_, r| record = Some(r));
+    record.expect("a batch reports every run")
+}
+
+/// Runs several agents interleaved on this thread ([`crate::run::run_batch`]) and hands each one's record
+/// to `done` with its index as soon as it is over. `rgoal run`, sweeps and `reproduce` all come here.
+pub fn run_records<'a>(
+    jobs: Vec<(&'a Env, &'a RunConfig, RunSeed)>,
+    mut done: impl FnMut(usize, Result<RunRecord, RunError>),
+) {
+    let jobs = jobs
+        .into_iter()
+        .map(|(env, config, seed)| (env, config, seed, EpisodeLengths::default()))
+        .collect();
+    run_batch(jobs, |i, r| {
+        done(i, r.map(|(result, lengths)| RunRecord { result, lengths }))
+    });
 }

@@ -9,11 +9,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{Agent, AgentParams, EpisodeEnd, EpisodeLimits, EpisodeStart, Learner, Mode, Observer};
+use crate::agent::{
+    Agent, AgentParams, EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer,
+};
 use crate::env::Env;
 use crate::error::ConfigError;
 use crate::kernel::Kernel;
-use crate::maze::{Landmark, Maze};
+use crate::maze::{Cell, Landmark, Maze};
 use crate::qtable::QInit;
 use crate::seed::{Fnv1a, run_rng, uniform_below};
 
@@ -323,102 +325,309 @@ fn run_with<O: Observer, L: Learner>(
     if observer.wants_tables() {
         observer.run_start(&agent.table());
     }
-    let near = maze.near_pairs(config.near_distance);
-    let n_landmarks = maze.n_landmarks() as u32;
-    let pretrain_budget = config.pretrain * 1000;
-
-    let mut counters = Counters::default();
-    let mut window_episodes = vec![0u64; config.n_windows()];
-    let mut phase = if pretrain_budget > 0 {
-        Phase::Pretrain
-    } else {
-        Phase::Main
-    };
-    let mut main_start = (phase == Phase::Main).then_some(0);
-
-    while counters.steps < config.steps {
-        if phase == Phase::Pretrain && counters.steps >= pretrain_budget {
-            phase = Phase::Main;
-            main_start = Some(counters.steps);
+    let mut schedule = Schedule::new(env, config);
+    while !schedule.finished() {
+        let (mut info, start, limits) = schedule.next_episode(&mut rng);
+        for _ in 0..schedule.thought_episodes() {
+            observer.episode_start(&info);
+            let out = agent.episode(start, info.goal, Mode::Thought, limits, &mut rng, observer);
+            observer.episode_end(&info, &out);
+            schedule.thought_done(&out)?;
         }
-        let (start, goal) = match phase {
-            Phase::Pretrain => {
-                let (a, b) = near[uniform_below(&mut rng, near.len() as u32) as usize];
-                if uniform_below(&mut rng, 2) == 0 {
-                    (a, b)
-                } else {
-                    (b, a)
-                }
-            }
-            Phase::Main => (
-                Landmark(uniform_below(&mut rng, n_landmarks)),
-                Landmark(uniform_below(&mut rng, n_landmarks)),
-            ),
-        };
-        let mut info = EpisodeStart {
-            mode: Mode::Thought,
-            pretrain: phase == Phase::Pretrain,
-            start,
-            goal,
-            step: counters.steps,
-        };
-        let start = env.landmark_cell(start);
-        let mut limits = EpisodeLimits {
-            calls: phase == Phase::Main,
-            budget: u64::MAX,
-            max_steps: config.max_episode_steps,
-            max_virtual: config.max_episode_virtual,
-        };
-        if phase == Phase::Main {
-            for _ in 0..config.think {
-                observer.episode_start(&info);
-                let out = agent.episode(start, goal, Mode::Thought, limits, &mut rng, observer);
-                observer.episode_end(&info, &out);
-                if out.end == EpisodeEnd::NonFinite {
-                    return Err(RunError::non_finite(env, &out, counters.steps, counters.episodes));
-                }
-                counters.thought_episodes += 1;
-                counters.virtual_transitions += out.virtual_transitions;
-                counters.calls += out.calls;
-                if out.end != EpisodeEnd::Goal {
-                    counters.truncated_thought_episodes += 1;
-                }
-            }
-        }
-        limits.budget = config.steps - counters.steps;
         info.mode = Mode::Real;
+        let limits = schedule.real_limits(limits);
         observer.episode_start(&info);
-        let out = agent.episode(start, goal, Mode::Real, limits, &mut rng, observer);
+        let out = agent.episode(start, info.goal, Mode::Real, limits, &mut rng, observer);
         observer.episode_end(&info, &out);
-        counters.steps += out.steps;
-        counters.virtual_transitions += out.virtual_transitions;
-        counters.calls += out.calls;
-        match out.end {
-            EpisodeEnd::Budget => break,
-            EpisodeEnd::StepCap => counters.truncated_episodes += 1,
-            EpisodeEnd::VirtualCap => counters.virtual_capped_episodes += 1,
-            EpisodeEnd::Goal => {}
-            EpisodeEnd::NonFinite => {
-                return Err(RunError::non_finite(env, &out, counters.steps, counters.episodes));
-            }
+        if !schedule.real_done(&out)? {
+            break;
         }
-        counters.episodes += 1;
-        if phase == Phase::Pretrain {
-            counters.pretrain_episodes += 1;
-        }
-        // An episode that ended after step c belongs to the window holding step c (window 0 for c = 0).
-        let window = (counters.steps.max(1) - 1) / config.bin;
-        window_episodes[window as usize] += 1;
     }
-
     if observer.wants_tables() {
         observer.run_end(&agent.table());
     }
-    Ok(RunResult {
-        windows: windows_from(config, &window_episodes, main_start),
-        counters,
-        main_start,
-    })
+    Ok(schedule.result())
+}
+
+/// The bookkeeping of one run's schedule: the phase, the episode draws, the totals and the score
+/// windows. Both drivers use it: [`run_with`], one episode after another, and [`BatchRun`], one step
+/// at a time.
+struct Schedule<'a> {
+    env: &'a Env,
+    config: &'a RunConfig,
+    near: Vec<(Landmark, Landmark)>,
+    pretrain_budget: u64,
+    counters: Counters,
+    window_episodes: Vec<u64>,
+    phase: Phase,
+    main_start: Option<u64>,
+}
+
+impl<'a> Schedule<'a> {
+    fn new(env: &'a Env, config: &'a RunConfig) -> Schedule<'a> {
+        let pretrain_budget = config.pretrain * 1000;
+        let phase = if pretrain_budget > 0 {
+            Phase::Pretrain
+        } else {
+            Phase::Main
+        };
+        Schedule {
+            env,
+            config,
+            near: env.maze().near_pairs(config.near_distance),
+            pretrain_budget,
+            counters: Counters::default(),
+            window_episodes: vec![0u64; config.n_windows()],
+            phase,
+            main_start: (phase == Phase::Main).then_some(0),
+        }
+    }
+
+    fn finished(&self) -> bool {
+        self.counters.steps >= self.config.steps
+    }
+
+    /// Changes phase at the first episode boundary after the pre-training budget, and draws the next
+    /// episode: its start (for a thought episode first), its start cell, and its limits.
+    fn next_episode(&mut self, rng: &mut rand_xoshiro::Xoshiro256PlusPlus) -> (EpisodeStart, Cell, EpisodeLimits) {
+        if self.phase == Phase::Pretrain && self.counters.steps >= self.pretrain_budget {
+            self.phase = Phase::Main;
+            self.main_start = Some(self.counters.steps);
+        }
+        let (start, goal) = match self.phase {
+            Phase::Pretrain => {
+                let (a, b) = self.near[uniform_below(rng, self.near.len() as u32) as usize];
+                if uniform_below(rng, 2) == 0 { (a, b) } else { (b, a) }
+            }
+            Phase::Main => {
+                let l = self.env.n_landmarks() as u32;
+                (Landmark(uniform_below(rng, l)), Landmark(uniform_below(rng, l)))
+            }
+        };
+        let info = EpisodeStart {
+            mode: Mode::Thought,
+            pretrain: self.phase == Phase::Pretrain,
+            start,
+            goal,
+            step: self.counters.steps,
+        };
+        let limits = EpisodeLimits {
+            calls: self.phase == Phase::Main,
+            budget: u64::MAX,
+            max_steps: self.config.max_episode_steps,
+            max_virtual: self.config.max_episode_virtual,
+        };
+        (info, self.env.landmark_cell(start), limits)
+    }
+
+    /// How many thought episodes come before this real episode: T in the main phase, none in pre-training.
+    fn thought_episodes(&self) -> u32 {
+        if self.phase == Phase::Main {
+            self.config.think
+        } else {
+            0
+        }
+    }
+
+    fn thought_done(&mut self, out: &EpisodeOutcome) -> Result<(), RunError> {
+        if out.end == EpisodeEnd::NonFinite {
+            return Err(RunError::non_finite(
+                self.env,
+                out,
+                self.counters.steps,
+                self.counters.episodes,
+            ));
+        }
+        self.counters.thought_episodes += 1;
+        self.counters.virtual_transitions += out.virtual_transitions;
+        self.counters.calls += out.calls;
+        if out.end != EpisodeEnd::Goal {
+            self.counters.truncated_thought_episodes += 1;
+        }
+        Ok(())
+    }
+
+    /// The real episode's limits: the steps left in the run are its budget.
+    fn real_limits(&self, limits: EpisodeLimits) -> EpisodeLimits {
+        EpisodeLimits {
+            budget: self.config.steps - self.counters.steps,
+            ..limits
+        }
+    }
+
+    /// Records a real episode; `false` when the run's budget ended it (the run is over and it does not
+    /// count).
+    fn real_done(&mut self, out: &EpisodeOutcome) -> Result<bool, RunError> {
+        if out.end == EpisodeEnd::NonFinite {
+            return Err(RunError::non_finite(
+                self.env,
+                out,
+                self.counters.steps,
+                self.counters.episodes,
+            ));
+        }
+        let c = &mut self.counters;
+        c.steps += out.steps;
+        c.virtual_transitions += out.virtual_transitions;
+        c.calls += out.calls;
+        match out.end {
+            EpisodeEnd::Budget => return Ok(false),
+            EpisodeEnd::StepCap => c.truncated_episodes += 1,
+            EpisodeEnd::VirtualCap => c.virtual_capped_episodes += 1,
+            EpisodeEnd::Goal | EpisodeEnd::NonFinite => {}
+        }
+        c.episodes += 1;
+        if self.phase == Phase::Pretrain {
+            c.pretrain_episodes += 1;
+        }
+        // An episode that ended after step c belongs to the window holding step c (window 0 for c = 0).
+        let window = (c.steps.max(1) - 1) / self.config.bin;
+        self.window_episodes[window as usize] += 1;
+        Ok(true)
+    }
+
+    fn result(self) -> RunResult {
+        RunResult {
+            windows: windows_from(self.config, &self.window_episodes, self.main_start),
+            counters: self.counters,
+            main_start: self.main_start,
+        }
+    }
+}
+
+/// How many agents [`run_batch`] interleaves on one thread. One agent's steps form a single dependency
+/// chain (the action drawn picks the next row to draw from), so a core sits mostly idle waiting on it;
+/// the steps of independent agents overlap. Measured on the paper maze (2-core EPYC): 1 agent 29-32 M
+/// steps/s, 2 agents 42-57, 3 agents 44-61, 4 agents 43-54 (a stand-alone copy of the fast loop).
+pub const BATCH: usize = 3;
+
+/// One run driven a step at a time, so that several can be interleaved on one thread. The same
+/// schedule, the same kernel and the same random stream as [`run_observed`]: the same result.
+pub struct BatchRun<'a, O: Observer> {
+    kernel: Kernel<'a>,
+    rng: rand_xoshiro::Xoshiro256PlusPlus,
+    schedule: Schedule<'a>,
+    /// The real episode in progress, with its start.
+    ongoing: Option<(crate::kernel::Ongoing, EpisodeStart)>,
+    observer: O,
+    done: bool,
+}
+
+impl<'a, O: Observer> BatchRun<'a, O> {
+    pub fn new(env: &'a Env, config: &'a RunConfig, seed: RunSeed, mut observer: O) -> Result<Self, RunError> {
+        let maze = env.maze();
+        config.validate_for(maze)?;
+        let mut rng = run_rng(seed.base, config.fingerprint(maze), seed.index);
+        let kernel = Kernel::new(env, config.agent_params(), config.q_init(), &mut rng);
+        if observer.wants_tables() {
+            observer.run_start(&kernel.to_table());
+        }
+        Ok(BatchRun {
+            kernel,
+            rng,
+            schedule: Schedule::new(env, config),
+            ongoing: None,
+            observer,
+            done: false,
+        })
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// One step of progress: a step of the real episode in progress, or the set-up of the next episode
+    /// with its thought episodes. `done` is set when the run is over.
+    /// `fast_steps` bounds the steps of the kernel's fast path taken at once: 1 to interleave runs, more
+    /// for a run alone.
+    #[inline(always)]
+    pub fn advance(&mut self, fast_steps: u64) -> Result<(), RunError> {
+        if let Some((ep, info)) = &mut self.ongoing {
+            let Some(out) = self.kernel.proceed(ep, fast_steps, &mut self.rng, &mut self.observer) else {
+                return Ok(());
+            };
+            let info = *info;
+            self.ongoing = None;
+            return self.real_done(&info, &out);
+        }
+        if self.schedule.finished() {
+            self.done = true;
+            return Ok(());
+        }
+        let (mut info, start, limits) = self.schedule.next_episode(&mut self.rng);
+        for _ in 0..self.schedule.thought_episodes() {
+            self.observer.episode_start(&info);
+            let out = self.kernel.episode(
+                start,
+                info.goal,
+                Mode::Thought,
+                limits,
+                &mut self.rng,
+                &mut self.observer,
+            );
+            self.observer.episode_end(&info, &out);
+            self.schedule.thought_done(&out)?;
+        }
+        info.mode = Mode::Real;
+        let limits = self.schedule.real_limits(limits);
+        self.observer.episode_start(&info);
+        match self.kernel.begin(start, info.goal, Mode::Real, limits, &mut self.rng) {
+            Ok(ep) => self.ongoing = Some((ep, info)),
+            Err(out) => self.real_done(&info, &out)?,
+        }
+        Ok(())
+    }
+
+    fn real_done(&mut self, info: &EpisodeStart, out: &EpisodeOutcome) -> Result<(), RunError> {
+        self.observer.episode_end(info, out);
+        if !self.schedule.real_done(out)? {
+            self.done = true;
+        }
+        Ok(())
+    }
+
+    /// The run's result and its observer, once [`BatchRun::is_done`].
+    pub fn finish(mut self) -> (RunResult, O) {
+        if self.observer.wants_tables() {
+            self.observer.run_end(&self.kernel.to_table());
+        }
+        (self.schedule.result(), self.observer)
+    }
+}
+
+/// Runs several runs interleaved on this thread, a step of each in turn (see [`BATCH`]), and hands each
+/// one's outcome to `done` with its index as soon as it is over. Every run gives exactly what
+/// [`run_observed`] gives it alone.
+pub fn run_batch<'a, O: Observer>(
+    jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
+    mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
+) {
+    let mut runs: Vec<(usize, BatchRun<'a, O>)> = Vec::with_capacity(jobs.len());
+    for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
+        match BatchRun::new(env, config, seed, observer) {
+            Ok(r) => runs.push((i, r)),
+            Err(e) => done(i, Err(e)),
+        }
+    }
+    while !runs.is_empty() {
+        // A run left alone takes the fast path in one go.
+        let fast_steps = if runs.len() == 1 { u64::MAX } else { 1 };
+        let mut k = 0;
+        while k < runs.len() {
+            let outcome = runs[k].1.advance(fast_steps);
+            match outcome {
+                Err(e) => {
+                    let (i, _) = runs.swap_remove(k);
+                    done(i, Err(e));
+                }
+                Ok(()) if runs[k].1.is_done() => {
+                    let (i, r) = runs.swap_remove(k);
+                    done(i, Ok(r.finish()));
+                }
+                Ok(()) => k += 1,
+            }
+        }
+    }
 }
 
 /// The score windows of a run from its episode counts per window and the step at which its main phase

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::env::Env;
-use crate::run::{Counters, RunConfig, RunError, RunSeed, run, run_reference};
+use crate::run::{Counters, RunConfig, RunError, RunSeed, run_batch, run_reference};
 
 /// Which implementation of the agent to time.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize)]
@@ -23,6 +23,8 @@ pub struct ThroughputReport {
     pub engine: Engine,
     pub agents: u64,
     pub threads: usize,
+    /// Agents interleaved per thread (the kernel only).
+    pub batch: usize,
     pub steps_per_agent: u64,
     pub steps: u64,
     pub virtual_transitions: u64,
@@ -36,13 +38,15 @@ pub struct ThroughputReport {
 }
 
 /// Runs `agents` agents (seed indices 0..agents under `base_seed`) with `config` on `threads` threads
-/// (`None`: rayon's default) and times them, table set-up included.
+/// (`None`: rayon's default), the kernel's `batch` at a time interleaved on a thread, and times them,
+/// table set-up included.
 pub fn throughput(
     env: &Env,
     config: &RunConfig,
     agents: u64,
     threads: Option<usize>,
     engine: Engine,
+    batch: usize,
     base_seed: u64,
 ) -> Result<ThroughputReport, RunError> {
     config.validate_for(env.maze())?;
@@ -53,17 +57,38 @@ pub fn throughput(
     let threads = pool.current_num_threads();
     let t0 = std::time::Instant::now();
     let totals = pool.install(|| {
-        (0..agents)
-            .into_par_iter()
-            .map(|index| {
-                let seed = RunSeed { base: base_seed, index };
-                let result = match engine {
-                    Engine::Kernel => run(env, config, seed)?,
-                    Engine::Reference => run_reference(env, config, seed, &mut ())?,
-                };
-                Ok(result.counters)
+        let seeds: Vec<u64> = (0..agents).collect();
+        let batch = if engine == Engine::Kernel { batch.max(1) } else { 1 };
+        seeds
+            .par_chunks(batch)
+            .map(|chunk| {
+                let mut counters = Vec::with_capacity(chunk.len());
+                match engine {
+                    Engine::Kernel => {
+                        let jobs = chunk
+                            .iter()
+                            .map(|&index| (env, config, RunSeed { base: base_seed, index }, ()))
+                            .collect();
+                        let mut failure = None;
+                        run_batch(jobs, |_, r| match r {
+                            Ok((result, ())) => counters.push(result.counters),
+                            Err(e) => failure = Some(e),
+                        });
+                        if let Some(e) = failure {
+                            return Err(e);
+                        }
+                    }
+                    Engine::Reference => {
+                        for &index in chunk {
+                            let seed = RunSeed { base: base_seed, index };
+                            counters.push(run_reference(env, config, seed, &mut ())?.counters);
+                        }
+                    }
+                }
+                Ok(counters)
             })
-            .collect::<Result<Vec<Counters>, RunError>>()
+            .collect::<Result<Vec<Vec<Counters>>, RunError>>()
+            .map(|v| v.into_iter().flatten().collect::<Vec<Counters>>())
     })?;
     let wall = t0.elapsed().as_secs_f64().max(1e-9);
     let steps: u64 = totals.iter().map(|c| c.steps).sum();
@@ -76,6 +101,7 @@ pub fn throughput(
         engine,
         agents,
         threads,
+        batch: if engine == Engine::Kernel { batch.max(1) } else { 1 },
         steps_per_agent: config.steps,
         steps,
         virtual_transitions,
@@ -95,10 +121,11 @@ impl ThroughputReport {
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
         format!(
-            "throughput ({:?}): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
+            "throughput ({:?}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
              {:.2} M real steps/s ({:.2} M per thread), {:.2} M virtual transitions/s\n  \
              Q table {:.1} KiB per agent, peak memory {rss}\n",
             self.engine,
+            self.batch,
             self.agents,
             self.steps_per_agent,
             self.threads,

@@ -134,3 +134,88 @@ proptest! {
         check(&env, &config, RunSeed { base: 9, index: seed });
     }
 }
+
+/// Keeps the episode ends and the final table, with the fast path on.
+#[derive(Default)]
+struct Ends(
+    Vec<(rgoal::agent::EpisodeStart, rgoal::agent::EpisodeOutcome)>,
+    Option<QTable>,
+);
+
+impl Observer for Ends {
+    const TRANSITIONS: bool = false;
+    fn wants_tables(&self) -> bool {
+        true
+    }
+    fn episode_end(&mut self, e: &rgoal::agent::EpisodeStart, out: &rgoal::agent::EpisodeOutcome) {
+        self.0.push((*e, *out));
+    }
+    fn run_end(&mut self, q: &QTable) {
+        self.1 = Some(q.clone());
+    }
+}
+
+#[test]
+fn interleaved_runs_equal_the_same_runs_alone() {
+    let paper = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
+    let rooms = Env::new(Maze::load(Path::new("maps/four-rooms.txt")).unwrap());
+    let base = RunConfig {
+        steps: 30_000,
+        bin: 3_000,
+        ..RunConfig::default()
+    };
+    let configs = [
+        RunConfig {
+            depth: 4,
+            ..base.clone()
+        },
+        RunConfig {
+            depth: 0,
+            steps: 7_000,
+            bin: 1_000,
+            ..base.clone()
+        },
+        RunConfig {
+            depth: 100,
+            think: 5,
+            pretrain: 10,
+            ..base.clone()
+        },
+        RunConfig {
+            depth: 2,
+            beta: 3.0,
+            alpha: 0.5,
+            ..base.clone()
+        },
+        // This one fails at its first update: its failure must not disturb the others.
+        RunConfig {
+            init_value: -3.4e38,
+            ..base.clone()
+        },
+    ];
+    let envs = [&paper, &rooms, &paper, &rooms, &paper];
+    let seeds: Vec<RunSeed> = (0..5).map(|i| RunSeed { base: 17, index: i }).collect();
+    let jobs = (0..5)
+        .map(|i| (envs[i], &configs[i], seeds[i], Ends::default()))
+        .collect();
+    let mut batched: Vec<Option<Result<(rgoal::run::RunResult, Ends), rgoal::run::RunError>>> =
+        (0..5).map(|_| None).collect();
+    rgoal::run::run_batch(jobs, |i, r| batched[i] = Some(r));
+    for i in 0..5 {
+        let mut alone = Ends::default();
+        let single = run_observed(envs[i], &configs[i], seeds[i], &mut alone);
+        match (batched[i].take().expect("every run is reported"), single) {
+            (Ok((result, ends)), Ok(expected)) => {
+                assert_eq!(result, expected, "run {i}");
+                assert_eq!(ends.0, alone.0, "episodes of run {i}");
+                assert_eq!(
+                    bits(ends.1.as_ref().unwrap()),
+                    bits(alone.1.as_ref().unwrap()),
+                    "table of run {i}"
+                );
+            }
+            (Err(e), Err(f)) => assert_eq!(e.to_string(), f.to_string(), "run {i}"),
+            (a, b) => panic!("run {i}: batched {:?} but alone {:?}", a.map(|r| r.0), b),
+        }
+    }
+}

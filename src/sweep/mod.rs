@@ -25,7 +25,6 @@ use rayon::prelude::*;
 use crate::env::Env;
 use crate::error::{ConfigError, Error};
 use crate::maze::Maze;
-use crate::record::run_record;
 use crate::run::RunSeed;
 use crate::sys::write_atomic;
 use config::{GridPoint, SweepSpec};
@@ -247,53 +246,70 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
     let steps = AtomicU64::new(0);
     let ran = AtomicU64::new(0);
     let t_runs = Instant::now();
+    // What happens to a run once it is over: its journal line and its rows, at once, as whole lines.
+    let finish = |run_id: u64, outcome: Result<crate::record::RunRecord, String>| {
+        let point = &points[(run_id / spec.seeds) as usize];
+        let entry = match outcome {
+            Ok(record) => {
+                steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
+                Entry::ok(run_id, &record)
+            }
+            Err(e) => Entry::failed(run_id, e),
+        };
+        if entry.status == Status::Failed && opts.fail_fast {
+            stop.store(true, Ordering::Relaxed);
+        }
+        let rows = export::runs_rows(spec, point, &entry);
+        let mut guard = sink.lock().expect("no writer panics while holding the lock");
+        let (journal, csv) = &mut *guard;
+        let written = journal
+            .append(&entry)
+            .map_err(write_error(journal_path.clone()))
+            .and_then(|()| std::io::Write::write_all(csv, &rows).map_err(write_error(runs_path.clone())));
+        drop(guard);
+        if let Err(e) = written {
+            stop.store(true, Ordering::Relaxed);
+            write_failure.lock().expect("not poisoned").get_or_insert(e);
+            return;
+        }
+        ran.fetch_add(1, Ordering::Relaxed);
+        bar.inc(1);
+        let secs = t_runs.elapsed().as_secs_f64().max(1e-9);
+        bar.set_message(format!(
+            "{:.1} M steps/s",
+            steps.load(Ordering::Relaxed) as f64 / secs / 1e6
+        ));
+    };
     pool.install(|| {
-        todo.par_iter().for_each(|&run_id| {
+        // A task runs BATCH runs interleaved (see `run::BATCH`): a table each, freed when the run is over.
+        todo.par_chunks(crate::run::BATCH).for_each(|chunk| {
             if stop.load(Ordering::Relaxed) {
                 return;
             }
-            let point = &points[(run_id / spec.seeds) as usize];
-            let seed = RunSeed {
-                base: spec.base_seed,
-                index: run_id % spec.seeds,
-            };
-            let env = &envs[point.map];
-            let outcome =
-                std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_record(env, &point.config, seed)));
-            let entry = match outcome {
-                Ok(Ok(record)) => {
-                    steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
-                    Entry::ok(run_id, &record)
+            let jobs = chunk
+                .iter()
+                .map(|&run_id| {
+                    let point = &points[(run_id / spec.seeds) as usize];
+                    let seed = RunSeed {
+                        base: spec.base_seed,
+                        index: run_id % spec.seeds,
+                    };
+                    (&envs[point.map], &point.config, seed)
+                })
+                .collect();
+            let mut reported = vec![false; chunk.len()];
+            let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                crate::record::run_records(jobs, |i, r| {
+                    reported[i] = true;
+                    finish(chunk[i], r.map_err(|e| e.to_string()));
+                })
+            }));
+            if let Err(panic) = outcome {
+                let why = format!("internal error (a bug in rgoal): {}", panic_text(&panic));
+                for (&run_id, _) in chunk.iter().zip(&reported).filter(|(_, r)| !**r) {
+                    finish(run_id, Err(why.clone()));
                 }
-                Ok(Err(e)) => Entry::failed(run_id, e.to_string()),
-                Err(panic) => Entry::failed(
-                    run_id,
-                    format!("internal error (a bug in rgoal): {}", panic_text(&panic)),
-                ),
-            };
-            if entry.status == Status::Failed && opts.fail_fast {
-                stop.store(true, Ordering::Relaxed);
             }
-            let rows = export::runs_rows(spec, point, &entry);
-            let mut guard = sink.lock().expect("no writer panics while holding the lock");
-            let (journal, csv) = &mut *guard;
-            let written = journal
-                .append(&entry)
-                .map_err(write_error(journal_path.clone()))
-                .and_then(|()| std::io::Write::write_all(csv, &rows).map_err(write_error(runs_path.clone())));
-            drop(guard);
-            if let Err(e) = written {
-                stop.store(true, Ordering::Relaxed);
-                write_failure.lock().expect("not poisoned").get_or_insert(e);
-                return;
-            }
-            ran.fetch_add(1, Ordering::Relaxed);
-            bar.inc(1);
-            let secs = t_runs.elapsed().as_secs_f64().max(1e-9);
-            bar.set_message(format!(
-                "{:.1} M steps/s",
-                steps.load(Ordering::Relaxed) as f64 / secs / 1e6
-            ));
         });
     });
     bar.finish_and_clear();
