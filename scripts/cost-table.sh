@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Measures how cost grows with the map and with S and T: one thread, the fast kernel, and prints the
+# Measures how cost grows with the map and with S and T: one thread, one agent at a time (--batch 1),
+# the fast kernel, and prints the
 # README's table in Markdown. About a minute on a 2-core machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -7,7 +8,7 @@ cargo build --release --quiet
 bin=target/release/rgoal
 row() { # label, then throughput flags
     local label=$1; shift
-    "$bin" throughput --threads 1 --json "$@" | python3 -c "
+    "$bin" throughput --threads 1 --batch 1 --json "$@" | python3 -c "
 import json, sys
 d = json.load(sys.stdin)
 print(f\"| $label | {d['steps_per_second']/1e6:.1f} | {d['virtual_transitions_per_second']/1e6:.2f} | {d['q_table_bytes_per_agent']/1024:,.0f} |\")"

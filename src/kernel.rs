@@ -162,8 +162,8 @@ pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
 }
 
 /// The most chunks a row may have for the split-row functions to work on the stack (8 moves and up to
-/// 248 calls); larger rows use the reference's functions on a scratch copy.
-const MAX_CHUNKS: usize = 32;
+/// 56 calls); larger rows use the reference's functions on a scratch copy.
+const MAX_CHUNKS: usize = 8;
 
 /// Chunk k of the row [moves | calls] for a call row padded to whole chunks with -inf.
 #[inline(always)]

@@ -502,15 +502,27 @@ impl<'a> Schedule<'a> {
 pub const BATCH: usize = 3;
 
 /// One run driven a step at a time, so that several can be interleaved on one thread. The same
-/// schedule, the same kernel and the same random stream as [`run_observed`]: the same result.
+/// schedule, the same kernel and the same random stream as [`run_observed`], in the same order: the
+/// same result.
 pub struct BatchRun<'a, O: Observer> {
     kernel: Kernel<'a>,
     rng: rand_xoshiro::Xoshiro256PlusPlus,
     schedule: Schedule<'a>,
-    /// The real episode in progress, with its start.
-    ongoing: Option<(crate::kernel::Ongoing, EpisodeStart)>,
+    /// The drawn episode whose thought episodes or real episode are under way.
+    pending: Option<Pending>,
+    /// The thought or real episode in progress.
+    ongoing: Option<crate::kernel::Ongoing>,
     observer: O,
     done: bool,
+}
+
+/// A drawn episode: its start, its limits, and how many of its thought episodes are still to come.
+#[derive(Copy, Clone, Debug)]
+struct Pending {
+    info: EpisodeStart,
+    start: Cell,
+    limits: EpisodeLimits,
+    thoughts_left: u32,
 }
 
 impl<'a, O: Observer> BatchRun<'a, O> {
@@ -526,6 +538,7 @@ impl<'a, O: Observer> BatchRun<'a, O> {
             kernel,
             rng,
             schedule: Schedule::new(env, config),
+            pending: None,
             ongoing: None,
             observer,
             done: false,
@@ -536,50 +549,68 @@ impl<'a, O: Observer> BatchRun<'a, O> {
         self.done
     }
 
-    /// One step of progress: a step of the real episode in progress, or the set-up of the next episode
-    /// with its thought episodes. `done` is set when the run is over.
-    /// `fast_steps` bounds the steps of the kernel's fast path taken at once: 1 to interleave runs, more
-    /// for a run alone.
+    /// One step of progress: one transition (or, with `fast_steps` above 1, that many fast-path steps)
+    /// of the episode in progress, or the start of the next episode. `done` is set when the run is over.
     #[inline(always)]
     pub fn advance(&mut self, fast_steps: u64) -> Result<(), RunError> {
-        if let Some((ep, info)) = &mut self.ongoing {
+        if let Some(ep) = &mut self.ongoing {
             let Some(out) = self.kernel.proceed(ep, fast_steps, &mut self.rng, &mut self.observer) else {
                 return Ok(());
             };
-            let info = *info;
             self.ongoing = None;
-            return self.real_done(&info, &out);
+            return self.episode_over(&out);
         }
-        if self.schedule.finished() {
-            self.done = true;
-            return Ok(());
-        }
-        let (mut info, start, limits) = self.schedule.next_episode(&mut self.rng);
-        for _ in 0..self.schedule.thought_episodes() {
-            self.observer.episode_start(&info);
-            let out = self.kernel.episode(
-                start,
-                info.goal,
-                Mode::Thought,
-                limits,
-                &mut self.rng,
-                &mut self.observer,
-            );
-            self.observer.episode_end(&info, &out);
-            self.schedule.thought_done(&out)?;
-        }
-        info.mode = Mode::Real;
-        let limits = self.schedule.real_limits(limits);
-        self.observer.episode_start(&info);
-        match self.kernel.begin(start, info.goal, Mode::Real, limits, &mut self.rng) {
-            Ok(ep) => self.ongoing = Some((ep, info)),
-            Err(out) => self.real_done(&info, &out)?,
-        }
-        Ok(())
+        self.start_next()
     }
 
-    fn real_done(&mut self, info: &EpisodeStart, out: &EpisodeOutcome) -> Result<(), RunError> {
-        self.observer.episode_end(info, out);
+    /// Starts the next thought episode of the pending draw, or its real episode, or draws the next.
+    fn start_next(&mut self) -> Result<(), RunError> {
+        let mut p = match self.pending {
+            Some(p) => p,
+            None => {
+                if self.schedule.finished() {
+                    self.done = true;
+                    return Ok(());
+                }
+                let (info, start, limits) = self.schedule.next_episode(&mut self.rng);
+                let thoughts_left = self.schedule.thought_episodes();
+                let p = Pending {
+                    info,
+                    start,
+                    limits,
+                    thoughts_left,
+                };
+                self.pending = Some(p);
+                p
+            }
+        };
+        let mode = if p.thoughts_left > 0 {
+            Mode::Thought
+        } else {
+            p.info.mode = Mode::Real;
+            p.limits = self.schedule.real_limits(p.limits);
+            self.pending = Some(p);
+            Mode::Real
+        };
+        self.observer.episode_start(&p.info);
+        match self.kernel.begin(p.start, p.info.goal, mode, p.limits, &mut self.rng) {
+            Ok(ep) => {
+                self.ongoing = Some(ep);
+                Ok(())
+            }
+            Err(out) => self.episode_over(&out),
+        }
+    }
+
+    /// Books an episode that is over, thought or real, as `run_with` does.
+    fn episode_over(&mut self, out: &EpisodeOutcome) -> Result<(), RunError> {
+        let p = self.pending.as_mut().expect("an episode belongs to a drawn pair");
+        self.observer.episode_end(&p.info, out);
+        if p.thoughts_left > 0 {
+            p.thoughts_left -= 1;
+            return self.schedule.thought_done(out);
+        }
+        self.pending = None;
         if !self.schedule.real_done(out)? {
             self.done = true;
         }
