@@ -94,9 +94,9 @@ pub fn sample8_lanes(q: Lanes, beta: f32, u: f32) -> usize {
     }
 }
 
-/// The softmax weights of one move row: [`policy::weights8`] of 8 finite lanes.
+/// [`sample8_lanes`] kept in SIMD registers from the load to the choice.
 #[inline(always)]
-pub fn move_weights(q: &Lanes, beta: f32) -> Lanes {
+pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
     #[cfg(target_arch = "x86_64")]
     {
         use core::arch::x86_64::*;
@@ -107,28 +107,8 @@ pub fn move_weights(q: &Lanes, beta: f32) -> Lanes {
             let max = simd::max8v(lo, hi);
             let max = _mm_shuffle_ps::<0>(max, max);
             let b = _mm_set1_ps(beta);
-            simd::store(
-                simd::exp4(_mm_mul_ps(b, _mm_sub_ps(lo, max))),
-                simd::exp4(_mm_mul_ps(b, _mm_sub_ps(hi, max))),
-            )
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        policy::weights8(*q, LANES, policy::max8(*q), beta)
-    }
-}
-
-/// The draw of [`sample8_lanes`] from a row's weights, kept in SIMD registers.
-#[inline(always)]
-pub fn sample_weights8(w: &Lanes, u: f32) -> usize {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use core::arch::x86_64::*;
-        use policy::simd;
-        let (wl, wh) = simd::load(w);
-        // SAFETY: SSE2 is always available on x86_64.
-        unsafe {
+            let wl = simd::exp4(_mm_mul_ps(b, _mm_sub_ps(lo, max)));
+            let wh = simd::exp4(_mm_mul_ps(b, _mm_sub_ps(hi, max)));
             let (pl, ph) = simd::scan8v(wl, wh);
             let total = _mm_shuffle_ps::<0b11_11_11_11>(ph, ph);
             let target = _mm_mul_ps(_mm_set1_ps(u), total);
@@ -147,18 +127,8 @@ pub fn sample_weights8(w: &Lanes, u: f32) -> usize {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        let p = policy::scan8(*w);
-        let target = u * p[LANES - 1];
-        (0..LANES)
-            .find(|&i| w[i] > 0.0 && p[i] > target)
-            .unwrap_or_else(|| (0..LANES).rev().find(|&i| w[i] > 0.0).unwrap_or(0))
+        sample8_lanes(*q, beta, u)
     }
-}
-
-/// [`sample8_lanes`] in SIMD registers: the weights, then the draw.
-#[inline(always)]
-pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
-    sample_weights8(&move_weights(q, beta), u)
 }
 
 /// The most chunks a row may have for the split-row functions to work on the stack (8 moves and up to
@@ -629,11 +599,6 @@ impl<'e> Kernel<'e> {
                 }
             },
         }
-    }
-
-    /// The bytes of Q values this agent holds.
-    pub fn table_bytes(&self) -> usize {
-        (self.moves.len() * LANES + self.calls.len()) * std::mem::size_of::<f32>()
     }
 
     /// The bytes of Q values a kernel agent holds on `maze`, without building one: 8 moves per (cell,
