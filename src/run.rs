@@ -514,6 +514,8 @@ pub struct BatchRun<'a, O: Observer> {
     ongoing: Option<crate::kernel::Ongoing>,
     observer: O,
     done: bool,
+    /// Why the run stopped early, for [`run_batch`].
+    failure: Option<RunError>,
 }
 
 /// A drawn episode: its start, its limits, and how many of its thought episodes are still to come.
@@ -542,6 +544,7 @@ impl<'a, O: Observer> BatchRun<'a, O> {
             ongoing: None,
             observer,
             done: false,
+            failure: None,
         })
     }
 
@@ -643,19 +646,28 @@ pub fn run_batch<'a, O: Observer>(
     while !runs.is_empty() {
         // A run left alone takes the fast path in one go.
         let fast_steps = if runs.len() == 1 { u64::MAX } else { 1 };
-        let mut k = 0;
-        while k < runs.len() {
-            let outcome = runs[k].1.advance(fast_steps);
-            match outcome {
-                Err(e) => {
-                    let (i, _) = runs.swap_remove(k);
-                    done(i, Err(e));
+        // Runs end once in millions of steps: a round is a plain pass, and only a round in which one
+        // ended looks for it.
+        let mut ended = false;
+        for (_, r) in runs.iter_mut() {
+            if let Err(e) = r.advance(fast_steps) {
+                r.failure = Some(e);
+                r.done = true;
+            }
+            ended |= r.done;
+        }
+        if ended {
+            let mut k = 0;
+            while k < runs.len() {
+                if runs[k].1.done {
+                    let (i, mut r) = runs.swap_remove(k);
+                    match r.failure.take() {
+                        Some(e) => done(i, Err(e)),
+                        None => done(i, Ok(r.finish())),
+                    }
+                } else {
+                    k += 1;
                 }
-                Ok(()) if runs[k].1.is_done() => {
-                    let (i, r) = runs.swap_remove(k);
-                    done(i, Ok(r.finish()));
-                }
-                Ok(()) => k += 1,
             }
         }
     }
