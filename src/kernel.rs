@@ -173,9 +173,97 @@ fn split_weights(
     (chunks, total)
 }
 
-/// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), computing
-/// each weight once and choosing within a chunk without branches.
+/// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), in SIMD
+/// registers: the same operations lane by lane as [`sample_split_lanes`].
+#[cfg(target_arch = "x86_64")]
 pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
+    use core::arch::x86_64::*;
+    use policy::simd;
+    let chunks = 1 + calls.len() / LANES;
+    // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
+    let zero = unsafe { _mm_setzero_ps() };
+    let (mut ql, mut qh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
+    let mut max = f32::NEG_INFINITY;
+    for k in 0..chunks {
+        (ql[k], qh[k]) = simd::load(&split_chunk(moves, calls, k));
+        let m = unsafe { _mm_cvtss_f32(simd::max8v(ql[k], qh[k])) };
+        max = if m > max { m } else { max };
+    }
+    let (mut wl, mut wh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
+    let mut total = 0.0f32;
+    for k in 0..chunks {
+        (wl[k], wh[k]) = simd::weights8v(ql[k], qh[k], max, beta);
+        total += simd::sum8v(wl[k], wh[k]);
+    }
+    let target = unsafe { _mm_set1_ps(u * total) };
+    let mut carry = 0.0f32;
+    let mut last_live = 0;
+    for k in 0..chunks {
+        let (pl, ph) = simd::scan8v(wl[k], wh[k]);
+        unsafe {
+            let c = _mm_set1_ps(carry);
+            let live_l = _mm_cmpgt_ps(wl[k], zero);
+            let live_h = _mm_cmpgt_ps(wh[k], zero);
+            let above_l = _mm_and_ps(live_l, _mm_cmpgt_ps(_mm_add_ps(c, pl), target));
+            let above_h = _mm_and_ps(live_h, _mm_cmpgt_ps(_mm_add_ps(c, ph), target));
+            let above = (_mm_movemask_ps(above_l) | (_mm_movemask_ps(above_h) << 4)) as u32;
+            if above != 0 {
+                return k * LANES + above.trailing_zeros() as usize;
+            }
+            let live = (_mm_movemask_ps(live_l) | (_mm_movemask_ps(live_h) << 4)) as u32;
+            if live != 0 {
+                last_live = k * LANES + 31 - live.leading_zeros() as usize;
+            }
+            carry += _mm_cvtss_f32(_mm_shuffle_ps::<0b11_11_11_11>(ph, ph));
+        }
+    }
+    last_live
+}
+
+/// [`policy::expectation`] over the row [moves | calls] in SIMD registers: the same operations lane by
+/// lane as [`expectation_split_lanes`].
+#[cfg(target_arch = "x86_64")]
+pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
+    use core::arch::x86_64::*;
+    use policy::simd;
+    let chunks = 1 + calls.len() / LANES;
+    // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
+    let zero = unsafe { _mm_setzero_ps() };
+    let (mut ql, mut qh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
+    let mut max = f32::NEG_INFINITY;
+    for k in 0..chunks {
+        (ql[k], qh[k]) = simd::load(&split_chunk(moves, calls, k));
+        let m = unsafe { _mm_cvtss_f32(simd::max8v(ql[k], qh[k])) };
+        max = if m > max { m } else { max };
+    }
+    let (mut total, mut weighted) = (0.0f32, 0.0f32);
+    for k in 0..chunks {
+        let (wl, wh) = simd::weights8v(ql[k], qh[k], max, beta);
+        total += simd::sum8v(wl, wh);
+        unsafe {
+            // w Q where w > 0, else 0: never 0 * -inf.
+            let xl = _mm_and_ps(_mm_cmpgt_ps(wl, zero), _mm_mul_ps(wl, ql[k]));
+            let xh = _mm_and_ps(_mm_cmpgt_ps(wh, zero), _mm_mul_ps(wh, qh[k]));
+            weighted += simd::sum8v(xl, xh);
+        }
+    }
+    weighted / total
+}
+
+/// On other CPUs the lane-loop definitions serve.
+#[cfg(not(target_arch = "x86_64"))]
+pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
+    sample_split_lanes(moves, calls, beta, u)
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
+    expectation_split_lanes(moves, calls, beta)
+}
+
+/// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), computing
+/// each weight once and choosing within a chunk without branches: the definition.
+pub fn sample_split_lanes(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     let mut w = [[0.0; LANES]; MAX_CHUNKS];
     let mut q = [[0.0; LANES]; MAX_CHUNKS];
     let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
@@ -200,8 +288,9 @@ pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     last_live
 }
 
-/// [`policy::expectation`] over the row [moves | calls] (call row padded to whole chunks).
-pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
+/// [`policy::expectation`] over the row [moves | calls] (call row padded to whole chunks): the
+/// definition.
+pub fn expectation_split_lanes(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
     let mut w = [[0.0; LANES]; MAX_CHUNKS];
     let mut q = [[0.0; LANES]; MAX_CHUNKS];
     let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);

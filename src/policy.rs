@@ -377,6 +377,37 @@ pub mod simd {
         }
     }
 
+    /// [`super::sum8`] of 8 lanes held as (lanes 0-3, lanes 4-7): the same tree, pair by pair (an IEEE
+    /// sum does not depend on the order of its two terms).
+    #[inline(always)]
+    pub fn sum8v(lo: __m128, hi: __m128) -> f32 {
+        // SAFETY: SSE2 is always available on x86_64.
+        unsafe {
+            // Lanes 0 and 2 hold x0+x1 and x2+x3 (and x4+x5, x6+x7 for the high half).
+            let pl = _mm_add_ps(lo, _mm_shuffle_ps::<0b10_11_00_01>(lo, lo));
+            let ph = _mm_add_ps(hi, _mm_shuffle_ps::<0b10_11_00_01>(hi, hi));
+            // Lane 0: (x3+x2)+(x1+x0), and (x7+x6)+(x5+x4).
+            let ql = _mm_add_ps(pl, _mm_movehl_ps(pl, pl));
+            let qh = _mm_add_ps(ph, _mm_movehl_ps(ph, ph));
+            _mm_cvtss_f32(_mm_add_ps(qh, ql))
+        }
+    }
+
+    /// [`super::weights8`] of a whole chunk (len = 8): exp(beta (q - max)), 0 where q is -inf.
+    #[inline(always)]
+    pub fn weights8v(lo: __m128, hi: __m128, max: f32, beta: f32) -> (__m128, __m128) {
+        // SAFETY: SSE2 is always available on x86_64.
+        unsafe {
+            let (m, b, ninf) = (_mm_set1_ps(max), _mm_set1_ps(beta), _mm_set1_ps(f32::NEG_INFINITY));
+            let wl = exp4(_mm_mul_ps(b, _mm_sub_ps(lo, m)));
+            let wh = exp4(_mm_mul_ps(b, _mm_sub_ps(hi, m)));
+            (
+                _mm_and_ps(_mm_cmpneq_ps(lo, ninf), wl),
+                _mm_and_ps(_mm_cmpneq_ps(hi, ninf), wh),
+            )
+        }
+    }
+
     #[inline(always)]
     pub fn scan8(x: Lanes) -> Lanes {
         let (lo, hi) = load(&x);
@@ -452,6 +483,16 @@ mod tests {
             let w = exp8_lanes(x);
             assert_eq!(bits(scan8(w)), bits(scan8_lanes(w)), "scan8 {w:?}");
             assert_eq!(scan8(w)[LANES - 1].to_bits(), sum8(w).to_bits());
+            let (lo, hi) = simd::load(&w);
+            assert_eq!(simd::sum8v(lo, hi).to_bits(), sum8(w).to_bits(), "sum8 {w:?}");
+            let (ql, qh) = simd::load(&x);
+            let m = max8_lanes(x);
+            let (a, b) = simd::weights8v(ql, qh, m, 0.7);
+            assert_eq!(
+                bits(simd::store(a, b)),
+                bits(weights8(x, LANES, m, 0.7)),
+                "weights8 {x:?}"
+            );
         }
         // NaN stays NaN in both.
         assert!(exp8([f32::NAN; LANES]).iter().all(|v| v.is_nan()));
