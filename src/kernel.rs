@@ -173,22 +173,44 @@ fn split_weights(
     (chunks, total)
 }
 
+/// The chunks of [moves | calls] in SIMD registers (lanes 0-3, lanes 4-7 of each), their number, and
+/// the row's maximum, combined chunk by chunk as [`split_weights`] does.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn split_load(
+    moves: &Lanes,
+    calls: &[f32],
+) -> (
+    usize,
+    [core::arch::x86_64::__m128; MAX_CHUNKS],
+    [core::arch::x86_64::__m128; MAX_CHUNKS],
+    f32,
+) {
+    use core::arch::x86_64::*;
+    use policy::simd;
+    let chunks = 1 + calls.len() / LANES;
+    // SAFETY: SSE2 is always available on x86_64.
+    let zero = unsafe { _mm_setzero_ps() };
+    let (mut ql, mut qh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
+    let mut max = f32::NEG_INFINITY;
+    for k in 0..chunks {
+        (ql[k], qh[k]) = simd::load(&split_chunk(moves, calls, k));
+        // SAFETY: as above.
+        let m = unsafe { _mm_cvtss_f32(simd::max8v(ql[k], qh[k])) };
+        max = if m > max { m } else { max };
+    }
+    (chunks, ql, qh, max)
+}
+
 /// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), in SIMD
 /// registers: the same operations lane by lane as [`sample_split_lanes`].
 #[cfg(target_arch = "x86_64")]
 pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     use core::arch::x86_64::*;
     use policy::simd;
-    let chunks = 1 + calls.len() / LANES;
+    let (chunks, ql, qh, max) = split_load(moves, calls);
     // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
     let zero = unsafe { _mm_setzero_ps() };
-    let (mut ql, mut qh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
-    let mut max = f32::NEG_INFINITY;
-    for k in 0..chunks {
-        (ql[k], qh[k]) = simd::load(&split_chunk(moves, calls, k));
-        let m = unsafe { _mm_cvtss_f32(simd::max8v(ql[k], qh[k])) };
-        max = if m > max { m } else { max };
-    }
     let (mut wl, mut wh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
     let mut total = 0.0f32;
     for k in 0..chunks {
@@ -226,16 +248,9 @@ pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
 pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
     use core::arch::x86_64::*;
     use policy::simd;
-    let chunks = 1 + calls.len() / LANES;
+    let (chunks, ql, qh, max) = split_load(moves, calls);
     // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
     let zero = unsafe { _mm_setzero_ps() };
-    let (mut ql, mut qh) = ([zero; MAX_CHUNKS], [zero; MAX_CHUNKS]);
-    let mut max = f32::NEG_INFINITY;
-    for k in 0..chunks {
-        (ql[k], qh[k]) = simd::load(&split_chunk(moves, calls, k));
-        let m = unsafe { _mm_cvtss_f32(simd::max8v(ql[k], qh[k])) };
-        max = if m > max { m } else { max };
-    }
     let (mut total, mut weighted) = (0.0f32, 0.0f32);
     for k in 0..chunks {
         let (wl, wh) = simd::weights8v(ql[k], qh[k], max, beta);
