@@ -136,6 +136,7 @@ pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
 const MAX_CHUNKS: usize = 8;
 
 /// Chunk k of the row [moves | calls] for a call row padded to whole chunks with -inf.
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> Lanes {
     if k == 0 {
@@ -147,34 +148,8 @@ fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> Lanes {
     }
 }
 
-/// The weights of every chunk of [moves | calls] and the row's total, as [`policy::sample_with`] and
-/// [`policy::expectation`] compute them: the same max, the same chunks (the padding is -inf, weight 0,
-/// as the reference pads), the same sums in the same order.
-#[inline(always)]
-fn split_weights(
-    moves: &Lanes,
-    calls: &[f32],
-    beta: f32,
-    w: &mut [Lanes; MAX_CHUNKS],
-    q: &mut [Lanes; MAX_CHUNKS],
-) -> (usize, f32) {
-    let chunks = 1 + calls.len() / LANES;
-    let mut max = f32::NEG_INFINITY;
-    for (k, qk) in q.iter_mut().enumerate().take(chunks) {
-        *qk = split_chunk(moves, calls, k);
-        let m = policy::max8(*qk);
-        max = if m > max { m } else { max };
-    }
-    let mut total = 0.0f32;
-    for (wk, qk) in w.iter_mut().zip(q.iter()).take(chunks) {
-        *wk = policy::weights8(*qk, LANES, max, beta);
-        total += policy::sum8(*wk);
-    }
-    (chunks, total)
-}
-
 /// The chunks of [moves | calls] in SIMD registers (lanes 0-3, lanes 4-7 of each), their number, and
-/// the row's maximum, combined chunk by chunk as [`split_weights`] does.
+/// the row's maximum, combined chunk by chunk as [`policy::sample_with`] combines them.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn split_load(
@@ -203,7 +178,7 @@ fn split_load(
 }
 
 /// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), in SIMD
-/// registers: the same operations lane by lane as [`sample_split_lanes`].
+/// registers: lane by lane the operations of [`policy::sample_with`] on the concatenated row.
 #[cfg(target_arch = "x86_64")]
 pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     use core::arch::x86_64::*;
@@ -242,8 +217,8 @@ pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
     last_live
 }
 
-/// [`policy::expectation`] over the row [moves | calls] in SIMD registers: the same operations lane by
-/// lane as [`expectation_split_lanes`].
+/// [`policy::expectation`] over the row [moves | calls] in SIMD registers: lane by lane its operations
+/// on the concatenated row.
 #[cfg(target_arch = "x86_64")]
 pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
     use core::arch::x86_64::*;
@@ -265,59 +240,16 @@ pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
     weighted / total
 }
 
-/// On other CPUs the lane-loop definitions serve.
+/// On other CPUs: the reference's own functions on the row [moves | calls]. The call row's -inf
+/// padding only adds chunks of weight 0 (sums of +0), so the bits are the reference's.
 #[cfg(not(target_arch = "x86_64"))]
 pub fn sample_split(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
-    sample_split_lanes(moves, calls, beta, u)
+    policy::sample_with(&[&moves[..], calls].concat(), beta, u)
 }
 
 #[cfg(not(target_arch = "x86_64"))]
 pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
-    expectation_split_lanes(moves, calls, beta)
-}
-
-/// [`policy::sample_with`] over the row [moves | calls] (call row padded to whole chunks), computing
-/// each weight once and choosing within a chunk without branches: the definition.
-pub fn sample_split_lanes(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
-    let mut w = [[0.0; LANES]; MAX_CHUNKS];
-    let mut q = [[0.0; LANES]; MAX_CHUNKS];
-    let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
-    let target = u * total;
-    let mut carry = 0.0f32;
-    let mut last_live = 0;
-    for (k, wk) in w.iter().enumerate().take(chunks) {
-        let p = policy::scan8(*wk);
-        let (mut above, mut live) = (0u32, 0u32);
-        for i in 0..LANES {
-            above |= u32::from(wk[i] > 0.0 && carry + p[i] > target) << i;
-            live |= u32::from(wk[i] > 0.0) << i;
-        }
-        if above != 0 {
-            return k * LANES + above.trailing_zeros() as usize;
-        }
-        if live != 0 {
-            last_live = k * LANES + 31 - live.leading_zeros() as usize;
-        }
-        carry += p[LANES - 1];
-    }
-    last_live
-}
-
-/// [`policy::expectation`] over the row [moves | calls] (call row padded to whole chunks): the
-/// definition.
-pub fn expectation_split_lanes(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
-    let mut w = [[0.0; LANES]; MAX_CHUNKS];
-    let mut q = [[0.0; LANES]; MAX_CHUNKS];
-    let (chunks, total) = split_weights(moves, calls, beta, &mut w, &mut q);
-    let mut weighted = 0.0f32;
-    for k in 0..chunks {
-        let mut wq = [0.0; LANES];
-        for i in 0..LANES {
-            wq[i] = if w[k][i] > 0.0 { w[k][i] * q[k][i] } else { 0.0 };
-        }
-        weighted += policy::sum8(wq);
-    }
-    weighted / total
+    policy::expectation(&[&moves[..], calls].concat(), beta)
 }
 
 impl<'e> Kernel<'e> {
