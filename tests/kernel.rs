@@ -219,3 +219,37 @@ fn interleaved_runs_equal_the_same_runs_alone() {
         }
     }
 }
+
+#[test]
+fn rows_too_wide_for_the_stack_path_use_the_scratch_fallback_and_still_match() {
+    // 60 landmarks: a landmark row is 8 moves + 64 padded calls, 9 chunks, past the kernel's 8-chunk
+    // stack path, so choices and V terms with calls go through the scratch copy (as on large-200).
+    let text = generate(&MapSpec {
+        width: 40,
+        height: 40,
+        landmarks: 60,
+        room: 8,
+        wall_density: 0.1,
+        seed: 5,
+    })
+    .unwrap();
+    let env = Env::new(Maze::parse(&text, Path::new("wide.txt")).unwrap());
+    for (depth, think) in [(4, 0), (100, 3)] {
+        let config = RunConfig {
+            steps: 20_000,
+            bin: 2_000,
+            depth,
+            think,
+            max_episode_steps: 5_000,
+            ..RunConfig::default()
+        };
+        check(
+            &env,
+            &config,
+            RunSeed {
+                base: 2,
+                index: u64::from(think),
+            },
+        );
+    }
+}
