@@ -43,6 +43,28 @@ pub enum MapErrorKind {
          reachable from every other: open a path or remove it"
     )]
     Unreachable { landmark: u32, from: u32, from_pos: String },
+    #[error(
+        "the Q table would need {} per agent ({cells} free cells x {landmarks} landmarks), and {agents} agent(s) \
+         run at once: {} in all, but this machine has {} available; use a map with fewer free cells or \
+         landmarks, or fewer --threads",
+        gib(*per_agent), gib(per_agent.saturating_mul(*agents)), gib(*available)
+    )]
+    TooMuchMemory {
+        cells: usize,
+        landmarks: usize,
+        per_agent: u64,
+        agents: u64,
+        available: u64,
+    },
+}
+
+/// A byte count for people: GiB with one decimal, or MiB below 1 GiB.
+fn gib(bytes: u64) -> String {
+    if bytes >= 1 << 30 {
+        format!("{:.1} GiB", bytes as f64 / (1u64 << 30) as f64)
+    } else {
+        format!("{:.1} MiB", bytes as f64 / (1u64 << 20) as f64)
+    }
 }
 
 impl fmt::Display for MapError {
@@ -94,6 +116,9 @@ pub enum Error {
     /// A figure could not be drawn.
     #[error("{0}")]
     Plot(#[from] crate::plot::PlotError),
+    /// Ctrl-C stopped the command; the message says what was kept and how to go on.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
     /// Writing results failed after work was done.
     #[error("writing {}: {source}", path.display())]
     Write {
@@ -104,12 +129,14 @@ pub enum Error {
 }
 
 impl Error {
-    /// The process exit status for this error: 2 for bad input (flags, map, config, paths), 1 for any
-    /// other failure.
+    /// The process exit status for this error: 2 for bad input (flags, map, config, paths), 130 for
+    /// Ctrl-C, 1 for any other failure.
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Map(_) | Error::Config(_) | Error::Path { .. } => 2,
             Error::Run(_) | Error::Plot(_) | Error::Write { .. } => 1,
+            // 128 + SIGINT, as a shell reports a process that Ctrl-C ended.
+            Error::Interrupted(_) => 130,
         }
     }
 }

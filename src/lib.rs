@@ -10,6 +10,7 @@ pub mod agent;
 pub mod env;
 pub mod error;
 pub mod figures;
+pub mod interrupt;
 pub mod kernel;
 pub mod mapgen;
 pub mod maze;

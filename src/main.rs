@@ -6,7 +6,6 @@
 //! `RunConfig::default()`, so the paper's values live in one place. Errors go to stderr as one line that
 //! names the culprit; the exit status is 2 for bad input (flags, map, paths) and 1 for any other failure.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -257,6 +256,7 @@ struct GenmapArgs {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    rgoal::interrupt::install_handler();
     let result = match cli.command {
         Command::Run(args) => cmd_run(args),
         Command::Sweep(args) => cmd_sweep(args),
@@ -285,17 +285,19 @@ fn as_flag(e: ConfigError) -> Error {
     })
 }
 
-/// Opens an output file before any work starts, so that an unwritable path is refused at once.
-fn create_output(path: &Path) -> Result<std::fs::File, Error> {
-    std::fs::File::create(path).map_err(|e| Error::Path {
+/// Checks that an output file can be written before any work starts, so that an unwritable path is
+/// refused at once; an existing file is left as it is until its replacement is complete.
+fn check_output(path: &Path) -> Result<(), Error> {
+    rgoal::sys::check_writable(path).map_err(|e| Error::Path {
         path: path.to_path_buf(),
         message: format!("cannot create the output file: {e}"),
     })
 }
 
 impl ParamArgs {
-    /// The run config of these flags, checked, with the map it is checked against.
-    fn load(&self) -> Result<(RunConfig, Maze), Error> {
+    /// The run config of these flags, checked, with the map it is checked against, refused if `agents`
+    /// Q tables of it would not fit in memory.
+    fn load(&self, agents: u64) -> Result<(RunConfig, Maze), Error> {
         let config = RunConfig {
             steps: self.steps,
             bin: self.bin,
@@ -314,6 +316,7 @@ impl ParamArgs {
         config.validate().map_err(as_flag)?;
         let maze = Maze::load(&self.map)?;
         config.validate_for(&maze).map_err(as_flag)?;
+        rgoal::run::check_memory(&maze, &self.map, agents, rgoal::sys::available_memory_bytes())?;
         Ok((config, maze))
     }
 
@@ -328,13 +331,16 @@ impl ParamArgs {
 fn run_error(e: RunError) -> Error {
     match e {
         RunError::Config(e) => as_flag(e),
+        RunError::Interrupted { step } => Error::Interrupted(format!("the run stopped after {step} real steps")),
         other => Error::Run(other),
     }
 }
 
 fn cmd_run(a: RunArgs) -> Result<(), Error> {
-    let (config, maze) = a.params.load()?;
-    let mut out_file = a.out.as_deref().map(create_output).transpose()?;
+    let (config, maze) = a.params.load(1)?;
+    if let Some(out) = &a.out {
+        check_output(out)?;
+    }
 
     let q_bytes = rgoal::kernel::Kernel::bytes_for(&maze) as usize;
     let env = Env::new(maze);
@@ -344,13 +350,8 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
     let wall = t0.elapsed().as_secs_f64();
     let result = record.result;
 
-    if let (Some(file), Some(path)) = (out_file.as_mut(), a.out.as_ref()) {
-        file.write_all(&windows_csv(&result))
-            .and_then(|()| file.sync_all())
-            .map_err(|source| Error::Write {
-                path: path.clone(),
-                source,
-            })?;
+    if let Some(out) = &a.out {
+        write_file(out, &windows_csv(&result))?;
     }
     let summary = RunSummary::new(a.params.map.display().to_string(), config, seed, &result, q_bytes, wall);
     if a.json {
@@ -373,9 +374,8 @@ fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
     let text = generate(&spec).map_err(as_flag)?;
     match a.out {
         Some(path) => {
-            let mut f = create_output(&path)?;
-            f.write_all(text.as_bytes())
-                .map_err(|source| Error::Write { path, source })?;
+            check_output(&path)?;
+            write_file(&path, text.as_bytes())?;
         }
         None => print!("{text}"),
     }
@@ -412,6 +412,16 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         command: command_line(),
     };
     let report = sweep(&spec, &opts)?;
+    if report.interrupted {
+        return Err(Error::Interrupted(format!(
+            "{} of {} runs are complete in {} ({} failed); resume with: {}",
+            report.done_before + report.ran,
+            report.runs_in_shard,
+            a.out.display(),
+            report.failed,
+            opts.command
+        )));
+    }
     if !a.quiet {
         let rss = report
             .peak_rss_bytes
@@ -463,8 +473,8 @@ fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// Writes an output file atomically (see [`rgoal::sys::write_atomic`]).
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    create_output(path)?;
     rgoal::sys::write_atomic(path, bytes).map_err(|source| Error::Write {
         path: path.to_path_buf(),
         source,
@@ -512,6 +522,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     let png = render_sweep_dir(&a.dir)?;
     let out = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    check_output(&out)?;
     write_file(&out, &png)?;
     eprintln!("wrote {}", out.display());
     Ok(())
@@ -519,6 +530,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
 
 fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
     let maze = Maze::load(&a.map)?;
+    check_output(&a.out)?;
     let title = format!(
         "{}: {} x {}, {} landmarks",
         a.map.display(),
@@ -532,7 +544,7 @@ fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
 }
 
 fn cmd_route(a: RouteArgs) -> Result<(), Error> {
-    let (config, maze) = a.params.load()?;
+    let (config, maze) = a.params.load(1)?;
     for (flag, l) in [("--from", a.from), ("--to", a.to)] {
         if l as usize >= maze.n_landmarks() {
             return Err(Error::Config(ConfigError::new(
@@ -541,7 +553,7 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
             )));
         }
     }
-    create_output(&a.out)?;
+    check_output(&a.out)?;
     let env = Env::new(maze);
     let q = rgoal::route::train(&env, &config, a.params.seed()).map_err(run_error)?;
     let trace = rgoal::route::greedy_route(
@@ -583,14 +595,14 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
     if a.agents == Some(0) {
         return Err(Error::Config(ConfigError::new("--agents", "must be at least 1")));
     }
-    let (config, maze) = a.params.load()?;
-    let env = Env::new(maze);
-    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    let agents = a.agents.unwrap_or((2 * threads * a.batch.max(1)) as u64);
-    let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
     if a.batch == 0 {
         return Err(Error::Config(ConfigError::new("--batch", "must be at least 1")));
     }
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    let agents = a.agents.unwrap_or((2 * threads * a.batch) as u64);
+    let (config, maze) = a.params.load(agents.min((threads * a.batch) as u64))?;
+    let env = Env::new(maze);
+    let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
     let report = throughput(
         &env,
         &config,

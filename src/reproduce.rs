@@ -88,6 +88,14 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error
                 command: opts.command.clone(),
             },
         )?;
+        if report.interrupted {
+            return Err(Error::Interrupted(format!(
+                "{} of {} runs of {name} are complete in {}; run the same command again to resume",
+                report.done_before + report.ran,
+                report.runs_in_shard,
+                dir.display()
+            )));
+        }
         let figure = opts.out.join(format!("{name}.png"));
         write_png(&figure, &render_sweep_dir(&dir)?)?;
         reports.push(ExperimentReport {

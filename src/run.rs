@@ -327,6 +327,11 @@ fn run_with<O: Observer, L: Learner>(
     }
     let mut schedule = Schedule::new(env, config);
     while !schedule.finished() {
+        if crate::interrupt::requested() {
+            return Err(RunError::Interrupted {
+                step: schedule.counters.steps,
+            });
+        }
         let (mut info, start, limits) = schedule.next_episode(&mut rng);
         for _ in 0..schedule.thought_episodes() {
             observer.episode_start(&info);
@@ -501,6 +506,37 @@ impl<'a> Schedule<'a> {
 /// steps/s, 2 agents 42-57, 3 agents 44-61, 4 agents 43-54 (a stand-alone copy of the fast loop).
 pub const BATCH: usize = 3;
 
+/// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` tables of it, plus its
+/// transition tables, would not fit in `available` bytes (the system's free memory, when it is known).
+/// Without this, a huge map would be met by the allocator's abort instead of a message.
+pub fn check_memory(
+    maze: &Maze,
+    file: &std::path::Path,
+    agents: u64,
+    available: Option<u64>,
+) -> Result<(), crate::MapError> {
+    let per_agent = Kernel::bytes_for(maze);
+    // The transition and reward tables, shared by all agents: 8 moves x (a cell and an f32) per cell.
+    let env_bytes = maze.n_cells() as u64 * 8 * 8;
+    let need = per_agent.saturating_mul(agents.max(1)).saturating_add(env_bytes);
+    let limit = available.unwrap_or(isize::MAX as u64).min(isize::MAX as u64);
+    if need <= limit {
+        return Ok(());
+    }
+    Err(crate::MapError {
+        file: file.to_path_buf(),
+        line: None,
+        column: None,
+        kind: crate::error::MapErrorKind::TooMuchMemory {
+            cells: maze.n_cells(),
+            landmarks: maze.n_landmarks(),
+            per_agent,
+            agents: agents.max(1),
+            available: limit,
+        },
+    })
+}
+
 /// One run driven a step at a time, so that several can be interleaved on one thread. The same
 /// schedule, the same kernel and the same random stream as [`run_observed`], in the same order: the
 /// same result.
@@ -643,9 +679,23 @@ pub fn run_batch<'a, O: Observer>(
             Err(e) => done(i, Err(e)),
         }
     }
+    let mut rounds: u32 = 0;
     while !runs.is_empty() {
-        // A run left alone takes the fast path in one go.
-        let fast_steps = if runs.len() == 1 { u64::MAX } else { 1 };
+        // Ctrl-C is looked at every 1,024 rounds: within about a million steps, a few milliseconds.
+        rounds = rounds.wrapping_add(1);
+        if rounds.is_multiple_of(1024) && crate::interrupt::requested() {
+            for (i, r) in runs.drain(..) {
+                done(
+                    i,
+                    Err(RunError::Interrupted {
+                        step: r.schedule.counters.steps,
+                    }),
+                );
+            }
+            return;
+        }
+        // A run left alone takes the fast path a thousand steps at a time.
+        let fast_steps = if runs.len() == 1 { 1024 } else { 1 };
         // Runs end once in millions of steps: a round is a plain pass, and only a round in which one
         // ended looks for it.
         let mut ended = false;
@@ -717,6 +767,9 @@ pub enum RunError {
     /// A sweep stopped by `--fail-fast`: the failed run and its error.
     #[error("stopped at the first failure (--fail-fast): {0}")]
     Failed(String),
+    /// Ctrl-C stopped the run before its end; nothing of it is kept.
+    #[error("interrupted (Ctrl-C) after {step} real steps")]
+    Interrupted { step: u64 },
 }
 
 impl RunError {

@@ -1,4 +1,7 @@
-//! What the operating system says about this process.
+//! What the operating system says about this process, and how files are written safely.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 /// The peak resident set size of this process in bytes (Linux's VmHWM), if the system reports it.
 pub fn peak_rss_bytes() -> Option<u64> {
@@ -9,17 +12,91 @@ pub fn peak_rss_bytes() -> Option<u64> {
 }
 
 /// Writes `bytes` to `path` by writing a temporary file beside it and renaming it over `path`, so that a
-/// reader never sees a half-written file.
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
+/// reader never sees a half-written file. If anything fails (a full disk), the temporary file is removed
+/// and `path` keeps its old contents.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temp_path(path);
+    let written = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written.map_err(explain_full_disk)
+}
+
+/// Checks, before any work starts, that `path` can be written the way [`write_atomic`] will write it,
+/// without touching `path` itself (an existing file keeps its contents until the new one is complete).
+pub fn check_writable(path: &Path) -> std::io::Result<()> {
+    let tmp = temp_path(path);
+    std::fs::File::create(&tmp)?;
+    std::fs::remove_file(&tmp)
+}
+
+fn temp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    let mut f = std::fs::File::create(&tmp)?;
-    f.write_all(bytes)?;
-    f.sync_all()?;
-    drop(f);
-    std::fs::rename(&tmp, path)
+    path.with_file_name(format!(".{name}.tmp"))
+}
+
+/// Adds a hint to the errors of a full disk or a file-size limit, which otherwise read as riddles.
+fn explain_full_disk(e: std::io::Error) -> std::io::Error {
+    match e.raw_os_error() {
+        // ENOSPC, EDQUOT, EFBIG on Linux.
+        Some(28) | Some(122) | Some(27) => std::io::Error::new(
+            e.kind(),
+            format!("{e}: the disk is full or a size limit is reached; free space, then run the same command again"),
+        ),
+        _ => e,
+    }
+}
+
+/// A file that grows by whole records only: each record is one `write`, and a record that could not be
+/// written whole (a full disk) is cut off again, so that the file always ends at a record boundary.
+pub struct RecordAppender {
+    file: std::fs::File,
+    len: u64,
+}
+
+impl RecordAppender {
+    /// Opens `path` for appending after cutting it to `valid_len` bytes (dropping a torn last record).
+    pub fn open(path: &Path, valid_len: u64) -> std::io::Result<RecordAppender> {
+        let file = std::fs::OpenOptions::new().create(true).append(true).open(path)?;
+        if file.metadata()?.len() != valid_len {
+            file.set_len(valid_len)?;
+        }
+        Ok(RecordAppender { file, len: valid_len })
+    }
+
+    pub fn append(&mut self, record: &[u8]) -> std::io::Result<()> {
+        match self.file.write_all(record) {
+            Ok(()) => {
+                self.len += record.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.len);
+                Err(explain_full_disk(e))
+            }
+        }
+    }
+
+    pub fn sync(&self) -> std::io::Result<()> {
+        self.file.sync_data()
+    }
+}
+
+/// The memory the system could give this process now without swapping (Linux's MemAvailable), if it
+/// reports it.
+pub fn available_memory_bytes() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }

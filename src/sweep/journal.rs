@@ -4,7 +4,6 @@
 //! at most one partial last line, which [`read`] drops. At the end of a sweep it is rewritten in run
 //! order, so it too is byte-identical whatever the thread count.
 
-use std::io::Write;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -145,24 +144,23 @@ pub fn read(path: &Path, check: impl Fn(&Entry) -> bool) -> std::io::Result<Cont
 
 /// Appends entries to a journal, one whole line per `write`.
 pub struct Appender {
-    file: std::fs::File,
+    file: crate::sys::RecordAppender,
 }
 
 impl Appender {
     /// Opens `path` for appending after cutting it to `valid_len` bytes (dropping a torn last line).
     pub fn open(path: &Path, valid_len: u64) -> std::io::Result<Appender> {
-        let file = std::fs::OpenOptions::new().create(true).append(true).open(path)?;
-        if file.metadata()?.len() != valid_len {
-            file.set_len(valid_len)?;
-        }
-        Ok(Appender { file })
+        Ok(Appender {
+            file: crate::sys::RecordAppender::open(path, valid_len)?,
+        })
     }
 
+    /// Appends one line; a line that could not be written whole is cut off again.
     pub fn append(&mut self, entry: &Entry) -> std::io::Result<()> {
-        self.file.write_all(entry.line().as_bytes())
+        self.file.append(entry.line().as_bytes())
     }
 
     pub fn sync(&self) -> std::io::Result<()> {
-        self.file.sync_data()
+        self.file.sync()
     }
 }

@@ -112,6 +112,8 @@ pub struct SweepReport {
     /// The first failure, if any.
     pub first_failure: Option<String>,
     pub complete: bool,
+    /// Ctrl-C stopped this invocation; what finished is kept, and running it again resumes.
+    pub interrupted: bool,
     pub threads: usize,
     /// Real steps this invocation took.
     pub steps: u64,
@@ -119,13 +121,16 @@ pub struct SweepReport {
     pub peak_rss_bytes: Option<u64>,
 }
 
-/// Loads the maps of a sweep and checks every grid point against its map.
-fn load_maps(spec: &SweepSpec, points: &[GridPoint]) -> Result<Vec<Env>, Error> {
-    let envs: Vec<Env> = spec
-        .map_paths
-        .iter()
-        .map(|p| Maze::load(p).map(Env::new))
-        .collect::<Result<_, _>>()?;
+/// Loads the maps of a sweep and checks every grid point against its map, and that `agents` Q tables of
+/// each map fit in memory, before any is allocated.
+fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, Error> {
+    let available = crate::sys::available_memory_bytes();
+    let mut envs = Vec::with_capacity(spec.map_paths.len());
+    for path in &spec.map_paths {
+        let maze = Maze::load(path)?;
+        crate::run::check_memory(&maze, path, agents, available)?;
+        envs.push(Env::new(maze));
+    }
     for point in points {
         point.config.validate_for(envs[point.map].maze())?;
     }
@@ -164,7 +169,14 @@ fn write_error(path: PathBuf) -> impl FnOnce(std::io::Error) -> Error {
 pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error> {
     let t0 = Instant::now();
     let points: Vec<GridPoint> = spec.points().collect();
-    let envs = load_maps(spec, &points)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Config(ConfigError::new("--threads", e.to_string())))?;
+    let threads = pool.current_num_threads();
+    // At most a batch of runs per thread holds a Q table at once.
+    let in_flight = ((threads * crate::run::BATCH) as u64).min(spec.n_runs());
+    let envs = load_maps(spec, &points, in_flight)?;
     let dir = &opts.out;
     std::fs::create_dir_all(dir).map_err(|e| path_error(dir, "cannot create the output directory", e))?;
 
@@ -222,9 +234,10 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
     sorted.sort_by_key(|e| e.run_id);
     write_atomic(&runs_path, &export::runs_csv(spec, &points, &sorted)).map_err(write_error(runs_path.clone()))?;
     drop(sorted);
-    let runs_csv = std::fs::OpenOptions::new()
-        .append(true)
-        .open(&runs_path)
+    let runs_len = std::fs::metadata(&runs_path)
+        .map_err(|e| path_error(&runs_path, "cannot read", e))?
+        .len();
+    let runs_csv = crate::sys::RecordAppender::open(&runs_path, runs_len)
         .map_err(|e| path_error(&runs_path, "cannot write", e))?;
 
     let mut todo: Vec<u64> = (0..spec.n_runs())
@@ -234,11 +247,6 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
         todo.truncate(limit as usize);
     }
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| Error::Config(ConfigError::new("--threads", e.to_string())))?;
-    let threads = pool.current_num_threads();
     let bar = progress_bar(todo.len() as u64, opts.quiet);
     let sink = Mutex::new((appender, runs_csv));
     let stop = AtomicBool::new(false);
@@ -265,7 +273,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
         let written = journal
             .append(&entry)
             .map_err(write_error(journal_path.clone()))
-            .and_then(|()| std::io::Write::write_all(csv, &rows).map_err(write_error(runs_path.clone())));
+            .and_then(|()| csv.append(&rows).map_err(write_error(runs_path.clone())));
         drop(guard);
         if let Err(e) = written {
             stop.store(true, Ordering::Relaxed);
@@ -283,7 +291,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
     pool.install(|| {
         // A task runs BATCH runs interleaved (see `run::BATCH`): a table each, freed when the run is over.
         todo.par_chunks(crate::run::BATCH).for_each(|chunk| {
-            if stop.load(Ordering::Relaxed) {
+            if stop.load(Ordering::Relaxed) || crate::interrupt::requested() {
                 return;
             }
             let jobs = chunk
@@ -301,7 +309,10 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
             let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                 crate::record::run_records(jobs, |i, r| {
                     reported[i] = true;
-                    finish(chunk[i], r.map_err(|e| e.to_string()));
+                    // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
+                    if !matches!(r, Err(crate::run::RunError::Interrupted { .. })) {
+                        finish(chunk[i], r.map_err(|e| e.to_string()));
+                    }
                 })
             }));
             if let Err(panic) = outcome {
@@ -342,6 +353,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Error
         failed: runs_failed,
         first_failure,
         complete: manifest.complete,
+        interrupted: crate::interrupt::requested(),
         threads,
         steps: steps.into_inner(),
         wall_seconds: t0.elapsed().as_secs_f64(),
