@@ -398,3 +398,126 @@ fn memory_does_not_grow_with_the_run_count() {
     );
     assert!(large < 100.0, "10,000 runs: {large} MiB");
 }
+
+/// A 40-run config on which a sweep takes about a second in the debug build.
+fn kill_config(dir: &Path) -> PathBuf {
+    let path = dir.join("kill.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 60_000\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Checks what a reader may see at any moment: a journal of whole lines, and runs.csv rows that are
+/// whole (every line ends in a newline and has the header's column count).
+fn assert_whole_records(dir: &Path) {
+    let journal = std::fs::read_to_string(dir.join("journal.jsonl")).unwrap_or_default();
+    assert!(journal.is_empty() || journal.ends_with('\n'), "torn journal line");
+    for line in journal.lines() {
+        serde_json::from_str::<serde_json::Value>(line).unwrap_or_else(|e| panic!("{line}: {e}"));
+    }
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert!(runs.ends_with('\n'), "runs.csv ends in a torn row");
+    let columns = runs.lines().next().unwrap().split(',').count();
+    for row in runs.lines() {
+        assert_eq!(row.split(',').count(), columns, "torn row {row:?}");
+    }
+}
+
+#[test]
+fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = kill_config(dir.path());
+    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
+    sweep(&path, &whole, &["--quiet"]);
+    let bin = assert_cmd::cargo::cargo_bin("rgoal");
+    let child = StdCommand::new(&bin)
+        .arg("sweep")
+        .arg("--config")
+        .arg(&path)
+        .arg("--out")
+        .arg(&stopped)
+        .args(["--quiet", "--threads", "2"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(400));
+    let signalled = StdCommand::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(signalled.success());
+    let t0 = std::time::Instant::now();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("runs are complete in"), "{err}");
+    assert!(err.contains("resume with:"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // Runs in flight are abandoned, not finished: the stop is quick.
+    assert!(t0.elapsed() < Duration::from_secs(5));
+    assert_whole_records(&stopped);
+    let done = std::fs::read_to_string(stopped.join("journal.jsonl"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(
+        done < 40,
+        "the sweep ended before Ctrl-C ({done} runs): lengthen the config"
+    );
+    let manifest = std::fs::read_to_string(stopped.join("manifest.toml")).unwrap();
+    assert!(manifest.contains("complete = false"), "{manifest}");
+    sweep(&path, &stopped, &["--quiet"]);
+    assert_same_files(&whole, &stopped);
+}
+
+/// A full disk, simulated with a file-size limit (`ulimit -f`, with SIGXFSZ ignored so that a write
+/// past it fails with EFBIG as a write to a full disk fails with ENOSPC): the sweep stops with an error
+/// that names the file, the files it leaves hold whole records, and once space is back a resume gives
+/// the files of an uninterrupted sweep.
+#[test]
+fn a_full_disk_is_reported_and_the_files_already_written_stay_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = small_config(dir.path());
+    let (whole, full) = (dir.path().join("whole"), dir.path().join("full"));
+    sweep(&path, &whole, &["--quiet"]);
+    let bin = assert_cmd::cargo::cargo_bin("rgoal");
+    let out = StdCommand::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 12 && trap '' XFSZ && exec \"$0\" \"$@\"")
+        .arg(&bin)
+        .arg("sweep")
+        .arg("--config")
+        .arg(&path)
+        .arg("--out")
+        .arg(&full)
+        .args(["--quiet", "--threads", "1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("writing ") && err.contains(&full.display().to_string()),
+        "{err}"
+    );
+    assert!(err.contains("the disk is full or a size limit is reached"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_whole_records(&full);
+    let done = std::fs::read_to_string(full.join("journal.jsonl"))
+        .unwrap()
+        .lines()
+        .count();
+    assert!(
+        (1..18).contains(&done),
+        "{done} runs journaled: the limit did not bite mid-sweep"
+    );
+    assert!(!std::fs::read_dir(&full).unwrap().any(|e| {
+        let name = e.unwrap().file_name();
+        name.to_string_lossy().ends_with(".tmp")
+    }));
+    sweep(&path, &full, &["--quiet"]);
+    assert_same_files(&whole, &full);
+}
