@@ -15,6 +15,7 @@ use crate::env::{Env, N_MOVES};
 use crate::maze::{Cell, Landmark};
 use crate::policy;
 use crate::qtable::{Action, QInit, QTable};
+use crate::variant::{Policy, Target, Value, Variant};
 
 /// The learning parameters of one agent.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -28,6 +29,8 @@ pub struct AgentParams {
     /// S, the stack depth limit: calls are available only while the stack holds fewer than S subgoals.
     /// S = 0 is flat Sarsa.
     pub depth: u32,
+    /// What this agent does differently from the paper's RGoal (nothing by default).
+    pub variant: Variant,
 }
 
 impl Default for AgentParams {
@@ -37,6 +40,7 @@ impl Default for AgentParams {
             beta: 1.0,
             call_cost: -1.0,
             depth: 100,
+            variant: Variant::default(),
         }
     }
 }
@@ -116,7 +120,8 @@ pub struct EpisodeStart {
     pub mode: Mode,
     /// True in the pre-training phase.
     pub pretrain: bool,
-    pub start: Landmark,
+    /// The start cell: a landmark's, unless main-phase episodes start anywhere.
+    pub start: Cell,
     pub goal: Landmark,
     /// Real steps taken in the run before this episode.
     pub step: u64,
@@ -167,6 +172,9 @@ pub trait Learner {
 
     /// The Q values, in the reference layout.
     fn table(&self) -> QTable;
+
+    /// Sets beta for the episodes to come (a beta schedule changes it between episodes).
+    fn set_beta(&mut self, beta: f32);
 }
 
 impl Learner for Agent<'_> {
@@ -185,6 +193,10 @@ impl Learner for Agent<'_> {
     fn table(&self) -> QTable {
         self.q.clone()
     }
+
+    fn set_beta(&mut self, beta: f32) {
+        Agent::set_beta(self, beta);
+    }
 }
 
 /// One agent: its Q table, its stack and its parameters, on one environment.
@@ -194,6 +206,13 @@ pub struct Agent<'e> {
     q: QTable,
     stack: Vec<Landmark>,
     params: AgentParams,
+    /// The stackless variant keeps no stack, only the number of calls made since the subgoal was last
+    /// reset to G, so that S bounds nesting as it bounds the stack.
+    open_calls: u32,
+    /// The episode in progress: its goal G (the stackless V term and RET need it) and whether calls are
+    /// enabled (the Q-learning target looks at the actions available).
+    goal: Landmark,
+    calls_enabled: bool,
 }
 
 impl<'e> Agent<'e> {
@@ -204,6 +223,9 @@ impl<'e> Agent<'e> {
             q: QTable::new(env, init, rng),
             stack: Vec::with_capacity(params.depth.min(1024) as usize),
             params,
+            open_calls: 0,
+            goal: Landmark(0),
+            calls_enabled: true,
         }
     }
 
@@ -214,7 +236,22 @@ impl<'e> Agent<'e> {
             q,
             stack: Vec::new(),
             params,
+            open_calls: 0,
+            goal: Landmark(0),
+            calls_enabled: true,
         }
+    }
+
+    /// Sets the episode's goal G and whether calls are enabled, as [`Agent::episode`] does at its start
+    /// (for hand-worked examples of single updates).
+    pub fn set_episode(&mut self, goal: Landmark, calls_enabled: bool) {
+        self.goal = goal;
+        self.calls_enabled = calls_enabled;
+    }
+
+    /// Sets beta (a beta schedule changes it between episodes).
+    pub fn set_beta(&mut self, beta: f32) {
+        self.params.beta = beta;
     }
 
     pub fn q(&self) -> &QTable {
@@ -257,6 +294,9 @@ impl<'e> Agent<'e> {
         // s <- S; g <- G; stack <- empty
         let (mut s, mut g) = (start, goal);
         self.stack.clear();
+        self.open_calls = 0;
+        self.set_episode(goal, limits.calls);
+        let stackless = !self.params.variant.stack;
         // A start on the goal is an episode of 0 steps: nothing to choose.
         if s == goal_cell {
             return out;
@@ -267,6 +307,12 @@ impl<'e> Agent<'e> {
         loop {
             // # Take action.
             let (s2, g2, r) = match a {
+                Action::Ret if stackless => {
+                    // The stackless RGoal: the subgoal resets to the episode's goal.
+                    out.virtual_transitions += 1;
+                    self.open_calls = 0;
+                    (s, goal, 0.0)
+                }
                 Action::Ret => {
                     out.virtual_transitions += 1;
                     let popped = self.stack.pop().expect("RET is chosen only inside a subroutine");
@@ -275,7 +321,11 @@ impl<'e> Agent<'e> {
                 Action::Call(m) => {
                     out.virtual_transitions += 1;
                     out.calls += 1;
-                    self.stack.push(g);
+                    if stackless {
+                        self.open_calls += 1;
+                    } else {
+                        self.stack.push(g);
+                    }
                     (s, m, self.params.call_cost)
                 }
                 Action::Move(mv) => {
@@ -340,40 +390,79 @@ impl<'e> Agent<'e> {
         }
     }
 
-    /// Whether calls are available in state s: s is a landmark, the stack holds fewer than S subgoals,
-    /// and calls are enabled for this episode (they are not in pre-training).
+    /// Whether calls are available in state s: s is a landmark, the stack holds fewer than S subgoals
+    /// (stackless: fewer than S calls are open), and calls are enabled for this episode (they are not in
+    /// pre-training).
     pub fn calls_available(&self, s: Cell, calls_enabled: bool) -> bool {
-        calls_enabled && self.env.landmark_at(s).is_some() && (self.stack.len() as u64) < u64::from(self.params.depth)
+        let open = if self.params.variant.stack {
+            self.stack.len() as u64
+        } else {
+            u64::from(self.open_calls)
+        };
+        calls_enabled && self.env.landmark_at(s).is_some() && open < u64::from(self.params.depth)
     }
 
-    /// Chooses an action in (s, g) from the softmax policy over the available actions: the 8 moves, and
-    /// the calls when they are available.
-    pub fn choose(&self, s: Cell, g: Landmark, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
+    /// The actions available in (s, g), as a prefix of its row: the 8 moves, and the calls when they are
+    /// available.
+    fn live_row(&self, s: Cell, g: Landmark, calls_enabled: bool) -> &[f32] {
         let row = self.q.row(s, g);
-        let live = if self.calls_available(s, calls_enabled) {
+        if self.calls_available(s, calls_enabled) {
             row
         } else {
             &row[..N_MOVES]
-        };
-        Action::from_column(policy::sample(live, self.params.beta, rng))
+        }
     }
 
-    /// V_g(g'): the expected value of the row (g', g) under the policy, 0 when g' == g. Every finite entry
-    /// of the row takes part, calls included, whatever the stack depth.
+    /// Chooses an action in (s, g) from the policy (softmax, or epsilon-greedy) over the available
+    /// actions.
+    pub fn choose(&self, s: Cell, g: Landmark, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
+        let live = self.live_row(s, g, calls_enabled);
+        let v = &self.params.variant;
+        Action::from_column(match v.policy {
+            Policy::Softmax => policy::sample(live, self.params.beta, rng),
+            Policy::EpsilonGreedy => policy::epsilon_greedy_sample(live, v.epsilon, rng),
+        })
+    }
+
+    /// The value of a row: its expectation under the policy (Eq. 6), or its max under [`Value::Max`].
+    /// Every finite entry of the row takes part, calls included, whatever the stack depth.
+    pub fn row_value(&self, row: &[f32]) -> f32 {
+        let v = &self.params.variant;
+        match (v.value, v.policy) {
+            (Value::Max, _) => policy::row_max(row),
+            (Value::Expectation, Policy::Softmax) => policy::expectation(row, self.params.beta),
+            (Value::Expectation, Policy::EpsilonGreedy) => policy::epsilon_greedy_expectation(row, v.epsilon),
+        }
+    }
+
+    /// The V term of the update for a transition from subgoal g to g': 0 when g' == g; otherwise V_g(g'),
+    /// the value of the row (g', g); in the stackless variant V_G(g') - V_G(g), with V_G(G) = 0.
     pub fn v_term(&self, g: Landmark, g2: Landmark) -> f32 {
         if g2 == g {
-            0.0
+            return 0.0;
+        }
+        let value = |x: Landmark, of: Landmark| self.row_value(self.q.row(self.env.landmark_cell(x), of));
+        if self.params.variant.stack {
+            value(g2, g)
         } else {
-            policy::expectation(self.q.row(self.env.landmark_cell(g2), g), self.params.beta)
+            let goal = self.goal;
+            let v_goal = |x: Landmark| if x == goal { 0.0 } else { value(x, goal) };
+            v_goal(g2) - v_goal(g)
         }
     }
 
     /// Eq. (9): Q(s,g,a) <- Q(s,g,a) + alpha (r + Q(s',g',a') - Q(s,g,a) + V_g(g')), with Q(x,x,RET) = 0.
     /// The sum is evaluated left to right, ((r + Q') - Q) + V, and every faster kernel must do the same.
-    /// Returns the new value.
+    /// Under the Q-learning target, Q(s',g',a') is the largest Q of the actions available in (s',g')
+    /// (still 0 when a' is RET). Returns the new value.
     #[allow(clippy::too_many_arguments)]
     pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) -> f32 {
-        let q_next = self.q.get(s2, g2, a2);
+        let q_next = match (self.params.variant.target, a2) {
+            (Target::QLearning, Action::Move(_) | Action::Call(_)) => {
+                policy::row_max(self.live_row(s2, g2, self.calls_enabled))
+            }
+            _ => self.q.get(s2, g2, a2),
+        };
         let v = self.v_term(g, g2);
         let q_sa = self.q.get(s, g, a);
         let td = r + q_next - q_sa + v;

@@ -661,4 +661,8 @@ impl Learner for Kernel<'_> {
     fn table(&self) -> QTable {
         self.to_table()
     }
+
+    fn set_beta(&mut self, beta: f32) {
+        self.params.beta = beta;
+    }
 }

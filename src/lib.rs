@@ -28,5 +28,6 @@ pub mod seed;
 pub mod sweep;
 pub mod sys;
 pub mod throughput;
+pub mod variant;
 
 pub use error::{ConfigError, Error, MapError};

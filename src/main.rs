@@ -24,6 +24,7 @@ use rgoal::seed::DEFAULT_BASE_SEED;
 use rgoal::sweep::config::SweepSpec;
 use rgoal::sweep::{Shard, SweepOptions, merge, sweep};
 use rgoal::throughput::{Engine, throughput};
+use rgoal::variant::{BetaSchedule, Policy, Start, Target, Value};
 
 #[derive(Parser)]
 #[command(
@@ -143,6 +144,30 @@ struct ParamArgs {
     /// Virtual-transition (calls, returns, teleports) cap per episode.
     #[arg(long, default_value_t = RunConfig::default().max_episode_virtual, allow_negative_numbers = true)]
     max_episode_virtual: u64,
+    /// Keep a stack of subgoals (the paper's RGoal); false is the stackless RGoal of its Sec. 2.1.
+    #[arg(long, default_value_t = RunConfig::default().stack, action = clap::ArgAction::Set)]
+    stack: bool,
+    /// The policy: softmax or epsilon-greedy.
+    #[arg(long, default_value_t = RunConfig::default().policy)]
+    policy: Policy,
+    /// The exploration rate of the epsilon-greedy policy, in [0, 1].
+    #[arg(long, default_value_t = RunConfig::default().epsilon, allow_negative_numbers = true)]
+    epsilon: f32,
+    /// The update's target: sarsa, or q-learning (the largest Q of the next state).
+    #[arg(long, default_value_t = RunConfig::default().target)]
+    target: Target,
+    /// The V term: the row's expectation under the policy, or its max.
+    #[arg(long, default_value_t = RunConfig::default().value)]
+    value: Value,
+    /// Where main-phase episodes start: on a landmark, or anywhere on the floor.
+    #[arg(long, default_value_t = RunConfig::default().start)]
+    start: Start,
+    /// How beta changes over the run: constant, linear or geometric from --beta to --beta-end.
+    #[arg(long, default_value_t = RunConfig::default().beta_schedule)]
+    beta_schedule: BetaSchedule,
+    /// Beta at the end of the run under a linear or geometric schedule.
+    #[arg(long, default_value_t = RunConfig::default().beta_end, allow_negative_numbers = true)]
+    beta_end: f32,
 }
 
 #[derive(Args)]
@@ -312,6 +337,14 @@ impl ParamArgs {
             near_distance: self.near_distance,
             max_episode_steps: self.max_episode_steps,
             max_episode_virtual: self.max_episode_virtual,
+            stack: self.stack,
+            policy: self.policy,
+            epsilon: self.epsilon,
+            target: self.target,
+            value: self.value,
+            start: self.start,
+            beta_schedule: self.beta_schedule,
+            beta_end: self.beta_end,
         };
         config.validate().map_err(as_flag)?;
         let maze = Maze::load(&self.map)?;

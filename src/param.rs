@@ -11,6 +11,7 @@ pub enum Value {
     Int(i64),
     Float(f64),
     Str(String),
+    Bool(bool),
 }
 
 impl Value {
@@ -20,6 +21,7 @@ impl Value {
             toml::Value::Integer(i) => Some(Value::Int(*i)),
             toml::Value::Float(f) => Some(Value::Float(*f)),
             toml::Value::String(s) => Some(Value::Str(s.clone())),
+            toml::Value::Boolean(b) => Some(Value::Bool(*b)),
             _ => None,
         }
     }
@@ -29,6 +31,7 @@ impl Value {
             Value::Int(i) => toml::Value::Integer(*i),
             Value::Float(f) => toml::Value::Float(*f),
             Value::Str(s) => toml::Value::String(s.clone()),
+            Value::Bool(b) => toml::Value::Boolean(*b),
         }
     }
 
@@ -37,6 +40,7 @@ impl Value {
             Value::Int(i) => format!("the integer {i}"),
             Value::Float(f) => format!("the number {f}"),
             Value::Str(s) => format!("the string {s:?}"),
+            Value::Bool(b) => format!("the boolean {b}"),
         }
     }
 }
@@ -117,6 +121,47 @@ macro_rules! param {
     };
 }
 
+macro_rules! choice_param {
+    ($name:ident, bool) => {
+        Param {
+            name: stringify!($name),
+            set: |c, v| {
+                c.$name = match v {
+                    Value::Bool(b) => *b,
+                    other => return Err(format!("expected true or false, got {}", other.describe())),
+                };
+                Ok(())
+            },
+            show: |c| c.$name.to_string(),
+            get: |c| Value::Bool(c.$name),
+        }
+    };
+    ($name:ident, $ty:ty) => {
+        Param {
+            name: stringify!($name),
+            set: |c, v| {
+                c.$name = match v {
+                    Value::Str(s) => s.parse::<$ty>()?,
+                    other => {
+                        return Err(format!(
+                            "expected one of {}, got {}",
+                            <$ty>::CHOICES
+                                .iter()
+                                .map(|c| format!("{c:?}"))
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                            other.describe()
+                        ));
+                    }
+                };
+                Ok(())
+            },
+            show: |c| c.$name.to_string(),
+            get: |c| Value::Str(c.$name.to_string()),
+        }
+    };
+}
+
 /// Every run parameter, in the order of the CSV columns and of the grid's axes (the last varies fastest).
 pub const PARAMS: &[Param] = &[
     param!(steps, u64),
@@ -132,6 +177,14 @@ pub const PARAMS: &[Param] = &[
     param!(near_distance, f64),
     param!(max_episode_steps, u64),
     param!(max_episode_virtual, u64),
+    choice_param!(stack, bool),
+    choice_param!(policy, crate::variant::Policy),
+    param!(epsilon, f32),
+    choice_param!(target, crate::variant::Target),
+    choice_param!(value, crate::variant::Value),
+    choice_param!(start, crate::variant::Start),
+    choice_param!(beta_schedule, crate::variant::BetaSchedule),
+    param!(beta_end, f32),
 ];
 
 /// The parameter called `name`.

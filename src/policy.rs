@@ -276,6 +276,38 @@ pub fn expectation(row: &[f32], beta: f32) -> f32 {
     weighted / total
 }
 
+/// The first column holding the largest finite entry of `row` (the greedy action; ties go to the lowest
+/// column, so that the choice is deterministic).
+pub fn argmax(row: &[f32]) -> usize {
+    let max = row_max(row);
+    row.iter().position(|&q| q == max).unwrap_or(0)
+}
+
+/// The mean of the finite entries of `row` (masked entries take no part), summed left to right.
+pub fn mean_finite(row: &[f32]) -> f32 {
+    let (sum, n) = row
+        .iter()
+        .filter(|q| q.is_finite())
+        .fold((0.0f32, 0u32), |(s, n), &q| (s + q, n + 1));
+    sum / n as f32
+}
+
+/// The expectation of `row` under the epsilon-greedy policy, as the variants issue defines it: epsilon x
+/// the mean of the finite entries + (1 - epsilon) x their max.
+pub fn epsilon_greedy_expectation(row: &[f32], epsilon: f32) -> f32 {
+    epsilon * mean_finite(row) + (1.0 - epsilon) * row_max(row)
+}
+
+/// Draws a column of `row` epsilon-greedily: with probability epsilon (a first uniform below it) a
+/// column drawn uniformly (a second draw), else [`argmax`]. Every column of `row` must be live.
+pub fn epsilon_greedy_sample(row: &[f32], epsilon: f32, rng: &mut Xoshiro256PlusPlus) -> usize {
+    if uniform_f32(rng) < epsilon {
+        crate::seed::uniform_below(rng, row.len() as u32) as usize
+    } else {
+        argmax(row)
+    }
+}
+
 /// SSE2 versions of the lane functions (SSE2 is part of every x86-64 CPU, so no detection is needed).
 /// Each does exactly the operations of its definition, lane by lane, in the same order.
 #[cfg(target_arch = "x86_64")]

@@ -74,6 +74,7 @@ pub fn greedy_route(env: &Env, q: QTable, depth: u32, from: Landmark, to: Landma
         beta: f32::MAX,
         call_cost: -1.0,
         depth,
+        ..AgentParams::default()
     };
     let mut agent = Agent::with_table(env, params, q);
     let start = env.landmark_cell(from);

@@ -18,6 +18,7 @@ use crate::kernel::Kernel;
 use crate::maze::{Cell, Landmark, Maze};
 use crate::qtable::QInit;
 use crate::seed::{Fnv1a, run_rng, uniform_below};
+use crate::variant::{BetaSchedule, Policy, Start, Target, Value, Variant};
 
 /// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
 pub const MAX_DEPTH: u32 = 100_000;
@@ -52,6 +53,18 @@ pub struct RunConfig {
     pub max_episode_steps: u64,
     /// Virtual-transition cap per episode.
     pub max_episode_virtual: u64,
+    /// The paper's stack (true) or the stackless RGoal of its Sec. 2.1 (see [`crate::variant`]).
+    pub stack: bool,
+    pub policy: Policy,
+    /// The exploration rate of the epsilon-greedy policy, in [0, 1].
+    pub epsilon: f32,
+    pub target: Target,
+    pub value: Value,
+    pub start: Start,
+    /// How beta moves from `beta` to `beta_end` over the run.
+    pub beta_schedule: BetaSchedule,
+    /// Beta at the end of the run under a linear or geometric schedule.
+    pub beta_end: f32,
 }
 
 impl Default for RunConfig {
@@ -70,6 +83,14 @@ impl Default for RunConfig {
             near_distance: 8.0,
             max_episode_steps: 100_000,
             max_episode_virtual: 1_000_000,
+            stack: true,
+            policy: Policy::Softmax,
+            epsilon: 0.1,
+            target: Target::Sarsa,
+            value: Value::Expectation,
+            start: Start::Landmark,
+            beta_schedule: BetaSchedule::Constant,
+            beta_end: 1.0,
         }
     }
 }
@@ -132,6 +153,24 @@ impl RunConfig {
         if self.max_episode_virtual == 0 {
             return bad("max_episode_virtual", "must be at least 1".into());
         }
+        if !(0.0..=1.0).contains(&self.epsilon) {
+            return bad("epsilon", format!("must be in [0, 1], got {}", self.epsilon));
+        }
+        if !(self.beta_end.is_finite() && self.beta_end >= 0.0) {
+            return bad(
+                "beta_end",
+                format!("must be a finite number >= 0, got {}", self.beta_end),
+            );
+        }
+        if self.beta_schedule == BetaSchedule::Geometric && !(self.beta > 0.0 && self.beta_end > 0.0) {
+            return bad(
+                "beta_schedule",
+                format!(
+                    "a geometric schedule needs beta > 0 and beta_end > 0, got beta = {} and beta_end = {}",
+                    self.beta, self.beta_end
+                ),
+            );
+        }
         Ok(())
     }
 
@@ -157,7 +196,24 @@ impl RunConfig {
             beta: self.beta,
             call_cost: self.call_cost,
             depth: self.depth,
+            variant: self.variant(),
         }
+    }
+
+    /// The agent's variant (the paper's RGoal by default).
+    pub fn variant(&self) -> Variant {
+        Variant {
+            stack: self.stack,
+            policy: self.policy,
+            epsilon: self.epsilon,
+            target: self.target,
+            value: self.value,
+        }
+    }
+
+    /// Beta for an episode that starts after `step` real steps.
+    pub fn beta_at(&self, step: u64) -> f32 {
+        self.beta_schedule.at(self.beta, self.beta_end, step, self.steps)
     }
 
     pub fn q_init(&self) -> QInit {
@@ -188,6 +244,25 @@ impl RunConfig {
             self.max_episode_virtual,
         ] {
             h.write_u64(v);
+        }
+        // The variants enter only when they differ from the paper's RGoal, so that its runs keep their
+        // random streams, and only the parameters that act (epsilon only under epsilon-greedy, beta_end
+        // only under a schedule), so that a parameter without effect does not change a run.
+        let variant = self.variant();
+        if !variant.is_paper() || self.start != Start::Landmark || self.beta_schedule != BetaSchedule::Constant {
+            h.write(b"variant-v1");
+            h.write_u64(u64::from(self.stack));
+            h.write(self.policy.name().as_bytes());
+            if self.policy == Policy::EpsilonGreedy {
+                h.write_u64(u64::from(self.epsilon.to_bits()));
+            }
+            h.write(self.target.name().as_bytes());
+            h.write(self.value.name().as_bytes());
+            h.write(self.start.name().as_bytes());
+            h.write(self.beta_schedule.name().as_bytes());
+            if self.beta_schedule != BetaSchedule::Constant {
+                h.write_u64(u64::from(self.beta_end.to_bits()));
+            }
         }
         h.finish()
     }
@@ -293,6 +368,9 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
+    if !config.variant().is_paper() {
+        return run_reference(env, config, seed, observer);
+    }
     run_with(env, config, seed, observer, |rng| {
         Kernel::new(env, config.agent_params(), config.q_init(), rng)
     })
@@ -333,6 +411,9 @@ fn run_with<O: Observer, L: Learner>(
             });
         }
         let (mut info, start, limits) = schedule.next_episode(&mut rng);
+        if config.beta_schedule != BetaSchedule::Constant {
+            agent.set_beta(config.beta_at(info.step));
+        }
         for _ in 0..schedule.thought_episodes() {
             observer.episode_start(&info);
             let out = agent.episode(start, info.goal, Mode::Thought, limits, &mut rng, observer);
@@ -402,11 +483,16 @@ impl<'a> Schedule<'a> {
         let (start, goal) = match self.phase {
             Phase::Pretrain => {
                 let (a, b) = self.near[uniform_below(rng, self.near.len() as u32) as usize];
-                if uniform_below(rng, 2) == 0 { (a, b) } else { (b, a) }
+                let (a, b) = if uniform_below(rng, 2) == 0 { (a, b) } else { (b, a) };
+                (self.env.landmark_cell(a), b)
             }
             Phase::Main => {
                 let l = self.env.n_landmarks() as u32;
-                (Landmark(uniform_below(rng, l)), Landmark(uniform_below(rng, l)))
+                let start = match self.config.start {
+                    Start::Landmark => self.env.landmark_cell(Landmark(uniform_below(rng, l))),
+                    Start::Anywhere => Cell(uniform_below(rng, self.env.n_cells() as u32)),
+                };
+                (start, Landmark(uniform_below(rng, l)))
             }
         };
         let info = EpisodeStart {
@@ -422,7 +508,7 @@ impl<'a> Schedule<'a> {
             max_steps: self.config.max_episode_steps,
             max_virtual: self.config.max_episode_virtual,
         };
-        (info, self.env.landmark_cell(start), limits)
+        (info, start, limits)
     }
 
     /// How many thought episodes come before this real episode: T in the main phase, none in pre-training.
@@ -612,6 +698,10 @@ impl<'a, O: Observer> BatchRun<'a, O> {
                     return Ok(());
                 }
                 let (info, start, limits) = self.schedule.next_episode(&mut self.rng);
+                let config = self.schedule.config;
+                if config.beta_schedule != BetaSchedule::Constant {
+                    self.kernel.set_beta(config.beta_at(info.step));
+                }
                 let thoughts_left = self.schedule.thought_episodes();
                 let p = Pending {
                     info,
@@ -673,7 +763,15 @@ pub fn run_batch<'a, O: Observer>(
     mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
 ) {
     let mut runs: Vec<(usize, BatchRun<'a, O>)> = Vec::with_capacity(jobs.len());
-    for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
+    for (i, (env, config, seed, mut observer)) in jobs.into_iter().enumerate() {
+        // The agent variants run on the reference agent, one at a time (see `crate::variant`).
+        if !config.variant().is_paper() {
+            done(
+                i,
+                run_reference(env, config, seed, &mut observer).map(|r| (r, observer)),
+            );
+            continue;
+        }
         match BatchRun::new(env, config, seed, observer) {
             Ok(r) => runs.push((i, r)),
             Err(e) => done(i, Err(e)),

@@ -69,7 +69,7 @@ fn outputs_have_the_documented_headers_and_rows() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("18 of 18 in shard 0/1 now done, 0 failed"), "{stderr}");
     let params = "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
-                  max_episode_steps,max_episode_virtual";
+                  max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end";
     let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
     let runs = read("runs.csv");
     assert_eq!(
@@ -321,12 +321,20 @@ fn a_sweep_of_one_point_gives_the_curve_of_rgoal_run() {
         .skip(1)
         .map(str::to_string)
         .collect();
-    let from_sweep: Vec<String> = std::fs::read_to_string(out.join("runs.csv"))
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    // The columns from `phase` on are the curve's.
+    let phase = runs
+        .lines()
+        .next()
         .unwrap()
+        .split(',')
+        .position(|c| c == "phase")
+        .unwrap();
+    let from_sweep: Vec<String> = runs
         .lines()
         .skip(1)
         .filter(|l| l.starts_with("2,"))
-        .map(|l| l.split(',').skip(16).collect::<Vec<_>>().join(","))
+        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
         .collect();
     assert_eq!(from_run.len(), 10);
     assert_eq!(from_run, from_sweep);

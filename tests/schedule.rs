@@ -41,6 +41,15 @@ fn observe(config: &RunConfig, seed: u64) -> (rgoal::run::RunResult, Episodes) {
     (result, obs)
 }
 
+/// The landmark an episode starts on (every episode does, unless starts are anywhere).
+fn lm(start: rgoal::maze::Cell) -> Landmark {
+    static MAZE: std::sync::OnceLock<Env> = std::sync::OnceLock::new();
+    MAZE.get_or_init(paper)
+        .maze()
+        .landmark_at(start)
+        .expect("the episode starts on a landmark")
+}
+
 #[test]
 fn pretraining_draws_only_near_pairs_without_calls_or_thought() {
     let config = RunConfig {
@@ -58,13 +67,13 @@ fn pretraining_draws_only_near_pairs_without_calls_or_thought() {
     let mut directions = HashSet::new();
     for (e, out) in &pre {
         assert_eq!(e.mode, Mode::Real, "a thought episode in pre-training");
-        let pair = (e.start.min(e.goal), e.start.max(e.goal));
+        let pair = (lm(e.start).min(e.goal), lm(e.start).max(e.goal));
         assert!(
             near.contains(&pair),
             "pre-training drew {pair:?}, which is not a near pair"
         );
         assert_eq!(out.calls, 0);
-        directions.insert(e.start < e.goal);
+        directions.insert(lm(e.start) < e.goal);
     }
     assert_eq!(directions.len(), 2, "both directions of the near pairs are drawn");
     assert_eq!(obs.pretrain_calls, 0);
@@ -102,7 +111,7 @@ fn main_phase_draws_all_pairs_and_a_start_on_the_goal_counts() {
     };
     let (result, obs) = observe(&config, 3);
     let real: Vec<_> = obs.ends.iter().filter(|(e, _)| e.mode == Mode::Real).collect();
-    let zero: Vec<_> = real.iter().filter(|(e, _)| e.start == e.goal).collect();
+    let zero: Vec<_> = real.iter().filter(|(e, _)| lm(e.start) == e.goal).collect();
     assert!(!zero.is_empty(), "no start == goal draw in {} episodes", real.len());
     for (_, out) in &zero {
         assert_eq!((out.end, out.steps), (EpisodeEnd::Goal, 0));
@@ -115,7 +124,7 @@ fn main_phase_draws_all_pairs_and_a_start_on_the_goal_counts() {
     let near: HashSet<(Landmark, Landmark)> = paper().maze().near_pairs(8.0).into_iter().collect();
     assert!(
         real.iter()
-            .any(|(e, _)| e.start != e.goal && !near.contains(&(e.start.min(e.goal), e.start.max(e.goal))))
+            .any(|(e, _)| lm(e.start) != e.goal && !near.contains(&(lm(e.start).min(e.goal), lm(e.start).max(e.goal))))
     );
     assert!(result.windows.iter().all(|w| w.phase == Phase::Main));
     assert_eq!(result.counters.steps, 200_000);

@@ -35,6 +35,7 @@ fn params(depth: u32) -> AgentParams {
         beta: 1.0,
         call_cost: -1.0,
         depth,
+        ..AgentParams::default()
     }
 }
 

@@ -385,7 +385,7 @@ mod tests {
         assert_eq!(
             param_header().join(","),
             "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
-             max_episode_steps,max_episode_virtual"
+             max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end"
         );
     }
 }

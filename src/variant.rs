@@ -1,0 +1,210 @@
+//! The variants of RGoal: the switches of the authors' code that the paper mentions only in passing
+//! (spec, "Variants"), and a beta schedule beyond it. The defaults are the paper's RGoal.
+//!
+//! Each is a run parameter (a flag of `rgoal run`, a key of a sweep config, so a grid axis). The fast
+//! kernel runs the paper's agent (a stack, softmax, Sarsa targets, the expectation V) with any start
+//! rule and beta schedule; the agent variants (stackless, epsilon-greedy, Q-learning targets, the max V)
+//! run on the plain reference agent, so the kernel's hot loop holds no branch for them.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+/// Declares a choice enum with its spelling in configs, flags and CSV columns.
+macro_rules! choice {
+    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+        pub enum $name {
+            $($(#[$vmeta])* #[serde(rename = $text)] $variant),+
+        }
+
+        impl $name {
+            /// Every choice, as written.
+            pub const CHOICES: &'static [&'static str] = &[$($text),+];
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text),+
+                }
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl FromStr for $name {
+            type Err = String;
+            fn from_str(s: &str) -> Result<Self, String> {
+                match s {
+                    $($text => Ok($name::$variant),)+
+                    other => Err(format!(
+                        "expected one of {}, got {other:?}",
+                        $name::CHOICES.iter().map(|c| format!("{c:?}")).collect::<Vec<_>>().join(", ")
+                    )),
+                }
+            }
+        }
+    };
+}
+
+choice! {
+    /// How actions are drawn from a row.
+    Policy {
+        /// Softmax with inverse temperature beta (the paper's).
+        #[default]
+        Softmax = "softmax",
+        /// The row's best available action, except with probability epsilon a uniformly drawn one.
+        EpsilonGreedy = "epsilon-greedy",
+    }
+}
+
+choice! {
+    /// The value of the next state in the update's target.
+    Target {
+        /// Q(s', g', a') of the action a' actually drawn next (the paper's).
+        #[default]
+        Sarsa = "sarsa",
+        /// The largest Q(s', g', a) over the actions available in (s', g'): the off-policy target.
+        QLearning = "q-learning",
+    }
+}
+
+choice! {
+    /// How V_g(g') of the update is computed from the row (g', g).
+    Value {
+        /// The row's expectation under the policy (the paper's Eq. 6).
+        #[default]
+        Expectation = "expectation",
+        /// The row's largest finite entry.
+        Max = "max",
+    }
+}
+
+choice! {
+    /// Where the episodes of the main phase start.
+    Start {
+        /// On a landmark drawn uniformly (the paper's).
+        #[default]
+        Landmark = "landmark",
+        /// On any free cell, drawn uniformly.
+        Anywhere = "anywhere",
+    }
+}
+
+choice! {
+    /// How beta changes over a run, from `beta` at step 0 to `beta_end` at the last step.
+    BetaSchedule {
+        /// beta throughout (the paper's).
+        #[default]
+        Constant = "constant",
+        /// beta + (beta_end - beta) x f, f the fraction of the run's real steps taken.
+        Linear = "linear",
+        /// beta x (beta_end / beta)^f: the same ratio in every equal stretch of the run.
+        Geometric = "geometric",
+    }
+}
+
+impl BetaSchedule {
+    /// Beta after `step` of `steps` real steps. The schedule is applied at the start of every episode
+    /// (thought and real), so beta is constant within an episode.
+    pub fn at(self, start: f32, end: f32, step: u64, steps: u64) -> f32 {
+        let f = (step as f64 / steps.max(1) as f64).min(1.0);
+        let (b0, b1) = (f64::from(start), f64::from(end));
+        let beta = match self {
+            BetaSchedule::Constant => return start,
+            BetaSchedule::Linear => b0 + (b1 - b0) * f,
+            BetaSchedule::Geometric => b0 * (b1 / b0).powf(f),
+        };
+        beta as f32
+    }
+}
+
+/// The agent's variant: what the reference agent does differently from the paper's RGoal.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Variant {
+    /// The paper's stack of subgoals (true), or the stackless ("old") RGoal of its Sec. 2.1: reaching a
+    /// subgoal resets the subgoal to the episode's goal G, and the V term is V_G(g') - V_G(g).
+    pub stack: bool,
+    pub policy: Policy,
+    /// The exploration rate of [`Policy::EpsilonGreedy`].
+    pub epsilon: f32,
+    pub target: Target,
+    pub value: Value,
+}
+
+impl Default for Variant {
+    fn default() -> Self {
+        Variant {
+            stack: true,
+            policy: Policy::Softmax,
+            epsilon: 0.1,
+            target: Target::Sarsa,
+            value: Value::Expectation,
+        }
+    }
+}
+
+impl Variant {
+    /// Whether this is the paper's agent, which the fast kernel runs.
+    pub fn is_paper(&self) -> bool {
+        self.stack && self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn choices_round_trip_and_errors_list_them() {
+        for &c in Policy::CHOICES {
+            assert_eq!(c.parse::<Policy>().unwrap().name(), c);
+        }
+        let e = "greedy".parse::<Policy>().unwrap_err();
+        assert_eq!(e, "expected one of \"softmax\", \"epsilon-greedy\", got \"greedy\"");
+    }
+
+    #[test]
+    fn beta_schedules_by_hand() {
+        assert_eq!(BetaSchedule::Constant.at(1.0, 9.0, 500, 1000), 1.0);
+        assert_eq!(BetaSchedule::Linear.at(1.0, 9.0, 0, 1000), 1.0);
+        assert_eq!(BetaSchedule::Linear.at(1.0, 9.0, 250, 1000), 3.0);
+        assert_eq!(BetaSchedule::Linear.at(1.0, 9.0, 1000, 1000), 9.0);
+        assert_eq!(BetaSchedule::Geometric.at(1.0, 9.0, 500, 1000), 3.0);
+        assert_eq!(BetaSchedule::Geometric.at(0.5, 8.0, 750, 1000), 4.0);
+        // Past the end (an episode that started on the last step) it stays at the end value.
+        assert_eq!(BetaSchedule::Linear.at(1.0, 9.0, 2000, 1000), 9.0);
+    }
+
+    #[test]
+    fn only_the_papers_agent_is_the_paper() {
+        assert!(Variant::default().is_paper());
+        assert!(
+            !Variant {
+                stack: false,
+                ..Variant::default()
+            }
+            .is_paper()
+        );
+        assert!(
+            !Variant {
+                value: Value::Max,
+                ..Variant::default()
+            }
+            .is_paper()
+        );
+        // epsilon alone changes nothing while the policy is softmax.
+        assert!(
+            Variant {
+                epsilon: 0.5,
+                ..Variant::default()
+            }
+            .is_paper()
+        );
+    }
+}
