@@ -155,6 +155,44 @@ impl Observer for Ends {
     }
 }
 
+/// The variants the kernel runs (any start rule, any beta schedule) give the reference's trajectories.
+#[test]
+fn start_anywhere_and_beta_schedules_on_the_kernel() {
+    use rgoal::variant::{BetaSchedule, Start};
+    let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
+    for (i, (start, schedule, beta, beta_end, think)) in [
+        (Start::Anywhere, BetaSchedule::Constant, 1.0, 1.0, 0),
+        (Start::Anywhere, BetaSchedule::Constant, 1.0, 1.0, 3),
+        (Start::Landmark, BetaSchedule::Linear, 0.2, 5.0, 0),
+        (Start::Landmark, BetaSchedule::Geometric, 5.0, 0.5, 2),
+        (Start::Anywhere, BetaSchedule::Geometric, 0.1, 10.0, 1),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let config = RunConfig {
+            steps: 40_000,
+            bin: 5_000,
+            depth: 4,
+            think,
+            pretrain: 10,
+            start,
+            beta,
+            beta_schedule: schedule,
+            beta_end,
+            ..RunConfig::default()
+        };
+        check(
+            &env,
+            &config,
+            RunSeed {
+                base: 5,
+                index: i as u64,
+            },
+        );
+    }
+}
+
 #[test]
 fn interleaved_runs_equal_the_same_runs_alone() {
     let paper = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
@@ -185,6 +223,16 @@ fn interleaved_runs_equal_the_same_runs_alone() {
             depth: 2,
             beta: 3.0,
             alpha: 0.5,
+            // Variants the kernel runs, and one it leaves to the reference agent.
+            start: rgoal::variant::Start::Anywhere,
+            beta_schedule: rgoal::variant::BetaSchedule::Linear,
+            beta_end: 8.0,
+            ..base.clone()
+        },
+        RunConfig {
+            depth: 4,
+            think: 2,
+            stack: false,
             ..base.clone()
         },
         // This one fails at its first update: its failure must not disturb the others.
@@ -193,15 +241,15 @@ fn interleaved_runs_equal_the_same_runs_alone() {
             ..base.clone()
         },
     ];
-    let envs = [&paper, &rooms, &paper, &rooms, &paper];
-    let seeds: Vec<RunSeed> = (0..5).map(|i| RunSeed { base: 17, index: i }).collect();
-    let jobs = (0..5)
+    let envs = [&paper, &rooms, &paper, &rooms, &rooms, &paper];
+    let seeds: Vec<RunSeed> = (0..6).map(|i| RunSeed { base: 17, index: i }).collect();
+    let jobs = (0..6)
         .map(|i| (envs[i], &configs[i], seeds[i], Ends::default()))
         .collect();
     let mut batched: Vec<Option<Result<(rgoal::run::RunResult, Ends), rgoal::run::RunError>>> =
-        (0..5).map(|_| None).collect();
+        (0..6).map(|_| None).collect();
     rgoal::run::run_batch(jobs, |i, r| batched[i] = Some(r));
-    for i in 0..5 {
+    for i in 0..6 {
         let mut alone = Ends::default();
         let single = run_observed(envs[i], &configs[i], seeds[i], &mut alone);
         match (batched[i].take().expect("every run is reported"), single) {
