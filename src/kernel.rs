@@ -68,6 +68,10 @@ pub struct Kernel<'e> {
     /// together so that a move is one load).
     step: Vec<(u32, f32)>,
     stack: Vec<u32>,
+    /// The stackless variant's count of calls made since the subgoal was last reset to the goal.
+    open_calls: u32,
+    /// The goal G of the episode in progress (the stackless variant returns to it).
+    goal: u32,
     /// A whole row (moves then calls) for the rare paths that use the reference's policy functions.
     scratch: Vec<f32>,
 }
@@ -293,6 +297,8 @@ impl<'e> Kernel<'e> {
                 .map(|(c, r)| (c.0, r))
                 .collect(),
             stack: Vec::with_capacity(params.depth.min(1024) as usize),
+            open_calls: 0,
+            goal: 0,
             scratch: Vec::with_capacity(N_MOVES + l),
         }
     }
@@ -390,9 +396,12 @@ impl<'e> Kernel<'e> {
     #[inline(always)]
     fn choose(&mut self, s: u32, g: u32, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Code {
         let u = uniform_f32(rng);
-        let calls = calls_enabled
-            && self.landmark_of[s as usize] != NONE
-            && (self.stack.len() as u64) < u64::from(self.params.depth);
+        let open = if self.params.variant.stack {
+            self.stack.len() as u64
+        } else {
+            u64::from(self.open_calls)
+        };
+        let calls = calls_enabled && self.landmark_of[s as usize] != NONE && open < u64::from(self.params.depth);
         if !calls {
             return sample8(&self.move_row(s, g).0, self.params.beta, u) as Code;
         }
@@ -415,6 +424,15 @@ impl<'e> Kernel<'e> {
         }
         self.fill_scratch(cell, g);
         policy::expectation(&self.scratch, self.params.beta)
+    }
+
+    /// The stackless variant's V term, as the reference computes it: V_G(g') - V_G(g), with V_G(G) = 0.
+    fn v_term_stackless(&mut self, g: u32, g2: u32) -> f32 {
+        if g2 == g {
+            return 0.0;
+        }
+        let goal = self.goal;
+        self.v_term(goal, g2) - self.v_term(goal, g)
     }
 
     fn decode(a: Code) -> Action {
@@ -444,6 +462,8 @@ impl<'e> Kernel<'e> {
             fault: None,
         };
         self.stack.clear();
+        self.open_calls = 0;
+        self.goal = goal.0;
         if start.0 == goal_cell {
             return Err(out);
         }
@@ -535,15 +555,25 @@ impl<'e> Kernel<'e> {
             (s2, g, r)
         } else if a == RET {
             out.virtual_transitions += 1;
-            (
-                s,
-                self.stack.pop().expect("RET is chosen only inside a subroutine"),
-                0.0,
-            )
+            if self.params.variant.stack {
+                (
+                    s,
+                    self.stack.pop().expect("RET is chosen only inside a subroutine"),
+                    0.0,
+                )
+            } else {
+                // The stackless RGoal: the subgoal resets to the episode's goal.
+                self.open_calls = 0;
+                (s, self.goal, 0.0)
+            }
         } else if (a as usize) >= N_MOVES {
             out.virtual_transitions += 1;
             out.calls += 1;
-            self.stack.push(g);
+            if self.params.variant.stack {
+                self.stack.push(g);
+            } else {
+                self.open_calls += 1;
+            }
             (s, a - N_MOVES as u32, call_cost)
         } else {
             out.steps += 1;
@@ -569,7 +599,11 @@ impl<'e> Kernel<'e> {
         let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
         if updated {
             let q_next = self.value(s2, g2, a2);
-            let v = self.v_term(g, g2);
+            let v = if self.params.variant.stack {
+                self.v_term(g, g2)
+            } else {
+                self.v_term_stackless(g, g2)
+            };
             let q_sa = self.value(s, g, a);
             let td = r + q_next - q_sa + v;
             let q = q_sa + alpha * td;

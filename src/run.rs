@@ -368,7 +368,7 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
-    if !config.variant().is_paper() {
+    if !config.variant().on_kernel() {
         return run_reference(env, config, seed, observer);
     }
     run_with(env, config, seed, observer, |rng| {
@@ -765,7 +765,7 @@ pub fn run_batch<'a, O: Observer>(
     let mut runs: Vec<(usize, BatchRun<'a, O>)> = Vec::with_capacity(jobs.len());
     for (i, (env, config, seed, mut observer)) in jobs.into_iter().enumerate() {
         // The agent variants run on the reference agent, one at a time (see `crate::variant`).
-        if !config.variant().is_paper() {
+        if !config.variant().on_kernel() {
             done(
                 i,
                 run_reference(env, config, seed, &mut observer).map(|r| (r, observer)),

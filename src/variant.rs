@@ -2,9 +2,10 @@
 //! (spec, "Variants"), and a beta schedule beyond it. The defaults are the paper's RGoal.
 //!
 //! Each is a run parameter (a flag of `rgoal run`, a key of a sweep config, so a grid axis). The fast
-//! kernel runs the paper's agent (a stack, softmax, Sarsa targets, the expectation V) with any start
-//! rule and beta schedule; the agent variants (stackless, epsilon-greedy, Q-learning targets, the max V)
-//! run on the plain reference agent, so the kernel's hot loop holds no branch for them.
+//! kernel runs the softmax-Sarsa agent with the expectation V, with a stack or stackless, any start rule
+//! and any beta schedule; the stackless test sits off its fast path (moves between cells that are not
+//! landmarks), where no call or return can happen. The other agent variants (epsilon-greedy, Q-learning
+//! targets, the max V) run on the plain reference agent, so the kernel holds no branch for them.
 
 use std::fmt;
 use std::str::FromStr;
@@ -150,9 +151,15 @@ impl Default for Variant {
 }
 
 impl Variant {
-    /// Whether this is the paper's agent, which the fast kernel runs.
+    /// Whether this is the paper's agent.
     pub fn is_paper(&self) -> bool {
-        self.stack && self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
+        self.stack && self.on_kernel()
+    }
+
+    /// Whether the fast kernel runs this variant: softmax, Sarsa targets and the expectation V, with a
+    /// stack or stackless. The others run on the reference agent.
+    pub fn on_kernel(&self) -> bool {
+        self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
     }
 }
 
@@ -197,6 +204,28 @@ mod tests {
                 ..Variant::default()
             }
             .is_paper()
+        );
+        // The kernel runs the stackless agent, not the other agent variants.
+        assert!(
+            Variant {
+                stack: false,
+                ..Variant::default()
+            }
+            .on_kernel()
+        );
+        assert!(
+            !Variant {
+                target: Target::QLearning,
+                ..Variant::default()
+            }
+            .on_kernel()
+        );
+        assert!(
+            !Variant {
+                policy: Policy::EpsilonGreedy,
+                ..Variant::default()
+            }
+            .on_kernel()
         );
         // epsilon alone changes nothing while the policy is softmax.
         assert!(

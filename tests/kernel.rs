@@ -113,6 +113,7 @@ proptest! {
         alpha in 0.01f32..1.0,
         call_cost in -5.0f32..0.0,
         seed in 0u64..1_000_000,
+        stack in prop_oneof![3 => Just(true), 1 => Just(false)],
     ) {
         let text = generate(&MapSpec { width: side, height: side, landmarks, room: 6, wall_density: 0.1, seed: map_seed })
             .unwrap();
@@ -129,6 +130,7 @@ proptest! {
             near_distance: 1e6,
             max_episode_steps: 3_000,
             max_episode_virtual: 20_000,
+            stack,
             ..RunConfig::default()
         };
         check(&env, &config, RunSeed { base: 9, index: seed });
@@ -155,7 +157,8 @@ impl Observer for Ends {
     }
 }
 
-/// The variants the kernel runs (any start rule, any beta schedule) give the reference's trajectories.
+/// The variants the kernel runs (stackless, any start rule, any beta schedule) give the reference's
+/// trajectories.
 #[test]
 fn start_anywhere_and_beta_schedules_on_the_kernel() {
     use rgoal::variant::{BetaSchedule, Start};
@@ -170,26 +173,29 @@ fn start_anywhere_and_beta_schedules_on_the_kernel() {
     .into_iter()
     .enumerate()
     {
-        let config = RunConfig {
-            steps: 40_000,
-            bin: 5_000,
-            depth: 4,
-            think,
-            pretrain: 10,
-            start,
-            beta,
-            beta_schedule: schedule,
-            beta_end,
-            ..RunConfig::default()
-        };
-        check(
-            &env,
-            &config,
-            RunSeed {
-                base: 5,
-                index: i as u64,
-            },
-        );
+        for stack in [true, false] {
+            let config = RunConfig {
+                steps: 40_000,
+                bin: 5_000,
+                depth: 4,
+                think,
+                pretrain: 10,
+                start,
+                beta,
+                beta_schedule: schedule,
+                beta_end,
+                stack,
+                ..RunConfig::default()
+            };
+            check(
+                &env,
+                &config,
+                RunSeed {
+                    base: 5,
+                    index: i as u64,
+                },
+            );
+        }
     }
 }
 
@@ -223,7 +229,7 @@ fn interleaved_runs_equal_the_same_runs_alone() {
             depth: 2,
             beta: 3.0,
             alpha: 0.5,
-            // Variants the kernel runs, and one it leaves to the reference agent.
+            // Variants the kernel runs.
             start: rgoal::variant::Start::Anywhere,
             beta_schedule: rgoal::variant::BetaSchedule::Linear,
             beta_end: 8.0,
@@ -235,21 +241,27 @@ fn interleaved_runs_equal_the_same_runs_alone() {
             stack: false,
             ..base.clone()
         },
+        // One the kernel leaves to the reference agent.
+        RunConfig {
+            depth: 4,
+            target: rgoal::variant::Target::QLearning,
+            ..base.clone()
+        },
         // This one fails at its first update: its failure must not disturb the others.
         RunConfig {
             init_value: -3.4e38,
             ..base.clone()
         },
     ];
-    let envs = [&paper, &rooms, &paper, &rooms, &rooms, &paper];
-    let seeds: Vec<RunSeed> = (0..6).map(|i| RunSeed { base: 17, index: i }).collect();
-    let jobs = (0..6)
+    let envs = [&paper, &rooms, &paper, &rooms, &rooms, &rooms, &paper];
+    let seeds: Vec<RunSeed> = (0..7).map(|i| RunSeed { base: 17, index: i }).collect();
+    let jobs = (0..7)
         .map(|i| (envs[i], &configs[i], seeds[i], Ends::default()))
         .collect();
     let mut batched: Vec<Option<Result<(rgoal::run::RunResult, Ends), rgoal::run::RunError>>> =
-        (0..6).map(|_| None).collect();
+        (0..7).map(|_| None).collect();
     rgoal::run::run_batch(jobs, |i, r| batched[i] = Some(r));
-    for i in 0..6 {
+    for i in 0..7 {
         let mut alone = Ends::default();
         let single = run_observed(envs[i], &configs[i], seeds[i], &mut alone);
         match (batched[i].take().expect("every run is reported"), single) {
