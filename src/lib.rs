@@ -12,6 +12,7 @@ pub mod error;
 pub mod figures;
 pub mod interrupt;
 pub mod kernel;
+pub mod landmark_use;
 pub mod mapgen;
 pub mod maze;
 pub mod param;

@@ -256,6 +256,10 @@ struct ReproduceArgs {
     /// No progress bars and no summaries on stderr.
     #[arg(long)]
     quiet: bool,
+    /// Run only these experiments, comma-separated (fig5, fig6, fig7, stackless, think-no-pretrain,
+    /// beta-annealing, landmark-use).
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
 }
 
 #[derive(Args)]
@@ -525,6 +529,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
         configs: a.configs,
         quiet: a.quiet,
         command: command_line(),
+        only: a.only,
     };
     let t0 = Instant::now();
     let reports = reproduce(&opts)?;
@@ -543,8 +548,9 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
             );
         }
         eprintln!(
-            "reproduce: done in {:.1} s; also {} and {}",
+            "reproduce: done in {:.1} s; also {}, {} and {}",
             t0.elapsed().as_secs_f64(),
+            a.out.join("landmark-use.png").display(),
             a.out.join("maze.png").display(),
             a.out.join("route.png").display()
         );

@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 use crate::env::Env;
 use crate::error::{ConfigError, Error};
 use crate::figures::{Best, parse_summary, sweep_figure};
+use crate::landmark_use::{landmark_use, landmark_use_csv};
 use crate::maze::{Landmark, Maze};
-use crate::plot::{render_curves, render_maze};
+use crate::plot::{HeatPanel, HeatmapFigure, render_curves, render_heatmap, render_maze};
 use crate::route::{greedy_route, train};
 use crate::run::{RunConfig, RunSeed};
 use crate::sweep::config::SweepSpec;
@@ -16,7 +17,18 @@ use crate::sweep::{SUMMARY_FILE, Shard, SweepOptions, SweepReport, sweep};
 use crate::sys::write_atomic;
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
-pub const EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
+pub const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
+
+/// The comparisons of the variants (see [`crate::variant`]), drawn beside the paper's.
+pub const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
+
+/// The heat map of landmark use: its config in `scripts/sweeps/` and its outputs' stem.
+pub const LANDMARK_USE: &str = "landmark-use";
+
+/// Every learning-curve experiment `reproduce` runs, in order.
+pub fn experiments() -> impl Iterator<Item = &'static str> {
+    PAPER_EXPERIMENTS.into_iter().chain(VARIANT_EXPERIMENTS)
+}
 
 /// The map of the paper's experiments.
 pub const PAPER_MAP: &str = "maps/paper-fig4.txt";
@@ -32,6 +44,8 @@ pub struct ReproduceOptions {
     pub configs: PathBuf,
     pub quiet: bool,
     pub command: String,
+    /// Run only these experiments (names of [`experiments`] and [`LANDMARK_USE`]); `None` for all.
+    pub only: Option<Vec<String>>,
 }
 
 /// What one experiment did.
@@ -54,21 +68,33 @@ pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
 /// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
 /// `out/maze.png` and `out/route.png`.
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error> {
+    let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
+    if let Some(only) = &opts.only {
+        let known: Vec<&str> = experiments().chain([LANDMARK_USE]).collect();
+        if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
+            return Err(Error::Config(ConfigError::new(
+                "--only",
+                format!("no experiment {bad:?}; the experiments are {}", known.join(", ")),
+            )));
+        }
+    }
+    let load = |name: &str| {
+        let path = config_path(&opts.configs, name, opts.quick);
+        if !path.exists() {
+            return Err(Error::Path {
+                path: path.clone(),
+                message: "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR"
+                    .into(),
+            });
+        }
+        Ok(SweepSpec::load(&path)?)
+    };
     // Every config is read and checked before the first run starts.
-    let specs = EXPERIMENTS
-        .iter()
-        .map(|name| {
-            let path = config_path(&opts.configs, name, opts.quick);
-            if !path.exists() {
-                return Err(Error::Path {
-                    path: path.clone(),
-                    message: "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR"
-                        .into(),
-                });
-            }
-            Ok((*name, SweepSpec::load(&path)?))
-        })
+    let specs = experiments()
+        .filter(|n| wanted(n))
+        .map(|name| Ok((name, load(name)?)))
         .collect::<Result<Vec<_>, Error>>()?;
+    let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
     std::fs::create_dir_all(&opts.out).map_err(|e| Error::Path {
         path: opts.out.clone(),
         message: format!("cannot create the output directory: {e}"),
@@ -104,6 +130,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error
             figure,
         });
     }
+    if let Some(spec) = landmark_spec {
+        let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
+        write_png(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
+        write_png(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
+    }
     let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
     write_png(
         &opts.out.join("maze.png"),
@@ -112,6 +143,70 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error
     // Training one agent takes about a second, so the quick version draws the same route.
     write_png(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
     Ok(reports)
+}
+
+/// The landmark-use heat map of a config's grid points (one panel each, on its first map): the CSV of
+/// the mean calls and the PNG.
+pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(Vec<u8>, Vec<u8>), Error> {
+    let env = Env::new(Maze::load(&spec.map_paths[0])?);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Config(ConfigError::new("--threads", e.to_string())))?;
+    let uses = pool.install(|| {
+        spec.points()
+            .map(|p| landmark_use(&env, &p.config, spec.seeds, spec.base_seed))
+            .collect::<Result<Vec<_>, _>>()
+    });
+    let uses = uses.map_err(|e| match e {
+        crate::run::RunError::Interrupted { .. } => {
+            Error::Interrupted("the landmark-use runs are not kept; run the same command again".into())
+        }
+        other => Error::Run(other),
+    })?;
+    let legend = spec
+        .plot
+        .as_ref()
+        .and_then(|p| p.legend.clone())
+        .unwrap_or("S = {depth}".into());
+    let panels = uses
+        .iter()
+        .map(|u| {
+            let shares = u.shares();
+            let mut top: Vec<usize> = (0..u.n_landmarks).collect();
+            top.sort_by(|&a, &b| shares[b].total_cmp(&shares[a]));
+            let most: Vec<String> = top
+                .iter()
+                .take(3)
+                .map(|&m| format!("{m} ({:.0}%)", shares[m]))
+                .collect();
+            HeatPanel {
+                label: format!(
+                    "{}: {:.0} calls per run; most called landmarks {}",
+                    legend.replace("{depth}", &u.config.depth.to_string()),
+                    u.mean.iter().sum::<f64>(),
+                    most.join(", ")
+                ),
+                rows: u.n_landmarks,
+                bin: u.config.bin,
+                values: u.mean.clone(),
+            }
+        })
+        .collect();
+    let title = spec
+        .plot
+        .as_ref()
+        .and_then(|p| p.title.clone())
+        .unwrap_or("Landmark use".into());
+    let fig = HeatmapFigure {
+        title: format!("{title} ({} seeds)", spec.seeds),
+        row_label: "landmark called".into(),
+        value_label: "calls per window (mean over seeds)".into(),
+        panels,
+        width: 1600,
+        height: 1100,
+    };
+    Ok((landmark_use_csv(&uses), render_heatmap(&fig)?))
 }
 
 fn write_png(path: &Path, bytes: &[u8]) -> Result<(), Error> {

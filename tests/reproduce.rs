@@ -19,6 +19,22 @@ fn by(dir: &Path, key: &str) -> BTreeMap<u64, Vec<SummaryRow>> {
     out
 }
 
+/// Summary rows by the values of the columns `keys`, as written.
+fn by_text(dir: &Path, keys: &[&str]) -> BTreeMap<Vec<String>, Vec<SummaryRow>> {
+    let rows = parse_summary(&std::fs::read(dir.join("summary.csv")).unwrap(), "summary.csv").unwrap();
+    let cols: Vec<usize> = keys
+        .iter()
+        .map(|k| param_header().iter().position(|h| h == k).unwrap())
+        .collect();
+    let mut out: BTreeMap<Vec<String>, Vec<SummaryRow>> = BTreeMap::new();
+    for r in rows {
+        out.entry(cols.iter().map(|&c| r.params[c].clone()).collect())
+            .or_default()
+            .push(r);
+    }
+    out
+}
+
 /// The mean score over the windows whose end step is in [from, to].
 fn mean_between(rows: &[SummaryRow], from: f64, to: f64) -> f64 {
     let w: Vec<f64> = rows
@@ -39,7 +55,17 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         .status()
         .unwrap();
     assert!(status.success());
-    for png in ["fig5.png", "fig6.png", "fig7.png", "maze.png", "route.png"] {
+    for png in [
+        "fig5.png",
+        "fig6.png",
+        "fig7.png",
+        "stackless.png",
+        "think-no-pretrain.png",
+        "beta-annealing.png",
+        "landmark-use.png",
+        "maze.png",
+        "route.png",
+    ] {
         let bytes = std::fs::read(out.path().join(png)).unwrap();
         assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000, "{png}");
     }
@@ -75,4 +101,33 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         "T=100 starts at {} of a final {end}",
         first(100)
     );
+
+    // The variants. Stackless with S = 100 learns much more slowly than with a stack (0.048 against
+    // 0.067 at 3M steps with 10 seeds).
+    let stackless = by_text(&out.path().join("stackless"), &["depth", "stack"]);
+    let end = |k: &[&str]| {
+        let key: Vec<String> = k.iter().map(|s| s.to_string()).collect();
+        mean_between(&stackless[&key], 2_700_001.0, 3_000_000.0)
+    };
+    assert!(end(&["100", "false"]) < 0.9 * end(&["100", "true"]));
+
+    // Beta annealing: S = 4 with beta rising is ahead of S = 4 at a fixed beta while both learn, and
+    // does not reach the final score of S = 0 (0.069 against 0.076 with 10 seeds).
+    let annealing = by_text(&out.path().join("beta-annealing"), &["depth", "beta_schedule"]);
+    let curve = |d: &str, b: &str| &annealing[&vec![d.to_string(), b.to_string()]];
+    let learning = |d, b| mean_between(curve(d, b), 2_000_001.0, 2_800_000.0);
+    assert!(learning("4", "linear") > 1.5 * learning("4", "constant"));
+    let last_million = |d, b| mean_between(curve(d, b), 5_000_001.0, 6_000_000.0);
+    assert!(last_million("4", "linear") < last_million("0", "constant"));
+    assert!(last_million("0", "linear") > 0.9 * 0.0797);
+
+    // Landmark use: S = 100 calls more than S = 4, and every landmark row is there.
+    let csv = std::fs::read_to_string(out.path().join("landmark-use.csv")).unwrap();
+    let mut calls = BTreeMap::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        *calls.entry(f[0].to_string()).or_insert(0.0) += f[3].parse::<f64>().unwrap();
+    }
+    assert_eq!(csv.lines().count(), 1 + 2 * 300 * 20);
+    assert!(calls["100"] > calls["4"], "{calls:?}");
 }

@@ -1,4 +1,5 @@
-//! Figures as PNG bytes: learning curves with their confidence bands, the maze, and a route on it.
+//! Figures as PNG bytes: learning curves with their confidence bands, heat maps of landmark use, the
+//! maze, and a route on it.
 //!
 //! Every renderer is a pure function from data to PNG bytes; only the command layer writes files. Text is
 //! drawn with an embedded DejaVu Sans (see `fonts/LICENSE-DejaVu.txt`) through plotters' ab_glyph
@@ -6,11 +7,13 @@
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
 
 pub mod curves;
+pub mod heatmap;
 pub mod maze;
 
 use plotters::style::{FontStyle, RGBColor};
 
 pub use curves::{CurveFigure, Series, render_curves};
+pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{RouteTrace, render_maze};
 
 /// The font family name the figures use.
