@@ -547,10 +547,14 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
                 r.figure.display()
             );
         }
+        let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == "landmark-use")) {
+            format!("{}, ", a.out.join("landmark-use.png").display())
+        } else {
+            String::new()
+        };
         eprintln!(
-            "reproduce: done in {:.1} s; also {}, {} and {}",
+            "reproduce: done in {:.1} s; also {heat_map}{} and {}",
             t0.elapsed().as_secs_f64(),
-            a.out.join("landmark-use.png").display(),
             a.out.join("maze.png").display(),
             a.out.join("route.png").display()
         );

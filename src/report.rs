@@ -92,6 +92,9 @@ impl RunSummary {
             "rgoal run: {} | S={} T={} P={} alpha={} beta={} Rc={} | seed {} (base {})\n",
             self.map, c.depth, c.think, c.pretrain, c.alpha, c.beta, c.call_cost, self.seed, self.base_seed
         ));
+        if let Some(variant) = describe_variant(c) {
+            s.push_str(&format!("  variant: {variant}\n"));
+        }
         s.push_str(&format!(
             "  {} real steps, {} episodes ({} in pre-training), {} thought episodes, {} calls\n",
             k.steps, k.episodes, k.pretrain_episodes, k.thought_episodes, k.calls
@@ -118,4 +121,29 @@ impl RunSummary {
         ));
         s
     }
+}
+
+/// What a run does differently from the paper's RGoal, in words, or `None` for the paper's agent.
+pub fn describe_variant(c: &RunConfig) -> Option<String> {
+    use crate::variant::{BetaSchedule, Policy, Start, Target, Value};
+    let mut parts = Vec::new();
+    if !c.stack {
+        parts.push("stackless".to_string());
+    }
+    if c.policy == Policy::EpsilonGreedy {
+        parts.push(format!("epsilon-greedy (epsilon {})", c.epsilon));
+    }
+    if c.target == Target::QLearning {
+        parts.push("Q-learning target".into());
+    }
+    if c.value == Value::Max {
+        parts.push("V by the row's max".into());
+    }
+    if c.start == Start::Anywhere {
+        parts.push("starts anywhere".into());
+    }
+    if c.beta_schedule != BetaSchedule::Constant {
+        parts.push(format!("beta {} from {} to {}", c.beta_schedule, c.beta, c.beta_end));
+    }
+    (!parts.is_empty()).then(|| parts.join(", "))
 }

@@ -198,6 +198,28 @@ fn every_bad_config_value_is_refused_by_key() {
         ("think = []", "think: an empty list: an axis needs at least one value"),
         ("alpha = [0.1, [1]]", "alpha[1]: expected a single value"),
         ("alpha = = 1", "TOML"),
+        ("stack = 1", "stack: expected true or false, got the integer 1"),
+        (
+            "policy = \"greedy\"",
+            "policy: expected one of \"softmax\", \"epsilon-greedy\", got \"greedy\"",
+        ),
+        ("policy = [\"softmax\", 3]", "policy[1]: expected one of"),
+        ("epsilon = 1.5", "epsilon: must be in [0, 1], got 1.5"),
+        ("target = \"td\"", "target: expected one of \"sarsa\", \"q-learning\""),
+        ("value = \"mean\"", "value: expected one of \"expectation\", \"max\""),
+        (
+            "start = \"corner\"",
+            "start: expected one of \"landmark\", \"anywhere\"",
+        ),
+        (
+            "beta_schedule = \"cosine\"",
+            "beta_schedule: expected one of \"constant\", \"linear\", \"geometric\"",
+        ),
+        ("beta_end = -1", "beta_end: must be a finite number >= 0"),
+        (
+            "beta = 0\nbeta_schedule = \"geometric\"",
+            "beta_schedule: a geometric schedule needs beta > 0",
+        ),
     ];
     for (i, (body, culprit)) in cases.iter().enumerate() {
         let config = s.file(&format!("c{i}.toml"), format!("map = {four:?}\n{body}\n"));
@@ -226,6 +248,14 @@ fn every_bad_flag_is_refused_by_name() {
     run(&["--call-cost", "0.5"], "--call-cost");
     run(&["--seed", "x"], "--seed");
     run(&["--frobnicate"], "--frobnicate");
+    run(&["--stack", "maybe"], "--stack");
+    run(&["--policy", "greedy"], "--policy");
+    run(&["--epsilon", "-0.1"], "--epsilon");
+    run(&["--target", "td"], "--target");
+    run(&["--value", "mean"], "--value");
+    run(&["--start", "corner"], "--start");
+    run(&["--beta-schedule", "cosine"], "--beta-schedule");
+    run(&["--beta-end", "nan"], "--beta-end");
     let cfg = {
         let s = Scratch::new();
         let c = s.file("c.toml", format!("map = {four:?}\n"));

@@ -529,3 +529,90 @@ fn a_full_disk_is_reported_and_the_files_already_written_stay_valid() {
     sweep(&path, &full, &["--quiet"]);
     assert_same_files(&whole, &full);
 }
+
+/// The variants are grid axes like any parameter, and a sweep's run is `rgoal run` with the same flags.
+#[test]
+fn variant_axes_sweep_and_match_rgoal_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("variants.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 20_000\nbin = 5_000\nseeds = 2\ndepth = 4\nstack = [true, false]\n\
+         policy = [\"softmax\", \"epsilon-greedy\"]\nepsilon = 0.2\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    sweep(&path, &out, &["--quiet"]);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let (stack, policy) = (
+        header.iter().position(|&c| c == "stack").unwrap(),
+        header.iter().position(|&c| c == "policy").unwrap(),
+    );
+    let mut points: Vec<(String, String)> = summary
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[stack].to_string(), f[policy].to_string())
+        })
+        .collect();
+    points.dedup();
+    assert_eq!(
+        points,
+        [
+            ("true", "softmax"),
+            ("true", "epsilon-greedy"),
+            ("false", "softmax"),
+            ("false", "epsilon-greedy")
+        ]
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+    );
+    // Run 7 is point 3 (stackless, epsilon-greedy), seed 1.
+    let curve = dir.path().join("run.csv");
+    rgoal()
+        .args([
+            "run",
+            "--map",
+            &map("four-rooms.txt"),
+            "--steps",
+            "20000",
+            "--bin",
+            "5000",
+        ])
+        .args([
+            "--depth",
+            "4",
+            "--stack",
+            "false",
+            "--policy",
+            "epsilon-greedy",
+            "--epsilon",
+            "0.2",
+        ])
+        .args(["--seed", "1", "--out"])
+        .arg(&curve)
+        .assert()
+        .success();
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    let phase = runs
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "phase")
+        .unwrap();
+    let from_sweep: Vec<String> = runs
+        .lines()
+        .filter(|l| l.starts_with("7,"))
+        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
+        .collect();
+    let from_run: Vec<String> = std::fs::read_to_string(&curve)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect();
+    assert_eq!(from_run.len(), 4);
+    assert_eq!(from_run, from_sweep);
+}
