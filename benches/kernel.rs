@@ -118,6 +118,21 @@ fn runs(c: &mut Criterion) {
     g.bench_function("1,000,000 steps, paper maze, S = 4 (reference)", |b| {
         b.iter(|| run_reference(&env, &long, seed, &mut ()).unwrap())
     });
+    // Two variants: the stackless agent on the kernel, epsilon-greedy on the reference agent.
+    let stackless = RunConfig {
+        stack: false,
+        ..long.clone()
+    };
+    g.bench_function("1,000,000 steps, paper maze, S = 4, stackless (kernel)", |b| {
+        b.iter(|| run(&env, &stackless, seed).unwrap())
+    });
+    let greedy = RunConfig {
+        policy: rgoal::variant::Policy::EpsilonGreedy,
+        ..long.clone()
+    };
+    g.bench_function("1,000,000 steps, paper maze, S = 4, epsilon-greedy (reference)", |b| {
+        b.iter(|| run(&env, &greedy, seed).unwrap())
+    });
     g.finish();
 }
 
