@@ -407,11 +407,12 @@ fn memory_does_not_grow_with_the_run_count() {
     assert!(large < 100.0, "10,000 runs: {large} MiB");
 }
 
-/// A 40-run config on which a sweep takes about a second in the debug build.
+/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
 fn kill_config(dir: &Path) -> PathBuf {
     let path = dir.join("kill.toml");
+    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
     let text = format!(
-        "map = {:?}\nsteps = 60_000\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
+        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
         map("four-rooms.txt")
     );
     std::fs::write(&path, text).unwrap();
@@ -452,7 +453,13 @@ fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical(
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(Duration::from_millis(400));
+    // Ctrl-C once the first runs are journaled (the handler is installed long before).
+    let journal = stopped.join("journal.jsonl");
+    let waited = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map_or(0, |j| j.lines().count()) < 3 {
+        assert!(waited.elapsed() < Duration::from_secs(30), "no run finished");
+        std::thread::sleep(Duration::from_millis(5));
+    }
     let signalled = StdCommand::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
