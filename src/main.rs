@@ -603,12 +603,14 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         &env,
         q,
         config.depth,
+        config.stack,
         Landmark(a.from),
         Landmark(a.to),
         a.max_route_steps,
     );
+    let variant = rgoal::report::describe_variant(&config).map_or(String::new(), |v| format!(", {v}"));
     let title = format!(
-        "Greedy route after {:.1}M steps (S = {}, T = {}, P = {}): landmark {} to {}",
+        "Greedy route after {:.1}M steps (S = {}, T = {}, P = {}{variant}): landmark {} to {}",
         config.steps as f64 / 1e6,
         config.depth,
         config.think,

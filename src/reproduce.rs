@@ -238,7 +238,15 @@ pub fn route_figure(env: &Env, steps: u64) -> Result<Vec<u8>, Error> {
             }
         }
     }
-    let trace = greedy_route(env, q, config.depth, Landmark(from as u32), Landmark(to as u32), 10_000);
+    let trace = greedy_route(
+        env,
+        q,
+        config.depth,
+        true,
+        Landmark(from as u32),
+        Landmark(to as u32),
+        10_000,
+    );
     let title = format!(
         "Greedy route after {:.0}M steps of training (S = 4): landmark {from} to {to} (optimal cost {:.1})",
         steps as f64 / 1e6,

@@ -66,15 +66,27 @@ impl Observer for Tracer {
 }
 
 /// The greedy episode of table `q` from `from` to `to`: at every state the best available action (the
-/// softmax at an infinite inverse temperature), with calls available up to stack depth `depth`, and no
-/// learning. Stops after `max_steps` real steps or 10,000 virtual transitions if it does not arrive.
-pub fn greedy_route(env: &Env, q: QTable, depth: u32, from: Landmark, to: Landmark, max_steps: u64) -> RouteTrace {
+/// softmax at an infinite inverse temperature), with calls available up to stack depth `depth` (with a
+/// stack, or stackless when `stack` is false, as the table was trained), and no learning. Stops after
+/// `max_steps` real steps or 10,000 virtual transitions if it does not arrive.
+pub fn greedy_route(
+    env: &Env,
+    q: QTable,
+    depth: u32,
+    stack: bool,
+    from: Landmark,
+    to: Landmark,
+    max_steps: u64,
+) -> RouteTrace {
     let params = AgentParams {
         alpha: 0.0,
         beta: f32::MAX,
         call_cost: -1.0,
         depth,
-        ..AgentParams::default()
+        variant: crate::variant::Variant {
+            stack,
+            ..crate::variant::Variant::default()
+        },
     };
     let mut agent = Agent::with_table(env, params, q);
     let start = env.landmark_cell(from);

@@ -88,7 +88,15 @@ fn the_maze_and_a_route_render() {
         ..Default::default()
     };
     let q = rgoal::route::train(&env, &config, rgoal::run::RunSeed { base: 1, index: 0 }).unwrap();
-    let trace = rgoal::route::greedy_route(&env, q, 4, rgoal::maze::Landmark(0), rgoal::maze::Landmark(19), 2_000);
+    let trace = rgoal::route::greedy_route(
+        &env,
+        q,
+        4,
+        true,
+        rgoal::maze::Landmark(0),
+        rgoal::maze::Landmark(19),
+        2_000,
+    );
     assert_eq!(trace.stretches[0].cells[0], env.landmark_cell(rgoal::maze::Landmark(0)));
     let moved: usize = trace.stretches.iter().map(|s| s.cells.len() - 1).sum();
     assert_eq!(moved as u64, trace.steps);
