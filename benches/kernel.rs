@@ -61,6 +61,47 @@ fn softmax(c: &mut Criterion) {
             policy::expectation(black_box(&wide[i]), 1.0)
         })
     });
+    // The kernel's landmark rows: 8 moves and 20 calls padded to 24, as stored.
+    #[cfg(target_arch = "x86_64")]
+    {
+        use rgoal::kernel::{expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2};
+        let split: Vec<([f32; 8], Vec<f32>)> = wide
+            .iter()
+            .map(|r| {
+                let mut calls = r[8..].to_vec();
+                calls.resize(24, f32::NEG_INFINITY);
+                (r[..8].try_into().unwrap(), calls)
+            })
+            .collect();
+        g.bench_function("draw, 28 actions, split row (kernel, SSE2)", |b| {
+            b.iter(|| {
+                i = (i + 1) & 255;
+                sample_split_sse2(black_box(&split[i].0), &split[i].1, 1.0, 0.37)
+            })
+        });
+        g.bench_function("V expectation, 28 actions, split row (kernel, SSE2)", |b| {
+            b.iter(|| {
+                i = (i + 1) & 255;
+                expectation_split_sse2(black_box(&split[i].0), &split[i].1, 1.0)
+            })
+        });
+        if std::is_x86_feature_detected!("avx2") {
+            g.bench_function("draw, 28 actions, split row (kernel, AVX2)", |b| {
+                b.iter(|| {
+                    i = (i + 1) & 255;
+                    // SAFETY: the CPU has AVX2.
+                    unsafe { sample_split_avx2(black_box(&split[i].0), &split[i].1, 1.0, 0.37) }
+                })
+            });
+            g.bench_function("V expectation, 28 actions, split row (kernel, AVX2)", |b| {
+                b.iter(|| {
+                    i = (i + 1) & 255;
+                    // SAFETY: the CPU has AVX2.
+                    unsafe { expectation_split_avx2(black_box(&split[i].0), &split[i].1, 1.0) }
+                })
+            });
+        }
+    }
     g.finish();
 }
 
