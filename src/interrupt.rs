@@ -32,6 +32,6 @@ pub fn install_handler() {
             eprintln!("\nrgoal: second Ctrl-C, exiting now; runs in flight are lost");
             std::process::exit(130);
         }
-        eprintln!("\nrgoal: Ctrl-C: stopping after the runs that are complete (Ctrl-C again to exit now)");
+        eprintln!("\nrgoal: Ctrl-C: stopping; finished runs are kept, runs in flight dropped (Ctrl-C again: exit now)");
     });
 }
