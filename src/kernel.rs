@@ -229,9 +229,17 @@ unsafe fn split_load_avx2(moves: &Lanes, calls: &[f32]) -> (usize, [core::arch::
     let chunks = 1 + calls.len() / LANES;
     let mut q = [_mm256_setzero_ps(); MAX_CHUNKS];
     let mut max = f32::NEG_INFINITY;
+    debug_assert_eq!(calls.len() % LANES, 0);
     for (k, qk) in q.iter_mut().enumerate().take(chunks) {
-        // SAFETY: the chunk is 8 in-bounds floats.
-        *qk = unsafe { _mm256_loadu_ps(split_chunk(moves, calls, k).as_ptr()) };
+        // Straight from the row (a copy first would be two half stores that one wide load cannot take
+        // from the store buffer). SAFETY: chunk 0 is the 8 moves, chunk k > 0 the 8 calls at (k - 1) * 8,
+        // in bounds because the call row is whole chunks.
+        let from = if k == 0 {
+            moves.as_ptr()
+        } else {
+            unsafe { calls.as_ptr().add((k - 1) * LANES) }
+        };
+        *qk = unsafe { _mm256_loadu_ps(from) };
         let m = _mm_cvtss_f32(simd::max8v(
             _mm256_castps256_ps128(*qk),
             _mm256_extractf128_ps::<1>(*qk),
