@@ -60,6 +60,67 @@ fn assert_same_files(a: &Path, b: &Path) {
     assert_eq!(config(a), config(b));
 }
 
+/// The rows of a `rgoal run --out` curve, header dropped.
+fn curve_rows(curve: &Path) -> Vec<String> {
+    std::fs::read_to_string(curve)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Run `run_id`'s rows of a sweep's runs.csv, cut to the curve's columns (from `phase` on).
+fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let phase = runs
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "phase")
+        .unwrap();
+    let prefix = format!("{run_id},");
+    runs.lines()
+        .skip(1)
+        .filter(|l| l.starts_with(&prefix))
+        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
+        .collect()
+}
+
+/// The number of runs a sweep directory's journal holds (0 before it exists).
+fn journaled(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("journal.jsonl")).map_or(0, |j| j.lines().count())
+}
+
+/// Starts `rgoal sweep --config CONFIG --out OUT --quiet EXTRA...` without waiting for it.
+fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
+    StdCommand::new(assert_cmd::cargo::cargo_bin("rgoal"))
+        .arg("sweep")
+        .arg("--config")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+        .unwrap()
+}
+
+/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
+fn kill_config(dir: &Path) -> PathBuf {
+    let path = dir.join("kill.toml");
+    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
+    let text = format!(
+        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 #[test]
 fn outputs_have_the_documented_headers_and_rows() {
     let dir = tempfile::tempdir().unwrap();
@@ -178,28 +239,12 @@ fn resume_after_an_interruption_gives_identical_files() {
 #[test]
 fn sigkill_at_several_moments_then_resume_gives_identical_files() {
     let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("kill.toml");
     // 40 runs of a few tens of milliseconds each: kills land mid-run and mid-write.
-    let text = format!(
-        "map = {:?}\nsteps = 60_000\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
-        map("four-rooms.txt")
-    );
-    std::fs::write(&path, text).unwrap();
+    let path = kill_config(dir.path());
     let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
     sweep(&path, &whole, &["--quiet"]);
-    let bin = assert_cmd::cargo::cargo_bin("rgoal");
     for delay_ms in [150, 300, 60, 500, 250] {
-        let mut child = StdCommand::new(&bin)
-            .arg("sweep")
-            .arg("--config")
-            .arg(&path)
-            .arg("--out")
-            .arg(&killed)
-            .arg("--quiet")
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = spawn_sweep(&path, &killed, &[], Stdio::null());
         std::thread::sleep(Duration::from_millis(delay_ms));
         let _ = child.kill(); // SIGKILL on Unix.
         child.wait().unwrap();
@@ -315,29 +360,9 @@ fn a_sweep_of_one_point_gives_the_curve_of_rgoal_run() {
         .arg(&curve)
         .assert()
         .success();
-    let from_run: Vec<String> = std::fs::read_to_string(&curve)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(str::to_string)
-        .collect();
-    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    // The columns from `phase` on are the curve's.
-    let phase = runs
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "phase")
-        .unwrap();
-    let from_sweep: Vec<String> = runs
-        .lines()
-        .skip(1)
-        .filter(|l| l.starts_with("2,"))
-        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
-        .collect();
+    let from_run = curve_rows(&curve);
     assert_eq!(from_run.len(), 10);
-    assert_eq!(from_run, from_sweep);
+    assert_eq!(from_run, run_curve(&out, 2));
 }
 
 #[test]
@@ -407,18 +432,6 @@ fn memory_does_not_grow_with_the_run_count() {
     assert!(large < 100.0, "10,000 runs: {large} MiB");
 }
 
-/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
-fn kill_config(dir: &Path) -> PathBuf {
-    let path = dir.join("kill.toml");
-    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
-    let text = format!(
-        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
-        map("four-rooms.txt")
-    );
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
 /// Checks what a reader may see at any moment: a journal of whole lines, and runs.csv rows that are
 /// whole (every line ends in a newline and has the header's column count).
 fn assert_whole_records(dir: &Path) {
@@ -441,22 +454,10 @@ fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical(
     let path = kill_config(dir.path());
     let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
     sweep(&path, &whole, &["--quiet"]);
-    let bin = assert_cmd::cargo::cargo_bin("rgoal");
-    let child = StdCommand::new(&bin)
-        .arg("sweep")
-        .arg("--config")
-        .arg(&path)
-        .arg("--out")
-        .arg(&stopped)
-        .args(["--quiet", "--threads", "2"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let child = spawn_sweep(&path, &stopped, &["--threads", "2"], Stdio::piped());
     // Ctrl-C once the first runs are journaled (the handler is installed long before).
-    let journal = stopped.join("journal.jsonl");
     let waited = std::time::Instant::now();
-    while std::fs::read_to_string(&journal).map_or(0, |j| j.lines().count()) < 3 {
+    while journaled(&stopped) < 3 {
         assert!(waited.elapsed() < Duration::from_secs(30), "no run finished");
         std::thread::sleep(Duration::from_millis(5));
     }
@@ -475,10 +476,7 @@ fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical(
     // Runs in flight are abandoned, not finished: the stop is quick.
     assert!(t0.elapsed() < Duration::from_secs(5));
     assert_whole_records(&stopped);
-    let done = std::fs::read_to_string(stopped.join("journal.jsonl"))
-        .unwrap()
-        .lines()
-        .count();
+    let done = journaled(&stopped);
     assert!(
         done < 40,
         "the sweep ended before Ctrl-C ({done} runs): lengthen the config"
@@ -521,10 +519,7 @@ fn a_full_disk_is_reported_and_the_files_already_written_stay_valid() {
     assert!(err.contains("the disk is full or a size limit is reached"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert_whole_records(&full);
-    let done = std::fs::read_to_string(full.join("journal.jsonl"))
-        .unwrap()
-        .lines()
-        .count();
+    let done = journaled(&full);
     assert!(
         (1..18).contains(&done),
         "{done} runs journaled: the limit did not bite mid-sweep"
@@ -601,25 +596,7 @@ fn variant_axes_sweep_and_match_rgoal_run() {
         .arg(&curve)
         .assert()
         .success();
-    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
-    let phase = runs
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "phase")
-        .unwrap();
-    let from_sweep: Vec<String> = runs
-        .lines()
-        .filter(|l| l.starts_with("7,"))
-        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
-        .collect();
-    let from_run: Vec<String> = std::fs::read_to_string(&curve)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(str::to_string)
-        .collect();
+    let from_run = curve_rows(&curve);
     assert_eq!(from_run.len(), 4);
-    assert_eq!(from_run, from_sweep);
+    assert_eq!(from_run, run_curve(&out, 7));
 }
