@@ -181,6 +181,40 @@ fn split_load(
     (chunks, ql, qh, max)
 }
 
+/// The inverse-CDF choice of [`policy::sample_with`] over a row's chunk weights (lanes 0-3, lanes 4-7 of
+/// each) with their total: the first live column whose running sum exceeds `u` times the total, else the
+/// last live column. Shared by the SSE2 and AVX2 draws, which differ only in how they get the weights.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn select_split(wl: &[core::arch::x86_64::__m128], wh: &[core::arch::x86_64::__m128], total: f32, u: f32) -> usize {
+    use core::arch::x86_64::*;
+    use policy::simd;
+    // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
+    let (zero, target) = unsafe { (_mm_setzero_ps(), _mm_set1_ps(u * total)) };
+    let mut carry = 0.0f32;
+    let mut last_live = 0;
+    for (k, (&wl, &wh)) in wl.iter().zip(wh).enumerate() {
+        let (pl, ph) = simd::scan8v(wl, wh);
+        unsafe {
+            let c = _mm_set1_ps(carry);
+            let live_l = _mm_cmpgt_ps(wl, zero);
+            let live_h = _mm_cmpgt_ps(wh, zero);
+            let above_l = _mm_and_ps(live_l, _mm_cmpgt_ps(_mm_add_ps(c, pl), target));
+            let above_h = _mm_and_ps(live_h, _mm_cmpgt_ps(_mm_add_ps(c, ph), target));
+            let above = (_mm_movemask_ps(above_l) | (_mm_movemask_ps(above_h) << 4)) as u32;
+            if above != 0 {
+                return k * LANES + above.trailing_zeros() as usize;
+            }
+            let live = (_mm_movemask_ps(live_l) | (_mm_movemask_ps(live_h) << 4)) as u32;
+            if live != 0 {
+                last_live = k * LANES + 31 - live.leading_zeros() as usize;
+            }
+            carry += _mm_cvtss_f32(_mm_shuffle_ps::<0b11_11_11_11>(ph, ph));
+        }
+    }
+    last_live
+}
+
 /// Whether the split-row functions use AVX2: where the CPU has it, unless the environment variable
 /// `RGOAL_SIMD=sse2` asks for the baseline (the determinism check runs both). The bits are the same.
 #[cfg(target_arch = "x86_64")]
@@ -269,27 +303,7 @@ pub unsafe fn sample_split_avx2(moves: &Lanes, calls: &[f32], beta: f32, u: f32)
         (wl[k], wh[k]) = (_mm256_castps256_ps128(w), _mm256_extractf128_ps::<1>(w));
         total += simd::sum8v(wl[k], wh[k]);
     }
-    let target = _mm_set1_ps(u * total);
-    let mut carry = 0.0f32;
-    let mut last_live = 0;
-    for k in 0..chunks {
-        let (pl, ph) = simd::scan8v(wl[k], wh[k]);
-        let c = _mm_set1_ps(carry);
-        let live_l = _mm_cmpgt_ps(wl[k], zero);
-        let live_h = _mm_cmpgt_ps(wh[k], zero);
-        let above_l = _mm_and_ps(live_l, _mm_cmpgt_ps(_mm_add_ps(c, pl), target));
-        let above_h = _mm_and_ps(live_h, _mm_cmpgt_ps(_mm_add_ps(c, ph), target));
-        let above = (_mm_movemask_ps(above_l) | (_mm_movemask_ps(above_h) << 4)) as u32;
-        if above != 0 {
-            return k * LANES + above.trailing_zeros() as usize;
-        }
-        let live = (_mm_movemask_ps(live_l) | (_mm_movemask_ps(live_h) << 4)) as u32;
-        if live != 0 {
-            last_live = k * LANES + 31 - live.leading_zeros() as usize;
-        }
-        carry += _mm_cvtss_f32(_mm_shuffle_ps::<0b11_11_11_11>(ph, ph));
-    }
-    last_live
+    select_split(&wl[..chunks], &wh[..chunks], total, u)
 }
 
 /// [`expectation_split_sse2`] with weights and products in AVX registers: the same lane operations.
@@ -331,29 +345,7 @@ pub fn sample_split_sse2(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usi
         (wl[k], wh[k]) = simd::weights8v(ql[k], qh[k], max, beta);
         total += simd::sum8v(wl[k], wh[k]);
     }
-    let target = unsafe { _mm_set1_ps(u * total) };
-    let mut carry = 0.0f32;
-    let mut last_live = 0;
-    for k in 0..chunks {
-        let (pl, ph) = simd::scan8v(wl[k], wh[k]);
-        unsafe {
-            let c = _mm_set1_ps(carry);
-            let live_l = _mm_cmpgt_ps(wl[k], zero);
-            let live_h = _mm_cmpgt_ps(wh[k], zero);
-            let above_l = _mm_and_ps(live_l, _mm_cmpgt_ps(_mm_add_ps(c, pl), target));
-            let above_h = _mm_and_ps(live_h, _mm_cmpgt_ps(_mm_add_ps(c, ph), target));
-            let above = (_mm_movemask_ps(above_l) | (_mm_movemask_ps(above_h) << 4)) as u32;
-            if above != 0 {
-                return k * LANES + above.trailing_zeros() as usize;
-            }
-            let live = (_mm_movemask_ps(live_l) | (_mm_movemask_ps(live_h) << 4)) as u32;
-            if live != 0 {
-                last_live = k * LANES + 31 - live.leading_zeros() as usize;
-            }
-            carry += _mm_cvtss_f32(_mm_shuffle_ps::<0b11_11_11_11>(ph, ph));
-        }
-    }
-    last_live
+    select_split(&wl[..chunks], &wh[..chunks], total, u)
 }
 
 /// [`policy::expectation`] over the row [moves | calls] with SSE2 (every x86-64 CPU).
