@@ -1,33 +1,14 @@
 //! The update rule (Eq. 9) on hand-worked examples: exact numbers for a primitive step, a call with its
 //! V term, and a return, first through `Agent::update` and then through whole episodes.
 
-use std::path::Path;
+mod common;
 
-use rgoal::agent::{Agent, AgentParams, EpisodeEnd, EpisodeLimits, Mode, Observer, Transition};
-use rgoal::env::{Env, Move};
-use rgoal::maze::{Cell, Landmark, Maze};
-use rgoal::qtable::{Action, QInit, QTable};
+use common::{CORRIDOR, HAND_ROW, L0, L1, L2, LIMITS, THREE, close, env, flat_table};
+use rgoal::agent::{Agent, AgentParams, EpisodeEnd, Mode, Observer, Transition};
+use rgoal::env::Move;
+use rgoal::maze::{Cell, Landmark};
+use rgoal::qtable::Action;
 use rgoal::seed::run_rng;
-
-const L0: Landmark = Landmark(0);
-const L1: Landmark = Landmark(1);
-const L2: Landmark = Landmark(2);
-
-fn env(text: &str) -> Env {
-    Env::new(Maze::parse(text, Path::new("corridor.txt")).unwrap())
-}
-
-/// A table of -50 everywhere (no noise), 0 on the rows where s == g.
-fn flat_table(env: &Env) -> QTable {
-    QTable::new(
-        env,
-        QInit {
-            value: -50.0,
-            noise: 0.0,
-        },
-        &mut run_rng(0, 0, 0),
-    )
-}
 
 fn params(depth: u32) -> AgentParams {
     AgentParams {
@@ -38,13 +19,6 @@ fn params(depth: u32) -> AgentParams {
         ..AgentParams::default()
     }
 }
-
-fn close(got: f32, want: f64) {
-    assert!((f64::from(got) - want).abs() < 1e-5, "got {got}, want {want}");
-}
-
-/// `#m..m#`: cells c0 (landmark 0), c1, c2, c3 (landmark 1).
-const CORRIDOR: &str = "######\n#m..m#\n######\n";
 
 #[test]
 fn initial_table_of_the_corridor() {
@@ -82,7 +56,7 @@ fn primitive_step_between_floor_cells() {
 /// Row (c0, L1) of the hand-worked call: E = -2, the other 7 moves -4, C_0 = -3, C_1 = -4.
 fn hand_row(agent: &mut Agent) {
     let row = agent.q_mut().row_mut(Cell(0), L1);
-    row.copy_from_slice(&[-2.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -3.0, -4.0]);
+    row.copy_from_slice(&HAND_ROW);
 }
 
 #[test]
@@ -122,13 +96,6 @@ impl Observer for Log {
     }
 }
 
-const LIMITS: EpisodeLimits = EpisodeLimits {
-    calls: true,
-    budget: u64::MAX,
-    max_steps: 1000,
-    max_virtual: 1000,
-};
-
 /// `#m.m.m#`: c0 (L0), c1, c2 (L1), c3, c4 (L2). The rows are set so that every choice is certain:
 /// the chosen action leads its row by at least 100, so every other weight is exp(-100) = 0 exactly.
 fn certain_corridor(agent: &mut Agent) {
@@ -147,7 +114,7 @@ fn certain_corridor(agent: &mut Agent) {
 
 #[test]
 fn episode_with_a_call_and_a_return() {
-    let env = env("#######\n#m.m.m#\n#######\n");
+    let env = env(THREE);
     let mut agent = Agent::with_table(&env, params(1), flat_table(&env));
     certain_corridor(&mut agent);
     let mut log = Log::default();
@@ -190,7 +157,7 @@ fn episode_with_a_call_and_a_return() {
 
 #[test]
 fn thought_episode_teleports_and_updates_only_the_call() {
-    let env = env("#######\n#m.m.m#\n#######\n");
+    let env = env(THREE);
     let mut agent = Agent::with_table(&env, params(1), flat_table(&env));
     certain_corridor(&mut agent);
     let before = agent.q().clone();

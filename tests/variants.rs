@@ -2,8 +2,11 @@
 //! defining properties: the stackless agent never pushes and resets to G at every subgoal; S = 0 is
 //! plain Sarsa step for step.
 
+mod common;
+
 use std::path::Path;
 
+use common::{CORRIDOR, FOUR, HAND_ROW, L0, L1, L2, L3, LIMITS, THREE, close, env, flat_table};
 use rgoal::agent::{Agent, AgentParams, EpisodeLimits, EpisodeStart, Mode, Observer, Transition};
 use rgoal::env::{Env, Move, N_MOVES};
 use rgoal::maze::{Cell, Landmark, Maze};
@@ -13,27 +16,7 @@ use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
 use rgoal::seed::{run_rng, uniform_below};
 use rgoal::variant::{BetaSchedule, Policy, Start, Target, Value, Variant};
 
-const L0: Landmark = Landmark(0);
-const L1: Landmark = Landmark(1);
-const L2: Landmark = Landmark(2);
-const L3: Landmark = Landmark(3);
 const E: Action = Action::Move(Move::E);
-
-fn env(text: &str) -> Env {
-    Env::new(Maze::parse(text, Path::new("corridor.txt")).unwrap())
-}
-
-/// -50 everywhere (no noise), 0 where s == g.
-fn flat_table(env: &Env) -> QTable {
-    QTable::new(
-        env,
-        QInit {
-            value: -50.0,
-            noise: 0.0,
-        },
-        &mut run_rng(0, 0, 0),
-    )
-}
 
 fn agent<'e>(env: &'e Env, depth: u32, variant: Variant) -> Agent<'e> {
     let params = AgentParams {
@@ -43,20 +26,6 @@ fn agent<'e>(env: &'e Env, depth: u32, variant: Variant) -> Agent<'e> {
     };
     Agent::with_table(env, params, flat_table(env))
 }
-
-fn close(got: f32, want: f64) {
-    assert!((f64::from(got) - want).abs() < 1e-5, "got {got}, want {want}");
-}
-
-/// `#m..m#`: c0 (L0), c1, c2, c3 (L1).
-const CORRIDOR: &str = "######\n#m..m#\n######\n";
-/// `#m.m.m#`: c0 (L0), c1, c2 (L1), c3, c4 (L2).
-const THREE: &str = "#######\n#m.m.m#\n#######\n";
-/// `#m.m.m.m#`: c0 (L0), c1, c2 (L1), c3, c4 (L2), c5, c6 (L3).
-const FOUR: &str = "#########\n#m.m.m.m#\n#########\n";
-
-/// Row (c0, L1) of the corridor: E = -2, the other 7 moves -4, C_0 = -3, C_1 = -4.
-const HAND_ROW: [f32; 10] = [-2.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -3.0, -4.0];
 
 fn stackless() -> Variant {
     Variant {
@@ -112,13 +81,6 @@ impl Observer for Log {
         self.starts.push(*e);
     }
 }
-
-const LIMITS: EpisodeLimits = EpisodeLimits {
-    calls: true,
-    budget: u64::MAX,
-    max_steps: 1000,
-    max_virtual: 1000,
-};
 
 #[test]
 fn stackless_episode_with_nested_calls_resets_to_the_goal_by_hand() {
