@@ -201,19 +201,24 @@ fn genmap_writes_a_loadable_map() {
 /// The spec's safety caps are never silent: a run whose episodes hit them says how many did.
 #[test]
 fn truncated_episodes_are_reported_in_the_run_output() {
-    let out = rgoal()
-        .args([
-            "run",
-            "--map",
-            "maps/paper-fig4.txt",
-            "--steps",
-            "20000",
-            "--bin",
-            "2000",
-        ])
-        .args(["--max-episode-steps", "30"])
-        .output()
-        .unwrap();
+    // The same capped run, as text and as JSON.
+    let capped = |extra: &[&str]| {
+        rgoal()
+            .args([
+                "run",
+                "--map",
+                "maps/paper-fig4.txt",
+                "--steps",
+                "20000",
+                "--bin",
+                "2000",
+            ])
+            .args(["--max-episode-steps", "30"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = capped(&[]);
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     let line = text
@@ -222,19 +227,6 @@ fn truncated_episodes_are_reported_in_the_run_output() {
         .unwrap_or_else(|| panic!("{text}"));
     let n: u64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
     assert!(n > 100, "{line}");
-    let json = rgoal()
-        .args([
-            "run",
-            "--map",
-            "maps/paper-fig4.txt",
-            "--steps",
-            "20000",
-            "--bin",
-            "2000",
-        ])
-        .args(["--max-episode-steps", "30", "--json"])
-        .output()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&capped(&["--json"]).stdout).unwrap();
     assert_eq!(v["truncated_episodes"].as_u64(), Some(n), "{v}");
 }
