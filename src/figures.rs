@@ -69,6 +69,11 @@ fn label(spec: &SweepSpec, params: &[String]) -> String {
         .join(", ")
 }
 
+/// The legend label of one grid point of `spec`, as the sweep's figure labels it.
+pub fn point_label(spec: &SweepSpec, point: &crate::sweep::config::GridPoint) -> String {
+    label(spec, &crate::sweep::config::param_columns(spec, point))
+}
+
 /// The best scores possible on a sweep's map: in the main phase (all pairs) and in pre-training (the near
 /// pairs), each in episodes per step.
 #[derive(Copy, Clone, Debug, PartialEq)]

@@ -23,6 +23,7 @@ use rgoal::run::{RunConfig, RunError, RunSeed};
 use rgoal::seed::DEFAULT_BASE_SEED;
 use rgoal::sweep::config::SweepSpec;
 use rgoal::sweep::{Shard, SweepOptions, merge, sweep};
+use rgoal::sys::write_file;
 use rgoal::throughput::{Engine, throughput};
 use rgoal::variant::{BetaSchedule, Policy, Start, Target, Value};
 
@@ -508,14 +509,6 @@ fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
         );
     }
     Ok(())
-}
-
-/// Writes an output file atomically (see [`rgoal::sys::write_atomic`]).
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    rgoal::sys::write_atomic(path, bytes).map_err(|source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    })
 }
 
 fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {

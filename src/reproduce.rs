@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::env::Env;
 use crate::error::{ConfigError, Error};
-use crate::figures::{Best, parse_summary, sweep_figure};
+use crate::figures::{Best, parse_summary, point_label, sweep_figure};
 use crate::landmark_use::{landmark_use, landmark_use_csv};
 use crate::maze::{Landmark, Maze};
 use crate::plot::{HeatPanel, HeatmapFigure, render_curves, render_heatmap, render_maze};
@@ -14,7 +14,7 @@ use crate::run::{RunConfig, RunSeed};
 use crate::sweep::config::SweepSpec;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{SUMMARY_FILE, Shard, SweepOptions, SweepReport, sweep};
-use crate::sys::write_atomic;
+use crate::sys::write_file;
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
 pub const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
@@ -123,7 +123,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error
             )));
         }
         let figure = opts.out.join(format!("{name}.png"));
-        write_png(&figure, &render_sweep_dir(&dir)?)?;
+        write_file(&figure, &render_sweep_dir(&dir)?)?;
         reports.push(ExperimentReport {
             name: name.to_string(),
             sweep: report,
@@ -132,16 +132,16 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Error
     }
     if let Some(spec) = landmark_spec {
         let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
-        write_png(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
-        write_png(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
+        write_file(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
+        write_file(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
     }
     let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
-    write_png(
+    write_file(
         &opts.out.join("maze.png"),
         &render_maze(env.maze(), "The maze of the paper's Fig. 4: 20 landmarks", None)?,
     )?;
     // Training one agent takes about a second, so the quick version draws the same route.
-    write_png(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
+    write_file(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
     Ok(reports)
 }
 
@@ -164,14 +164,10 @@ pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(
         }
         other => Error::Run(other),
     })?;
-    let legend = spec
-        .plot
-        .as_ref()
-        .and_then(|p| p.legend.clone())
-        .unwrap_or("S = {depth}".into());
     let panels = uses
         .iter()
-        .map(|u| {
+        .zip(spec.points())
+        .map(|(u, point)| {
             let shares = u.shares();
             let mut top: Vec<usize> = (0..u.n_landmarks).collect();
             top.sort_by(|&a, &b| shares[b].total_cmp(&shares[a]));
@@ -183,7 +179,7 @@ pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(
             HeatPanel {
                 label: format!(
                     "{}: {:.0} calls per run; most called landmarks {}",
-                    legend.replace("{depth}", &u.config.depth.to_string()),
+                    point_label(spec, &point),
                     u.mean.iter().sum::<f64>(),
                     most.join(", ")
                 ),
@@ -207,13 +203,6 @@ pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(
         height: 1100,
     };
     Ok((landmark_use_csv(&uses), render_heatmap(&fig)?))
-}
-
-fn write_png(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    write_atomic(path, bytes).map_err(|source| Error::Write {
-        path: path.to_path_buf(),
-        source,
-    })
 }
 
 /// The route picture of `reproduce`: an agent trained with S = 4 for `steps` real steps, seed 0, and its

@@ -29,6 +29,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written.map_err(explain_full_disk)
 }
 
+/// [`write_atomic`] for the command layer and `reproduce`: a failure is an [`crate::Error::Write`] that
+/// names the file.
+pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), crate::Error> {
+    write_atomic(path, bytes).map_err(|source| crate::Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 /// Checks, before any work starts, that `path` can be written the way [`write_atomic`] will write it,
 /// without touching `path` itself (an existing file keeps its contents until the new one is complete).
 pub fn check_writable(path: &Path) -> std::io::Result<()> {
