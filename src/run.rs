@@ -216,6 +216,12 @@ impl RunConfig {
         self.beta_schedule.at(self.beta, self.beta_end, step, self.steps)
     }
 
+    /// The beta to set before an episode that starts after `step` real steps, or `None` when beta is
+    /// constant (the agent keeps the beta it was built with).
+    fn scheduled_beta(&self, step: u64) -> Option<f32> {
+        (self.beta_schedule != BetaSchedule::Constant).then(|| self.beta_at(step))
+    }
+
     pub fn q_init(&self) -> QInit {
         QInit {
             value: self.init_value,
@@ -411,8 +417,8 @@ fn run_with<O: Observer, L: Learner>(
             });
         }
         let (mut info, start, limits) = schedule.next_episode(&mut rng);
-        if config.beta_schedule != BetaSchedule::Constant {
-            agent.set_beta(config.beta_at(info.step));
+        if let Some(beta) = config.scheduled_beta(info.step) {
+            agent.set_beta(beta);
         }
         for _ in 0..schedule.thought_episodes() {
             observer.episode_start(&info);
@@ -698,9 +704,8 @@ impl<'a, O: Observer> BatchRun<'a, O> {
                     return Ok(());
                 }
                 let (info, start, limits) = self.schedule.next_episode(&mut self.rng);
-                let config = self.schedule.config;
-                if config.beta_schedule != BetaSchedule::Constant {
-                    self.kernel.set_beta(config.beta_at(info.step));
+                if let Some(beta) = self.schedule.config.scheduled_beta(info.step) {
+                    self.kernel.set_beta(beta);
                 }
                 let thoughts_left = self.schedule.thought_episodes();
                 let p = Pending {
