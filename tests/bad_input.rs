@@ -4,7 +4,10 @@
 
 use std::path::{Path, PathBuf};
 
+mod common;
+
 use assert_cmd::Command;
+use common::refused;
 
 fn rgoal() -> Command {
     Command::cargo_bin("rgoal").unwrap()
@@ -12,20 +15,6 @@ fn rgoal() -> Command {
 
 fn map(name: &str) -> String {
     format!("{}/maps/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// Runs rgoal with `args` and checks the refusal: status 2, `culprit` in the message, no panic.
-fn refused(args: &[&str], culprit: &str) -> String {
-    let out = rgoal().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(culprit), "{args:?}: {err:?} does not name {culprit:?}");
-    assert!(
-        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
-        "{args:?}: {err}"
-    );
-    assert!(out.stdout.is_empty(), "{args:?} printed a result");
-    err
 }
 
 /// A scratch directory with helpers to write maps and configs into it.

@@ -1,5 +1,7 @@
 //! `rgoal run` driven as a user would: the real binary, its stdout, stderr, exit status and files.
 
+mod common;
+
 use assert_cmd::Command;
 
 fn rgoal() -> Command {
@@ -106,14 +108,9 @@ fn human_summary_reports_steps_score_and_speed() {
     assert!(text.contains("M steps/s"), "{text}");
 }
 
-/// Runs `rgoal run` with `args` and checks it is refused with status 2, a message naming `culprit`, and
-/// no panic.
+/// Runs `rgoal run` with `args` and checks it is refused (see [`common::refused`]).
 fn refused(args: &[&str], culprit: &str) {
-    let out = rgoal().arg("run").args(args).output().unwrap();
-    let err = stderr_of(&out);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(culprit), "{args:?}: {err:?} does not name {culprit:?}");
-    assert!(!err.contains("panicked"), "{err}");
+    common::refused(&[&["run"], args].concat(), culprit);
 }
 
 #[test]

@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command as StdCommand, Stdio};
 use std::time::Duration;
 
+mod common;
+
 use assert_cmd::Command;
 
 /// The files that must be byte-identical between sweeps of the same config (the manifest holds times
@@ -369,11 +371,7 @@ fn a_sweep_of_one_point_gives_the_curve_of_rgoal_run() {
 fn bad_sweep_input_is_refused_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let check = |args: &[&str], culprit: &str| {
-        let out = rgoal().arg("sweep").args(args).output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(culprit), "{args:?}: {err:?} does not name {culprit:?}");
-        assert!(!err.contains("panicked"));
+        common::refused(&[&["sweep"], args].concat(), culprit);
     };
     let cfg = dir.path().join("bad.toml");
     std::fs::write(

@@ -1,5 +1,6 @@
-//! Fixtures shared by the hand-worked tests of the update rule (`tests/update.rs`) and of the variants
-//! (`tests/variants.rs`): corridor maps, a flat table, a row with hand-chosen values, and a tolerance.
+//! Fixtures shared by the test files: corridor maps, a flat table, a row with hand-chosen values and a
+//! tolerance for the hand-worked updates (`tests/update.rs`, `tests/variants.rs`), and the check of a
+//! refused command line (`tests/bad_input.rs`, `tests/cli_run.rs`, `tests/cli_sweep.rs`).
 #![allow(dead_code)] // Each test file uses its own share of these.
 
 use std::path::Path;
@@ -51,4 +52,23 @@ pub fn flat_table(env: &Env) -> QTable {
 
 pub fn close(got: f32, want: f64) {
     assert!((f64::from(got) - want).abs() < 1e-5, "got {got}, want {want}");
+}
+
+/// Runs rgoal with `args` and checks the refusal: status 2, `culprit` in the message, no panic and no
+/// backtrace, nothing on stdout. Returns stderr.
+pub fn refused(args: &[&str], culprit: &str) -> String {
+    let out = assert_cmd::Command::cargo_bin("rgoal")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(culprit), "{args:?}: {err:?} does not name {culprit:?}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{args:?}: {err}"
+    );
+    assert!(out.stdout.is_empty(), "{args:?} printed a result");
+    err
 }
