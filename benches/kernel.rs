@@ -9,14 +9,12 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-use rgoal::agent::{Agent, AgentParams};
-use rgoal::env::{Env, Move};
-use rgoal::kernel::{sample8, sample8_lanes};
-use rgoal::maze::{Cell, Landmark, Maze};
+use rgoal::__bench::{sample8, sample8_lanes};
+use rgoal::agent::{Action, Agent, AgentParams, Policy, QInit, QTable};
+use rgoal::base::rng::{run_rng, uniform_f32};
 use rgoal::policy;
-use rgoal::qtable::{Action, QInit, QTable};
 use rgoal::run::{RunConfig, RunSeed, run, run_reference};
-use rgoal::seed::{run_rng, uniform_f32};
+use rgoal::world::{Cell, Env, Landmark, Maze, Move};
 
 fn paper() -> Env {
     Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).expect("run cargo bench from the repository"))
@@ -64,7 +62,7 @@ fn softmax(c: &mut Criterion) {
     // The kernel's landmark rows: 8 moves and 20 calls padded to 24, as stored.
     #[cfg(target_arch = "x86_64")]
     {
-        use rgoal::kernel::{expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2};
+        use rgoal::__bench::{expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2};
         let split: Vec<([f32; 8], Vec<f32>)> = wide
             .iter()
             .map(|r| {
@@ -168,7 +166,7 @@ fn runs(c: &mut Criterion) {
         b.iter(|| run(&env, &stackless, seed).unwrap())
     });
     let greedy = RunConfig {
-        policy: rgoal::variant::Policy::EpsilonGreedy,
+        policy: Policy::EpsilonGreedy,
         ..long.clone()
     };
     g.bench_function("1,000,000 steps, paper maze, S = 4, epsilon-greedy (reference)", |b| {

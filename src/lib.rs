@@ -1,37 +1,66 @@
 //! rgoal: the RGoal architecture (Ichisugi et al., ICANN 2019) — hierarchical reinforcement learning with
 //! unlimited recursive subroutine calls — as a benchmark harness.
 //!
-//! Data flows one way: [`maze`] (a parsed map) -> [`env`](mod@env) (transition and reward tables) -> [`agent`]
-//! (Fig. 3 over a [`qtable`] with the [`policy`]) -> [`run`] (the schedule and the score) -> [`report`]
-//! (CSV and JSON bytes), and for many runs [`sweep`] (a grid of seeded runs in parallel, its journal and
-//! its CSV files). Only the command layer and the sweep driver touch files. Beside the paper's agent,
-//! [`variant`] holds the switches of the authors' code (stackless, epsilon-greedy, Q-learning targets,
-//! the max V, starts anywhere) and beta schedules, and [`landmark_use`] counts which subroutines an agent
-//! shares.
+//! The folders are the layers, and data flows up through them; each imports only from the layers
+//! listed before it:
+//!
+//! | layer | its job |
+//! |---|---|
+//! | [`base`] | seeded random streams, stable hashes, safe file writes, OS facts, the Ctrl-C flag |
+//! | [`world`] | the maze: map parsing and its errors, cells and landmarks, moves, the environment, map generation, optimal routes |
+//! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, SSE2, AVX2, split-row draws |
+//! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
+//! | `kernel` | the fast agent, proven bit-identical to the reference (`tests/it/kernel.rs`) |
+//! | [`run`] | the run parameters (declared once), the schedule and its one driver, batches, results |
+//! | [`stats`] | statistics over seeds |
+//! | [`export`] | every CSV as typed rows, and one run's reports |
+//! | [`sweep`] | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
+//! | [`plot`] | PNG figures: learning curves, heat maps, the maze and a route |
+//! | [`study`] | the paper's experiments, a sweep's figure, routes, landmark use, throughput |
+//! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |
+//!
+//! Used as a library: load a map, pick the parameters, run, read the curve.
+//!
+//! ```
+//! use rgoal::{Env, Maze, RunConfig, RunSeed, run};
+//!
+//! let maze = Maze::parse("#######\n#m...m#\n#.....#\n#m...m#\n#######\n", "inline.txt".as_ref())?;
+//! let env = Env::new(maze);
+//! let config = RunConfig { steps: 20_000, bin: 5_000, depth: 4, ..RunConfig::default() };
+//! let result = run(&env, &config, RunSeed { base: 2019, index: 0 })?;
+//! assert_eq!(result.windows.len(), 4);
+//! assert_eq!(result.counters.steps, 20_000);
+//! // The same seed gives the same run, bit for bit.
+//! assert_eq!(result, run(&env, &config, RunSeed { base: 2019, index: 0 })?);
+//! println!("final score: {:.4} episodes per step", result.final_episodes_per_step());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod agent;
-pub mod env;
-pub mod error;
-pub mod figures;
-pub mod interrupt;
-pub mod kernel;
-pub mod landmark_use;
-pub mod mapgen;
-pub mod maze;
-pub mod param;
-pub mod paths;
+pub mod base;
+pub mod cli;
+pub mod export;
+pub(crate) mod kernel;
 pub mod plot;
 pub mod policy;
-pub mod qtable;
-pub mod record;
-pub mod report;
-pub mod reproduce;
-pub mod route;
 pub mod run;
-pub mod seed;
+pub mod stats;
+pub mod study;
 pub mod sweep;
-pub mod sys;
-pub mod throughput;
-pub mod variant;
+pub mod world;
 
-pub use error::{ConfigError, Error, MapError};
+pub use agent::{Agent, Observer, QTable};
+pub use run::{RunConfig, RunError, RunResult, RunSeed, run};
+pub use sweep::{SweepOptions, SweepReport, SweepSpec, sweep};
+pub use world::{Env, MapError, Maze};
+
+/// What the benchmarks time that is not public API: the kernel's lane-level draws. Not for other use;
+/// it may change without notice.
+#[doc(hidden)]
+pub mod __bench {
+    pub use crate::policy::split::{sample8, sample8_lanes};
+    #[cfg(target_arch = "x86_64")]
+    pub use crate::policy::split::{
+        expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2,
+    };
+}

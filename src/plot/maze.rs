@@ -3,7 +3,7 @@
 use plotters::prelude::*;
 
 use super::{FONT, PlotError, colour, encode_png, register_fonts};
-use crate::maze::{Cell, Landmark, Maze, Tile};
+use crate::world::{Cell, Landmark, Maze, Tile};
 
 /// One stretch of a route under one subgoal.
 #[derive(Clone, Debug, PartialEq)]

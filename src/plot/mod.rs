@@ -14,7 +14,7 @@ use plotters::style::{FontStyle, RGBColor};
 
 pub use curves::{CurveFigure, Series, render_curves};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
-pub use maze::{RouteTrace, render_maze};
+pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
 
 /// The font family name the figures use.
 pub const FONT: &str = "sans-serif";

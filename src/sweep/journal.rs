@@ -8,7 +8,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::record::{EpisodeLengths, RunRecord, new_histogram};
+use crate::base::fs::RecordAppender;
+use crate::run::record::{EpisodeLengths, RunRecord, new_histogram};
 use crate::run::{Counters, RunConfig, RunResult, windows_from};
 
 /// The journal's file name in a sweep directory.
@@ -111,7 +112,7 @@ impl Entry {
 }
 
 /// What [`read`] found.
-pub struct Contents {
+pub(crate) struct Contents {
     pub entries: Vec<Entry>,
     /// The length in bytes of the whole lines that parsed; anything after it is a torn last write.
     pub valid_len: u64,
@@ -120,7 +121,7 @@ pub struct Contents {
 /// Reads a journal, keeping the whole, valid lines before the first bad one. `check` says whether an
 /// entry fits the sweep (its run id exists and its window count is right); one that does not ends the
 /// valid part like a torn line. A missing journal is an empty one.
-pub fn read(path: &Path, check: impl Fn(&Entry) -> bool) -> std::io::Result<Contents> {
+pub(crate) fn read(path: &Path, check: impl Fn(&Entry) -> bool) -> std::io::Result<Contents> {
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
@@ -143,15 +144,15 @@ pub fn read(path: &Path, check: impl Fn(&Entry) -> bool) -> std::io::Result<Cont
 }
 
 /// Appends entries to a journal, one whole line per `write`.
-pub struct Appender {
-    file: crate::sys::RecordAppender,
+pub(crate) struct Appender {
+    file: RecordAppender,
 }
 
 impl Appender {
     /// Opens `path` for appending after cutting it to `valid_len` bytes (dropping a torn last line).
     pub fn open(path: &Path, valid_len: u64) -> std::io::Result<Appender> {
         Ok(Appender {
-            file: crate::sys::RecordAppender::open(path, valid_len)?,
+            file: RecordAppender::open(path, valid_len)?,
         })
     }
 

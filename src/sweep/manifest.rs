@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ConfigError;
+use crate::base::ConfigError;
 
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";

@@ -1,0 +1,13 @@
+//! The lowest layer: what every other layer may use and that knows nothing of RGoal. Seeded random
+//! streams and stable hashes (so that a result is a pure function of its inputs), files written safely,
+//! what the operating system reports, the Ctrl-C flag, and the error of a bad named value.
+
+mod error;
+pub(crate) mod fs;
+pub mod hash;
+pub mod interrupt;
+pub(crate) mod os;
+pub mod rng;
+
+pub use error::ConfigError;
+pub use fs::FileError;

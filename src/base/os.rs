@@ -1,0 +1,20 @@
+//! What the operating system says about this process and this machine (Linux's `/proc`), when it says it.
+
+/// The peak resident set size of this process in bytes (Linux's VmHWM), if the system reports it.
+pub fn peak_rss_bytes() -> Option<u64> {
+    proc_kib("/proc/self/status", "VmHWM:")
+}
+
+/// The memory the system could give this process now without swapping (Linux's MemAvailable), if it
+/// reports it.
+pub fn available_memory_bytes() -> Option<u64> {
+    proc_kib("/proc/meminfo", "MemAvailable:")
+}
+
+/// The value in kB of the line starting with `key` in a `/proc` file, in bytes.
+fn proc_kib(file: &str, key: &str) -> Option<u64> {
+    let text = std::fs::read_to_string(file).ok()?;
+    let line = text.lines().find(|l| l.starts_with(key))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}

@@ -1,0 +1,216 @@
+//! The clap arguments of every command. The run parameters' flags are not written here: they come
+//! from the parameters' declaration (see [`super::run_flags`]).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use super::run_flags::RunFlags;
+use crate::run::{BATCH, DEFAULT_BASE_SEED};
+
+#[derive(Parser)]
+#[command(
+    name = "rgoal",
+    version,
+    about = "RGoal: hierarchical RL with recursive subroutine calls (ICANN 2019)"
+)]
+pub(crate) struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum Command {
+    /// Train one agent on a maze and print its score.
+    Run(RunArgs),
+    /// Run every (grid point, seed) of a TOML config in parallel; resumes when run again on the same DIR.
+    Sweep(SweepArgs),
+    /// Join the directories of a sharded sweep into one, byte-identical to an unsharded sweep.
+    Merge(MergeArgs),
+    /// Run the paper's three experiments and draw their figures, the maze and a route.
+    Reproduce(ReproduceArgs),
+    /// Redraw the learning curves of a sweep directory from its CSV files, without running anything.
+    Plot(PlotArgs),
+    /// Draw a map with its numbered landmarks.
+    Maze(MazeArgs),
+    /// Train an agent, then draw its greedy route from one landmark to another with its calls.
+    Route(RouteArgs),
+    /// Time N independent agents of M real steps each and print real steps per second.
+    Throughput(ThroughputArgs),
+    /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
+    Genmap(GenmapArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct SweepArgs {
+    /// The sweep config (TOML): every `rgoal run` parameter is a key; a list makes it a grid axis.
+    #[arg(long)]
+    pub config: PathBuf,
+    /// The output directory (created if needed; an existing sweep there is resumed).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long, value_parser = at_least_one::<usize>)]
+    pub threads: Option<usize>,
+    /// Run only shard K of N: the runs with run_id % N == K (K = a Slurm array task id).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// No progress bar and no summary on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Stop at the first failed run (exit status 1).
+    #[arg(long)]
+    pub fail_fast: bool,
+    /// Run at most this many of the remaining runs, then stop; running the command again resumes.
+    #[arg(long)]
+    pub limit: Option<u64>,
+}
+
+#[derive(Args)]
+pub(crate) struct MergeArgs {
+    /// The shard directories.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// The merged output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// The map, the seed and every run parameter: the flags of `rgoal run`, shared by the commands that
+/// train an agent.
+#[derive(Args)]
+pub(crate) struct ParamArgs {
+    /// The map file (see the README for the format).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// The seed index: run K of a sweep with the same parameters and base seed.
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    pub seed: u64,
+    /// The base seed (the sweep's default unless changed).
+    #[arg(long, default_value_t = DEFAULT_BASE_SEED, allow_negative_numbers = true)]
+    pub base_seed: u64,
+    #[command(flatten)]
+    pub params: RunFlags,
+}
+
+#[derive(Args)]
+pub(crate) struct RunArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Write the score windows here as CSV: phase,step,episodes,episodes_per_step.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print exactly one JSON object on stdout instead of the human summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct RouteArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// The start landmark (numbered in reading order from 0).
+    #[arg(long)]
+    pub from: u32,
+    /// The goal landmark.
+    #[arg(long)]
+    pub to: u32,
+    /// The greedy route's step cap.
+    #[arg(long, default_value_t = 10_000)]
+    pub max_route_steps: u64,
+    /// Where to write the picture.
+    #[arg(long, default_value = "route.png")]
+    pub out: PathBuf,
+}
+
+#[derive(Args)]
+pub(crate) struct ThroughputArgs {
+    #[command(flatten)]
+    pub params: ParamArgs,
+    /// Independent agents (seed indices 0..N); default: 2 per thread.
+    #[arg(long, value_parser = at_least_one::<u64>)]
+    pub agents: Option<u64>,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long, value_parser = at_least_one::<usize>)]
+    pub threads: Option<usize>,
+    /// Time the plain reference implementation instead of the fast kernel.
+    #[arg(long)]
+    pub reference: bool,
+    /// Agents interleaved on each thread (1: one at a time).
+    #[arg(long, default_value_t = BATCH, value_parser = at_least_one::<usize>)]
+    pub batch: usize,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct MazeArgs {
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Where to write the picture.
+    #[arg(long, default_value = "maze.png")]
+    pub out: PathBuf,
+}
+
+#[derive(Args)]
+pub(crate) struct PlotArgs {
+    /// The sweep directory (its manifest.toml and summary.csv are read).
+    pub dir: PathBuf,
+    /// Where to write the figure (default DIR/curves.png).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub(crate) struct ReproduceArgs {
+    /// The output directory.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// The same figures with fewer steps and seeds (the scripts/sweeps/*-quick.toml configs).
+    #[arg(long)]
+    pub quick: bool,
+    /// Worker threads (default: RAYON_NUM_THREADS, else every core).
+    #[arg(long, value_parser = at_least_one::<usize>)]
+    pub threads: Option<usize>,
+    /// Where the experiments' sweep configs are.
+    #[arg(long, default_value = "scripts/sweeps")]
+    pub configs: PathBuf,
+    /// No progress bars and no summaries on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Run only these experiments, comma-separated (fig5, fig6, fig7, stackless, think-no-pretrain,
+    /// beta-annealing, landmark-use).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Option<Vec<String>>,
+}
+
+#[derive(Args)]
+pub(crate) struct GenmapArgs {
+    #[arg(long)]
+    pub width: u32,
+    #[arg(long)]
+    pub height: u32,
+    #[arg(long)]
+    pub landmarks: u32,
+    /// The side of a room in cells, walls included.
+    #[arg(long, default_value_t = 10, allow_negative_numbers = true)]
+    pub room: u32,
+    /// The fraction of the room interiors turned into short wall stubs.
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    pub wall_density: f64,
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    pub seed: u64,
+    /// Where to write the map (stdout if absent).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Reads a count that must be at least 1 (threads, agents, a batch), so that 0 is refused by its flag.
+fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(text: &str) -> Result<T, String> {
+    match text.parse::<T>() {
+        Ok(n) if n != T::from(0) => Ok(n),
+        Ok(_) => Err("must be at least 1".into()),
+        Err(_) => Err(format!("expected a whole number, got {text:?}")),
+    }
+}

@@ -1,0 +1,326 @@
+//! Every command of `rgoal`: each turns its arguments into the library's config structs, calls the
+//! library, and writes or prints what it returns.
+
+use std::time::Instant;
+
+use super::args::*;
+use super::error::Error;
+use crate::base::ConfigError;
+use crate::base::fs::{check_output, write_file};
+use crate::base::os::available_memory_bytes;
+use crate::export::run::{RunSummary, windows_csv};
+use crate::kernel::Kernel;
+use crate::plot::render_maze;
+use crate::run::record::run_record;
+use crate::run::{RunConfig, RunSeed, check_memory};
+use crate::study::figure::render_sweep_dir;
+use crate::study::reproduce::{ReproduceOptions, reproduce};
+use crate::study::route::{greedy_route, train};
+use crate::study::throughput::{Engine, throughput};
+use crate::sweep::{Shard, SweepOptions, SweepSpec, merge, sweep};
+use crate::world::mapgen::{MapSpec, generate};
+use crate::world::{Env, Landmark, Maze};
+
+/// Runs one command.
+pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
+    match command {
+        Command::Run(args) => cmd_run(args),
+        Command::Sweep(args) => cmd_sweep(args),
+        Command::Merge(args) => cmd_merge(args),
+        Command::Reproduce(args) => cmd_reproduce(args),
+        Command::Plot(args) => cmd_plot(args),
+        Command::Maze(args) => cmd_maze(args),
+        Command::Route(args) => cmd_route(args),
+        Command::Throughput(args) => cmd_throughput(args),
+        Command::Genmap(args) => cmd_genmap(args),
+    }
+}
+
+impl ParamArgs {
+    /// The run config of these flags, checked, with the map it is checked against, refused if `agents`
+    /// Q tables of it would not fit in memory.
+    fn load(&self, agents: u64) -> Result<(RunConfig, Maze), Error> {
+        let config = self.params.0.clone();
+        config.validate().map_err(ConfigError::as_flag)?;
+        let maze = Maze::load(&self.map)?;
+        config.validate_for(&maze).map_err(ConfigError::as_flag)?;
+        check_memory(&maze, &self.map, agents, available_memory_bytes())?;
+        Ok((config, maze))
+    }
+
+    fn seed(&self) -> RunSeed {
+        RunSeed {
+            base: self.base_seed,
+            index: self.seed,
+        }
+    }
+}
+
+fn cmd_run(a: RunArgs) -> Result<(), Error> {
+    let (config, maze) = a.params.load(1)?;
+    if let Some(out) = &a.out {
+        check_output(out)?;
+    }
+
+    let q_bytes = Kernel::bytes_for(&maze) as usize;
+    let env = Env::new(maze);
+    let seed = a.params.seed();
+    let t0 = Instant::now();
+    let record = run_record(&env, &config, seed)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let result = record.result;
+
+    if let Some(out) = &a.out {
+        write_file(out, &windows_csv(&result))?;
+    }
+    let summary = RunSummary::new(a.params.map.display().to_string(), config, seed, &result, q_bytes, wall);
+    if a.json {
+        println!("{}", summary.to_json());
+    } else {
+        print!("{}", summary.to_human());
+    }
+    Ok(())
+}
+
+fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
+    let spec = MapSpec {
+        width: a.width,
+        height: a.height,
+        landmarks: a.landmarks,
+        room: a.room,
+        wall_density: a.wall_density,
+        seed: a.seed,
+    };
+    let text = generate(&spec).map_err(ConfigError::as_flag)?;
+    match a.out {
+        Some(path) => {
+            check_output(&path)?;
+            write_file(&path, text.as_bytes())?;
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
+
+/// The command line as typed, for manifests.
+fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if a.contains(char::is_whitespace) {
+                format!("{a:?}")
+            } else {
+                a
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
+    let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
+    let spec = SweepSpec::load(&a.config)?;
+    let opts = SweepOptions {
+        out: a.out.clone(),
+        threads: a.threads,
+        shard,
+        quiet: a.quiet,
+        fail_fast: a.fail_fast,
+        limit: a.limit,
+        command: command_line(),
+    };
+    let report = sweep(&spec, &opts)?;
+    if report.interrupted {
+        return Err(Error::Interrupted(format!(
+            "{} of {} runs are complete in {} ({} failed); resume with: {}",
+            report.done_before + report.ran,
+            report.runs_in_shard,
+            a.out.display(),
+            report.failed,
+            opts.command
+        )));
+    }
+    if !a.quiet {
+        let rss = report
+            .peak_rss_bytes
+            .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
+        eprintln!(
+            "sweep: {} runs in this invocation ({} already done, {} of {} in shard {} now done, {} failed) in {:.2} s",
+            report.ran,
+            report.done_before,
+            report.done_before + report.ran,
+            report.runs_in_shard,
+            shard.name(),
+            report.failed,
+            report.wall_seconds
+        );
+        eprintln!(
+            "  {:.2} M real steps/s on {} threads, peak memory {rss}; files in {}",
+            report.steps as f64 / report.wall_seconds.max(1e-9) / 1e6,
+            report.threads,
+            a.out.display()
+        );
+        if !report.complete {
+            eprintln!("  incomplete: run the same command again to resume");
+        }
+    }
+    if let Some(failure) = &report.first_failure {
+        eprintln!("warning: {} run(s) failed; the first: {failure}", report.failed);
+        if a.fail_fast {
+            return Err(Error::FailFast(failure.clone()));
+        }
+    }
+    Ok(())
+}
+
+fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
+    let report = merge(&a.dirs, &a.out, &command_line())?;
+    eprintln!(
+        "merge: {} of {} runs ({} failed) into {}",
+        report.runs_done,
+        report.runs_total,
+        report.runs_failed,
+        a.out.display()
+    );
+    if !report.missing.is_empty() {
+        eprintln!(
+            "warning: runs missing from every directory, among them: {:?}",
+            report.missing
+        );
+    }
+    Ok(())
+}
+
+fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
+    let opts = ReproduceOptions {
+        out: a.out.clone(),
+        quick: a.quick,
+        threads: a.threads,
+        configs: a.configs,
+        quiet: a.quiet,
+        command: command_line(),
+        only: a.only,
+    };
+    let t0 = Instant::now();
+    let reports = reproduce(&opts)?;
+    if !a.quiet {
+        for r in &reports {
+            let s = &r.sweep;
+            eprintln!(
+                "{}: {} runs ({} run now, {} failed), {:.2} M real steps/s on {} threads; figure {}",
+                r.name,
+                s.runs_in_shard,
+                s.ran,
+                s.failed,
+                s.steps as f64 / s.wall_seconds.max(1e-9) / 1e6,
+                s.threads,
+                r.figure.display()
+            );
+        }
+        let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == "landmark-use")) {
+            format!("{}, ", a.out.join("landmark-use.png").display())
+        } else {
+            String::new()
+        };
+        eprintln!(
+            "reproduce: done in {:.1} s; also {heat_map}{} and {}",
+            t0.elapsed().as_secs_f64(),
+            a.out.join("maze.png").display(),
+            a.out.join("route.png").display()
+        );
+    }
+    Ok(())
+}
+
+fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
+    let png = render_sweep_dir(&a.dir)?;
+    let out = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    check_output(&out)?;
+    write_file(&out, &png)?;
+    eprintln!("wrote {}", out.display());
+    Ok(())
+}
+
+fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
+    let maze = Maze::load(&a.map)?;
+    check_output(&a.out)?;
+    let title = format!(
+        "{}: {} x {}, {} landmarks",
+        a.map.display(),
+        maze.width(),
+        maze.height(),
+        maze.n_landmarks()
+    );
+    write_file(&a.out, &render_maze(&maze, &title, None)?)?;
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}
+
+fn cmd_route(a: RouteArgs) -> Result<(), Error> {
+    let (config, maze) = a.params.load(1)?;
+    for (flag, l) in [("--from", a.from), ("--to", a.to)] {
+        if l as usize >= maze.n_landmarks() {
+            return Err(Error::Config(ConfigError::new(
+                flag,
+                format!("the map has landmarks 0 to {}, got {l}", maze.n_landmarks() - 1),
+            )));
+        }
+    }
+    check_output(&a.out)?;
+    let env = Env::new(maze);
+    let q = train(&env, &config, a.params.seed())?;
+    let trace = greedy_route(
+        &env,
+        q,
+        config.depth,
+        config.stack,
+        Landmark(a.from),
+        Landmark(a.to),
+        a.max_route_steps,
+    );
+    let variant = config.describe_variant().map_or(String::new(), |v| format!(", {v}"));
+    let title = format!(
+        "Greedy route after {:.1}M steps (S = {}, T = {}, P = {}{variant}): landmark {} to {}",
+        config.steps as f64 / 1e6,
+        config.depth,
+        config.think,
+        config.pretrain,
+        a.from,
+        a.to
+    );
+    write_file(&a.out, &render_maze(env.maze(), &title, Some(&trace))?)?;
+    eprintln!(
+        "route: {} in {} real steps with {} calls; wrote {}",
+        if trace.reached {
+            "reached the goal"
+        } else {
+            "did not reach the goal"
+        },
+        trace.steps,
+        trace.calls.len(),
+        a.out.display()
+    );
+    Ok(())
+}
+
+fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    let agents = a.agents.unwrap_or((2 * threads * a.batch) as u64);
+    let (config, maze) = a.params.load(agents.min((threads * a.batch) as u64))?;
+    let env = Env::new(maze);
+    let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
+    let report = throughput(
+        &env,
+        &config,
+        agents,
+        Some(threads),
+        engine,
+        a.batch,
+        a.params.base_seed,
+    )?;
+    if a.json {
+        println!("{}", serde_json::to_string(&report).expect("a report serialises"));
+    } else {
+        print!("{}", report.to_human());
+    }
+    Ok(())
+}

@@ -1,0 +1,95 @@
+//! The command line's error and its exit status: the one place an error becomes a number.
+
+use crate::base::{ConfigError, FileError};
+use crate::plot::PlotError;
+use crate::run::{MemoryError, RunError};
+use crate::study::StudyError;
+use crate::sweep::SweepError;
+use crate::world::MapError;
+
+/// The exit status of a command that did what was asked.
+pub const EXIT_OK: u8 = 0;
+/// The exit status of a failure after work started: a run diverged, a figure or a file could not be
+/// written, `--fail-fast` stopped a sweep.
+pub const EXIT_FAILURE: u8 = 1;
+/// The exit status of bad input: a flag, a map, a config value, a path, a map too large for memory.
+/// clap uses it too for the flags it refuses itself.
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// The exit status after Ctrl-C: 128 + SIGINT, as a shell reports a process that Ctrl-C ended.
+pub const EXIT_INTERRUPTED: u8 = 130;
+
+/// Everything that can stop a command.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{0}")]
+    Map(#[from] MapError),
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    #[error("{0}")]
+    Memory(#[from] MemoryError),
+    #[error("{0}")]
+    File(#[from] FileError),
+    /// A run that could not finish (its learning diverged).
+    #[error("{0}")]
+    Run(RunError),
+    /// A figure could not be drawn.
+    #[error("{0}")]
+    Plot(#[from] PlotError),
+    /// Ctrl-C stopped the command; the message says what was kept and how to go on.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
+    /// `--fail-fast` stopped a sweep at its first failed run.
+    #[error("stopped at the first failure (--fail-fast): {0}")]
+    FailFast(String),
+}
+
+impl Error {
+    /// The process exit status for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Map(_) | Error::Config(_) | Error::Memory(_) | Error::File(FileError::Unusable { .. }) => {
+                EXIT_BAD_INPUT
+            }
+            Error::File(FileError::Write { .. }) | Error::Run(_) | Error::Plot(_) | Error::FailFast(_) => {
+                EXIT_FAILURE
+            }
+            Error::Interrupted(_) => EXIT_INTERRUPTED,
+        }
+    }
+}
+
+impl From<RunError> for Error {
+    /// A run's bad value is named by the flag the user typed.
+    fn from(e: RunError) -> Error {
+        match e {
+            RunError::Config(e) => Error::Config(e.as_flag()),
+            RunError::Interrupted { step } => Error::Interrupted(format!("the run stopped after {step} real steps")),
+            other => Error::Run(other),
+        }
+    }
+}
+
+impl From<SweepError> for Error {
+    fn from(e: SweepError) -> Error {
+        match e {
+            SweepError::Map(e) => Error::Map(e),
+            SweepError::Config(e) => Error::Config(e),
+            SweepError::Memory(e) => Error::Memory(e),
+            SweepError::File(e) => Error::File(e),
+        }
+    }
+}
+
+impl From<StudyError> for Error {
+    fn from(e: StudyError) -> Error {
+        match e {
+            StudyError::Map(e) => Error::Map(e),
+            StudyError::Config(e) => Error::Config(e),
+            StudyError::Memory(e) => Error::Memory(e),
+            StudyError::File(e) => Error::File(e),
+            StudyError::Run(e) => Error::Run(e),
+            StudyError::Plot(e) => Error::Plot(e),
+            StudyError::Interrupted(m) => Error::Interrupted(m),
+        }
+    }
+}

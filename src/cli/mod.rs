@@ -1,0 +1,34 @@
+//! The `rgoal` command line.
+//!
+//! Design: the binary (`src/main.rs`) only calls [`main`]. This module turns arguments into the
+//! library's config structs, calls the library, and writes what it returns; the logic lives in the
+//! layers below. The flags of the run parameters are not written here: [`run_flags`] makes one per
+//! entry of the parameters' declaration (`run/params.rs`), under the parameter's name with dashes
+//! (`--call-cost` is `call_cost`) and with its default, so a parameter is declared in one place.
+//! Errors go to stderr as one line that names the culprit (file:line:column, flag, key or path) and
+//! says how to fix it; [`error`] maps each to its exit status: 2 for bad input, 1 for any other
+//! failure, 130 after Ctrl-C. clap prints help and its own refusals, also with status 2.
+
+mod args;
+mod commands;
+pub mod error;
+mod run_flags;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+pub use error::{EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, Error};
+
+/// Parses the command line, runs the command, reports an error on stderr, and returns the exit status.
+pub fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    crate::base::interrupt::install_handler();
+    match commands::dispatch(cli.command) {
+        Ok(()) => ExitCode::from(EXIT_OK),
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! The columns every sweep CSV shares, the parameters of a row's grid point, and the [`CsvRow`] trait
+//! that gives a row type its header, its record and its reader.
+
+use crate::base::ConfigError;
+use crate::run::{PARAMS, RunConfig};
+
+/// The parameter columns of a row: the map as the config wrote it, then every parameter of
+/// [`PARAMS`] as shown in CSV, in that order.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct ParamColumns(pub Vec<String>);
+
+impl ParamColumns {
+    /// The columns of a run of `config` on the map written `map`.
+    pub fn of(map: &str, config: &RunConfig) -> ParamColumns {
+        ParamColumns(
+            std::iter::once(map.to_string())
+                .chain(PARAMS.iter().map(|p| (p.show)(config)))
+                .collect(),
+        )
+    }
+
+    /// The names of the parameter columns.
+    pub fn header() -> Vec<&'static str> {
+        std::iter::once("map").chain(PARAMS.iter().map(|p| p.name)).collect()
+    }
+
+    /// The value of column `key` (`map` or a parameter's name).
+    pub fn get(&self, key: &str) -> Option<&str> {
+        let i = Self::header().iter().position(|h| *h == key)?;
+        self.0.get(i).map(String::as_str)
+    }
+}
+
+/// A row of a sweep CSV: some columns of its own before the parameter columns, the parameter columns,
+/// and some after. The column names are written once, in `LEADING` and `TRAILING`, beside the functions
+/// that give and read their values in the same order.
+pub trait CsvRow: Sized {
+    const LEADING: &'static [&'static str];
+    const TRAILING: &'static [&'static str];
+
+    fn params(&self) -> &ParamColumns;
+    /// The values of the `LEADING` columns, in order.
+    fn leading(&self) -> Vec<String>;
+    /// The values of the `TRAILING` columns, in order.
+    fn trailing(&self) -> Vec<String>;
+    /// The row from the values of its columns (`LEADING`, parameters, `TRAILING`); the error says which
+    /// value is wrong.
+    fn from_columns(leading: &[&str], params: ParamColumns, trailing: &[&str]) -> Result<Self, String>;
+}
+
+/// The header of the CSV of `R`.
+pub fn csv_header<R: CsvRow>() -> Vec<String> {
+    R::LEADING
+        .iter()
+        .copied()
+        .chain(ParamColumns::header())
+        .chain(R::TRAILING.iter().copied())
+        .map(str::to_string)
+        .collect()
+}
+
+/// The CSV bytes of `rows`, with the header first when `header` is true (a file grown by appending
+/// rows writes it once).
+pub fn csv_bytes<R: CsvRow>(rows: &[R], header: bool) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    if header {
+        w.write_record(csv_header::<R>()).expect("writing to memory cannot fail");
+    }
+    for r in rows {
+        let record = r
+            .leading()
+            .into_iter()
+            .chain(r.params().0.iter().cloned())
+            .chain(r.trailing());
+        w.write_record(record).expect("writing to memory cannot fail");
+    }
+    w.into_inner().expect("writing to memory cannot fail")
+}
+
+/// Reads the rows of a CSV of `R`; `source` names the file in errors, which give the line. The header
+/// must be the one [`csv_header`] writes: a file of another version or another kind is refused by the
+/// name of the first column that differs.
+pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, ConfigError> {
+    let mut r = csv::Reader::from_reader(bytes);
+    let want = csv_header::<R>();
+    let got = r
+        .headers()
+        .map_err(|e| ConfigError::new(format!("{source}:1"), e.to_string()))?
+        .clone();
+    if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k).map(String::as_str)) {
+        return Err(ConfigError::new(
+            format!("{source}:1"),
+            format!(
+                "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
+                k + 1,
+                got.get(k).unwrap_or(""),
+                want.get(k).map_or("", String::as_str)
+            ),
+        ));
+    }
+    let (lead, np) = (R::LEADING.len(), ParamColumns::header().len());
+    let mut rows = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let at = format!("{source}:{}", i + 2);
+        let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
+        let fields: Vec<&str> = rec.iter().collect();
+        let params = ParamColumns(fields[lead..lead + np].iter().map(|s| s.to_string()).collect());
+        let row = R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(&at, m))?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// Parses column `name` of a row as a `T`, or says which column holds what.
+pub(crate) fn field<T: std::str::FromStr>(value: &str, name: &str) -> Result<T, String> {
+    value
+        .parse()
+        .map_err(|_| format!("column {name} holds {value:?}, which is not a number"))
+}

@@ -1,0 +1,10 @@
+//! Exporters: every CSV rgoal writes, as typed rows, and pure functions from results to bytes. A row type
+//! is the one place its columns are named; the same type writes the file and reads it back, so the
+//! writer and the reader of a file cannot drift apart. Only the command layer and the sweep driver
+//! write the bytes to files.
+
+mod columns;
+pub mod run;
+pub mod sweep;
+
+pub use columns::{CsvRow, ParamColumns, csv_bytes, csv_header, parse_rows};

@@ -1,0 +1,348 @@
+//! The rows of a sweep directory's CSV files: `runs.csv`, `status.csv`, `summary.csv` and
+//! `episodes.csv`. Rows are in run order (grid point, then seed), so the bytes depend only on the config.
+
+use super::columns::{CsvRow, ParamColumns, field};
+use crate::run::{Counters, Phase, Window};
+
+/// The sweep's CSV files by name.
+pub const RUNS_FILE: &str = "runs.csv";
+pub const SUMMARY_FILE: &str = "summary.csv";
+pub const EPISODES_FILE: &str = "episodes.csv";
+pub const STATUS_FILE: &str = "status.csv";
+
+fn phase(text: &str) -> Result<Phase, String> {
+    match text {
+        "main" => Ok(Phase::Main),
+        "pretrain" => Ok(Phase::Pretrain),
+        other => Err(format!("column phase holds {other:?}; expected main or pretrain")),
+    }
+}
+
+/// `runs.csv`: one row per finished run and score window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunsRow {
+    pub run_id: u64,
+    pub params: ParamColumns,
+    pub seed: u64,
+    pub window: Window,
+}
+
+impl CsvRow for RunsRow {
+    const LEADING: &'static [&'static str] = &["run_id"];
+    const TRAILING: &'static [&'static str] = &["seed", "phase", "step", "episodes", "episodes_per_step"];
+
+    fn params(&self) -> &ParamColumns {
+        &self.params
+    }
+    fn leading(&self) -> Vec<String> {
+        vec![self.run_id.to_string()]
+    }
+    fn trailing(&self) -> Vec<String> {
+        std::iter::once(self.seed.to_string())
+            .chain(super::run::window_fields(&self.window))
+            .collect()
+    }
+    fn from_columns(leading: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
+        let (step, episodes): (u64, u64) = (field(t[2], "step")?, field(t[3], "episodes")?);
+        let per_step: f64 = field(t[4], "episodes_per_step")?;
+        // The window's length is not a column; it is what makes episodes / len the written score.
+        let len = if per_step > 0.0 {
+            (episodes as f64 / per_step).round() as u64
+        } else {
+            0
+        };
+        Ok(RunsRow {
+            run_id: field(leading[0], "run_id")?,
+            params,
+            seed: field(t[0], "seed")?,
+            window: Window {
+                phase: phase(t[1])?,
+                step,
+                len,
+                episodes,
+            },
+        })
+    }
+}
+
+/// `status.csv`: one row per finished run with its status, its totals and, for a failed run, the error.
+/// Truncated episodes are counted here, never silent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StatusRow {
+    pub run_id: u64,
+    pub params: ParamColumns,
+    pub seed: u64,
+    pub ok: bool,
+    /// Why a failed run failed (empty for a run that finished).
+    pub error: String,
+    pub counters: Counters,
+}
+
+impl CsvRow for StatusRow {
+    const LEADING: &'static [&'static str] = &["run_id"];
+    const TRAILING: &'static [&'static str] = &[
+        "seed",
+        "status",
+        "error",
+        "steps",
+        "episodes",
+        "pretrain_episodes",
+        "truncated_episodes",
+        "virtual_capped_episodes",
+        "thought_episodes",
+        "truncated_thought_episodes",
+        "calls",
+        "virtual_transitions",
+    ];
+
+    fn params(&self) -> &ParamColumns {
+        &self.params
+    }
+    fn leading(&self) -> Vec<String> {
+        vec![self.run_id.to_string()]
+    }
+    fn trailing(&self) -> Vec<String> {
+        let c = &self.counters;
+        let mut row = vec![
+            self.seed.to_string(),
+            if self.ok { "ok" } else { "failed" }.to_string(),
+            self.error.clone(),
+        ];
+        row.extend(
+            [
+                c.steps,
+                c.episodes,
+                c.pretrain_episodes,
+                c.truncated_episodes,
+                c.virtual_capped_episodes,
+                c.thought_episodes,
+                c.truncated_thought_episodes,
+                c.calls,
+                c.virtual_transitions,
+            ]
+            .map(|v| v.to_string()),
+        );
+        row
+    }
+    fn from_columns(leading: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
+        let n = |k: usize| field::<u64>(t[k], Self::TRAILING[k]);
+        Ok(StatusRow {
+            run_id: field(leading[0], "run_id")?,
+            params,
+            seed: n(0)?,
+            ok: match t[1] {
+                "ok" => true,
+                "failed" => false,
+                other => return Err(format!("column status holds {other:?}; expected ok or failed")),
+            },
+            error: t[2].to_string(),
+            counters: Counters {
+                steps: n(3)?,
+                episodes: n(4)?,
+                pretrain_episodes: n(5)?,
+                truncated_episodes: n(6)?,
+                virtual_capped_episodes: n(7)?,
+                thought_episodes: n(8)?,
+                truncated_thought_episodes: n(9)?,
+                calls: n(10)?,
+                virtual_transitions: n(11)?,
+            },
+        })
+    }
+}
+
+/// `summary.csv`: one row per grid point and window: the mean score over the seeds that finished and
+/// its 95% percentile-bootstrap interval. A window is `main` if it is main for any seed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SummaryRow {
+    pub params: ParamColumns,
+    pub phase: Phase,
+    /// The real step count at the window's end.
+    pub step: u64,
+    /// Seeds that finished.
+    pub n: u64,
+    pub mean: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+}
+
+impl CsvRow for SummaryRow {
+    const LEADING: &'static [&'static str] = &[];
+    const TRAILING: &'static [&'static str] = &["phase", "step", "n", "mean", "ci_low", "ci_high"];
+
+    fn params(&self) -> &ParamColumns {
+        &self.params
+    }
+    fn leading(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn trailing(&self) -> Vec<String> {
+        vec![
+            self.phase.name().to_string(),
+            self.step.to_string(),
+            self.n.to_string(),
+            self.mean.to_string(),
+            self.ci_low.to_string(),
+            self.ci_high.to_string(),
+        ]
+    }
+    fn from_columns(_: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
+        Ok(SummaryRow {
+            params,
+            phase: phase(t[0])?,
+            step: field(t[1], "step")?,
+            n: field(t[2], "n")?,
+            mean: field(t[3], "mean")?,
+            ci_low: field(t[4], "ci_low")?,
+            ci_high: field(t[5], "ci_high")?,
+        })
+    }
+}
+
+/// `episodes.csv`: per grid point and phase, the distribution of real steps per episode over all its
+/// seeds (an HdrHistogram with 3 significant digits). Episodes cut by the end of the run are not in it;
+/// truncated ones are, at the cap.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodesRow {
+    pub params: ParamColumns,
+    pub phase: Phase,
+    /// Runs whose episodes are counted.
+    pub runs: u64,
+    pub episodes: u64,
+    pub p50: u64,
+    pub p90: u64,
+    pub p99: u64,
+    pub max: u64,
+}
+
+impl CsvRow for EpisodesRow {
+    const LEADING: &'static [&'static str] = &[];
+    const TRAILING: &'static [&'static str] = &["phase", "runs", "episodes", "p50", "p90", "p99", "max"];
+
+    fn params(&self) -> &ParamColumns {
+        &self.params
+    }
+    fn leading(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn trailing(&self) -> Vec<String> {
+        let mut row = vec![self.phase.name().to_string()];
+        row.extend([self.runs, self.episodes, self.p50, self.p90, self.p99, self.max].map(|v| v.to_string()));
+        row
+    }
+    fn from_columns(_: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
+        let n = |k: usize| field::<u64>(t[k], Self::TRAILING[k]);
+        Ok(EpisodesRow {
+            params,
+            phase: phase(t[0])?,
+            runs: n(1)?,
+            episodes: n(2)?,
+            p50: n(3)?,
+            p90: n(4)?,
+            p99: n(5)?,
+            max: n(6)?,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::{csv_bytes, csv_header, parse_rows};
+    use crate::run::RunConfig;
+
+    #[test]
+    fn golden_headers() {
+        assert_eq!(
+            ParamColumns::header().join(","),
+            "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
+             max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end"
+        );
+        let params = ParamColumns::header().join(",");
+        assert_eq!(
+            csv_header::<SummaryRow>().join(","),
+            format!("{params},phase,step,n,mean,ci_low,ci_high")
+        );
+        assert_eq!(RunsRow::TRAILING[1..], super::super::run::WINDOWS_HEADER);
+        assert_eq!(
+            csv_header::<RunsRow>().join(","),
+            format!("run_id,{params},seed,phase,step,episodes,episodes_per_step")
+        );
+    }
+
+    #[test]
+    fn every_row_type_reads_back_what_it_writes() {
+        let params = ParamColumns::of("maps/m.txt", &RunConfig::default());
+        let summary = vec![
+            SummaryRow {
+                params: params.clone(),
+                phase: Phase::Pretrain,
+                step: 10_000,
+                n: 3,
+                mean: 0.0123,
+                ci_low: 0.01,
+                ci_high: 0.015,
+            },
+            SummaryRow {
+                params: params.clone(),
+                phase: Phase::Main,
+                step: 20_000,
+                n: 3,
+                mean: 1.0 / 3.0,
+                ci_low: 0.25,
+                ci_high: 0.5,
+            },
+        ];
+        let bytes = csv_bytes(&summary, true);
+        assert_eq!(parse_rows::<SummaryRow>(&bytes, "s.csv").unwrap(), summary);
+        let runs = vec![RunsRow {
+            run_id: 7,
+            params: params.clone(),
+            seed: 2,
+            window: Window {
+                phase: Phase::Main,
+                step: 30_000,
+                len: 10_000,
+                episodes: 123,
+            },
+        }];
+        assert_eq!(parse_rows::<RunsRow>(&csv_bytes(&runs, true), "r.csv").unwrap(), runs);
+        let status = vec![StatusRow {
+            run_id: 1,
+            params: params.clone(),
+            seed: 1,
+            ok: false,
+            error: "Q(1:2, ...) became NaN, with a comma".into(),
+            counters: Counters {
+                steps: 5,
+                calls: 9,
+                ..Counters::default()
+            },
+        }];
+        assert_eq!(parse_rows::<StatusRow>(&csv_bytes(&status, true), "t.csv").unwrap(), status);
+        let episodes = vec![EpisodesRow {
+            params,
+            phase: Phase::Main,
+            runs: 3,
+            episodes: 100,
+            p50: 40,
+            p90: 80,
+            p99: 120,
+            max: 200,
+        }];
+        assert_eq!(parse_rows::<EpisodesRow>(&csv_bytes(&episodes, true), "e.csv").unwrap(), episodes);
+    }
+
+    #[test]
+    fn a_file_of_another_kind_is_refused_by_its_column() {
+        let runs = csv_bytes::<RunsRow>(&[], true);
+        let e = parse_rows::<SummaryRow>(&runs, "x.csv").unwrap_err();
+        assert_eq!(e.key, "x.csv:1");
+        assert!(e.message.contains("column 1 is \"run_id\" but should be \"map\""), "{}", e.message);
+        let mut bad = csv_bytes::<SummaryRow>(&[], true);
+        bad.extend_from_slice(format!("{}main,10,3,zero,0,0\n", "x,".repeat(22)).as_bytes());
+        let e = parse_rows::<SummaryRow>(&bad, "x.csv").unwrap_err();
+        assert_eq!(e.key, "x.csv:2");
+        assert!(e.message.contains("column mean holds \"zero\""), "{}", e.message);
+    }
+}

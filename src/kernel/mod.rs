@@ -1,0 +1,247 @@
+//! The fast kernel: the same agent as [`crate::agent::Agent`] (Fig. 3, transition for transition, random draw
+//! for random draw), laid out and specialised for speed. `rgoal run`, `sweep` and `reproduce` use it;
+//! `tests/kernel.rs` checks that it gives bit-identical trajectories and tables to the reference.
+//!
+//! What differs from the reference, and why:
+//! - **Layout.** The 8 move values of every (s, g) are one 32-byte aligned block at index s * L + g, so
+//!   the row of the next state is one multiply-add away from (s', g') with no table lookup on the
+//!   critical path, and is one SIMD load. The call values of landmark cells live in a second block,
+//!   (landmark, g, m). Together they are the reference table's entries (242,560 bytes on the paper maze).
+//! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
+//!   one 8-lane block: [`crate::policy::split::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
+//!   lanes, built from the same [`crate::policy`] lane functions, so the same bits come out.
+//! - **The rare paths** (a choice with calls available, the V term of a call) draw from the split row
+//!   with [`crate::policy::split`], the same lane operations on the two parts; rows wider than its 8
+//!   chunks are copied into a scratch row for the reference's own policy functions.
+//!
+//! This file holds the tables and their layout; `episode.rs` holds Fig. 3's loop over them.
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::agent::{AgentParams, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QInit, QTable};
+use crate::policy::{LANES, Lanes};
+use crate::world::{Env, Maze, Move, N_MOVES};
+
+mod episode;
+
+pub use episode::Ongoing;
+
+/// The 8 move values of one (s, g), aligned so that they are one SIMD load.
+#[derive(Copy, Clone, Debug, PartialEq)]
+#[repr(C, align(32))]
+struct Block(Lanes);
+
+/// An action encoded as a small integer: 0..8 the moves, 8 + m the call of landmark m, RET.
+type Code = u32;
+const RET: Code = u32::MAX;
+
+/// No landmark on this cell.
+const NONE: u32 = u32::MAX;
+
+/// One agent of the fast kernel.
+#[derive(Clone, Debug)]
+pub struct Kernel<'e> {
+    env: &'e Env,
+    params: AgentParams,
+    n_landmarks: usize,
+    /// `moves[s * L + g]`: the move values of (s, g).
+    moves: Vec<Block>,
+    /// `calls[(landmark(s) * L + g) * stride + m]`: Q(s, g, C_m) for landmark cells s. Each row is padded
+    /// with -inf to `stride`, a multiple of 8, so that it is whole 8-lane chunks; the reference pads its
+    /// last chunk with -inf in the same way.
+    calls: Vec<f32>,
+    /// The padded length of a call row.
+    stride: usize,
+    /// Per cell: its landmark, or NONE.
+    landmark_of: Vec<u32>,
+    /// Per landmark: its cell.
+    cell_of: Vec<u32>,
+    /// `step[s * 8 + m]`: the next cell and the reward of move m from s (the environment's tables, packed
+    /// together so that a move is one load).
+    step: Vec<(u32, f32)>,
+    stack: Vec<u32>,
+    /// The stackless variant's count of calls made since the subgoal was last reset to the goal.
+    open_calls: u32,
+    /// The goal G of the episode in progress (the stackless variant returns to it).
+    goal: u32,
+    /// A whole row (moves then calls) for the rare paths that use the reference's policy functions.
+    scratch: Vec<f32>,
+}
+
+impl<'e> Kernel<'e> {
+    /// A new agent whose table is initialised exactly as the reference's, from the same draws.
+    pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
+        Kernel::from_table(env, params, &QTable::new(env, init, rng))
+    }
+
+    /// An agent with the values of a reference-layout table.
+    pub fn from_table(env: &'e Env, params: AgentParams, q: &QTable) -> Kernel<'e> {
+        let maze = env.maze();
+        let l = maze.n_landmarks();
+        let stride = l.div_ceil(LANES) * LANES;
+        let mut moves = Vec::with_capacity(maze.n_cells() * l);
+        let mut calls = Vec::with_capacity(l * l * stride);
+        for s in maze.cells() {
+            for g in maze.landmarks() {
+                let row = q.row(s, g);
+                moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
+                if maze.landmark_at(s).is_some() {
+                    calls.extend_from_slice(&row[N_MOVES..]);
+                    calls.extend(std::iter::repeat_n(f32::NEG_INFINITY, stride - l));
+                }
+            }
+        }
+        Kernel {
+            env,
+            params,
+            n_landmarks: l,
+            moves,
+            calls,
+            stride,
+            landmark_of: maze
+                .cells()
+                .map(|c| maze.landmark_at(c).map_or(NONE, |l| l.0))
+                .collect(),
+            cell_of: maze.landmarks().map(|l| maze.landmark_cell(l).0).collect(),
+            step: maze
+                .cells()
+                .flat_map(|c| Move::ALL.map(|m| env.step(c, m)))
+                .map(|(c, r)| (c.0, r))
+                .collect(),
+            stack: Vec::with_capacity(params.depth.min(1024) as usize),
+            open_calls: 0,
+            goal: 0,
+            scratch: Vec::with_capacity(N_MOVES + l),
+        }
+    }
+
+    /// The values in the reference layout.
+    pub fn to_table(&self) -> QTable {
+        let maze = self.env.maze();
+        let mut q = QTable::new(
+            self.env,
+            QInit { value: 0.0, noise: 0.0 },
+            &mut crate::base::rng::run_rng(0, 0, 0),
+        );
+        for s in maze.cells() {
+            for g in maze.landmarks() {
+                let row = q.row_mut(s, g);
+                row[..N_MOVES].copy_from_slice(&self.moves[self.block(s.0, g.0)].0);
+                if let Some(lm) = maze.landmark_at(s) {
+                    row[N_MOVES..].copy_from_slice(self.call_row(lm.0, g.0));
+                }
+            }
+        }
+        q
+    }
+
+    #[inline(always)]
+    fn block(&self, s: u32, g: u32) -> usize {
+        s as usize * self.n_landmarks + g as usize
+    }
+
+    /// The move values of (s, g).
+    #[inline(always)]
+    fn move_row(&self, s: u32, g: u32) -> &Block {
+        let b = self.block(s, g);
+        debug_assert!(b < self.moves.len());
+        // SAFETY: every s the kernel holds is a cell of the map (from `step` or `cell_of`, both built from
+        // it) and every g a landmark (< L), so s * L + g < cells * L = moves.len().
+        unsafe { self.moves.get_unchecked(b) }
+    }
+
+    #[inline(always)]
+    fn move_row_mut(&mut self, s: u32, g: u32) -> &mut Block {
+        let b = self.block(s, g);
+        debug_assert!(b < self.moves.len());
+        // SAFETY: as in `move_row`.
+        unsafe { self.moves.get_unchecked_mut(b) }
+    }
+
+    /// The call values of (landmark lm, g), without the padding.
+    #[inline(always)]
+    fn call_row(&self, lm: u32, g: u32) -> &[f32] {
+        &self.padded_call_row(lm, g)[..self.n_landmarks]
+    }
+
+    /// The call values of (landmark lm, g) with their -inf padding: whole chunks.
+    #[inline(always)]
+    fn padded_call_row(&self, lm: u32, g: u32) -> &[f32] {
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
+        &self.calls[o..o + self.stride]
+    }
+
+    /// Q(s, g, a) for an encoded action (RET is 0).
+    #[inline(always)]
+    fn value(&self, s: u32, g: u32, a: Code) -> f32 {
+        if a == RET {
+            0.0
+        } else if (a as usize) < N_MOVES {
+            self.move_row(s, g).0[a as usize]
+        } else {
+            self.call_row(self.landmark_of[s as usize], g)[a as usize - N_MOVES]
+        }
+    }
+
+    #[inline(always)]
+    fn value_mut(&mut self, s: u32, g: u32, a: Code) -> &mut f32 {
+        if (a as usize) < N_MOVES {
+            let b = self.block(s, g);
+            &mut self.moves[b].0[a as usize]
+        } else {
+            let o = (self.landmark_of[s as usize] as usize * self.n_landmarks + g as usize) * self.stride;
+            &mut self.calls[o + a as usize - N_MOVES]
+        }
+    }
+
+    /// Copies the whole row (s, g) of a landmark cell into the scratch row.
+    fn fill_scratch(&mut self, s: u32, g: u32) {
+        let lm = self.landmark_of[s as usize];
+        let b = self.block(s, g);
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
+        self.scratch.clear();
+        self.scratch.extend_from_slice(&self.moves[b].0);
+        self.scratch.extend_from_slice(&self.calls[o..o + self.n_landmarks]);
+    }
+
+    /// The bytes of Q values a kernel agent holds on `maze`, without building one: 8 moves per (cell,
+    /// landmark), and a call row padded to a multiple of 8 per (landmark, landmark).
+    pub fn bytes_for(maze: &Maze) -> u64 {
+        let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
+        (n * l * LANES as u64 + l * l * l.div_ceil(LANES as u64) * LANES as u64) * std::mem::size_of::<f32>() as u64
+    }
+}
+
+impl Learner for Kernel<'_> {
+    type Episode = Ongoing;
+
+    fn begin(
+        &mut self,
+        start: crate::world::Cell,
+        goal: crate::world::Landmark,
+        mode: Mode,
+        limits: EpisodeLimits,
+        rng: &mut Xoshiro256PlusPlus,
+    ) -> Result<Ongoing, EpisodeOutcome> {
+        Kernel::begin(self, start, goal, mode, limits, rng)
+    }
+
+    #[inline(always)]
+    fn proceed<O: Observer>(
+        &mut self,
+        ep: &mut Ongoing,
+        fast_steps: u64,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> Option<EpisodeOutcome> {
+        Kernel::proceed(self, ep, fast_steps, rng, observer)
+    }
+
+    fn table(&self) -> QTable {
+        self.to_table()
+    }
+
+    fn set_beta(&mut self, beta: f32) {
+        self.params.beta = beta;
+    }
+}

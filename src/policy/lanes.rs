@@ -1,0 +1,241 @@
+//! The definitions on one chunk of [`LANES`] entries: the exp, the maximum, the tree sum, the doubling
+//! scan and the softmax weights. Each `_lanes` function is the definition written lane by lane; its
+//! namesake without the suffix is the same in SIMD registers where there is an implementation.
+
+use super::{LANES, Lanes};
+
+/// Below this exponent the weight is 0 (exp(-87) is near the smallest normal f32).
+pub(crate) const EXP_FLOOR: f32 = -87.0;
+
+/// The coefficients of 2^f on [-1/2, 1/2] (least-squares fit of the relative error, 9.2e-8 at most in
+/// exact arithmetic); the constant term is exactly 1, so exp(0) = 1.
+// A fitted coefficient that happens to lie near ln 2, not ln 2 itself.
+#[allow(clippy::approx_constant)]
+pub(crate) const C1: f32 = 0.693_147;
+pub(crate) const C2: f32 = 0.240_222_42;
+pub(crate) const C3: f32 = 0.055_507_34;
+pub(crate) const C4: f32 = 0.009_671_477;
+pub(crate) const C5: f32 = 0.001_326_446_9;
+
+/// exp(x) for x <= 0, to 4e-7 + 7e-8 |x| relative (the second term is the rounding of
+/// x log2 e; at x = -80 the weight is 1e-35 of the row's largest): 2^(x log2 e) split as 2^n 2^f with n an integer and
+/// |f| <= 1/2, 2^f by a degree-5 polynomial evaluated in Estrin's scheme (short dependency chains), and
+/// 2^n from its exponent bits. 0 below -87; exactly 1 at 0, so the row's maximum always has weight 1 and
+/// a row's total weight is at least 1. Positive x is treated as 0; NaN in gives NaN out.
+#[inline(always)]
+pub fn exp(x: f32) -> f32 {
+    // Not f32::min/max, which would turn NaN into a number.
+    let x = if x > 0.0 { 0.0 } else { x };
+    let y = x * std::f32::consts::LOG2_E;
+    // n = round(y), exactly, by the 1.5 * 2^23 trick (ties to even, no rounding instruction needed).
+    const ROUND: f32 = 12_582_912.0;
+    let n = (y + ROUND) - ROUND;
+    let f = y - n;
+    let f2 = f * f;
+    let a = 1.0 + C1 * f;
+    let b = C2 + C3 * f;
+    let c = C4 + C5 * f;
+    let p = a + f2 * (b + f2 * c);
+    // 2^n from the bits of y + ROUND, whose low mantissa bits hold n: integer lane operations only (no
+    // float-to-int conversion), so 8 lanes become a few SIMD instructions. Valid for n >= -126; below
+    // the floor the bits are meaningless and the result is 0 anyway.
+    let n_bits = (y + ROUND).to_bits().wrapping_sub(ROUND.to_bits());
+    let scale = f32::from_bits(n_bits.wrapping_add(127) << 23);
+    let _ = n;
+    if x < EXP_FLOOR { 0.0 } else { p * scale }
+}
+
+/// [`exp`] on every lane: the definition, lane by lane.
+#[inline(always)]
+pub fn exp8_lanes(x: Lanes) -> Lanes {
+    let mut out = [0.0; LANES];
+    for i in 0..LANES {
+        out[i] = exp(x[i]);
+    }
+    out
+}
+
+/// [`exp`] on every lane, with SIMD where there is an implementation (bit-identical to
+/// [`exp8_lanes`]).
+#[inline(always)]
+pub fn exp8(x: Lanes) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    {
+        super::sse2::exp8(x)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        exp8_lanes(x)
+    }
+}
+
+/// The larger of two numbers (written as a comparison, which is what the hardware's max does).
+#[inline(always)]
+pub(crate) fn larger(a: f32, b: f32) -> f32 {
+    if a > b { a } else { b }
+}
+
+/// The largest of 8 lanes, by a tree: the definition.
+#[inline(always)]
+pub fn max8_lanes(x: Lanes) -> f32 {
+    let m4 = [
+        larger(x[0], x[4]),
+        larger(x[1], x[5]),
+        larger(x[2], x[6]),
+        larger(x[3], x[7]),
+    ];
+    let m2 = [larger(m4[0], m4[2]), larger(m4[1], m4[3])];
+    larger(m2[0], m2[1])
+}
+
+/// [`max8_lanes`], with SIMD where there is an implementation.
+#[inline(always)]
+pub fn max8(x: Lanes) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        super::sse2::max8(x)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        max8_lanes(x)
+    }
+}
+
+/// The running sums of 8 lanes by the doubling scan: after the steps of 1, 2 and 4 lanes, lane i holds
+/// the sum of lanes 0..=i, and lane 7 equals [`sum8`]. The definition.
+#[inline(always)]
+pub fn scan8_lanes(x: Lanes) -> Lanes {
+    let mut p = x;
+    for shift in [1, 2, 4] {
+        let prev = p;
+        for i in shift..LANES {
+            p[i] = prev[i] + prev[i - shift];
+        }
+    }
+    p
+}
+
+/// [`scan8_lanes`], with SIMD where there is an implementation (bit-identical for lanes >= 0, which
+/// weights are: the SIMD version adds +0 where the definition adds nothing).
+#[inline(always)]
+pub fn scan8(x: Lanes) -> Lanes {
+    #[cfg(target_arch = "x86_64")]
+    {
+        super::sse2::scan8(x)
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        scan8_lanes(x)
+    }
+}
+
+/// The sum of 8 lanes: `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))`, the last lane of [`scan8`].
+#[inline(always)]
+pub fn sum8(x: Lanes) -> f32 {
+    ((x[7] + x[6]) + (x[5] + x[4])) + ((x[3] + x[2]) + (x[1] + x[0]))
+}
+
+/// The softmax weights of one chunk: exp(beta (q - max)), 0 for -inf entries and for the lanes past
+/// `len` (a short last chunk).
+#[inline(always)]
+pub fn weights8(q: Lanes, len: usize, max: f32, beta: f32) -> Lanes {
+    let mut x = [0.0; LANES];
+    for i in 0..LANES {
+        x[i] = beta * (q[i] - max);
+    }
+    let e = exp8(x);
+    let mut w = [0.0; LANES];
+    for i in 0..LANES {
+        w[i] = if i < len && q[i] != f32::NEG_INFINITY {
+            e[i]
+        } else {
+            0.0
+        };
+    }
+    w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base::rng::{run_rng, uniform_f32};
+    use crate::policy::sse2 as simd;
+
+    #[test]
+    fn exp_is_accurate_where_weights_matter() {
+        let mut x = -87.0f32;
+        while x <= 0.0 {
+            let want = f64::from(x).exp();
+            let got = f64::from(exp(x));
+            let bound = 4e-7 + 7e-8 * f64::from(-x);
+            assert!(((got - want) / want).abs() < bound, "exp({x}) = {got}, want {want}");
+            x += 0.000_731;
+        }
+        assert_eq!(exp(0.0), 1.0);
+        assert_eq!(exp(-100.0), 0.0);
+        assert_eq!(exp(f32::NEG_INFINITY), 0.0);
+        assert!(exp(f32::NAN).is_nan());
+        assert_eq!(exp(3.0), 1.0, "positive arguments are clamped to 0");
+    }
+
+    #[test]
+    fn lane_helpers_agree_with_their_definitions() {
+        let x = [0.5, 1.25, 3.0, 0.0, 7.5, 2.0, 0.125, 4.0];
+        let p = scan8(x);
+        let mut running = 0.0f64;
+        for i in 0..LANES {
+            running += f64::from(x[i]);
+            assert_eq!(f64::from(p[i]), running, "lane {i}");
+        }
+        assert_eq!(p[7], sum8(x));
+        assert_eq!(max8(x), 7.5);
+        let e = exp8([-1.0; LANES]);
+        assert!(e.iter().all(|&v| v == exp(-1.0)));
+    }
+
+    #[test]
+    fn simd_lane_functions_equal_their_definitions_bit_for_bit() {
+        let mut rng = run_rng(4, 5, 6);
+        let special = [
+            0.0,
+            -0.0,
+            -1e-30,
+            -86.99,
+            -87.0,
+            -87.01,
+            -1e4,
+            f32::NEG_INFINITY,
+            1.5,
+            -0.5,
+        ];
+        for round in 0..20_000 {
+            let mut x = [0.0f32; LANES];
+            for v in x.iter_mut() {
+                let u = uniform_f32(&mut rng);
+                *v = if round % 7 == 0 {
+                    special[(u * special.len() as f32) as usize]
+                } else {
+                    -100.0 * u * u
+                };
+            }
+            let bits = |l: Lanes| l.map(f32::to_bits);
+            assert_eq!(bits(exp8(x)), bits(exp8_lanes(x)), "exp8 {x:?}");
+            assert_eq!(max8(x).to_bits(), max8_lanes(x).to_bits(), "max8 {x:?}");
+            let w = exp8_lanes(x);
+            assert_eq!(bits(scan8(w)), bits(scan8_lanes(w)), "scan8 {w:?}");
+            assert_eq!(scan8(w)[LANES - 1].to_bits(), sum8(w).to_bits());
+            let (lo, hi) = simd::load(&w);
+            assert_eq!(simd::sum8v(lo, hi).to_bits(), sum8(w).to_bits(), "sum8 {w:?}");
+            let (ql, qh) = simd::load(&x);
+            let m = max8_lanes(x);
+            let (a, b) = simd::weights8v(ql, qh, m, 0.7);
+            assert_eq!(
+                bits(simd::store(a, b)),
+                bits(weights8(x, LANES, m, 0.7)),
+                "weights8 {x:?}"
+            );
+        }
+        // NaN stays NaN in both.
+        assert!(exp8([f32::NAN; LANES]).iter().all(|v| v.is_nan()));
+    }
+}

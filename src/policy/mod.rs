@@ -1,0 +1,45 @@
+//! The softmax policy over a Q-table row, and the row's expectation under it (the V term).
+//!
+//! pi(a) = exp(beta * (Q_a - max)) / sum_b exp(beta * (Q_b - max)) over the finite entries of the row;
+//! -inf entries (masked actions) have probability 0 and take no part in any sum, so no 0 * -inf is ever
+//! formed. Subtracting the row's maximum keeps every exponent at or below 0, so rows of values near
+//! -1e4 are as stable as rows near 0.
+//!
+//! # One arithmetic, bit for bit
+//!
+//! Floating-point sums depend on their order, and a sampled action depends on the sums, so this module
+//! fixes the order of every operation, and both the plain reference agent and the fast kernel
+//! ([`crate::kernel`], with the split-row functions of [`split`]) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
+//! entries (the last one padded with weight 0):
+//!
+//! - [`exp`] uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
+//!   libm call), the same in every lane and on every CPU;
+//! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` ([`sum8`]) and running sums
+//!   are the doubling scan [`scan8`], whose last lane is that same tree;
+//! - chunk results are added in chunk order.
+//!
+//! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
+//! the target: the results are bit-identical with SSE2, AVX2 or scalar code, so a shard run on another
+//! machine gives the same bytes.
+//!
+//! The files: [`lanes`] holds the definitions on one chunk (the exp, the tree sum, the doubling scan),
+//! [`row`] the functions on a whole row that the reference agent calls, `sse2` and `avx2` the same lane
+//! operations in SIMD registers, and [`split`] the kernel's draws over a row stored as 8 moves plus a
+//! padded call row.
+
+pub(crate) mod avx2;
+pub mod lanes;
+mod row;
+pub(crate) mod split;
+pub(crate) mod sse2;
+
+/// The width of a chunk: the moves of a row are exactly one chunk.
+pub const LANES: usize = 8;
+
+/// Eight lanes.
+pub type Lanes = [f32; LANES];
+
+pub use row::{
+    argmax, epsilon_greedy_expectation, epsilon_greedy_sample, expectation, mean_finite, probabilities, row_max,
+    sample, sample_with,
+};

@@ -1,0 +1,70 @@
+//! Several runs interleaved on one thread, a step of each in turn.
+
+use super::error::RunError;
+use super::params::RunConfig;
+use super::result::RunResult;
+use super::schedule::RunState;
+use super::seed::RunSeed;
+use crate::agent::Observer;
+use crate::kernel::Kernel;
+use crate::world::Env;
+
+/// How many agents [`run_batch`] interleaves on one thread. One agent's steps form a single dependency
+/// chain (the action drawn picks the next row to draw from), so a core sits mostly idle waiting on it;
+/// the steps of independent agents overlap. Measured on the paper maze (2-core EPYC): 1 agent 29-32 M
+/// steps/s, 2 agents 42-57, 3 agents 44-61, 4 agents 43-54 (a stand-alone copy of the fast loop).
+pub const BATCH: usize = 3;
+
+/// One run of a batch: its place in the job list, its state, and why it stopped early if it did.
+type Slot<'a, O> = (usize, RunState<'a, Kernel<'a>, O>, Option<RunError>);
+
+/// Runs several runs interleaved on this thread, a step of each in turn (see [`BATCH`]), and hands each
+/// one's outcome to `done` with its index as soon as it is over. Every run gives exactly what
+/// [`super::run_observed`] gives it alone: the same driver takes the same transitions in the same order,
+/// only their interleaving with other runs differs.
+pub fn run_batch<'a, O: Observer>(
+    jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
+    mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
+) {
+    let mut runs: Vec<Slot<'a, O>> = Vec::with_capacity(jobs.len());
+    for (i, (env, config, seed, mut observer)) in jobs.into_iter().enumerate() {
+        // The agent variants run on the reference agent, one at a time (see `crate::agent::variant`).
+        if !config.variant().on_kernel() {
+            let result = super::run_reference(env, config, seed, &mut observer);
+            done(i, result.map(|r| (r, observer)));
+            continue;
+        }
+        match RunState::new(env, config, seed, observer, super::kernel_agent(env, config)) {
+            Ok(r) => runs.push((i, r, None)),
+            Err(e) => done(i, Err(e)),
+        }
+    }
+    while !runs.is_empty() {
+        // A run left alone takes the fast path a thousand steps at a time.
+        let fast_steps = if runs.len() == 1 { 1024 } else { 1 };
+        // Runs end once in millions of steps: a round is a plain pass, and only a round in which one
+        // ended looks for it.
+        let mut ended = false;
+        for (_, r, failure) in runs.iter_mut() {
+            if let Err(e) = r.advance(fast_steps) {
+                *failure = Some(e);
+            }
+            ended |= r.is_done() || failure.is_some();
+        }
+        if ended {
+            let mut k = 0;
+            while k < runs.len() {
+                let (_, r, failure) = &runs[k];
+                if failure.is_none() && !r.is_done() {
+                    k += 1;
+                    continue;
+                }
+                let (i, r, failure) = runs.swap_remove(k);
+                match failure {
+                    Some(e) => done(i, Err(e)),
+                    None => done(i, Ok(r.finish())),
+                }
+            }
+        }
+    }
+}

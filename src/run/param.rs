@@ -1,0 +1,322 @@
+//! The machinery behind [`super::params`]: how a parameter's value is read from a config value or a
+//! flag's text, shown in a CSV column, and hashed into a run's fingerprint, for each type a parameter can
+//! have; and the [`Param`] entry that the declaration makes of each parameter.
+
+use crate::agent::{BetaSchedule, Policy, Start, Target, Value as VTerm};
+use crate::base::hash::Fnv1a;
+
+use super::RunConfig;
+
+/// A parameter value as a config file or a flag gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Int(i64),
+    Float(f64),
+    Str(String),
+    Bool(bool),
+}
+
+impl Value {
+    /// Converts a TOML value; arrays and tables are not parameter values.
+    pub fn from_toml(v: &toml::Value) -> Option<Value> {
+        match v {
+            toml::Value::Integer(i) => Some(Value::Int(*i)),
+            toml::Value::Float(f) => Some(Value::Float(*f)),
+            toml::Value::String(s) => Some(Value::Str(s.clone())),
+            toml::Value::Boolean(b) => Some(Value::Bool(*b)),
+            _ => None,
+        }
+    }
+
+    pub fn to_toml(&self) -> toml::Value {
+        match self {
+            Value::Int(i) => toml::Value::Integer(*i),
+            Value::Float(f) => toml::Value::Float(*f),
+            Value::Str(s) => toml::Value::String(s.clone()),
+            Value::Bool(b) => toml::Value::Boolean(*b),
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Value::Int(i) => format!("the integer {i}"),
+            Value::Float(f) => format!("the number {f}"),
+            Value::Str(s) => format!("the string {s:?}"),
+            Value::Bool(b) => format!("the boolean {b}"),
+        }
+    }
+}
+
+/// How a parameter enters a run's fingerprint (and so its random stream): see
+/// [`RunConfig::fingerprint`].
+#[derive(Copy, Clone)]
+pub enum Fingerprint {
+    /// Not at all: the parameter only says how long to run or how to count.
+    Skip,
+    /// Always, in declaration order.
+    Core,
+    /// Only when the run is not the paper's agent, and then only when the function says the parameter
+    /// acts (epsilon only under epsilon-greedy), so that the paper's runs keep their random streams and
+    /// a parameter without effect does not change a run.
+    Variant(fn(&RunConfig) -> bool),
+}
+
+/// One run parameter: everything the rest of rgoal needs to know of it, made by the declaration in
+/// [`super::params`].
+pub struct Param {
+    /// The field, config key and CSV column; the flag is `--` and this with dashes.
+    pub name: &'static str,
+    /// The field's documentation, which is also the flag's help.
+    pub doc: &'static str,
+    /// What a flag takes, for help: `N`, `X`, `true|false` or the choices.
+    pub value_name: &'static str,
+    pub fingerprint: Fingerprint,
+    /// Sets the parameter from a config value; the error says what was expected.
+    pub set: fn(&mut RunConfig, &Value) -> Result<(), String>,
+    /// The parameter's value as a config value, for manifests.
+    pub get: fn(&RunConfig) -> Value,
+    /// The parameter's value as written in CSV columns.
+    pub show: fn(&RunConfig) -> String,
+    /// Reads a flag's text as a config value.
+    pub parse: fn(&str) -> Result<Value, String>,
+    /// Whether the value can be used: its range, and its agreement with the parameters before it.
+    pub check: fn(&RunConfig) -> Result<(), String>,
+    pub(crate) hash: fn(&RunConfig, &mut Fnv1a),
+}
+
+impl Param {
+    /// The flag of `rgoal run` that sets this parameter.
+    pub fn flag(&self) -> String {
+        format!("--{}", self.name.replace('_', "-"))
+    }
+}
+
+/// A type a run parameter can have.
+pub trait ParamValue: Sized {
+    const VALUE_NAME: &'static str;
+    fn from_value(v: &Value) -> Result<Self, String>;
+    fn to_value(&self) -> Value;
+    fn show(&self) -> String;
+    fn hash(&self, h: &mut Fnv1a);
+    fn parse(text: &str) -> Result<Value, String>;
+}
+
+fn as_unsigned(v: &Value, max: u64) -> Result<u64, String> {
+    match v {
+        Value::Int(i) if *i >= 0 && (*i as u64) <= max => Ok(*i as u64),
+        Value::Int(i) if *i < 0 => Err(format!("expected a non-negative integer, got {i}")),
+        Value::Int(i) => Err(format!("expected an integer of at most {max}, got {i}")),
+        other => Err(format!("expected a non-negative integer, got {}", other.describe())),
+    }
+}
+
+fn as_float(v: &Value) -> Result<f64, String> {
+    match v {
+        Value::Int(i) => Ok(*i as f64),
+        Value::Float(f) => Ok(*f),
+        other => Err(format!("expected a number, got {}", other.describe())),
+    }
+}
+
+fn parse_int(text: &str) -> Result<Value, String> {
+    text.trim()
+        .parse::<i64>()
+        .map(Value::Int)
+        .map_err(|_| format!("expected a whole number, got {text:?}"))
+}
+
+impl ParamValue for u64 {
+    const VALUE_NAME: &'static str = "N";
+    fn from_value(v: &Value) -> Result<u64, String> {
+        as_unsigned(v, i64::MAX as u64)
+    }
+    fn to_value(&self) -> Value {
+        Value::Int(*self as i64)
+    }
+    fn show(&self) -> String {
+        self.to_string()
+    }
+    fn hash(&self, h: &mut Fnv1a) {
+        h.write_u64(*self);
+    }
+    fn parse(text: &str) -> Result<Value, String> {
+        parse_int(text)
+    }
+}
+
+impl ParamValue for u32 {
+    const VALUE_NAME: &'static str = "N";
+    fn from_value(v: &Value) -> Result<u32, String> {
+        as_unsigned(v, u64::from(u32::MAX)).map(|n| n as u32)
+    }
+    fn to_value(&self) -> Value {
+        Value::Int(i64::from(*self))
+    }
+    fn show(&self) -> String {
+        self.to_string()
+    }
+    fn hash(&self, h: &mut Fnv1a) {
+        h.write_u64(u64::from(*self));
+    }
+    fn parse(text: &str) -> Result<Value, String> {
+        parse_int(text)
+    }
+}
+
+impl ParamValue for f32 {
+    const VALUE_NAME: &'static str = "X";
+    fn from_value(v: &Value) -> Result<f32, String> {
+        as_float(v).map(|x| x as f32)
+    }
+    fn to_value(&self) -> Value {
+        // Through the shortest decimal form, so that 0.1f32 is 0.1 and not 0.10000000149011612.
+        Value::Float(self.to_string().parse().expect("an f32 prints as a number"))
+    }
+    fn show(&self) -> String {
+        self.to_string()
+    }
+    fn hash(&self, h: &mut Fnv1a) {
+        h.write_u64(u64::from(self.to_bits()));
+    }
+    fn parse(text: &str) -> Result<Value, String> {
+        // Read as an f32 first, so that a flag gives the same f32 as a parser of f32 would.
+        text.trim()
+            .parse::<f32>()
+            .map(|x| Value::Float(f64::from(x)))
+            .map_err(|_| format!("expected a number, got {text:?}"))
+    }
+}
+
+impl ParamValue for f64 {
+    const VALUE_NAME: &'static str = "X";
+    fn from_value(v: &Value) -> Result<f64, String> {
+        as_float(v)
+    }
+    fn to_value(&self) -> Value {
+        Value::Float(*self)
+    }
+    fn show(&self) -> String {
+        self.to_string()
+    }
+    fn hash(&self, h: &mut Fnv1a) {
+        h.write_u64(self.to_bits());
+    }
+    fn parse(text: &str) -> Result<Value, String> {
+        text.trim()
+            .parse::<f64>()
+            .map(Value::Float)
+            .map_err(|_| format!("expected a number, got {text:?}"))
+    }
+}
+
+impl ParamValue for bool {
+    const VALUE_NAME: &'static str = "true|false";
+    fn from_value(v: &Value) -> Result<bool, String> {
+        match v {
+            Value::Bool(b) => Ok(*b),
+            other => Err(format!("expected true or false, got {}", other.describe())),
+        }
+    }
+    fn to_value(&self) -> Value {
+        Value::Bool(*self)
+    }
+    fn show(&self) -> String {
+        self.to_string()
+    }
+    fn hash(&self, h: &mut Fnv1a) {
+        h.write_u64(u64::from(*self));
+    }
+    fn parse(text: &str) -> Result<Value, String> {
+        match text {
+            "true" => Ok(Value::Bool(true)),
+            "false" => Ok(Value::Bool(false)),
+            other => Err(format!("expected true or false, got {other:?}")),
+        }
+    }
+}
+
+/// The choice enums of [`crate::agent::variant`] as parameters: written by name.
+macro_rules! choice_value {
+    ($($ty:ty => $names:literal),+ $(,)?) => {$(
+        impl ParamValue for $ty {
+            const VALUE_NAME: &'static str = $names;
+            fn from_value(v: &Value) -> Result<$ty, String> {
+                match v {
+                    Value::Str(s) => s.parse::<$ty>(),
+                    other => Err(format!(
+                        "expected one of {}, got {}",
+                        <$ty>::CHOICES.iter().map(|c| format!("{c:?}")).collect::<Vec<_>>().join(", "),
+                        other.describe()
+                    )),
+                }
+            }
+            fn to_value(&self) -> Value {
+                Value::Str(self.to_string())
+            }
+            fn show(&self) -> String {
+                self.to_string()
+            }
+            fn hash(&self, h: &mut Fnv1a) {
+                h.write(self.name().as_bytes());
+            }
+            fn parse(text: &str) -> Result<Value, String> {
+                text.parse::<$ty>().map(|c| Value::Str(c.name().to_string()))
+            }
+        }
+    )+};
+}
+
+choice_value! {
+    Policy => "softmax|epsilon-greedy",
+    Target => "sarsa|q-learning",
+    VTerm => "expectation|max",
+    Start => "landmark|anywhere",
+    BetaSchedule => "constant|linear|geometric",
+}
+
+/// Declares the run parameters: the [`RunConfig`] struct with its documentation and `Default`, and
+/// [`PARAMS`](super::PARAMS), one [`Param`] per field in declaration order. Used once, in
+/// [`super::params`].
+macro_rules! run_params {
+    ($(
+        $(#[doc = $doc:literal])*
+        $name:ident: $ty:ty = $default:expr,
+            fingerprint: $fp:expr,
+            check: $check:expr;
+    )+) => {
+        /// Every parameter of one run. The defaults are the paper's. Declared in `run/params.rs`, which
+        /// makes of each field a flag of `rgoal run`, a sweep config key and a CSV column.
+        #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        pub struct RunConfig {
+            $($(#[doc = $doc])* pub $name: $ty,)+
+        }
+
+        impl Default for RunConfig {
+            fn default() -> Self {
+                RunConfig { $($name: $default,)+ }
+            }
+        }
+
+        /// Every run parameter, in the order of the CSV columns and of the grid's axes (the last varies
+        /// fastest).
+        pub const PARAMS: &[$crate::run::param::Param] = &[$(
+            $crate::run::param::Param {
+                name: stringify!($name),
+                doc: concat!($($doc, "\n",)+),
+                value_name: <$ty as $crate::run::param::ParamValue>::VALUE_NAME,
+                fingerprint: $fp,
+                set: |c, v| {
+                    c.$name = <$ty as $crate::run::param::ParamValue>::from_value(v)?;
+                    Ok(())
+                },
+                get: |c| $crate::run::param::ParamValue::to_value(&c.$name),
+                show: |c| $crate::run::param::ParamValue::show(&c.$name),
+                parse: <$ty as $crate::run::param::ParamValue>::parse,
+                check: $check,
+                hash: |c, h| $crate::run::param::ParamValue::hash(&c.$name, h),
+            },
+        )+];
+    };
+}
+pub(crate) use run_params;

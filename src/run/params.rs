@@ -1,0 +1,165 @@
+//! Every run parameter, declared once. Each entry gives the [`RunConfig`] field with its documentation
+//! (which is also the flag's help), its default (the paper's value), how it enters the run's fingerprint,
+//! and its check. From this list come the struct, its `Default`, `PARAMS` (the flags of `rgoal run`,
+//! the keys of a sweep config, the CSV columns, in this order), validation and the fingerprint. Adding a
+//! parameter is adding an entry here and reading the field where it acts.
+//!
+//! A check sees the whole config, so it may compare the parameter with the others.
+
+use super::param::{Fingerprint, run_params};
+use crate::agent::{BetaSchedule, Policy, Start, Target, Value};
+
+/// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
+pub const MAX_DEPTH: u32 = 100_000;
+
+run_params! {
+    /// Real steps in the run.
+    steps: u64 = 3_000_000,
+        fingerprint: Fingerprint::Skip,
+        check: |c| at_least_one(c.steps);
+    /// W, the window of real steps over which the score is counted.
+    bin: u64 = 10_000,
+        fingerprint: Fingerprint::Skip,
+        check: |c| {
+            if c.bin == 0 || c.bin > c.steps {
+                return Err(format!("the window must be between 1 and steps ({}), got {}", c.steps, c.bin));
+            }
+            Ok(())
+        };
+    /// S, the stack depth limit (0 = flat Sarsa; the paper's "unlimited" is 100).
+    depth: u32 = 100,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if c.depth > MAX_DEPTH {
+                return Err(format!("must be at most {MAX_DEPTH}, got {}", c.depth));
+            }
+            Ok(())
+        };
+    /// T, thought episodes before each real episode of the main phase.
+    think: u32 = 0,
+        fingerprint: Fingerprint::Core,
+        check: |_| Ok(());
+    /// P, pre-training length in thousands of real steps.
+    pretrain: u64 = 0,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if c.pretrain.checked_mul(1000).is_none() {
+                return Err(format!("{} thousand steps is too many", c.pretrain));
+            }
+            Ok(())
+        };
+    /// Learning rate alpha, in (0, 1].
+    alpha: f32 = 0.1,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if !(c.alpha > 0.0 && c.alpha <= 1.0) {
+                return Err(format!("must be in (0, 1], got {}", c.alpha));
+            }
+            Ok(())
+        };
+    /// Softmax inverse temperature beta, >= 0.
+    beta: f32 = 1.0,
+        fingerprint: Fingerprint::Core,
+        check: |c| finite_at_least_zero(c.beta);
+    /// Rc, the reward of a subroutine call, <= 0.
+    call_cost: f32 = -1.0,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if !(c.call_cost.is_finite() && c.call_cost <= 0.0) {
+                return Err(format!(
+                    "must be a finite number <= 0 (a call is a cost, not a reward), got {}",
+                    c.call_cost
+                ));
+            }
+            Ok(())
+        };
+    /// The initial Q value where s != g (the paper's -50).
+    init_value: f32 = -50.0,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if !c.init_value.is_finite() {
+                return Err(format!("must be finite, got {}", c.init_value));
+            }
+            Ok(())
+        };
+    /// The width of the uniform noise subtracted from the initial Q values (the authors' 0.01).
+    init_noise: f32 = 0.01,
+        fingerprint: Fingerprint::Core,
+        check: |c| finite_at_least_zero(c.init_noise);
+    /// Pre-training draws landmark pairs within this Euclidean distance (the paper's 8).
+    near_distance: f64 = 8.0,
+        fingerprint: Fingerprint::Core,
+        check: |c| {
+            if !(c.near_distance.is_finite() && c.near_distance > 0.0) {
+                return Err(format!("must be a finite number > 0, got {}", c.near_distance));
+            }
+            Ok(())
+        };
+    /// Step cap per episode (the authors' 100,000).
+    max_episode_steps: u64 = 100_000,
+        fingerprint: Fingerprint::Core,
+        check: |c| at_least_one(c.max_episode_steps);
+    /// Virtual-transition (calls, returns, teleports) cap per episode.
+    max_episode_virtual: u64 = 1_000_000,
+        fingerprint: Fingerprint::Core,
+        check: |c| at_least_one(c.max_episode_virtual);
+    /// Keep a stack of subgoals (the paper's RGoal); false is the stackless RGoal of its Sec. 2.1.
+    stack: bool = true,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |_| Ok(());
+    /// The policy: softmax or epsilon-greedy.
+    policy: Policy = Policy::Softmax,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |_| Ok(());
+    /// The exploration rate of the epsilon-greedy policy, in [0, 1].
+    epsilon: f32 = 0.1,
+        fingerprint: Fingerprint::Variant(|c| c.policy == Policy::EpsilonGreedy),
+        check: |c| {
+            if !(0.0..=1.0).contains(&c.epsilon) {
+                return Err(format!("must be in [0, 1], got {}", c.epsilon));
+            }
+            Ok(())
+        };
+    /// The update's target: sarsa, or q-learning (the largest Q of the next state).
+    target: Target = Target::Sarsa,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |_| Ok(());
+    /// The V term: the row's expectation under the policy, or its max.
+    value: Value = Value::Expectation,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |_| Ok(());
+    /// Where main-phase episodes start: on a landmark, or anywhere on the floor.
+    start: Start = Start::Landmark,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |_| Ok(());
+    /// How beta changes over the run: constant, linear or geometric from beta to beta_end.
+    beta_schedule: BetaSchedule = BetaSchedule::Constant,
+        fingerprint: Fingerprint::Variant(|_| true),
+        check: |c| {
+            if c.beta_schedule == BetaSchedule::Geometric && !(c.beta > 0.0 && c.beta_end > 0.0) {
+                return Err(format!(
+                    "a geometric schedule needs beta > 0 and beta_end > 0, got beta = {} and beta_end = {}",
+                    c.beta, c.beta_end
+                ));
+            }
+            Ok(())
+        };
+    /// Beta at the end of the run under a linear or geometric schedule.
+    beta_end: f32 = 1.0,
+        fingerprint: Fingerprint::Variant(|c| c.beta_schedule != BetaSchedule::Constant),
+        check: |c| finite_at_least_zero(c.beta_end);
+}
+
+fn at_least_one(n: u64) -> Result<(), String> {
+    if n == 0 {
+        return Err("must be at least 1".into());
+    }
+    Ok(())
+}
+
+fn finite_at_least_zero(x: f32) -> Result<(), String> {
+    if !(x.is_finite() && x >= 0.0) {
+        return Err(format!("must be a finite number >= 0, got {x}"));
+    }
+    Ok(())
+}

@@ -1,0 +1,89 @@
+//! Statistics over seeds: the mean and its 95% percentile-bootstrap confidence interval. Pure functions
+//! of their inputs and a seeded stream, so that every interval is reproducible.
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::base::rng::uniform_below;
+
+/// The mean of `values` (NaN for none).
+pub fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// The 95% percentile-bootstrap interval of the mean of `values`: `resamples` means of `values.len()` draws
+/// with replacement, and their 2.5% and 97.5% quantiles (linear interpolation between order statistics).
+/// One value gives the interval [value, value]. Deterministic for a given `rng` state.
+pub fn bootstrap_ci(values: &[f64], resamples: usize, rng: &mut Xoshiro256PlusPlus) -> (f64, f64) {
+    let n = values.len();
+    if n <= 1 {
+        let v = values.first().copied().unwrap_or(f64::NAN);
+        return (v, v);
+    }
+    let mut means: Vec<f64> = (0..resamples)
+        .map(|_| {
+            (0..n)
+                .map(|_| values[uniform_below(rng, n as u32) as usize])
+                .sum::<f64>()
+                / n as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    (quantile(&means, 0.025), quantile(&means, 0.975))
+}
+
+/// The `q` quantile of sorted `xs` by linear interpolation (Hyndman and Fan's type 7, as R and numpy).
+pub fn quantile(xs: &[f64], q: f64) -> f64 {
+    let h = (xs.len() - 1) as f64 * q;
+    let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    xs[lo] + (h - lo as f64) * (xs[hi] - xs[lo])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base::rng::{run_rng, uniform_f32};
+
+    fn sample(n: usize, seed: u64) -> Vec<f64> {
+        let mut rng = run_rng(seed, 0, 0);
+        (0..n).map(|_| f64::from(uniform_f32(&mut rng))).collect()
+    }
+
+    #[test]
+    fn interval_contains_the_mean() {
+        for n in [2, 5, 10, 50] {
+            let xs = sample(n, n as u64);
+            let (lo, hi) = bootstrap_ci(&xs, 1000, &mut run_rng(1, 2, 3));
+            let m = mean(&xs);
+            assert!(lo <= m && m <= hi, "n {n}: {lo} <= {m} <= {hi}");
+        }
+    }
+
+    #[test]
+    fn interval_narrows_with_n() {
+        let width = |n| {
+            let (lo, hi) = bootstrap_ci(&sample(n, 9), 2000, &mut run_rng(1, 2, 3));
+            hi - lo
+        };
+        let (w10, w100, w1000) = (width(10), width(100), width(1000));
+        assert!(w10 > w100 && w100 > w1000, "{w10} {w100} {w1000}");
+        // About 1/sqrt(n): 10x the data, about a third of the width.
+        assert!(w100 / w1000 > 2.0 && w100 / w1000 < 4.5);
+    }
+
+    #[test]
+    fn fixed_seed_gives_a_fixed_result() {
+        let xs = [0.01, 0.02, 0.015, 0.03, 0.011];
+        let a = bootstrap_ci(&xs, 1000, &mut run_rng(7, 7, 7));
+        let b = bootstrap_ci(&xs, 1000, &mut run_rng(7, 7, 7));
+        assert_eq!(a, b);
+        let (lo, hi) = a;
+        assert!(lo >= 0.01 && hi <= 0.03 && lo < hi);
+    }
+
+    #[test]
+    fn constant_data_and_single_values() {
+        assert_eq!(bootstrap_ci(&[0.5; 8], 100, &mut run_rng(0, 0, 0)), (0.5, 0.5));
+        assert_eq!(bootstrap_ci(&[0.25], 100, &mut run_rng(0, 0, 0)), (0.25, 0.25));
+        assert_eq!(quantile(&[0.0, 1.0, 2.0, 3.0], 0.5), 1.5);
+    }
+}

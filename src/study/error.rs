@@ -1,0 +1,52 @@
+//! What can stop a study: the errors of the layers below, and Ctrl-C.
+
+use crate::base::{ConfigError, FileError};
+use crate::plot::PlotError;
+use crate::run::{MemoryError, RunError};
+use crate::sweep::SweepError;
+use crate::world::MapError;
+
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    #[error("{0}")]
+    Map(#[from] MapError),
+    #[error("{0}")]
+    Config(#[from] ConfigError),
+    #[error("{0}")]
+    Memory(#[from] MemoryError),
+    #[error("{0}")]
+    File(#[from] FileError),
+    /// A run that could not finish (its learning diverged).
+    #[error("{0}")]
+    Run(RunError),
+    /// A figure could not be drawn.
+    #[error("{0}")]
+    Plot(#[from] PlotError),
+    /// Ctrl-C stopped the study; the message says what was kept and how to go on.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
+}
+
+impl From<SweepError> for StudyError {
+    fn from(e: SweepError) -> StudyError {
+        match e {
+            SweepError::Map(e) => StudyError::Map(e),
+            SweepError::Config(e) => StudyError::Config(e),
+            SweepError::Memory(e) => StudyError::Memory(e),
+            SweepError::File(e) => StudyError::File(e),
+        }
+    }
+}
+
+impl From<RunError> for StudyError {
+    /// A bad value is bad input; Ctrl-C keeps nothing of a study's runs that are not in a sweep.
+    fn from(e: RunError) -> StudyError {
+        match e {
+            RunError::Config(e) => StudyError::Config(e),
+            RunError::Interrupted { step } => {
+                StudyError::Interrupted(format!("the run stopped after {step} real steps; nothing of it is kept"))
+            }
+            other => StudyError::Run(other),
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! Studies built on runs and sweeps: the paper's experiments end to end ([`reproduce`]), the
+//! learning-curve figure of any sweep directory ([`figure`]), a trained agent's greedy route
+//! ([`route`]), which landmarks an agent calls ([`landmark_use`]) and the speed of many agents
+//! ([`throughput`]).
+
+mod error;
+pub mod figure;
+pub mod landmark_use;
+pub mod reproduce;
+pub mod route;
+pub mod throughput;
+
+pub use error::StudyError;

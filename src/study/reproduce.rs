@@ -1,0 +1,139 @@
+//! The paper's experiments end to end: their sweeps (configs in `scripts/sweeps/`), their figures, the
+//! maze and a route. Also the figure of any sweep directory, for `rgoal plot`.
+
+use std::path::{Path, PathBuf};
+
+use super::StudyError;
+use super::figure::render_sweep_dir;
+use super::landmark_use::landmark_use_figure;
+use super::route::route_figure;
+use crate::base::fs::write_file;
+use crate::base::{ConfigError, FileError};
+use crate::plot::render_maze;
+use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, sweep};
+use crate::world::{Env, Maze};
+
+/// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
+pub const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
+
+/// The comparisons of the variants (see [`crate::agent::variant`]), drawn beside the paper's.
+pub const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
+
+/// The heat map of landmark use: its config in `scripts/sweeps/` and its outputs' stem.
+pub const LANDMARK_USE: &str = "landmark-use";
+
+/// Every learning-curve experiment `reproduce` runs, in order.
+pub fn experiments() -> impl Iterator<Item = &'static str> {
+    PAPER_EXPERIMENTS.into_iter().chain(VARIANT_EXPERIMENTS)
+}
+
+/// The map of the paper's experiments.
+pub const PAPER_MAP: &str = "maps/paper-fig4.txt";
+
+/// How to reproduce.
+#[derive(Clone, Debug)]
+pub struct ReproduceOptions {
+    pub out: PathBuf,
+    /// Use the `-quick` configs: fewer steps and seeds.
+    pub quick: bool,
+    pub threads: Option<usize>,
+    /// Where the sweep configs are.
+    pub configs: PathBuf,
+    pub quiet: bool,
+    pub command: String,
+    /// Run only these experiments (names of [`experiments`] and [`LANDMARK_USE`]); `None` for all.
+    pub only: Option<Vec<String>>,
+}
+
+/// What one experiment did.
+#[derive(Clone, Debug)]
+pub struct ExperimentReport {
+    pub name: String,
+    pub sweep: SweepReport,
+    pub figure: PathBuf,
+}
+
+/// The config file of an experiment.
+pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
+    configs.join(if quick {
+        format!("{name}-quick.toml")
+    } else {
+        format!("{name}.toml")
+    })
+}
+
+/// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
+/// `out/maze.png` and `out/route.png`.
+pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, StudyError> {
+    let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
+    if let Some(only) = &opts.only {
+        let known: Vec<&str> = experiments().chain([LANDMARK_USE]).collect();
+        if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
+            return Err(ConfigError::new(
+                "--only",
+                format!("no experiment {bad:?}; the experiments are {}", known.join(", ")),
+            )
+            .into());
+        }
+    }
+    let load = |name: &str| {
+        let path = config_path(&opts.configs, name, opts.quick);
+        if !path.exists() {
+            let message = "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
+            return Err(StudyError::from(FileError::unusable(&path, message)));
+        }
+        Ok(SweepSpec::load(&path)?)
+    };
+    // Every config is read and checked before the first run starts.
+    let specs = experiments()
+        .filter(|n| wanted(n))
+        .map(|name| Ok((name, load(name)?)))
+        .collect::<Result<Vec<_>, StudyError>>()?;
+    let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
+    std::fs::create_dir_all(&opts.out)
+        .map_err(|e| FileError::unusable(&opts.out, format!("cannot create the output directory: {e}")))?;
+    let mut reports = Vec::new();
+    for (name, spec) in specs {
+        let dir = opts.out.join(name);
+        let report = sweep(
+            &spec,
+            &SweepOptions {
+                out: dir.clone(),
+                threads: opts.threads,
+                shard: Shard::ALL,
+                quiet: opts.quiet,
+                fail_fast: false,
+                limit: None,
+                command: opts.command.clone(),
+            },
+        )?;
+        if report.interrupted {
+            return Err(StudyError::Interrupted(format!(
+                "{} of {} runs of {name} are complete in {}; run the same command again to resume",
+                report.done_before + report.ran,
+                report.runs_in_shard,
+                dir.display()
+            )));
+        }
+        let figure = opts.out.join(format!("{name}.png"));
+        write_file(&figure, &render_sweep_dir(&dir)?)?;
+        reports.push(ExperimentReport {
+            name: name.to_string(),
+            sweep: report,
+            figure,
+        });
+    }
+    if let Some(spec) = landmark_spec {
+        let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
+        write_file(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
+        write_file(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
+    }
+    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
+    write_file(
+        &opts.out.join("maze.png"),
+        &render_maze(env.maze(), "The maze of the paper's Fig. 4: 20 landmarks", None)?,
+    )?;
+    // Training one agent takes about a second, so the quick version draws the same route.
+    write_file(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
+    Ok(reports)
+}

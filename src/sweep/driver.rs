@@ -1,0 +1,323 @@
+//! [`sweep`]: open the directory (refusing another sweep's), read what the journal already holds, run
+//! the rest in parallel, each finished run appended at once, and at the end make every file from the
+//! journal.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::error::SweepError;
+use super::files::{runs_csv, runs_rows, write_outputs};
+use super::journal::{self, Entry, Status};
+use super::manifest::{self, Manifest};
+use super::spec::{GridPoint, SweepSpec};
+use super::{SweepOptions, SweepReport};
+use crate::base::fs::{RecordAppender, write_atomic};
+use crate::base::{ConfigError, FileError};
+use crate::export::csv_bytes;
+use crate::export::sweep::RUNS_FILE;
+use crate::run::{BATCH, RunError, RunSeed, check_memory};
+use crate::world::{Env, Maze};
+
+/// Runs (or resumes) a sweep into `opts.out`.
+pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, SweepError> {
+    let t0 = Instant::now();
+    let points: Vec<GridPoint> = spec.points().collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| ConfigError::new("--threads", e.to_string()))?;
+    let threads = pool.current_num_threads();
+    // At most a batch of runs per thread holds a Q table at once.
+    let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
+    let envs = load_maps(spec, &points, in_flight)?;
+    let dir = &opts.out;
+    let mut manifest = open_dir(dir, spec, opts, &envs)?;
+    let (journal, done_before, todo) = resume(dir, spec, &points, opts)?;
+
+    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, journal, opts))?;
+
+    // Every output file from the journal, in run order.
+    let journal_path = dir.join(journal::FILE);
+    let all = journal::read(&journal_path, |e| fits(spec, &points, e)).map_err(FileError::write(&journal_path))?;
+    let mut entries = all.entries;
+    entries.sort_by_key(|e| e.run_id);
+    entries.dedup_by_key(|e| e.run_id);
+    let failed: Vec<&Entry> = entries.iter().filter(|e| e.status == Status::Failed).collect();
+    let first_failure = failed
+        .first()
+        .map(|e| format!("run {}: {}", e.run_id, e.error.clone().unwrap_or_default()));
+    manifest.runs_done = entries.len() as u64;
+    manifest.runs_failed = failed.len() as u64;
+    manifest.complete = manifest.runs_done == manifest.runs_in_shard;
+    manifest.finished = Some(manifest::now());
+    write_outputs(dir, spec, &points, &entries, &manifest)?;
+
+    Ok(SweepReport {
+        runs_in_shard: manifest.runs_in_shard,
+        done_before,
+        ran: ran.runs,
+        failed: manifest.runs_failed,
+        first_failure,
+        complete: manifest.complete,
+        interrupted: crate::base::interrupt::requested(),
+        threads,
+        steps: ran.steps,
+        wall_seconds: t0.elapsed().as_secs_f64(),
+        peak_rss_bytes: crate::base::os::peak_rss_bytes(),
+    })
+}
+
+/// Loads the maps of a sweep and checks every grid point against its map, and that `agents` Q tables of
+/// each map fit in memory, before any is allocated.
+fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
+    let available = crate::base::os::available_memory_bytes();
+    let mut envs = Vec::with_capacity(spec.map_paths.len());
+    for path in &spec.map_paths {
+        let maze = Maze::load(path)?;
+        check_memory(&maze, path, agents, available)?;
+        envs.push(Env::new(maze));
+    }
+    for point in points {
+        point.config.validate_for(envs[point.map].maze())?;
+    }
+    Ok(envs)
+}
+
+/// Creates the directory, or checks that the sweep it holds is this one, and writes the manifest of
+/// this invocation. Returns the manifest, to be completed at the end.
+fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Result<Manifest, SweepError> {
+    std::fs::create_dir_all(dir).map_err(|e| unusable(dir, "cannot create the output directory", e))?;
+    let mut manifest = Manifest {
+        rgoal_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: manifest::git_commit(),
+        command: opts.command.clone(),
+        started: manifest::now(),
+        finished: None,
+        complete: false,
+        shard: opts.shard.name(),
+        runs_total: spec.n_runs(),
+        runs_in_shard: (0..spec.n_runs()).filter(|&r| opts.shard.owns(r)).count() as u64,
+        runs_done: 0,
+        runs_failed: 0,
+        base_seed: spec.base_seed,
+        maps: spec
+            .maps
+            .iter()
+            .zip(envs)
+            .map(|(m, e)| (m.clone(), format!("{:016x}", e.maze().fingerprint())))
+            .collect(),
+        config: spec.resolved(),
+    };
+    if let Some(old) = Manifest::read(dir)? {
+        let refuse = |m: String| {
+            ConfigError::new(
+                dir.join(manifest::FILE).display().to_string(),
+                format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
+            )
+        };
+        old.same_runs(&manifest)
+            .map_err(|m| refuse(format!("the config differs: {m}")))?;
+        if old.shard != manifest.shard {
+            return Err(refuse(format!("it is shard {} and this is shard {}", old.shard, manifest.shard)).into());
+        }
+        manifest.started = old.started;
+    }
+    let manifest_path = dir.join(manifest::FILE);
+    write_atomic(&manifest_path, manifest.to_toml().as_bytes())
+        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
+    Ok(manifest)
+}
+
+/// The journal and `runs.csv` open for appending, both cut back to whole records.
+struct Sinks {
+    journal: journal::Appender,
+    journal_path: PathBuf,
+    runs: RecordAppender,
+    runs_path: PathBuf,
+}
+
+/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` from it so
+/// that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
+fn resume(
+    dir: &Path,
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    opts: &SweepOptions,
+) -> Result<(Sinks, u64, Vec<u64>), SweepError> {
+    let journal_path = dir.join(journal::FILE);
+    let found = journal::read(&journal_path, |e| fits(spec, points, e))
+        .map_err(|e| unusable(&journal_path, "cannot read the journal", e))?;
+    let mut done = vec![false; spec.n_runs() as usize];
+    for e in &found.entries {
+        done[e.run_id as usize] = true;
+    }
+    let done_before = done.iter().filter(|&&d| d).count() as u64;
+    let journal = journal::Appender::open(&journal_path, found.valid_len)
+        .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
+    let runs_path = dir.join(RUNS_FILE);
+    let mut sorted = found.entries;
+    sorted.sort_by_key(|e| e.run_id);
+    write_atomic(&runs_path, &runs_csv(spec, points, &sorted)).map_err(FileError::write(&runs_path))?;
+    drop(sorted);
+    let runs_len = std::fs::metadata(&runs_path)
+        .map_err(|e| unusable(&runs_path, "cannot read", e))?
+        .len();
+    let runs = RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?;
+    let mut todo: Vec<u64> = (0..spec.n_runs())
+        .filter(|&r| opts.shard.owns(r) && !done[r as usize])
+        .collect();
+    if let Some(limit) = opts.limit {
+        todo.truncate(limit as usize);
+    }
+    let sinks = Sinks {
+        journal,
+        journal_path,
+        runs,
+        runs_path,
+    };
+    Ok((sinks, done_before, todo))
+}
+
+/// What [`run_all`] did.
+struct Ran {
+    runs: u64,
+    steps: u64,
+}
+
+/// Runs `todo` on the current rayon pool, [`BATCH`] runs interleaved per task, and appends each run's
+/// journal line and rows as soon as it is over. Stops early on Ctrl-C, on a failed write, and with
+/// `--fail-fast` on the first failed run.
+fn run_all(
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    envs: &[Env],
+    todo: &[u64],
+    sinks: Sinks,
+    opts: &SweepOptions,
+) -> Result<Ran, SweepError> {
+    let bar = progress_bar(todo.len() as u64, opts.quiet);
+    let (journal_path, runs_path) = (sinks.journal_path.clone(), sinks.runs_path.clone());
+    let sinks = Mutex::new(sinks);
+    let stop = AtomicBool::new(false);
+    let write_failure: Mutex<Option<FileError>> = Mutex::new(None);
+    let steps = AtomicU64::new(0);
+    let ran = AtomicU64::new(0);
+    let t_runs = Instant::now();
+    // What happens to a run once it is over: its journal line and its rows, at once, as whole lines.
+    let finish = |run_id: u64, outcome: Result<crate::run::record::RunRecord, String>| {
+        let point = &points[(run_id / spec.seeds) as usize];
+        let entry = match outcome {
+            Ok(record) => {
+                steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
+                Entry::ok(run_id, &record)
+            }
+            Err(e) => Entry::failed(run_id, e),
+        };
+        if entry.status == Status::Failed && opts.fail_fast {
+            stop.store(true, Ordering::Relaxed);
+        }
+        let rows = csv_bytes(&runs_rows(spec, point, &entry), false);
+        let mut guard = sinks.lock().expect("no writer panics while holding the lock");
+        let written = guard
+            .journal
+            .append(&entry)
+            .map_err(FileError::write(&journal_path))
+            .and_then(|()| guard.runs.append(&rows).map_err(FileError::write(&runs_path)));
+        drop(guard);
+        if let Err(e) = written {
+            stop.store(true, Ordering::Relaxed);
+            write_failure.lock().expect("not poisoned").get_or_insert(e);
+            return;
+        }
+        ran.fetch_add(1, Ordering::Relaxed);
+        bar.inc(1);
+        let secs = t_runs.elapsed().as_secs_f64().max(1e-9);
+        bar.set_message(format!(
+            "{:.1} M steps/s",
+            steps.load(Ordering::Relaxed) as f64 / secs / 1e6
+        ));
+    };
+    // A task runs BATCH runs interleaved: a table each, freed when the run is over.
+    todo.par_chunks(BATCH).for_each(|chunk| {
+        if stop.load(Ordering::Relaxed) || crate::base::interrupt::requested() {
+            return;
+        }
+        let jobs = chunk
+            .iter()
+            .map(|&run_id| {
+                let point = &points[(run_id / spec.seeds) as usize];
+                let seed = RunSeed {
+                    base: spec.base_seed,
+                    index: run_id % spec.seeds,
+                };
+                (&envs[point.map], &point.config, seed)
+            })
+            .collect();
+        let mut reported = vec![false; chunk.len()];
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            crate::run::record::run_records(jobs, |i, r| {
+                reported[i] = true;
+                // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
+                if !matches!(r, Err(RunError::Interrupted { .. })) {
+                    finish(chunk[i], r.map_err(|e| e.to_string()));
+                }
+            })
+        }));
+        if let Err(panic) = outcome {
+            let why = format!("internal error (a bug in rgoal): {}", panic_text(&panic));
+            for (&run_id, _) in chunk.iter().zip(&reported).filter(|(_, r)| !**r) {
+                finish(run_id, Err(why.clone()));
+            }
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = write_failure.into_inner().expect("not poisoned") {
+        return Err(e.into());
+    }
+    let sinks = sinks.into_inner().expect("not poisoned");
+    sinks.journal.sync().map_err(FileError::write(&journal_path))?;
+    Ok(Ran {
+        runs: ran.into_inner(),
+        steps: steps.into_inner(),
+    })
+}
+
+/// Whether a journal entry fits the sweep: its run exists and, if it finished, it has every window.
+pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], e: &Entry) -> bool {
+    e.run_id < spec.n_runs()
+        && match e.status {
+            Status::Ok => e.episodes.len() == points[(e.run_id / spec.seeds) as usize].config.n_windows(),
+            Status::Failed => true,
+        }
+}
+
+pub(crate) fn unusable(path: &Path, what: &str, e: std::io::Error) -> FileError {
+    FileError::unusable(path, format!("{what}: {e}"))
+}
+
+fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into())
+}
+
+fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    // The stderr target draws nothing when stderr is not a terminal.
+    let target = if quiet {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(total), target);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}  ETA {eta}").expect("the template is valid"),
+    );
+    bar
+}

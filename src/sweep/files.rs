@@ -1,0 +1,174 @@
+//! A sweep directory's output files, made from its journal entries (sorted by run id) as typed rows of
+//! [`crate::export`], and written each atomically.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::journal::{self, Entry, Status};
+use super::manifest::{self, Manifest};
+use super::spec::{GridPoint, SweepSpec};
+use crate::base::FileError;
+use crate::base::fs::write_atomic;
+use crate::base::rng::run_rng;
+use crate::export::sweep::{
+    EPISODES_FILE, EpisodesRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
+};
+use crate::export::{ParamColumns, csv_bytes};
+use crate::run::Phase;
+use crate::stats::{bootstrap_ci, mean};
+
+/// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
+const BOOTSTRAP_SEED: u64 = 0xB007_5743;
+
+/// The parameter columns of a grid point.
+pub(crate) fn columns(spec: &SweepSpec, point: &GridPoint) -> ParamColumns {
+    ParamColumns::of(&spec.maps[point.map], &point.config)
+}
+
+/// The grid point of a run.
+fn point_of<'a>(spec: &SweepSpec, points: &'a [GridPoint], run_id: u64) -> &'a GridPoint {
+    &points[(run_id / spec.seeds) as usize]
+}
+
+/// The `runs.csv` rows of one finished run (none for a failed run).
+pub(crate) fn runs_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> Vec<RunsRow> {
+    if entry.status != Status::Ok {
+        return Vec::new();
+    }
+    let params = columns(spec, point);
+    entry
+        .result(&point.config)
+        .windows
+        .into_iter()
+        .map(|window| RunsRow {
+            run_id: entry.run_id,
+            params: params.clone(),
+            seed: entry.run_id % spec.seeds,
+            window,
+        })
+        .collect()
+}
+
+/// `runs.csv`: one row per run and window.
+pub(crate) fn runs_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
+    let rows: Vec<RunsRow> = entries
+        .iter()
+        .flat_map(|e| runs_rows(spec, point_of(spec, points, e.run_id), e))
+        .collect();
+    csv_bytes(&rows, true)
+}
+
+fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
+    let rows: Vec<StatusRow> = entries
+        .iter()
+        .map(|e| StatusRow {
+            run_id: e.run_id,
+            params: columns(spec, point_of(spec, points, e.run_id)),
+            seed: e.run_id % spec.seeds,
+            ok: e.status == Status::Ok,
+            error: e.error.clone().unwrap_or_default(),
+            counters: e.counters,
+        })
+        .collect();
+    csv_bytes(&rows, true)
+}
+
+/// The finished, successful entries of each grid point, in point order (points without any are left
+/// out).
+fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, Vec<&'a Entry>)> {
+    let mut groups: Vec<(usize, Vec<&Entry>)> = Vec::new();
+    for e in entries.iter().filter(|e| e.status == Status::Ok) {
+        let p = (e.run_id / spec.seeds) as usize;
+        match groups.last_mut() {
+            Some((q, group)) if *q == p => group.push(e),
+            _ => groups.push((p, vec![e])),
+        }
+    }
+    groups
+}
+
+/// The summary of every grid point and window: the mean score over the seeds that finished and its
+/// 95% percentile-bootstrap interval.
+pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<SummaryRow> {
+    let blocks: Vec<Vec<SummaryRow>> = by_point(spec, entries)
+        .into_par_iter()
+        .map(|(p, group)| {
+            let point = &points[p];
+            let params = columns(spec, point);
+            let results: Vec<_> = group.iter().map(|e| e.result(&point.config)).collect();
+            (0..point.config.n_windows())
+                .map(|k| {
+                    let scores: Vec<f64> = results.iter().map(|r| r.windows[k].episodes_per_step()).collect();
+                    let main = results.iter().any(|r| r.windows[k].phase == Phase::Main);
+                    let mut rng = run_rng(BOOTSTRAP_SEED, point.index as u64, k as u64);
+                    let (ci_low, ci_high) = bootstrap_ci(&scores, spec.bootstrap as usize, &mut rng);
+                    SummaryRow {
+                        params: params.clone(),
+                        phase: if main { Phase::Main } else { Phase::Pretrain },
+                        step: results[0].windows[k].step,
+                        n: scores.len() as u64,
+                        mean: mean(&scores),
+                        ci_low,
+                        ci_high,
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    blocks.into_iter().flatten().collect()
+}
+
+fn episodes_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
+    let mut rows = Vec::new();
+    for (p, group) in by_point(spec, entries) {
+        let params = columns(spec, &points[p]);
+        let mut pre = crate::run::record::new_histogram();
+        let mut main = crate::run::record::new_histogram();
+        for e in &group {
+            let l = e.lengths();
+            pre.add(&l.pretrain).expect("auto-resizing histograms add");
+            main.add(&l.main).expect("auto-resizing histograms add");
+        }
+        for (phase, h) in [(Phase::Pretrain, &pre), (Phase::Main, &main)] {
+            if h.is_empty() {
+                continue;
+            }
+            rows.push(EpisodesRow {
+                params: params.clone(),
+                phase,
+                runs: group.len() as u64,
+                episodes: h.len(),
+                p50: h.value_at_quantile(0.5),
+                p90: h.value_at_quantile(0.9),
+                p99: h.value_at_quantile(0.99),
+                max: h.max(),
+            });
+        }
+    }
+    csv_bytes(&rows, true)
+}
+
+/// Writes every output file of a sweep directory from its journal entries, each atomically.
+pub(crate) fn write_outputs(
+    dir: &Path,
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    entries: &[Entry],
+    manifest: &Manifest,
+) -> Result<(), FileError> {
+    let journal: String = entries.iter().map(Entry::line).collect();
+    let files: [(&str, Vec<u8>); 6] = [
+        (journal::FILE, journal.into_bytes()),
+        (RUNS_FILE, runs_csv(spec, points, entries)),
+        (STATUS_FILE, status_csv(spec, points, entries)),
+        (SUMMARY_FILE, csv_bytes(&summary_rows(spec, points, entries), true)),
+        (EPISODES_FILE, episodes_csv(spec, points, entries)),
+        (manifest::FILE, manifest.to_toml().into_bytes()),
+    ];
+    for (name, bytes) in files {
+        let path = dir.join(name);
+        write_atomic(&path, &bytes).map_err(FileError::write(&path))?;
+    }
+    Ok(())
+}

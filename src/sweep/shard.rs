@@ -1,0 +1,48 @@
+//! Which share of a sweep's runs an invocation owns, as a Slurm array task owns its share.
+
+use crate::base::ConfigError;
+
+/// The runs with `run_id % n == k`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub k: u64,
+    pub n: u64,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { k: 0, n: 1 };
+
+    /// Parses `K/N`, as a Slurm array task id K of an array of N tasks.
+    pub fn parse(s: &str) -> Result<Shard, ConfigError> {
+        let bad = |m: String| ConfigError::new("--shard", m);
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| bad(format!("expected K/N such as 0/4, got {s:?}")))?;
+        let k: u64 = k
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("K in K/N must be a whole number, got {k:?}")))?;
+        let n: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| bad(format!("N in K/N must be a whole number, got {n:?}")))?;
+        if n == 0 {
+            return Err(bad("N in K/N must be at least 1".into()));
+        }
+        if k >= n {
+            return Err(bad(format!(
+                "K must be below N (K runs from 0 to {}), got {k}/{n}",
+                n - 1
+            )));
+        }
+        Ok(Shard { k, n })
+    }
+
+    pub fn owns(&self, run_id: u64) -> bool {
+        run_id % self.n == self.k
+    }
+
+    pub fn name(&self) -> String {
+        format!("{}/{}", self.k, self.n)
+    }
+}

@@ -1,0 +1,368 @@
+//! A sweep config: TOML where every run parameter is a key; a scalar fixes it, a list makes it an axis of
+//! the grid. The grid is the Cartesian product of the axes, in the order of [`PARAMS`]
+//! after `map` (the last key varies fastest), each point run with `seeds` seeds.
+//!
+//! Map paths are taken as written, relative to the directory rgoal runs in (like the paths given as
+//! flags), and the CSV columns show them as written; the manifest records each map's fingerprint, so a
+//! resume that finds another map under the same name is refused.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::base::ConfigError;
+use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
+
+/// The keys that are not run parameters.
+const SWEEP_KEYS: [&str; 5] = ["map", "seeds", "base_seed", "bootstrap", "plot"];
+
+/// The default number of bootstrap resamples behind each confidence interval.
+pub const DEFAULT_BOOTSTRAP: u64 = 1000;
+
+/// The `[plot]` table of a sweep config: how `rgoal plot` and `rgoal reproduce` draw its curves. It does
+/// not change any run, so a resume ignores it.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlotSpec {
+    /// The figure's title; the number of seeds is added to it.
+    pub title: Option<String>,
+    /// The legend label of a grid point, with `{key}` replaced by the point's value of `key`, e.g.
+    /// "S = {depth}". By default the axes with their values.
+    pub legend: Option<String>,
+    /// Draw only the windows of the main phase (the paper's Fig. 7).
+    pub after_pretrain: bool,
+    /// Draw no dashed line for the best score possible.
+    pub no_best: bool,
+}
+
+/// A parsed sweep config.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSpec {
+    /// The maps as written in the config.
+    pub maps: Vec<String>,
+    /// The maps as paths to open.
+    pub map_paths: Vec<PathBuf>,
+    /// Whether `map` was written as a list.
+    pub map_is_axis: bool,
+    /// Per parameter of [`PARAMS`], in that order: its values (one for a scalar or an absent key) and
+    /// whether it was written as a list.
+    pub values: Vec<(Vec<Value>, bool)>,
+    pub seeds: u64,
+    pub base_seed: u64,
+    /// Bootstrap resamples per confidence interval.
+    pub bootstrap: u64,
+    /// How to draw the curves (`None` if the config has no `[plot]` table).
+    pub plot: Option<PlotSpec>,
+}
+
+/// One point of the grid.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridPoint {
+    pub index: usize,
+    /// Which of [`SweepSpec::maps`].
+    pub map: usize,
+    pub config: RunConfig,
+}
+
+impl SweepSpec {
+    /// Reads a config file. Errors name the file and the key.
+    pub fn load(path: &Path) -> Result<SweepSpec, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError::new(path.display().to_string(), format!("cannot read the sweep config: {e}")))?;
+        SweepSpec::parse(&text, Path::new(""))
+            .map_err(|e| ConfigError::new(format!("{}: {}", path.display(), e.key), e.message))
+    }
+
+    /// Parses config text; relative map paths are resolved against `base`.
+    pub fn parse(text: &str, base: &Path) -> Result<SweepSpec, ConfigError> {
+        let table: toml::Table = text
+            .parse()
+            .map_err(|e: toml::de::Error| ConfigError::new("toml", e.to_string().trim_end().to_string()))?;
+        for key in table.keys() {
+            if !SWEEP_KEYS.contains(&key.as_str()) && !PARAMS.iter().any(|p| p.name == key) {
+                let known: Vec<&str> = SWEEP_KEYS
+                    .iter()
+                    .copied()
+                    .chain(PARAMS.iter().map(|p| p.name))
+                    .collect();
+                return Err(ConfigError::new(
+                    key,
+                    format!("unknown key; the known keys are {}", known.join(", ")),
+                ));
+            }
+        }
+
+        let (maps, map_is_axis) = match table.get("map") {
+            None => {
+                return Err(ConfigError::new(
+                    "map",
+                    "missing: give the map file, e.g. map = \"maps/paper-fig4.txt\"",
+                ));
+            }
+            Some(v) => {
+                let (vals, axis) = values_of("map", v)?;
+                let maps = vals
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, v)| match v {
+                        Value::Str(s) => Ok(s),
+                        _ => Err(ConfigError::new(index_key("map", axis, i), "expected a path string")),
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                (maps, axis)
+            }
+        };
+        let map_paths = maps.iter().map(|m| base.join(m)).collect();
+
+        let defaults = RunConfig::default();
+        let mut values = Vec::with_capacity(PARAMS.len());
+        for p in PARAMS {
+            match table.get(p.name) {
+                None => values.push((vec![(p.get)(&defaults)], false)),
+                Some(v) => {
+                    let (vals, axis) = values_of(p.name, v)?;
+                    // Check the type of every value now, so a bad one is named by its place in the list.
+                    for (i, val) in vals.iter().enumerate() {
+                        let mut probe = RunConfig::default();
+                        (p.set)(&mut probe, val).map_err(|m| ConfigError::new(index_key(p.name, axis, i), m))?;
+                    }
+                    values.push((vals, axis));
+                }
+            }
+        }
+
+        let scalar = |key: &str, default: u64, min: u64| -> Result<u64, ConfigError> {
+            match table.get(key) {
+                None => Ok(default),
+                Some(toml::Value::Integer(i)) if *i >= min as i64 => Ok(*i as u64),
+                Some(other) => Err(ConfigError::new(
+                    key,
+                    format!("expected a single integer of at least {min}, got {other}"),
+                )),
+            }
+        };
+        let spec = SweepSpec {
+            maps,
+            map_paths,
+            map_is_axis,
+            values,
+            seeds: scalar("seeds", 10, 1)?,
+            base_seed: scalar("base_seed", DEFAULT_BASE_SEED, 0)?,
+            bootstrap: scalar("bootstrap", DEFAULT_BOOTSTRAP, 1)?,
+            plot: match table.get("plot") {
+                None => None,
+                Some(v) => Some(
+                    PlotSpec::deserialize(v.clone())
+                        .map_err(|e| ConfigError::new("plot", e.to_string().trim_end().to_string()))?,
+                ),
+            },
+        };
+        // Check every point now, so that no run starts before every bad value is known.
+        for point in spec.points() {
+            point.config.validate().map_err(|e| spec.locate(e, &point))?;
+        }
+        Ok(spec)
+    }
+
+    /// The number of grid points.
+    pub fn n_points(&self) -> usize {
+        self.maps.len() * self.values.iter().map(|(v, _)| v.len()).product::<usize>()
+    }
+
+    /// The number of runs: grid points times seeds.
+    pub fn n_runs(&self) -> u64 {
+        self.n_points() as u64 * self.seeds
+    }
+
+    /// The grid points in order: map slowest, then the parameters in [`PARAMS`] order, the last fastest.
+    pub fn points(&self) -> impl Iterator<Item = GridPoint> + '_ {
+        (0..self.n_points()).map(move |index| {
+            let (map, picks) = self.picks(index);
+            let mut config = RunConfig::default();
+            for (((vals, _), p), &k) in self.values.iter().zip(PARAMS).zip(&picks) {
+                (p.set)(&mut config, &vals[k]).expect("values were type-checked when parsed");
+            }
+            GridPoint { index, map, config }
+        })
+    }
+
+    /// Which map and which value of each parameter grid point `index` takes.
+    fn picks(&self, index: usize) -> (usize, Vec<usize>) {
+        let mut rest = index;
+        let mut picks = vec![0; self.values.len()];
+        for (k, (vals, _)) in self.values.iter().enumerate().rev() {
+            picks[k] = rest % vals.len();
+            rest /= vals.len();
+        }
+        (rest, picks)
+    }
+
+    /// The names of the keys written as lists: the axes of the grid (`map` first if it is one).
+    pub fn axes(&self) -> Vec<&'static str> {
+        let mut axes = Vec::new();
+        if self.map_is_axis {
+            axes.push("map");
+        }
+        for ((_, axis), p) in self.values.iter().zip(PARAMS) {
+            if *axis {
+                axes.push(p.name);
+            }
+        }
+        axes
+    }
+
+    /// The resolved config as a TOML table: every key, a list where the config had one, else a scalar.
+    /// Two sweeps with equal tables run the same runs.
+    pub fn resolved(&self) -> toml::Table {
+        let mut t = toml::Table::new();
+        let list_or_scalar = |vals: Vec<toml::Value>, axis: bool| {
+            if axis {
+                toml::Value::Array(vals)
+            } else {
+                vals.into_iter().next().expect("one value")
+            }
+        };
+        t.insert(
+            "map".into(),
+            list_or_scalar(
+                self.maps.iter().map(|m| toml::Value::String(m.clone())).collect(),
+                self.map_is_axis,
+            ),
+        );
+        t.insert("seeds".into(), toml::Value::Integer(self.seeds as i64));
+        t.insert("base_seed".into(), toml::Value::Integer(self.base_seed as i64));
+        t.insert("bootstrap".into(), toml::Value::Integer(self.bootstrap as i64));
+        for ((vals, axis), p) in self.values.iter().zip(PARAMS) {
+            t.insert(
+                p.name.into(),
+                list_or_scalar(vals.iter().map(Value::to_toml).collect(), *axis),
+            );
+        }
+        if let Some(plot) = &self.plot {
+            t.insert(
+                "plot".into(),
+                toml::Value::try_from(plot).expect("a plot spec serialises"),
+            );
+        }
+        t
+    }
+
+    /// Names the value of a point's error by its key, and its place in the list for an axis.
+    fn locate(&self, e: ConfigError, point: &GridPoint) -> ConfigError {
+        match PARAMS.iter().position(|p| p.name == e.key) {
+            Some(k) => ConfigError::new(
+                index_key(&e.key, self.values[k].1, self.picks(point.index).1[k]),
+                e.message,
+            ),
+            None => e,
+        }
+    }
+}
+
+/// The values of a key: a list (an axis) or a scalar.
+fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<Value>, bool), ConfigError> {
+    match v {
+        toml::Value::Array(items) => {
+            if items.is_empty() {
+                return Err(ConfigError::new(key, "an empty list: an axis needs at least one value"));
+            }
+            let vals = items
+                .iter()
+                .enumerate()
+                .map(|(i, item)| {
+                    Value::from_toml(item).ok_or_else(|| {
+                        ConfigError::new(format!("{key}[{i}]"), format!("expected a single value, got {item}"))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok((vals, true))
+        }
+        other => Value::from_toml(other)
+            .map(|v| (vec![v], false))
+            .ok_or_else(|| ConfigError::new(key, format!("expected a value or a list of values, got {other}"))),
+    }
+}
+
+fn index_key(key: &str, axis: bool, i: usize) -> String {
+    if axis { format!("{key}[{i}]") } else { key.to_string() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<SweepSpec, ConfigError> {
+        SweepSpec::parse(text, Path::new("base"))
+    }
+
+    #[test]
+    fn scalars_fix_and_lists_make_axes() {
+        let spec =
+            parse("map = \"m.txt\"\nsteps = 1000\nbin = 100\nseeds = 3\ndepth = [0, 4]\nbeta = [0.5, 1, 2]\n").unwrap();
+        assert_eq!(spec.n_points(), 6);
+        assert_eq!(spec.n_runs(), 18);
+        assert_eq!(spec.axes(), vec!["depth", "beta"]);
+        assert_eq!(spec.map_paths, vec![PathBuf::from("base/m.txt")]);
+        let grid: Vec<(u32, f32, u64)> = spec
+            .points()
+            .map(|p| (p.config.depth, p.config.beta, p.config.steps))
+            .collect();
+        // PARAMS order: depth before beta, so beta varies fastest.
+        assert_eq!(
+            grid,
+            vec![
+                (0, 0.5, 1000),
+                (0, 1.0, 1000),
+                (0, 2.0, 1000),
+                (4, 0.5, 1000),
+                (4, 1.0, 1000),
+                (4, 2.0, 1000)
+            ]
+        );
+        assert!(spec.points().all(|p| p.config.alpha == 0.1 && p.config.bin == 100));
+    }
+
+    #[test]
+    fn map_lists_are_the_slowest_axis() {
+        let spec = parse("map = [\"a.txt\", \"b.txt\"]\ndepth = [1, 2]\n").unwrap();
+        let grid: Vec<(usize, u32)> = spec.points().map(|p| (p.map, p.config.depth)).collect();
+        assert_eq!(grid, vec![(0, 1), (0, 2), (1, 1), (1, 2)]);
+        assert_eq!(spec.axes(), vec!["map", "depth"]);
+        assert_eq!(spec.seeds, 10);
+        assert_eq!(spec.base_seed, DEFAULT_BASE_SEED);
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let err = |text: &str| parse(text).unwrap_err();
+        assert_eq!(err("map = \"m\"\ndeth = 3\n").key, "deth");
+        assert!(err("map = \"m\"\ndeth = 3\n").message.contains("unknown key"));
+        assert_eq!(err("depth = 3\n").key, "map");
+        assert_eq!(err("map = \"m\"\ndepth = \"four\"\n").key, "depth");
+        assert_eq!(err("map = \"m\"\ndepth = [1, 2.5]\n").key, "depth[1]");
+        assert_eq!(err("map = \"m\"\ndepth = []\n").key, "depth");
+        assert_eq!(err("map = \"m\"\nalpha = [0.1, 0.5, 2.0]\n").key, "alpha[2]");
+        assert_eq!(err("map = \"m\"\nalpha = nan\n").key, "alpha");
+        assert_eq!(err("map = \"m\"\nbeta = -inf\n").key, "beta");
+        assert_eq!(err("map = \"m\"\nseeds = 0\n").key, "seeds");
+        assert_eq!(err("map = \"m\"\nseeds = [1, 2]\n").key, "seeds");
+        assert_eq!(err("map = \"m\"\nsteps = 0\n").key, "steps");
+        assert_eq!(err("map = \"m\"\nsteps = 100\nbin = 1000\n").key, "bin");
+        assert_eq!(err("map = \"m\"\ndepth = [[1]]\n").key, "depth[0]");
+        assert_eq!(err("map = 3\n").key, "map");
+        assert_eq!(err("map = \"m\"\ndepth = 1\ndepth = 2\n").key, "toml");
+    }
+
+    #[test]
+    fn resolved_config_round_trips() {
+        let spec =
+            parse("map = \"m.txt\"\nseeds = 2\ndepth = [0, 4]\nalpha = 0.2\n[plot]\ntitle = \"T\"\nlegend = \"S = {depth}\"\n")
+                .unwrap();
+        assert_eq!(spec.plot.as_ref().unwrap().legend.as_deref(), Some("S = {depth}"));
+        let text = toml::to_string(&spec.resolved()).unwrap();
+        let again = SweepSpec::parse(&text, Path::new("base")).unwrap();
+        assert_eq!(again, spec);
+        assert_eq!(spec.resolved()["alpha"], toml::Value::Float(0.2));
+        assert_eq!(spec.resolved()["init_noise"], toml::Value::Float(0.01));
+    }
+}

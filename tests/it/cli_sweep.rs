@@ -1,0 +1,598 @@
+//! `rgoal sweep` and `rgoal merge` driven through the real binary: determinism across threads, shards
+//! and interruptions, failures, refusals, and memory.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command as StdCommand, Stdio};
+use std::time::Duration;
+
+use assert_cmd::Command;
+
+/// The files that must be byte-identical between sweeps of the same config (the manifest holds times
+/// and the command line, so it is compared by its `config` table instead).
+const FILES: [&str; 5] = ["journal.jsonl", "runs.csv", "summary.csv", "episodes.csv", "status.csv"];
+
+fn rgoal() -> Command {
+    Command::cargo_bin("rgoal").unwrap()
+}
+
+fn map(name: &str) -> String {
+    format!("{}/maps/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A config file in `dir`: 6 grid points x 3 seeds of short runs on the four-rooms map.
+fn small_config(dir: &Path) -> PathBuf {
+    let path = dir.join("sweep.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let out = rgoal()
+        .arg("sweep")
+        .arg("--config")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+fn assert_same_files(a: &Path, b: &Path) {
+    for f in FILES {
+        let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
+        let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
+        assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
+    }
+    let config = |d: &Path| {
+        let m: toml::Table = std::fs::read_to_string(d.join("manifest.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        m["config"].clone()
+    };
+    assert_eq!(config(a), config(b));
+}
+
+/// The rows of a `rgoal run --out` curve, header dropped.
+fn curve_rows(curve: &Path) -> Vec<String> {
+    std::fs::read_to_string(curve)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Run `run_id`'s rows of a sweep's runs.csv, cut to the curve's columns (from `phase` on).
+fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let phase = runs
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "phase")
+        .unwrap();
+    let prefix = format!("{run_id},");
+    runs.lines()
+        .skip(1)
+        .filter(|l| l.starts_with(&prefix))
+        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
+        .collect()
+}
+
+/// The number of runs a sweep directory's journal holds (0 before it exists).
+fn journaled(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("journal.jsonl")).map_or(0, |j| j.lines().count())
+}
+
+/// Starts `rgoal sweep --config CONFIG --out OUT --quiet EXTRA...` without waiting for it.
+fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
+    StdCommand::new(assert_cmd::cargo::cargo_bin("rgoal"))
+        .arg("sweep")
+        .arg("--config")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+        .unwrap()
+}
+
+/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
+fn kill_config(dir: &Path) -> PathBuf {
+    let path = dir.join("kill.toml");
+    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
+    let text = format!(
+        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn outputs_have_the_documented_headers_and_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let out = dir.path().join("out");
+    let run = sweep(&config, &out, &["--threads", "2"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("18 of 18 in shard 0/1 now done, 0 failed"), "{stderr}");
+    let params = "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
+                  max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end";
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    let runs = read("runs.csv");
+    assert_eq!(
+        runs.lines().next().unwrap(),
+        format!("run_id,{params},seed,phase,step,episodes,episodes_per_step")
+    );
+    // 18 runs x 10 windows.
+    assert_eq!(runs.lines().count(), 1 + 180);
+    let summary = read("summary.csv");
+    assert_eq!(
+        summary.lines().next().unwrap(),
+        format!("{params},phase,step,n,mean,ci_low,ci_high")
+    );
+    assert_eq!(summary.lines().count(), 1 + 60);
+    let episodes = read("episodes.csv");
+    assert_eq!(
+        episodes.lines().next().unwrap(),
+        format!("{params},phase,runs,episodes,p50,p90,p99,max")
+    );
+    assert_eq!(episodes.lines().count(), 1 + 6);
+    let status = read("status.csv");
+    assert_eq!(status.lines().count(), 1 + 18);
+    assert!(status.lines().skip(1).all(|l| l.contains(",ok,")));
+    // Every summary interval contains its mean.
+    let mut rows = csv::Reader::from_reader(summary.as_bytes());
+    for row in rows.records() {
+        let row = row.unwrap();
+        let n = row.len();
+        let (mean, lo, hi): (f64, f64, f64) = (
+            row[n - 3].parse().unwrap(),
+            row[n - 2].parse().unwrap(),
+            row[n - 1].parse().unwrap(),
+        );
+        assert!(lo <= mean + 1e-12 && mean <= hi + 1e-12, "{row:?}");
+        assert_eq!(&row[n - 4], "3");
+    }
+    let manifest: toml::Table = read("manifest.toml").parse().unwrap();
+    assert_eq!(manifest["complete"].as_bool(), Some(true));
+    assert_eq!(manifest["runs_total"].as_integer(), Some(18));
+    assert_eq!(
+        manifest["config"]["depth"],
+        toml::Value::Array(vec![0.into(), 2.into(), 100.into()])
+    );
+    assert!(manifest["command"].as_str().unwrap().contains("sweep --config"));
+}
+
+#[test]
+fn one_and_two_threads_give_identical_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let (one, two) = (dir.path().join("one"), dir.path().join("two"));
+    sweep(&config, &one, &["--threads", "1", "--quiet"]);
+    sweep(&config, &two, &["--threads", "2", "--quiet"]);
+    assert_same_files(&one, &two);
+}
+
+#[test]
+fn two_shards_merged_equal_the_unsharded_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let whole = dir.path().join("whole");
+    sweep(&config, &whole, &["--quiet"]);
+    let (s0, s1, merged) = (dir.path().join("s0"), dir.path().join("s1"), dir.path().join("merged"));
+    sweep(&config, &s0, &["--shard", "0/2", "--quiet"]);
+    sweep(&config, &s1, &["--shard", "1/2", "--quiet"]);
+    let s0_runs = std::fs::read_to_string(s0.join("status.csv")).unwrap();
+    assert_eq!(s0_runs.lines().count(), 1 + 9);
+    rgoal()
+        .arg("merge")
+        .arg(&s0)
+        .arg(&s1)
+        .arg("--out")
+        .arg(&merged)
+        .assert()
+        .success();
+    assert_same_files(&whole, &merged);
+}
+
+#[test]
+fn resume_after_an_interruption_gives_identical_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let (whole, resumed) = (dir.path().join("whole"), dir.path().join("resumed"));
+    sweep(&config, &whole, &["--quiet"]);
+    let first = sweep(&config, &resumed, &["--limit", "5", "--threads", "2"]);
+    assert!(String::from_utf8_lossy(&first.stderr).contains("incomplete: run the same command again to resume"));
+    let manifest = std::fs::read_to_string(resumed.join("manifest.toml")).unwrap();
+    assert!(manifest.contains("complete = false"));
+    assert_eq!(
+        std::fs::read_to_string(resumed.join("status.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        1 + 5
+    );
+    sweep(&config, &resumed, &["--limit", "7", "--quiet"]);
+    let last = sweep(&config, &resumed, &["--threads", "1"]);
+    assert!(String::from_utf8_lossy(&last.stderr).contains("(12 already done, 18 of 18"));
+    assert_same_files(&whole, &resumed);
+    // Once complete, the same command runs nothing and changes nothing.
+    let again = sweep(&config, &resumed, &[]);
+    assert!(String::from_utf8_lossy(&again.stderr).contains("0 runs in this invocation"));
+    assert_same_files(&whole, &resumed);
+}
+
+#[test]
+fn sigkill_at_several_moments_then_resume_gives_identical_files() {
+    let dir = tempfile::tempdir().unwrap();
+    // 40 runs of a few tens of milliseconds each: kills land mid-run and mid-write.
+    let path = kill_config(dir.path());
+    let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
+    sweep(&path, &whole, &["--quiet"]);
+    for delay_ms in [150, 300, 60, 500, 250] {
+        let mut child = spawn_sweep(&path, &killed, &[], Stdio::null());
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        let _ = child.kill(); // SIGKILL on Unix.
+        child.wait().unwrap();
+        // What a reader sees after a kill: runs.csv, if any, holds only whole rows of whole runs once a
+        // resume has rebuilt it; the journal holds whole lines except perhaps a torn last one.
+    }
+    sweep(&path, &killed, &["--quiet"]);
+    assert_same_files(&whole, &killed);
+}
+
+#[test]
+fn a_failed_run_is_recorded_and_the_sweep_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("fail.toml");
+    // An initial value near -f32::MAX overflows to -inf at the first update.
+    let text = format!(
+        "map = {:?}\nsteps = 5_000\nbin = 1_000\nseeds = 2\ninit_value = [-50, -3.4e38]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    let run = sweep(&path, &out, &["--quiet"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("2 run(s) failed"), "{stderr}");
+    let status = std::fs::read_to_string(out.join("status.csv")).unwrap();
+    let failed: Vec<&str> = status.lines().filter(|l| l.contains(",failed,")).collect();
+    assert_eq!(failed.len(), 2);
+    assert!(failed[0].contains("became -inf"), "{}", failed[0]);
+    assert!(failed[0].starts_with("2,"));
+    // The failed runs have no rows in runs.csv, and the summary has only the point that worked.
+    let runs = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(runs.lines().count(), 1 + 2 * 5);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    assert_eq!(summary.lines().count(), 1 + 5);
+
+    let ff = rgoal()
+        .args(["sweep", "--fail-fast", "--threads", "1", "--quiet", "--config"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("ff"))
+        .output()
+        .unwrap();
+    assert_eq!(ff.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&ff.stderr).contains("--fail-fast"));
+}
+
+#[test]
+fn a_different_config_on_the_same_directory_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let out = dir.path().join("out");
+    sweep(&config, &out, &["--quiet", "--limit", "2"]);
+    let before = std::fs::read(out.join("journal.jsonl")).unwrap();
+    let other = dir.path().join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&config)
+            .unwrap()
+            .replace("[0, 2, 100]", "[0, 2]"),
+    )
+    .unwrap();
+    let refused = rgoal()
+        .arg("sweep")
+        .arg("--config")
+        .arg(&other)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(err.contains("key `depth`") && err.contains("another sweep"), "{err}");
+    assert_eq!(std::fs::read(out.join("journal.jsonl")).unwrap(), before);
+    let shard = rgoal()
+        .arg("sweep")
+        .arg("--config")
+        .arg(&config)
+        .arg("--out")
+        .arg(&out)
+        .args(["--shard", "1/2"])
+        .output()
+        .unwrap();
+    assert_eq!(shard.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&shard.stderr).contains("shard 0/1"));
+}
+
+#[test]
+fn a_sweep_of_one_point_gives_the_curve_of_rgoal_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("one.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "map = {:?}\nsteps = 30_000\nbin = 3_000\nseeds = 3\ndepth = 4\nthink = 1\n",
+            map("paper-fig4.txt")
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    sweep(&path, &out, &["--quiet"]);
+    let curve = dir.path().join("run.csv");
+    rgoal()
+        .args([
+            "run",
+            "--map",
+            &map("paper-fig4.txt"),
+            "--steps",
+            "30000",
+            "--bin",
+            "3000",
+        ])
+        .args(["--depth", "4", "--think", "1", "--seed", "2", "--out"])
+        .arg(&curve)
+        .assert()
+        .success();
+    let from_run = curve_rows(&curve);
+    assert_eq!(from_run.len(), 10);
+    assert_eq!(from_run, run_curve(&out, 2));
+}
+
+#[test]
+fn bad_sweep_input_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let check = |args: &[&str], culprit: &str| {
+        crate::common::refused(&[&["sweep"], args].concat(), culprit);
+    };
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(
+        &cfg,
+        format!("map = {:?}\ndepth = [0, 1]\nalpha = [0.1, 7]\n", map("four-rooms.txt")),
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let (cfg_s, out_s) = (cfg.to_str().unwrap(), out.to_str().unwrap());
+    check(&["--config", cfg_s, "--out", out_s], "alpha[1]");
+    assert!(!out.exists(), "a refused sweep wrote its output directory");
+    check(&["--config", "no-such.toml", "--out", out_s], "no-such.toml");
+    std::fs::write(&cfg, format!("map = {:?}\n", map("four-rooms.txt"))).unwrap();
+    check(&["--config", cfg_s, "--out", out_s, "--shard", "2/2"], "--shard");
+    check(&["--config", cfg_s, "--out", out_s, "--shard", "0/0"], "--shard");
+    check(&["--config", cfg_s, "--out", out_s, "--threads", "0"], "--threads");
+    std::fs::write(&cfg, "map = \"missing-map.txt\"\n").unwrap();
+    check(&["--config", cfg_s, "--out", out_s], "missing-map.txt");
+    let blocker = dir.path().join("file");
+    std::fs::write(&blocker, "").unwrap();
+    std::fs::write(&cfg, format!("map = {:?}\n", map("four-rooms.txt"))).unwrap();
+    check(
+        &["--config", cfg_s, "--out", blocker.join("sub").to_str().unwrap()],
+        "cannot create the output directory",
+    );
+}
+
+/// The peak resident memory the sweep reported for itself, in MiB.
+fn peak_mib(stderr: &str) -> f64 {
+    let at = stderr.find("peak memory ").expect("the sweep reports its peak memory") + "peak memory ".len();
+    stderr[at..].split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn memory_does_not_grow_with_the_run_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let peak = |seeds: u64| {
+        let path = dir.path().join(format!("mem{seeds}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "map = {:?}\nsteps = 100\nbin = 100\nseeds = {seeds}\nbootstrap = 10\n",
+                map("four-rooms.txt")
+            ),
+        )
+        .unwrap();
+        let run = sweep(&path, &dir.path().join(format!("mem{seeds}")), &["--threads", "2"]);
+        peak_mib(&String::from_utf8_lossy(&run.stderr))
+    };
+    let (small, large) = (peak(1_000), peak(10_000));
+    // One Q table of four-rooms is 28 KiB: 10,000 of them alive at once would be 280 MiB.
+    assert!(
+        large < small + 40.0,
+        "1,000 runs: {small} MiB, 10,000 runs: {large} MiB"
+    );
+    assert!(large < 100.0, "10,000 runs: {large} MiB");
+}
+
+/// Checks what a reader may see at any moment: a journal of whole lines, and runs.csv rows that are
+/// whole (every line ends in a newline and has the header's column count).
+fn assert_whole_records(dir: &Path) {
+    let journal = std::fs::read_to_string(dir.join("journal.jsonl")).unwrap_or_default();
+    assert!(journal.is_empty() || journal.ends_with('\n'), "torn journal line");
+    for line in journal.lines() {
+        serde_json::from_str::<serde_json::Value>(line).unwrap_or_else(|e| panic!("{line}: {e}"));
+    }
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert!(runs.ends_with('\n'), "runs.csv ends in a torn row");
+    let columns = runs.lines().next().unwrap().split(',').count();
+    for row in runs.lines() {
+        assert_eq!(row.split(',').count(), columns, "torn row {row:?}");
+    }
+}
+
+#[test]
+fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = kill_config(dir.path());
+    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
+    sweep(&path, &whole, &["--quiet"]);
+    let child = spawn_sweep(&path, &stopped, &["--threads", "2"], Stdio::piped());
+    // Ctrl-C once the first runs are journaled (the handler is installed long before).
+    let waited = std::time::Instant::now();
+    while journaled(&stopped) < 3 {
+        assert!(waited.elapsed() < Duration::from_secs(30), "no run finished");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let signalled = StdCommand::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(signalled.success());
+    let t0 = std::time::Instant::now();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(err.contains("runs are complete in"), "{err}");
+    assert!(err.contains("resume with:"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    // Runs in flight are abandoned, not finished: the stop is quick.
+    assert!(t0.elapsed() < Duration::from_secs(5));
+    assert_whole_records(&stopped);
+    let done = journaled(&stopped);
+    assert!(
+        done < 40,
+        "the sweep ended before Ctrl-C ({done} runs): lengthen the config"
+    );
+    let manifest = std::fs::read_to_string(stopped.join("manifest.toml")).unwrap();
+    assert!(manifest.contains("complete = false"), "{manifest}");
+    sweep(&path, &stopped, &["--quiet"]);
+    assert_same_files(&whole, &stopped);
+}
+
+/// A full disk, simulated with a file-size limit (`ulimit -f`, with SIGXFSZ ignored so that a write
+/// past it fails with EFBIG as a write to a full disk fails with ENOSPC): the sweep stops with an error
+/// that names the file, the files it leaves hold whole records, and once space is back a resume gives
+/// the files of an uninterrupted sweep.
+#[test]
+fn a_full_disk_is_reported_and_the_files_already_written_stay_valid() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = small_config(dir.path());
+    let (whole, full) = (dir.path().join("whole"), dir.path().join("full"));
+    sweep(&path, &whole, &["--quiet"]);
+    let bin = assert_cmd::cargo::cargo_bin("rgoal");
+    let out = StdCommand::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 12 && trap '' XFSZ && exec \"$0\" \"$@\"")
+        .arg(&bin)
+        .arg("sweep")
+        .arg("--config")
+        .arg(&path)
+        .arg("--out")
+        .arg(&full)
+        .args(["--quiet", "--threads", "1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("writing ") && err.contains(&full.display().to_string()),
+        "{err}"
+    );
+    assert!(err.contains("the disk is full or a size limit is reached"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_whole_records(&full);
+    let done = journaled(&full);
+    assert!(
+        (1..18).contains(&done),
+        "{done} runs journaled: the limit did not bite mid-sweep"
+    );
+    assert!(!std::fs::read_dir(&full).unwrap().any(|e| {
+        let name = e.unwrap().file_name();
+        name.to_string_lossy().ends_with(".tmp")
+    }));
+    sweep(&path, &full, &["--quiet"]);
+    assert_same_files(&whole, &full);
+}
+
+/// The variants are grid axes like any parameter, and a sweep's run is `rgoal run` with the same flags.
+#[test]
+fn variant_axes_sweep_and_match_rgoal_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("variants.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 20_000\nbin = 5_000\nseeds = 2\ndepth = 4\nstack = [true, false]\n\
+         policy = [\"softmax\", \"epsilon-greedy\"]\nepsilon = 0.2\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    let out = dir.path().join("out");
+    sweep(&path, &out, &["--quiet"]);
+    let summary = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let header: Vec<&str> = summary.lines().next().unwrap().split(',').collect();
+    let (stack, policy) = (
+        header.iter().position(|&c| c == "stack").unwrap(),
+        header.iter().position(|&c| c == "policy").unwrap(),
+    );
+    let mut points: Vec<(String, String)> = summary
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[stack].to_string(), f[policy].to_string())
+        })
+        .collect();
+    points.dedup();
+    assert_eq!(
+        points,
+        [
+            ("true", "softmax"),
+            ("true", "epsilon-greedy"),
+            ("false", "softmax"),
+            ("false", "epsilon-greedy")
+        ]
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+    );
+    // Run 7 is point 3 (stackless, epsilon-greedy), seed 1.
+    let curve = dir.path().join("run.csv");
+    rgoal()
+        .args([
+            "run",
+            "--map",
+            &map("four-rooms.txt"),
+            "--steps",
+            "20000",
+            "--bin",
+            "5000",
+        ])
+        .args([
+            "--depth",
+            "4",
+            "--stack",
+            "false",
+            "--policy",
+            "epsilon-greedy",
+            "--epsilon",
+            "0.2",
+        ])
+        .args(["--seed", "1", "--out"])
+        .arg(&curve)
+        .assert()
+        .success();
+    let from_run = curve_rows(&curve);
+    assert_eq!(from_run.len(), 4);
+    assert_eq!(from_run, run_curve(&out, 7));
+}

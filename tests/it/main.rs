@@ -1,0 +1,21 @@
+//! The integration tests, one crate (one link of the library) with a module per subject. `cargo test`
+//! runs them all; `cargo test --test it MODULE` runs one subject, e.g. `cargo test --test it kernel`.
+
+mod bad_input;
+mod cli_run;
+mod cli_sweep;
+mod common;
+mod determinism;
+mod invariants;
+mod kernel;
+mod learning;
+mod maps;
+mod numerics;
+mod parsers;
+mod paths;
+mod plot;
+mod reproduce;
+mod schedule;
+mod scripts;
+mod update;
+mod variants;

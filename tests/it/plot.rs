@@ -1,0 +1,109 @@
+//! Rendering: PNGs of the stated size with real content, drawn with the embedded font only.
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use rgoal::world::Env;
+use rgoal::world::Maze;
+use rgoal::plot::{CurveFigure, PALETTE, Series, render_curves, render_maze};
+
+fn decode(png: &[u8]) -> image::RgbImage {
+    image::load_from_memory_with_format(png, image::ImageFormat::Png)
+        .unwrap()
+        .to_rgb8()
+}
+
+fn colours(img: &image::RgbImage) -> HashSet<[u8; 3]> {
+    img.pixels().map(|p| p.0).collect()
+}
+
+fn has(img: &image::RgbImage, c: plotters::style::RGBColor) -> bool {
+    img.pixels().any(|p| p.0 == [c.0, c.1, c.2])
+}
+
+fn figure() -> CurveFigure {
+    let series = (0..3)
+        .map(|k| Series {
+            label: format!("S = {k}"),
+            points: (1..=50)
+                .map(|i| {
+                    let x = i as f64 * 10_000.0;
+                    let m = 0.001 * i as f64 * (k + 1) as f64 / 3.0;
+                    (x, m, m * 0.9, m * 1.1)
+                })
+                .collect(),
+        })
+        .collect();
+    let mut fig = CurveFigure::new("A test figure (3 seeds)", series);
+    fig.references.push((0.06, "best possible".into()));
+    fig
+}
+
+#[test]
+fn curves_render_at_the_stated_size_with_every_series_colour() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = render_curves(&figure()).unwrap();
+    let path = dir.path().join("curves.png");
+    std::fs::write(&path, &png).unwrap();
+    let img = decode(&std::fs::read(&path).unwrap());
+    assert_eq!(img.dimensions(), (1600, 1000));
+    // Antialiased text and translucent bands give many colours; a blank or text-less image has few.
+    assert!(colours(&img).len() > 200, "{} colours", colours(&img).len());
+    for c in &PALETTE[..3] {
+        assert!(has(&img, *c), "the curve colour {c:?} is missing");
+    }
+}
+
+#[test]
+fn text_is_drawn() {
+    // The same figure with and without a title differs in the title band: the font renders glyphs.
+    let with = decode(&render_curves(&figure()).unwrap());
+    let mut untitled = figure();
+    untitled.title = String::new();
+    let without = decode(&render_curves(&untitled).unwrap());
+    let dark = |img: &image::RgbImage| {
+        (0..1600)
+            .flat_map(|x| (0..60).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0[0] < 100)
+            .count()
+    };
+    assert!(dark(&with) > 500, "title pixels: {}", dark(&with));
+    assert_eq!(dark(&without), 0);
+}
+
+#[test]
+fn the_maze_and_a_route_render() {
+    let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
+    let img = decode(&render_maze(env.maze(), "maze", None).unwrap());
+    let (w, h) = img.dimensions();
+    assert!(w > 1000 && h > 800, "{w} x {h}");
+    // Walls, floor and landmark colours are all there.
+    for c in [[60, 60, 70], [250, 250, 247], [255, 236, 179]] {
+        assert!(img.pixels().any(|p| p.0 == c), "{c:?}");
+    }
+
+    let config = rgoal::run::RunConfig {
+        steps: 200_000,
+        depth: 4,
+        ..Default::default()
+    };
+    let q = rgoal::study::route::train(&env, &config, rgoal::run::RunSeed { base: 1, index: 0 }).unwrap();
+    let trace = rgoal::study::route::greedy_route(
+        &env,
+        q,
+        4,
+        true,
+        rgoal::world::Landmark(0),
+        rgoal::world::Landmark(19),
+        2_000,
+    );
+    assert_eq!(trace.stretches[0].cells[0], env.landmark_cell(rgoal::world::Landmark(0)));
+    let moved: usize = trace.stretches.iter().map(|s| s.cells.len() - 1).sum();
+    assert_eq!(moved as u64, trace.steps);
+    let with_route = decode(&render_maze(env.maze(), "route", Some(&trace)).unwrap());
+    assert!(with_route.width() > w, "a route picture has a legend beside the maze");
+    assert!(
+        with_route.pixels().any(|p| p.0 == [0, 0, 0]),
+        "the top-level stretch is black"
+    );
+}

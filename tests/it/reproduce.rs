@@ -1,0 +1,131 @@
+//! `rgoal reproduce --quick` end to end, and the paper's orderings that its summaries show with 3 seeds.
+//! About 30 s in release; in a debug build it is skipped. Run it with:
+//!     cargo test --release --test it reproduce
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use rgoal::export::parse_rows;
+use rgoal::export::sweep::SummaryRow;
+use rgoal::run::Phase;
+
+fn summary(dir: &Path) -> Vec<SummaryRow> {
+    parse_rows(&std::fs::read(dir.join("summary.csv")).unwrap(), "summary.csv").unwrap()
+}
+
+/// Summary rows by the value of the column `key`.
+fn by(dir: &Path, key: &str) -> BTreeMap<u64, Vec<SummaryRow>> {
+    let mut out: BTreeMap<u64, Vec<SummaryRow>> = BTreeMap::new();
+    for r in summary(dir) {
+        out.entry(r.params.get(key).unwrap().parse().unwrap()).or_default().push(r);
+    }
+    out
+}
+
+/// Summary rows by the values of the columns `keys`, as written.
+fn by_text(dir: &Path, keys: &[&str]) -> BTreeMap<Vec<String>, Vec<SummaryRow>> {
+    let mut out: BTreeMap<Vec<String>, Vec<SummaryRow>> = BTreeMap::new();
+    for r in summary(dir) {
+        out.entry(keys.iter().map(|k| r.params.get(k).unwrap().to_string()).collect())
+            .or_default()
+            .push(r);
+    }
+    out
+}
+
+/// The mean score over the windows whose end step is in [from, to].
+fn mean_between(rows: &[SummaryRow], from: f64, to: f64) -> f64 {
+    let w: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.step as f64 >= from && r.step as f64 <= to)
+        .map(|r| r.mean)
+        .collect();
+    w.iter().sum::<f64>() / w.len() as f64
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: cargo test --release --test it reproduce")]
+fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
+    let out = tempfile::tempdir().unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+        .args(["reproduce", "--quick", "--quiet", "--out"])
+        .arg(out.path())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    for png in [
+        "fig5.png",
+        "fig6.png",
+        "fig7.png",
+        "stackless.png",
+        "think-no-pretrain.png",
+        "beta-annealing.png",
+        "landmark-use.png",
+        "maze.png",
+        "route.png",
+    ] {
+        let bytes = std::fs::read(out.path().join(png)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000, "{png}");
+    }
+
+    // Fig. 5: the last 300,000 steps. Calls help: S = 4 and S = 100 end far above flat Sarsa (S = 0),
+    // and a deeper stack beats a shallower one (S = 2 above S = 1).
+    let fig5 = by(&out.path().join("fig5"), "depth");
+    let last = |s: u64| mean_between(&fig5[&s], 2_700_001.0, 3_000_000.0);
+    assert!(last(4) > 2.0 * last(0), "S=4 {} vs S=0 {}", last(4), last(0));
+    assert!(last(100) > 2.0 * last(0), "S=100 {} vs S=0 {}", last(100), last(0));
+    assert!(last(2) > last(1), "S=2 {} vs S=1 {}", last(2), last(1));
+
+    // Fig. 6: right after pre-training, longer pre-training is ahead: P = 2000 > P = 1000 > P = 0 over
+    // the 300,000 steps after the longest pre-training ends.
+    let fig6 = by(&out.path().join("fig6"), "pretrain");
+    let after = |p: u64| mean_between(&fig6[&p], 2_010_001.0, 2_300_000.0);
+    assert!(
+        after(2000) > after(1000) && after(1000) > after(0),
+        "{} {} {}",
+        after(2000),
+        after(1000),
+        after(0)
+    );
+
+    // Fig. 7: the first window of the main phase: more thought episodes solve new pairs sooner, and
+    // T = 100 starts near the final score ("almost zero-shot").
+    let fig7 = by(&out.path().join("fig7"), "think");
+    let first = |t: u64| fig7[&t].iter().find(|r| r.phase == Phase::Main).unwrap().mean;
+    assert!(first(100) > first(10) && first(10) > first(1) && first(1) > first(0));
+    let end = mean_between(&fig7[&100], 2_700_001.0, 3_000_000.0);
+    assert!(
+        first(100) > 0.8 * end,
+        "T=100 starts at {} of a final {end}",
+        first(100)
+    );
+
+    // The variants. Stackless with S = 100 learns much more slowly than with a stack (0.048 against
+    // 0.067 at 3M steps with 10 seeds).
+    let stackless = by_text(&out.path().join("stackless"), &["depth", "stack"]);
+    let end = |k: &[&str]| {
+        let key: Vec<String> = k.iter().map(|s| s.to_string()).collect();
+        mean_between(&stackless[&key], 2_700_001.0, 3_000_000.0)
+    };
+    assert!(end(&["100", "false"]) < 0.9 * end(&["100", "true"]));
+
+    // Beta annealing: S = 4 with beta rising is ahead of S = 4 at a fixed beta while both learn, and
+    // does not reach the final score of S = 0 (0.069 against 0.076 with 10 seeds).
+    let annealing = by_text(&out.path().join("beta-annealing"), &["depth", "beta_schedule"]);
+    let curve = |d: &str, b: &str| &annealing[&vec![d.to_string(), b.to_string()]];
+    let learning = |d, b| mean_between(curve(d, b), 2_000_001.0, 2_800_000.0);
+    assert!(learning("4", "linear") > 1.5 * learning("4", "constant"));
+    let last_million = |d, b| mean_between(curve(d, b), 5_000_001.0, 6_000_000.0);
+    assert!(last_million("4", "linear") < last_million("0", "constant"));
+    assert!(last_million("0", "linear") > 0.9 * 0.0797);
+
+    // Landmark use: S = 100 calls more than S = 4, and every landmark row is there.
+    let csv = std::fs::read_to_string(out.path().join("landmark-use.csv")).unwrap();
+    let mut calls = BTreeMap::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        *calls.entry(f[0].to_string()).or_insert(0.0) += f[3].parse::<f64>().unwrap();
+    }
+    assert_eq!(csv.lines().count(), 1 + 2 * 300 * 20);
+    assert!(calls["100"] > calls["4"], "{calls:?}");
+}
