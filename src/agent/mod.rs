@@ -8,9 +8,7 @@ mod qtable;
 mod reference;
 pub mod variant;
 
-pub use episode::{
-    EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer, Transition,
-};
+pub use episode::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer, Transition};
 pub use qtable::{Action, QInit, QTable};
 pub use reference::{Agent, AgentParams, PendingEpisode};
 pub use variant::{BetaSchedule, Policy, Start, Target, Value, Variant};

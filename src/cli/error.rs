@@ -50,9 +50,7 @@ impl Error {
             Error::Map(_) | Error::Config(_) | Error::Memory(_) | Error::File(FileError::Unusable { .. }) => {
                 EXIT_BAD_INPUT
             }
-            Error::File(FileError::Write { .. }) | Error::Run(_) | Error::Plot(_) | Error::FailFast(_) => {
-                EXIT_FAILURE
-            }
+            Error::File(FileError::Write { .. }) | Error::Run(_) | Error::Plot(_) | Error::FailFast(_) => EXIT_FAILURE,
             Error::Interrupted(_) => EXIT_INTERRUPTED,
         }
     }

@@ -64,7 +64,8 @@ pub fn csv_header<R: CsvRow>() -> Vec<String> {
 pub fn csv_bytes<R: CsvRow>(rows: &[R], header: bool) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     if header {
-        w.write_record(csv_header::<R>()).expect("writing to memory cannot fail");
+        w.write_record(csv_header::<R>())
+            .expect("writing to memory cannot fail");
     }
     for r in rows {
         let record = r
@@ -105,7 +106,8 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
         let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
         let fields: Vec<&str> = rec.iter().collect();
         let params = ParamColumns(fields[lead..lead + np].iter().map(|s| s.to_string()).collect());
-        let row = R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(&at, m))?;
+        let row =
+            R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(&at, m))?;
         rows.push(row);
     }
     Ok(rows)

@@ -22,7 +22,8 @@ pub fn windows_csv(result: &RunResult) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(WINDOWS_HEADER).expect("writing to memory cannot fail");
     for win in &result.windows {
-        w.write_record(window_fields(win)).expect("writing to memory cannot fail");
+        w.write_record(window_fields(win))
+            .expect("writing to memory cannot fail");
     }
     w.into_inner().expect("writing to memory cannot fail")
 }

@@ -319,7 +319,10 @@ mod tests {
                 ..Counters::default()
             },
         }];
-        assert_eq!(parse_rows::<StatusRow>(&csv_bytes(&status, true), "t.csv").unwrap(), status);
+        assert_eq!(
+            parse_rows::<StatusRow>(&csv_bytes(&status, true), "t.csv").unwrap(),
+            status
+        );
         let episodes = vec![EpisodesRow {
             params,
             phase: Phase::Main,
@@ -330,7 +333,10 @@ mod tests {
             p99: 120,
             max: 200,
         }];
-        assert_eq!(parse_rows::<EpisodesRow>(&csv_bytes(&episodes, true), "e.csv").unwrap(), episodes);
+        assert_eq!(
+            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, true), "e.csv").unwrap(),
+            episodes
+        );
     }
 
     #[test]
@@ -338,7 +344,11 @@ mod tests {
         let runs = csv_bytes::<RunsRow>(&[], true);
         let e = parse_rows::<SummaryRow>(&runs, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:1");
-        assert!(e.message.contains("column 1 is \"run_id\" but should be \"map\""), "{}", e.message);
+        assert!(
+            e.message.contains("column 1 is \"run_id\" but should be \"map\""),
+            "{}",
+            e.message
+        );
         let mut bad = csv_bytes::<SummaryRow>(&[], true);
         bad.extend_from_slice(format!("{}main,10,3,zero,0,0\n", "x,".repeat(22)).as_bytes());
         let e = parse_rows::<SummaryRow>(&bad, "x.csv").unwrap_err();

@@ -3,7 +3,7 @@
 //! [`super::split::uses_avx2`]); the lane operations are the same IEEE ones (no FMA), so the bits are.
 #![cfg(target_arch = "x86_64")]
 
-use super::lanes::{C1, C2, C3, C4, C5, EXP_FLOOR};
+use super::exp::{C1, C2, C3, C4, C5, EXP_FLOOR};
 use core::arch::x86_64::*;
 
 const ROUND: f32 = 12_582_912.0;

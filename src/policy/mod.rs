@@ -22,12 +22,14 @@
 //! the target: the results are bit-identical with SSE2, AVX2 or scalar code, so a shard run on another
 //! machine gives the same bytes.
 //!
-//! The files: [`lanes`] holds the definitions on one chunk (the exp, the tree sum, the doubling scan),
+//! The files: [`exp`] holds the exp, [`lanes`] the definitions on one chunk (the tree sum, the doubling
+//! scan, the weights),
 //! [`row`] the functions on a whole row that the reference agent calls, `sse2` and `avx2` the same lane
 //! operations in SIMD registers, and [`split`] the kernel's draws over a row stored as 8 moves plus a
 //! padded call row.
 
 pub(crate) mod avx2;
+pub mod exp;
 pub mod lanes;
 mod row;
 pub(crate) mod split;

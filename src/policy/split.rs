@@ -33,8 +33,8 @@ pub fn sample8_lanes(q: Lanes, beta: f32, u: f32) -> usize {
 pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
     #[cfg(target_arch = "x86_64")]
     {
-        use core::arch::x86_64::*;
         use super::sse2 as simd;
+        use core::arch::x86_64::*;
         let (lo, hi) = simd::load(q);
         // SAFETY: SSE2 is always available on x86_64.
         unsafe {
@@ -95,8 +95,8 @@ fn split_load(
     [core::arch::x86_64::__m128; MAX_CHUNKS],
     f32,
 ) {
-    use core::arch::x86_64::*;
     use super::sse2 as simd;
+    use core::arch::x86_64::*;
     let chunks = 1 + calls.len() / LANES;
     // SAFETY: SSE2 is always available on x86_64.
     let zero = unsafe { _mm_setzero_ps() };
@@ -117,8 +117,8 @@ fn split_load(
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn select_split(wl: &[core::arch::x86_64::__m128], wh: &[core::arch::x86_64::__m128], total: f32, u: f32) -> usize {
-    use core::arch::x86_64::*;
     use super::sse2 as simd;
+    use core::arch::x86_64::*;
     // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
     let (zero, target) = unsafe { (_mm_setzero_ps(), _mm_set1_ps(u * total)) };
     let mut carry = 0.0f32;
@@ -188,8 +188,8 @@ pub fn expectation_split(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
 #[inline]
 #[target_feature(enable = "avx2")]
 unsafe fn split_load_avx2(moves: &Lanes, calls: &[f32]) -> (usize, [core::arch::x86_64::__m256; MAX_CHUNKS], f32) {
-    use core::arch::x86_64::*;
     use super::sse2 as simd;
+    use core::arch::x86_64::*;
     let chunks = 1 + calls.len() / LANES;
     let mut q = [_mm256_setzero_ps(); MAX_CHUNKS];
     let mut max = f32::NEG_INFINITY;
@@ -221,8 +221,8 @@ unsafe fn split_load_avx2(moves: &Lanes, calls: &[f32]) -> (usize, [core::arch::
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub unsafe fn sample_split_avx2(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
-    use core::arch::x86_64::*;
     use super::{avx2, sse2 as simd};
+    use core::arch::x86_64::*;
     // SAFETY (the calls below): the CPU has AVX2, as this function's caller promised.
     let (chunks, q, max) = unsafe { split_load_avx2(moves, calls) };
     let zero = _mm_setzero_ps();
@@ -243,8 +243,8 @@ pub unsafe fn sample_split_avx2(moves: &Lanes, calls: &[f32], beta: f32, u: f32)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 pub unsafe fn expectation_split_avx2(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
-    use core::arch::x86_64::*;
     use super::{avx2, sse2 as simd};
+    use core::arch::x86_64::*;
     // SAFETY (the calls below): the CPU has AVX2, as this function's caller promised.
     let (chunks, q, max) = unsafe { split_load_avx2(moves, calls) };
     let (mut total, mut weighted) = (0.0f32, 0.0f32);
@@ -264,8 +264,8 @@ pub unsafe fn expectation_split_avx2(moves: &Lanes, calls: &[f32], beta: f32) ->
 /// [`super::sample_with`] over the row [moves | calls] with SSE2 (every x86-64 CPU).
 #[cfg(target_arch = "x86_64")]
 pub fn sample_split_sse2(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usize {
-    use core::arch::x86_64::*;
     use super::sse2 as simd;
+    use core::arch::x86_64::*;
     let (chunks, ql, qh, max) = split_load(moves, calls);
     // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
     let zero = unsafe { _mm_setzero_ps() };
@@ -281,8 +281,8 @@ pub fn sample_split_sse2(moves: &Lanes, calls: &[f32], beta: f32, u: f32) -> usi
 /// [`super::expectation`] over the row [moves | calls] with SSE2 (every x86-64 CPU).
 #[cfg(target_arch = "x86_64")]
 pub fn expectation_split_sse2(moves: &Lanes, calls: &[f32], beta: f32) -> f32 {
-    use core::arch::x86_64::*;
     use super::sse2 as simd;
+    use core::arch::x86_64::*;
     let (chunks, ql, qh, max) = split_load(moves, calls);
     // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
     let zero = unsafe { _mm_setzero_ps() };

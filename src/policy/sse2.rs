@@ -3,7 +3,7 @@
 //! order.
 #![cfg(target_arch = "x86_64")]
 
-use super::lanes::{C1, C2, C3, C4, C5, EXP_FLOOR};
+use super::exp::{C1, C2, C3, C4, C5, EXP_FLOOR};
 use super::{LANES, Lanes};
 use core::arch::x86_64::*;
 
@@ -26,7 +26,7 @@ pub fn store(lo: __m128, hi: __m128) -> Lanes {
     out
 }
 
-/// [`super::lanes::exp`] on 4 lanes.
+/// [`super::exp::exp`] on 4 lanes.
 #[inline(always)]
 pub fn exp4(x: __m128) -> __m128 {
     // SAFETY: SSE2 is always available on x86_64.

@@ -89,12 +89,10 @@ impl RunConfig {
             }
         }
         let defaults = RunConfig::default();
-        let acting = |when: fn(&RunConfig) -> bool| when(self);
         let variants = || {
-            PARAMS.iter().filter_map(|p| match p.fingerprint {
-                Fingerprint::Variant(when) if acting(when) => Some(p),
-                _ => None,
-            })
+            PARAMS
+                .iter()
+                .filter(|p| matches!(p.fingerprint, Fingerprint::Variant(acts) if acts(self)))
         };
         let differs = |p: &&super::param::Param| -> bool {
             let (mine, paper): (Value, Value) = ((p.get)(self), (p.get)(&defaults));
@@ -178,8 +176,16 @@ mod tests {
             (find("depth").set)(&mut c, &Value::Float(1.5)),
             Err("expected a non-negative integer, got the number 1.5".into())
         );
-        assert!((find("steps").set)(&mut c, &Value::Int(-3)).unwrap_err().contains("non-negative"));
-        assert!((find("alpha").set)(&mut c, &Value::Str("x".into())).unwrap_err().contains("a number"));
+        assert!(
+            (find("steps").set)(&mut c, &Value::Int(-3))
+                .unwrap_err()
+                .contains("non-negative")
+        );
+        assert!(
+            (find("alpha").set)(&mut c, &Value::Str("x".into()))
+                .unwrap_err()
+                .contains("a number")
+        );
         (find("beta").set)(&mut c, &Value::Int(2)).unwrap();
         assert_eq!(c.beta, 2.0);
     }
@@ -228,14 +234,46 @@ mod tests {
         let d = RunConfig::default();
         let configs = [
             d.clone(),
-            RunConfig { depth: 4, think: 10, pretrain: 2000, ..d.clone() },
-            RunConfig { epsilon: 0.5, beta_end: 3.0, steps: 7, bin: 7, ..d.clone() },
-            RunConfig { stack: false, ..d.clone() },
-            RunConfig { policy: Policy::EpsilonGreedy, epsilon: 0.2, ..d.clone() },
-            RunConfig { target: Target::QLearning, ..d.clone() },
-            RunConfig { value: crate::agent::Value::Max, ..d.clone() },
-            RunConfig { start: Start::Anywhere, ..d.clone() },
-            RunConfig { beta_schedule: BetaSchedule::Geometric, beta: 0.5, beta_end: 4.0, ..d.clone() },
+            RunConfig {
+                depth: 4,
+                think: 10,
+                pretrain: 2000,
+                ..d.clone()
+            },
+            RunConfig {
+                epsilon: 0.5,
+                beta_end: 3.0,
+                steps: 7,
+                bin: 7,
+                ..d.clone()
+            },
+            RunConfig {
+                stack: false,
+                ..d.clone()
+            },
+            RunConfig {
+                policy: Policy::EpsilonGreedy,
+                epsilon: 0.2,
+                ..d.clone()
+            },
+            RunConfig {
+                target: Target::QLearning,
+                ..d.clone()
+            },
+            RunConfig {
+                value: crate::agent::Value::Max,
+                ..d.clone()
+            },
+            RunConfig {
+                start: Start::Anywhere,
+                ..d.clone()
+            },
+            RunConfig {
+                beta_schedule: BetaSchedule::Geometric,
+                beta: 0.5,
+                beta_end: 4.0,
+                ..d.clone()
+            },
         ];
         for c in &configs {
             assert_eq!(c.fingerprint(&maze), by_hand(c), "{c:?}");

@@ -35,12 +35,7 @@ fn bytes(n: u64) -> String {
 /// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` tables of it, plus its
 /// transition tables, would not fit in `available` bytes (the system's free memory, when it is known).
 /// Without this, a huge map would be met by the allocator's abort instead of a message.
-pub fn check_memory(
-    maze: &Maze,
-    file: &Path,
-    agents: u64,
-    available: Option<u64>,
-) -> Result<(), MemoryError> {
+pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64>) -> Result<(), MemoryError> {
     let per_agent = Kernel::bytes_for(maze);
     // The transition and reward tables, shared by all agents: 8 moves x (a cell and an f32) per cell.
     let env_bytes = maze.n_cells() as u64 * 8 * 8;

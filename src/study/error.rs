@@ -43,9 +43,9 @@ impl From<RunError> for StudyError {
     fn from(e: RunError) -> StudyError {
         match e {
             RunError::Config(e) => StudyError::Config(e),
-            RunError::Interrupted { step } => {
-                StudyError::Interrupted(format!("the run stopped after {step} real steps; nothing of it is kept"))
-            }
+            RunError::Interrupted { step } => StudyError::Interrupted(format!(
+                "the run stopped after {step} real steps; nothing of it is kept"
+            )),
             other => StudyError::Run(other),
         }
     }

@@ -94,14 +94,14 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
 /// The learning-curve figure of a sweep directory, from its manifest and `summary.csv`, with the best
 /// score possible when the sweep has one map and it can be loaded.
 pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
-    let manifest = Manifest::read(dir)?
-        .ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
+    let manifest =
+        Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let text = toml::to_string(&manifest.config).expect("a table serialises");
     let spec = SweepSpec::parse(&text, Path::new(""))
         .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
     let summary_path = dir.join(SUMMARY_FILE);
-    let bytes = std::fs::read(&summary_path)
-        .map_err(|e| FileError::unusable(&summary_path, format!("cannot read: {e}")))?;
+    let bytes =
+        std::fs::read(&summary_path).map_err(|e| FileError::unusable(&summary_path, format!("cannot read: {e}")))?;
     let rows: Vec<SummaryRow> = parse_rows(&bytes, &summary_path.display().to_string())?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
     let best = match spec.map_paths.as_slice() {

@@ -2,7 +2,9 @@
 //! the route picture.
 
 use super::StudyError;
-use crate::agent::{Action, Agent, AgentParams, EpisodeEnd, EpisodeLimits, Mode, Observer, QTable, Transition, Variant};
+use crate::agent::{
+    Action, Agent, AgentParams, EpisodeEnd, EpisodeLimits, Mode, Observer, QTable, Transition, Variant,
+};
 use crate::base::rng::run_rng;
 use crate::plot::{CallMark, RouteTrace, Stretch, render_maze};
 use crate::run::{DEFAULT_BASE_SEED, RunConfig, RunError, RunSeed, run_observed};

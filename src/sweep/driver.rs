@@ -122,7 +122,11 @@ fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> 
         old.same_runs(&manifest)
             .map_err(|m| refuse(format!("the config differs: {m}")))?;
         if old.shard != manifest.shard {
-            return Err(refuse(format!("it is shard {} and this is shard {}", old.shard, manifest.shard)).into());
+            return Err(refuse(format!(
+                "it is shard {} and this is shard {}",
+                old.shard, manifest.shard
+            ))
+            .into());
         }
         manifest.started = old.started;
     }

@@ -57,8 +57,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, command: &str) -> Result<MergeReport,
     let mut by_id: BTreeMap<u64, Entry> = BTreeMap::new();
     for d in dirs {
         let path = d.join(journal::FILE);
-        let found =
-            journal::read(&path, |e| fits(&spec, &points, e)).map_err(|e| unusable(&path, "cannot read", e))?;
+        let found = journal::read(&path, |e| fits(&spec, &points, e)).map_err(|e| unusable(&path, "cannot read", e))?;
         for e in found.entries {
             if let Some(old) = by_id.get(&e.run_id)
                 && *old != e

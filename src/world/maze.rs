@@ -8,10 +8,8 @@
 //! and the column, and says what would be right.
 
 use std::collections::VecDeque;
-use std::path::Path;
 
 use super::grid::{Cell, Landmark, Pos, Tile};
-use super::map_error::{MapError, MapErrorKind};
 use super::moves::Move;
 
 /// A parsed, validated maze: rectangular, at least two landmarks, all landmarks mutually reachable.
@@ -34,57 +32,6 @@ pub struct Maze {
 pub const MAX_GRID_CELLS: u64 = 1 << 26;
 
 impl Maze {
-    /// Reads and parses a map file. The error names `path`.
-    pub fn load(path: &Path) -> Result<Maze, MapError> {
-        let at_file = |kind| MapError {
-            file: path.to_path_buf(),
-            line: None,
-            column: None,
-            kind,
-        };
-        let meta = std::fs::metadata(path).map_err(|e| at_file(MapErrorKind::Unreadable(e.to_string())))?;
-        if meta.is_dir() {
-            return Err(at_file(MapErrorKind::IsDirectory));
-        }
-        // A map file is a few kilobytes of text; refuse absurd sizes before reading them into memory.
-        if meta.len() > 4 * MAX_GRID_CELLS {
-            return Err(at_file(MapErrorKind::TooLarge {
-                cells: meta.len(),
-                limit: MAX_GRID_CELLS,
-            }));
-        }
-        let bytes = std::fs::read(path).map_err(|e| at_file(MapErrorKind::Unreadable(e.to_string())))?;
-        Maze::parse_bytes(&bytes, path)
-    }
-
-    /// Parses map text held in memory. `file` is used only to name the source in errors.
-    pub fn parse(text: &str, file: &Path) -> Result<Maze, MapError> {
-        Maze::parse_bytes(text.as_bytes(), file)
-    }
-
-    /// Parses raw map bytes: refuses binary files and invalid UTF-8 with the position of the first bad
-    /// byte, then parses the text.
-    pub fn parse_bytes(bytes: &[u8], file: &Path) -> Result<Maze, MapError> {
-        let err = |line: usize, column: usize, kind| MapError {
-            file: file.to_path_buf(),
-            line: Some(line),
-            column: Some(column),
-            kind,
-        };
-        if let Some(i) = bytes.iter().position(|&b| b == 0) {
-            let (line, column) = super::parse::line_col(bytes, i);
-            return Err(err(line, column, MapErrorKind::Binary));
-        }
-        let text = match std::str::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) => {
-                let (line, column) = super::parse::line_col(bytes, e.valid_up_to());
-                return Err(err(line, column, MapErrorKind::NotUtf8));
-            }
-        };
-        super::parse::parse_text(text, file)
-    }
-
     pub fn width(&self) -> u32 {
         self.width
     }

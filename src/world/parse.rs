@@ -7,9 +7,62 @@ use super::grid::{Landmark, Tile};
 use super::map_error::{MapError, MapErrorKind};
 use super::maze::{MAX_GRID_CELLS, Maze};
 
+impl Maze {
+    /// Reads and parses a map file. The error names `path`.
+    pub fn load(path: &Path) -> Result<Maze, MapError> {
+        let at_file = |kind| MapError {
+            file: path.to_path_buf(),
+            line: None,
+            column: None,
+            kind,
+        };
+        let meta = std::fs::metadata(path).map_err(|e| at_file(MapErrorKind::Unreadable(e.to_string())))?;
+        if meta.is_dir() {
+            return Err(at_file(MapErrorKind::IsDirectory));
+        }
+        // A map file is a few kilobytes of text; refuse absurd sizes before reading them into memory.
+        if meta.len() > 4 * MAX_GRID_CELLS {
+            return Err(at_file(MapErrorKind::TooLarge {
+                cells: meta.len(),
+                limit: MAX_GRID_CELLS,
+            }));
+        }
+        let bytes = std::fs::read(path).map_err(|e| at_file(MapErrorKind::Unreadable(e.to_string())))?;
+        Maze::parse_bytes(&bytes, path)
+    }
+
+    /// Parses map text held in memory. `file` is used only to name the source in errors.
+    pub fn parse(text: &str, file: &Path) -> Result<Maze, MapError> {
+        Maze::parse_bytes(text.as_bytes(), file)
+    }
+
+    /// Parses raw map bytes: refuses binary files and invalid UTF-8 with the position of the first bad
+    /// byte, then parses the text.
+    pub fn parse_bytes(bytes: &[u8], file: &Path) -> Result<Maze, MapError> {
+        let err = |line: usize, column: usize, kind| MapError {
+            file: file.to_path_buf(),
+            line: Some(line),
+            column: Some(column),
+            kind,
+        };
+        if let Some(i) = bytes.iter().position(|&b| b == 0) {
+            let (line, column) = line_col(bytes, i);
+            return Err(err(line, column, MapErrorKind::Binary));
+        }
+        let text = match std::str::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) => {
+                let (line, column) = line_col(bytes, e.valid_up_to());
+                return Err(err(line, column, MapErrorKind::NotUtf8));
+            }
+        };
+        parse_text(text, file)
+    }
+}
+
 /// The 1-based line and column of byte offset `i` (columns count characters of the valid prefix of the
 /// line, so a bad byte is pointed at where an editor would show it).
-pub(super) fn line_col(bytes: &[u8], i: usize) -> (usize, usize) {
+fn line_col(bytes: &[u8], i: usize) -> (usize, usize) {
     let before = &bytes[..i];
     let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
     let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
@@ -17,7 +70,7 @@ pub(super) fn line_col(bytes: &[u8], i: usize) -> (usize, usize) {
     (line, column)
 }
 
-pub(super) fn parse_text(text: &str, file: &Path) -> Result<Maze, MapError> {
+fn parse_text(text: &str, file: &Path) -> Result<Maze, MapError> {
     let err = |line: usize, column: usize, kind| MapError {
         file: file.to_path_buf(),
         line: Some(line),
@@ -83,9 +136,11 @@ pub(super) fn parse_text(text: &str, file: &Path) -> Result<Maze, MapError> {
     let maze = Maze::from_tiles(width as u32, height as u32, tiles);
 
     if maze.n_landmarks() < 2 {
-        let (line, column) = maze.landmarks().next().map(|l| maze.landmark_cell(l)).map_or((1, 1), |c| {
-            (maze.pos(c).row as usize + 1, maze.pos(c).col as usize + 1)
-        });
+        let (line, column) = maze
+            .landmarks()
+            .next()
+            .map(|l| maze.landmark_cell(l))
+            .map_or((1, 1), |c| (maze.pos(c).row as usize + 1, maze.pos(c).col as usize + 1));
         return Err(err(line, column, MapErrorKind::TooFewLandmarks(maze.n_landmarks())));
     }
     let reached = maze.reachable_from(maze.landmark_cell(Landmark(0)));
@@ -104,4 +159,3 @@ pub(super) fn parse_text(text: &str, file: &Path) -> Result<Maze, MapError> {
     }
     Ok(maze)
 }
-

@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use crate::common::refused;
+use assert_cmd::Command;
 
 fn rgoal() -> Command {
     Command::cargo_bin("rgoal").unwrap()

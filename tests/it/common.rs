@@ -6,10 +6,10 @@
 use std::path::Path;
 
 use rgoal::agent::EpisodeLimits;
-use rgoal::world::Env;
-use rgoal::world::{Landmark, Maze};
 use rgoal::agent::{QInit, QTable};
 use rgoal::base::rng::run_rng;
+use rgoal::world::Env;
+use rgoal::world::{Landmark, Maze};
 
 pub const L0: Landmark = Landmark(0);
 pub const L1: Landmark = Landmark(1);

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
+use rgoal::run::{RunConfig, RunSeed, run};
 use rgoal::world::Env;
 use rgoal::world::Maze;
-use rgoal::run::{RunConfig, RunSeed, run};
 
 fn paper() -> Env {
     Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap())

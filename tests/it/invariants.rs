@@ -4,13 +4,13 @@ use std::path::Path;
 
 use proptest::prelude::*;
 
-use rgoal::agent::{Agent, EpisodeLimits, EpisodeOutcome, EpisodeStart, Mode, Observer, Transition};
-use rgoal::world::{Env, N_MOVES};
-use rgoal::world::mapgen::{MapSpec, generate};
-use rgoal::world::{Landmark, Maze};
 use rgoal::agent::{Action, QTable};
-use rgoal::run::{RunConfig, RunSeed, run_observed};
+use rgoal::agent::{Agent, EpisodeLimits, EpisodeOutcome, EpisodeStart, Mode, Observer, Transition};
 use rgoal::base::rng::run_rng;
+use rgoal::run::{RunConfig, RunSeed, run_observed};
+use rgoal::world::mapgen::{MapSpec, generate};
+use rgoal::world::{Env, N_MOVES};
+use rgoal::world::{Landmark, Maze};
 
 /// Checks every transition against the invariants as it happens, and keeps the tables at both ends.
 struct Checker<'e> {

@@ -5,12 +5,12 @@ use std::path::Path;
 
 use proptest::prelude::*;
 
-use rgoal::agent::{Observer, Transition};
-use rgoal::world::Env;
-use rgoal::world::mapgen::{MapSpec, generate};
-use rgoal::world::Maze;
 use rgoal::agent::QTable;
+use rgoal::agent::{Observer, Transition};
 use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
+use rgoal::world::Env;
+use rgoal::world::Maze;
+use rgoal::world::mapgen::{MapSpec, generate};
 
 /// Keeps the final table; with `TRANSITIONS = false` the kernel takes its fast path.
 #[derive(Default)]

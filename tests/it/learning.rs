@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use rgoal::run::{RunConfig, RunSeed, run};
 use rgoal::world::Env;
 use rgoal::world::Maze;
-use rgoal::run::{RunConfig, RunSeed, run};
 
 #[test]
 fn depth_four_learns_on_the_paper_maze() {

@@ -8,6 +8,7 @@ mod common;
 mod determinism;
 mod invariants;
 mod kernel;
+mod layers;
 mod learning;
 mod maps;
 mod numerics;

@@ -3,10 +3,10 @@
 //! entries aside, which stay exactly where they began) and no run fails.
 
 use rgoal::agent::Observer;
-use rgoal::world::Env;
-use rgoal::world::Maze;
 use rgoal::agent::QTable;
 use rgoal::run::{RunConfig, RunSeed, run_observed};
+use rgoal::world::Env;
+use rgoal::world::Maze;
 
 /// Keeps the first and last tables of a run.
 #[derive(Default)]

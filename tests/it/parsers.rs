@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use proptest::prelude::*;
-use rgoal::world::Maze;
 use rgoal::sweep::SweepSpec;
+use rgoal::world::Maze;
 
 /// Rectangular grids of map characters (so that the parser gets past its row checks into landmarks
 /// and reachability), now and then with one byte replaced by anything.

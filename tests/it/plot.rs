@@ -3,9 +3,9 @@
 use std::collections::HashSet;
 use std::path::Path;
 
+use rgoal::plot::{CurveFigure, PALETTE, Series, render_curves, render_maze};
 use rgoal::world::Env;
 use rgoal::world::Maze;
-use rgoal::plot::{CurveFigure, PALETTE, Series, render_curves, render_maze};
 
 fn decode(png: &[u8]) -> image::RgbImage {
     image::load_from_memory_with_format(png, image::ImageFormat::Png)
@@ -97,7 +97,10 @@ fn the_maze_and_a_route_render() {
         rgoal::world::Landmark(19),
         2_000,
     );
-    assert_eq!(trace.stretches[0].cells[0], env.landmark_cell(rgoal::world::Landmark(0)));
+    assert_eq!(
+        trace.stretches[0].cells[0],
+        env.landmark_cell(rgoal::world::Landmark(0))
+    );
     let moved: usize = trace.stretches.iter().map(|s| s.cells.len() - 1).sum();
     assert_eq!(moved as u64, trace.steps);
     let with_route = decode(&render_maze(env.maze(), "route", Some(&trace)).unwrap());

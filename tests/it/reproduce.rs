@@ -17,7 +17,9 @@ fn summary(dir: &Path) -> Vec<SummaryRow> {
 fn by(dir: &Path, key: &str) -> BTreeMap<u64, Vec<SummaryRow>> {
     let mut out: BTreeMap<u64, Vec<SummaryRow>> = BTreeMap::new();
     for r in summary(dir) {
-        out.entry(r.params.get(key).unwrap().parse().unwrap()).or_default().push(r);
+        out.entry(r.params.get(key).unwrap().parse().unwrap())
+            .or_default()
+            .push(r);
     }
     out
 }

@@ -3,11 +3,11 @@
 use std::collections::HashSet;
 use std::path::Path;
 
+use rgoal::agent::Action;
 use rgoal::agent::{EpisodeEnd, EpisodeOutcome, EpisodeStart, Mode, Observer, Transition};
+use rgoal::run::{Phase, RunConfig, RunSeed, run_observed};
 use rgoal::world::Env;
 use rgoal::world::{Landmark, Maze};
-use rgoal::agent::Action;
-use rgoal::run::{Phase, RunConfig, RunSeed, run_observed};
 
 fn paper() -> Env {
     Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap())

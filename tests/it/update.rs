@@ -2,11 +2,11 @@
 //! V term, and a return, first through `Agent::update` and then through whole episodes.
 
 use crate::common::{CORRIDOR, HAND_ROW, L0, L1, L2, LIMITS, THREE, close, env, flat_table};
+use rgoal::agent::Action;
 use rgoal::agent::{Agent, AgentParams, EpisodeEnd, Mode, Observer, Transition};
+use rgoal::base::rng::run_rng;
 use rgoal::world::Move;
 use rgoal::world::{Cell, Landmark};
-use rgoal::agent::Action;
-use rgoal::base::rng::run_rng;
 
 fn params(depth: u32) -> AgentParams {
     AgentParams {

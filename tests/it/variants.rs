@@ -5,14 +5,14 @@
 use std::path::Path;
 
 use crate::common::{CORRIDOR, FOUR, HAND_ROW, L0, L1, L2, L3, LIMITS, THREE, close, env, flat_table};
-use rgoal::agent::{Agent, AgentParams, EpisodeLimits, EpisodeStart, Mode, Observer, Transition};
-use rgoal::world::{Env, Move, N_MOVES};
-use rgoal::world::{Cell, Landmark, Maze};
-use rgoal::policy;
 use rgoal::agent::{Action, QInit, QTable};
-use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
-use rgoal::base::rng::{run_rng, uniform_below};
+use rgoal::agent::{Agent, AgentParams, EpisodeLimits, EpisodeStart, Mode, Observer, Transition};
 use rgoal::agent::{BetaSchedule, Policy, Start, Target, Value, Variant};
+use rgoal::base::rng::{run_rng, uniform_below};
+use rgoal::policy;
+use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
+use rgoal::world::{Cell, Landmark, Maze};
+use rgoal::world::{Env, Move, N_MOVES};
 
 const E: Action = Action::Move(Move::E);
 

@@ -1,0 +1,86 @@
+//! The crate's folders are its layers, and each may use only the layers below it (the table in
+//! `src/lib.rs`). This reads every source file's `crate::LAYER` paths and `use crate::{..}` lists, so
+//! that an import reaching up a layer fails here rather than growing into a cycle.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+/// The layers, lowest first, as `src/lib.rs` lists them.
+const LAYERS: [&str; 12] = [
+    "base", "world", "policy", "agent", "kernel", "run", "stats", "export", "sweep", "plot", "study", "cli",
+];
+
+/// The layers a source text names through `crate::`, comments aside (a doc comment may point up).
+fn layers_used(text: &str) -> BTreeSet<&'static str> {
+    let code: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let text = code.as_str();
+    let mut used = BTreeSet::new();
+    for (i, _) in text.match_indices("crate::") {
+        let rest = &text[i + "crate::".len()..];
+        let names: Vec<&str> = if let Some(list) = rest.strip_prefix('{') {
+            // `use crate::{a::X, b};`: the first segment of each item.
+            let list = &list[..list.find('}').unwrap_or(list.len())];
+            list.split(',').map(|item| item.trim()).collect()
+        } else {
+            vec![rest]
+        };
+        for name in names {
+            let head: String = name.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            if let Some(layer) = LAYERS.iter().find(|l| **l == head) {
+                used.insert(*layer);
+            }
+        }
+    }
+    used
+}
+
+fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn every_layer_imports_only_from_the_layers_below_it() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut checked = 0;
+    for (rank, layer) in LAYERS.iter().enumerate() {
+        let mut paths = Vec::new();
+        files(&src.join(layer), &mut paths);
+        assert!(
+            !paths.is_empty(),
+            "src/{layer}/ is missing: update LAYERS and src/lib.rs together"
+        );
+        for path in paths {
+            let text = std::fs::read_to_string(&path).unwrap();
+            for used in layers_used(&text) {
+                let used_rank = LAYERS.iter().position(|l| *l == used).unwrap();
+                assert!(
+                    used_rank <= rank,
+                    "{} (layer {layer}) uses crate::{used}, a layer above it",
+                    path.display()
+                );
+            }
+            checked += 1;
+        }
+    }
+    // Every source file is in a layer folder, but for lib.rs and main.rs.
+    let mut all = Vec::new();
+    files(&src, &mut all);
+    assert_eq!(checked + 2, all.len(), "a source file outside the layer folders");
+}
+
+#[test]
+fn the_layer_reader_sees_paths_and_use_lists() {
+    let used = layers_used("use crate::{base::rng, world::Maze};\nlet x = crate::run::run(1);\n/// [`crate::cli`]");
+    assert_eq!(used.into_iter().collect::<Vec<_>>(), ["base", "run", "world"]);
+}
