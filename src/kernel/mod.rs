@@ -1,6 +1,6 @@
 //! The fast kernel: the same agent as [`crate::agent::Agent`] (Fig. 3, transition for transition, random draw
 //! for random draw), laid out and specialised for speed. `rgoal run`, `sweep` and `reproduce` use it;
-//! `tests/kernel.rs` checks that it gives bit-identical trajectories and tables to the reference.
+//! `tests/it/kernel.rs` checks that it gives bit-identical trajectories and tables to the reference.
 //!
 //! What differs from the reference, and why:
 //! - **Layout.** The 8 move values of every (s, g) are one 32-byte aligned block at index s * L + g, so

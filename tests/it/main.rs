@@ -12,6 +12,7 @@ mod layers;
 mod learning;
 mod maps;
 mod numerics;
+mod params;
 mod parsers;
 mod paths;
 mod plot;

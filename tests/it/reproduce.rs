@@ -1,6 +1,6 @@
 //! `rgoal reproduce --quick` end to end, and the paper's orderings that its summaries show with 3 seeds.
 //! About 30 s in release; in a debug build it is skipped. Run it with:
-//!     cargo test --release --test it reproduce
+//!     cargo test --release --test it reproduce::
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -46,7 +46,10 @@ fn mean_between(rows: &[SummaryRow], from: f64, to: f64) -> f64 {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "release only: cargo test --release --test it reproduce")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: cargo test --release --test it reproduce::"
+)]
 fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
     let out = tempfile::tempdir().unwrap();
     let status = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
