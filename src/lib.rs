@@ -11,10 +11,10 @@
 //! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, SSE2, AVX2, split-row draws |
 //! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
 //! | `kernel` | the fast agent, proven bit-identical to the reference (`tests/it/kernel.rs`) |
-//! | [`run`] | the run parameters (declared once), the schedule and its one driver, batches, results |
+//! | [`run`](mod@run) | the run parameters (declared once), the schedule and its one driver, batches, results |
 //! | [`stats`] | statistics over seeds |
 //! | [`export`] | every CSV as typed rows, and one run's reports |
-//! | [`sweep`] | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
+//! | [`sweep`](mod@sweep) | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
 //! | [`plot`] | PNG figures: learning curves, heat maps, the maze and a route |
 //! | [`study`] | the paper's experiments, a sweep's figure, routes, landmark use, throughput |
 //! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |

@@ -4,7 +4,7 @@
 
 mod error;
 pub(crate) mod fs;
-pub mod hash;
+pub(crate) mod hash;
 pub mod interrupt;
 pub(crate) mod os;
 pub mod rng;

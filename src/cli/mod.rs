@@ -2,7 +2,7 @@
 //!
 //! Design: the binary (`src/main.rs`) only calls [`main`]. This module turns arguments into the
 //! library's config structs, calls the library, and writes what it returns; the logic lives in the
-//! layers below. The flags of the run parameters are not written here: [`run_flags`] makes one per
+//! layers below. The flags of the run parameters are not written here: `run_flags` makes one per
 //! entry of the parameters' declaration (`run/params.rs`), under the parameter's name with dashes
 //! (`--call-cost` is `call_cost`) and with its default, so a parameter is declared in one place.
 //! Errors go to stderr as one line that names the culprit (file:line:column, flag, key or path) and

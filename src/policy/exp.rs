@@ -18,6 +18,8 @@ pub(crate) const C5: f32 = 0.001_326_446_9;
 /// |f| <= 1/2, 2^f by a degree-5 polynomial evaluated in Estrin's scheme (short dependency chains), and
 /// 2^n from its exponent bits. 0 below -87; exactly 1 at 0, so the row's maximum always has weight 1 and
 /// a row's total weight is at least 1. Positive x is treated as 0; NaN in gives NaN out.
+// On x86-64 only the lane-by-lane definition calls it (the SIMD version runs instead).
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 pub fn exp(x: f32) -> f32 {
     // Not f32::min/max, which would turn NaN into a number.

@@ -6,6 +6,8 @@ use super::exp::exp;
 use super::{LANES, Lanes};
 
 /// [`exp`] on every lane: the definition, lane by lane.
+// The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 pub fn exp8_lanes(x: Lanes) -> Lanes {
     let mut out = [0.0; LANES];
@@ -49,6 +51,8 @@ pub fn max8_lanes(x: Lanes) -> f32 {
 }
 
 /// [`max8_lanes`], with SIMD where there is an implementation.
+// The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
+#[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
 pub fn max8(x: Lanes) -> f32 {
     #[cfg(target_arch = "x86_64")]

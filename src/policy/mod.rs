@@ -9,28 +9,28 @@
 //!
 //! Floating-point sums depend on their order, and a sampled action depends on the sums, so this module
 //! fixes the order of every operation, and both the plain reference agent and the fast kernel
-//! ([`crate::kernel`], with the split-row functions of [`split`]) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
+//! (`crate::kernel`, with the split-row functions of `split`) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
 //! entries (the last one padded with weight 0):
 //!
-//! - [`exp`] uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
+//! - `exp` uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
 //!   libm call), the same in every lane and on every CPU;
-//! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` ([`sum8`]) and running sums
-//!   are the doubling scan [`scan8`], whose last lane is that same tree;
+//! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` (`sum8`) and running sums
+//!   are the doubling scan `scan8`, whose last lane is that same tree;
 //! - chunk results are added in chunk order.
 //!
 //! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
 //! the target: the results are bit-identical with SSE2, AVX2 or scalar code, so a shard run on another
 //! machine gives the same bytes.
 //!
-//! The files: [`exp`] holds the exp, [`lanes`] the definitions on one chunk (the tree sum, the doubling
+//! The files: `exp` holds the exp, `lanes` the definitions on one chunk (the tree sum, the doubling
 //! scan, the weights),
-//! [`row`] the functions on a whole row that the reference agent calls, `sse2` and `avx2` the same lane
-//! operations in SIMD registers, and [`split`] the kernel's draws over a row stored as 8 moves plus a
+//! `row` the functions on a whole row that the reference agent calls, `sse2` and `avx2` the same lane
+//! operations in SIMD registers, and `split` the kernel's draws over a row stored as 8 moves plus a
 //! padded call row.
 
 pub(crate) mod avx2;
-pub mod exp;
-pub mod lanes;
+pub(crate) mod exp;
+pub(crate) mod lanes;
 mod row;
 pub(crate) mod split;
 pub(crate) mod sse2;

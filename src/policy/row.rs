@@ -28,7 +28,7 @@ pub fn row_max(row: &[f32]) -> f32 {
 
 /// Draws a column of `row` from the softmax policy by inverse CDF with one uniform `u` in [0, 1): the
 /// first live column (weight above 0) whose running sum of weights exceeds `u` times the total. Running
-/// sums are [`scan8`] within a chunk plus the sum of the chunks before it, and the total is the running
+/// sums are `scan8` within a chunk plus the sum of the chunks before it, and the total is the running
 /// sum at the end of the row. If rounding leaves no column above the threshold, the last live column is
 /// drawn. Columns of weight 0 (masked, or underflowed) are never drawn.
 pub fn sample_with(row: &[f32], beta: f32, u: f32) -> usize {

@@ -62,7 +62,7 @@ pub enum Fingerprint {
 }
 
 /// One run parameter: everything the rest of rgoal needs to know of it, made by the declaration in
-/// [`super::params`].
+/// `super::params`.
 pub struct Param {
     /// The field, config key and CSV column; the flag is `--` and this with dashes.
     pub name: &'static str,

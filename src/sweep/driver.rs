@@ -22,7 +22,28 @@ use crate::export::sweep::RUNS_FILE;
 use crate::run::{BATCH, RunError, RunSeed, check_memory};
 use crate::world::{Env, Maze};
 
-/// Runs (or resumes) a sweep into `opts.out`.
+/// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
+/// finished run journaled at once; then `runs.csv`, `summary.csv`, `status.csv`, `episodes.csv` and
+/// `manifest.toml` made from the journal. Running it again on the same directory resumes.
+///
+/// ```
+/// use rgoal::sweep::{SweepOptions, SweepSpec, sweep};
+///
+/// let maps = concat!(env!("CARGO_MANIFEST_DIR"), "/maps");
+/// let config = "map = \"four-rooms.txt\"\nsteps = 20000\nbin = 10000\nseeds = 2\ndepth = [0, 4]\n";
+/// let spec = SweepSpec::parse(config, maps.as_ref())?;
+/// let out = std::env::temp_dir().join(format!("rgoal-sweep-example-{}", std::process::id()));
+/// let report = sweep(&spec, &SweepOptions { threads: Some(1), ..SweepOptions::new(&out) })?;
+/// assert!(report.complete);
+/// assert_eq!(report.ran, 4); // 2 grid points x 2 seeds
+/// // summary.csv: a header, then one row per grid point and score window.
+/// let summary = std::fs::read_to_string(out.join("summary.csv"))?;
+/// assert_eq!(summary.lines().count(), 1 + 2 * 2);
+/// // Run again: everything is in the journal, so nothing runs.
+/// assert_eq!(sweep(&spec, &SweepOptions::new(&out))?.ran, 0);
+/// std::fs::remove_dir_all(&out)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, SweepError> {
     let t0 = Instant::now();
     let points: Vec<GridPoint> = spec.points().collect();

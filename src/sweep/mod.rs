@@ -2,7 +2,7 @@
 //!
 //! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`, and one rayon task:
 //! a task builds its agent, runs it to the end and drops it, so memory holds one Q table per thread,
-//! not one per run. A finished run is appended to the journal ([`journal`]) and its rows to `runs.csv`
+//! not one per run. A finished run is appended to the journal (`journal`) and its rows to `runs.csv`
 //! at once, under one lock, each as whole lines. The journal is the record of truth: a resume reads it
 //! and skips what is there (a kill loses only the runs in flight), `merge` joins the journals of
 //! shards, and at the end every output file is made from it in run order and written atomically, so
@@ -15,7 +15,7 @@
 mod driver;
 mod error;
 mod files;
-pub mod journal;
+pub(crate) mod journal;
 pub mod manifest;
 mod merge;
 mod shard;
@@ -44,6 +44,21 @@ pub struct SweepOptions {
     pub limit: Option<u64>,
     /// The command line, for the manifest.
     pub command: String,
+}
+
+impl SweepOptions {
+    /// Every run of the sweep into `out`, on rayon's default threads, with no progress bar.
+    pub fn new(out: impl Into<PathBuf>) -> SweepOptions {
+        SweepOptions {
+            out: out.into(),
+            threads: None,
+            shard: Shard::ALL,
+            quiet: true,
+            fail_fast: false,
+            limit: None,
+            command: String::new(),
+        }
+    }
 }
 
 /// What a sweep invocation did.

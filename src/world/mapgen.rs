@@ -28,7 +28,7 @@ pub struct MapSpec {
 /// The share of the room-to-room walls that get a door beyond the spanning tree's.
 const EXTRA_DOORS: f32 = 0.3;
 
-/// Generates a map in the text format of [`super::maze`].
+/// Generates a map in the text format of `super::maze`.
 pub fn generate(spec: &MapSpec) -> Result<String, ConfigError> {
     if spec.width < 5 || spec.height < 5 {
         return Err(ConfigError::new("width", "a generated map must be at least 5 x 5"));

@@ -1,7 +1,7 @@
 //! Shortest routes between landmarks with the paper's move costs, for the "best possible" score.
 //!
 //! Dijkstra over the free cells from each landmark, with the cost of a move the negated reward of
-//! [`super::env`] (1 straight, sqrt(2) diagonal; wall hits are never on a shortest route). Costs are kept
+//! `super::env` (1 straight, sqrt(2) diagonal; wall hits are never on a shortest route). Costs are kept
 //! exactly as (straight moves, diagonal moves) pairs compared by a + b sqrt(2), so equal-cost routes are
 //! recognised as such and the step count of the optimal route is well defined.
 
