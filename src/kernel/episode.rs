@@ -1,11 +1,11 @@
-//! Fig. 3's loop on the kernel's tables: [`Kernel::begin`] starts an episode, [`Kernel::proceed`] goes on
+//! Fig. 3's loop on the kernel's tables, as the [`Learner`] interface: `begin` starts an episode, `proceed` goes on
 //! with it (the fast path for moves off landmarks, else one transition of the general body), so that the
 //! run schedule can interleave the episodes of several agents on one thread.
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Code, Kernel, NONE, RET};
-use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Mode, Observer, Transition};
+use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
 use crate::base::rng::uniform_f32;
 use crate::policy::split::{MAX_CHUNKS, expectation_split, sample_split, sample8};
 use crate::policy::{self, LANES};
@@ -74,10 +74,14 @@ impl Kernel<'_> {
             Action::from_column(a as usize)
         }
     }
+}
+
+impl Learner for Kernel<'_> {
+    type Episode = Ongoing;
 
     /// Starts Fig. 3's EPISODE(S, G, think-flag): the episode in progress, or its outcome if it ends before
     /// its first transition (a start on the goal).
-    pub fn begin(
+    fn begin(
         &mut self,
         start: Cell,
         goal: Landmark,
@@ -115,7 +119,7 @@ impl Kernel<'_> {
     /// general body. The episode's outcome when it ended, else `None` with `ep` saved where it stands.
     /// Either way the transitions are those of Fig. 3's loop, one after the other.
     #[inline(always)]
-    pub fn proceed<O: Observer>(
+    fn proceed<O: Observer>(
         &mut self,
         ep: &mut Ongoing,
         fast_steps: u64,
@@ -280,5 +284,13 @@ impl Kernel<'_> {
         }
         (*ep_s, *ep_g, *ep_a) = (s, g, a);
         None
+    }
+
+    fn table(&self) -> QTable {
+        self.to_table()
+    }
+
+    fn set_beta(&mut self, beta: f32) {
+        self.params.beta = beta;
     }
 }

@@ -18,13 +18,11 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::agent::{AgentParams, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QInit, QTable};
+use crate::agent::{AgentParams, QInit, QTable};
 use crate::policy::{LANES, Lanes};
 use crate::world::{Env, Maze, Move, N_MOVES};
 
 mod episode;
-
-pub use episode::Ongoing;
 
 /// The 8 move values of one (s, g), aligned so that they are one SIMD load.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -209,39 +207,5 @@ impl<'e> Kernel<'e> {
     pub fn bytes_for(maze: &Maze) -> u64 {
         let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
         (n * l * LANES as u64 + l * l * l.div_ceil(LANES as u64) * LANES as u64) * std::mem::size_of::<f32>() as u64
-    }
-}
-
-impl Learner for Kernel<'_> {
-    type Episode = Ongoing;
-
-    fn begin(
-        &mut self,
-        start: crate::world::Cell,
-        goal: crate::world::Landmark,
-        mode: Mode,
-        limits: EpisodeLimits,
-        rng: &mut Xoshiro256PlusPlus,
-    ) -> Result<Ongoing, EpisodeOutcome> {
-        Kernel::begin(self, start, goal, mode, limits, rng)
-    }
-
-    #[inline(always)]
-    fn proceed<O: Observer>(
-        &mut self,
-        ep: &mut Ongoing,
-        fast_steps: u64,
-        rng: &mut Xoshiro256PlusPlus,
-        observer: &mut O,
-    ) -> Option<EpisodeOutcome> {
-        Kernel::proceed(self, ep, fast_steps, rng, observer)
-    }
-
-    fn table(&self) -> QTable {
-        self.to_table()
-    }
-
-    fn set_beta(&mut self, beta: f32) {
-        self.params.beta = beta;
     }
 }

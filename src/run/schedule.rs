@@ -246,15 +246,17 @@ impl<'a> Schedule<'a> {
         }
     }
 
-    fn thought_done(&mut self, out: &EpisodeOutcome) -> Result<(), RunError> {
+    /// A run whose learning diverged stops: the error names the entry and the step.
+    fn check_finite(&self, out: &EpisodeOutcome) -> Result<(), RunError> {
         if out.end == EpisodeEnd::NonFinite {
-            return Err(RunError::non_finite(
-                self.env,
-                out,
-                self.counters.steps,
-                self.counters.episodes,
-            ));
+            let c = &self.counters;
+            return Err(RunError::non_finite(self.env, out, c.steps, c.episodes));
         }
+        Ok(())
+    }
+
+    fn thought_done(&mut self, out: &EpisodeOutcome) -> Result<(), RunError> {
+        self.check_finite(out)?;
         self.counters.thought_episodes += 1;
         self.counters.virtual_transitions += out.virtual_transitions;
         self.counters.calls += out.calls;
@@ -275,14 +277,7 @@ impl<'a> Schedule<'a> {
     /// Records a real episode; `false` when the run's budget ended it (the run is over and it does not
     /// count).
     fn real_done(&mut self, out: &EpisodeOutcome) -> Result<bool, RunError> {
-        if out.end == EpisodeEnd::NonFinite {
-            return Err(RunError::non_finite(
-                self.env,
-                out,
-                self.counters.steps,
-                self.counters.episodes,
-            ));
-        }
+        self.check_finite(out)?;
         let c = &mut self.counters;
         c.steps += out.steps;
         c.virtual_transitions += out.virtual_transitions;
