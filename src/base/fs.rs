@@ -1,7 +1,19 @@
-//! How files are written safely: whole files by write-temp-then-rename, growing files by whole records.
-//! The failures carry the path, as a [`FileError`].
+//! How rgoal touches files, under four rules, so that nothing a user has is ever clobbered:
+//!
+//! - **Outputs replace only regular files.** An output path that exists and is a directory, a device, a
+//!   FIFO or a socket is refused before any work ([`check_output`]). A symlink is written *through*: its
+//!   target is replaced atomically and the link stays a link.
+//! - **An output is never an input.** [`check_output`] refuses an output that is the same file (device
+//!   and inode, through links) as one of the command's inputs.
+//! - **Whole files appear at once.** [`write_atomic`] writes a temporary file beside the target, named
+//!   for this process, and renames it over the target; growing files ([`RecordAppender`]) grow by whole
+//!   records only.
+//! - **Inputs are bounded regular files.** [`read_input`] refuses a directory, a FIFO or a device before
+//!   opening it (so `/dev/zero` or a FIFO cannot hang or grow memory) and a file over its size limit.
+//!
+//! [`DirLock`] gives a directory one writer at a time. Failures carry the path, as a [`FileError`].
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
 /// A file or directory that could not be used.
@@ -27,6 +39,14 @@ impl FileError {
         }
     }
 
+    /// What is wrong, without the path (for an error of another layer that names the path itself).
+    pub fn reason(&self) -> String {
+        match self {
+            FileError::Unusable { message, .. } => message.clone(),
+            FileError::Write { source, .. } => source.to_string(),
+        }
+    }
+
     /// A function that makes a write failure of `path`, for `map_err`.
     pub fn write(path: &Path) -> impl FnOnce(std::io::Error) -> FileError + use<> {
         let path = path.to_path_buf();
@@ -34,17 +54,105 @@ impl FileError {
     }
 }
 
+/// What a path that is not a regular file is, in words, or `None` for a regular file.
+fn not_a_file(meta: &std::fs::Metadata) -> Option<&'static str> {
+    use std::os::unix::fs::FileTypeExt;
+    let t = meta.file_type();
+    if t.is_file() {
+        None
+    } else if t.is_dir() {
+        Some("a directory")
+    } else if t.is_fifo() {
+        Some("a FIFO (named pipe)")
+    } else if t.is_socket() {
+        Some("a socket")
+    } else if t.is_block_device() || t.is_char_device() {
+        Some("a device")
+    } else {
+        Some("not a regular file")
+    }
+}
+
+/// The file a write to `path` replaces: `path` itself, or the final target of the symlink at `path`
+/// (links are written through). A dangling link's target is created.
+pub(crate) fn write_target(path: &Path) -> PathBuf {
+    let mut target = path.to_path_buf();
+    // A chain of links, followed a bounded number of times (the kernel's own limit is 40).
+    for _ in 0..40 {
+        match std::fs::read_link(&target) {
+            Ok(next) => {
+                target = match target.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                }
+            }
+            Err(_) => break,
+        }
+    }
+    target
+}
+
+/// Checks, before any work starts, that `path` can be written as [`write_atomic`] will write it: it is
+/// not a directory, a device, a FIFO or a socket, it is none of `inputs` (the files the command reads),
+/// and a file can be created beside it. An existing file keeps its contents until its replacement is
+/// complete.
+pub fn check_output(path: &Path, inputs: &[&Path]) -> Result<(), FileError> {
+    let refuse = |m: String| Err(FileError::unusable(path, m));
+    if let Ok(meta) = std::fs::metadata(path) {
+        if let Some(what) = not_a_file(&meta) {
+            return refuse(format!(
+                "this is {what}, and an output must be a file: give the path of a file to write"
+            ));
+        }
+        for input in inputs {
+            if same_file(path, input) {
+                return refuse(format!(
+                    "this is also an input of the command ({}); writing it would destroy the input: give \
+                     another output path",
+                    input.display()
+                ));
+            }
+        }
+    }
+    let tmp = temp_path(&write_target(path));
+    let created = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp);
+    match created {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&tmp);
+            Ok(())
+        }
+        Err(e) => refuse(format!("cannot create the output file: {e}")),
+    }
+}
+
+/// Whether two paths name the same file (device and inode, through links). A path that does not exist
+/// is no file.
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
 /// Writes `bytes` to `path` by writing a temporary file beside it and renaming it over `path`, so that a
-/// reader never sees a half-written file. If anything fails (a full disk), the temporary file is removed
-/// and `path` keeps its old contents.
+/// reader never sees a half-written file. A symlink at `path` is written through: its target is
+/// replaced. A path that is not a regular file is refused, never replaced. If anything fails (a full
+/// disk), the temporary file is removed and `path` keeps its old contents.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let tmp = temp_path(path);
+    let target = write_target(path);
+    if let Ok(meta) = std::fs::metadata(&target)
+        && let Some(what) = not_a_file(&meta)
+    {
+        return Err(std::io::Error::other(format!("this is {what}, not a file; it was not replaced")));
+    }
+    let tmp = temp_path(&target);
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
         drop(f);
-        std::fs::rename(&tmp, path)
+        std::fs::rename(&tmp, &target)
     })();
     if written.is_err() {
         let _ = std::fs::remove_file(&tmp);
@@ -54,31 +162,49 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 
 /// [`write_atomic`], with a failure that names the file.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
-    write_atomic(path, bytes).map_err(|source| FileError::Write {
-        path: path.to_path_buf(),
-        source,
-    })
+    write_atomic(path, bytes).map_err(FileError::write(path))
 }
 
-/// Checks, before any work starts, that an output file can be written (see [`check_writable`]).
-pub fn check_output(path: &Path) -> Result<(), FileError> {
-    check_writable(path).map_err(|e| FileError::unusable(path, format!("cannot create the output file: {e}")))
-}
-
-/// Checks, before any work starts, that `path` can be written the way [`write_atomic`] will write it,
-/// without touching `path` itself (an existing file keeps its contents until the new one is complete).
-pub fn check_writable(path: &Path) -> std::io::Result<()> {
-    let tmp = temp_path(path);
-    std::fs::File::create(&tmp)?;
-    std::fs::remove_file(&tmp)
-}
-
+/// The temporary file beside `path`, named for this process, so that two processes never share one.
 fn temp_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp"))
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Reads an input file of at most `limit` bytes. A directory, a FIFO, a device or a socket is refused
+/// before it is opened, so that reading can neither block nor grow without end; `what` names the
+/// input in the message ("the sweep config").
+pub fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileError> {
+    let refuse = |m: String| FileError::unusable(path, m);
+    let meta = std::fs::metadata(path).map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
+    if let Some(kind) = not_a_file(&meta) {
+        return Err(refuse(format!("this is {kind}; {what} must be a regular file")));
+    }
+    let too_large = |n: u64| refuse(format!("{what} has {n} bytes, more than the limit of {limit}; is this the right file?"));
+    if meta.len() > limit {
+        return Err(too_large(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    // The file may grow after the check: read one byte past the limit to see it.
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// [`read_input`] of a file that may be absent: `None` when there is none.
+pub fn read_input_if_any(path: &Path, limit: u64, what: &str) -> Result<Option<Vec<u8>>, FileError> {
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        _ => read_input(path, limit, what).map(Some),
+    }
 }
 
 /// Adds a hint to the errors of a full disk or a file-size limit, which otherwise read as riddles.
@@ -125,5 +251,136 @@ impl RecordAppender {
 
     pub fn sync(&self) -> std::io::Result<()> {
         self.file.sync_data()
+    }
+}
+
+/// An exclusive lock on a directory, held while it lives: one writer per directory. It is an advisory
+/// `flock` on `DIR/.lock`, so the kernel releases it when the process dies, however it dies; the file
+/// holds the holder's process id, for the message a second writer gets.
+#[derive(Debug)]
+pub struct DirLock {
+    _file: std::fs::File,
+}
+
+/// The lock file's name in a locked directory.
+pub const LOCK_FILE: &str = ".lock";
+
+impl DirLock {
+    /// Takes the lock of `dir` (which must exist), or says who holds it.
+    pub fn acquire(dir: &Path) -> Result<DirLock, FileError> {
+        let path = dir.join(LOCK_FILE);
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| FileError::unusable(dir, format!("cannot create the lock file {LOCK_FILE}: {e}")))?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let mut holder = String::new();
+                let _ = file.read_to_string(&mut holder);
+                let holder = holder.trim();
+                let who = if holder.is_empty() {
+                    "another rgoal process".to_string()
+                } else {
+                    format!("rgoal process {holder}")
+                };
+                return Err(FileError::unusable(
+                    dir,
+                    format!(
+                        "{who} is writing to this directory; wait for it to finish (or stop it), or use another \
+                         directory"
+                    ),
+                ));
+            }
+            Err(std::fs::TryLockError::Error(e)) => {
+                return Err(FileError::unusable(dir, format!("cannot lock the directory: {e}")));
+            }
+        }
+        // The holder's pid, for a second writer's message. A failure here only loses that detail.
+        let _ = file.set_len(0);
+        let _ = file.write_all(format!("{}\n", std::process::id()).as_bytes());
+        Ok(DirLock { _file: file })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outputs_that_are_not_files_are_refused_and_never_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let sub = dir.path().join("sub");
+        std::fs::create_dir(&sub).unwrap();
+        let e = check_output(&sub, &[]).unwrap_err().to_string();
+        assert!(e.contains("a directory, and an output must be a file"), "{e}");
+        assert!(write_atomic(&sub, b"x").is_err());
+        assert!(sub.is_dir());
+        let e = check_output(Path::new("/dev/null"), &[]).unwrap_err().to_string();
+        assert!(e.contains("a device"), "{e}");
+        assert!(write_atomic(Path::new("/dev/full"), b"x").is_err());
+    }
+
+    #[test]
+    fn symlinks_are_written_through() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        std::fs::write(&target, "old").unwrap();
+        let link = dir.path().join("link.csv");
+        std::os::unix::fs::symlink("target.txt", &link).unwrap();
+        check_output(&link, &[]).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+    }
+
+    #[test]
+    fn an_output_that_is_an_input_is_refused_through_links() {
+        let dir = tempfile::tempdir().unwrap();
+        let map = dir.path().join("victim.txt");
+        std::fs::write(&map, "#m.m#").unwrap();
+        let e = check_output(&map, &[&map]).unwrap_err().to_string();
+        assert!(e.contains("also an input"), "{e}");
+        let link = dir.path().join("alias");
+        std::os::unix::fs::symlink(&map, &link).unwrap();
+        assert!(check_output(&link, &[&map]).is_err());
+        let hard = dir.path().join("hard");
+        std::fs::hard_link(&map, &hard).unwrap();
+        assert!(check_output(&hard, &[&map]).is_err());
+        assert_eq!(std::fs::read_to_string(&map).unwrap(), "#m.m#");
+    }
+
+    #[test]
+    fn inputs_must_be_bounded_regular_files() {
+        let e = read_input(Path::new("/dev/zero"), 1000, "the map").unwrap_err().to_string();
+        assert!(e.contains("a device; the map must be a regular file"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let e = read_input(dir.path(), 1000, "the map").unwrap_err().to_string();
+        assert!(e.contains("a directory"), "{e}");
+        let fifo = dir.path().join("fifo");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            // Refused at once: opening a FIFO without a writer would block.
+            let e = read_input(&fifo, 1000, "the map").unwrap_err().to_string();
+            assert!(e.contains("a FIFO"), "{e}");
+        }
+        let big = dir.path().join("big");
+        std::fs::write(&big, vec![b'#'; 2000]).unwrap();
+        let e = read_input(&big, 1000, "the map").unwrap_err().to_string();
+        assert!(e.contains("2000 bytes, more than the limit of 1000"), "{e}");
+        assert_eq!(read_input_if_any(&dir.path().join("none"), 10, "x").unwrap(), None);
+    }
+
+    #[test]
+    fn a_directory_has_one_writer() {
+        let dir = tempfile::tempdir().unwrap();
+        let first = DirLock::acquire(dir.path()).unwrap();
+        let e = DirLock::acquire(dir.path()).unwrap_err().to_string();
+        assert!(e.contains(&format!("rgoal process {}", std::process::id())), "{e}");
+        drop(first);
+        DirLock::acquire(dir.path()).unwrap();
     }
 }

@@ -1,37 +1,71 @@
-//! Ctrl-C. The command layer installs a handler that sets one process-wide flag; the run loop and the
-//! sweep driver look at it between steps and between runs, so that a sweep stops within milliseconds,
-//! keeps every run that finished (the journal is whole lines) and can be resumed. A second Ctrl-C ends
-//! the process at once.
+//! Stopping on a signal: Ctrl-C (SIGINT), SIGTERM (Slurm's `scancel` and time limit, `kill`) and SIGHUP
+//! (a closed terminal) all ask the same thing. The command layer installs a handler thread that sets one
+//! process-wide flag; the run driver looks at it before every episode and the sweep driver between
+//! runs, so that a sweep stops within milliseconds, keeps every run that finished (the journal is whole
+//! lines), rebuilds its files and can be resumed. A second signal ends the process at once.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicI32, Ordering};
 
-static REQUESTED: AtomicBool = AtomicBool::new(false);
+/// The signal that asked runs to stop, or 0.
+static SIGNAL: AtomicI32 = AtomicI32::new(0);
 
-/// Whether Ctrl-C was pressed (or [`request`] called).
+/// Ctrl-C's signal number, for [`request`] by hand.
+pub const SIGINT: i32 = signal_hook::consts::SIGINT;
+
+/// Whether a stop was asked for (a signal, or [`request`]).
 #[inline]
 pub fn requested() -> bool {
-    REQUESTED.load(Ordering::Relaxed)
+    SIGNAL.load(Ordering::Relaxed) != 0
 }
 
-/// Asks every run in progress to stop. Returns whether a stop had already been asked for.
-pub fn request() -> bool {
-    REQUESTED.swap(true, Ordering::Relaxed)
+/// The signal that asked for the stop (0 if none): the exit status is 128 plus it, as a shell reports a
+/// process that the signal ended (130 after Ctrl-C, 143 after SIGTERM, 129 after SIGHUP).
+pub fn signal() -> i32 {
+    SIGNAL.load(Ordering::Relaxed)
+}
+
+/// The signal's name, for messages.
+pub fn signal_name(signal: i32) -> &'static str {
+    match signal {
+        signal_hook::consts::SIGTERM => "SIGTERM",
+        signal_hook::consts::SIGHUP => "SIGHUP",
+        _ => "Ctrl-C",
+    }
+}
+
+/// Asks every run in progress to stop, as `signal` would. Returns whether a stop had already been asked
+/// for.
+pub fn request(signal: i32) -> bool {
+    SIGNAL.swap(signal, Ordering::Relaxed) != 0
 }
 
 /// Forgets a request, so that a library user (or a test) can run again after an interruption.
 pub fn clear() {
-    REQUESTED.store(false, Ordering::Relaxed);
+    SIGNAL.store(0, Ordering::Relaxed);
 }
 
-/// Installs the Ctrl-C handler: the first press asks runs to stop, the second exits with status 130.
-/// Failing to install it (no signal support) leaves Ctrl-C with its default effect, a kill, which a
-/// sweep survives too.
+/// Installs the handler of SIGINT, SIGTERM and SIGHUP: the first asks runs to stop, the second exits
+/// with status 128 + the signal. Failing to install it leaves the signals their default effect, a kill,
+/// which a sweep survives too.
 pub fn install_handler() {
-    let _ = ctrlc::set_handler(|| {
-        if request() {
-            eprintln!("\nrgoal: second Ctrl-C, exiting now; runs in flight are lost");
-            std::process::exit(130);
+    use signal_hook::consts::{SIGHUP, SIGTERM};
+    use std::io::Write;
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        for sig in signals.forever() {
+            let name = signal_name(sig);
+            // stderr may be gone (a closed terminal): the stop goes on without the message.
+            let mut err = std::io::stderr();
+            if request(sig) {
+                let _ = writeln!(err, "\nrgoal: second signal ({name}), exiting now; runs in flight are lost");
+                std::process::exit(128 + sig);
+            }
+            let _ = writeln!(
+                err,
+                "\nrgoal: {name}: stopping; finished runs are kept, runs in flight dropped (again: exit now)"
+            );
         }
-        eprintln!("\nrgoal: Ctrl-C: stopping; finished runs are kept, runs in flight dropped (Ctrl-C again: exit now)");
     });
 }

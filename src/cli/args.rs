@@ -50,7 +50,7 @@ pub(crate) struct SweepArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long, value_parser = at_least_one::<usize>)]
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Run only shard K of N: the runs with run_id % N == K (K = a Slurm array task id).
     #[arg(long, value_name = "K/N")]
@@ -64,6 +64,9 @@ pub(crate) struct SweepArgs {
     /// Run at most this many of the remaining runs, then stop; running the command again resumes.
     #[arg(long)]
     pub limit: Option<u64>,
+    /// Resume past bad journal lines: keep every good line and rerun only the runs of the bad ones.
+    #[arg(long)]
+    pub repair: bool,
 }
 
 #[derive(Args)]
@@ -71,9 +74,13 @@ pub(crate) struct MergeArgs {
     /// The shard directories.
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
-    /// The merged output directory.
+    /// The merged output directory: new, empty, or an earlier merge of the same sweep.
     #[arg(long)]
     pub out: PathBuf,
+    /// Write the merge even if runs are missing from every directory (merging again with the missing
+    /// shard completes it); without it, a merge with runs missing writes nothing and exits 1.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// The map, the seed and every run parameter: the flags of `rgoal run`, shared by the commands that
@@ -116,7 +123,7 @@ pub(crate) struct RouteArgs {
     #[arg(long)]
     pub to: u32,
     /// The greedy route's step cap.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, value_parser = at_least_one::<u64>)]
     pub max_route_steps: u64,
     /// Where to write the picture.
     #[arg(long, default_value = "route.png")]
@@ -131,13 +138,13 @@ pub(crate) struct ThroughputArgs {
     #[arg(long, value_parser = at_least_one::<u64>)]
     pub agents: Option<u64>,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long, value_parser = at_least_one::<usize>)]
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Time the plain reference implementation instead of the fast kernel.
     #[arg(long)]
     pub reference: bool,
     /// Agents interleaved on each thread (1: one at a time).
-    #[arg(long, default_value_t = BATCH, value_parser = at_least_one::<usize>)]
+    #[arg(long, default_value_t = BATCH, value_parser = batch_size)]
     pub batch: usize,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
@@ -171,7 +178,7 @@ pub(crate) struct ReproduceArgs {
     #[arg(long)]
     pub quick: bool,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
-    #[arg(long, value_parser = at_least_one::<usize>)]
+    #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Where the experiments' sweep configs are.
     #[arg(long, default_value = "scripts/sweeps")]
@@ -213,4 +220,24 @@ fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(text: &str) -> Resu
         Ok(_) => Err("must be at least 1".into()),
         Err(_) => Err(format!("expected a whole number, got {text:?}")),
     }
+}
+
+/// The most worker threads accepted: far more than any machine's cores, far fewer than would exhaust it.
+const MAX_THREADS: usize = 1024;
+/// The most agents interleaved on a thread.
+const MAX_BATCH: usize = 64;
+
+fn thread_count(text: &str) -> Result<usize, String> {
+    at_most(at_least_one(text)?, MAX_THREADS)
+}
+
+fn batch_size(text: &str) -> Result<usize, String> {
+    at_most(at_least_one(text)?, MAX_BATCH)
+}
+
+fn at_most(n: usize, max: usize) -> Result<usize, String> {
+    if n > max {
+        return Err(format!("must be at most {max}, got {n}"));
+    }
+    Ok(n)
 }

@@ -1,10 +1,12 @@
 //! Every command of `rgoal`: each turns its arguments into the library's config structs, calls the
 //! library, and writes or prints what it returns.
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::args::*;
 use super::error::Error;
+use super::output::{note, out};
 use crate::base::ConfigError;
 use crate::base::fs::{check_output, write_file};
 use crate::base::os::available_memory_bytes;
@@ -17,7 +19,7 @@ use crate::study::figure::render_sweep_dir;
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
 use crate::study::throughput::{Engine, throughput};
-use crate::sweep::{Shard, SweepOptions, SweepSpec, merge, sweep};
+use crate::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
 use crate::world::mapgen::{MapSpec, generate};
 use crate::world::{Env, Landmark, Maze};
 
@@ -59,7 +61,7 @@ impl ParamArgs {
 fn cmd_run(a: RunArgs) -> Result<(), Error> {
     let (config, maze) = a.params.load(1)?;
     if let Some(out) = &a.out {
-        check_output(out)?;
+        check_output(out, &[&a.params.map])?;
     }
 
     let q_bytes = Kernel::bytes_for(&maze) as usize;
@@ -75,11 +77,10 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
     }
     let summary = RunSummary::new(a.params.map.display().to_string(), config, seed, &result, q_bytes, wall);
     if a.json {
-        println!("{}", summary.to_json());
+        out(&format!("{}\n", summary.to_json()))
     } else {
-        print!("{}", summary.to_human());
+        out(&summary.to_human())
     }
-    Ok(())
 }
 
 fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
@@ -94,12 +95,12 @@ fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
     let text = generate(&spec).map_err(ConfigError::as_flag)?;
     match a.out {
         Some(path) => {
-            check_output(&path)?;
+            check_output(&path, &[])?;
             write_file(&path, text.as_bytes())?;
+            Ok(())
         }
-        None => print!("{text}"),
+        None => out(&text),
     }
-    Ok(())
 }
 
 /// The command line as typed, for manifests.
@@ -126,9 +127,15 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         quiet: a.quiet,
         fail_fast: a.fail_fast,
         limit: a.limit,
+        repair: a.repair,
         command: command_line(),
     };
     let report = sweep(&spec, &opts)?;
+    for (line, why) in &report.repaired {
+        note(&format!(
+            "repaired: dropped line {line} of the journal ({why}); its run ran again"
+        ))?;
+    }
     if report.interrupted {
         return Err(Error::Interrupted(format!(
             "{} of {} runs are complete in {} ({} failed); resume with: {}",
@@ -143,7 +150,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         let rss = report
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
-        eprintln!(
+        note(&format!(
             "sweep: {} runs in this invocation ({} already done, {} of {} in shard {} now done, {} failed) in {:.2} s",
             report.ran,
             report.done_before,
@@ -152,19 +159,19 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             shard.name(),
             report.failed,
             report.wall_seconds
-        );
-        eprintln!(
+        ))?;
+        note(&format!(
             "  {:.2} M real steps/s on {} threads, peak memory {rss}; files in {}",
             report.steps as f64 / report.wall_seconds.max(1e-9) / 1e6,
             report.threads,
             a.out.display()
-        );
+        ))?;
         if !report.complete {
-            eprintln!("  incomplete: run the same command again to resume");
+            note(&format!("  incomplete: run the same command again to resume"))?;
         }
     }
     if let Some(failure) = &report.first_failure {
-        eprintln!("warning: {} run(s) failed; the first: {failure}", report.failed);
+        note(&format!("warning: {} run(s) failed; the first: {failure}", report.failed))?;
         if a.fail_fast {
             return Err(Error::FailFast(failure.clone()));
         }
@@ -173,19 +180,32 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
 }
 
 fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
-    let report = merge(&a.dirs, &a.out, &command_line())?;
-    eprintln!(
+    let opts = MergeOptions {
+        out: a.out.clone(),
+        allow_partial: a.allow_partial,
+        command: command_line(),
+    };
+    let report = merge(&a.dirs, &opts)?;
+    if !report.written {
+        return Err(Error::Incomplete(format!(
+            "{} of {} runs are in no directory (among them {:?}); nothing was written: merge again when the \
+             missing shards are there, or give --allow-partial to write what there is",
+            report.missing, report.runs_total, report.missing_ids
+        )));
+    }
+    note(&format!(
         "merge: {} of {} runs ({} failed) into {}",
         report.runs_done,
         report.runs_total,
         report.runs_failed,
         a.out.display()
-    );
-    if !report.missing.is_empty() {
-        eprintln!(
-            "warning: runs missing from every directory, among them: {:?}",
-            report.missing
-        );
+    ))?;
+    if report.missing > 0 {
+        note(&format!(
+            "warning: a partial merge: {} runs are in no directory, among them {:?}; merge this directory \
+             again with the missing shards to complete it",
+            report.missing, report.missing_ids
+        ))?;
     }
     Ok(())
 }
@@ -205,7 +225,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
     if !a.quiet {
         for r in &reports {
             let s = &r.sweep;
-            eprintln!(
+            note(&format!(
                 "{}: {} runs ({} run now, {} failed), {:.2} M real steps/s on {} threads; figure {}",
                 r.name,
                 s.runs_in_shard,
@@ -214,35 +234,37 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
                 s.steps as f64 / s.wall_seconds.max(1e-9) / 1e6,
                 s.threads,
                 r.figure.display()
-            );
+            ))?;
         }
         let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == "landmark-use")) {
             format!("{}, ", a.out.join("landmark-use.png").display())
         } else {
             String::new()
         };
-        eprintln!(
+        note(&format!(
             "reproduce: done in {:.1} s; also {heat_map}{} and {}",
             t0.elapsed().as_secs_f64(),
             a.out.join("maze.png").display(),
             a.out.join("route.png").display()
-        );
+        ))?;
     }
     Ok(())
 }
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     let png = render_sweep_dir(&a.dir)?;
-    let out = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
-    check_output(&out)?;
-    write_file(&out, &png)?;
-    eprintln!("wrote {}", out.display());
+    let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    // The sweep directory's own files are this command's inputs and the record of the sweep.
+    let inputs = sweep_files(&a.dir);
+    check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+    write_file(&png_path, &png)?;
+    note(&format!("wrote {}", png_path.display()))?;
     Ok(())
 }
 
 fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
     let maze = Maze::load(&a.map)?;
-    check_output(&a.out)?;
+    check_output(&a.out, &[&a.map])?;
     let title = format!(
         "{}: {} x {}, {} landmarks",
         a.map.display(),
@@ -251,7 +273,7 @@ fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
         maze.n_landmarks()
     );
     write_file(&a.out, &render_maze(&maze, &title, None)?)?;
-    eprintln!("wrote {}", a.out.display());
+    note(&format!("wrote {}", a.out.display()))?;
     Ok(())
 }
 
@@ -265,7 +287,7 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
             )));
         }
     }
-    check_output(&a.out)?;
+    check_output(&a.out, &[&a.params.map])?;
     let env = Env::new(maze);
     let q = train(&env, &config, a.params.seed())?;
     let trace = greedy_route(
@@ -288,7 +310,7 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         a.to
     );
     write_file(&a.out, &render_maze(env.maze(), &title, Some(&trace))?)?;
-    eprintln!(
+    note(&format!(
         "route: {} in {} real steps with {} calls; wrote {}",
         if trace.reached {
             "reached the goal"
@@ -298,7 +320,7 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         trace.steps,
         trace.calls.len(),
         a.out.display()
-    );
+    ))?;
     Ok(())
 }
 
@@ -318,9 +340,26 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
         a.params.base_seed,
     )?;
     if a.json {
-        println!("{}", serde_json::to_string(&report).expect("a report serialises"));
+        out(&format!("{}\n", serde_json::to_string(&report).expect("a report serialises")))?;
     } else {
-        print!("{}", report.to_human());
+        out(&report.to_human())?;
     }
     Ok(())
+}
+
+/// The files of a sweep directory that rgoal reads or keeps there.
+fn sweep_files(dir: &Path) -> Vec<PathBuf> {
+    use crate::export::sweep::{EPISODES_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
+    [
+        crate::sweep::JOURNAL_FILE,
+        crate::sweep::manifest::FILE,
+        RUNS_FILE,
+        SUMMARY_FILE,
+        STATUS_FILE,
+        EPISODES_FILE,
+        crate::base::fs::LOCK_FILE,
+    ]
+    .iter()
+    .map(|f| dir.join(f))
+    .collect()
 }

@@ -15,7 +15,8 @@ pub const EXIT_FAILURE: u8 = 1;
 /// The exit status of bad input: a flag, a map, a config value, a path, a map too large for memory.
 /// clap uses it too for the flags it refuses itself.
 pub const EXIT_BAD_INPUT: u8 = 2;
-/// The exit status after Ctrl-C: 128 + SIGINT, as a shell reports a process that Ctrl-C ended.
+/// The exit status after Ctrl-C: 128 + SIGINT, as a shell reports a process that Ctrl-C ended. After
+/// SIGTERM it is 143 and after SIGHUP 129, by the same rule.
 pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// Everything that can stop a command.
@@ -38,6 +39,13 @@ pub enum Error {
     /// Ctrl-C stopped the command; the message says what was kept and how to go on.
     #[error("interrupted: {0}")]
     Interrupted(String),
+    /// Printing a result or a note failed (a full disk, a closed descriptor; a broken pipe is not an
+    /// error).
+    #[error("cannot write the output: {0}")]
+    Output(std::io::Error),
+    /// A merge found runs missing and wrote nothing (see `--allow-partial`).
+    #[error("{0}")]
+    Incomplete(String),
     /// `--fail-fast` stopped a sweep at its first failed run.
     #[error("stopped at the first failure (--fail-fast): {0}")]
     FailFast(String),
@@ -50,8 +58,17 @@ impl Error {
             Error::Map(_) | Error::Config(_) | Error::Memory(_) | Error::File(FileError::Unusable { .. }) => {
                 EXIT_BAD_INPUT
             }
-            Error::File(FileError::Write { .. }) | Error::Run(_) | Error::Plot(_) | Error::FailFast(_) => EXIT_FAILURE,
-            Error::Interrupted(_) => EXIT_INTERRUPTED,
+            Error::File(FileError::Write { .. })
+            | Error::Run(_)
+            | Error::Plot(_)
+            | Error::Output(_)
+            | Error::Incomplete(_)
+            | Error::FailFast(_) => EXIT_FAILURE,
+            // 128 + the signal, as a shell reports a process the signal ended.
+            Error::Interrupted(_) => match crate::base::interrupt::signal() {
+                0 => EXIT_INTERRUPTED,
+                signal => (128 + signal) as u8,
+            },
         }
     }
 }

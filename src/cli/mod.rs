@@ -12,6 +12,7 @@
 mod args;
 mod commands;
 pub mod error;
+mod output;
 mod run_flags;
 
 use std::process::ExitCode;
@@ -27,7 +28,8 @@ pub fn main() -> ExitCode {
     match commands::dispatch(cli.command) {
         Ok(()) => ExitCode::from(EXIT_OK),
         Err(e) => {
-            eprintln!("error: {e}");
+            // If stderr is gone too, the exit status is all that is left to tell.
+            let _ = output::note(&format!("error: {e}"));
             ExitCode::from(e.exit_code())
         }
     }

@@ -27,7 +27,7 @@ pub use batch::{BATCH, run_batch};
 pub use error::RunError;
 pub use memory::{MemoryError, check_memory};
 pub use param::{Fingerprint, Param, Value};
-pub use params::{MAX_DEPTH, PARAMS, RunConfig};
+pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, Phase, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};
 

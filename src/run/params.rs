@@ -11,6 +11,10 @@ use crate::agent::{BetaSchedule, Policy, Start, Target, Value};
 
 /// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
 pub const MAX_DEPTH: u32 = 100_000;
+/// The most thought episodes before each real episode. The paper's largest T is 100.
+pub const MAX_THINK: u32 = 100_000;
+/// The most score windows of one run (steps / bin): 8 bytes each while it runs.
+pub const MAX_WINDOWS: u64 = 10_000_000;
 
 run_params! {
     /// Real steps in the run.
@@ -23,6 +27,12 @@ run_params! {
         check: |c| {
             if c.bin == 0 || c.bin > c.steps {
                 return Err(format!("the window must be between 1 and steps ({}), got {}", c.steps, c.bin));
+            }
+            let windows = c.steps.div_ceil(c.bin);
+            if windows > MAX_WINDOWS {
+                return Err(format!(
+                    "steps / bin = {windows} score windows, more than the limit of {MAX_WINDOWS}; use a larger bin"
+                ));
             }
             Ok(())
         };
@@ -38,7 +48,12 @@ run_params! {
     /// T, thought episodes before each real episode of the main phase.
     think: u32 = 0,
         fingerprint: Fingerprint::Core,
-        check: |_| Ok(());
+        check: |c| {
+            if c.think > MAX_THINK {
+                return Err(format!("must be at most {MAX_THINK}, got {}", c.think));
+            }
+            Ok(())
+        };
     /// P, pre-training length in thousands of real steps.
     pretrain: u64 = 0,
         fingerprint: Fingerprint::Core,

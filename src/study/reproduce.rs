@@ -7,10 +7,10 @@ use super::StudyError;
 use super::figure::render_sweep_dir;
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
-use crate::base::fs::write_file;
+use crate::base::fs::{DirLock, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::render_maze;
-use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, sweep};
+use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep};
 use crate::world::{Env, Maze};
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
@@ -90,8 +90,9 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
         .map(|name| Ok((name, load(name)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
     let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| FileError::unusable(&opts.out, format!("cannot create the output directory: {e}")))?;
+    // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
+    create_out_dir(&opts.out)?;
+    let _lock = DirLock::acquire(&opts.out)?;
     let mut reports = Vec::new();
     for (name, spec) in specs {
         let dir = opts.out.join(name);
@@ -104,6 +105,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
                 quiet: opts.quiet,
                 fail_fast: false,
                 limit: None,
+                repair: false,
                 command: opts.command.clone(),
             },
         )?;

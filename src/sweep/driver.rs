@@ -11,11 +11,11 @@ use rayon::prelude::*;
 
 use super::error::SweepError;
 use super::files::{runs_csv, runs_rows, write_outputs};
-use super::journal::{self, Entry, Status};
+use super::journal::{self, BadLine, Entry, Status};
 use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, SweepSpec};
 use super::{SweepOptions, SweepReport};
-use crate::base::fs::{RecordAppender, write_atomic};
+use crate::base::fs::{DirLock, RecordAppender, write_atomic};
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_bytes;
 use crate::export::sweep::RUNS_FILE;
@@ -56,14 +56,19 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
     let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
     let envs = load_maps(spec, &points, in_flight)?;
     let dir = &opts.out;
-    let mut manifest = open_dir(dir, spec, opts, &envs)?;
-    let (journal, done_before, todo) = resume(dir, spec, &points, opts)?;
+    let (_lock, mut manifest) = open_dir(dir, spec, opts, &envs)?;
+    let sweep_id = manifest.fingerprint();
+    let (journal, done_before, todo, repaired) = resume(dir, spec, &points, opts, &sweep_id)?;
 
-    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, journal, opts))?;
+    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, journal, opts, &sweep_id))?;
 
     // Every output file from the journal, in run order.
     let journal_path = dir.join(journal::FILE);
-    let all = journal::read(&journal_path, |e| fits(spec, &points, e)).map_err(FileError::write(&journal_path))?;
+    let all = journal::read(&journal_path, |e| fits(spec, &points, &sweep_id, e))?;
+    if let Some(bad) = all.bad.first() {
+        // Only this process writes the journal (it holds the lock), so this is a bug or a failing disk.
+        return Err(bad_journal(&journal_path, &all.bad, bad, "after this sweep wrote it").into());
+    }
     let mut entries = all.entries;
     entries.sort_by_key(|e| e.run_id);
     entries.dedup_by_key(|e| e.run_id);
@@ -83,6 +88,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
         ran: ran.runs,
         failed: manifest.runs_failed,
         first_failure,
+        repaired,
         complete: manifest.complete,
         interrupted: crate::base::interrupt::requested(),
         threads,
@@ -108,10 +114,17 @@ fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<
     Ok(envs)
 }
 
-/// Creates the directory, or checks that the sweep it holds is this one, and writes the manifest of
-/// this invocation. Returns the manifest, to be completed at the end.
-fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Result<Manifest, SweepError> {
-    std::fs::create_dir_all(dir).map_err(|e| unusable(dir, "cannot create the output directory", e))?;
+/// Creates the directory and takes its lock, or checks that the sweep it holds is this one, and writes
+/// the manifest of this invocation. Returns the lock, held for the whole sweep, and the manifest, to be
+/// completed at the end.
+fn open_dir(
+    dir: &Path,
+    spec: &SweepSpec,
+    opts: &SweepOptions,
+    envs: &[Env],
+) -> Result<(DirLock, Manifest), SweepError> {
+    create_out_dir(dir)?;
+    let lock = DirLock::acquire(dir)?;
     let mut manifest = Manifest {
         rgoal_version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: manifest::git_commit(),
@@ -133,28 +146,66 @@ fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> 
             .collect(),
         config: spec.resolved(),
     };
-    if let Some(old) = Manifest::read(dir)? {
-        let refuse = |m: String| {
-            ConfigError::new(
-                dir.join(manifest::FILE).display().to_string(),
-                format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
+    let refuse = |m: String| {
+        ConfigError::new(
+            dir.join(manifest::FILE).display().to_string(),
+            format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
+        )
+    };
+    match Manifest::read(dir)? {
+        Some(old) => {
+            old.same_runs(&manifest, "the directory", "this config")
+                .map_err(|m| refuse(format!("the config differs: {m}")))?;
+            if !old.resumable_as(&manifest.shard) {
+                let (there, here) = (&old.shard, &manifest.shard);
+                return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
+            }
+            manifest.started = old.started;
+        }
+        // Runs without the manifest that says which sweep they are of cannot be adopted.
+        None if dir.join(journal::FILE).exists() => {
+            return Err(FileError::unusable(
+                &dir.join(journal::FILE),
+                format!(
+                    "a journal without its {}: which sweep its runs are of is unknown, so they cannot be \
+                     resumed; use another --out, or delete the directory to start over",
+                    manifest::FILE
+                ),
             )
-        };
-        old.same_runs(&manifest)
-            .map_err(|m| refuse(format!("the config differs: {m}")))?;
-        if old.shard != manifest.shard {
-            return Err(refuse(format!(
-                "it is shard {} and this is shard {}",
-                old.shard, manifest.shard
-            ))
             .into());
         }
-        manifest.started = old.started;
+        None => {}
     }
     let manifest_path = dir.join(manifest::FILE);
     write_atomic(&manifest_path, manifest.to_toml().as_bytes())
         .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
-    Ok(manifest)
+    Ok((lock, manifest))
+}
+
+/// Creates an output directory (and its parents), or refuses a path that is something else.
+pub(crate) fn create_out_dir(dir: &Path) -> Result<(), FileError> {
+    if let Ok(meta) = std::fs::metadata(dir)
+        && !meta.is_dir()
+    {
+        return Err(FileError::unusable(
+            dir,
+            "this is a file, not a directory: give --out a directory (it is created if needed)",
+        ));
+    }
+    std::fs::create_dir_all(dir).map_err(|e| unusable(dir, "cannot create the output directory", e))
+}
+
+/// The error of a journal with bad lines: the first, with its line number, and how many there are.
+pub(crate) fn bad_journal(path: &Path, bad: &[BadLine], first: &BadLine, when: &str) -> ConfigError {
+    ConfigError::new(
+        format!("{}:{}", path.display(), first.line),
+        format!(
+            "{} ({} bad line(s) {when}); run the same command with --repair to keep every good line and \
+             rerun only the runs of the bad ones",
+            first.why,
+            bad.len()
+        ),
+    )
 }
 
 /// The journal and `runs.csv` open for appending, both cut back to whole records.
@@ -167,15 +218,25 @@ struct Sinks {
 
 /// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` from it so
 /// that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
+/// A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
+/// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
 fn resume(
     dir: &Path,
     spec: &SweepSpec,
     points: &[GridPoint],
     opts: &SweepOptions,
-) -> Result<(Sinks, u64, Vec<u64>), SweepError> {
+    sweep_id: &str,
+) -> Result<(Sinks, u64, Vec<u64>, Vec<(usize, String)>), SweepError> {
     let journal_path = dir.join(journal::FILE);
-    let found = journal::read(&journal_path, |e| fits(spec, points, e))
-        .map_err(|e| unusable(&journal_path, "cannot read the journal", e))?;
+    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, e))?;
+    if let Some(first) = found.bad.first() {
+        if !opts.repair {
+            return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());
+        }
+        let good: String = found.entries.iter().map(Entry::line).collect();
+        write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
+        found.valid_len = good.len() as u64;
+    }
     let mut done = vec![false; spec.n_runs() as usize];
     for e in &found.entries {
         done[e.run_id as usize] = true;
@@ -204,7 +265,8 @@ fn resume(
         runs,
         runs_path,
     };
-    Ok((sinks, done_before, todo))
+    let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
+    Ok((sinks, done_before, todo, repaired))
 }
 
 /// What [`run_all`] did.
@@ -223,6 +285,7 @@ fn run_all(
     todo: &[u64],
     sinks: Sinks,
     opts: &SweepOptions,
+    sweep_id: &str,
 ) -> Result<Ran, SweepError> {
     let bar = progress_bar(todo.len() as u64, opts.quiet);
     let (journal_path, runs_path) = (sinks.journal_path.clone(), sinks.runs_path.clone());
@@ -238,9 +301,9 @@ fn run_all(
         let entry = match outcome {
             Ok(record) => {
                 steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
-                Entry::ok(run_id, &record)
+                Entry::ok(sweep_id, run_id, &record)
             }
-            Err(e) => Entry::failed(run_id, e),
+            Err(e) => Entry::failed(sweep_id, run_id, e),
         };
         if entry.status == Status::Failed && opts.fail_fast {
             stop.store(true, Ordering::Relaxed);
@@ -311,13 +374,23 @@ fn run_all(
     })
 }
 
-/// Whether a journal entry fits the sweep: its run exists and, if it finished, it has every window.
-pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], e: &Entry) -> bool {
-    e.run_id < spec.n_runs()
-        && match e.status {
-            Status::Ok => e.episodes.len() == points[(e.run_id / spec.seeds) as usize].config.n_windows(),
-            Status::Failed => true,
-        }
+/// Whether a journal entry fits the sweep: it is of this sweep, its run exists and, if it finished, it
+/// has every window. The error says which does not hold.
+pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &Entry) -> Result<(), String> {
+    if e.sweep != sweep_id {
+        return Err(format!(
+            "run {} is of another sweep (fingerprint {}, this sweep's is {sweep_id})",
+            e.run_id, e.sweep
+        ));
+    }
+    if e.run_id >= spec.n_runs() {
+        return Err(format!("run {} does not exist: the sweep has {} runs", e.run_id, spec.n_runs()));
+    }
+    let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();
+    if e.status == Status::Ok && e.episodes.len() != want {
+        return Err(format!("run {} has {} score windows, not {want}", e.run_id, e.episodes.len()));
+    }
+    Ok(())
 }
 
 pub(crate) fn unusable(path: &Path, what: &str, e: std::io::Error) -> FileError {

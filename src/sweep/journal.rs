@@ -3,12 +3,18 @@
 //! joins the journals of shards. A line is written with one `write` of the whole line, so a kill leaves
 //! at most one partial last line, which [`read`] drops. At the end of a sweep it is rewritten in run
 //! order, so it too is byte-identical whatever the thread count.
+//!
+//! Every line can be verified: it names the sweep it belongs to (the fingerprint of its manifest's
+//! config and maps) and ends with a checksum of its own bytes, `"check"`, the FNV-1a hash of the line
+//! without that field. [`read`] reports every line that fails, by number and why, rather than guess
+//! around it.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::base::fs::RecordAppender;
+use crate::base::FileError;
+use crate::base::fs::{RecordAppender, read_input_if_any};
 use crate::run::record::{EpisodeLengths, RunRecord, new_histogram};
 use crate::run::{Counters, RunConfig, RunResult, windows_from};
 
@@ -27,6 +33,8 @@ pub enum Status {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Entry {
+    /// The fingerprint of the sweep the run belongs to (see `Manifest::fingerprint`).
+    pub sweep: String,
     pub run_id: u64,
     pub status: Status,
     /// Why a failed run failed.
@@ -61,8 +69,9 @@ fn histogram(buckets: &[(u64, u64)]) -> hdrhistogram::Histogram<u64> {
 }
 
 impl Entry {
-    pub fn ok(run_id: u64, record: &RunRecord) -> Entry {
+    pub fn ok(sweep: &str, run_id: u64, record: &RunRecord) -> Entry {
         Entry {
+            sweep: sweep.to_string(),
             run_id,
             status: Status::Ok,
             error: None,
@@ -74,8 +83,9 @@ impl Entry {
         }
     }
 
-    pub fn failed(run_id: u64, error: String) -> Entry {
+    pub fn failed(sweep: &str, run_id: u64, error: String) -> Entry {
         Entry {
+            sweep: sweep.to_string(),
             run_id,
             status: Status::Failed,
             error: Some(error),
@@ -103,44 +113,79 @@ impl Entry {
         }
     }
 
-    /// The entry as one journal line, newline included.
+    /// The entry as one journal line, its checksum last, newline included.
     pub fn line(&self) -> String {
-        let mut s = serde_json::to_string(self).expect("an entry always serialises");
-        s.push('\n');
-        s
+        let body = serde_json::to_string(self).expect("an entry always serialises");
+        let open = &body[..body.len() - 1];
+        format!("{open}{CHECK}{:016x}\"}}\n", checksum(&body))
     }
+
+    /// The entry of one journal line (without its newline), if its checksum holds.
+    pub fn parse_line(line: &[u8]) -> Result<Entry, String> {
+        let line = std::str::from_utf8(line).map_err(|_| "not UTF-8 text".to_string())?;
+        let (open, check) = line
+            .rsplit_once(CHECK)
+            .ok_or_else(|| "no checksum: not a line of this version of rgoal's journal".to_string())?;
+        let check = check
+            .strip_suffix("\"}")
+            .ok_or_else(|| "the checksum is not the line's last field".to_string())?;
+        let body = format!("{open}}}");
+        if format!("{:016x}", checksum(&body)) != check {
+            return Err("the checksum does not match: the line was changed or damaged".into());
+        }
+        serde_json::from_str(&body).map_err(|e| format!("not a journal entry: {e}"))
+    }
+}
+
+/// The field that ends every line: its checksum.
+const CHECK: &str = ",\"check\":\"";
+
+/// The checksum of a line's body (the line without its `check` field).
+fn checksum(body: &str) -> u64 {
+    let mut h = crate::base::hash::Fnv1a::new();
+    h.write(body.as_bytes());
+    h.finish()
+}
+
+/// A line of a journal that cannot be used, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct BadLine {
+    /// 1-based.
+    pub line: usize,
+    pub why: String,
 }
 
 /// What [`read`] found.
 pub(crate) struct Contents {
+    /// The entries of the good lines, in file order.
     pub entries: Vec<Entry>,
-    /// The length in bytes of the whole lines that parsed; anything after it is a torn last write.
+    /// The lines that failed, in file order.
+    pub bad: Vec<BadLine>,
+    /// The length in bytes of the whole lines; anything after it is a torn last write.
     pub valid_len: u64,
 }
 
-/// Reads a journal, keeping the whole, valid lines before the first bad one. `check` says whether an
-/// entry fits the sweep (its run id exists and its window count is right); one that does not ends the
-/// valid part like a torn line. A missing journal is an empty one.
-pub(crate) fn read(path: &Path, check: impl Fn(&Entry) -> bool) -> std::io::Result<Contents> {
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => return Err(e),
+/// Reads a journal: every whole line is checked (it parses, its checksum holds, and `check` accepts the
+/// entry: it belongs to this sweep, its run exists, it has every window), and goes to
+/// [`Contents::entries`] or [`Contents::bad`]. A last line without its newline is a write that a kill
+/// tore, and is dropped silently. A missing journal is an empty one; anything but a regular file is
+/// refused.
+pub(crate) fn read(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -> Result<Contents, FileError> {
+    let bytes = read_input_if_any(path, u64::MAX / 2, "the journal")?.unwrap_or_default();
+    let mut contents = Contents {
+        entries: Vec::new(),
+        bad: Vec::new(),
+        valid_len: 0,
     };
-    let mut entries = Vec::new();
-    let mut valid_len = 0usize;
-    for line in bytes.split_inclusive(|&b| b == b'\n') {
+    for (i, line) in bytes.split_inclusive(|&b| b == b'\n').enumerate() {
         let Some(body) = line.strip_suffix(b"\n") else { break };
-        match serde_json::from_slice::<Entry>(body) {
-            Ok(e) if check(&e) => entries.push(e),
-            _ => break,
+        match Entry::parse_line(body).and_then(|e| check(&e).map(|()| e)) {
+            Ok(e) => contents.entries.push(e),
+            Err(why) => contents.bad.push(BadLine { line: i + 1, why }),
         }
-        valid_len += line.len();
+        contents.valid_len += line.len() as u64;
     }
-    Ok(Contents {
-        entries,
-        valid_len: valid_len as u64,
-    })
+    Ok(contents)
 }
 
 /// Appends entries to a journal, one whole line per `write`.

@@ -7,6 +7,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::base::ConfigError;
+use crate::base::fs::read_input_if_any;
 
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";
@@ -57,16 +58,11 @@ impl Manifest {
     /// Reads a manifest, or `None` if the directory has none.
     pub fn read(dir: &Path) -> Result<Option<Manifest>, ConfigError> {
         let path = dir.join(FILE);
-        let text = match std::fs::read_to_string(&path) {
-            Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(e) => {
-                return Err(ConfigError::new(
-                    path.display().to_string(),
-                    format!("cannot read: {e}"),
-                ));
-            }
+        let bad = |m: String| ConfigError::new(path.display().to_string(), m);
+        let Some(bytes) = read_input_if_any(&path, 1 << 20, "a manifest").map_err(|e| bad(e.reason()))? else {
+            return Ok(None);
         };
+        let text = String::from_utf8_lossy(&bytes);
         toml::from_str(&text).map(Some).map_err(|e| {
             ConfigError::new(
                 path.display().to_string(),
@@ -79,13 +75,14 @@ impl Manifest {
     }
 
     /// Checks that `other` describes the same runs: the same resolved config (the `[plot]` table aside,
-    /// which changes no run) and maps. Names the first difference.
-    pub fn same_runs(&self, other: &Manifest) -> Result<(), String> {
-        for (key, mine) in self.config.iter().filter(|(k, _)| *k != "plot") {
+    /// which changes no run) and maps. Names the first difference, calling this manifest's side `mine`
+    /// and the other's `theirs` ("the directory", "this config").
+    pub fn same_runs(&self, other: &Manifest, mine: &str, theirs: &str) -> Result<(), String> {
+        for (key, here) in self.config.iter().filter(|(k, _)| *k != "plot") {
             match other.config.get(key) {
-                Some(theirs) if theirs == mine => {}
-                Some(theirs) => return Err(format!("key `{key}` is {theirs} there but {mine} here")),
-                None => return Err(format!("key `{key}` is missing there")),
+                Some(there) if there == here => {}
+                Some(there) => return Err(format!("`{key}` is {here} in {mine} but {there} in {theirs}")),
+                None => return Err(format!("`{key}` is set in {mine} but not in {theirs}")),
             }
         }
         if let Some(key) = other
@@ -93,11 +90,87 @@ impl Manifest {
             .keys()
             .find(|k| *k != "plot" && !self.config.contains_key(*k))
         {
-            return Err(format!("key `{key}` is set there but not here"));
+            return Err(format!("`{key}` is set in {theirs} but not in {mine}"));
         }
         if self.maps != other.maps {
-            return Err(format!("the maps differ: {:?} there, {:?} here", other.maps, self.maps));
+            return Err(format!(
+                "the maps differ: {:?} in {mine}, {:?} in {theirs} (map name: grid fingerprint)",
+                self.maps, other.maps
+            ));
         }
         Ok(())
+    }
+
+    /// The fingerprint of the runs this manifest describes: its resolved config (the `[plot]` table
+    /// aside) and its maps' fingerprints. Every journal line carries it, so that a line of another sweep
+    /// is known for one.
+    pub fn fingerprint(&self) -> String {
+        let mut config = self.config.clone();
+        config.remove("plot");
+        let mut h = crate::base::hash::Fnv1a::new();
+        h.write(toml::to_string(&config).expect("a table serialises").as_bytes());
+        for (name, fingerprint) in &self.maps {
+            h.write(name.as_bytes());
+            h.write(fingerprint.as_bytes());
+        }
+        format!("{:016x}", h.finish())
+    }
+
+    /// Whether this directory's runs can be resumed as `shard`: the same shard, or a merge of all the
+    /// shards resumed as the whole sweep.
+    pub fn resumable_as(&self, shard: &str) -> bool {
+        self.shard == shard || (self.shard == MERGED && shard == super::Shard::ALL.name())
+    }
+}
+
+/// The shard name of the output of `rgoal merge`.
+pub const MERGED: &str = "merged";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn manifest(seeds: i64) -> Manifest {
+        let mut config = toml::Table::new();
+        config.insert("seeds".into(), toml::Value::Integer(seeds));
+        Manifest {
+            rgoal_version: "0".into(),
+            git_commit: None,
+            command: String::new(),
+            started: String::new(),
+            finished: None,
+            complete: false,
+            shard: "0/1".into(),
+            runs_total: 1,
+            runs_in_shard: 1,
+            runs_done: 0,
+            runs_failed: 0,
+            base_seed: 0,
+            maps: BTreeMap::from([("m.txt".to_string(), "00ff".to_string())]),
+            config,
+        }
+    }
+
+    /// The directory had `seeds = 2`, the new config 3: the message says so, the right way round.
+    #[test]
+    fn resume_mismatch_names_the_directory_value_as_the_directorys() {
+        let (dir, new) = (manifest(2), manifest(3));
+        assert_eq!(
+            dir.same_runs(&new, "the directory", "this config"),
+            Err("`seeds` is 2 in the directory but 3 in this config".into())
+        );
+        let mut moved = manifest(2);
+        moved.maps.insert("m.txt".into(), "0aaa".into());
+        let e = dir.same_runs(&moved, "the directory", "this config").unwrap_err();
+        assert!(e.contains("{\"m.txt\": \"00ff\"} in the directory, {\"m.txt\": \"0aaa\"} in this config"), "{e}");
+    }
+
+    #[test]
+    fn the_fingerprint_ignores_the_plot_table_only() {
+        let mut a = manifest(2);
+        let b = a.clone();
+        a.config.insert("plot".into(), toml::Value::Table(toml::Table::new()));
+        assert_eq!(a.fingerprint(), b.fingerprint());
+        assert_ne!(manifest(3).fingerprint(), b.fingerprint());
     }
 }

@@ -23,9 +23,11 @@ pub mod spec;
 
 use std::path::PathBuf;
 
+pub(crate) use driver::create_out_dir;
 pub use driver::sweep;
+pub use journal::FILE as JOURNAL_FILE;
 pub use error::SweepError;
-pub use merge::{MergeReport, merge};
+pub use merge::{MergeOptions, MergeReport, merge};
 pub use shard::Shard;
 pub use spec::{GridPoint, PlotSpec, SweepSpec};
 
@@ -42,6 +44,8 @@ pub struct SweepOptions {
     pub fail_fast: bool,
     /// Run at most this many of the remaining runs, then stop as if interrupted (resumable).
     pub limit: Option<u64>,
+    /// Resume past bad journal lines: keep every good line and rerun the runs of the bad ones.
+    pub repair: bool,
     /// The command line, for the manifest.
     pub command: String,
 }
@@ -56,6 +60,7 @@ impl SweepOptions {
             quiet: true,
             fail_fast: false,
             limit: None,
+            repair: false,
             command: String::new(),
         }
     }
@@ -73,6 +78,8 @@ pub struct SweepReport {
     pub failed: u64,
     /// The first failure, if any.
     pub first_failure: Option<String>,
+    /// The bad journal lines that `repair` dropped (their runs ran again): line number and why.
+    pub repaired: Vec<(usize, String)>,
     pub complete: bool,
     /// Ctrl-C stopped this invocation; what finished is kept, and running it again resumes.
     pub interrupted: bool,

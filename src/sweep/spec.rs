@@ -11,10 +11,23 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::base::ConfigError;
+use crate::base::fs::read_input;
 use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
 
 /// The keys that are not run parameters.
 const SWEEP_KEYS: [&str; 5] = ["map", "seeds", "base_seed", "bootstrap", "plot"];
+
+/// The largest sweep config read (a config is a few hundred bytes).
+const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// The most bootstrap resamples per interval (the default is 1,000).
+pub const MAX_BOOTSTRAP: u64 = 100_000;
+/// The most grid points of one sweep.
+pub const MAX_POINTS: u64 = 1_000_000;
+/// The most runs of one sweep (grid points x seeds).
+pub const MAX_RUNS: u64 = 10_000_000;
+/// The most score windows of all runs together (each is 8 bytes in the journal's memory image).
+pub const MAX_TOTAL_WINDOWS: u64 = 200_000_000;
 
 /// The default number of bootstrap resamples behind each confidence interval.
 pub const DEFAULT_BOOTSTRAP: u64 = 1000;
@@ -67,8 +80,9 @@ pub struct GridPoint {
 impl SweepSpec {
     /// Reads a config file. Errors name the file and the key.
     pub fn load(path: &Path) -> Result<SweepSpec, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ConfigError::new(path.display().to_string(), format!("cannot read the sweep config: {e}")))?;
+        let bad = |m: String| ConfigError::new(path.display().to_string(), m);
+        let bytes = read_input(path, MAX_CONFIG_BYTES, "the sweep config").map_err(|e| bad(e.reason()))?;
+        let text = String::from_utf8(bytes).map_err(|_| bad("the sweep config is not UTF-8 text (TOML)".into()))?;
         SweepSpec::parse(&text, Path::new(""))
             .map_err(|e| ConfigError::new(format!("{}: {}", path.display(), e.key), e.message))
     }
@@ -158,10 +172,69 @@ impl SweepSpec {
             },
         };
         // Check every point now, so that no run starts before every bad value is known.
+        spec.check_size()?;
         for point in spec.points() {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
         }
         Ok(spec)
+    }
+
+    /// Refuses, before the grid is expanded, a sweep whose size would become more memory than a sweep
+    /// may take: too many grid points, runs, score windows in all, or bootstrap resamples. The error
+    /// names the key and the size.
+    fn check_size(&self) -> Result<(), ConfigError> {
+        if self.bootstrap > MAX_BOOTSTRAP {
+            return Err(ConfigError::new(
+                "bootstrap",
+                format!("{} resamples is more than the limit of {MAX_BOOTSTRAP}", self.bootstrap),
+            ));
+        }
+        let points = self
+            .values
+            .iter()
+            .try_fold(self.maps.len() as u64, |n, (v, _)| n.checked_mul(v.len() as u64))
+            .filter(|&n| n <= MAX_POINTS)
+            .ok_or_else(|| {
+                let sizes: Vec<String> = self.axes().iter().map(|a| a.to_string()).collect();
+                ConfigError::new(
+                    "grid",
+                    format!(
+                        "the axes ({}) make more than {MAX_POINTS} grid points; split the sweep into several",
+                        sizes.join(" x ")
+                    ),
+                )
+            })?;
+        let runs = points.saturating_mul(self.seeds);
+        if runs > MAX_RUNS {
+            return Err(ConfigError::new(
+                "seeds",
+                format!("{points} grid points x {} seeds make {runs} runs, more than the limit of {MAX_RUNS}", self.seeds),
+            ));
+        }
+        // The windows of every run are held at the end (the summary is made from them); the most steps
+        // over the smallest window bounds a run's count without expanding the grid.
+        let ints = |key: &str| -> Vec<u64> {
+            let i = PARAMS.iter().position(|p| p.name == key).expect("a parameter");
+            let ints = self.values[i].0.iter().filter_map(|v| match v {
+                Value::Int(n) => Some((*n).max(1) as u64),
+                _ => None,
+            });
+            ints.collect()
+        };
+        let most_steps = ints("steps").into_iter().max().unwrap_or(1);
+        let least_bin = ints("bin").into_iter().min().unwrap_or(1);
+        let per_run = most_steps.div_ceil(least_bin);
+        let total = runs.saturating_mul(per_run);
+        if total > MAX_TOTAL_WINDOWS {
+            return Err(ConfigError::new(
+                "seeds",
+                format!(
+                    "{runs} runs of up to {per_run} score windows (steps / bin) make {total} windows in all, more \
+                     than the limit of {MAX_TOTAL_WINDOWS}; use fewer seeds or points, or a larger bin"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The number of grid points.

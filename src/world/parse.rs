@@ -6,6 +6,7 @@ use std::path::Path;
 use super::grid::{Landmark, Tile};
 use super::map_error::{MapError, MapErrorKind};
 use super::maze::{MAX_GRID_CELLS, Maze};
+use crate::base::fs::read_input;
 
 impl Maze {
     /// Reads and parses a map file. The error names `path`.
@@ -27,7 +28,9 @@ impl Maze {
                 limit: MAX_GRID_CELLS,
             }));
         }
-        let bytes = std::fs::read(path).map_err(|e| at_file(MapErrorKind::Unreadable(e.to_string())))?;
+        // Only a regular file is read, and only up to the limit: a FIFO or a device is refused at once.
+        let bytes = read_input(path, 4 * MAX_GRID_CELLS, "a map")
+            .map_err(|e| at_file(MapErrorKind::Unreadable(e.reason())))?;
         Maze::parse_bytes(&bytes, path)
     }
 
@@ -86,7 +89,9 @@ fn parse_text(text: &str, file: &Path) -> Result<Maze, MapError> {
     }
     let width = rows[0].chars().count();
     if width == 0 {
-        return Err(err(1, 1, MapErrorKind::Empty));
+        // Blank lines before the rows: the map is not empty, it starts late.
+        let blank = rows.iter().take_while(|r| r.is_empty()).count();
+        return Err(err(1, 1, MapErrorKind::LeadingBlankLines(blank)));
     }
     let height = rows.len();
     if (width as u64).saturating_mul(height as u64) > MAX_GRID_CELLS {

@@ -316,7 +316,11 @@ fn a_different_config_on_the_same_directory_is_refused() {
         .unwrap();
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
-    assert!(err.contains("key `depth`") && err.contains("another sweep"), "{err}");
+    // The directory's value is called the directory's (the message once had them the wrong way round).
+    assert!(
+        err.contains("`depth` is [0, 2, 100] in the directory but [0, 2] in this config") && err.contains("another sweep"),
+        "{err}"
+    );
     assert_eq!(std::fs::read(out.join("journal.jsonl")).unwrap(), before);
     let shard = rgoal()
         .arg("sweep")

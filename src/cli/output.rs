@@ -1,0 +1,26 @@
+//! What the commands print: results on stdout, notes and warnings on stderr. A failed write is an
+//! error (a full disk, a closed descriptor) and gives a non-zero exit, never a panic; a reader that went
+//! away (`rgoal run --json | head -c 10`, a broken pipe) is not one, and the command ends normally.
+
+use std::io::Write;
+
+use super::error::Error;
+
+/// Writes `text` to stdout.
+pub(crate) fn out(text: &str) -> Result<(), Error> {
+    let mut stdout = std::io::stdout().lock();
+    ignore_broken_pipe(stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()))
+}
+
+/// Writes `text` and a newline to stderr.
+pub(crate) fn note(text: &str) -> Result<(), Error> {
+    let mut stderr = std::io::stderr().lock();
+    ignore_broken_pipe(writeln!(stderr, "{text}"))
+}
+
+fn ignore_broken_pipe(written: std::io::Result<()>) -> Result<(), Error> {
+    match written {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other.map_err(Error::Output),
+    }
+}
