@@ -1,125 +1,13 @@
 //! `rgoal sweep` and `rgoal merge` driven through the real binary: determinism across threads, shards
 //! and interruptions, failures, refusals, and memory.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command as StdCommand, Stdio};
 use std::time::Duration;
 
-use assert_cmd::Command;
-
-/// The files that must be byte-identical between sweeps of the same config (the manifest holds times
-/// and the command line, so it is compared by its `config` table instead).
-const FILES: [&str; 5] = ["journal.jsonl", "runs.csv", "summary.csv", "episodes.csv", "status.csv"];
-
-fn rgoal() -> Command {
-    Command::cargo_bin("rgoal").unwrap()
-}
-
-fn map(name: &str) -> String {
-    format!("{}/maps/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A config file in `dir`: 6 grid points x 3 seeds of short runs on the four-rooms map.
-fn small_config(dir: &Path) -> PathBuf {
-    let path = dir.join("sweep.toml");
-    let text = format!(
-        "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n",
-        map("four-rooms.txt")
-    );
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    let out = rgoal()
-        .arg("sweep")
-        .arg("--config")
-        .arg(config)
-        .arg("--out")
-        .arg(out)
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    out
-}
-
-fn assert_same_files(a: &Path, b: &Path) {
-    for f in FILES {
-        let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
-        let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
-        assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
-    }
-    let config = |d: &Path| {
-        let m: toml::Table = std::fs::read_to_string(d.join("manifest.toml"))
-            .unwrap()
-            .parse()
-            .unwrap();
-        m["config"].clone()
-    };
-    assert_eq!(config(a), config(b));
-}
-
-/// The rows of a `rgoal run --out` curve, header dropped.
-fn curve_rows(curve: &Path) -> Vec<String> {
-    std::fs::read_to_string(curve)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(str::to_string)
-        .collect()
-}
-
-/// Run `run_id`'s rows of a sweep's runs.csv, cut to the curve's columns (from `phase` on).
-fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
-    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
-    let phase = runs
-        .lines()
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|c| c == "phase")
-        .unwrap();
-    let prefix = format!("{run_id},");
-    runs.lines()
-        .skip(1)
-        .filter(|l| l.starts_with(&prefix))
-        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
-        .collect()
-}
-
-/// The number of runs a sweep directory's journal holds (0 before it exists).
-fn journaled(dir: &Path) -> usize {
-    std::fs::read_to_string(dir.join("journal.jsonl")).map_or(0, |j| j.lines().count())
-}
-
-/// Starts `rgoal sweep --config CONFIG --out OUT --quiet EXTRA...` without waiting for it.
-fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
-    StdCommand::new(assert_cmd::cargo::cargo_bin("rgoal"))
-        .arg("sweep")
-        .arg("--config")
-        .arg(config)
-        .arg("--out")
-        .arg(out)
-        .arg("--quiet")
-        .args(extra)
-        .stdout(Stdio::null())
-        .stderr(stderr)
-        .spawn()
-        .unwrap()
-}
-
-/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
-fn kill_config(dir: &Path) -> PathBuf {
-    let path = dir.join("kill.toml");
-    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
-    let text = format!(
-        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
-        map("four-rooms.txt")
-    );
-    std::fs::write(&path, text).unwrap();
-    path
-}
+use crate::common::{
+    assert_same_files, curve_rows, journaled, kill_config, map, rgoal, run_curve, small_config, spawn_sweep, sweep,
+};
 
 #[test]
 fn outputs_have_the_documented_headers_and_rows() {
@@ -448,43 +336,47 @@ fn assert_whole_records(dir: &Path) {
     }
 }
 
+/// Ctrl-C, SIGTERM (Slurm's `scancel` and time limit) and SIGHUP each stop a sweep the same way: the
+/// finished runs are kept, the message says how to resume, the exit status is 128 + the signal, and the
+/// resume gives the files of an uninterrupted sweep.
 #[test]
-fn ctrl_c_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical() {
+fn each_stop_signal_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_identical() {
     let dir = tempfile::tempdir().unwrap();
     let path = kill_config(dir.path());
-    let (whole, stopped) = (dir.path().join("whole"), dir.path().join("stopped"));
+    let whole = dir.path().join("whole");
     sweep(&path, &whole, &["--quiet"]);
-    let child = spawn_sweep(&path, &stopped, &["--threads", "2"], Stdio::piped());
-    // Ctrl-C once the first runs are journaled (the handler is installed long before).
-    let waited = std::time::Instant::now();
-    while journaled(&stopped) < 3 {
-        assert!(waited.elapsed() < Duration::from_secs(30), "no run finished");
-        std::thread::sleep(Duration::from_millis(5));
+    for (signal, status, name) in [("INT", 130, "Ctrl-C"), ("TERM", 143, "SIGTERM"), ("HUP", 129, "SIGHUP")] {
+        let stopped = dir.path().join(format!("stopped-{signal}"));
+        let child = spawn_sweep(&path, &stopped, &["--threads", "2"], Stdio::piped());
+        // The signal once the first runs are journaled (the handler is installed long before).
+        let waited = std::time::Instant::now();
+        while journaled(&stopped) < 3 {
+            assert!(waited.elapsed() < Duration::from_secs(30), "no run finished");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let signalled = StdCommand::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(signalled.success());
+        let t0 = std::time::Instant::now();
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(status), "{signal}: {err}");
+        assert!(err.contains(&format!("rgoal: {name}: stopping")), "{err}");
+        assert!(err.contains("runs are complete in"), "{err}");
+        assert!(err.contains("resume with:"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        // Runs in flight are abandoned, not finished: the stop is quick.
+        assert!(t0.elapsed() < Duration::from_secs(5));
+        assert_whole_records(&stopped);
+        let done = journaled(&stopped);
+        assert!(done < 40, "the sweep ended before the signal ({done} runs): lengthen the config");
+        let manifest = std::fs::read_to_string(stopped.join("manifest.toml")).unwrap();
+        assert!(manifest.contains("complete = false"), "{manifest}");
+        sweep(&path, &stopped, &["--quiet"]);
+        assert_same_files(&whole, &stopped);
     }
-    let signalled = StdCommand::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(signalled.success());
-    let t0 = std::time::Instant::now();
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{err}");
-    assert!(err.contains("runs are complete in"), "{err}");
-    assert!(err.contains("resume with:"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
-    // Runs in flight are abandoned, not finished: the stop is quick.
-    assert!(t0.elapsed() < Duration::from_secs(5));
-    assert_whole_records(&stopped);
-    let done = journaled(&stopped);
-    assert!(
-        done < 40,
-        "the sweep ended before Ctrl-C ({done} runs): lengthen the config"
-    );
-    let manifest = std::fs::read_to_string(stopped.join("manifest.toml")).unwrap();
-    assert!(manifest.contains("complete = false"), "{manifest}");
-    sweep(&path, &stopped, &["--quiet"]);
-    assert_same_files(&whole, &stopped);
 }
 
 /// A full disk, simulated with a file-size limit (`ulimit -f`, with SIGXFSZ ignored so that a write

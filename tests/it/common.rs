@@ -1,9 +1,12 @@
-//! Fixtures shared by the test files: corridor maps, a flat table, a row with hand-chosen values and a
-//! tolerance for the hand-worked updates (`tests/update.rs`, `tests/variants.rs`), and the check of a
-//! refused command line (`tests/bad_input.rs`, `tests/cli_run.rs`, `tests/cli_sweep.rs`).
+//! Fixtures shared by the test modules: corridor maps, a flat table, a row with hand-chosen values and a
+//! tolerance for the hand-worked updates (`update.rs`, `variants.rs`), the check of a refused command
+//! line, and the sweep configs and helpers of the sweep tests (`cli_sweep.rs`, `reliability.rs`).
 #![allow(dead_code)] // Each test file uses its own share of these.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::process::{Command as StdCommand, Stdio};
+
+use assert_cmd::Command;
 
 use rgoal::agent::EpisodeLimits;
 use rgoal::agent::{QInit, QTable};
@@ -71,4 +74,118 @@ pub fn refused(args: &[&str], culprit: &str) -> String {
     );
     assert!(out.stdout.is_empty(), "{args:?} printed a result");
     err
+}
+
+/// The files that must be byte-identical between sweeps of the same config (the manifest holds times
+/// and the command line, so it is compared by its `config` table instead).
+pub const FILES: [&str; 5] = ["journal.jsonl", "runs.csv", "summary.csv", "episodes.csv", "status.csv"];
+
+pub fn rgoal() -> Command {
+    Command::cargo_bin("rgoal").unwrap()
+}
+
+pub fn map(name: &str) -> String {
+    format!("{}/maps/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A config file in `dir`: 6 grid points x 3 seeds of short runs on the four-rooms map.
+pub fn small_config(dir: &Path) -> PathBuf {
+    let path = dir.join("sweep.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+pub fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let out = rgoal()
+        .arg("sweep")
+        .arg("--config")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    out
+}
+
+pub fn assert_same_files(a: &Path, b: &Path) {
+    for f in FILES {
+        let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
+        let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
+        assert!(x == y, "{f} differs between {} and {}", a.display(), b.display());
+    }
+    let config = |d: &Path| {
+        let m: toml::Table = std::fs::read_to_string(d.join("manifest.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        m["config"].clone()
+    };
+    assert_eq!(config(a), config(b));
+}
+
+/// The rows of a `rgoal run --out` curve, header dropped.
+pub fn curve_rows(curve: &Path) -> Vec<String> {
+    std::fs::read_to_string(curve)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
+}
+
+/// Run `run_id`'s rows of a sweep's runs.csv, cut to the curve's columns (from `phase` on).
+pub fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let phase = runs
+        .lines()
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|c| c == "phase")
+        .unwrap();
+    let prefix = format!("{run_id},");
+    runs.lines()
+        .skip(1)
+        .filter(|l| l.starts_with(&prefix))
+        .map(|l| l.split(',').skip(phase).collect::<Vec<_>>().join(","))
+        .collect()
+}
+
+/// The number of runs a sweep directory's journal holds (0 before it exists).
+pub fn journaled(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("journal.jsonl")).map_or(0, |j| j.lines().count())
+}
+
+/// Starts `rgoal sweep --config CONFIG --out OUT --quiet EXTRA...` without waiting for it.
+pub fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
+    StdCommand::new(assert_cmd::cargo::cargo_bin("rgoal"))
+        .arg("sweep")
+        .arg("--config")
+        .arg(config)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .args(extra)
+        .stdout(Stdio::null())
+        .stderr(stderr)
+        .spawn()
+        .unwrap()
+}
+
+/// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
+pub fn kill_config(dir: &Path) -> PathBuf {
+    let path = dir.join("kill.toml");
+    let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
+    let text = format!(
+        "map = {:?}\nsteps = {steps}\nbin = 6_000\nseeds = 10\ndepth = [0, 4, 100]\nthink = [0, 1]\n",
+        map("four-rooms.txt")
+    );
+    std::fs::write(&path, text).unwrap();
+    path
 }
