@@ -144,7 +144,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     if let Ok(meta) = std::fs::metadata(&target)
         && let Some(what) = not_a_file(&meta)
     {
-        return Err(std::io::Error::other(format!("this is {what}, not a file; it was not replaced")));
+        return Err(std::io::Error::other(format!(
+            "this is {what}, not a file; it was not replaced"
+        )));
     }
     let tmp = temp_path(&target);
     let written = (|| {
@@ -183,7 +185,11 @@ pub fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileEr
     if let Some(kind) = not_a_file(&meta) {
         return Err(refuse(format!("this is {kind}; {what} must be a regular file")));
     }
-    let too_large = |n: u64| refuse(format!("{what} has {n} bytes, more than the limit of {limit}; is this the right file?"));
+    let too_large = |n: u64| {
+        refuse(format!(
+            "{what} has {n} bytes, more than the limit of {limit}; is this the right file?"
+        ))
+    };
     if meta.len() > limit {
         return Err(too_large(meta.len()));
     }
@@ -355,7 +361,9 @@ mod tests {
 
     #[test]
     fn inputs_must_be_bounded_regular_files() {
-        let e = read_input(Path::new("/dev/zero"), 1000, "the map").unwrap_err().to_string();
+        let e = read_input(Path::new("/dev/zero"), 1000, "the map")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("a device; the map must be a regular file"), "{e}");
         let dir = tempfile::tempdir().unwrap();
         let e = read_input(dir.path(), 1000, "the map").unwrap_err().to_string();

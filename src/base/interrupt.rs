@@ -59,7 +59,10 @@ pub fn install_handler() {
             // stderr may be gone (a closed terminal): the stop goes on without the message.
             let mut err = std::io::stderr();
             if request(sig) {
-                let _ = writeln!(err, "\nrgoal: second signal ({name}), exiting now; runs in flight are lost");
+                let _ = writeln!(
+                    err,
+                    "\nrgoal: second signal ({name}), exiting now; runs in flight are lost"
+                );
                 std::process::exit(128 + sig);
             }
             let _ = writeln!(

@@ -167,11 +167,14 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             a.out.display()
         ))?;
         if !report.complete {
-            note(&format!("  incomplete: run the same command again to resume"))?;
+            note("  incomplete: run the same command again to resume")?;
         }
     }
     if let Some(failure) = &report.first_failure {
-        note(&format!("warning: {} run(s) failed; the first: {failure}", report.failed))?;
+        note(&format!(
+            "warning: {} run(s) failed; the first: {failure}",
+            report.failed
+        ))?;
         if a.fail_fast {
             return Err(Error::FailFast(failure.clone()));
         }
@@ -340,7 +343,10 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
         a.params.base_seed,
     )?;
     if a.json {
-        out(&format!("{}\n", serde_json::to_string(&report).expect("a report serialises")))?;
+        out(&format!(
+            "{}\n",
+            serde_json::to_string(&report).expect("a report serialises")
+        ))?;
     } else {
         out(&report.to_human())?;
     }

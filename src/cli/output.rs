@@ -1,6 +1,9 @@
 //! What the commands print: results on stdout, notes and warnings on stderr. A failed write is an
-//! error (a full disk, a closed descriptor) and gives a non-zero exit, never a panic; a reader that went
-//! away (`rgoal run --json | head -c 10`, a broken pipe) is not one, and the command ends normally.
+//! error (a full disk, a device that refuses it) and gives a non-zero exit, never a panic; a reader that
+//! went away (`rgoal run --json | head -c 10`, a broken pipe) is not one, and the command ends normally.
+//!
+//! A *closed* stdout (`>&-`) cannot be told from `>/dev/null`: the Rust runtime reopens closed standard
+//! descriptors on `/dev/null` before `main` runs, so the text is discarded as it would be there.
 
 use std::io::Write;
 

@@ -153,7 +153,10 @@ fn check_summary(spec: &SweepSpec, rows: &[SummaryRow], source: &str) -> Result<
             }
         }
         if !(r.ci_low <= r.mean && r.mean <= r.ci_high) {
-            let m = format!("the interval [{}, {}] does not hold the mean {}", r.ci_low, r.ci_high, r.mean);
+            let m = format!(
+                "the interval [{}, {}] does not hold the mean {}",
+                r.ci_low, r.ci_high, r.mean
+            );
             return Err(at(i, "mean", m));
         }
         if r.n == 0 {

@@ -58,9 +58,14 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
     let dir = &opts.out;
     let (_lock, mut manifest) = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
-    let (journal, done_before, todo, repaired) = resume(dir, spec, &points, opts, &sweep_id)?;
+    let Resumed {
+        sinks,
+        done_before,
+        todo,
+        repaired,
+    } = resume(dir, spec, &points, opts, &sweep_id)?;
 
-    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, journal, opts, &sweep_id))?;
+    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, sinks, opts, &sweep_id))?;
 
     // Every output file from the journal, in run order.
     let journal_path = dir.join(journal::FILE);
@@ -216,6 +221,15 @@ struct Sinks {
     runs_path: PathBuf,
 }
 
+/// Where a sweep resumes: its open files, the runs done before, the runs to do, and the bad journal
+/// lines that `--repair` dropped.
+struct Resumed {
+    sinks: Sinks,
+    done_before: u64,
+    todo: Vec<u64>,
+    repaired: Vec<(usize, String)>,
+}
+
 /// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` from it so
 /// that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
 /// A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
@@ -226,7 +240,7 @@ fn resume(
     points: &[GridPoint],
     opts: &SweepOptions,
     sweep_id: &str,
-) -> Result<(Sinks, u64, Vec<u64>, Vec<(usize, String)>), SweepError> {
+) -> Result<Resumed, SweepError> {
     let journal_path = dir.join(journal::FILE);
     let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, e))?;
     if let Some(first) = found.bad.first() {
@@ -266,7 +280,12 @@ fn resume(
         runs_path,
     };
     let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
-    Ok((sinks, done_before, todo, repaired))
+    Ok(Resumed {
+        sinks,
+        done_before,
+        todo,
+        repaired,
+    })
 }
 
 /// What [`run_all`] did.
@@ -384,11 +403,19 @@ pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &E
         ));
     }
     if e.run_id >= spec.n_runs() {
-        return Err(format!("run {} does not exist: the sweep has {} runs", e.run_id, spec.n_runs()));
+        return Err(format!(
+            "run {} does not exist: the sweep has {} runs",
+            e.run_id,
+            spec.n_runs()
+        ));
     }
     let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();
     if e.status == Status::Ok && e.episodes.len() != want {
-        return Err(format!("run {} has {} score windows, not {want}", e.run_id, e.episodes.len()));
+        return Err(format!(
+            "run {} has {} score windows, not {want}",
+            e.run_id,
+            e.episodes.len()
+        ));
     }
     Ok(())
 }

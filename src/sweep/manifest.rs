@@ -162,7 +162,10 @@ mod tests {
         let mut moved = manifest(2);
         moved.maps.insert("m.txt".into(), "0aaa".into());
         let e = dir.same_runs(&moved, "the directory", "this config").unwrap_err();
-        assert!(e.contains("{\"m.txt\": \"00ff\"} in the directory, {\"m.txt\": \"0aaa\"} in this config"), "{e}");
+        assert!(
+            e.contains("{\"m.txt\": \"00ff\"} in the directory, {\"m.txt\": \"0aaa\"} in this config"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -55,9 +55,14 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         .ok_or_else(|| ConfigError::new("merge", "give at least one directory"))?;
     let first_name = dirs[0].display().to_string();
     for (m, d) in manifests.iter().zip(dirs).skip(1) {
-        first.same_runs(m, &first_name, &d.display().to_string()).map_err(|why| {
-            ConfigError::new(d.display().to_string(), format!("is a shard of another sweep than {first_name}: {why}"))
-        })?;
+        first
+            .same_runs(m, &first_name, &d.display().to_string())
+            .map_err(|why| {
+                ConfigError::new(
+                    d.display().to_string(),
+                    format!("is a shard of another sweep than {first_name}: {why}"),
+                )
+            })?;
     }
     let toml_text = toml::to_string(&first.config).expect("a table serialises");
     let spec = SweepSpec::parse(&toml_text, Path::new(".")).map_err(|e| {
@@ -146,14 +151,20 @@ fn check_merge_target(out: &Path, sweep: &Manifest) -> Result<(), SweepError> {
     let refuse = |why: String| {
         FileError::unusable(
             out,
-            format!("{why}; a merge writes only into a new or empty directory, or into an earlier merge of the same sweep"),
+            format!(
+                "{why}; a merge writes only into a new or empty directory, or into an earlier merge of the same sweep"
+            ),
         )
     };
     let Some(there) = Manifest::read(out)? else {
         return Err(refuse("this directory holds files but no manifest".into()).into());
     };
     if there.shard != MERGED {
-        return Err(refuse(format!("this directory holds shard {} of a sweep, not a merge", there.shard)).into());
+        return Err(refuse(format!(
+            "this directory holds shard {} of a sweep, not a merge",
+            there.shard
+        ))
+        .into());
     }
     there
         .same_runs(sweep, "this directory", "the shards")

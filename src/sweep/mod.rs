@@ -25,8 +25,8 @@ use std::path::PathBuf;
 
 pub(crate) use driver::create_out_dir;
 pub use driver::sweep;
-pub use journal::FILE as JOURNAL_FILE;
 pub use error::SweepError;
+pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
 pub use shard::Shard;
 pub use spec::{GridPoint, PlotSpec, SweepSpec};

@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
-use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
+use crate::run::{DEFAULT_BASE_SEED, MAX_WINDOWS, PARAMS, RunConfig, Value};
 
 /// The keys that are not run parameters.
 const SWEEP_KEYS: [&str; 5] = ["map", "seeds", "base_seed", "bootstrap", "plot"];
@@ -208,7 +208,10 @@ impl SweepSpec {
         if runs > MAX_RUNS {
             return Err(ConfigError::new(
                 "seeds",
-                format!("{points} grid points x {} seeds make {runs} runs, more than the limit of {MAX_RUNS}", self.seeds),
+                format!(
+                    "{points} grid points x {} seeds make {runs} runs, more than the limit of {MAX_RUNS}",
+                    self.seeds
+                ),
             ));
         }
         // The windows of every run are held at the end (the summary is made from them); the most steps
@@ -224,6 +227,14 @@ impl SweepSpec {
         let most_steps = ints("steps").into_iter().max().unwrap_or(1);
         let least_bin = ints("bin").into_iter().min().unwrap_or(1);
         let per_run = most_steps.div_ceil(least_bin);
+        if per_run > MAX_WINDOWS {
+            return Err(ConfigError::new(
+                "bin",
+                format!(
+                    "steps / bin = {per_run} score windows, more than the limit of {MAX_WINDOWS}; use a larger bin"
+                ),
+            ));
+        }
         let total = runs.saturating_mul(per_run);
         if total > MAX_TOTAL_WINDOWS {
             return Err(ConfigError::new(

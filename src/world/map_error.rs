@@ -30,9 +30,7 @@ pub enum MapErrorKind {
     NotUtf8,
     #[error("the map is empty; write one grid row per line using '#' (wall), '.' (floor) and 'm' (landmark)")]
     Empty,
-    #[error(
-        "the map starts with {0} blank line(s); remove them (blank lines are allowed only after the last row)"
-    )]
+    #[error("the map starts with {0} blank line(s); remove them (blank lines are allowed only after the last row)")]
     LeadingBlankLines(usize),
     #[error("the map has {cells} cells, more than the limit of {limit}; use a smaller map")]
     TooLarge { cells: u64, limit: u64 },

@@ -29,8 +29,8 @@ impl Maze {
             }));
         }
         // Only a regular file is read, and only up to the limit: a FIFO or a device is refused at once.
-        let bytes = read_input(path, 4 * MAX_GRID_CELLS, "a map")
-            .map_err(|e| at_file(MapErrorKind::Unreadable(e.reason())))?;
+        let bytes =
+            read_input(path, 4 * MAX_GRID_CELLS, "a map").map_err(|e| at_file(MapErrorKind::Unreadable(e.reason())))?;
         Maze::parse_bytes(&bytes, path)
     }
 

@@ -206,7 +206,8 @@ fn a_different_config_on_the_same_directory_is_refused() {
     let err = String::from_utf8_lossy(&refused.stderr);
     // The directory's value is called the directory's (the message once had them the wrong way round).
     assert!(
-        err.contains("`depth` is [0, 2, 100] in the directory but [0, 2] in this config") && err.contains("another sweep"),
+        err.contains("`depth` is [0, 2, 100] in the directory but [0, 2] in this config")
+            && err.contains("another sweep"),
         "{err}"
     );
     assert_eq!(std::fs::read(out.join("journal.jsonl")).unwrap(), before);
@@ -371,7 +372,10 @@ fn each_stop_signal_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_
         assert!(t0.elapsed() < Duration::from_secs(5));
         assert_whole_records(&stopped);
         let done = journaled(&stopped);
-        assert!(done < 40, "the sweep ended before the signal ({done} runs): lengthen the config");
+        assert!(
+            done < 40,
+            "the sweep ended before the signal ({done} runs): lengthen the config"
+        );
         let manifest = std::fs::read_to_string(stopped.join("manifest.toml")).unwrap();
         assert!(manifest.contains("complete = false"), "{manifest}");
         sweep(&path, &stopped, &["--quiet"]);

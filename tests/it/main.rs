@@ -16,6 +16,7 @@ mod params;
 mod parsers;
 mod paths;
 mod plot;
+mod reliability;
 mod reproduce;
 mod schedule;
 mod scripts;
