@@ -39,6 +39,8 @@ pub(crate) enum Command {
     Throughput(ThroughputArgs),
     /// Generate a seeded random maze (for scaling experiments) and write it as a map file.
     Genmap(GenmapArgs),
+    /// Measure how often each "95%" interval holds the truth: on simulated seeds, or a large sweep's.
+    Coverage(CoverageArgs),
 }
 
 #[derive(Args)]
@@ -211,6 +213,36 @@ pub(crate) struct GenmapArgs {
     /// Where to write the map (stdout if absent).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub(crate) struct CoverageArgs {
+    /// A sweep directory with many seeds per grid point: its seeds' mean at a window is the truth.
+    #[arg(required_unless_present = "simulated", conflicts_with = "simulated")]
+    pub dir: Option<PathBuf>,
+    /// Measure on simulated seeds from known populations instead.
+    #[arg(long)]
+    pub simulated: bool,
+    /// The windows of the sweep to measure at, by the real step count at their end.
+    #[arg(long, value_delimiter = ',', default_values_t = [300_000u64, 2_500_000, 3_000_000])]
+    pub steps: Vec<u64>,
+    /// The seed counts to measure at.
+    #[arg(long, value_delimiter = ',', default_values_t = [3usize, 5, 10, 30], value_parser = at_least_two)]
+    pub sizes: Vec<usize>,
+    /// Samples (or subsets) per cell.
+    #[arg(long, default_value_t = 2000, value_parser = at_least_one::<usize>)]
+    pub replications: usize,
+    /// Bootstrap resamples per interval.
+    #[arg(long, default_value_t = 1000, value_parser = at_least_one::<usize>)]
+    pub resamples: usize,
+}
+
+fn at_least_two(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if n >= 2 => Ok(n),
+        Ok(_) => Err("an interval needs at least 2 seeds".into()),
+        Err(_) => Err(format!("expected a whole number, got {text:?}")),
+    }
 }
 
 /// Reads a count that must be at least 1 (threads, agents, a batch), so that 0 is refused by its flag.

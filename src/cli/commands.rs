@@ -15,6 +15,7 @@ use crate::kernel::Kernel;
 use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
+use crate::study::coverage::{self, CoverageOptions};
 use crate::study::figure::render_sweep_dir;
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
@@ -35,6 +36,7 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Route(args) => cmd_route(args),
         Command::Throughput(args) => cmd_throughput(args),
         Command::Genmap(args) => cmd_genmap(args),
+        Command::Coverage(args) => cmd_coverage(args),
     }
 }
 
@@ -120,6 +122,15 @@ fn command_line() -> String {
 fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
     let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(&a.config)?;
+    if !a.quiet {
+        note(&format!(
+            "sweep: {} runs ({} grid points x {} seeds), shard {}",
+            spec.n_runs(),
+            spec.n_points(),
+            spec.seeds,
+            shard.name()
+        ))?;
+    }
     let opts = SweepOptions {
         out: a.out.clone(),
         threads: a.threads,
@@ -255,11 +266,11 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
 }
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
-    let png = render_sweep_dir(&a.dir)?;
     let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
     // The sweep directory's own files are this command's inputs and the record of the sweep.
     let inputs = sweep_files(&a.dir);
     check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+    let png = render_sweep_dir(&a.dir)?;
     write_file(&png_path, &png)?;
     note(&format!("wrote {}", png_path.display()))?;
     Ok(())
@@ -351,6 +362,27 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
         out(&report.to_human())?;
     }
     Ok(())
+}
+
+fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {
+    let opts = CoverageOptions {
+        sizes: a.sizes.clone(),
+        replications: a.replications,
+        resamples: a.resamples,
+        ..CoverageOptions::default()
+    };
+    let t0 = Instant::now();
+    let cells = match &a.dir {
+        Some(dir) => coverage::real(dir, &a.steps, &opts)?,
+        None => coverage::simulated(&opts),
+    };
+    out(&coverage::markdown(&cells, &a.sizes))?;
+    note(&format!(
+        "coverage: {} cells of {} replications in {:.1} s",
+        cells.len(),
+        a.replications,
+        t0.elapsed().as_secs_f64()
+    ))
 }
 
 /// The files of a sweep directory that rgoal reads or keeps there.

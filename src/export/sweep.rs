@@ -152,7 +152,8 @@ impl CsvRow for StatusRow {
 }
 
 /// `summary.csv`: one row per grid point and window: the mean score over the seeds that finished and
-/// its 95% percentile-bootstrap interval. A window is `main` if it is main for any seed.
+/// its 95% interval (the method is the manifest's `interval`: Student's t by default, chosen by measured
+/// coverage). A window is `main` if it is main for any seed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SummaryRow {
     pub params: ParamColumns,

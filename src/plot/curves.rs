@@ -21,6 +21,8 @@ pub struct CurveFigure {
     pub series: Vec<Series>,
     /// Dashed horizontal reference lines and their legend labels (the best scores possible).
     pub references: Vec<(f64, String)>,
+    /// A line under the title, in smaller grey type: a caveat about the figure.
+    pub note: Option<String>,
     /// Put the legend in the lower right corner instead of the upper left.
     pub legend_lower_right: bool,
     pub width: u32,
@@ -35,6 +37,7 @@ impl CurveFigure {
             y_label: "episodes per step (mean over seeds, 95% CI)".into(),
             series,
             references: Vec::new(),
+            note: None,
             legend_lower_right: false,
             width: 1600,
             height: 1000,
@@ -66,8 +69,21 @@ pub fn render_curves(fig: &CurveFigure) -> Result<Vec<u8>, PlotError> {
         // Curves start at step 0 unless the figure shows only a later part of the runs.
         let x0 = if x0 <= (x1 - x0) * 0.05 + 1.0 { 0.0 } else { x0 };
         let y1 = if y1 > 0.0 { y1 * 1.1 } else { 1.0 };
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&fig.title, (FONT, 40).into_font())
+        // With a note, the title and the note are drawn above the chart; without, the title is the
+        // chart's caption.
+        let (area, caption) = match &fig.note {
+            Some(note) => {
+                let below_title = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+                let grey = (FONT, 26).into_font().color(&RGBColor(90, 90, 90));
+                (below_title.titled(note, grey)?, None)
+            }
+            None => (root.clone(), Some(&fig.title)),
+        };
+        let mut builder = ChartBuilder::on(&area);
+        if let Some(title) = caption {
+            builder.caption(title, (FONT, 40).into_font());
+        }
+        let mut chart = builder
             .margin(30)
             .x_label_area_size(80)
             .y_label_area_size(120)

@@ -1,40 +1,28 @@
-//! Statistics over seeds: the mean and its 95% percentile-bootstrap confidence interval. Pure functions
-//! of their inputs and a seeded stream, so that every interval is reproducible.
+//! Statistics over seeds: the mean with its 95% intervals ([`interval`]), the robust statistics of
+//! rliable ([`robust`]), and the distribution functions they need ([`dist`]). Pure functions of their
+//! inputs and a seeded stream, so that every interval is reproducible.
 
-use rand_xoshiro::Xoshiro256PlusPlus;
+pub mod coverage;
+pub mod dist;
+pub mod interval;
+pub mod robust;
 
-use crate::base::rng::uniform_below;
+pub use interval::{MeanInterval, percentile_bootstrap, std_dev};
+pub use robust::{iqm, probability_of_improvement, stratified_bootstrap};
 
 /// The mean of `values` (NaN for none).
 pub fn mean(values: &[f64]) -> f64 {
     values.iter().sum::<f64>() / values.len() as f64
 }
 
-/// The 95% percentile-bootstrap interval of the mean of `values`: `resamples` means of `values.len()` draws
-/// with replacement, and their 2.5% and 97.5% quantiles (linear interpolation between order statistics).
-/// One value gives the interval [value, value]. Deterministic for a given `rng` state.
-pub fn bootstrap_ci(values: &[f64], resamples: usize, rng: &mut Xoshiro256PlusPlus) -> (f64, f64) {
-    let n = values.len();
-    if n <= 1 {
-        let v = values.first().copied().unwrap_or(f64::NAN);
-        return (v, v);
-    }
-    let mut means: Vec<f64> = (0..resamples)
-        .map(|_| {
-            (0..n)
-                .map(|_| values[uniform_below(rng, n as u32) as usize])
-                .sum::<f64>()
-                / n as f64
-        })
-        .collect();
-    means.sort_by(f64::total_cmp);
-    (quantile(&means, 0.025), quantile(&means, 0.975))
-}
-
 /// The `q` quantile of sorted `xs` by linear interpolation (Hyndman and Fan's type 7, as R and numpy).
 pub fn quantile(xs: &[f64], q: f64) -> f64 {
     let h = (xs.len() - 1) as f64 * q;
     let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+    // Equal neighbours are the quantile (also infinite ones, where interpolating would give NaN).
+    if xs[lo] == xs[hi] {
+        return xs[lo];
+    }
     xs[lo] + (h - lo as f64) * (xs[hi] - xs[lo])
 }
 
@@ -42,6 +30,7 @@ pub fn quantile(xs: &[f64], q: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::base::rng::{run_rng, uniform_f32};
+    use crate::stats::interval::percentile_bootstrap;
 
     fn sample(n: usize, seed: u64) -> Vec<f64> {
         let mut rng = run_rng(seed, 0, 0);
@@ -52,7 +41,7 @@ mod tests {
     fn interval_contains_the_mean() {
         for n in [2, 5, 10, 50] {
             let xs = sample(n, n as u64);
-            let (lo, hi) = bootstrap_ci(&xs, 1000, &mut run_rng(1, 2, 3));
+            let (lo, hi) = percentile_bootstrap(&xs, 1000, &mut run_rng(1, 2, 3));
             let m = mean(&xs);
             assert!(lo <= m && m <= hi, "n {n}: {lo} <= {m} <= {hi}");
         }
@@ -61,7 +50,7 @@ mod tests {
     #[test]
     fn interval_narrows_with_n() {
         let width = |n| {
-            let (lo, hi) = bootstrap_ci(&sample(n, 9), 2000, &mut run_rng(1, 2, 3));
+            let (lo, hi) = percentile_bootstrap(&sample(n, 9), 2000, &mut run_rng(1, 2, 3));
             hi - lo
         };
         let (w10, w100, w1000) = (width(10), width(100), width(1000));
@@ -73,8 +62,8 @@ mod tests {
     #[test]
     fn fixed_seed_gives_a_fixed_result() {
         let xs = [0.01, 0.02, 0.015, 0.03, 0.011];
-        let a = bootstrap_ci(&xs, 1000, &mut run_rng(7, 7, 7));
-        let b = bootstrap_ci(&xs, 1000, &mut run_rng(7, 7, 7));
+        let a = percentile_bootstrap(&xs, 1000, &mut run_rng(7, 7, 7));
+        let b = percentile_bootstrap(&xs, 1000, &mut run_rng(7, 7, 7));
         assert_eq!(a, b);
         let (lo, hi) = a;
         assert!(lo >= 0.01 && hi <= 0.03 && lo < hi);
@@ -82,8 +71,11 @@ mod tests {
 
     #[test]
     fn constant_data_and_single_values() {
-        assert_eq!(bootstrap_ci(&[0.5; 8], 100, &mut run_rng(0, 0, 0)), (0.5, 0.5));
-        assert_eq!(bootstrap_ci(&[0.25], 100, &mut run_rng(0, 0, 0)), (0.25, 0.25));
+        assert_eq!(percentile_bootstrap(&[0.5; 8], 100, &mut run_rng(0, 0, 0)), (0.5, 0.5));
+        assert_eq!(percentile_bootstrap(&[0.25], 100, &mut run_rng(0, 0, 0)), (0.25, 0.25));
         assert_eq!(quantile(&[0.0, 1.0, 2.0, 3.0], 0.5), 1.5);
+        let inf = f64::INFINITY;
+        assert_eq!(quantile(&[-inf, -inf, 0.0, inf, inf], 0.1), -inf);
+        assert_eq!(quantile(&[-inf, -inf, 0.0, inf, inf], 0.9), inf);
     }
 }

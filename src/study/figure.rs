@@ -57,7 +57,7 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
     let plot = spec.plot.clone().unwrap_or_default();
     let mut series: Vec<Series> = Vec::new();
     let mut last: Option<&ParamColumns> = None;
-    let mut seeds = 0;
+    let (mut seeds, mut fewest) = (0, u64::MAX);
     for row in rows.iter().filter(|r| r.phase == Phase::Main || !plot.after_pretrain) {
         if last != Some(&row.params) {
             series.push(Series {
@@ -67,6 +67,7 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
             last = Some(&row.params);
         }
         seeds = seeds.max(row.n);
+        fewest = fewest.min(row.n);
         series
             .last_mut()
             .expect("pushed above")
@@ -74,7 +75,17 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
             .push((row.step as f64, row.mean, row.ci_low, row.ci_high));
     }
     let title = plot.title.clone().unwrap_or_else(|| "RGoal learning curves".into());
+    // Below the seed count at which the interval was measured to hold its level, the figure says so
+    // rather than draw a band that claims more than it has (see `MeanInterval::holds_from`).
     let mut fig = CurveFigure::new(format!("{title} ({seeds} seeds)"), series);
+    if fewest < spec.interval.holds_from() as u64 {
+        fig.note = Some(format!(
+            "n = {fewest}: the bands are indicative only (a {} holds its level from {} seeds on; see the README)",
+            spec.interval.label(),
+            spec.interval.holds_from()
+        ));
+    }
+    fig.y_label = format!("episodes per step (mean over seeds, {})", spec.interval.label());
     if plot.after_pretrain {
         fig.x_label = "real steps (millions), main phase only: pre-training not shown".into();
         fig.legend_lower_right = true;

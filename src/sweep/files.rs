@@ -16,7 +16,7 @@ use crate::export::sweep::{
 };
 use crate::export::{ParamColumns, csv_bytes};
 use crate::run::Phase;
-use crate::stats::{bootstrap_ci, mean};
+use crate::stats::mean;
 
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
 const BOOTSTRAP_SEED: u64 = 0xB007_5743;
@@ -88,8 +88,8 @@ fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, Vec<&'a E
     groups
 }
 
-/// The summary of every grid point and window: the mean score over the seeds that finished and its
-/// 95% percentile-bootstrap interval.
+/// The summary of every grid point and window: the mean score over the seeds that finished and its 95%
+/// interval by the sweep's `interval` method (Student's t unless the config says otherwise).
 pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<SummaryRow> {
     let blocks: Vec<Vec<SummaryRow>> = by_point(spec, entries)
         .into_par_iter()
@@ -102,7 +102,10 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
                     let scores: Vec<f64> = results.iter().map(|r| r.windows[k].episodes_per_step()).collect();
                     let main = results.iter().any(|r| r.windows[k].phase == Phase::Main);
                     let mut rng = run_rng(BOOTSTRAP_SEED, point.index as u64, k as u64);
-                    let (ci_low, ci_high) = bootstrap_ci(&scores, spec.bootstrap as usize, &mut rng);
+                    let (ci_low, ci_high) = spec.interval.interval(&scores, spec.bootstrap as usize, &mut rng);
+                    // A score is never negative, so an interval cut at 0 holds the truth exactly when
+                    // the uncut one does: the cut changes no coverage, and no band dips below the axis.
+                    let ci_low = if ci_low < 0.0 { 0.0 } else { ci_low };
                     SummaryRow {
                         params: params.clone(),
                         phase: if main { Phase::Main } else { Phase::Pretrain },

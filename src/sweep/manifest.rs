@@ -6,6 +6,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::spec::OUTPUT_KEYS;
 use crate::base::ConfigError;
 use crate::base::fs::read_input_if_any;
 
@@ -74,11 +75,12 @@ impl Manifest {
         })
     }
 
-    /// Checks that `other` describes the same runs: the same resolved config (the `[plot]` table aside,
-    /// which changes no run) and maps. Names the first difference, calling this manifest's side `mine`
+    /// Checks that `other` describes the same runs: the same resolved config (the output keys aside:
+    /// `bootstrap`, `interval` and `[plot]` change no run) and maps. Names the first difference, calling this manifest's side `mine`
     /// and the other's `theirs` ("the directory", "this config").
     pub fn same_runs(&self, other: &Manifest, mine: &str, theirs: &str) -> Result<(), String> {
-        for (key, here) in self.config.iter().filter(|(k, _)| *k != "plot") {
+        let runs_key = |k: &str| !OUTPUT_KEYS.contains(&k);
+        for (key, here) in self.config.iter().filter(|(k, _)| runs_key(k)) {
             match other.config.get(key) {
                 Some(there) if there == here => {}
                 Some(there) => return Err(format!("`{key}` is {here} in {mine} but {there} in {theirs}")),
@@ -88,7 +90,7 @@ impl Manifest {
         if let Some(key) = other
             .config
             .keys()
-            .find(|k| *k != "plot" && !self.config.contains_key(*k))
+            .find(|k| runs_key(k) && !self.config.contains_key(*k))
         {
             return Err(format!("`{key}` is set in {theirs} but not in {mine}"));
         }
@@ -101,12 +103,14 @@ impl Manifest {
         Ok(())
     }
 
-    /// The fingerprint of the runs this manifest describes: its resolved config (the `[plot]` table
-    /// aside) and its maps' fingerprints. Every journal line carries it, so that a line of another sweep
+    /// The fingerprint of the runs this manifest describes: its resolved config (the output keys aside)
+    /// and its maps' fingerprints. Every journal line carries it, so that a line of another sweep
     /// is known for one.
     pub fn fingerprint(&self) -> String {
         let mut config = self.config.clone();
-        config.remove("plot");
+        for key in OUTPUT_KEYS {
+            config.remove(key);
+        }
         let mut h = crate::base::hash::Fnv1a::new();
         h.write(toml::to_string(&config).expect("a table serialises").as_bytes());
         for (name, fingerprint) in &self.maps {

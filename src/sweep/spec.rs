@@ -13,9 +13,14 @@ use serde::Deserialize;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::run::{DEFAULT_BASE_SEED, MAX_WINDOWS, PARAMS, RunConfig, Value};
+use crate::stats::MeanInterval;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 5] = ["map", "seeds", "base_seed", "bootstrap", "plot"];
+const SWEEP_KEYS: [&str; 6] = ["map", "seeds", "base_seed", "bootstrap", "interval", "plot"];
+
+/// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
+/// merge does not compare them, and they are not in the journal's sweep fingerprint.
+pub const OUTPUT_KEYS: [&str; 3] = ["bootstrap", "interval", "plot"];
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;
@@ -62,8 +67,10 @@ pub struct SweepSpec {
     pub values: Vec<(Vec<Value>, bool)>,
     pub seeds: u64,
     pub base_seed: u64,
-    /// Bootstrap resamples per confidence interval.
+    /// Bootstrap resamples per confidence interval (for the bootstrap intervals).
     pub bootstrap: u64,
+    /// The interval of the mean over seeds in `summary.csv` and on the figures.
+    pub interval: MeanInterval,
     /// How to draw the curves (`None` if the config has no `[plot]` table).
     pub plot: Option<PlotSpec>,
 }
@@ -163,6 +170,21 @@ impl SweepSpec {
             seeds: scalar("seeds", 10, 1)?,
             base_seed: scalar("base_seed", DEFAULT_BASE_SEED, 0)?,
             bootstrap: scalar("bootstrap", DEFAULT_BOOTSTRAP, 1)?,
+            interval: match table.get("interval") {
+                None => MeanInterval::CHOSEN,
+                Some(toml::Value::String(s)) => {
+                    MeanInterval::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+                        let names: Vec<&str> = MeanInterval::ALL.iter().map(|m| m.name()).collect();
+                        ConfigError::new("interval", format!("expected one of {}, got {s:?}", names.join(", ")))
+                    })?
+                }
+                Some(other) => {
+                    return Err(ConfigError::new(
+                        "interval",
+                        format!("expected the name of a method, got {other}"),
+                    ));
+                }
+            },
             plot: match table.get("plot") {
                 None => None,
                 Some(v) => Some(
@@ -316,6 +338,7 @@ impl SweepSpec {
         t.insert("seeds".into(), toml::Value::Integer(self.seeds as i64));
         t.insert("base_seed".into(), toml::Value::Integer(self.base_seed as i64));
         t.insert("bootstrap".into(), toml::Value::Integer(self.bootstrap as i64));
+        t.insert("interval".into(), toml::Value::String(self.interval.name().into()));
         for ((vals, axis), p) in self.values.iter().zip(PARAMS) {
             t.insert(
                 p.name.into(),

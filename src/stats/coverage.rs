@@ -1,0 +1,194 @@
+//! Measuring what a "95%" interval covers. A method is run on many samples of n seeds whose truth is
+//! known, and its coverage is the share of intervals that hold the truth. The samples come from known
+//! populations ([`Population`]: normal, skewed, heavy-tailed, and a bimodal one like a learning curve's
+//! transition window, where some seeds have converged and some have not), or from a large pool of real
+//! runs whose mean stands for the truth ([`coverage_from_pool`]).
+
+use rand::Rng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::interval::MeanInterval;
+use super::mean;
+use super::robust::{iqm, probability_of_improvement, stratified_bootstrap};
+use crate::base::rng::uniform_below;
+
+/// A population of per-seed scores with a known mean.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Population {
+    /// N(0.05, 0.01^2).
+    Normal,
+    /// Log-normal, exp(N(0, 1)): skewed to the right.
+    Skewed,
+    /// Student's t with 3 degrees of freedom: heavy tails (finite variance).
+    HeavyTailed,
+    /// 70% N(0.06, 0.003^2) (seeds that converged) and 30% N(0.01, 0.003^2) (seeds that did not).
+    Bimodal,
+}
+
+impl Population {
+    pub const ALL: [Population; 4] = [
+        Population::Normal,
+        Population::Skewed,
+        Population::HeavyTailed,
+        Population::Bimodal,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Population::Normal => "normal",
+            Population::Skewed => "skewed (log-normal)",
+            Population::HeavyTailed => "heavy-tailed (t, 3 df)",
+            Population::Bimodal => "bimodal (70/30)",
+        }
+    }
+
+    /// The population mean.
+    pub fn mean(self) -> f64 {
+        match self {
+            Population::Normal => 0.05,
+            Population::Skewed => 0.5f64.exp(),
+            Population::HeavyTailed => 0.0,
+            Population::Bimodal => 0.7 * 0.06 + 0.3 * 0.01,
+        }
+    }
+
+    /// One score.
+    pub fn draw(self, rng: &mut Xoshiro256PlusPlus) -> f64 {
+        match self {
+            Population::Normal => 0.05 + 0.01 * normal(rng),
+            Population::Skewed => normal(rng).exp(),
+            Population::HeavyTailed => {
+                let chi2: f64 = (0..3).map(|_| normal(rng).powi(2)).sum();
+                normal(rng) / (chi2 / 3.0).sqrt()
+            }
+            Population::Bimodal => {
+                if uniform(rng) < 0.7 {
+                    0.06 + 0.003 * normal(rng)
+                } else {
+                    0.01 + 0.003 * normal(rng)
+                }
+            }
+        }
+    }
+}
+
+/// A uniform f64 in (0, 1) with 53 random bits.
+fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    ((rng.next_u64() >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
+}
+
+/// A standard normal draw (Box-Muller).
+fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    let (u, v) = (uniform(rng), uniform(rng));
+    (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+}
+
+/// The share of `replications` samples of `n` draws from `population` whose `method` interval holds the
+/// population mean.
+pub fn coverage(
+    method: MeanInterval,
+    population: Population,
+    n: usize,
+    replications: usize,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    let truth = population.mean();
+    let held = (0..replications)
+        .filter(|_| {
+            let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+            let (lo, hi) = method.interval(&sample, resamples, rng);
+            lo <= truth && truth <= hi
+        })
+        .count();
+    held as f64 / replications as f64
+}
+
+/// `n` of the `pool`'s values drawn without replacement.
+fn subset(pool: &[f64], n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    let mut idx: Vec<usize> = (0..pool.len()).collect();
+    for i in 0..n {
+        let j = i + uniform_below(rng, (pool.len() - i) as u32) as usize;
+        idx.swap(i, j);
+    }
+    idx[..n].iter().map(|&i| pool[i]).collect()
+}
+
+/// The coverage of `method` on real runs: `pool` holds one score per seed of a large sweep, its mean
+/// stands for the truth, and `replications` subsets of `n` seeds (without replacement) are drawn.
+pub fn coverage_from_pool(
+    method: MeanInterval,
+    pool: &[f64],
+    n: usize,
+    replications: usize,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    let truth = mean(pool);
+    let held = (0..replications)
+        .filter(|_| {
+            let (lo, hi) = method.interval(&subset(pool, n, rng), resamples, rng);
+            lo <= truth && truth <= hi
+        })
+        .count();
+    held as f64 / replications as f64
+}
+
+/// The population's interquartile mean, from `draws` draws.
+fn population_iqm(population: Population, draws: usize, rng: &mut Xoshiro256PlusPlus) -> f64 {
+    iqm(&(0..draws).map(|_| population.draw(rng)).collect::<Vec<_>>())
+}
+
+/// The coverage of the IQM's stratified-bootstrap interval (rliable's) on samples of `n` draws; the
+/// population IQM is estimated from a million draws.
+pub fn iqm_coverage(
+    population: Population,
+    n: usize,
+    replications: usize,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    let truth = population_iqm(population, 1_000_000, rng);
+    let held = (0..replications)
+        .filter(|_| {
+            let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+            let (lo, hi) = stratified_bootstrap(&[&sample], |s| iqm(&s[0]), resamples, rng);
+            lo <= truth && truth <= hi
+        })
+        .count();
+    held as f64 / replications as f64
+}
+
+/// The coverage of the probability of improvement's stratified-bootstrap interval (rliable's): setting
+/// X is the population shifted up by `shift` standard units of its spread, Y the population itself, n
+/// seeds each; the true P(X > Y) is estimated from a million pairs.
+pub fn improvement_coverage(
+    population: Population,
+    shift: f64,
+    n: usize,
+    replications: usize,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    let spread = match population {
+        Population::Normal => 0.01,
+        Population::Bimodal => 0.02,
+        _ => 1.0,
+    };
+    let up = shift * spread;
+    let pairs = 1_000_000;
+    let truth = (0..pairs)
+        .filter(|_| population.draw(rng) + up > population.draw(rng))
+        .count() as f64
+        / pairs as f64;
+    let held = (0..replications)
+        .filter(|_| {
+            let x: Vec<f64> = (0..n).map(|_| population.draw(rng) + up).collect();
+            let y: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+            let (lo, hi) =
+                stratified_bootstrap(&[&x, &y], |s| probability_of_improvement(&s[0], &s[1]), resamples, rng);
+            lo <= truth && truth <= hi
+        })
+        .count();
+    held as f64 / replications as f64
+}

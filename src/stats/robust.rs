@@ -1,0 +1,92 @@
+//! The statistics rliable made standard for comparing RL settings over few seeds (Agarwal et al.,
+//! NeurIPS 2021): the interquartile mean, intervals by a stratified bootstrap, and the probability of
+//! improvement. Their coverage is measured beside the mean's (`tests/it/coverage.rs`).
+
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use super::quantile;
+use crate::base::rng::uniform_below;
+
+/// The interquartile mean: the mean of the middle half of the values, after dropping floor(n / 4) from
+/// each end (as rliable, through `scipy.stats.trim_mean(x, 0.25)`). Below 4 values it is the mean.
+pub fn iqm(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let cut = sorted.len() / 4;
+    let middle = &sorted[cut..sorted.len() - cut];
+    middle.iter().sum::<f64>() / middle.len() as f64
+}
+
+/// The probability that a score of `x` beats a score of `y`: P(X > Y) + P(X = Y) / 2 over all pairs
+/// (the Mann-Whitney U statistic over n m).
+pub fn probability_of_improvement(x: &[f64], y: &[f64]) -> f64 {
+    let mut wins = 0.0;
+    for a in x {
+        for b in y {
+            wins += if a > b {
+                1.0
+            } else if a == b {
+                0.5
+            } else {
+                0.0
+            };
+        }
+    }
+    wins / (x.len() * y.len()) as f64
+}
+
+/// The 95% percentile interval of `stat` over `strata` by the stratified bootstrap: each resample draws,
+/// within every stratum (a task, a map, a setting), as many values as it has, with replacement, and
+/// `stat` sees the resampled strata together.
+pub fn stratified_bootstrap(
+    strata: &[&[f64]],
+    stat: impl Fn(&[Vec<f64>]) -> f64,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> (f64, f64) {
+    let mut stats: Vec<f64> = (0..resamples)
+        .map(|_| {
+            let drawn: Vec<Vec<f64>> = strata
+                .iter()
+                .map(|s| {
+                    (0..s.len())
+                        .map(|_| s[uniform_below(rng, s.len() as u32) as usize])
+                        .collect()
+                })
+                .collect();
+            stat(&drawn)
+        })
+        .collect();
+    stats.sort_by(f64::total_cmp);
+    (quantile(&stats, 0.025), quantile(&stats, 0.975))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::base::rng::run_rng;
+
+    #[test]
+    fn iqm_and_probability_of_improvement_by_hand() {
+        assert_eq!(iqm(&[1.0, 2.0, 3.0]), 2.0);
+        // 8 values: drop 2 from each end (-50, 1 and 6, 100), the mean of 2, 3, 4, 5.
+        assert_eq!(iqm(&[100.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, -50.0]), 3.5);
+        assert_eq!(
+            probability_of_improvement(&[2.0, 3.0], &[1.0, 2.0]),
+            (1.0 + 0.5 + 1.0 + 1.0) / 4.0
+        );
+        assert_eq!(probability_of_improvement(&[1.0], &[1.0]), 0.5);
+    }
+
+    #[test]
+    fn the_stratified_bootstrap_resamples_within_strata() {
+        // Two strata of constants: every resample keeps each stratum's value, so the pooled mean is fixed.
+        let (a, b) = ([1.0; 3], [3.0; 5]);
+        let pooled = |s: &[Vec<f64>]| s.iter().flatten().sum::<f64>() / 8.0;
+        let (lo, hi) = stratified_bootstrap(&[&a, &b], pooled, 500, &mut run_rng(1, 1, 1));
+        assert_eq!((lo, hi), (18.0 / 8.0, 18.0 / 8.0));
+        let x = [0.1, 0.4, 0.2, 0.3, 0.5];
+        let (lo, hi) = stratified_bootstrap(&[&x], |s| iqm(&s[0]), 2000, &mut run_rng(2, 2, 2));
+        assert!(lo < iqm(&x) && iqm(&x) < hi, "{lo} {hi}");
+    }
+}

@@ -1,0 +1,178 @@
+//! `rgoal coverage`: the measured coverage of every "95%" interval rgoal can report, as a table. On
+//! simulated seeds from known populations (`--simulated`), or on a large sweep of real runs: the mean of
+//! all its seeds at a window stands for the truth, and subsets of n seeds are drawn from them.
+
+use std::path::Path;
+
+use rayon::prelude::*;
+
+use super::StudyError;
+use crate::base::fs::read_input;
+use crate::base::rng::run_rng;
+use crate::export::parse_rows;
+use crate::export::sweep::{RUNS_FILE, RunsRow};
+use crate::stats::MeanInterval;
+use crate::stats::coverage::{Population, coverage, coverage_from_pool, improvement_coverage, iqm_coverage};
+
+/// How to measure.
+#[derive(Clone, Debug)]
+pub struct CoverageOptions {
+    /// The seed counts to measure at.
+    pub sizes: Vec<usize>,
+    /// Samples (or subsets) per cell of the table.
+    pub replications: usize,
+    /// Bootstrap resamples per interval.
+    pub resamples: usize,
+    /// The base seed of the measurement's own random stream.
+    pub seed: u64,
+}
+
+impl Default for CoverageOptions {
+    fn default() -> Self {
+        CoverageOptions {
+            sizes: vec![3, 5, 10, 30],
+            replications: 2000,
+            resamples: 1000,
+            seed: 16,
+        }
+    }
+}
+
+/// One cell of a coverage table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    /// `mean`, `IQM` or `P(improvement)`.
+    pub statistic: &'static str,
+    /// The interval's method.
+    pub method: &'static str,
+    /// The population, or the window of a real sweep.
+    pub data: String,
+    pub n: usize,
+    pub coverage: f64,
+}
+
+/// The coverage of every method of the mean, and of the IQM and the probability of improvement
+/// (stratified bootstrap, as rliable), on each simulated population and seed count. The cells are
+/// independent streams, computed in parallel.
+pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
+    let mut jobs = Vec::new();
+    for population in Population::ALL {
+        for &n in &opts.sizes {
+            for method in MeanInterval::ALL {
+                jobs.push(("mean", Some(method), population, n));
+            }
+            jobs.push(("IQM", None, population, n));
+            jobs.push(("P(improvement)", None, population, n));
+        }
+    }
+    jobs.into_par_iter()
+        .enumerate()
+        .map(|(i, (statistic, method, population, n))| {
+            let mut rng = run_rng(opts.seed, 0xC0FE, i as u64);
+            let (r, b) = (opts.replications, opts.resamples);
+            let (method_name, coverage) = match (statistic, method) {
+                ("mean", Some(m)) => (m.name(), coverage(m, population, n, r, b, &mut rng)),
+                ("IQM", _) => ("stratified-bootstrap", iqm_coverage(population, n, r, b, &mut rng)),
+                _ => (
+                    "stratified-bootstrap",
+                    improvement_coverage(population, 1.0, n, r, b, &mut rng),
+                ),
+            };
+            Cell {
+                statistic,
+                method: method_name,
+                data: population.name().to_string(),
+                n,
+                coverage,
+            }
+        })
+        .collect()
+}
+
+/// The coverage of every method of the mean on the runs of a sweep directory, at the windows ending at
+/// `steps`: per grid point and window, the pool of its seeds' scores is the truth's stand-in.
+pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cell>, StudyError> {
+    let path = dir.join(RUNS_FILE);
+    let rows: Vec<RunsRow> = parse_rows(&read_input(&path, 16 << 30, "runs.csv")?, &path.display().to_string())?;
+    let mut pools: Vec<(String, Vec<f64>)> = Vec::new();
+    for &step in steps {
+        let pool: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.window.step == step)
+            .map(|r| r.window.episodes_per_step())
+            .collect();
+        if pool.len() < 2 * opts.sizes.iter().copied().max().unwrap_or(1) {
+            return Err(crate::base::ConfigError::new(
+                "--steps",
+                format!(
+                    "the window ending at step {step} has {} seeds in {}: too few to draw subsets from",
+                    pool.len(),
+                    path.display()
+                ),
+            )
+            .into());
+        }
+        pools.push((
+            format!(
+                "real runs, window at {:.2}M steps ({} seeds)",
+                step as f64 / 1e6,
+                pool.len()
+            ),
+            pool,
+        ));
+    }
+    let mut jobs = Vec::new();
+    for (p, _) in pools.iter().enumerate() {
+        for &n in &opts.sizes {
+            for method in MeanInterval::ALL {
+                jobs.push((p, n, method));
+            }
+        }
+    }
+    Ok(jobs
+        .into_par_iter()
+        .enumerate()
+        .map(|(i, (p, n, method))| {
+            let mut rng = run_rng(opts.seed, 0xBEEF, i as u64);
+            Cell {
+                statistic: "mean",
+                method: method.name(),
+                data: pools[p].0.clone(),
+                n,
+                coverage: coverage_from_pool(method, &pools[p].1, n, opts.replications, opts.resamples, &mut rng),
+            }
+        })
+        .collect())
+}
+
+/// The cells as a Markdown table: one row per (statistic, method, data), one column per seed count.
+pub fn markdown(cells: &[Cell], sizes: &[usize]) -> String {
+    let mut out = String::from("| statistic | interval | data |");
+    for n in sizes {
+        out.push_str(&format!(" n = {n} |"));
+    }
+    out.push_str("\n|---|---|---|");
+    out.push_str(&"---:|".repeat(sizes.len()));
+    out.push('\n');
+    let mut keys: Vec<(&str, &str, &str)> = Vec::new();
+    for c in cells {
+        let key = (c.statistic, c.method, c.data.as_str());
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    for (statistic, method, data) in keys {
+        out.push_str(&format!("| {statistic} | {method} | {data} |"));
+        for &n in sizes {
+            match cells
+                .iter()
+                .find(|c| (c.statistic, c.method, c.data.as_str(), c.n) == (statistic, method, data, n))
+            {
+                Some(c) => out.push_str(&format!(" {:.1}% |", 100.0 * c.coverage)),
+                None => out.push_str(" |"),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
