@@ -112,6 +112,11 @@ impl<'e> Agent<'e> {
         &self.params
     }
 
+    /// Pushes a subgoal as a call would (for hand-worked examples of a full stack).
+    pub fn push_subgoal(&mut self, g: Landmark) {
+        self.stack.push(g);
+    }
+
     /// The subgoals on the stack, bottom first.
     pub fn stack(&self) -> &[Landmark] {
         &self.stack
@@ -299,12 +304,16 @@ impl<'e> Agent<'e> {
 
     /// Eq. (9): Q(s,g,a) <- Q(s,g,a) + alpha (r + Q(s',g',a') - Q(s,g,a) + V_g(g')), with Q(x,x,RET) = 0.
     /// The sum is evaluated left to right, ((r + Q') - Q) + V, and every faster kernel must do the same.
-    /// Under the Q-learning target, Q(s',g',a') is the largest Q of the actions available in (s',g')
-    /// (still 0 when a' is RET). Returns the new value.
+    /// Under the authors' Q-learning target, Q(s',g',a') is the largest finite Q of the whole stored row
+    /// (s',g'), calls included whether or not they are available; under `q-learning-available`, the
+    /// largest Q of the actions available in (s',g'). Both are still 0 when a' is RET. Returns the new
+    /// value.
     #[allow(clippy::too_many_arguments)]
     pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) -> f32 {
         let q_next = match (self.params.variant.target, a2) {
-            (Target::QLearning, Action::Move(_) | Action::Call(_)) => {
+            // The authors' switch: the whole stored row, available or not.
+            (Target::QLearning, Action::Move(_) | Action::Call(_)) => policy::row_max(self.q.row(s2, g2)),
+            (Target::QLearningAvailable, Action::Move(_) | Action::Call(_)) => {
                 policy::row_max(self.live_row(s2, g2, self.calls_enabled))
             }
             _ => self.q.get(s2, g2, a2),

@@ -70,8 +70,13 @@ choice! {
         /// Q(s', g', a') of the action a' actually drawn next (the paper's).
         #[default]
         Sarsa = "sarsa",
-        /// The largest Q(s', g', a) over the actions available in (s', g'): the off-policy target.
+        /// The authors' off-policy switch: the largest Q(s', g', a) over the whole stored row (s', g'),
+        /// every finite entry, so on a landmark the calls too, even where they are not available (the
+        /// stack is full, or calls are off in pre-training).
         QLearning = "q-learning",
+        /// The textbook Q-learning target: the largest Q(s', g', a) over the actions available in
+        /// (s', g'), the ones the policy could draw there.
+        QLearningAvailable = "q-learning-available",
     }
 }
 

@@ -9,12 +9,15 @@
 pub mod curves;
 pub mod heatmap;
 pub mod maze;
+pub mod panels;
 
-use plotters::style::{FontStyle, RGBColor};
+use plotters::style::FontStyle;
+pub use plotters::style::RGBColor;
 
 pub use curves::{CurveFigure, Series, render_curves};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
+pub use panels::{PanelFigure, render_panels};
 
 /// The font family name the figures use.
 pub const FONT: &str = "sans-serif";

@@ -121,8 +121,10 @@ impl RunConfig {
         if self.policy == Policy::EpsilonGreedy {
             parts.push(format!("epsilon-greedy (epsilon {})", self.epsilon));
         }
-        if self.target == Target::QLearning {
-            parts.push("Q-learning target".into());
+        match self.target {
+            Target::Sarsa => {}
+            Target::QLearning => parts.push("Q-learning target (the authors': max over the whole row)".into()),
+            Target::QLearningAvailable => parts.push("Q-learning target over the available actions".into()),
         }
         if self.value == crate::agent::Value::Max {
             parts.push("V by the row's max".into());

@@ -268,7 +268,7 @@ macro_rules! choice_value {
 
 choice_value! {
     Policy => "softmax|epsilon-greedy",
-    Target => "sarsa|q-learning",
+    Target => "sarsa|q-learning|q-learning-available",
     VTerm => "expectation|max",
     Start => "landmark|anywhere",
     BetaSchedule => "constant|linear|geometric",

@@ -135,7 +135,8 @@ run_params! {
             }
             Ok(())
         };
-    /// The update's target: sarsa, or q-learning (the largest Q of the next state).
+    /// The update's target: sarsa; q-learning (the authors': the largest Q of the next row, every
+    /// stored entry); or q-learning-available (the largest Q over the actions available there).
     target: Target = Target::Sarsa,
         fingerprint: Fingerprint::Variant(|_| true),
         check: |_| Ok(());

@@ -62,6 +62,7 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
         if last != Some(&row.params) {
             series.push(Series {
                 label: label(spec, &row.params),
+                colour: None,
                 points: Vec::new(),
             });
             last = Some(&row.params);
@@ -118,7 +119,13 @@ pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
     let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
     check_summary(&spec, &rows, &source)?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
-    let best = match spec.map_paths.as_slice() {
+    Ok(render_curves(&sweep_figure(&spec, &rows, best_of(&spec)))?)
+}
+
+/// The best scores possible on a sweep's map; `None` for a sweep over several maps, or whose map is gone
+/// (it is then drawn without).
+pub fn best_of(spec: &SweepSpec) -> Option<Best> {
+    match spec.map_paths.as_slice() {
         [one] => Maze::load(one).ok().map(|m| {
             let env = Env::new(m);
             let near = env
@@ -130,8 +137,17 @@ pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
             }
         }),
         _ => None,
-    };
-    Ok(render_curves(&sweep_figure(&spec, &rows, best))?)
+    }
+}
+
+/// The summary rows of a sweep directory, checked as `rgoal plot` checks them.
+pub fn read_summary(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
+    let summary_path = dir.join(SUMMARY_FILE);
+    let bytes = read_input(&summary_path, MAX_SUMMARY_BYTES, "the summary")?;
+    let source = summary_path.display().to_string();
+    let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
+    check_summary(spec, &rows, &source)?;
+    Ok(rows)
 }
 
 /// The largest `summary.csv` drawn (a sweep of a thousand points of 300 windows is 100 MB).

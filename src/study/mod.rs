@@ -10,5 +10,6 @@ pub mod landmark_use;
 pub mod reproduce;
 pub mod route;
 pub mod throughput;
+pub mod variants;
 
 pub use error::StudyError;

@@ -7,6 +7,7 @@ use super::StudyError;
 use super::figure::render_sweep_dir;
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
+use super::variants;
 use crate::base::fs::{DirLock, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::render_maze;
@@ -18,6 +19,9 @@ pub const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
 
 /// The comparisons of the variants (see [`crate::agent::variant`]), drawn beside the paper's.
 pub const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
+
+/// The comparison of every switch of the authors' code with the paper's agent (see [`variants`]).
+pub const VARIANTS: &str = "variants";
 
 /// The heat map of landmark use: its config in `scripts/sweeps/` and its outputs' stem.
 pub const LANDMARK_USE: &str = "landmark-use";
@@ -67,7 +71,7 @@ pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, StudyError> {
     let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
     if let Some(only) = &opts.only {
-        let known: Vec<&str> = experiments().chain([LANDMARK_USE]).collect();
+        let known: Vec<&str> = experiments().chain([LANDMARK_USE, VARIANTS]).collect();
         if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
             return Err(ConfigError::new(
                 "--only",
@@ -90,33 +94,23 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
         .map(|name| Ok((name, load(name)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
     let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
+    let variant_sweeps = if wanted(VARIANTS) {
+        let path = config_path(&opts.configs, VARIANTS, opts.quick);
+        if !path.exists() {
+            let message = "no such variants config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
+            return Err(StudyError::from(FileError::unusable(&path, message)));
+        }
+        variants::load(&path)?
+    } else {
+        Vec::new()
+    };
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
     create_out_dir(&opts.out)?;
     let _lock = DirLock::acquire(&opts.out)?;
     let mut reports = Vec::new();
     for (name, spec) in specs {
         let dir = opts.out.join(name);
-        let report = sweep(
-            &spec,
-            &SweepOptions {
-                out: dir.clone(),
-                threads: opts.threads,
-                shard: Shard::ALL,
-                quiet: opts.quiet,
-                fail_fast: false,
-                limit: None,
-                repair: false,
-                command: opts.command.clone(),
-            },
-        )?;
-        if report.interrupted {
-            return Err(StudyError::Interrupted(format!(
-                "{} of {} runs of {name} are complete in {}; run the same command again to resume",
-                report.done_before + report.ran,
-                report.runs_in_shard,
-                dir.display()
-            )));
-        }
+        let report = run_sweep(opts, name, &spec, &dir)?;
         let figure = opts.out.join(format!("{name}.png"));
         write_file(&figure, &render_sweep_dir(&dir)?)?;
         reports.push(ExperimentReport {
@@ -124,6 +118,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
             sweep: report,
             figure,
         });
+    }
+    if !variant_sweeps.is_empty() {
+        let dir = opts.out.join(VARIANTS);
+        for (name, spec) in &variant_sweeps {
+            let report = run_sweep(opts, &format!("{VARIANTS}/{name}"), spec, &dir.join(name))?;
+            reports.push(ExperimentReport {
+                name: format!("{VARIANTS}/{name}"),
+                sweep: report,
+                figure: opts.out.join(format!("{VARIANTS}-s*.png")),
+            });
+        }
+        for (file, png) in variants::figures(&dir, &variant_sweeps)? {
+            write_file(&opts.out.join(file), &png)?;
+        }
     }
     if let Some(spec) = landmark_spec {
         let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
@@ -138,4 +146,31 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
     // Training one agent takes about a second, so the quick version draws the same route.
     write_file(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
     Ok(reports)
+}
+
+/// Runs one experiment's sweep into `dir` (resuming what is there); Ctrl-C and the stop signals end
+/// the study with the resume hint.
+fn run_sweep(opts: &ReproduceOptions, name: &str, spec: &SweepSpec, dir: &Path) -> Result<SweepReport, StudyError> {
+    let report = sweep(
+        spec,
+        &SweepOptions {
+            out: dir.to_path_buf(),
+            threads: opts.threads,
+            shard: Shard::ALL,
+            quiet: opts.quiet,
+            fail_fast: false,
+            limit: None,
+            repair: false,
+            command: opts.command.clone(),
+        },
+    )?;
+    if report.interrupted {
+        return Err(StudyError::Interrupted(format!(
+            "{} of {} runs of {name} are complete in {}; run the same command again to resume",
+            report.done_before + report.ran,
+            report.runs_in_shard,
+            dir.display()
+        )));
+    }
+    Ok(report)
 }

@@ -192,7 +192,10 @@ fn every_bad_config_value_is_refused_by_key() {
         ),
         ("policy = [\"softmax\", 3]", "policy[1]: expected one of"),
         ("epsilon = 1.5", "epsilon: must be in [0, 1], got 1.5"),
-        ("target = \"td\"", "target: expected one of \"sarsa\", \"q-learning\""),
+        (
+            "target = \"td\"",
+            "target: expected one of \"sarsa\", \"q-learning\", \"q-learning-available\"",
+        ),
         ("value = \"mean\"", "value: expected one of \"expectation\", \"max\""),
         (
             "start = \"corner\"",

@@ -24,6 +24,7 @@ fn has(img: &image::RgbImage, c: plotters::style::RGBColor) -> bool {
 fn figure() -> CurveFigure {
     let series = (0..3)
         .map(|k| Series {
+            colour: None,
             label: format!("S = {k}"),
             points: (1..=50)
                 .map(|i| {

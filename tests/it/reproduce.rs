@@ -66,6 +66,8 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         "think-no-pretrain.png",
         "beta-annealing.png",
         "landmark-use.png",
+        "variants-s4.png",
+        "variants-s100.png",
         "maze.png",
         "route.png",
     ] {
@@ -133,4 +135,13 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
     }
     assert_eq!(csv.lines().count(), 1 + 2 * 300 * 20);
     assert!(calls["100"] > calls["4"], "{calls:?}");
+
+    // The variants: at S = 4 the authors' Q-learning switch ends far below the Q-learning target over
+    // the available actions (0.001 against 0.06 with 10 seeds); at S = 100 the two are close.
+    let last = |switch: &str, depth: u64| {
+        let rows = &by(&out.path().join("variants").join(switch), "depth")[&depth];
+        mean_between(rows, 2_700_001.0, 3_000_000.0)
+    };
+    assert!(last("q-learning", 4) < 0.3 * last("q-learning-available", 4));
+    assert!(last("q-learning-available", 4) > 0.5 * last("paper", 4));
 }

@@ -362,10 +362,10 @@ fn epsilon_greedy_v_term_and_choice_by_hand() {
 }
 
 #[test]
-fn q_learning_target_is_the_best_available_action_by_hand() {
+fn q_learning_available_target_is_the_best_available_action_by_hand() {
     let env = env(CORRIDOR);
     let variant = Variant {
-        target: Target::QLearning,
+        target: Target::QLearningAvailable,
         ..Variant::default()
     };
     // (c1, L1) --E--> (c2, L1), the next action drawn is W (Q = -50), but E from c2 has Q = -1:
@@ -394,6 +394,64 @@ fn q_learning_target_is_the_best_available_action_by_hand() {
     }
     // A move into the subgoal still has the target 0 (RET): -50 + 0.1 * (-1 + 0 + 50) = -45.1.
     let mut a = agent(&env, 100, variant);
+    a.update(Cell(2), L1, E, -1.0, Cell(3), L1, Action::Ret);
+    close(a.q().get(Cell(2), L1, E), -45.1);
+}
+
+/// The authors' switch takes the max over the whole stored row: on a landmark its calls count even when
+/// the stack is full (S = 1 with one subgoal pushed) or calls are off (pre-training), where the
+/// available-actions target leaves them out.
+#[test]
+fn q_learning_target_is_the_max_of_the_whole_row_even_where_calls_are_not_available() {
+    let env = env(CORRIDOR);
+    let (authors, available) = (
+        Variant {
+            target: Target::QLearning,
+            ..Variant::default()
+        },
+        Variant {
+            target: Target::QLearningAvailable,
+            ..Variant::default()
+        },
+    );
+    let w = Action::Move(Move::W);
+    // Row (c0, L1): the best move is E = -2, the call C_0 = -0.5 (a landmark cell's row).
+    let mut row = HAND_ROW;
+    row[8] = -0.5;
+    // (c1, L1) --W--> (c0, L1), the next action E:
+    //   authors' target:  -50 + 0.1 * (-1 + (-0.5) + 50) = -45.15 (the call counts)
+    //   available target: -50 + 0.1 * (-1 + (-2) + 50)   = -45.3  (no call available)
+    let full = |variant: Variant| {
+        // S = 1 and one subgoal on the stack: the stack is full, no call is available at c0.
+        let mut a = agent(&env, 1, variant);
+        a.q_mut().row_mut(Cell(0), L1).copy_from_slice(&row);
+        a.set_episode(L1, true);
+        a.push_subgoal(L0);
+        assert!(!a.calls_available(Cell(0), true));
+        a
+    };
+    for (variant, want) in [(authors, -45.15), (available, -45.3)] {
+        let mut a = full(variant);
+        a.update(Cell(1), L1, w, -1.0, Cell(0), L1, E);
+        close(a.q().get(Cell(1), L1, w), want);
+    }
+    // Calls off (pre-training), S = 100: the same difference.
+    for (variant, want) in [(authors, -45.15), (available, -45.3)] {
+        let mut a = agent(&env, 100, variant);
+        a.q_mut().row_mut(Cell(0), L1).copy_from_slice(&row);
+        a.set_episode(L1, false);
+        a.update(Cell(1), L1, w, -1.0, Cell(0), L1, E);
+        close(a.q().get(Cell(1), L1, w), want);
+    }
+    // Off a landmark the row holds only moves, and both agree: (c1, L1) -> (c2, L1) with E = -1 at c2.
+    for variant in [authors, available] {
+        let mut a = agent(&env, 100, variant);
+        a.q_mut().row_mut(Cell(2), L1)[0] = -1.0;
+        a.update(Cell(1), L1, E, -1.0, Cell(2), L1, w);
+        close(a.q().get(Cell(1), L1, E), -45.2);
+    }
+    // And RET is still 0.
+    let mut a = agent(&env, 100, authors);
     a.update(Cell(2), L1, E, -1.0, Cell(3), L1, Action::Ret);
     close(a.q().get(Cell(2), L1, E), -45.1);
 }
@@ -508,6 +566,10 @@ fn variant_runs_are_deterministic_and_differ_from_the_paper_agent() {
             ..base.clone()
         },
         RunConfig {
+            target: Target::QLearningAvailable,
+            ..base.clone()
+        },
+        RunConfig {
             target: Target::QLearning,
             ..base.clone()
         },
@@ -544,4 +606,94 @@ fn variant_runs_are_deterministic_and_differ_from_the_paper_agent() {
     )
     .unwrap();
     assert_eq!(same, paper);
+}
+
+/// Why the authors' Q-learning switch stalls at S = 4 (the README's account, measured): with the stack
+/// full, a landmark's calls cannot be taken, but their values still enter the target through the max over
+/// the whole row, so a landmark looks as good as its best call, which the agent cannot make: the moves
+/// that lead into landmarks are overvalued, and the agent is drawn to landmarks it cannot call from. Release only (1M steps of the reference agent per target):
+///     cargo test --release --test it -- variants::why --nocapture
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: cargo test --release --test it -- variants::why"
+)]
+fn why_the_authors_q_learning_target_stalls_with_a_shallow_stack() {
+    /// Counts updates whose next state is a landmark with a full stack, and keeps the final table.
+    #[derive(Default)]
+    struct FullStack {
+        env_landmarks: Vec<bool>,
+        depth: usize,
+        updates: u64,
+        into_full_landmark: u64,
+        table: Option<QTable>,
+    }
+    impl Observer for FullStack {
+        fn wants_tables(&self) -> bool {
+            true
+        }
+        fn transition(&mut self, t: &Transition) {
+            if t.updated {
+                self.updates += 1;
+                if self.env_landmarks[t.s2.index()] && t.depth >= self.depth {
+                    self.into_full_landmark += 1;
+                }
+            }
+        }
+        fn run_end(&mut self, q: &QTable) {
+            self.table = Some(q.clone());
+        }
+    }
+    let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
+    let maze = env.maze();
+    let landmarks: Vec<bool> = maze.cells().map(|c| maze.landmark_at(c).is_some()).collect();
+    let mut seen = Vec::new();
+    for target in [Target::QLearning, Target::QLearningAvailable] {
+        let config = RunConfig {
+            steps: 3_000_000,
+            depth: 4,
+            target,
+            ..RunConfig::default()
+        };
+        let mut o = FullStack {
+            env_landmarks: landmarks.clone(),
+            depth: 4,
+            ..FullStack::default()
+        };
+        let result = run_observed(&env, &config, RunSeed { base: 2019, index: 0 }, &mut o).unwrap();
+        let q = o.table.unwrap();
+        // Over the landmark rows (s a landmark, s != g): how far the best call is above the best move.
+        let (mut gap, mut rows, mut call_is_max) = (0.0f64, 0u32, 0u32);
+        for s in maze.cells().filter(|&c| maze.landmark_at(c).is_some()) {
+            for g in maze.landmarks().filter(|&g| maze.landmark_cell(g) != s) {
+                let row = q.row(s, g);
+                let best_move = row[..N_MOVES].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                let best_call = row[N_MOVES..].iter().copied().fold(f32::NEG_INFINITY, f32::max);
+                gap += f64::from(best_call - best_move);
+                call_is_max += u32::from(best_call > best_move);
+                rows += 1;
+            }
+        }
+        let share = o.into_full_landmark as f64 / o.updates as f64;
+        eprintln!(
+            "{target}: {} episodes in 3M steps, {} calls; {:.1}% of updates lead into a landmark with a full stack; \
+             in the final table the best call is above the best move in {:.0}% of landmark rows, by {:.1} on average",
+            result.counters.episodes,
+            result.counters.calls,
+            100.0 * share,
+            100.0 * f64::from(call_is_max) / f64::from(rows),
+            gap / f64::from(rows)
+        );
+        seen.push((
+            result.counters.episodes,
+            share,
+            f64::from(call_is_max) / f64::from(rows),
+        ));
+    }
+    let (authors, available) = (seen[0], seen[1]);
+    // The authors' target makes landmark rows look as good as their best call, so its agent is drawn
+    // into landmarks it cannot call from (a full stack) far more often, and ends far fewer episodes.
+    assert!(authors.1 > 3.0 * available.1, "{seen:?}");
+    assert!(authors.2 > available.2, "{seen:?}");
+    assert!(authors.0 * 5 < available.0, "{seen:?}");
 }

@@ -1,0 +1,42 @@
+//! A grid of learning-curve panels with shared axes: one panel per setting compared, so that curves
+//! that would pile up in one chart can each be read, and compared across panels at the same scale.
+
+use plotters::prelude::*;
+
+use super::curves::{CurveFigure, Ranges, Sizes, draw_chart};
+use super::{FONT, PlotError, encode_png, register_fonts};
+
+/// Panels in rows of `columns`, under one title (and an optional note).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelFigure {
+    pub title: String,
+    pub note: Option<String>,
+    /// Each panel's curves and reference lines; its `title` is the panel's caption.
+    pub panels: Vec<CurveFigure>,
+    pub columns: usize,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Draws the panels as PNG bytes, every panel on the same x and y ranges.
+pub fn render_panels(fig: &PanelFigure) -> Result<Vec<u8>, PlotError> {
+    register_fonts();
+    let (w, h) = (fig.width, fig.height);
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+        if let Some(note) = &fig.note {
+            area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+        }
+        let columns = fig.columns.max(1);
+        let rows = fig.panels.len().div_ceil(columns).max(1);
+        let ranges = Ranges::of(&fig.panels);
+        for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
+            draw_chart(cell, panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+        }
+        root.present()?;
+    }
+    Ok(encode_png(&buf, w, h))
+}
