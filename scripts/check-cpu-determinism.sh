@@ -24,7 +24,7 @@ for flavour in baseline native; do
     "target/cpu-$flavour/release/rgoal" sweep --config "$work/sweep.toml" --out "$work/$flavour" --quiet
 done
 RGOAL_SIMD=sse2 target/cpu-baseline/release/rgoal sweep --config "$work/sweep.toml" --out "$work/sse2" --quiet
-for f in journal.jsonl runs.csv summary.csv episodes.csv status.csv; do
+for f in journal.jsonl runs.csv summary.csv episodes.csv status.csv metrics.csv; do
     cmp "$work/baseline/$f" "$work/native/$f"
     cmp "$work/baseline/$f" "$work/sse2/$f"
 done

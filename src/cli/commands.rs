@@ -142,6 +142,18 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         command: command_line(),
     };
     let report = sweep(&spec, &opts)?;
+    if report.already_complete {
+        if !a.quiet {
+            note(&format!(
+                "sweep: all {} runs of shard {} are already complete in {}; nothing to run, no file written \
+                 (give another --out to run them again)",
+                report.runs_in_shard,
+                shard.name(),
+                a.out.display()
+            ))?;
+        }
+        return Ok(());
+    }
     for (line, why) in &report.repaired {
         note(&format!(
             "repaired: dropped line {line} of the journal ({why}); its run ran again"
@@ -237,7 +249,18 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
     let t0 = Instant::now();
     let reports = reproduce(&opts)?;
     if !a.quiet {
-        for r in &reports {
+        let (done, total): (u64, u64) = reports
+            .iter()
+            .filter(|r| r.sweep.already_complete)
+            .fold((0, 0), |(d, t), r| (d + 1, t + r.sweep.runs_in_shard));
+        if done > 0 && done == reports.len() as u64 {
+            note(&format!(
+                "reproduce: all {total} runs already complete in {}; nothing to run (the figures were drawn \
+                 again from their files; use --out DIR to run everything again)",
+                a.out.display()
+            ))?;
+        }
+        for r in reports.iter().filter(|r| !r.sweep.already_complete) {
             let s = &r.sweep;
             note(&format!(
                 "{}: {} runs ({} run now, {} failed), {:.2} M real steps/s on {} threads; figure {}",
@@ -387,7 +410,7 @@ fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {
 
 /// The files of a sweep directory that rgoal reads or keeps there.
 fn sweep_files(dir: &Path) -> Vec<PathBuf> {
-    use crate::export::sweep::{EPISODES_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
+    use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
     [
         crate::sweep::JOURNAL_FILE,
         crate::sweep::manifest::FILE,
@@ -395,6 +418,7 @@ fn sweep_files(dir: &Path) -> Vec<PathBuf> {
         SUMMARY_FILE,
         STATUS_FILE,
         EPISODES_FILE,
+        METRICS_FILE,
         crate::base::fs::LOCK_FILE,
     ]
     .iter()

@@ -2,13 +2,14 @@
 //! `episodes.csv`. Rows are in run order (grid point, then seed), so the bytes depend only on the config.
 
 use super::columns::{CsvRow, ParamColumns, field};
-use crate::run::{Counters, Phase, Window};
+use crate::run::{Counters, Phase, RunMetrics, Window};
 
 /// The sweep's CSV files by name.
 pub const RUNS_FILE: &str = "runs.csv";
 pub const SUMMARY_FILE: &str = "summary.csv";
 pub const EPISODES_FILE: &str = "episodes.csv";
 pub const STATUS_FILE: &str = "status.csv";
+pub const METRICS_FILE: &str = "metrics.csv";
 
 fn phase(text: &str) -> Result<Phase, String> {
     match text {
@@ -84,7 +85,7 @@ impl CsvRow for StatusRow {
         "seed",
         "status",
         "error",
-        "steps",
+        "steps_taken",
         "episodes",
         "pretrain_episodes",
         "truncated_episodes",
@@ -146,6 +147,73 @@ impl CsvRow for StatusRow {
                 truncated_thought_episodes: n(9)?,
                 calls: n(10)?,
                 virtual_transitions: n(11)?,
+            },
+        })
+    }
+}
+
+/// `metrics.csv`: one row per finished run with its scalar metrics (see [`RunMetrics`]): the main-phase
+/// score over its last 10% of windows, over all of it, the first step at half the best possible score,
+/// the best possible score, and the final score over it. Empty cells where a metric has no value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricsRow {
+    pub run_id: u64,
+    pub params: ParamColumns,
+    pub seed: u64,
+    pub metrics: RunMetrics,
+}
+
+fn optional<T: ToString>(v: Option<T>) -> String {
+    v.map_or(String::new(), |v| v.to_string())
+}
+
+fn read_optional<T: std::str::FromStr>(text: &str, name: &str) -> Result<Option<T>, String> {
+    if text.is_empty() {
+        Ok(None)
+    } else {
+        field(text, name).map(Some)
+    }
+}
+
+impl CsvRow for MetricsRow {
+    const LEADING: &'static [&'static str] = &["run_id"];
+    const TRAILING: &'static [&'static str] = &[
+        "seed",
+        "final",
+        "auc",
+        "steps_to_half",
+        "best_possible",
+        "normalized_final",
+    ];
+
+    fn params(&self) -> &ParamColumns {
+        &self.params
+    }
+    fn leading(&self) -> Vec<String> {
+        vec![self.run_id.to_string()]
+    }
+    fn trailing(&self) -> Vec<String> {
+        let m = &self.metrics;
+        vec![
+            self.seed.to_string(),
+            m.final_.to_string(),
+            m.auc.to_string(),
+            optional(m.steps_to_half),
+            optional(m.best_possible),
+            optional(m.normalized_final),
+        ]
+    }
+    fn from_columns(leading: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
+        Ok(MetricsRow {
+            run_id: field(leading[0], "run_id")?,
+            params,
+            seed: field(t[0], "seed")?,
+            metrics: RunMetrics {
+                final_: field(t[1], "final")?,
+                auc: field(t[2], "auc")?,
+                steps_to_half: read_optional(t[3], "steps_to_half")?,
+                best_possible: read_optional(t[4], "best_possible")?,
+                normalized_final: read_optional(t[5], "normalized_final")?,
             },
         })
     }
@@ -265,6 +333,19 @@ mod tests {
             format!("{params},phase,step,n,mean,ci_low,ci_high")
         );
         assert_eq!(RunsRow::TRAILING[1..], super::super::run::WINDOWS_HEADER);
+        // Every file's column names are unique (pandas would rename a second `steps` to `steps.1`).
+        for header in [
+            csv_header::<RunsRow>(),
+            csv_header::<StatusRow>(),
+            csv_header::<SummaryRow>(),
+            csv_header::<EpisodesRow>(),
+            csv_header::<MetricsRow>(),
+        ] {
+            let mut names = header.clone();
+            names.sort();
+            names.dedup();
+            assert_eq!(names.len(), header.len(), "{header:?}");
+        }
         assert_eq!(
             csv_header::<RunsRow>().join(","),
             format!("run_id,{params},seed,phase,step,episodes,episodes_per_step")
@@ -337,6 +418,23 @@ mod tests {
         assert_eq!(
             parse_rows::<EpisodesRow>(&csv_bytes(&episodes, true), "e.csv").unwrap(),
             episodes
+        );
+        let metric = |run_id, steps_to_half, best_possible: Option<f64>| MetricsRow {
+            run_id,
+            params: ParamColumns::of("m.txt", &RunConfig::default()),
+            seed: 1,
+            metrics: RunMetrics {
+                final_: 0.061,
+                auc: 0.02,
+                steps_to_half,
+                best_possible,
+                normalized_final: best_possible.map(|b| 0.061 / b),
+            },
+        };
+        let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
+        assert_eq!(
+            parse_rows::<MetricsRow>(&csv_bytes(&metrics, true), "m.csv").unwrap(),
+            metrics
         );
     }
 

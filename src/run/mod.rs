@@ -28,7 +28,7 @@ pub use error::RunError;
 pub use memory::{MemoryError, check_memory};
 pub use param::{Fingerprint, Param, Value};
 pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
-pub use result::{Counters, Phase, RunResult, Window, windows_from};
+pub use result::{Counters, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};
 
 /// Runs one agent with the fast kernel (or, for the variants it does not run, the reference agent).

@@ -77,6 +77,47 @@ impl RunResult {
     pub fn final_episodes_per_step(&self) -> f64 {
         self.windows.last().map_or(0.0, Window::episodes_per_step)
     }
+
+    /// The run's scalar metrics, given the best score possible on its map (main phase). Every rate is
+    /// episodes over steps of whole windows, a single division of integer counts.
+    pub fn metrics(&self, best_possible: Option<f64>) -> RunMetrics {
+        let main: Vec<&Window> = self.windows.iter().filter(|w| w.phase == Phase::Main).collect();
+        let rate = |ws: &[&Window]| {
+            let (episodes, steps) = ws.iter().fold((0u64, 0u64), |(e, s), w| (e + w.episodes, s + w.len));
+            if steps == 0 {
+                0.0
+            } else {
+                episodes as f64 / steps as f64
+            }
+        };
+        let tail = (main.len() / 10).max(1).min(main.len());
+        let final_ = rate(&main[main.len() - tail..]);
+        let steps_to_half =
+            best_possible.and_then(|b| main.iter().find(|w| w.episodes_per_step() >= b / 2.0).map(|w| w.step));
+        RunMetrics {
+            final_,
+            auc: rate(&main),
+            steps_to_half,
+            best_possible,
+            normalized_final: best_possible.filter(|b| *b > 0.0).map(|b| final_ / b),
+        }
+    }
+}
+
+/// A run's scalar metrics (`metrics.csv`), over its main-phase windows.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+pub struct RunMetrics {
+    /// Episodes per step over the last 10% of the main-phase windows (at least one).
+    #[serde(rename = "final")]
+    pub final_: f64,
+    /// Episodes per step over every main-phase window: the area under the curve over its length.
+    pub auc: f64,
+    /// The end step of the first main-phase window that reaches half the best possible score, if any.
+    pub steps_to_half: Option<u64>,
+    /// The best score possible on the run's map in the main phase (optimal routes), if known.
+    pub best_possible: Option<f64>,
+    /// `final` over `best_possible`.
+    pub normalized_final: Option<f64>,
 }
 
 /// The score windows of a run from its episode counts per window and the step at which its main phase
@@ -100,4 +141,49 @@ pub fn windows_from(config: &RunConfig, episodes: &[u64], main_start: Option<u64
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run of 5 windows of 100 steps, the first 2 in pre-training and the last one shortened to 50.
+    #[test]
+    fn metrics_by_hand() {
+        let config = RunConfig {
+            steps: 450,
+            bin: 100,
+            ..RunConfig::default()
+        };
+        let result = RunResult {
+            windows: windows_from(&config, &[9, 3, 2, 5, 4], Some(150)),
+            counters: Counters::default(),
+            main_start: Some(150),
+        };
+        // Main-phase windows: those ending at 200 (it holds step 150; 3 episodes), 300 (2), 400 (5), and
+        // 450 (the last, 50 steps; 4).
+        let main: Vec<(u64, u64, u64)> = result
+            .windows
+            .iter()
+            .filter(|w| w.phase == Phase::Main)
+            .map(|w| (w.step, w.len, w.episodes))
+            .collect();
+        assert_eq!(main, vec![(200, 100, 3), (300, 100, 2), (400, 100, 5), (450, 50, 4)]);
+        let m = result.metrics(Some(0.09));
+        // final: the last 10% of 4 windows is 1 window: 4 / 50.
+        assert_eq!(m.final_, 0.08);
+        // auc: (3 + 2 + 5 + 4) / (100 + 100 + 100 + 50).
+        assert_eq!(m.auc, 14.0 / 350.0);
+        // Half of 0.09 is 0.045: the window ending at 400 (0.05) is the first to reach it.
+        assert_eq!(m.steps_to_half, Some(400));
+        assert_eq!(m.normalized_final, Some(0.08 / 0.09));
+        // Without a best score, nothing relative to it.
+        let m = result.metrics(None);
+        assert_eq!(
+            (m.steps_to_half, m.best_possible, m.normalized_final),
+            (None, None, None)
+        );
+        // A best score never reached at half: no step.
+        assert_eq!(result.metrics(Some(1.0)).steps_to_half, None);
+    }
 }

@@ -56,8 +56,30 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
     let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
     let envs = load_maps(spec, &points, in_flight)?;
     let dir = &opts.out;
-    let (_lock, mut manifest) = open_dir(dir, spec, opts, &envs)?;
+    let (_lock, mut manifest, was_complete) = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
+    // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
+    // manifest keeps the command and commit that made its runs).
+    if was_complete && let Some(done) = already_complete(dir, spec, &points, opts, &sweep_id)? {
+        return Ok(SweepReport {
+            runs_in_shard: manifest.runs_in_shard,
+            done_before: done,
+            ran: 0,
+            failed: 0,
+            first_failure: None,
+            repaired: Vec::new(),
+            complete: true,
+            already_complete: true,
+            interrupted: false,
+            threads,
+            steps: 0,
+            wall_seconds: t0.elapsed().as_secs_f64(),
+            peak_rss_bytes: crate::base::os::peak_rss_bytes(),
+        });
+    }
+    let manifest_path = dir.join(manifest::FILE);
+    write_atomic(&manifest_path, manifest.to_toml().as_bytes())
+        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
     let Resumed {
         sinks,
         done_before,
@@ -95,6 +117,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
         first_failure,
         repaired,
         complete: manifest.complete,
+        already_complete: false,
         interrupted: crate::base::interrupt::requested(),
         threads,
         steps: ran.steps,
@@ -119,15 +142,15 @@ fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<
     Ok(envs)
 }
 
-/// Creates the directory and takes its lock, or checks that the sweep it holds is this one, and writes
-/// the manifest of this invocation. Returns the lock, held for the whole sweep, and the manifest, to be
-/// completed at the end.
+/// Creates the directory and takes its lock, or checks that the sweep it holds is this one. Returns the
+/// lock, held for the whole sweep, the manifest of this invocation (written once it is known that there
+/// is work), and whether the directory's manifest said the sweep was complete.
 fn open_dir(
     dir: &Path,
     spec: &SweepSpec,
     opts: &SweepOptions,
     envs: &[Env],
-) -> Result<(DirLock, Manifest), SweepError> {
+) -> Result<(DirLock, Manifest, bool), SweepError> {
     create_out_dir(dir)?;
     let lock = DirLock::acquire(dir)?;
     let mut manifest = Manifest {
@@ -149,6 +172,12 @@ fn open_dir(
             .zip(envs)
             .map(|(m, e)| (m.clone(), format!("{:016x}", e.maze().fingerprint())))
             .collect(),
+        best_possible: spec
+            .maps
+            .iter()
+            .zip(envs)
+            .map(|(m, e)| (m.clone(), crate::world::routes::best_episodes_per_step(e)))
+            .collect(),
         config: spec.resolved(),
     };
     let refuse = |m: String| {
@@ -157,6 +186,7 @@ fn open_dir(
             format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
         )
     };
+    let mut was_complete = false;
     match Manifest::read(dir)? {
         Some(old) => {
             old.same_runs(&manifest, "the directory", "this config")
@@ -166,6 +196,7 @@ fn open_dir(
                 return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
             }
             manifest.started = old.started;
+            was_complete = old.complete;
         }
         // Runs without the manifest that says which sweep they are of cannot be adopted.
         None if dir.join(journal::FILE).exists() => {
@@ -181,10 +212,29 @@ fn open_dir(
         }
         None => {}
     }
-    let manifest_path = dir.join(manifest::FILE);
-    write_atomic(&manifest_path, manifest.to_toml().as_bytes())
-        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
-    Ok((lock, manifest))
+    Ok((lock, manifest, was_complete))
+}
+
+/// When the directory's manifest said complete: the number of runs done if the journal holds every run
+/// of this shard, each line good, and `--limit`/`--repair` ask for nothing else; else `None`.
+fn already_complete(
+    dir: &Path,
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    opts: &SweepOptions,
+    sweep_id: &str,
+) -> Result<Option<u64>, SweepError> {
+    let found = journal::read(&dir.join(journal::FILE), |e| fits(spec, points, sweep_id, e))?;
+    if !found.bad.is_empty() {
+        return Ok(None);
+    }
+    let mut done = vec![false; spec.n_runs() as usize];
+    for e in &found.entries {
+        done[e.run_id as usize] = true;
+    }
+    let owned = (0..spec.n_runs()).filter(|&r| opts.shard.owns(r));
+    let all = owned.clone().all(|r| done[r as usize]);
+    Ok(all.then(|| owned.count() as u64))
 }
 
 /// Creates an output directory (and its parents), or refuses a path that is something else.

@@ -12,11 +12,11 @@ use crate::base::FileError;
 use crate::base::fs::write_atomic;
 use crate::base::rng::run_rng;
 use crate::export::sweep::{
-    EPISODES_FILE, EpisodesRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
+    EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow,
+    SummaryRow,
 };
 use crate::export::{ParamColumns, csv_bytes};
 use crate::run::Phase;
-use crate::stats::mean;
 
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
 const BOOTSTRAP_SEED: u64 = 0xB007_5743;
@@ -74,6 +74,26 @@ fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<
     csv_bytes(&rows, true)
 }
 
+/// `metrics.csv`: the scalar metrics of every finished run, with its map's best score possible from
+/// the manifest.
+fn metrics_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry], manifest: &Manifest) -> Vec<u8> {
+    let rows: Vec<MetricsRow> = entries
+        .iter()
+        .filter(|e| e.status == Status::Ok)
+        .map(|e| {
+            let point = point_of(spec, points, e.run_id);
+            let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
+            MetricsRow {
+                run_id: e.run_id,
+                params: columns(spec, point),
+                seed: e.run_id % spec.seeds,
+                metrics: e.result(&point.config).metrics(best),
+            }
+        })
+        .collect();
+    csv_bytes(&rows, true)
+}
+
 /// The finished, successful entries of each grid point, in point order (points without any are left
 /// out).
 fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, Vec<&'a Entry>)> {
@@ -100,6 +120,11 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
             (0..point.config.n_windows())
                 .map(|k| {
                     let scores: Vec<f64> = results.iter().map(|r| r.windows[k].episodes_per_step()).collect();
+                    // The mean from the integer counts, one division: 56 / 100,000 prints as 0.00056,
+                    // where a mean of the rates would print 0.0005600000000000001.
+                    let episodes: u64 = results.iter().map(|r| r.windows[k].episodes).sum();
+                    let len = results[0].windows[k].len;
+                    let mean = episodes as f64 / (len as f64 * scores.len() as f64);
                     let main = results.iter().any(|r| r.windows[k].phase == Phase::Main);
                     let mut rng = run_rng(BOOTSTRAP_SEED, point.index as u64, k as u64);
                     let (ci_low, ci_high) = spec.interval.interval(&scores, spec.bootstrap as usize, &mut rng);
@@ -111,7 +136,7 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
                         phase: if main { Phase::Main } else { Phase::Pretrain },
                         step: results[0].windows[k].step,
                         n: scores.len() as u64,
-                        mean: mean(&scores),
+                        mean,
                         ci_low,
                         ci_high,
                     }
@@ -161,12 +186,13 @@ pub(crate) fn write_outputs(
     manifest: &Manifest,
 ) -> Result<(), FileError> {
     let journal: String = entries.iter().map(Entry::line).collect();
-    let files: [(&str, Vec<u8>); 6] = [
+    let files: [(&str, Vec<u8>); 7] = [
         (journal::FILE, journal.into_bytes()),
         (RUNS_FILE, runs_csv(spec, points, entries)),
         (STATUS_FILE, status_csv(spec, points, entries)),
         (SUMMARY_FILE, csv_bytes(&summary_rows(spec, points, entries), true)),
         (EPISODES_FILE, episodes_csv(spec, points, entries)),
+        (METRICS_FILE, metrics_csv(spec, points, entries, manifest)),
         (manifest::FILE, manifest.to_toml().into_bytes()),
     ];
     for (name, bytes) in files {

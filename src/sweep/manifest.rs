@@ -36,6 +36,9 @@ pub struct Manifest {
     pub base_seed: u64,
     /// Each map as written in the config, and its grid's fingerprint.
     pub maps: BTreeMap<String, String>,
+    /// Each map's best score possible in the main phase (optimal routes), for `metrics.csv`.
+    #[serde(default)]
+    pub best_possible: BTreeMap<String, f64>,
     /// The resolved config: every key, with the lists of the grid's axes.
     pub config: toml::Table,
 }
@@ -151,6 +154,7 @@ mod tests {
             runs_failed: 0,
             base_seed: 0,
             maps: BTreeMap::from([("m.txt".to_string(), "00ff".to_string())]),
+            best_possible: BTreeMap::new(),
             config,
         }
     }

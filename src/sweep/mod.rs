@@ -81,6 +81,8 @@ pub struct SweepReport {
     /// The bad journal lines that `repair` dropped (their runs ran again): line number and why.
     pub repaired: Vec<(usize, String)>,
     pub complete: bool,
+    /// Every run was already done: nothing ran and no file was written.
+    pub already_complete: bool,
     /// Ctrl-C stopped this invocation; what finished is kept, and running it again resumes.
     pub interrupted: bool,
     pub threads: usize,

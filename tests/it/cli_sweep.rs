@@ -41,6 +41,32 @@ fn outputs_have_the_documented_headers_and_rows() {
     assert_eq!(episodes.lines().count(), 1 + 6);
     let status = read("status.csv");
     assert_eq!(status.lines().count(), 1 + 18);
+    assert_eq!(
+        status.lines().next().unwrap(),
+        format!(
+            "run_id,{params},seed,status,error,steps_taken,episodes,pretrain_episodes,truncated_episodes,\
+             virtual_capped_episodes,thought_episodes,truncated_thought_episodes,calls,virtual_transitions"
+        )
+    );
+    // metrics.csv: a row per run; its final score is the run's last window (10 windows: the last 10%),
+    // its best possible the map's, by the shortest-path search.
+    let metrics = read("metrics.csv");
+    assert_eq!(
+        metrics.lines().next().unwrap(),
+        format!("run_id,{params},seed,final,auc,steps_to_half,best_possible,normalized_final")
+    );
+    assert_eq!(metrics.lines().count(), 1 + 18);
+    let env = rgoal::world::Env::new(rgoal::world::Maze::load(Path::new(&map("four-rooms.txt"))).unwrap());
+    let best = rgoal::world::routes::best_episodes_per_step(&env);
+    let m: Vec<rgoal::export::sweep::MetricsRow> =
+        rgoal::export::parse_rows(metrics.as_bytes(), "metrics.csv").unwrap();
+    let r: Vec<rgoal::export::sweep::RunsRow> = rgoal::export::parse_rows(runs.as_bytes(), "runs.csv").unwrap();
+    for run in &m {
+        let last = r.iter().rfind(|w| w.run_id == run.run_id).unwrap();
+        assert_eq!(run.metrics.final_, last.window.episodes_per_step());
+        assert_eq!(run.metrics.best_possible, Some(best));
+        assert_eq!(run.metrics.normalized_final, Some(run.metrics.final_ / best));
+    }
     assert!(status.lines().skip(1).all(|l| l.contains(",ok,")));
     // Every summary interval contains its mean.
     let mut rows = csv::Reader::from_reader(summary.as_bytes());
@@ -118,10 +144,15 @@ fn resume_after_an_interruption_gives_identical_files() {
     let last = sweep(&config, &resumed, &["--threads", "1"]);
     assert!(String::from_utf8_lossy(&last.stderr).contains("(12 already done, 18 of 18"));
     assert_same_files(&whole, &resumed);
-    // Once complete, the same command runs nothing and changes nothing.
+    // Once complete, the same command runs nothing and writes nothing: not even the manifest, which
+    // keeps the command and the commit that made the runs.
+    let manifest = std::fs::read(resumed.join("manifest.toml")).unwrap();
     let again = sweep(&config, &resumed, &[]);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("0 runs in this invocation"));
+    let said = String::from_utf8_lossy(&again.stderr);
+    assert!(said.contains("all 18 runs of shard 0/1 are already complete"), "{said}");
+    assert!(said.contains("nothing to run, no file written"), "{said}");
     assert_same_files(&whole, &resumed);
+    assert_eq!(std::fs::read(resumed.join("manifest.toml")).unwrap(), manifest);
 }
 
 #[test]

@@ -78,7 +78,14 @@ pub fn refused(args: &[&str], culprit: &str) -> String {
 
 /// The files that must be byte-identical between sweeps of the same config (the manifest holds times
 /// and the command line, so it is compared by its `config` table instead).
-pub const FILES: [&str; 5] = ["journal.jsonl", "runs.csv", "summary.csv", "episodes.csv", "status.csv"];
+pub const FILES: [&str; 6] = [
+    "journal.jsonl",
+    "runs.csv",
+    "summary.csv",
+    "episodes.csv",
+    "status.csv",
+    "metrics.csv",
+];
 
 pub fn rgoal() -> Command {
     Command::cargo_bin("rgoal").unwrap()

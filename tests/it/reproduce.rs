@@ -144,4 +144,23 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
     };
     assert!(last("q-learning", 4) < 0.3 * last("q-learning-available", 4));
     assert!(last("q-learning-available", 4) > 0.5 * last("paper", 4));
+
+    // Run again on the complete directory (as on a fresh clone of results/): it says so, runs nothing,
+    // and rewrites no manifest, so that a checkout stays clean.
+    let manifests: Vec<(std::path::PathBuf, Vec<u8>)> = ["fig5", "fig7", "variants/q-learning"]
+        .iter()
+        .map(|d| out.path().join(d).join("manifest.toml"))
+        .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+        .collect();
+    let again = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+        .args(["reproduce", "--quick", "--out"])
+        .arg(out.path())
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    let said = String::from_utf8_lossy(&again.stderr);
+    assert!(said.contains("runs already complete") && said.contains("nothing to run"), "{said}");
+    for (path, before) in manifests {
+        assert_eq!(std::fs::read(&path).unwrap(), before, "{} was rewritten", path.display());
+    }
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::process::Command;
 
-const FILES: [&str; 5] = ["journal.jsonl", "runs.csv", "summary.csv", "episodes.csv", "status.csv"];
+use crate::common::FILES;
 
 fn config(dir: &Path) -> std::path::PathBuf {
     let path = dir.join("c.toml");
