@@ -12,11 +12,12 @@ use crate::base::fs::{check_output, write_file};
 use crate::base::os::available_memory_bytes;
 use crate::export::run::{RunSummary, windows_csv};
 use crate::kernel::Kernel;
+use crate::plot::Format;
 use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
 use crate::study::coverage::{self, CoverageOptions};
-use crate::study::figure::render_sweep_dir;
+use crate::study::figure::render_sweep_dir_as;
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
 use crate::study::throughput::{Engine, throughput};
@@ -290,10 +291,21 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    // The format is the extension's; anything else is refused before any work, rather than written as
+    // a PNG under another name.
+    let format = Format::of(&png_path).ok_or_else(|| {
+        ConfigError::new(
+            "--out",
+            format!(
+                "{}: rgoal writes .png and .svg figures; give a file name ending in one of them",
+                png_path.display()
+            ),
+        )
+    })?;
     // The sweep directory's own files are this command's inputs and the record of the sweep.
     let inputs = sweep_files(&a.dir);
     check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
-    let png = render_sweep_dir(&a.dir)?;
+    let png = render_sweep_dir_as(&a.dir, format)?;
     write_file(&png_path, &png)?;
     note(&format!("wrote {}", png_path.display()))?;
     Ok(())

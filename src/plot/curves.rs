@@ -49,26 +49,74 @@ impl CurveFigure {
 
 /// Draws a learning-curve figure as PNG bytes.
 pub fn render_curves(fig: &CurveFigure) -> Result<Vec<u8>, PlotError> {
+    render_curves_as(fig, Format::Png)
+}
+
+/// The file formats of a figure, by the output's extension.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Format {
+    Png,
+    /// Vector output, with the text as text (no font file is needed to view it).
+    Svg,
+}
+
+impl Format {
+    /// The format of a file named `path`, or `None` for an extension rgoal does not write.
+    pub fn of(path: &std::path::Path) -> Option<Format> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "png" => Some(Format::Png),
+            "svg" => Some(Format::Svg),
+            _ => None,
+        }
+    }
+}
+
+/// Draws a learning-curve figure as the bytes of a PNG or an SVG file.
+pub fn render_curves_as(fig: &CurveFigure, format: Format) -> Result<Vec<u8>, PlotError> {
     register_fonts();
     let (w, h) = (fig.width, fig.height);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let ranges = Ranges::of(std::slice::from_ref(fig));
-        // With a note, the title and the note are drawn above the chart; without, the title is the
-        // chart's caption.
-        match &fig.note {
-            Some(note) => {
-                let below_title = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
-                let grey = (FONT, 26).into_font().color(&RGBColor(90, 90, 90));
-                draw_chart(&below_title.titled(note, grey)?, fig, ranges, Sizes::FULL, None)?;
+    match format {
+        Format::Png => {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present()?;
             }
-            None => draw_chart(&root, fig, ranges, Sizes::FULL, Some(&fig.title))?,
+            Ok(encode_png(&buf, w, h))
         }
-        root.present()?;
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                draw_figure(&root, fig)?;
+                root.present()?;
+            }
+            Ok(svg.into_bytes())
+        }
     }
-    Ok(encode_png(&buf, w, h))
+}
+
+/// The whole figure on `root`: the title (with the note under it, if any) and the chart.
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &CurveFigure,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let ranges = Ranges::of(std::slice::from_ref(fig));
+    // With a note, the title and the note are drawn above the chart; without, the title is the chart's
+    // caption.
+    match &fig.note {
+        Some(note) => {
+            let below_title = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+            let grey = (FONT, 26).into_font().color(&RGBColor(90, 90, 90));
+            draw_chart(&below_title.titled(note, grey)?, fig, ranges, Sizes::FULL, None)
+        }
+        None => draw_chart(root, fig, ranges, Sizes::FULL, Some(&fig.title)),
+    }
 }
 
 /// The axes' ranges of one or more figures drawn with shared axes: x in real steps, y from 0.
@@ -146,7 +194,14 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let (x0, x1, y1) = (r.x0, r.x1, r.y1);
+    // Steps in millions, or in thousands for a run shorter than a million steps, so that the ticks
+    // read 10, 20, 30 rather than 0.0, 0.0, 0.0.
+    let (scale, x_label) = if r.x1 < 1e6 {
+        (1e3, fig.x_label.replace("(millions)", "(thousands)"))
+    } else {
+        (1e6, fig.x_label.clone())
+    };
+    let (x0, x1, y1) = (r.x0 / scale, r.x1 / scale, r.y1);
     let mut builder = ChartBuilder::on(area);
     if let Some(title) = caption {
         builder.caption(title, (FONT, z.caption).into_font());
@@ -155,14 +210,20 @@ where
         .margin(z.margin)
         .x_label_area_size(z.x_area)
         .y_label_area_size(z.y_area)
-        .build_cartesian_2d(x0 / 1e6..x1 / 1e6, 0.0..y1)?;
+        .build_cartesian_2d(x0..x1, 0.0..y1)?;
     chart
         .configure_mesh()
-        .x_desc(&fig.x_label)
+        .x_desc(&x_label)
         .y_desc(&fig.y_label)
         .axis_desc_style((FONT, z.axis))
         .label_style((FONT, z.labels))
-        .x_label_formatter(&|x| format!("{x:.1}"))
+        .x_label_formatter(&|x| {
+            if scale == 1e6 {
+                format!("{x:.1}")
+            } else {
+                format!("{x:.0}")
+            }
+        })
         .y_label_formatter(&|y| format!("{y:.3}"))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(210, 210, 210))
@@ -170,15 +231,15 @@ where
 
     for (i, s) in fig.series.iter().enumerate() {
         let c = s.colour.unwrap_or_else(|| colour(i));
-        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / 1e6, hi)).collect();
-        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / 1e6, lo)));
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / scale, hi)).collect();
+        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / scale, lo)));
         chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
     }
     for (i, s) in fig.series.iter().enumerate() {
         let c = s.colour.unwrap_or_else(|| colour(i));
         chart
             .draw_series(LineSeries::new(
-                s.points.iter().map(|&(x, m, _, _)| (x / 1e6, m)),
+                s.points.iter().map(|&(x, m, _, _)| (x / scale, m)),
                 c.stroke_width(3),
             ))?
             .label(&s.label)
@@ -192,12 +253,7 @@ where
             (RGBColor(110, 110, 110).stroke_width(2), 5)
         };
         chart
-            .draw_series(DashedLineSeries::new(
-                vec![(x0 / 1e6, *best), (x1 / 1e6, *best)],
-                dash,
-                8,
-                style,
-            ))?
+            .draw_series(DashedLineSeries::new(vec![(x0, *best), (x1, *best)], dash, 8, style))?
             .label(label)
             .legend(move |(x, y)| {
                 plotters::element::DashedPathElement::new(vec![(x, y), (x + 40, y)], dash.min(10), 5, style)

@@ -14,7 +14,7 @@ pub mod panels;
 use plotters::style::FontStyle;
 pub use plotters::style::RGBColor;
 
-pub use curves::{CurveFigure, Series, render_curves};
+pub use curves::{CurveFigure, Format, Series, render_curves, render_curves_as};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
 pub use panels::{PanelFigure, render_panels};

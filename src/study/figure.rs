@@ -10,7 +10,7 @@ use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
 use crate::export::sweep::{SUMMARY_FILE, SummaryRow};
 use crate::export::{ParamColumns, parse_rows};
-use crate::plot::{CurveFigure, Series, render_curves};
+use crate::plot::{CurveFigure, Format, Series, render_curves_as};
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
@@ -108,6 +108,11 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
 /// The learning-curve figure of a sweep directory, from its manifest and `summary.csv`, with the best
 /// score possible when the sweep has one map and it can be loaded.
 pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
+    render_sweep_dir_as(dir, Format::Png)
+}
+
+/// [`render_sweep_dir`] as a PNG or an SVG file.
+pub fn render_sweep_dir_as(dir: &Path, format: Format) -> Result<Vec<u8>, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let text = toml::to_string(&manifest.config).expect("a table serialises");
@@ -119,7 +124,7 @@ pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
     let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
     check_summary(&spec, &rows, &source)?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
-    Ok(render_curves(&sweep_figure(&spec, &rows, best_of(&spec)))?)
+    Ok(render_curves_as(&sweep_figure(&spec, &rows, best_of(&spec)), format)?)
 }
 
 /// The best scores possible on a sweep's map; `None` for a sweep over several maps, or whose map is gone

@@ -195,6 +195,9 @@ impl SweepSpec {
         };
         // Check every point now, so that no run starts before every bad value is known.
         spec.check_size()?;
+        if let Some(legend) = spec.plot.as_ref().and_then(|p| p.legend.as_deref()) {
+            check_placeholders(legend)?;
+        }
         for point in spec.points() {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
         }
@@ -366,6 +369,33 @@ impl SweepSpec {
     }
 }
 
+/// Refuses a legend template whose `{placeholder}` is not a column (a misspelt key would be printed as
+/// it is, in every label).
+fn check_placeholders(template: &str) -> Result<(), ConfigError> {
+    let keys = crate::export::ParamColumns::header();
+    let mut rest = template;
+    while let Some(open) = rest.find('{') {
+        let Some(close) = rest[open..].find('}') else {
+            return Err(ConfigError::new(
+                "plot.legend",
+                format!("{template:?} opens a {{ that it does not close"),
+            ));
+        };
+        let key = &rest[open + 1..open + close];
+        if !keys.contains(&key) {
+            return Err(ConfigError::new(
+                "plot.legend",
+                format!(
+                    "unknown placeholder {{{key}}} in {template:?}; the keys are {}",
+                    keys.join(", ")
+                ),
+            ));
+        }
+        rest = &rest[open + close + 1..];
+    }
+    Ok(())
+}
+
 /// The values of a key: a list (an axis) or a scalar.
 fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<Value>, bool), ConfigError> {
     match v {
@@ -458,6 +488,23 @@ mod tests {
         assert_eq!(err("map = \"m\"\ndepth = [[1]]\n").key, "depth[0]");
         assert_eq!(err("map = 3\n").key, "map");
         assert_eq!(err("map = \"m\"\ndepth = 1\ndepth = 2\n").key, "toml");
+    }
+
+    /// `legend = "S={dpeth}"` was printed literally in every label.
+    #[test]
+    fn an_unknown_legend_placeholder_is_refused_by_name() {
+        let e = parse("map = \"m\"\n[plot]\nlegend = \"S={dpeth}\"\n").unwrap_err();
+        assert_eq!(e.key, "plot.legend");
+        assert!(
+            e.message.contains("unknown placeholder {dpeth}") && e.message.contains("depth"),
+            "{}",
+            e.message
+        );
+        assert!(parse("map = \"m\"\n[plot]\nlegend = \"S = {depth}, {map}\"\n").is_ok());
+        assert_eq!(
+            parse("map = \"m\"\n[plot]\nlegend = \"S = {depth\"\n").unwrap_err().key,
+            "plot.legend"
+        );
     }
 
     #[test]

@@ -111,3 +111,49 @@ fn the_maze_and_a_route_render() {
         "the top-level stretch is black"
     );
 }
+
+/// `rgoal plot` writes SVG for `.svg` (a document that parses, with the figure's text as text), refuses
+/// any extension it does not write (it once wrote a PNG under any name), and labels a short run's steps
+/// in thousands (its ticks once read 0.0, 0.0, 0.0, 0.1).
+#[test]
+fn plot_writes_svg_refuses_other_extensions_and_labels_short_runs_readably() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("short.toml");
+    let map = format!("{}/maps/four-rooms.txt", env!("CARGO_MANIFEST_DIR"));
+    std::fs::write(
+        &config,
+        format!("map = {map:?}\nsteps = 100_000\nbin = 5_000\nseeds = 2\ndepth = [0, 4]\n"),
+    )
+    .unwrap();
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let svg_path = dir.path().join("fig.svg");
+    let run = crate::common::rgoal()
+        .args(["plot", out.to_str().unwrap(), "--out", svg_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let svg = std::fs::read_to_string(&svg_path).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("the SVG parses as XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    assert!(texts.iter().any(|t| t.contains("RGoal learning curves")), "{texts:?}");
+    assert!(texts.contains(&"real steps (thousands)"), "{texts:?}");
+    assert!(
+        texts.contains(&"50") && texts.contains(&"100"),
+        "ticks in thousands: {texts:?}"
+    );
+    for bad in ["fig.pdf", "fig.jpeg", "fig"] {
+        let path = dir.path().join(bad);
+        crate::common::refused(
+            &["plot", out.to_str().unwrap(), "--out", path.to_str().unwrap()],
+            "--out",
+        );
+        assert!(!path.exists(), "{bad} was written");
+    }
+}

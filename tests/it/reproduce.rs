@@ -159,8 +159,16 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         .unwrap();
     assert!(again.status.success());
     let said = String::from_utf8_lossy(&again.stderr);
-    assert!(said.contains("runs already complete") && said.contains("nothing to run"), "{said}");
+    assert!(
+        said.contains("runs already complete") && said.contains("nothing to run"),
+        "{said}"
+    );
     for (path, before) in manifests {
-        assert_eq!(std::fs::read(&path).unwrap(), before, "{} was rewritten", path.display());
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            before,
+            "{} was rewritten",
+            path.display()
+        );
     }
 }
