@@ -166,9 +166,22 @@ pub(crate) struct MazeArgs {
 pub(crate) struct PlotArgs {
     /// The sweep directory (its manifest.toml and summary.csv are read).
     pub dir: PathBuf,
-    /// Where to write the figure (default DIR/curves.png).
+    /// Where to write the figure (default DIR/curves.png): a .png or an .svg file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Draw only the rows whose column KEY holds VALUE (as written in the CSV); repeatable.
+    #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
+    pub filter: Vec<(String, String)>,
+    /// A panel per value of this column, on shared axes.
+    #[arg(long, value_name = "KEY")]
+    pub facet: Option<String>,
+}
+
+fn key_value(text: &str) -> Result<(String, String), String> {
+    match text.split_once('=') {
+        Some((k, v)) if !k.is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+        _ => Err(format!("expected KEY=VALUE such as depth=4, got {text:?}")),
+    }
 }
 
 #[derive(Args)]

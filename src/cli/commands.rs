@@ -17,7 +17,7 @@ use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
 use crate::study::coverage::{self, CoverageOptions};
-use crate::study::figure::render_sweep_dir_as;
+use crate::study::figure::{PlotOptions, render_sweep_dir_with};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
 use crate::study::throughput::{Engine, throughput};
@@ -305,7 +305,11 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     // The sweep directory's own files are this command's inputs and the record of the sweep.
     let inputs = sweep_files(&a.dir);
     check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
-    let png = render_sweep_dir_as(&a.dir, format)?;
+    let opts = PlotOptions {
+        filters: a.filter.clone(),
+        facet: a.facet.clone(),
+    };
+    let png = render_sweep_dir_with(&a.dir, format, &opts)?;
     write_file(&png_path, &png)?;
     note(&format!("wrote {}", png_path.display()))?;
     Ok(())

@@ -17,7 +17,7 @@ pub use plotters::style::RGBColor;
 pub use curves::{CurveFigure, Format, Series, render_curves, render_curves_as};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
-pub use panels::{PanelFigure, render_panels};
+pub use panels::{PanelFigure, render_panels, render_panels_as};
 
 /// The font family name the figures use.
 pub const FONT: &str = "sans-serif";

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use super::curves::{CurveFigure, Ranges, Sizes, draw_chart};
+use super::curves::{CurveFigure, Format, Ranges, Sizes, draw_chart};
 use super::{FONT, PlotError, encode_png, register_fonts};
 
 /// Panels in rows of `columns`, under one title (and an optional note).
@@ -20,23 +20,52 @@ pub struct PanelFigure {
 
 /// Draws the panels as PNG bytes, every panel on the same x and y ranges.
 pub fn render_panels(fig: &PanelFigure) -> Result<Vec<u8>, PlotError> {
+    render_panels_as(fig, Format::Png)
+}
+
+/// Draws the panels as the bytes of a PNG or an SVG file.
+pub fn render_panels_as(fig: &PanelFigure, format: Format) -> Result<Vec<u8>, PlotError> {
     register_fonts();
     let (w, h) = (fig.width, fig.height);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
-        if let Some(note) = &fig.note {
-            area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+    match format {
+        Format::Png => {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                draw_panels(&root, fig)?;
+                root.present()?;
+            }
+            Ok(encode_png(&buf, w, h))
         }
-        let columns = fig.columns.max(1);
-        let rows = fig.panels.len().div_ceil(columns).max(1);
-        let ranges = Ranges::of(&fig.panels);
-        for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
-            draw_chart(cell, panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                draw_panels(&root, fig)?;
+                root.present()?;
+            }
+            Ok(svg.into_bytes())
         }
-        root.present()?;
     }
-    Ok(encode_png(&buf, w, h))
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &PanelFigure,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+    if let Some(note) = &fig.note {
+        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+    }
+    let columns = fig.columns.max(1);
+    let rows = fig.panels.len().div_ceil(columns).max(1);
+    let ranges = Ranges::of(&fig.panels);
+    for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
+        draw_chart(cell, panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+    }
+    Ok(())
 }

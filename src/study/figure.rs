@@ -10,7 +10,7 @@ use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
 use crate::export::sweep::{SUMMARY_FILE, SummaryRow};
 use crate::export::{ParamColumns, parse_rows};
-use crate::plot::{CurveFigure, Format, Series, render_curves_as};
+use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_panels_as};
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
@@ -20,6 +20,11 @@ use crate::world::{Env, Maze};
 /// The legend label of a grid point: the `[plot]` legend template with `{key}` replaced by the point's
 /// columns, or the axes as `key=value`.
 fn label(spec: &SweepSpec, params: &ParamColumns) -> String {
+    label_without(spec, params, None)
+}
+
+/// [`label`], leaving out the key `skip` (the facet's, which the panel's title names).
+fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: Option<&str>) -> String {
     let value = |key: &str| params.get(key).map(str::to_string);
     if let Some(template) = spec.plot.as_ref().and_then(|p| p.legend.clone()) {
         let mut out = template;
@@ -28,7 +33,7 @@ fn label(spec: &SweepSpec, params: &ParamColumns) -> String {
         }
         return out;
     }
-    let axes = spec.axes();
+    let axes: Vec<&str> = spec.axes().into_iter().filter(|a| Some(*a) != skip).collect();
     if axes.is_empty() {
         return "all runs".into();
     }
@@ -54,6 +59,11 @@ pub struct Best {
 /// The figure of a sweep. `best` holds the best scores possible (drawn dashed unless the `[plot]` table
 /// says `no_best`; the pre-training one only where pre-training is drawn).
 pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -> CurveFigure {
+    sweep_figure_without(spec, rows, best, None)
+}
+
+/// [`sweep_figure`] with legend labels that leave out the key `skip`.
+fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>, skip: Option<&str>) -> CurveFigure {
     let plot = spec.plot.clone().unwrap_or_default();
     let mut series: Vec<Series> = Vec::new();
     let mut last: Option<&ParamColumns> = None;
@@ -61,7 +71,7 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
     for row in rows.iter().filter(|r| r.phase == Phase::Main || !plot.after_pretrain) {
         if last != Some(&row.params) {
             series.push(Series {
-                label: label(spec, &row.params),
+                label: label_without(spec, &row.params, skip),
                 colour: None,
                 points: Vec::new(),
             });
@@ -113,6 +123,20 @@ pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
 
 /// [`render_sweep_dir`] as a PNG or an SVG file.
 pub fn render_sweep_dir_as(dir: &Path, format: Format) -> Result<Vec<u8>, StudyError> {
+    render_sweep_dir_with(dir, format, &PlotOptions::default())
+}
+
+/// What `rgoal plot` draws of a sweep: only the rows that match every filter, in one chart or in a
+/// panel per value of the facet key.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlotOptions {
+    /// (key, value as written in the CSV columns).
+    pub filters: Vec<(String, String)>,
+    pub facet: Option<String>,
+}
+
+/// [`render_sweep_dir_as`] with filters and a facet.
+pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let text = toml::to_string(&manifest.config).expect("a table serialises");
@@ -124,7 +148,98 @@ pub fn render_sweep_dir_as(dir: &Path, format: Format) -> Result<Vec<u8>, StudyE
     let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
     check_summary(&spec, &rows, &source)?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
-    Ok(render_curves_as(&sweep_figure(&spec, &rows, best_of(&spec)), format)?)
+    let keys = ParamColumns::header();
+    let known = |flag: &str, key: &str| -> Result<(), ConfigError> {
+        if keys.contains(&key) {
+            Ok(())
+        } else {
+            Err(ConfigError::new(
+                flag,
+                format!("unknown key {key:?}; the keys are {}", keys.join(", ")),
+            ))
+        }
+    };
+    let mut rows = rows;
+    for (key, value) in &opts.filters {
+        known("--filter", key)?;
+        let values: Vec<String> = distinct(rows.iter().filter_map(|r| r.params.get(key)));
+        rows.retain(|r| r.params.get(key) == Some(value.as_str()));
+        if rows.is_empty() {
+            return Err(ConfigError::new(
+                "--filter",
+                format!("no row has {key} = {value}; its values are {}", values.join(", ")),
+            )
+            .into());
+        }
+    }
+    let Some(facet) = &opts.facet else {
+        return Ok(render_curves_as(&sweep_figure(&spec, &rows, best_of(&spec)), format)?);
+    };
+    known("--facet", facet)?;
+    let values = distinct(rows.iter().filter_map(|r| r.params.get(facet)));
+    let panels: Vec<CurveFigure> = values
+        .iter()
+        .map(|v| {
+            let these: Vec<SummaryRow> = rows
+                .iter()
+                .filter(|r| r.params.get(facet) == Some(v.as_str()))
+                .cloned()
+                .collect();
+            // A panel of one map draws that map's best score.
+            let best = if facet == "map" {
+                spec.maps
+                    .iter()
+                    .position(|m| m == v)
+                    .and_then(|i| best_of_map(&spec, i))
+            } else {
+                best_of(&spec)
+            };
+            let mut panel = sweep_figure_without(&spec, &these, best, Some(facet));
+            panel.title = format!("{facet} = {v}");
+            panel
+        })
+        .collect();
+    let first = panels.first().expect("a filtered sweep keeps a row");
+    let columns = match panels.len() {
+        1 => 1,
+        2 | 4 => 2,
+        _ => 3,
+    };
+    let fig = PanelFigure {
+        title: format!(
+            "{} by {facet}",
+            spec.plot
+                .as_ref()
+                .and_then(|p| p.title.clone())
+                .unwrap_or_else(|| "RGoal learning curves".into())
+        ),
+        note: first.note.clone(),
+        columns,
+        width: 1800,
+        height: if panels.len() > columns { 1150 } else { 700 },
+        panels,
+    };
+    Ok(render_panels_as(&fig, format)?)
+}
+
+/// The distinct values, in the order they first appear.
+fn distinct<'a>(values: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for v in values {
+        if !out.iter().any(|o| o == v) {
+            out.push(v.to_string());
+        }
+    }
+    out
+}
+
+/// The best scores possible on map `i` of a sweep, if its file can be loaded.
+fn best_of_map(spec: &SweepSpec, i: usize) -> Option<Best> {
+    let maze = Maze::load(&spec.map_paths[i]).ok()?;
+    Some(Best {
+        main: best_episodes_per_step(&Env::new(maze)),
+        pretrain: None,
+    })
 }
 
 /// The best scores possible on a sweep's map; `None` for a sweep over several maps, or whose map is gone

@@ -157,3 +157,50 @@ fn plot_writes_svg_refuses_other_extensions_and_labels_short_runs_readably() {
         assert!(!path.exists(), "{bad} was written");
     }
 }
+
+/// The width and height a PNG's header states.
+fn png_size(png: &[u8]) -> (u32, u32) {
+    assert!(png.starts_with(b"\x89PNG"));
+    let be = |i: usize| u32::from_be_bytes(png[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn plot_facets_and_filters_a_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let o = out.to_str().unwrap();
+    let png = |args: &[&str]| {
+        let file = dir.path().join("fig.png");
+        let run = crate::common::rgoal()
+            .args([&["plot", o, "--out", file.to_str().unwrap()][..], args].concat())
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::read(file).unwrap()
+    };
+    // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row.
+    let faceted = png(&["--facet", "depth"]);
+    assert_eq!(png_size(&faceted), (1800, 700));
+    let filtered = png(&["--filter", "think=2"]);
+    assert_eq!(png_size(&filtered), (1600, 1000));
+    assert_ne!(filtered, png(&[]), "the filter drew every row");
+    assert_ne!(png(&["--filter", "think=2", "--filter", "depth=100"]), filtered);
+    let refused = crate::common::refused;
+    refused(
+        &["plot", o, "--filter", "think=3"],
+        "--filter: no row has think = 3; its values are 0, 2",
+    );
+    refused(
+        &["plot", o, "--filter", "thinking=3"],
+        "--filter: unknown key \"thinking\"",
+    );
+    refused(&["plot", o, "--facet", "dpeth"], "--facet: unknown key \"dpeth\"");
+    refused(&["plot", o, "--filter", "think"], "--filter");
+}

@@ -128,7 +128,13 @@ fn an_output_that_is_one_of_the_inputs_is_refused() {
     let swept = dir.path().join("swept");
     sweep(&config, &swept, &["--quiet"]);
     let d = swept.to_str().unwrap();
-    for f in ["journal.jsonl", "summary.csv", "manifest.toml", "runs.csv", "metrics.csv"] {
+    for f in [
+        "journal.jsonl",
+        "summary.csv",
+        "manifest.toml",
+        "runs.csv",
+        "metrics.csv",
+    ] {
         let before = std::fs::read(swept.join(f)).unwrap();
         // Named directly, it is refused by its extension; through a link named .png, as an input.
         refused(&["plot", d, "--out", swept.join(f).to_str().unwrap()], "--out");
