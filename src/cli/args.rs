@@ -202,7 +202,7 @@ pub(crate) struct ReproduceArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Run only these experiments, comma-separated (fig5, fig6, fig7, stackless, think-no-pretrain,
-    /// beta-annealing, landmark-use).
+    /// beta-annealing, landmark-use, variants).
     #[arg(long, value_delimiter = ',')]
     pub only: Option<Vec<String>>,
 }
