@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
 use crate::run::{BATCH, DEFAULT_BASE_SEED};
+use crate::study::figure::Kind;
 
 #[derive(Parser)]
 #[command(
@@ -175,6 +176,12 @@ pub(crate) struct PlotArgs {
     /// A panel per value of this column, on shared axes.
     #[arg(long, value_name = "KEY")]
     pub facet: Option<String>,
+    /// What to draw: learning curves, or each run's final score against --x.
+    #[arg(long, value_enum, default_value_t = Kind::Curves)]
+    pub kind: Kind,
+    /// The parameter along the x axis of --kind final.
+    #[arg(long, value_name = "KEY")]
+    pub x: Option<String>,
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {

@@ -308,6 +308,8 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     let opts = PlotOptions {
         filters: a.filter.clone(),
         facet: a.facet.clone(),
+        kind: a.kind,
+        x: a.x.clone(),
     };
     let png = render_sweep_dir_with(&a.dir, format, &opts)?;
     write_file(&png_path, &png)?;

@@ -25,6 +25,9 @@ pub struct CurveFigure {
     pub references: Vec<(f64, String)>,
     /// A line under the title, in smaller grey type: a caveat about the figure.
     pub note: Option<String>,
+    /// Whether x is a count of real steps (drawn in millions, or thousands for short runs); otherwise
+    /// it is drawn as it is (a parameter's value).
+    pub x_is_steps: bool,
     /// Put the legend in the lower right corner instead of the upper left.
     pub legend_lower_right: bool,
     pub width: u32,
@@ -40,6 +43,7 @@ impl CurveFigure {
             series,
             references: Vec::new(),
             note: None,
+            x_is_steps: true,
             legend_lower_right: false,
             width: 1600,
             height: 1000,
@@ -143,8 +147,11 @@ impl Ranges {
         if !x0.is_finite() {
             (x0, x1) = (0.0, 1.0);
         }
-        // Curves start at step 0 unless the figure shows only a later part of the runs.
-        let x0 = if x0 <= (x1 - x0) * 0.05 + 1.0 { 0.0 } else { x0 };
+        // Curves of steps start at step 0 unless the figure shows only a later part of the runs; a
+        // parameter's axis spans its values.
+        let steps = figs.iter().all(|f| f.x_is_steps);
+        let x0 = if steps && x0 <= (x1 - x0) * 0.05 + 1.0 { 0.0 } else { x0 };
+        let (x0, x1) = if x1 > x0 { (x0, x1) } else { (x0 - 0.5, x1 + 0.5) };
         let y1 = if y1 > 0.0 { y1 * 1.1 } else { 1.0 };
         Ranges { x0, x1, y1 }
     }
@@ -196,7 +203,9 @@ where
 {
     // Steps in millions, or in thousands for a run shorter than a million steps, so that the ticks
     // read 10, 20, 30 rather than 0.0, 0.0, 0.0.
-    let (scale, x_label) = if r.x1 < 1e6 {
+    let (scale, x_label) = if !fig.x_is_steps {
+        (1.0, fig.x_label.clone())
+    } else if r.x1 < 1e6 {
         (1e3, fig.x_label.replace("(millions)", "(thousands)"))
     } else {
         (1e6, fig.x_label.clone())
@@ -220,8 +229,10 @@ where
         .x_label_formatter(&|x| {
             if scale == 1e6 {
                 format!("{x:.1}")
-            } else {
+            } else if scale == 1e3 {
                 format!("{x:.0}")
+            } else {
+                format!("{x}")
             }
         })
         .y_label_formatter(&|y| format!("{y:.3}"))
@@ -244,6 +255,14 @@ where
             ))?
             .label(&s.label)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 40, y)], c.stroke_width(5)));
+        // On a parameter's axis the measured values are few: mark them.
+        if !fig.x_is_steps {
+            chart.draw_series(
+                s.points
+                    .iter()
+                    .map(|&(x, m, _, _)| Circle::new((x / scale, m), 6, c.filled())),
+            )?;
+        }
     }
     for (k, (best, label)) in fig.references.iter().enumerate() {
         // The first line black with long dashes, the next grey with short ones.

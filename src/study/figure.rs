@@ -8,7 +8,7 @@ use super::StudyError;
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
-use crate::export::sweep::{SUMMARY_FILE, SummaryRow};
+use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{ParamColumns, parse_rows};
 use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_panels_as};
 use crate::run::Phase;
@@ -133,6 +133,21 @@ pub struct PlotOptions {
     /// (key, value as written in the CSV columns).
     pub filters: Vec<(String, String)>,
     pub facet: Option<String>,
+    /// What is drawn.
+    pub kind: Kind,
+    /// The x axis of [`Kind::Final`]: a numeric column.
+    pub x: Option<String>,
+}
+
+/// What `rgoal plot` draws.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kind {
+    /// Learning curves: episodes per step against real steps (`summary.csv`).
+    #[default]
+    Curves,
+    /// Each run's final score (`metrics.csv`) against the parameter `--x`: the mean over seeds and its
+    /// interval per value, a line per value of the other axes.
+    Final,
 }
 
 /// [`render_sweep_dir_as`] with filters and a facet.
@@ -171,6 +186,27 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
             )
             .into());
         }
+    }
+    if opts.kind == Kind::Final {
+        if opts.facet.is_some() {
+            return Err(ConfigError::new(
+                "--facet",
+                "--kind final draws one chart: filter instead (--filter KEY=VALUE)",
+            )
+            .into());
+        }
+        let x = opts
+            .x
+            .as_deref()
+            .ok_or_else(|| ConfigError::new("--x", "--kind final needs the parameter to draw along, e.g. --x depth"))?;
+        known("--x", x)?;
+        let metrics_path = dir.join(METRICS_FILE);
+        let bytes = read_input(&metrics_path, MAX_SUMMARY_BYTES, "the metrics")?;
+        let mut runs: Vec<MetricsRow> = parse_rows(&bytes, &metrics_path.display().to_string())?;
+        for (key, value) in &opts.filters {
+            runs.retain(|r| r.params.get(key) == Some(value.as_str()));
+        }
+        return Ok(render_curves_as(&final_figure(&spec, &runs, x)?, format)?);
     }
     let Some(facet) = &opts.facet else {
         return Ok(render_curves_as(&sweep_figure(&spec, &rows, best_of(&spec)), format)?);
@@ -220,6 +256,95 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         panels,
     };
     Ok(render_panels_as(&fig, format)?)
+}
+
+/// Each run's final score against the column `x`: per line (a value of the other axes), per value of
+/// `x`, the mean over its seeds and the sweep's 95% interval (cut at 0).
+fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Result<CurveFigure, ConfigError> {
+    let number = |r: &MetricsRow| -> Result<f64, ConfigError> {
+        let v = r.params.get(x).unwrap_or("");
+        v.parse().map_err(|_| {
+            ConfigError::new(
+                "--x",
+                format!(
+                    "column {x} holds {v:?}, not a number: --kind final needs a numeric column such as depth or alpha"
+                ),
+            )
+        })
+    };
+    // A line per value of the other parameter columns.
+    let line_of = |r: &MetricsRow| {
+        let mut p = r.params.clone();
+        let i = ParamColumns::header()
+            .iter()
+            .position(|h| *h == x)
+            .expect("a known key");
+        p.0[i] = String::new();
+        p
+    };
+    let mut lines: Vec<(ParamColumns, String, Vec<(f64, Vec<f64>)>)> = Vec::new();
+    for r in runs {
+        let (key, xv) = (line_of(r), number(r)?);
+        let at = match lines.iter().position(|(k, _, _)| *k == key) {
+            Some(i) => i,
+            None => {
+                // The legend template would name the x column's value: label by the other axes.
+                let axes: Vec<&str> = spec.axes().into_iter().filter(|a| *a != x).collect();
+                let label = if axes.is_empty() {
+                    "mean over seeds".to_string()
+                } else {
+                    axes.iter()
+                        .map(|k| format!("{k}={}", r.params.get(k).unwrap_or("")))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                lines.push((key, label, Vec::new()));
+                lines.len() - 1
+            }
+        };
+        let points = &mut lines[at].2;
+        match points.iter_mut().find(|(v, _)| *v == xv) {
+            Some((_, finals)) => finals.push(r.metrics.final_),
+            None => points.push((xv, vec![r.metrics.final_])),
+        }
+    }
+    let mut seeds = 0;
+    let series: Vec<Series> = lines
+        .into_iter()
+        .map(|(_, label, mut points)| {
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let points = points
+                .into_iter()
+                .map(|(xv, finals)| {
+                    seeds = seeds.max(finals.len());
+                    let m = finals.iter().sum::<f64>() / finals.len() as f64;
+                    let (lo, hi) = spec.interval.interval(
+                        &finals,
+                        spec.bootstrap as usize,
+                        &mut crate::base::rng::run_rng(0xF1A1, 0, 0),
+                    );
+                    (xv, m, lo.max(0.0), hi)
+                })
+                .collect();
+            Series {
+                label,
+                colour: None,
+                points,
+            }
+        })
+        .collect();
+    let mut fig = CurveFigure::new(format!("The final score against {x} ({seeds} seeds)"), series);
+    fig.note = spec.plot.as_ref().and_then(|p| p.title.clone());
+    fig.x_is_steps = false;
+    fig.x_label = x.to_string();
+    fig.y_label = format!("final score, episodes per step ({})", spec.interval.label());
+    if let Some(b) = best_of(spec) {
+        fig.references.push((
+            b.main,
+            format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
+        ));
+    }
+    Ok(fig)
 }
 
 /// The distinct values, in the order they first appear.

@@ -204,3 +204,48 @@ fn plot_facets_and_filters_a_sweep() {
     refused(&["plot", o, "--facet", "dpeth"], "--facet: unknown key \"dpeth\"");
     refused(&["plot", o, "--filter", "think"], "--filter");
 }
+
+#[test]
+fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_draw() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let o = out.to_str().unwrap();
+    let svg = dir.path().join("final.svg");
+    let run = crate::common::rgoal()
+        .args([
+            "plot",
+            o,
+            "--kind",
+            "final",
+            "--x",
+            "depth",
+            "--out",
+            svg.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    // A line per value of the other axis (think), depth along x, one marker per (line, depth).
+    assert!(texts.contains(&"The final score against depth (3 seeds)"), "{texts:?}");
+    assert!(texts.contains(&"think=0") && texts.contains(&"think=2"), "{texts:?}");
+    assert!(texts.contains(&"depth"), "{texts:?}");
+    assert_eq!(doc.descendants().filter(|n| n.has_tag_name("circle")).count(), 2 * 3);
+    let refused = crate::common::refused;
+    refused(&["plot", o, "--kind", "final"], "--x: --kind final needs the parameter");
+    refused(&["plot", o, "--kind", "final", "--x", "map"], "--x: column map holds");
+    refused(
+        &["plot", o, "--kind", "final", "--x", "depth", "--facet", "think"],
+        "--facet",
+    );
+    refused(&["plot", o, "--kind", "histogram"], "--kind");
+}
