@@ -258,6 +258,10 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
     Ok(render_panels_as(&fig, format)?)
 }
 
+/// A line of the final-score figure: its other axes' columns, its label, and the seeds' final scores at
+/// each value of x.
+type FinalLine = (ParamColumns, String, Vec<(f64, Vec<f64>)>);
+
 /// Each run's final score against the column `x`: per line (a value of the other axes), per value of
 /// `x`, the mean over its seeds and the sweep's 95% interval (cut at 0).
 fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Result<CurveFigure, ConfigError> {
@@ -282,7 +286,7 @@ fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Result<CurveF
         p.0[i] = String::new();
         p
     };
-    let mut lines: Vec<(ParamColumns, String, Vec<(f64, Vec<f64>)>)> = Vec::new();
+    let mut lines: Vec<FinalLine> = Vec::new();
     for r in runs {
         let (key, xv) = (line_of(r), number(r)?);
         let at = match lines.iter().position(|(k, _, _)| *k == key) {
