@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
 use crate::run::{BATCH, DEFAULT_BASE_SEED};
+use crate::study::compare::Metric;
 use crate::study::figure::Kind;
 
 #[derive(Parser)]
@@ -42,6 +43,8 @@ pub(crate) enum Command {
     Genmap(GenmapArgs),
     /// Measure how often each "95%" interval holds the truth: on simulated seeds, or a large sweep's.
     Coverage(CoverageArgs),
+    /// Compare the values of one axis of a sweep: mean, IQM and probability of improvement.
+    Compare(CompareArgs),
 }
 
 #[derive(Args)]
@@ -233,6 +236,27 @@ pub(crate) struct GenmapArgs {
     /// Where to write the map (stdout if absent).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub(crate) struct CompareArgs {
+    /// The sweep directory (its metrics.csv is read).
+    pub dir: PathBuf,
+    /// The axis whose values are compared.
+    #[arg(long, value_name = "KEY")]
+    pub by: String,
+    /// The per-run metric compared.
+    #[arg(long, value_enum, default_value_t = Metric::Final)]
+    pub metric: Metric,
+    /// The value the others are compared with (default: the first).
+    #[arg(long)]
+    pub baseline: Option<String>,
+    /// Bootstrap resamples per interval.
+    #[arg(long, default_value_t = 2000, value_parser = at_least_one::<usize>)]
+    pub resamples: usize,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args)]

@@ -16,6 +16,7 @@ use crate::plot::Format;
 use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
+use crate::study::compare::{CompareOptions, compare};
 use crate::study::coverage::{self, CoverageOptions};
 use crate::study::figure::{PlotOptions, render_sweep_dir_with};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
@@ -38,6 +39,7 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Throughput(args) => cmd_throughput(args),
         Command::Genmap(args) => cmd_genmap(args),
         Command::Coverage(args) => cmd_coverage(args),
+        Command::Compare(args) => cmd_compare(args),
     }
 }
 
@@ -403,6 +405,24 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
         out(&report.to_human())?;
     }
     Ok(())
+}
+
+fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
+    let opts = CompareOptions {
+        by: a.by.clone(),
+        metric: a.metric,
+        baseline: a.baseline.clone(),
+        resamples: a.resamples,
+    };
+    let c = compare(&a.dir, &opts)?;
+    if a.json {
+        out(&format!(
+            "{}\n",
+            serde_json::to_string(&c).expect("a comparison serialises")
+        ))
+    } else {
+        out(&c.to_human())
+    }
 }
 
 fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {

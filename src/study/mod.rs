@@ -3,6 +3,7 @@
 //! ([`route`]), which landmarks an agent calls ([`landmark_use`]) and the speed of many agents
 //! ([`throughput`]).
 
+pub mod compare;
 pub mod coverage;
 mod error;
 pub mod figure;

@@ -5,6 +5,7 @@ mod bad_input;
 mod cli_run;
 mod cli_sweep;
 mod common;
+mod compare;
 mod coverage;
 mod determinism;
 mod invariants;

@@ -1,0 +1,92 @@
+//! `rgoal compare` on a metrics file whose IQM and probability of improvement are worked out by hand.
+
+use rgoal::export::sweep::MetricsRow;
+use rgoal::export::{ParamColumns, csv_bytes};
+use rgoal::run::{RunConfig, RunMetrics};
+
+/// A sweep directory holding only `metrics.csv`: depth in {0, 4} x think in {0, 2}, with these finals.
+fn metrics_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let cells: [(u32, u32, [f64; 4]); 4] = [
+        (0, 0, [1.0, 2.0, 3.0, 4.0]),
+        (0, 2, [1.0, 1.0, 1.0, 1.0]),
+        (4, 0, [3.0, 4.0, 5.0, 6.0]),
+        (4, 2, [2.0, 2.0, 2.0, 2.0]),
+    ];
+    let mut rows = Vec::new();
+    for (depth, think, finals) in cells {
+        let config = RunConfig {
+            depth,
+            think,
+            ..RunConfig::default()
+        };
+        for (seed, f) in finals.into_iter().enumerate() {
+            rows.push(MetricsRow {
+                run_id: rows.len() as u64,
+                params: ParamColumns::of("m.txt", &config),
+                seed: seed as u64,
+                metrics: RunMetrics {
+                    final_: f,
+                    auc: f / 2.0,
+                    steps_to_half: None,
+                    best_possible: Some(8.0),
+                    normalized_final: Some(f / 8.0),
+                },
+            });
+        }
+    }
+    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, true)).unwrap();
+    dir
+}
+
+#[test]
+fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
+    let dir = metrics_dir();
+    let out = crate::common::rgoal()
+        .args(["compare", dir.path().to_str().unwrap(), "--by", "depth", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["baseline"], "0");
+    assert_eq!(v["strata_axes"], serde_json::json!(["think"]));
+    let (d0, d4) = (&v["values"][0], &v["values"][1]);
+    // depth 0 pooled: 1 1 1 1 1 2 3 4: drop 2 from each end: mean of 1 1 1 2 = 1.25.
+    assert_eq!(d0["iqm"], 1.25);
+    assert_eq!(d0["mean"], 14.0 / 8.0);
+    // depth 4 pooled: 2 2 2 2 3 4 5 6: the mean of 2 2 3 4 = 2.75.
+    assert_eq!(d4["iqm"], 2.75);
+    // P(depth 4 > depth 0): think 0: 14 of 16 pairs (ties half), think 2: all; the mean over strata.
+    assert_eq!(d4["p_improvement"], (14.0 / 16.0 + 1.0) / 2.0);
+    assert_eq!(d0["p_improvement"], 0.5);
+    let (lo, hi) = (d4["iqm_low"].as_f64().unwrap(), d4["iqm_high"].as_f64().unwrap());
+    assert!(lo <= 2.75 && 2.75 <= hi && lo >= 2.0 && hi <= 6.0, "{lo} {hi}");
+    // The constant stratum stays constant in every resample: P never falls below think 2's 1 / 2.
+    assert!(d4["p_low"].as_f64().unwrap() >= 0.5);
+    // Another baseline, another metric.
+    let out = crate::common::rgoal()
+        .args([
+            "compare",
+            dir.path().to_str().unwrap(),
+            "--by",
+            "depth",
+            "--baseline",
+            "4",
+            "--metric",
+            "normalized_final",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["values"][0]["p_improvement"], (2.0 / 16.0 + 0.0) / 2.0);
+    assert_eq!(v["values"][1]["iqm"], 2.75 / 8.0);
+    let refused = crate::common::refused;
+    let d = dir.path().to_str().unwrap();
+    refused(&["compare", d, "--by", "seedz"], "--by: unknown key");
+    refused(&["compare", d, "--by", "alpha"], "--by: alpha takes one value");
+    refused(
+        &["compare", d, "--by", "depth", "--baseline", "7"],
+        "--baseline: depth has no value \"7\"",
+    );
+}
