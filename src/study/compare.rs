@@ -86,6 +86,9 @@ pub struct Comparison {
     pub values: Vec<Compared>,
 }
 
+/// One stratum of a value: the other axes' values, and its runs' scores.
+type Stratum = (Vec<String>, Vec<f64>);
+
 /// Compares the values of `opts.by` in the sweep directory `dir`.
 pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let path = dir.join(METRICS_FILE);
@@ -122,7 +125,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
             .collect()
     };
     // value -> stratum -> scores, in the sweep's order.
-    let mut groups: Vec<(String, Vec<(Vec<String>, Vec<f64>)>)> = Vec::new();
+    let mut groups: Vec<(String, Vec<Stratum>)> = Vec::new();
     for r in &rows {
         let Some(score) = opts.metric.of(r) else {
             return Err(ConfigError::new(
