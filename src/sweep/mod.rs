@@ -12,6 +12,7 @@
 //! `manifest.rs` are the directory's record, `files.rs` makes the CSV files from the journal,
 //! `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
 
+mod bounds;
 mod driver;
 mod error;
 mod files;
@@ -23,6 +24,7 @@ pub mod spec;
 
 use std::path::PathBuf;
 
+pub use bounds::{MAX_BOOTSTRAP, MAX_POINTS, MAX_RUNS, MAX_TOTAL_WINDOWS};
 pub(crate) use driver::create_out_dir;
 pub use driver::sweep;
 pub use error::SweepError;

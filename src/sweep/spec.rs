@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
-use crate::run::{DEFAULT_BASE_SEED, MAX_WINDOWS, PARAMS, RunConfig, Value};
+use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
 use crate::stats::MeanInterval;
 
 /// The keys that are not run parameters.
@@ -24,15 +24,6 @@ pub const OUTPUT_KEYS: [&str; 3] = ["bootstrap", "interval", "plot"];
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;
-
-/// The most bootstrap resamples per interval (the default is 1,000).
-pub const MAX_BOOTSTRAP: u64 = 100_000;
-/// The most grid points of one sweep.
-pub const MAX_POINTS: u64 = 1_000_000;
-/// The most runs of one sweep (grid points x seeds).
-pub const MAX_RUNS: u64 = 10_000_000;
-/// The most score windows of all runs together (each is 8 bytes in the journal's memory image).
-pub const MAX_TOTAL_WINDOWS: u64 = 200_000_000;
 
 /// The default number of bootstrap resamples behind each confidence interval.
 pub const DEFAULT_BOOTSTRAP: u64 = 1000;
@@ -194,83 +185,21 @@ impl SweepSpec {
             },
         };
         // Check every point now, so that no run starts before every bad value is known.
-        spec.check_size()?;
+        super::bounds::Sizes {
+            maps: spec.maps.len(),
+            values: &spec.values,
+            axes: spec.axes(),
+            seeds: spec.seeds,
+            bootstrap: spec.bootstrap,
+        }
+        .check()?;
         if let Some(legend) = spec.plot.as_ref().and_then(|p| p.legend.as_deref()) {
-            check_placeholders(legend)?;
+            super::bounds::check_placeholders(legend)?;
         }
         for point in spec.points() {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
         }
         Ok(spec)
-    }
-
-    /// Refuses, before the grid is expanded, a sweep whose size would become more memory than a sweep
-    /// may take: too many grid points, runs, score windows in all, or bootstrap resamples. The error
-    /// names the key and the size.
-    fn check_size(&self) -> Result<(), ConfigError> {
-        if self.bootstrap > MAX_BOOTSTRAP {
-            return Err(ConfigError::new(
-                "bootstrap",
-                format!("{} resamples is more than the limit of {MAX_BOOTSTRAP}", self.bootstrap),
-            ));
-        }
-        let points = self
-            .values
-            .iter()
-            .try_fold(self.maps.len() as u64, |n, (v, _)| n.checked_mul(v.len() as u64))
-            .filter(|&n| n <= MAX_POINTS)
-            .ok_or_else(|| {
-                let sizes: Vec<String> = self.axes().iter().map(|a| a.to_string()).collect();
-                ConfigError::new(
-                    "grid",
-                    format!(
-                        "the axes ({}) make more than {MAX_POINTS} grid points; split the sweep into several",
-                        sizes.join(" x ")
-                    ),
-                )
-            })?;
-        let runs = points.saturating_mul(self.seeds);
-        if runs > MAX_RUNS {
-            return Err(ConfigError::new(
-                "seeds",
-                format!(
-                    "{points} grid points x {} seeds make {runs} runs, more than the limit of {MAX_RUNS}",
-                    self.seeds
-                ),
-            ));
-        }
-        // The windows of every run are held at the end (the summary is made from them); the most steps
-        // over the smallest window bounds a run's count without expanding the grid.
-        let ints = |key: &str| -> Vec<u64> {
-            let i = PARAMS.iter().position(|p| p.name == key).expect("a parameter");
-            let ints = self.values[i].0.iter().filter_map(|v| match v {
-                Value::Int(n) => Some((*n).max(1) as u64),
-                _ => None,
-            });
-            ints.collect()
-        };
-        let most_steps = ints("steps").into_iter().max().unwrap_or(1);
-        let least_bin = ints("bin").into_iter().min().unwrap_or(1);
-        let per_run = most_steps.div_ceil(least_bin);
-        if per_run > MAX_WINDOWS {
-            return Err(ConfigError::new(
-                "bin",
-                format!(
-                    "steps / bin = {per_run} score windows, more than the limit of {MAX_WINDOWS}; use a larger bin"
-                ),
-            ));
-        }
-        let total = runs.saturating_mul(per_run);
-        if total > MAX_TOTAL_WINDOWS {
-            return Err(ConfigError::new(
-                "seeds",
-                format!(
-                    "{runs} runs of up to {per_run} score windows (steps / bin) make {total} windows in all, more \
-                     than the limit of {MAX_TOTAL_WINDOWS}; use fewer seeds or points, or a larger bin"
-                ),
-            ));
-        }
-        Ok(())
     }
 
     /// The number of grid points.
@@ -367,33 +296,6 @@ impl SweepSpec {
             None => e,
         }
     }
-}
-
-/// Refuses a legend template whose `{placeholder}` is not a column (a misspelt key would be printed as
-/// it is, in every label).
-fn check_placeholders(template: &str) -> Result<(), ConfigError> {
-    let keys = crate::export::ParamColumns::header();
-    let mut rest = template;
-    while let Some(open) = rest.find('{') {
-        let Some(close) = rest[open..].find('}') else {
-            return Err(ConfigError::new(
-                "plot.legend",
-                format!("{template:?} opens a {{ that it does not close"),
-            ));
-        };
-        let key = &rest[open + 1..open + close];
-        if !keys.contains(&key) {
-            return Err(ConfigError::new(
-                "plot.legend",
-                format!(
-                    "unknown placeholder {{{key}}} in {template:?}; the keys are {}",
-                    keys.join(", ")
-                ),
-            ));
-        }
-        rest = &rest[open + close + 1..];
-    }
-    Ok(())
 }
 
 /// The values of a key: a list (an axis) or a scalar.

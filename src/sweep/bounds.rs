@@ -1,0 +1,123 @@
+//! The limits a sweep config must keep before its grid is expanded (so that a size that would become
+//! more memory than a sweep may take is refused by its key, at once), and the check of its `[plot]`
+//! legend template.
+
+use crate::base::ConfigError;
+use crate::run::{MAX_WINDOWS, PARAMS, Value};
+
+/// The most bootstrap resamples per interval (the default is 1,000).
+pub const MAX_BOOTSTRAP: u64 = 100_000;
+/// The most grid points of one sweep.
+pub const MAX_POINTS: u64 = 1_000_000;
+/// The most runs of one sweep (grid points x seeds).
+pub const MAX_RUNS: u64 = 10_000_000;
+/// The most score windows of all runs together (each is 8 bytes in the journal's memory image).
+pub const MAX_TOTAL_WINDOWS: u64 = 200_000_000;
+
+/// What of a sweep config becomes memory: its maps, the values of each parameter (in `PARAMS` order),
+/// the names of its axes, its seeds and its bootstrap resamples.
+pub(crate) struct Sizes<'a> {
+    pub maps: usize,
+    pub values: &'a [(Vec<Value>, bool)],
+    pub axes: Vec<&'static str>,
+    pub seeds: u64,
+    pub bootstrap: u64,
+}
+
+impl Sizes<'_> {
+    /// Refuses, before the grid is expanded, a sweep whose size would become more memory than a sweep
+    /// may take: too many grid points, runs, score windows in all, or bootstrap resamples. The error
+    /// names the key and the size.
+    pub(crate) fn check(&self) -> Result<(), ConfigError> {
+        if self.bootstrap > MAX_BOOTSTRAP {
+            return Err(ConfigError::new(
+                "bootstrap",
+                format!("{} resamples is more than the limit of {MAX_BOOTSTRAP}", self.bootstrap),
+            ));
+        }
+        let points = self
+            .values
+            .iter()
+            .try_fold(self.maps as u64, |n, (v, _)| n.checked_mul(v.len() as u64))
+            .filter(|&n| n <= MAX_POINTS)
+            .ok_or_else(|| {
+                let sizes: Vec<String> = self.axes.iter().map(|a| a.to_string()).collect();
+                ConfigError::new(
+                    "grid",
+                    format!(
+                        "the axes ({}) make more than {MAX_POINTS} grid points; split the sweep into several",
+                        sizes.join(" x ")
+                    ),
+                )
+            })?;
+        let runs = points.saturating_mul(self.seeds);
+        if runs > MAX_RUNS {
+            return Err(ConfigError::new(
+                "seeds",
+                format!(
+                    "{points} grid points x {} seeds make {runs} runs, more than the limit of {MAX_RUNS}",
+                    self.seeds
+                ),
+            ));
+        }
+        // The windows of every run are held at the end (the summary is made from them); the most steps
+        // over the smallest window bounds a run's count without expanding the grid.
+        let ints = |key: &str| -> Vec<u64> {
+            let i = PARAMS.iter().position(|p| p.name == key).expect("a parameter");
+            let ints = self.values[i].0.iter().filter_map(|v| match v {
+                Value::Int(n) => Some((*n).max(1) as u64),
+                _ => None,
+            });
+            ints.collect()
+        };
+        let most_steps = ints("steps").into_iter().max().unwrap_or(1);
+        let least_bin = ints("bin").into_iter().min().unwrap_or(1);
+        let per_run = most_steps.div_ceil(least_bin);
+        if per_run > MAX_WINDOWS {
+            return Err(ConfigError::new(
+                "bin",
+                format!(
+                    "steps / bin = {per_run} score windows, more than the limit of {MAX_WINDOWS}; use a larger bin"
+                ),
+            ));
+        }
+        let total = runs.saturating_mul(per_run);
+        if total > MAX_TOTAL_WINDOWS {
+            return Err(ConfigError::new(
+                "seeds",
+                format!(
+                    "{runs} runs of up to {per_run} score windows (steps / bin) make {total} windows in all, more \
+                     than the limit of {MAX_TOTAL_WINDOWS}; use fewer seeds or points, or a larger bin"
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Refuses a legend template whose `{placeholder}` is not a column (a misspelt key would be printed as
+/// it is, in every label).
+pub(crate) fn check_placeholders(template: &str) -> Result<(), ConfigError> {
+    let keys = crate::export::ParamColumns::header();
+    let mut rest = template;
+    while let Some(open) = rest.find('{') {
+        let Some(close) = rest[open..].find('}') else {
+            return Err(ConfigError::new(
+                "plot.legend",
+                format!("{template:?} opens a {{ that it does not close"),
+            ));
+        };
+        let key = &rest[open + 1..open + close];
+        if !keys.contains(&key) {
+            return Err(ConfigError::new(
+                "plot.legend",
+                format!(
+                    "unknown placeholder {{{key}}} in {template:?}; the keys are {}",
+                    keys.join(", ")
+                ),
+            ));
+        }
+        rest = &rest[open + close + 1..];
+    }
+    Ok(())
+}
