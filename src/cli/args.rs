@@ -179,12 +179,15 @@ pub(crate) struct PlotArgs {
     /// A panel per value of this column, on shared axes.
     #[arg(long, value_name = "KEY")]
     pub facet: Option<String>,
-    /// What to draw: learning curves, or each run's final score against --x.
+    /// What to draw: learning curves, each run's final score against --x, or a heat map over --x and --y.
     #[arg(long, value_enum, default_value_t = Kind::Curves)]
     pub kind: Kind,
-    /// The parameter along the x axis of --kind final.
+    /// The parameter along the x axis of --kind final and heatmap.
     #[arg(long, value_name = "KEY")]
     pub x: Option<String>,
+    /// The parameter along the y axis of --kind heatmap.
+    #[arg(long, value_name = "KEY")]
+    pub y: Option<String>,
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {

@@ -312,6 +312,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         facet: a.facet.clone(),
         kind: a.kind,
         x: a.x.clone(),
+        y: a.y.clone(),
     };
     let png = render_sweep_dir_with(&a.dir, format, &opts)?;
     write_file(&png_path, &png)?;

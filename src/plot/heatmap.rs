@@ -26,7 +26,7 @@ pub struct HeatmapFigure {
 }
 
 /// Viridis at 0..=1, by linear interpolation between 6 of its colours.
-fn viridis(t: f64) -> RGBColor {
+pub(crate) fn viridis(t: f64) -> RGBColor {
     const STOPS: [(f64, f64, f64); 6] = [
         (68.0, 1.0, 84.0),
         (65.0, 68.0, 135.0),

@@ -7,6 +7,7 @@
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
 
 pub mod curves;
+pub mod grid;
 pub mod heatmap;
 pub mod maze;
 pub mod panels;
@@ -15,6 +16,7 @@ use plotters::style::FontStyle;
 pub use plotters::style::RGBColor;
 
 pub use curves::{CurveFigure, Format, Series, render_curves, render_curves_as};
+pub use grid::{GridFigure, render_grid};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
 pub use panels::{PanelFigure, render_panels, render_panels_as};

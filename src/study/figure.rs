@@ -5,17 +5,17 @@
 use std::path::Path;
 
 use super::StudyError;
+use super::best::{Best, best_of, best_of_map};
+use super::final_score::{distinct, final_figure, heatmap_figure};
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
 use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{ParamColumns, parse_rows};
-use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_panels_as};
+use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_grid, render_panels_as};
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
-use crate::world::routes::{best_episodes_per_step, best_pretrain_episodes_per_step};
-use crate::world::{Env, Maze};
 
 /// The legend label of a grid point: the `[plot]` legend template with `{key}` replaced by the point's
 /// columns, or the axes as `key=value`.
@@ -46,14 +46,6 @@ fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: Option<&str>) ->
 /// The legend label of one grid point of `spec`, as the sweep's figure labels it.
 pub fn point_label(spec: &SweepSpec, point: &GridPoint) -> String {
     label(spec, &ParamColumns::of(&spec.maps[point.map], &point.config))
-}
-
-/// The best scores possible on a sweep's map: in the main phase (all pairs) and in pre-training (the near
-/// pairs), each in episodes per step.
-#[derive(Copy, Clone, Debug, PartialEq)]
-pub struct Best {
-    pub main: f64,
-    pub pretrain: Option<f64>,
 }
 
 /// The figure of a sweep. `best` holds the best scores possible (drawn dashed unless the `[plot]` table
@@ -135,8 +127,10 @@ pub struct PlotOptions {
     pub facet: Option<String>,
     /// What is drawn.
     pub kind: Kind,
-    /// The x axis of [`Kind::Final`]: a numeric column.
+    /// The x axis of [`Kind::Final`] and [`Kind::Heatmap`].
     pub x: Option<String>,
+    /// The y axis of [`Kind::Heatmap`].
+    pub y: Option<String>,
 }
 
 /// What `rgoal plot` draws.
@@ -148,6 +142,8 @@ pub enum Kind {
     /// Each run's final score (`metrics.csv`) against the parameter `--x`: the mean over seeds and its
     /// interval per value, a line per value of the other axes.
     Final,
+    /// The mean final score over seeds in a cell per pair of values of `--x` and `--y`, annotated.
+    Heatmap,
 }
 
 /// [`render_sweep_dir_as`] with filters and a facet.
@@ -187,11 +183,11 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
             .into());
         }
     }
-    if opts.kind == Kind::Final {
+    if opts.kind != Kind::Curves {
         if opts.facet.is_some() {
             return Err(ConfigError::new(
                 "--facet",
-                "--kind final draws one chart: filter instead (--filter KEY=VALUE)",
+                "--kind final and heatmap draw one chart: filter instead (--filter KEY=VALUE)",
             )
             .into());
         }
@@ -205,6 +201,13 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         let mut runs: Vec<MetricsRow> = parse_rows(&bytes, &metrics_path.display().to_string())?;
         for (key, value) in &opts.filters {
             runs.retain(|r| r.params.get(key) == Some(value.as_str()));
+        }
+        if opts.kind == Kind::Heatmap {
+            let y = opts.y.as_deref().ok_or_else(|| {
+                ConfigError::new("--y", "--kind heatmap needs two parameters, e.g. --x alpha --y beta")
+            })?;
+            known("--y", y)?;
+            return Ok(render_grid(&heatmap_figure(&spec, &runs, x, y)?, format)?);
         }
         return Ok(render_curves_as(&final_figure(&spec, &runs, x)?, format)?);
     }
@@ -256,137 +259,6 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         panels,
     };
     Ok(render_panels_as(&fig, format)?)
-}
-
-/// A line of the final-score figure: its other axes' columns, its label, and the seeds' final scores at
-/// each value of x.
-type FinalLine = (ParamColumns, String, Vec<(f64, Vec<f64>)>);
-
-/// Each run's final score against the column `x`: per line (a value of the other axes), per value of
-/// `x`, the mean over its seeds and the sweep's 95% interval (cut at 0).
-fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Result<CurveFigure, ConfigError> {
-    let number = |r: &MetricsRow| -> Result<f64, ConfigError> {
-        let v = r.params.get(x).unwrap_or("");
-        v.parse().map_err(|_| {
-            ConfigError::new(
-                "--x",
-                format!(
-                    "column {x} holds {v:?}, not a number: --kind final needs a numeric column such as depth or alpha"
-                ),
-            )
-        })
-    };
-    // A line per value of the other parameter columns.
-    let line_of = |r: &MetricsRow| {
-        let mut p = r.params.clone();
-        let i = ParamColumns::header()
-            .iter()
-            .position(|h| *h == x)
-            .expect("a known key");
-        p.0[i] = String::new();
-        p
-    };
-    let mut lines: Vec<FinalLine> = Vec::new();
-    for r in runs {
-        let (key, xv) = (line_of(r), number(r)?);
-        let at = match lines.iter().position(|(k, _, _)| *k == key) {
-            Some(i) => i,
-            None => {
-                // The legend template would name the x column's value: label by the other axes.
-                let axes: Vec<&str> = spec.axes().into_iter().filter(|a| *a != x).collect();
-                let label = if axes.is_empty() {
-                    "mean over seeds".to_string()
-                } else {
-                    axes.iter()
-                        .map(|k| format!("{k}={}", r.params.get(k).unwrap_or("")))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                };
-                lines.push((key, label, Vec::new()));
-                lines.len() - 1
-            }
-        };
-        let points = &mut lines[at].2;
-        match points.iter_mut().find(|(v, _)| *v == xv) {
-            Some((_, finals)) => finals.push(r.metrics.final_),
-            None => points.push((xv, vec![r.metrics.final_])),
-        }
-    }
-    let mut seeds = 0;
-    let series: Vec<Series> = lines
-        .into_iter()
-        .map(|(_, label, mut points)| {
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let points = points
-                .into_iter()
-                .map(|(xv, finals)| {
-                    seeds = seeds.max(finals.len());
-                    let m = finals.iter().sum::<f64>() / finals.len() as f64;
-                    let (lo, hi) = spec.interval.interval(
-                        &finals,
-                        spec.bootstrap as usize,
-                        &mut crate::base::rng::run_rng(0xF1A1, 0, 0),
-                    );
-                    (xv, m, lo.max(0.0), hi)
-                })
-                .collect();
-            Series {
-                label,
-                colour: None,
-                points,
-            }
-        })
-        .collect();
-    let mut fig = CurveFigure::new(format!("The final score against {x} ({seeds} seeds)"), series);
-    fig.note = spec.plot.as_ref().and_then(|p| p.title.clone());
-    fig.x_is_steps = false;
-    fig.x_label = x.to_string();
-    fig.y_label = format!("final score, episodes per step ({})", spec.interval.label());
-    if let Some(b) = best_of(spec) {
-        fig.references.push((
-            b.main,
-            format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
-        ));
-    }
-    Ok(fig)
-}
-
-/// The distinct values, in the order they first appear.
-fn distinct<'a>(values: impl Iterator<Item = &'a str>) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    for v in values {
-        if !out.iter().any(|o| o == v) {
-            out.push(v.to_string());
-        }
-    }
-    out
-}
-
-/// The best scores possible on map `i` of a sweep, if its file can be loaded.
-fn best_of_map(spec: &SweepSpec, i: usize) -> Option<Best> {
-    let maze = Maze::load(&spec.map_paths[i]).ok()?;
-    Some(Best {
-        main: best_episodes_per_step(&Env::new(maze)),
-        pretrain: None,
-    })
-}
-
-/// The best scores possible on a sweep's map; `None` for a sweep over several maps, or whose map is gone
-/// (it is then drawn without).
-pub fn best_of(spec: &SweepSpec) -> Option<Best> {
-    match spec.map_paths.as_slice() {
-        [one] => Maze::load(one).ok().map(|m| {
-            let env = Env::new(m);
-            let near = env
-                .maze()
-                .near_pairs(spec.points().next().map_or(8.0, |p| p.config.near_distance));
-            Best {
-                main: best_episodes_per_step(&env),
-                pretrain: (!near.is_empty()).then(|| best_pretrain_episodes_per_step(&env, &near)),
-            }
-        }),
-        _ => None,
-    }
 }
 
 /// The summary rows of a sweep directory, checked as `rgoal plot` checks them.

@@ -3,10 +3,12 @@
 //! ([`route`]), which landmarks an agent calls ([`landmark_use`]) and the speed of many agents
 //! ([`throughput`]).
 
+mod best;
 pub mod compare;
 pub mod coverage;
 mod error;
 pub mod figure;
+mod final_score;
 pub mod landmark_use;
 pub mod reproduce;
 pub mod route;

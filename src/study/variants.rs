@@ -6,7 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use super::StudyError;
-use super::figure::{best_of, read_summary};
+use super::best::best_of;
+use super::figure::read_summary;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::export::sweep::SummaryRow;

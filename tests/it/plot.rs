@@ -249,3 +249,73 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
     );
     refused(&["plot", o, "--kind", "histogram"], "--kind");
 }
+
+#[test]
+fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let o = out.to_str().unwrap();
+    let svg = dir.path().join("heat.svg");
+    let run = crate::common::rgoal()
+        .args([
+            "plot",
+            o,
+            "--kind",
+            "heatmap",
+            "--x",
+            "depth",
+            "--y",
+            "think",
+            "--out",
+            svg.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(str::trim)
+        .collect();
+    // 3 depths x 2 thinks: six annotated cells (the values with four decimals), and the axes' values.
+    let cells = texts.iter().filter(|t| t.starts_with("0.") && t.len() == 6).count();
+    assert_eq!(cells, 6, "{texts:?}");
+    for label in ["0", "2", "100", "depth", "think"] {
+        assert!(texts.contains(&label), "{label}: {texts:?}");
+    }
+    let refused = crate::common::refused;
+    refused(&["plot", o, "--kind", "heatmap", "--x", "depth"], "--y");
+    // With a third axis left free, a cell would average its values: refused, naming it.
+    let big = dir.path().join("big.toml");
+    std::fs::write(&big, std::fs::read_to_string(&config).unwrap() + "alpha = [0.1, 0.2]\n").unwrap();
+    let big_out = dir.path().join("big");
+    crate::common::sweep(&big, &big_out, &["--quiet"]);
+    let b = big_out.to_str().unwrap();
+    refused(
+        &["plot", b, "--kind", "heatmap", "--x", "depth", "--y", "think"],
+        "the axis alpha has 2 values",
+    );
+    let png = dir.path().join("ok.png");
+    crate::common::rgoal()
+        .args([
+            "plot",
+            b,
+            "--kind",
+            "heatmap",
+            "--x",
+            "depth",
+            "--y",
+            "think",
+            "--filter",
+            "alpha=0.2",
+            "--out",
+        ])
+        .arg(&png)
+        .assert()
+        .success();
+}

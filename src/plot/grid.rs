@@ -1,0 +1,121 @@
+//! A grid of values over two parameters (a heat map of a score): one annotated cell per pair of values,
+//! coloured on a linear viridis scale from the smallest value to the largest.
+
+use plotters::coord::ranged1d::{IntoSegmentedCoord, SegmentValue};
+use plotters::prelude::*;
+
+use super::curves::Format;
+use super::heatmap::viridis;
+use super::{FONT, PlotError, encode_png, register_fonts};
+
+/// Cells over x values (columns) and y values (rows).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridFigure {
+    pub title: String,
+    pub note: Option<String>,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_values: Vec<String>,
+    pub y_values: Vec<String>,
+    /// `cells[y * x_values.len() + x]`; `None` where no run has the pair.
+    pub cells: Vec<Option<f64>>,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Draws the grid as the bytes of a PNG or an SVG file.
+pub fn render_grid(fig: &GridFigure, format: Format) -> Result<Vec<u8>, PlotError> {
+    register_fonts();
+    let (w, h) = (fig.width, fig.height);
+    match format {
+        Format::Png => {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                draw(&root, fig)?;
+                root.present()?;
+            }
+            Ok(encode_png(&buf, w, h))
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                draw(&root, fig)?;
+                root.present()?;
+            }
+            Ok(svg.into_bytes())
+        }
+    }
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, fig: &GridFigure) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+    if let Some(note) = &fig.note {
+        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+    }
+    let (nx, ny) = (fig.x_values.len(), fig.y_values.len());
+    let values: Vec<f64> = fig.cells.iter().flatten().copied().collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let t = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+    let mut chart = ChartBuilder::on(&area)
+        .margin(30)
+        .x_label_area_size(80)
+        .y_label_area_size(140)
+        // A segmented range a..b has a segment per value from a to b included.
+        .build_cartesian_2d((0..nx.max(1) - 1).into_segmented(), (0..ny.max(1) - 1).into_segmented())?;
+    let name = |names: &[String], v: &SegmentValue<usize>| match v {
+        SegmentValue::CenterOf(i) => names.get(*i).cloned().unwrap_or_default(),
+        _ => String::new(),
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&fig.x_label)
+        .y_desc(&fig.y_label)
+        .axis_desc_style((FONT, 28))
+        .label_style((FONT, 24))
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&|v| name(&fig.x_values, v))
+        .y_label_formatter(&|v| name(&fig.y_values, v))
+        .draw()?;
+    for y in 0..ny {
+        for x in 0..nx {
+            let corner = |i: usize, j: usize| (SegmentValue::Exact(i), SegmentValue::Exact(j));
+            let Some(v) = fig.cells[y * nx + x] else {
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [corner(x, y), corner(x + 1, y + 1)],
+                    RGBColor(235, 235, 235).filled(),
+                )))?;
+                continue;
+            };
+            let colour = viridis(t(v));
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [corner(x, y), corner(x + 1, y + 1)],
+                colour.filled(),
+            )))?;
+            // Dark text on the light end of the scale, white on the dark end.
+            let ink = if t(v) > 0.6 { BLACK } else { WHITE };
+            let style =
+                TextStyle::from((FONT, 26).into_font())
+                    .color(&ink)
+                    .pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Center,
+                    ));
+            chart.draw_series(std::iter::once(Text::new(
+                format!("{v:.4}"),
+                (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y)),
+                style,
+            )))?;
+        }
+    }
+    Ok(())
+}
