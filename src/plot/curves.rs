@@ -3,7 +3,8 @@
 
 use plotters::prelude::*;
 
-use super::{FONT, PlotError, colour, encode_png, register_fonts};
+use super::format::{Draw, Format, render};
+use super::{FONT, PlotError, colour};
 
 /// One setting's curve: (step, mean, ci_low, ci_high) per window.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,48 +57,21 @@ pub fn render_curves(fig: &CurveFigure) -> Result<Vec<u8>, PlotError> {
     render_curves_as(fig, Format::Png)
 }
 
-/// The file formats of a figure, by the output's extension.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub enum Format {
-    Png,
-    /// Vector output, with the text as text (no font file is needed to view it).
-    Svg,
-}
-
-impl Format {
-    /// The format of a file named `path`, or `None` for an extension rgoal does not write.
-    pub fn of(path: &std::path::Path) -> Option<Format> {
-        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
-            "png" => Some(Format::Png),
-            "svg" => Some(Format::Svg),
-            _ => None,
-        }
-    }
-}
-
 /// Draws a learning-curve figure as the bytes of a PNG or an SVG file.
 pub fn render_curves_as(fig: &CurveFigure, format: Format) -> Result<Vec<u8>, PlotError> {
-    register_fonts();
-    let (w, h) = (fig.width, fig.height);
-    match format {
-        Format::Png => {
-            let mut buf = vec![255u8; (w * h * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw_figure(&root, fig)?;
-                root.present()?;
-            }
-            Ok(encode_png(&buf, w, h))
-        }
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                draw_figure(&root, fig)?;
-                root.present()?;
-            }
-            Ok(svg.into_bytes())
-        }
+    render(fig, format)
+}
+
+impl Draw for CurveFigure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_figure(root, self)
     }
 }
 

@@ -4,9 +4,9 @@
 use plotters::coord::ranged1d::{IntoSegmentedCoord, SegmentValue};
 use plotters::prelude::*;
 
-use super::curves::Format;
+use super::format::{Draw, Format, render};
 use super::heatmap::viridis;
-use super::{FONT, PlotError, encode_png, register_fonts};
+use super::{FONT, PlotError};
 
 /// Cells over x values (columns) and y values (rows).
 #[derive(Clone, Debug, PartialEq)]
@@ -25,31 +25,26 @@ pub struct GridFigure {
 
 /// Draws the grid as the bytes of a PNG or an SVG file.
 pub fn render_grid(fig: &GridFigure, format: Format) -> Result<Vec<u8>, PlotError> {
-    register_fonts();
-    let (w, h) = (fig.width, fig.height);
-    match format {
-        Format::Png => {
-            let mut buf = vec![255u8; (w * h * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw(&root, fig)?;
-                root.present()?;
-            }
-            Ok(encode_png(&buf, w, h))
-        }
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                draw(&root, fig)?;
-                root.present()?;
-            }
-            Ok(svg.into_bytes())
-        }
+    render(fig, format)
+}
+
+impl Draw for GridFigure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_grid(root, self)
     }
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, plotters::coord::Shift>, fig: &GridFigure) -> Result<(), PlotError>
+fn draw_grid<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &GridFigure,
+) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {

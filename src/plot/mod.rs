@@ -7,6 +7,7 @@
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
 
 pub mod curves;
+mod format;
 pub mod grid;
 pub mod heatmap;
 pub mod maze;
@@ -15,7 +16,8 @@ pub mod panels;
 use plotters::style::FontStyle;
 pub use plotters::style::RGBColor;
 
-pub use curves::{CurveFigure, Format, Series, render_curves, render_curves_as};
+pub use curves::{CurveFigure, Series, render_curves, render_curves_as};
+pub use format::{Draw, Format, render};
 pub use grid::{GridFigure, render_grid};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};

@@ -3,8 +3,9 @@
 
 use plotters::prelude::*;
 
-use super::curves::{CurveFigure, Format, Ranges, Sizes, draw_chart};
-use super::{FONT, PlotError, encode_png, register_fonts};
+use super::curves::{CurveFigure, Ranges, Sizes, draw_chart};
+use super::format::{Draw, Format, render};
+use super::{FONT, PlotError};
 
 /// Panels in rows of `columns`, under one title (and an optional note).
 #[derive(Clone, Debug, PartialEq)]
@@ -25,27 +26,19 @@ pub fn render_panels(fig: &PanelFigure) -> Result<Vec<u8>, PlotError> {
 
 /// Draws the panels as the bytes of a PNG or an SVG file.
 pub fn render_panels_as(fig: &PanelFigure, format: Format) -> Result<Vec<u8>, PlotError> {
-    register_fonts();
-    let (w, h) = (fig.width, fig.height);
-    match format {
-        Format::Png => {
-            let mut buf = vec![255u8; (w * h * 3) as usize];
-            {
-                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                draw_panels(&root, fig)?;
-                root.present()?;
-            }
-            Ok(encode_png(&buf, w, h))
-        }
-        Format::Svg => {
-            let mut svg = String::new();
-            {
-                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                draw_panels(&root, fig)?;
-                root.present()?;
-            }
-            Ok(svg.into_bytes())
-        }
+    render(fig, format)
+}
+
+impl Draw for PanelFigure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_panels(root, self)
     }
 }
 

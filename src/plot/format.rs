@@ -1,0 +1,59 @@
+//! The file formats of a figure, and the one place that turns a figure into the bytes of either: a
+//! figure type says how it draws itself on any backend ([`Draw`]), and [`render`] picks the backend.
+
+use plotters::prelude::*;
+
+use super::{PlotError, encode_png, register_fonts};
+
+/// The file formats of a figure, by the output's extension.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Format {
+    Png,
+    /// Vector output, with the text as text (no font file is needed to view it).
+    Svg,
+}
+
+impl Format {
+    /// The format of a file named `path`, or `None` for an extension rgoal does not write.
+    pub fn of(path: &std::path::Path) -> Option<Format> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "png" => Some(Format::Png),
+            "svg" => Some(Format::Svg),
+            _ => None,
+        }
+    }
+}
+
+/// A figure that can draw itself on any plotters backend, at its own size.
+pub trait Draw {
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// The bytes of `fig` as a PNG or an SVG file.
+pub fn render<F: Draw>(fig: &F, format: Format) -> Result<Vec<u8>, PlotError> {
+    register_fonts();
+    let (w, h) = fig.size();
+    match format {
+        Format::Png => {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                fig.draw(&root)?;
+                root.present()?;
+            }
+            Ok(encode_png(&buf, w, h))
+        }
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                fig.draw(&root)?;
+                root.present()?;
+            }
+            Ok(svg.into_bytes())
+        }
+    }
+}
