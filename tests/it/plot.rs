@@ -167,10 +167,7 @@ fn png_size(png: &[u8]) -> (u32, u32) {
 
 #[test]
 fn plot_facets_and_filters_a_sweep() {
-    let dir = tempfile::tempdir().unwrap();
-    let config = crate::common::small_config(dir.path());
-    let out = dir.path().join("sweep");
-    crate::common::sweep(&config, &out, &["--quiet"]);
+    let (dir, out) = small_sweep();
     let o = out.to_str().unwrap();
     let png = |args: &[&str]| {
         let file = dir.path().join("fig.png");
@@ -207,39 +204,19 @@ fn plot_facets_and_filters_a_sweep() {
 
 #[test]
 fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_draw() {
-    let dir = tempfile::tempdir().unwrap();
-    let config = crate::common::small_config(dir.path());
-    let out = dir.path().join("sweep");
-    crate::common::sweep(&config, &out, &["--quiet"]);
+    let (dir, out) = small_sweep();
     let o = out.to_str().unwrap();
-    let svg = dir.path().join("final.svg");
-    let run = crate::common::rgoal()
-        .args([
-            "plot",
-            o,
-            "--kind",
-            "final",
-            "--x",
-            "depth",
-            "--out",
-            svg.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let text = std::fs::read_to_string(&svg).unwrap();
-    let doc = roxmltree::Document::parse(&text).unwrap();
-    let texts: Vec<&str> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text())
-        .map(str::trim)
-        .collect();
+    let (texts, circles) = plot_svg(
+        &out,
+        &["--kind", "final", "--x", "depth"],
+        &dir.path().join("final.svg"),
+    );
+    let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
     // A line per value of the other axis (think), depth along x, one marker per (line, depth).
     assert!(texts.contains(&"The final score against depth (3 seeds)"), "{texts:?}");
     assert!(texts.contains(&"think=0") && texts.contains(&"think=2"), "{texts:?}");
     assert!(texts.contains(&"depth"), "{texts:?}");
-    assert_eq!(doc.descendants().filter(|n| n.has_tag_name("circle")).count(), 2 * 3);
+    assert_eq!(circles, 2 * 3);
     let refused = crate::common::refused;
     refused(&["plot", o, "--kind", "final"], "--x: --kind final needs the parameter");
     refused(&["plot", o, "--kind", "final", "--x", "map"], "--x: column map holds");
@@ -252,36 +229,12 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
 
 #[test]
 fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
-    let dir = tempfile::tempdir().unwrap();
-    let config = crate::common::small_config(dir.path());
-    let out = dir.path().join("sweep");
-    crate::common::sweep(&config, &out, &["--quiet"]);
+    let (dir, out) = small_sweep();
     let o = out.to_str().unwrap();
-    let svg = dir.path().join("heat.svg");
-    let run = crate::common::rgoal()
-        .args([
-            "plot",
-            o,
-            "--kind",
-            "heatmap",
-            "--x",
-            "depth",
-            "--y",
-            "think",
-            "--out",
-            svg.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
-    let text = std::fs::read_to_string(&svg).unwrap();
-    let doc = roxmltree::Document::parse(&text).unwrap();
-    let texts: Vec<&str> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("text"))
-        .filter_map(|n| n.text())
-        .map(str::trim)
-        .collect();
+    let config = dir.path().join("sweep.toml");
+    let heatmap = ["--kind", "heatmap", "--x", "depth", "--y", "think"];
+    let (texts, _) = plot_svg(&out, &heatmap, &dir.path().join("heat.svg"));
+    let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
     // 3 depths x 2 thinks: six annotated cells (the values with four decimals), and the axes' values.
     let cells = texts.iter().filter(|t| t.starts_with("0.") && t.len() == 6).count();
     assert_eq!(cells, 6, "{texts:?}");
@@ -318,4 +271,41 @@ fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
         .arg(&png)
         .assert()
         .success();
+}
+
+/// A sweep of `common::small_config` (depth in {0, 2, 100} x think in {0, 2}, 3 seeds) in a new
+/// temporary directory: the directory, and the sweep's.
+fn small_sweep() -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    (dir, out)
+}
+
+/// `rgoal plot SWEEP ARGS --out FILE.svg`: the SVG's text elements (trimmed) and its number of circles.
+fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (Vec<String>, usize) {
+    let run = crate::common::rgoal()
+        .arg("plot")
+        .arg(sweep)
+        .args(args)
+        .arg("--out")
+        .arg(file)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(file).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the SVG parses as XML");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    let texts = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text())
+        .map(|t| t.trim().to_string())
+        .collect();
+    (texts, doc.descendants().filter(|n| n.has_tag_name("circle")).count())
 }
