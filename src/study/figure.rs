@@ -153,11 +153,7 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
     let text = toml::to_string(&manifest.config).expect("a table serialises");
     let spec = SweepSpec::parse(&text, Path::new(""))
         .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
-    let summary_path = dir.join(SUMMARY_FILE);
-    let bytes = read_input(&summary_path, MAX_SUMMARY_BYTES, "the summary")?;
-    let source = summary_path.display().to_string();
-    let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
-    check_summary(&spec, &rows, &source)?;
+    let rows = read_summary(dir, &spec)?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
     let keys = ParamColumns::header();
     let known = |flag: &str, key: &str| -> Result<(), ConfigError> {

@@ -80,14 +80,16 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
             .into());
         }
     }
-    let load = |name: &str| {
+    // An experiment's config file, which must be there.
+    let config = |name: &str| {
         let path = config_path(&opts.configs, name, opts.quick);
         if !path.exists() {
             let message = "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
             return Err(StudyError::from(FileError::unusable(&path, message)));
         }
-        Ok(SweepSpec::load(&path)?)
+        Ok(path)
     };
+    let load = |name: &str| Ok::<_, StudyError>(SweepSpec::load(&config(name)?)?);
     // Every config is read and checked before the first run starts.
     let specs = experiments()
         .filter(|n| wanted(n))
@@ -95,12 +97,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
         .collect::<Result<Vec<_>, StudyError>>()?;
     let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
     let variant_sweeps = if wanted(VARIANTS) {
-        let path = config_path(&opts.configs, VARIANTS, opts.quick);
-        if !path.exists() {
-            let message = "no such variants config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
-            return Err(StudyError::from(FileError::unusable(&path, message)));
-        }
-        variants::load(&path)?
+        variants::load(&config(VARIANTS)?)?
     } else {
         Vec::new()
     };
