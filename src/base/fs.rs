@@ -389,6 +389,18 @@ mod tests {
         let e = DirLock::acquire(dir.path()).unwrap_err().to_string();
         assert!(e.contains(&format!("rgoal process {}", std::process::id())), "{e}");
         drop(first);
-        DirLock::acquire(dir.path()).unwrap();
+        // Other tests of this process spawn children (`mkfifo`). A child forked while `first` was open
+        // holds a copy of its descriptor, and with it the `flock`, until it execs (the descriptor is
+        // close-on-exec); so the lock may outlive the drop by that instant. Retry for a bounded time.
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+        loop {
+            match DirLock::acquire(dir.path()) {
+                Ok(_) => break,
+                Err(_) if std::time::Instant::now() < deadline => {
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                Err(e) => panic!("the lock was not released after the drop: {e}"),
+            }
+        }
     }
 }
