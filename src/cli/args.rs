@@ -260,6 +260,10 @@ pub(crate) struct CompareArgs {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the values' performance profiles (the fraction of runs above each score) to this
+    /// .png or .svg file.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -13,6 +13,7 @@ use crate::base::os::available_memory_bytes;
 use crate::export::run::{RunSummary, windows_csv};
 use crate::kernel::Kernel;
 use crate::plot::Format;
+use crate::plot::render_curves_as;
 use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
@@ -291,19 +292,23 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
     Ok(())
 }
 
-fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
-    let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
-    // The format is the extension's; anything else is refused before any work, rather than written as
-    // a PNG under another name.
-    let format = Format::of(&png_path).ok_or_else(|| {
+/// The format of a figure to write to `path`, given as `flag`: its extension's, or an error. Anything
+/// else is refused before any work, rather than written as a PNG under another name.
+fn figure_format(path: &Path, flag: &str) -> Result<Format, ConfigError> {
+    Format::of(path).ok_or_else(|| {
         ConfigError::new(
-            "--out",
+            flag,
             format!(
                 "{}: rgoal writes .png and .svg figures; give a file name ending in one of them",
-                png_path.display()
+                path.display()
             ),
         )
-    })?;
+    })
+}
+
+fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
+    let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    let format = figure_format(&png_path, "--out")?;
     // The sweep directory's own files are this command's inputs and the record of the sweep.
     let inputs = sweep_files(&a.dir);
     check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
@@ -415,7 +420,20 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         baseline: a.baseline.clone(),
         resamples: a.resamples,
     };
+    let plot = match &a.plot {
+        Some(path) => {
+            let format = figure_format(path, "--plot")?;
+            let inputs = sweep_files(&a.dir);
+            check_output(path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+            Some((path, format))
+        }
+        None => None,
+    };
     let c = compare(&a.dir, &opts)?;
+    if let Some((path, format)) = plot {
+        write_file(path, &render_curves_as(&c.profile_figure(a.resamples), format)?)?;
+        note(&format!("wrote {}", path.display()))?;
+    }
     if a.json {
         out(&format!(
             "{}\n",

@@ -3,11 +3,22 @@
 
 use crate::base::ConfigError;
 use crate::run::{PARAMS, RunConfig};
+use crate::world::source::GENERATED_COLUMNS;
 
-/// The parameter columns of a row: the map as the config wrote it, then every parameter of
-/// [`PARAMS`] as shown in CSV, in that order.
+/// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
+/// a sweep with a generated map that map's parameters ([`GENERATED_COLUMNS`], empty for a map file),
+/// then every parameter of [`PARAMS`] as shown in CSV, in that order.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ParamColumns(pub Vec<String>);
+
+/// Which columns describe a row's map: its name, or its name and a generated map's parameters (in the
+/// CSVs of a sweep with a generated map).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub enum MapColumns {
+    #[default]
+    Name,
+    NameAndGenerator,
+}
 
 impl ParamColumns {
     /// The columns of a run of `config` on the map written `map`.
@@ -19,14 +30,51 @@ impl ParamColumns {
         )
     }
 
-    /// The names of the parameter columns.
-    pub fn header() -> Vec<&'static str> {
-        std::iter::once("map").chain(PARAMS.iter().map(|p| p.name)).collect()
+    /// The columns of a run of `config` on the map `map` in a sweep with a generated map: `generator`
+    /// holds the values of [`GENERATED_COLUMNS`].
+    pub fn with_generator(map: &str, generator: [String; 6], config: &RunConfig) -> ParamColumns {
+        ParamColumns(
+            std::iter::once(map.to_string())
+                .chain(generator)
+                .chain(PARAMS.iter().map(|p| (p.show)(config)))
+                .collect(),
+        )
     }
 
-    /// The value of column `key` (`map` or a parameter's name).
+    /// The names of the parameter columns.
+    pub fn header(map: MapColumns) -> Vec<&'static str> {
+        let generator: &[&'static str] = match map {
+            MapColumns::Name => &[],
+            MapColumns::NameAndGenerator => &GENERATED_COLUMNS,
+        };
+        std::iter::once("map")
+            .chain(generator.iter().copied())
+            .chain(PARAMS.iter().map(|p| p.name))
+            .collect()
+    }
+
+    /// Every key a parameter column can have, generated-map parameters included.
+    pub fn all_keys() -> Vec<&'static str> {
+        Self::header(MapColumns::NameAndGenerator)
+    }
+
+    /// Which map columns these columns have.
+    pub fn map_columns(&self) -> MapColumns {
+        if self.0.len() == 1 + PARAMS.len() {
+            MapColumns::Name
+        } else {
+            MapColumns::NameAndGenerator
+        }
+    }
+
+    /// The names of these columns.
+    pub fn keys(&self) -> Vec<&'static str> {
+        Self::header(self.map_columns())
+    }
+
+    /// The value of column `key` (`map`, a generated map's parameter, or a run parameter's name).
     pub fn get(&self, key: &str) -> Option<&str> {
-        let i = Self::header().iter().position(|h| *h == key)?;
+        let i = self.keys().iter().position(|h| *h == key)?;
         self.0.get(i).map(String::as_str)
     }
 }
@@ -48,23 +96,23 @@ pub trait CsvRow: Sized {
     fn from_columns(leading: &[&str], params: ParamColumns, trailing: &[&str]) -> Result<Self, String>;
 }
 
-/// The header of the CSV of `R`.
-pub fn csv_header<R: CsvRow>() -> Vec<String> {
+/// The header of the CSV of `R` whose rows have the map columns `map`.
+pub fn csv_header<R: CsvRow>(map: MapColumns) -> Vec<String> {
     R::LEADING
         .iter()
         .copied()
-        .chain(ParamColumns::header())
+        .chain(ParamColumns::header(map))
         .chain(R::TRAILING.iter().copied())
         .map(str::to_string)
         .collect()
 }
 
-/// The CSV bytes of `rows`, with the header first when `header` is true (a file grown by appending
-/// rows writes it once).
-pub fn csv_bytes<R: CsvRow>(rows: &[R], header: bool) -> Vec<u8> {
+/// The CSV bytes of `rows`, with the header of rows with the map columns `header` first if it is given
+/// (a file grown by appending rows writes it once).
+pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<MapColumns>) -> Vec<u8> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    if header {
-        w.write_record(csv_header::<R>())
+    if let Some(map) = header {
+        w.write_record(csv_header::<R>(map))
             .expect("writing to memory cannot fail");
     }
     for r in rows {
@@ -80,14 +128,20 @@ pub fn csv_bytes<R: CsvRow>(rows: &[R], header: bool) -> Vec<u8> {
 
 /// Reads the rows of a CSV of `R`; `source` names the file in errors, which give the line. The header
 /// must be the one [`csv_header`] writes: a file of another version or another kind is refused by the
-/// name of the first column that differs.
+/// name of the first column that differs. The header says whether the rows have a generated map's
+/// columns.
 pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, ConfigError> {
     let mut r = csv::Reader::from_reader(bytes);
-    let want = csv_header::<R>();
     let got = r
         .headers()
         .map_err(|e| ConfigError::new(format!("{source}:1"), e.to_string()))?
         .clone();
+    let map = if got.get(R::LEADING.len() + 1) == Some(GENERATED_COLUMNS[0]) {
+        MapColumns::NameAndGenerator
+    } else {
+        MapColumns::Name
+    };
+    let want = csv_header::<R>(map);
     if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k).map(String::as_str)) {
         return Err(ConfigError::new(
             format!("{source}:1"),
@@ -99,7 +153,7 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
             ),
         ));
     }
-    let (lead, np) = (R::LEADING.len(), ParamColumns::header().len());
+    let (lead, np) = (R::LEADING.len(), ParamColumns::header(map).len());
     let mut rows = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let at = format!("{source}:{}", i + 2);

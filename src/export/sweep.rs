@@ -317,29 +317,29 @@ impl CsvRow for EpisodesRow {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::export::{csv_bytes, csv_header, parse_rows};
+    use crate::export::{MapColumns, csv_bytes, csv_header, parse_rows};
     use crate::run::RunConfig;
 
     #[test]
     fn golden_headers() {
         assert_eq!(
-            ParamColumns::header().join(","),
+            ParamColumns::header(MapColumns::Name).join(","),
             "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
              max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end"
         );
-        let params = ParamColumns::header().join(",");
+        let params = ParamColumns::header(MapColumns::Name).join(",");
         assert_eq!(
-            csv_header::<SummaryRow>().join(","),
+            csv_header::<SummaryRow>(MapColumns::Name).join(","),
             format!("{params},phase,step,n,mean,ci_low,ci_high")
         );
         assert_eq!(RunsRow::TRAILING[1..], super::super::run::WINDOWS_HEADER);
         // Every file's column names are unique (pandas would rename a second `steps` to `steps.1`).
         for header in [
-            csv_header::<RunsRow>(),
-            csv_header::<StatusRow>(),
-            csv_header::<SummaryRow>(),
-            csv_header::<EpisodesRow>(),
-            csv_header::<MetricsRow>(),
+            csv_header::<RunsRow>(MapColumns::Name),
+            csv_header::<StatusRow>(MapColumns::Name),
+            csv_header::<SummaryRow>(MapColumns::Name),
+            csv_header::<EpisodesRow>(MapColumns::Name),
+            csv_header::<MetricsRow>(MapColumns::Name),
         ] {
             let mut names = header.clone();
             names.sort();
@@ -347,7 +347,7 @@ mod tests {
             assert_eq!(names.len(), header.len(), "{header:?}");
         }
         assert_eq!(
-            csv_header::<RunsRow>().join(","),
+            csv_header::<RunsRow>(MapColumns::Name).join(","),
             format!("run_id,{params},seed,phase,step,episodes,episodes_per_step")
         );
     }
@@ -375,7 +375,7 @@ mod tests {
                 ci_high: 0.5,
             },
         ];
-        let bytes = csv_bytes(&summary, true);
+        let bytes = csv_bytes(&summary, Some(MapColumns::Name));
         assert_eq!(parse_rows::<SummaryRow>(&bytes, "s.csv").unwrap(), summary);
         let runs = vec![RunsRow {
             run_id: 7,
@@ -388,7 +388,10 @@ mod tests {
                 episodes: 123,
             },
         }];
-        assert_eq!(parse_rows::<RunsRow>(&csv_bytes(&runs, true), "r.csv").unwrap(), runs);
+        assert_eq!(
+            parse_rows::<RunsRow>(&csv_bytes(&runs, Some(MapColumns::Name)), "r.csv").unwrap(),
+            runs
+        );
         let status = vec![StatusRow {
             run_id: 1,
             params: params.clone(),
@@ -402,7 +405,7 @@ mod tests {
             },
         }];
         assert_eq!(
-            parse_rows::<StatusRow>(&csv_bytes(&status, true), "t.csv").unwrap(),
+            parse_rows::<StatusRow>(&csv_bytes(&status, Some(MapColumns::Name)), "t.csv").unwrap(),
             status
         );
         let episodes = vec![EpisodesRow {
@@ -416,7 +419,7 @@ mod tests {
             max: 200,
         }];
         assert_eq!(
-            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, true), "e.csv").unwrap(),
+            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, Some(MapColumns::Name)), "e.csv").unwrap(),
             episodes
         );
         let metric = |run_id, steps_to_half, best_possible: Option<f64>| MetricsRow {
@@ -433,14 +436,14 @@ mod tests {
         };
         let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
         assert_eq!(
-            parse_rows::<MetricsRow>(&csv_bytes(&metrics, true), "m.csv").unwrap(),
+            parse_rows::<MetricsRow>(&csv_bytes(&metrics, Some(MapColumns::Name)), "m.csv").unwrap(),
             metrics
         );
     }
 
     #[test]
     fn a_file_of_another_kind_is_refused_by_its_column() {
-        let runs = csv_bytes::<RunsRow>(&[], true);
+        let runs = csv_bytes::<RunsRow>(&[], Some(MapColumns::Name));
         let e = parse_rows::<SummaryRow>(&runs, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:1");
         assert!(
@@ -448,7 +451,7 @@ mod tests {
             "{}",
             e.message
         );
-        let mut bad = csv_bytes::<SummaryRow>(&[], true);
+        let mut bad = csv_bytes::<SummaryRow>(&[], Some(MapColumns::Name));
         bad.extend_from_slice(format!("{}main,10,3,zero,0,0\n", "x,".repeat(22)).as_bytes());
         let e = parse_rows::<SummaryRow>(&bad, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:2");

@@ -96,6 +96,45 @@ pub fn render_maze(maze: &Maze, title: &str, route: Option<&RouteTrace>) -> Resu
             }
         }
         if let Some(r) = route {
+            // The call labels last, each where it overlaps no other label, no landmark, no line of the route and no S or G,
+            // inside the maze's side of the figure.
+            let bounds = Rect {
+                x0: 2,
+                y0: 72,
+                x1: ox + gw + 26,
+                y1: h as i32 - 2,
+            };
+            let mut avoid: Vec<Rect> = maze
+                .landmarks()
+                .map(|l| {
+                    let (x, y) = centre(maze.landmark_cell(l));
+                    Rect::around((x, y), (cell as f64 * 0.36) as i32 + 1)
+                })
+                .collect();
+            // The route's lines, sampled every 3 pixels.
+            for st in &r.stretches {
+                let pts: Vec<(i32, i32)> = st.cells.iter().map(|&c| centre(c)).collect();
+                for seg in pts.windows(2) {
+                    let (p, q) = (seg[0], seg[1]);
+                    let n = ((q.0 - p.0).abs().max((q.1 - p.1).abs()) / 3).max(1);
+                    avoid.extend((0..=n).map(|k| {
+                        Rect::around(
+                            (p.0 + (q.0 - p.0) * k / n, p.1 + (q.1 - p.1) * k / n),
+                            (cell / 14).max(1),
+                        )
+                    }));
+                }
+            }
+            for l in [r.start, r.goal] {
+                let (x, y) = centre(maze.landmark_cell(l));
+                avoid.push(Rect {
+                    x0: x - cell / 2,
+                    y0: y + cell / 2 - 2,
+                    x1: x - cell / 2 + cell / 2,
+                    y1: y + cell,
+                });
+            }
+            draw_call_labels(&root, r, cell, &centre, bounds, avoid)?;
             draw_legend(&root, r, (ox + gw + 30, oy))?;
         }
         root.present()?;
@@ -137,23 +176,10 @@ where
     }
     for (k, call) in r.calls.iter().enumerate() {
         let (x, y) = centre(call.cell);
-        // Calls made on the same cell get nested rings and stacked labels.
-        let nth = r.calls[..k].iter().filter(|c| c.cell == call.cell).count() as i32;
-        let ring = (cell as f64 * 0.5) as i32 + 3 * nth;
-        let label_y = y - ring - 4 + nth * (cell as f64 * 0.42).max(12.0) as i32;
-        let c = r
-            .stretches
-            .iter()
-            .find(|s| s.subgoal == call.callee && s.depth == call.depth)
-            .map_or(BLACK, |s| stretch_colour(r, s));
-        root.draw(&Circle::new((x, y), ring, c.stroke_width(3)))
+        // Calls made on the same cell get nested rings.
+        let ring = ring_radius(r, k, cell);
+        root.draw(&Circle::new((x, y), ring, call_colour(r, call).stroke_width(3)))
             .map_err(|e| PlotError(e.to_string()))?;
-        root.draw(&Text::new(
-            format!("C{} d{}", call.callee.0, call.depth),
-            (x + ring + 2, label_y),
-            (FONT, (cell as f64 * 0.38).max(11.0)).into_font().color(&c),
-        ))
-        .map_err(|e| PlotError(e.to_string()))?;
     }
     let mark = |l: Landmark, text: &str| -> Result<(), PlotError> {
         let (x, y) = centre(maze.landmark_cell(l));
@@ -167,6 +193,121 @@ where
     mark(r.start, "S")?;
     mark(r.goal, "G")?;
     Ok(())
+}
+
+/// The radius of the ring of call `k`: calls made on the same cell get nested rings.
+fn ring_radius(r: &RouteTrace, k: usize, cell: i32) -> i32 {
+    let nth = r.calls[..k].iter().filter(|c| c.cell == r.calls[k].cell).count() as i32;
+    (cell as f64 * 0.5) as i32 + 3 * nth
+}
+
+/// The colour of a call: its callee's stretch's.
+fn call_colour(r: &RouteTrace, call: &CallMark) -> RGBColor {
+    r.stretches
+        .iter()
+        .find(|s| s.subgoal == call.callee && s.depth == call.depth)
+        .map_or(BLACK, |s| stretch_colour(r, s))
+}
+
+/// A rectangle in pixels, its corners included.
+#[derive(Copy, Clone, Debug, PartialEq)]
+struct Rect {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+}
+
+impl Rect {
+    fn around((x, y): (i32, i32), r: i32) -> Rect {
+        Rect {
+            x0: x - r,
+            y0: y - r,
+            x1: x + r,
+            y1: y + r,
+        }
+    }
+
+    fn overlaps(&self, o: &Rect) -> bool {
+        self.x0 <= o.x1 && o.x0 <= self.x1 && self.y0 <= o.y1 && o.y0 <= self.y1
+    }
+
+    fn inside(&self, o: &Rect) -> bool {
+        self.x0 >= o.x0 && self.y0 >= o.y0 && self.x1 <= o.x1 && self.y1 <= o.y1
+    }
+}
+
+/// Labels each call `C<callee> d<depth>` beside its ring on a white box: at the first of eight places
+/// around the ring (then the same places further out) whose box lies inside `bounds` and overlaps no
+/// label placed before it and nothing of `avoid` (landmarks, the route, S and G); failing that, the first place that only keeps clear
+/// of the other labels and inside the bounds (a label with no such place, which takes dozens of calls
+/// on a few cells, is left out). Returns the boxes, for the test of the layout.
+fn draw_call_labels<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    r: &RouteTrace,
+    cell: i32,
+    centre: &dyn Fn(Cell) -> (i32, i32),
+    bounds: Rect,
+    avoid: Vec<Rect>,
+) -> Result<Vec<Rect>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = (FONT, (cell as f64 * 0.38).max(11.0)).into_font();
+    let mut placed: Vec<Rect> = Vec::new();
+    for (k, call) in r.calls.iter().enumerate() {
+        let (x, y) = centre(call.cell);
+        let ring = ring_radius(r, k, cell);
+        let text = format!("C{} d{}", call.callee.0, call.depth);
+        let (w, h) = root
+            .estimate_text_size(&text, &TextStyle::from(font.clone()))
+            .map_err(|e| PlotError(e.to_string()))?;
+        let (w, h) = (w as i32 + 4, h as i32 + 2);
+        let candidates: Vec<Rect> = (0..6)
+            .flat_map(|far| {
+                let d = ring + 3 + far * h;
+                [
+                    (x + d, y - h / 2),
+                    (x - d - w, y - h / 2),
+                    (x - w / 2, y - d - h),
+                    (x - w / 2, y + d),
+                    (x + d * 7 / 10, y - d * 7 / 10 - h),
+                    (x + d * 7 / 10, y + d * 7 / 10),
+                    (x - d * 7 / 10 - w, y - d * 7 / 10 - h),
+                    (x - d * 7 / 10 - w, y + d * 7 / 10),
+                ]
+            })
+            .map(|(bx, by)| Rect {
+                x0: bx,
+                y0: by,
+                x1: bx + w,
+                y1: by + h,
+            })
+            .collect();
+        let free = |b: &Rect, strict: bool| {
+            b.inside(&bounds)
+                && !placed.iter().any(|p| p.overlaps(b))
+                && !(strict && avoid.iter().any(|a| a.overlaps(b)))
+        };
+        let Some(b) = candidates
+            .iter()
+            .find(|b| free(b, true))
+            .or_else(|| candidates.iter().find(|b| free(b, false)))
+            .copied()
+        else {
+            continue;
+        };
+        root.draw(&Rectangle::new([(b.x0, b.y0), (b.x1, b.y1)], WHITE.mix(0.85).filled()))
+            .map_err(|e| PlotError(e.to_string()))?;
+        root.draw(&Text::new(
+            text,
+            (b.x0 + 2, b.y0 + 1),
+            font.clone().color(&call_colour(r, call)),
+        ))
+        .map_err(|e| PlotError(e.to_string()))?;
+        placed.push(b);
+    }
+    Ok(placed)
 }
 
 fn draw_legend<DB: DrawingBackend>(
@@ -208,4 +349,66 @@ where
     }
     line(k + 1, "rings: calls, labelled C<callee> d<depth>".into(), WHITE)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: labels of calls made at one landmark were stacked into each other, and a label at the
+    /// right edge of the maze was clipped by the legend's side.
+    #[test]
+    fn call_labels_never_overlap_and_stay_inside() {
+        super::register_fonts();
+        let maze = Maze::load(std::path::Path::new("maps/paper-fig4.txt")).unwrap();
+        let l = |i: u32| Landmark(i);
+        let at = |i: u32| maze.landmark_cell(l(i));
+        // Seven calls at one landmark by the right wall and three at its neighbour.
+        let mut calls: Vec<CallMark> = (0..7)
+            .map(|k| CallMark {
+                cell: at(9),
+                callee: l(10 + k),
+                depth: 1 + k as usize,
+            })
+            .collect();
+        calls.extend((0..3).map(|k| CallMark {
+            cell: at(13),
+            callee: l(k),
+            depth: 1,
+        }));
+        let route = RouteTrace {
+            start: l(9),
+            goal: l(13),
+            stretches: vec![Stretch {
+                subgoal: l(13),
+                depth: 0,
+                cells: vec![at(9), at(13)],
+            }],
+            calls,
+            reached: true,
+            steps: 10,
+        };
+        let cell = 56;
+        let centre = |c: Cell| {
+            let p = maze.pos(c);
+            (30 + p.col as i32 * cell + cell / 2, 90 + p.row as i32 * cell + cell / 2)
+        };
+        let bounds = Rect {
+            x0: 2,
+            y0: 72,
+            x1: 30 + maze.width() as i32 * cell + 26,
+            y1: 90 + maze.height() as i32 * cell + 30,
+        };
+        let (w, h) = (bounds.x1 as u32 + 500, bounds.y1 as u32 + 10);
+        let mut buf = vec![255u8; (w * h * 3) as usize];
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let boxes = draw_call_labels(&root, &route, cell, &centre, bounds, Vec::new()).unwrap();
+        assert_eq!(boxes.len(), 10, "every label is placed");
+        for (i, a) in boxes.iter().enumerate() {
+            assert!(a.inside(&bounds), "label {i} at {a:?} leaves {bounds:?}");
+            for (j, b) in boxes[..i].iter().enumerate() {
+                assert!(!a.overlaps(b), "labels {j} and {i} overlap: {b:?} {a:?}");
+            }
+        }
+    }
 }

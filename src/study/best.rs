@@ -1,8 +1,8 @@
 //! The best scores possible on a sweep's maps (optimal routes), drawn as dashed lines on its figures.
 
 use crate::sweep::SweepSpec;
+use crate::world::Env;
 use crate::world::routes::{best_episodes_per_step, best_pretrain_episodes_per_step};
-use crate::world::{Env, Maze};
 
 /// The best scores possible on a sweep's map: in the main phase (all pairs) and in pre-training (the near
 /// pairs), each in episodes per step.
@@ -15,26 +15,21 @@ pub struct Best {
 /// The best scores possible on a sweep's map; `None` for a sweep over several maps, or whose map is gone
 /// (it is then drawn without).
 pub fn best_of(spec: &SweepSpec) -> Option<Best> {
-    match spec.map_paths.as_slice() {
-        [one] => Maze::load(one).ok().map(|m| {
-            let env = Env::new(m);
-            let near = env
-                .maze()
-                .near_pairs(spec.points().next().map_or(8.0, |p| p.config.near_distance));
-            Best {
-                main: best_episodes_per_step(&env),
-                pretrain: (!near.is_empty()).then(|| best_pretrain_episodes_per_step(&env, &near)),
-            }
-        }),
+    match spec.map_sources.len() {
+        1 => best_of_map(spec, 0),
         _ => None,
     }
 }
 
-/// The best scores possible on map `i` of a sweep, if its file can be loaded.
+/// The best scores possible on map `i` of a sweep, if it can be loaded; the pre-training one for the
+/// near pairs of the sweep's `near_distance`.
 pub(crate) fn best_of_map(spec: &SweepSpec, i: usize) -> Option<Best> {
-    let maze = Maze::load(&spec.map_paths[i]).ok()?;
+    let env = Env::new(spec.map_sources[i].load().ok()?);
+    let near = env
+        .maze()
+        .near_pairs(spec.points().next().map_or(8.0, |p| p.config.near_distance));
     Some(Best {
-        main: best_episodes_per_step(&Env::new(maze)),
-        pretrain: None,
+        main: best_episodes_per_step(&env),
+        pretrain: (!near.is_empty()).then(|| best_pretrain_episodes_per_step(&env, &near)),
     })
 }

@@ -15,7 +15,9 @@ use crate::base::fs::read_input;
 use crate::base::rng::run_rng;
 use crate::export::sweep::{METRICS_FILE, MetricsRow};
 use crate::export::{ParamColumns, parse_rows};
+use crate::plot::{CurveFigure, Series};
 use crate::stats::{iqm, mean, probability_of_improvement, stratified_bootstrap};
+use crate::world::source::GENERATED_COLUMNS;
 
 /// The metric compared.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
@@ -73,6 +75,9 @@ pub struct Compared {
     pub p_improvement: f64,
     pub p_low: f64,
     pub p_high: f64,
+    /// The scores of the value's runs, by stratum (for its performance profile).
+    #[serde(skip)]
+    pub strata: Vec<Stratum>,
 }
 
 /// The comparison.
@@ -87,13 +92,16 @@ pub struct Comparison {
 }
 
 /// One stratum of a value: the other axes' values, and its runs' scores.
-type Stratum = (Vec<String>, Vec<f64>);
+pub type Stratum = (Vec<String>, Vec<f64>);
 
 /// Compares the values of `opts.by` in the sweep directory `dir`.
 pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let path = dir.join(METRICS_FILE);
     let rows: Vec<MetricsRow> = parse_rows(&read_input(&path, 1 << 30, "the metrics")?, &path.display().to_string())?;
-    let keys = ParamColumns::header();
+    let keys = rows.first().map_or_else(
+        || ParamColumns::header(crate::export::MapColumns::Name),
+        |r| r.params.keys(),
+    );
     if !keys.contains(&opts.by.as_str()) {
         return Err(ConfigError::new(
             "--by",
@@ -117,7 +125,14 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
         )
         .into());
     }
-    let strata_axes: Vec<String> = axes.iter().filter(|a| **a != opts.by).map(|a| a.to_string()).collect();
+    // A generated map's parameters vary with the map, so they never split a stratum further; and a
+    // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them.
+    let is_map_key = |k: &str| k == "map" || GENERATED_COLUMNS.contains(&k);
+    let strata_axes: Vec<String> = axes
+        .iter()
+        .filter(|a| **a != opts.by && !GENERATED_COLUMNS.contains(*a) && !(is_map_key(&opts.by) && is_map_key(a)))
+        .map(|a| a.to_string())
+        .collect();
     let stratum_of = |r: &MetricsRow| -> Vec<String> {
         strata_axes
             .iter()
@@ -207,6 +222,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
                 p_improvement: p_of(&whole),
                 p_low,
                 p_high,
+                strata: strata.clone(),
             }
         })
         .collect();
@@ -219,7 +235,63 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
     })
 }
 
+/// The number of thresholds at which a performance profile is evaluated.
+const PROFILE_POINTS: usize = 101;
+
 impl Comparison {
+    /// The performance profile of each value (rliable's run-score distribution): the fraction of its
+    /// runs whose score exceeds a threshold tau, for tau from 0 to the largest score, with a 95%
+    /// stratified-bootstrap band. Each threshold is evaluated on the same resamples (one seed per
+    /// value), so a band is as monotone as its curve.
+    pub fn profile_figure(&self, resamples: usize) -> CurveFigure {
+        let top = self
+            .values
+            .iter()
+            .flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()))
+            .fold(0.0f64, f64::max);
+        let taus: Vec<f64> = (0..PROFILE_POINTS)
+            .map(|k| top * k as f64 / (PROFILE_POINTS - 1) as f64)
+            .collect();
+        let above = |scores: &[f64], tau: f64| scores.iter().filter(|&&x| x > tau).count() as f64 / scores.len() as f64;
+        let series = self
+            .values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let slices: Vec<&[f64]> = v.strata.iter().map(|(_, s)| s.as_slice()).collect();
+                let pooled: Vec<f64> = slices.iter().flat_map(|s| s.iter().copied()).collect();
+                let points = taus
+                    .iter()
+                    .map(|&tau| {
+                        let mut rng = run_rng(0x9E4F_0F11E, i as u64, 0);
+                        let (lo, hi) = stratified_bootstrap(
+                            &slices,
+                            |s| above(&s.iter().flatten().copied().collect::<Vec<_>>(), tau),
+                            resamples,
+                            &mut rng,
+                        );
+                        (tau, above(&pooled, tau), lo, hi)
+                    })
+                    .collect();
+                Series {
+                    label: format!("{} = {} ({} runs)", self.by, v.value, v.n),
+                    points,
+                    colour: None,
+                }
+            })
+            .collect();
+        let mut fig = CurveFigure::new(
+            format!("Performance profiles of {} by {}", self.metric.column(), self.by),
+            series,
+        );
+        fig.x_is_steps = false;
+        fig.markers = false;
+        fig.x_label = format!("threshold tau on {}", self.metric.column());
+        fig.y_label = "fraction of runs with a score > tau (95% stratified bootstrap)".into();
+        fig.legend_lower_right = false;
+        fig
+    }
+
     /// A table for a person at a terminal.
     pub fn to_human(&self) -> String {
         let strata = if self.strata_axes.is_empty() {

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use super::StudyError;
-use super::best::{Best, best_of, best_of_map};
+use super::best::{Best, best_of_map};
 use super::final_score::{distinct, final_figure, heatmap_figure};
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
@@ -16,24 +16,31 @@ use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, re
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
+use crate::world::source::short_name;
 
 /// The legend label of a grid point: the `[plot]` legend template with `{key}` replaced by the point's
-/// columns, or the axes as `key=value`.
+/// columns, or the axes as `key=value`. A map is named short: a file by its stem (`paper-fig4`), a
+/// generated map by its label.
 fn label(spec: &SweepSpec, params: &ParamColumns) -> String {
-    label_without(spec, params, None)
+    label_without(spec, params, &[])
 }
 
-/// [`label`], leaving out the key `skip` (the facet's, which the panel's title names).
-fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: Option<&str>) -> String {
-    let value = |key: &str| params.get(key).map(str::to_string);
+/// [`label`], leaving out the keys `skip` (a facet's, which the panel's title names, and axes that
+/// take one value in the figure).
+fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: &[&str]) -> String {
+    let value = |key: &str| {
+        params
+            .get(key)
+            .map(|v| if key == "map" { short_name(v) } else { v }.to_string())
+    };
     if let Some(template) = spec.plot.as_ref().and_then(|p| p.legend.clone()) {
         let mut out = template;
-        for key in ParamColumns::header() {
+        for key in params.keys() {
             out = out.replace(&format!("{{{key}}}"), &value(key).unwrap_or_default());
         }
         return out;
     }
-    let axes: Vec<&str> = spec.axes().into_iter().filter(|a| Some(*a) != skip).collect();
+    let axes: Vec<&str> = spec.axes().into_iter().filter(|a| !skip.contains(a)).collect();
     if axes.is_empty() {
         return "all runs".into();
     }
@@ -45,7 +52,7 @@ fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: Option<&str>) ->
 
 /// The legend label of one grid point of `spec`, as the sweep's figure labels it.
 pub fn point_label(spec: &SweepSpec, point: &GridPoint) -> String {
-    label(spec, &ParamColumns::of(&spec.maps[point.map], &point.config))
+    label(spec, &spec.columns(point))
 }
 
 /// The figure of a sweep. `best` holds the best scores possible (drawn dashed unless the `[plot]` table
@@ -54,16 +61,23 @@ pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -
     sweep_figure_without(spec, rows, best, None)
 }
 
-/// [`sweep_figure`] with legend labels that leave out the key `skip`.
+/// [`sweep_figure`] with legend labels that leave out the key `skip` (a facet's) and every axis that
+/// takes one value in `rows` (a filtered one's).
 fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>, skip: Option<&str>) -> CurveFigure {
     let plot = spec.plot.clone().unwrap_or_default();
+    let mut skip: Vec<&str> = skip.into_iter().collect();
+    for axis in spec.axes() {
+        if distinct(rows.iter().filter_map(|r| r.params.get(axis))).len() == 1 {
+            skip.push(axis);
+        }
+    }
     let mut series: Vec<Series> = Vec::new();
     let mut last: Option<&ParamColumns> = None;
     let (mut seeds, mut fewest) = (0, u64::MAX);
     for row in rows.iter().filter(|r| r.phase == Phase::Main || !plot.after_pretrain) {
         if last != Some(&row.params) {
             series.push(Series {
-                label: label_without(spec, &row.params, skip),
+                label: label_without(spec, &row.params, &skip),
                 colour: None,
                 points: Vec::new(),
             });
@@ -155,7 +169,7 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
     let rows = read_summary(dir, &spec)?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
-    let keys = ParamColumns::header();
+    let keys = ParamColumns::header(spec.map_columns());
     let known = |flag: &str, key: &str| -> Result<(), ConfigError> {
         if keys.contains(&key) {
             Ok(())
@@ -208,7 +222,8 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         return Ok(render_curves_as(&final_figure(&spec, &runs, x)?, format)?);
     }
     let Some(facet) = &opts.facet else {
-        return Ok(render_curves_as(&sweep_figure(&spec, &rows, best_of(&spec)), format)?);
+        let best = best_of_rows(&spec, &rows);
+        return Ok(render_curves_as(&sweep_figure(&spec, &rows, best), format)?);
     };
     known("--facet", facet)?;
     let values = distinct(rows.iter().filter_map(|r| r.params.get(facet)));
@@ -220,15 +235,7 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
                 .filter(|r| r.params.get(facet) == Some(v.as_str()))
                 .cloned()
                 .collect();
-            // A panel of one map draws that map's best score.
-            let best = if facet == "map" {
-                spec.maps
-                    .iter()
-                    .position(|m| m == v)
-                    .and_then(|i| best_of_map(&spec, i))
-            } else {
-                best_of(&spec)
-            };
+            let best = best_of_rows(&spec, &these);
             let mut panel = sweep_figure_without(&spec, &these, best, Some(facet));
             panel.title = format!("{facet} = {v}");
             panel
@@ -257,6 +264,19 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
     Ok(render_panels_as(&fig, format)?)
 }
 
+/// The best scores of the one map of `rows`, for its dashed line; `None` when they hold several maps
+/// (no one line is right for all) or the map cannot be loaded.
+fn best_of_rows(spec: &SweepSpec, rows: &[SummaryRow]) -> Option<Best> {
+    match distinct(rows.iter().filter_map(|r| r.params.get("map"))).as_slice() {
+        [one] => spec
+            .maps
+            .iter()
+            .position(|m| m == one)
+            .and_then(|i| best_of_map(spec, i)),
+        _ => None,
+    }
+}
+
 /// The summary rows of a sweep directory, checked as `rgoal plot` checks them.
 pub fn read_summary(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
     let summary_path = dir.join(SUMMARY_FILE);
@@ -276,7 +296,7 @@ const MAX_SUMMARY_BYTES: u64 = 1 << 30;
 /// and increasing within a grid point; every row of a grid point of the manifest, and as many rows as
 /// its runs have windows.
 fn check_summary(spec: &SweepSpec, rows: &[SummaryRow], source: &str) -> Result<(), ConfigError> {
-    let header = csv_header::<SummaryRow>();
+    let header = csv_header::<SummaryRow>(spec.map_columns());
     let column = |name: &str| header.iter().position(|h| h == name).expect("a summary column") + 1;
     let at = |i: usize, name: &str, m: String| ConfigError::new(format!("{source}:{}:{}", i + 2, column(name)), m);
     if rows.is_empty() {
@@ -287,7 +307,7 @@ fn check_summary(spec: &SweepSpec, rows: &[SummaryRow], source: &str) -> Result<
     }
     let windows: std::collections::HashMap<ParamColumns, usize> = spec
         .points()
-        .map(|p| (ParamColumns::of(&spec.maps[p.map], &p.config), p.config.n_windows()))
+        .map(|p| (spec.columns(&p), p.config.n_windows()))
         .collect();
     let mut seen: Vec<(&ParamColumns, usize, u64)> = Vec::new();
     for (i, r) in rows.iter().enumerate() {

@@ -29,10 +29,7 @@ pub(crate) fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Re
     // A line per value of the other parameter columns.
     let line_of = |r: &MetricsRow| {
         let mut p = r.params.clone();
-        let i = ParamColumns::header()
-            .iter()
-            .position(|h| *h == x)
-            .expect("a known key");
+        let i = p.keys().iter().position(|h| *h == x).expect("a known key");
         p.0[i] = String::new();
         p
     };
@@ -90,6 +87,7 @@ pub(crate) fn final_figure(spec: &SweepSpec, runs: &[MetricsRow], x: &str) -> Re
     let mut fig = CurveFigure::new(format!("The final score against {x} ({seeds} seeds)"), series);
     fig.note = spec.plot.as_ref().and_then(|p| p.title.clone());
     fig.x_is_steps = false;
+    fig.markers = true;
     fig.x_label = x.to_string();
     fig.y_label = format!("final score, episodes per step ({})", spec.interval.label());
     if let Some(b) = best_of(spec) {

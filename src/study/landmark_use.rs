@@ -11,7 +11,7 @@ use crate::base::ConfigError;
 use crate::plot::{HeatPanel, HeatmapFigure, render_heatmap};
 use crate::run::{RunConfig, RunError, RunSeed, run_observed};
 use crate::sweep::SweepSpec;
-use crate::world::{Env, Maze};
+use crate::world::Env;
 
 /// Counts one run's calls per (window, landmark).
 #[derive(Clone, Debug)]
@@ -132,7 +132,7 @@ pub fn landmark_use_csv(uses: &[LandmarkUse]) -> Vec<u8> {
 /// The landmark-use heat map of a config's grid points (one panel each, on its first map): the CSV of
 /// the mean calls and the PNG.
 pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(Vec<u8>, Vec<u8>), StudyError> {
-    let env = Env::new(Maze::load(&spec.map_paths[0])?);
+    let env = Env::new(spec.map_sources[0].load()?);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -195,7 +195,7 @@ mod tests {
 
     #[test]
     fn counts_are_the_calls_a_run_makes() {
-        let env = Env::new(Maze::load(std::path::Path::new("maps/paper-fig4.txt")).unwrap());
+        let env = Env::new(crate::world::Maze::load(std::path::Path::new("maps/paper-fig4.txt")).unwrap());
         let config = RunConfig {
             steps: 50_000,
             bin: 10_000,
@@ -222,7 +222,7 @@ mod tests {
 
     #[test]
     fn depth_zero_calls_nothing() {
-        let env = Env::new(Maze::load(std::path::Path::new("maps/four-rooms.txt")).unwrap());
+        let env = Env::new(crate::world::Maze::load(std::path::Path::new("maps/four-rooms.txt")).unwrap());
         let config = RunConfig {
             steps: 20_000,
             bin: 5_000,

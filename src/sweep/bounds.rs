@@ -98,7 +98,7 @@ impl Sizes<'_> {
 /// Refuses a legend template whose `{placeholder}` is not a column (a misspelt key would be printed as
 /// it is, in every label).
 pub(crate) fn check_placeholders(template: &str) -> Result<(), ConfigError> {
-    let keys = crate::export::ParamColumns::header();
+    let keys = crate::export::ParamColumns::all_keys();
     let mut rest = template;
     while let Some(open) = rest.find('{') {
         let Some(close) = rest[open..].find('}') else {

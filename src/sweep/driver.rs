@@ -20,7 +20,7 @@ use crate::base::{ConfigError, FileError};
 use crate::export::csv_bytes;
 use crate::export::sweep::RUNS_FILE;
 use crate::run::{BATCH, RunError, RunSeed, check_memory};
-use crate::world::{Env, Maze};
+use crate::world::Env;
 
 /// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
 /// finished run journaled at once; then `runs.csv`, `summary.csv`, `status.csv`, `episodes.csv` and
@@ -130,10 +130,10 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
 /// each map fit in memory, before any is allocated.
 fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
     let available = crate::base::os::available_memory_bytes();
-    let mut envs = Vec::with_capacity(spec.map_paths.len());
-    for path in &spec.map_paths {
-        let maze = Maze::load(path)?;
-        check_memory(&maze, path, agents, available)?;
+    let mut envs = Vec::with_capacity(spec.map_sources.len());
+    for (source, name) in spec.map_sources.iter().zip(&spec.maps) {
+        let maze = source.load()?;
+        check_memory(&maze, Path::new(name), agents, available)?;
         envs.push(Env::new(maze));
     }
     for point in points {
@@ -377,7 +377,7 @@ fn run_all(
         if entry.status == Status::Failed && opts.fail_fast {
             stop.store(true, Ordering::Relaxed);
         }
-        let rows = csv_bytes(&runs_rows(spec, point, &entry), false);
+        let rows = csv_bytes(&runs_rows(spec, point, &entry), None);
         let mut guard = sinks.lock().expect("no writer panics while holding the lock");
         let written = guard
             .journal

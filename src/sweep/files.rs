@@ -11,20 +11,15 @@ use super::spec::{GridPoint, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
 use crate::base::rng::run_rng;
+use crate::export::csv_bytes;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow,
     SummaryRow,
 };
-use crate::export::{ParamColumns, csv_bytes};
 use crate::run::Phase;
 
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
 const BOOTSTRAP_SEED: u64 = 0xB007_5743;
-
-/// The parameter columns of a grid point.
-pub(crate) fn columns(spec: &SweepSpec, point: &GridPoint) -> ParamColumns {
-    ParamColumns::of(&spec.maps[point.map], &point.config)
-}
 
 /// The grid point of a run.
 fn point_of<'a>(spec: &SweepSpec, points: &'a [GridPoint], run_id: u64) -> &'a GridPoint {
@@ -36,7 +31,7 @@ pub(crate) fn runs_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> V
     if entry.status != Status::Ok {
         return Vec::new();
     }
-    let params = columns(spec, point);
+    let params = spec.columns(point);
     entry
         .result(&point.config)
         .windows
@@ -56,7 +51,7 @@ pub(crate) fn runs_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]
         .iter()
         .flat_map(|e| runs_rows(spec, point_of(spec, points, e.run_id), e))
         .collect();
-    csv_bytes(&rows, true)
+    csv_bytes(&rows, Some(spec.map_columns()))
 }
 
 fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
@@ -64,14 +59,14 @@ fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<
         .iter()
         .map(|e| StatusRow {
             run_id: e.run_id,
-            params: columns(spec, point_of(spec, points, e.run_id)),
+            params: spec.columns(point_of(spec, points, e.run_id)),
             seed: e.run_id % spec.seeds,
             ok: e.status == Status::Ok,
             error: e.error.clone().unwrap_or_default(),
             counters: e.counters,
         })
         .collect();
-    csv_bytes(&rows, true)
+    csv_bytes(&rows, Some(spec.map_columns()))
 }
 
 /// `metrics.csv`: the scalar metrics of every finished run, with its map's best score possible from
@@ -85,13 +80,13 @@ fn metrics_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry], manife
             let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
             MetricsRow {
                 run_id: e.run_id,
-                params: columns(spec, point),
+                params: spec.columns(point),
                 seed: e.run_id % spec.seeds,
                 metrics: e.result(&point.config).metrics(best),
             }
         })
         .collect();
-    csv_bytes(&rows, true)
+    csv_bytes(&rows, Some(spec.map_columns()))
 }
 
 /// The finished, successful entries of each grid point, in point order (points without any are left
@@ -115,7 +110,7 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
         .into_par_iter()
         .map(|(p, group)| {
             let point = &points[p];
-            let params = columns(spec, point);
+            let params = spec.columns(point);
             let results: Vec<_> = group.iter().map(|e| e.result(&point.config)).collect();
             (0..point.config.n_windows())
                 .map(|k| {
@@ -150,7 +145,7 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
 fn episodes_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
     let mut rows = Vec::new();
     for (p, group) in by_point(spec, entries) {
-        let params = columns(spec, &points[p]);
+        let params = spec.columns(&points[p]);
         let mut pre = crate::run::record::new_histogram();
         let mut main = crate::run::record::new_histogram();
         for e in &group {
@@ -174,7 +169,7 @@ fn episodes_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Ve
             });
         }
     }
-    csv_bytes(&rows, true)
+    csv_bytes(&rows, Some(spec.map_columns()))
 }
 
 /// Writes every output file of a sweep directory from its journal entries, each atomically.
@@ -190,7 +185,10 @@ pub(crate) fn write_outputs(
         (journal::FILE, journal.into_bytes()),
         (RUNS_FILE, runs_csv(spec, points, entries)),
         (STATUS_FILE, status_csv(spec, points, entries)),
-        (SUMMARY_FILE, csv_bytes(&summary_rows(spec, points, entries), true)),
+        (
+            SUMMARY_FILE,
+            csv_bytes(&summary_rows(spec, points, entries), Some(spec.map_columns())),
+        ),
         (EPISODES_FILE, episodes_csv(spec, points, entries)),
         (METRICS_FILE, metrics_csv(spec, points, entries, manifest)),
         (manifest::FILE, manifest.to_toml().into_bytes()),

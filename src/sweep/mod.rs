@@ -18,6 +18,7 @@ mod error;
 mod files;
 pub(crate) mod journal;
 pub mod manifest;
+mod maps;
 mod merge;
 mod shard;
 pub mod spec;

@@ -3,17 +3,20 @@
 //! after `map` (the last key varies fastest), each point run with `seeds` seeds.
 //!
 //! Map paths are taken as written, relative to the directory rgoal runs in (like the paths given as
-//! flags), and the CSV columns show them as written; the manifest records each map's fingerprint, so a
-//! resume that finds another map under the same name is refused.
+//! flags), and the CSV columns show them as written; a generated map (see [`super::maps`]) is named by
+//! its label. The manifest records each map's fingerprint, so a resume that finds another map under the
+//! same name is refused.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Deserialize;
 
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
+use crate::export::{MapColumns, ParamColumns};
 use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
 use crate::stats::MeanInterval;
+use crate::world::MapSource;
 
 /// The keys that are not run parameters.
 const SWEEP_KEYS: [&str; 6] = ["map", "seeds", "base_seed", "bootstrap", "interval", "plot"];
@@ -47,11 +50,11 @@ pub struct PlotSpec {
 /// A parsed sweep config.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
-    /// The maps as written in the config.
+    /// The maps' names: a file as written in the config, a generated map by its label.
     pub maps: Vec<String>,
-    /// The maps as paths to open.
-    pub map_paths: Vec<PathBuf>,
-    /// Whether `map` was written as a list.
+    /// Where each map comes from: its path to open, or its generator's parameters.
+    pub map_sources: Vec<MapSource>,
+    /// Whether `map` was written as a list (or a generated map with a list of values).
     pub map_is_axis: bool,
     /// Per parameter of [`PARAMS`], in that order: its values (one for a scalar or an absent key) and
     /// whether it was written as a list.
@@ -108,23 +111,13 @@ impl SweepSpec {
             None => {
                 return Err(ConfigError::new(
                     "map",
-                    "missing: give the map file, e.g. map = \"maps/paper-fig4.txt\"",
+                    "missing: give the map file, e.g. map = \"maps/paper-fig4.txt\", or a generated map, e.g. \
+                     map = { generate = { size = 24, landmarks = 12, seed = [1, 2, 3] } }",
                 ));
             }
-            Some(v) => {
-                let (vals, axis) = values_of("map", v)?;
-                let maps = vals
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, v)| match v {
-                        Value::Str(s) => Ok(s),
-                        _ => Err(ConfigError::new(index_key("map", axis, i), "expected a path string")),
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
-                (maps, axis)
-            }
+            Some(v) => super::maps::maps_of(v, base)?,
         };
-        let map_paths = maps.iter().map(|m| base.join(m)).collect();
+        let (maps, map_sources) = maps.into_iter().unzip();
 
         let defaults = RunConfig::default();
         let mut values = Vec::with_capacity(PARAMS.len());
@@ -155,7 +148,7 @@ impl SweepSpec {
         };
         let spec = SweepSpec {
             maps,
-            map_paths,
+            map_sources,
             map_is_axis,
             values,
             seeds: scalar("seeds", 10, 1)?,
@@ -200,6 +193,26 @@ impl SweepSpec {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
         }
         Ok(spec)
+    }
+
+    /// Which map columns the sweep's CSVs have: a generated map's parameters if any map is generated.
+    pub fn map_columns(&self) -> MapColumns {
+        if self.map_sources.iter().any(|m| matches!(m, MapSource::Generated(_))) {
+            MapColumns::NameAndGenerator
+        } else {
+            MapColumns::Name
+        }
+    }
+
+    /// The parameter columns of a grid point in the sweep's CSVs.
+    pub fn columns(&self, point: &GridPoint) -> ParamColumns {
+        let name = &self.maps[point.map];
+        match self.map_columns() {
+            MapColumns::Name => ParamColumns::of(name, &point.config),
+            MapColumns::NameAndGenerator => {
+                ParamColumns::with_generator(name, self.map_sources[point.map].columns(), &point.config)
+            }
+        }
     }
 
     /// The number of grid points.
@@ -263,7 +276,11 @@ impl SweepSpec {
         t.insert(
             "map".into(),
             list_or_scalar(
-                self.maps.iter().map(|m| toml::Value::String(m.clone())).collect(),
+                self.maps
+                    .iter()
+                    .zip(&self.map_sources)
+                    .map(|(name, source)| super::maps::resolved(name, source))
+                    .collect(),
                 self.map_is_axis,
             ),
         );
@@ -341,7 +358,7 @@ mod tests {
         assert_eq!(spec.n_points(), 6);
         assert_eq!(spec.n_runs(), 18);
         assert_eq!(spec.axes(), vec!["depth", "beta"]);
-        assert_eq!(spec.map_paths, vec![PathBuf::from("base/m.txt")]);
+        assert_eq!(spec.map_sources, vec![MapSource::File("base/m.txt".into())]);
         let grid: Vec<(u32, f32, u64)> = spec
             .points()
             .map(|p| (p.config.depth, p.config.beta, p.config.steps))

@@ -22,6 +22,8 @@ pub struct MapError {
 pub enum MapErrorKind {
     #[error("cannot read the map: {0}")]
     Unreadable(String),
+    #[error("the map generator refused its parameters: {0}")]
+    Generator(String),
     #[error("this is a directory; give the path of a map file such as maps/paper-fig4.txt")]
     IsDirectory,
     #[error("this looks like a binary file (it holds a NUL byte); a map is plain text of '#', '.' and 'm'")]

@@ -11,9 +11,11 @@ mod maze;
 mod moves;
 mod parse;
 pub mod routes;
+pub mod source;
 
 pub use env::Env;
 pub use grid::{Cell, Landmark, Pos, Tile};
 pub use map_error::{MapError, MapErrorKind};
 pub use maze::{MAX_GRID_CELLS, Maze};
 pub use moves::{DIAGONAL_REWARD, Move, N_MOVES, STRAIGHT_REWARD};
+pub use source::MapSource;

@@ -1,7 +1,7 @@
 //! `rgoal compare` on a metrics file whose IQM and probability of improvement are worked out by hand.
 
 use rgoal::export::sweep::MetricsRow;
-use rgoal::export::{ParamColumns, csv_bytes};
+use rgoal::export::{MapColumns, ParamColumns, csv_bytes};
 use rgoal::run::{RunConfig, RunMetrics};
 
 /// A sweep directory holding only `metrics.csv`: depth in {0, 4} x think in {0, 2}, with these finals.
@@ -35,7 +35,7 @@ fn metrics_dir() -> tempfile::TempDir {
             });
         }
     }
-    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, true)).unwrap();
+    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, Some(MapColumns::Name))).unwrap();
     dir
 }
 

@@ -8,6 +8,7 @@ mod common;
 mod compare;
 mod coverage;
 mod determinism;
+mod generated;
 mod invariants;
 mod kernel;
 mod layers;
