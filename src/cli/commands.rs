@@ -158,6 +158,12 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         }
         return Ok(());
     }
+    if let (Some(kept), false) = (report.grown, a.quiet) {
+        note(&format!(
+            "grew the sweep in {}: kept its {kept} finished runs (renumbered for the new grid) and ran only the new ones",
+            a.out.display()
+        ))?;
+    }
     for (line, why) in &report.repaired {
         note(&format!(
             "repaired: dropped line {line} of the journal ({why}); its run ran again"

@@ -6,17 +6,21 @@
 //! backend, so the figures render on a machine with no fonts and no fontconfig. Colours are the
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
 
+mod chart;
 pub mod curves;
 mod format;
 pub mod grid;
 pub mod heatmap;
+mod legend;
 pub mod maze;
 pub mod panels;
+mod style;
 
 use plotters::style::FontStyle;
 pub use plotters::style::RGBColor;
 
-pub use curves::{CurveFigure, Series, render_curves, render_curves_as};
+pub use chart::{render_curves, render_curves_as};
+pub use curves::{CurveFigure, Series};
 pub use format::{Draw, Format, render};
 pub use grid::{GridFigure, render_grid};
 pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};

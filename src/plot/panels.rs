@@ -3,7 +3,8 @@
 
 use plotters::prelude::*;
 
-use super::curves::{CurveFigure, Ranges, Sizes, draw_chart};
+use super::chart::draw_chart;
+use super::curves::{CurveFigure, Ranges, Sizes};
 use super::format::{Draw, Format, render};
 use super::{FONT, PlotError};
 

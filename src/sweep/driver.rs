@@ -11,11 +11,13 @@ use rayon::prelude::*;
 
 use super::error::SweepError;
 use super::files::{runs_csv, runs_rows, write_outputs};
-use super::journal::{self, BadLine, Entry, Status};
-use super::manifest::{self, Manifest};
+use super::journal::{self, Entry, Status};
+use super::journal::{bad_journal, fits};
+use super::manifest;
+use super::open::{already_complete, open_dir, unusable};
 use super::spec::{GridPoint, SweepSpec};
 use super::{SweepOptions, SweepReport};
-use crate::base::fs::{DirLock, RecordAppender, write_atomic};
+use crate::base::fs::{RecordAppender, write_atomic};
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_bytes;
 use crate::export::sweep::RUNS_FILE;
@@ -56,7 +58,12 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
     let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
     let envs = load_maps(spec, &points, in_flight)?;
     let dir = &opts.out;
-    let (_lock, mut manifest, was_complete) = open_dir(dir, spec, opts, &envs)?;
+    let super::open::Opened {
+        lock: _lock,
+        mut manifest,
+        was_complete,
+        grown,
+    } = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
     // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
     // manifest keeps the command and commit that made its runs).
@@ -70,6 +77,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
             repaired: Vec::new(),
             complete: true,
             already_complete: true,
+            grown,
             interrupted: false,
             threads,
             steps: 0,
@@ -116,6 +124,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
         failed: manifest.runs_failed,
         first_failure,
         repaired,
+        grown,
         complete: manifest.complete,
         already_complete: false,
         interrupted: crate::base::interrupt::requested(),
@@ -140,127 +149,6 @@ fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<
         point.config.validate_for(envs[point.map].maze())?;
     }
     Ok(envs)
-}
-
-/// Creates the directory and takes its lock, or checks that the sweep it holds is this one. Returns the
-/// lock, held for the whole sweep, the manifest of this invocation (written once it is known that there
-/// is work), and whether the directory's manifest said the sweep was complete.
-fn open_dir(
-    dir: &Path,
-    spec: &SweepSpec,
-    opts: &SweepOptions,
-    envs: &[Env],
-) -> Result<(DirLock, Manifest, bool), SweepError> {
-    create_out_dir(dir)?;
-    let lock = DirLock::acquire(dir)?;
-    let mut manifest = Manifest {
-        rgoal_version: env!("CARGO_PKG_VERSION").to_string(),
-        git_commit: manifest::git_commit(),
-        command: opts.command.clone(),
-        started: manifest::now(),
-        finished: None,
-        complete: false,
-        shard: opts.shard.name(),
-        runs_total: spec.n_runs(),
-        runs_in_shard: (0..spec.n_runs()).filter(|&r| opts.shard.owns(r)).count() as u64,
-        runs_done: 0,
-        runs_failed: 0,
-        base_seed: spec.base_seed,
-        maps: spec
-            .maps
-            .iter()
-            .zip(envs)
-            .map(|(m, e)| (m.clone(), format!("{:016x}", e.maze().fingerprint())))
-            .collect(),
-        best_possible: spec
-            .maps
-            .iter()
-            .zip(envs)
-            .map(|(m, e)| (m.clone(), crate::world::routes::best_episodes_per_step(e)))
-            .collect(),
-        config: spec.resolved(),
-    };
-    let refuse = |m: String| {
-        ConfigError::new(
-            dir.join(manifest::FILE).display().to_string(),
-            format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
-        )
-    };
-    let mut was_complete = false;
-    match Manifest::read(dir)? {
-        Some(old) => {
-            old.same_runs(&manifest, "the directory", "this config")
-                .map_err(|m| refuse(format!("the config differs: {m}")))?;
-            if !old.resumable_as(&manifest.shard) {
-                let (there, here) = (&old.shard, &manifest.shard);
-                return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
-            }
-            manifest.started = old.started;
-            was_complete = old.complete;
-        }
-        // Runs without the manifest that says which sweep they are of cannot be adopted.
-        None if dir.join(journal::FILE).exists() => {
-            return Err(FileError::unusable(
-                &dir.join(journal::FILE),
-                format!(
-                    "a journal without its {}: which sweep its runs are of is unknown, so they cannot be \
-                     resumed; use another --out, or delete the directory to start over",
-                    manifest::FILE
-                ),
-            )
-            .into());
-        }
-        None => {}
-    }
-    Ok((lock, manifest, was_complete))
-}
-
-/// When the directory's manifest said complete: the number of runs done if the journal holds every run
-/// of this shard, each line good, and `--limit`/`--repair` ask for nothing else; else `None`.
-fn already_complete(
-    dir: &Path,
-    spec: &SweepSpec,
-    points: &[GridPoint],
-    opts: &SweepOptions,
-    sweep_id: &str,
-) -> Result<Option<u64>, SweepError> {
-    let found = journal::read(&dir.join(journal::FILE), |e| fits(spec, points, sweep_id, e))?;
-    if !found.bad.is_empty() {
-        return Ok(None);
-    }
-    let mut done = vec![false; spec.n_runs() as usize];
-    for e in &found.entries {
-        done[e.run_id as usize] = true;
-    }
-    let owned = (0..spec.n_runs()).filter(|&r| opts.shard.owns(r));
-    let all = owned.clone().all(|r| done[r as usize]);
-    Ok(all.then(|| owned.count() as u64))
-}
-
-/// Creates an output directory (and its parents), or refuses a path that is something else.
-pub(crate) fn create_out_dir(dir: &Path) -> Result<(), FileError> {
-    if let Ok(meta) = std::fs::metadata(dir)
-        && !meta.is_dir()
-    {
-        return Err(FileError::unusable(
-            dir,
-            "this is a file, not a directory: give --out a directory (it is created if needed)",
-        ));
-    }
-    std::fs::create_dir_all(dir).map_err(|e| unusable(dir, "cannot create the output directory", e))
-}
-
-/// The error of a journal with bad lines: the first, with its line number, and how many there are.
-pub(crate) fn bad_journal(path: &Path, bad: &[BadLine], first: &BadLine, when: &str) -> ConfigError {
-    ConfigError::new(
-        format!("{}:{}", path.display(), first.line),
-        format!(
-            "{} ({} bad line(s) {when}); run the same command with --repair to keep every good line and \
-             rerun only the runs of the bad ones",
-            first.why,
-            bad.len()
-        ),
-    )
 }
 
 /// The journal and `runs.csv` open for appending, both cut back to whole records.
@@ -441,37 +329,6 @@ fn run_all(
         runs: ran.into_inner(),
         steps: steps.into_inner(),
     })
-}
-
-/// Whether a journal entry fits the sweep: it is of this sweep, its run exists and, if it finished, it
-/// has every window. The error says which does not hold.
-pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &Entry) -> Result<(), String> {
-    if e.sweep != sweep_id {
-        return Err(format!(
-            "run {} is of another sweep (fingerprint {}, this sweep's is {sweep_id})",
-            e.run_id, e.sweep
-        ));
-    }
-    if e.run_id >= spec.n_runs() {
-        return Err(format!(
-            "run {} does not exist: the sweep has {} runs",
-            e.run_id,
-            spec.n_runs()
-        ));
-    }
-    let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();
-    if e.status == Status::Ok && e.episodes.len() != want {
-        return Err(format!(
-            "run {} has {} score windows, not {want}",
-            e.run_id,
-            e.episodes.len()
-        ));
-    }
-    Ok(())
-}
-
-pub(crate) fn unusable(path: &Path, what: &str, e: std::io::Error) -> FileError {
-    FileError::unusable(path, format!("{what}: {e}"))
 }
 
 fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {

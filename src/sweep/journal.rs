@@ -13,8 +13,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::base::FileError;
+use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{RecordAppender, read_input_if_any};
+use crate::base::{ConfigError, FileError};
 use crate::run::record::{EpisodeLengths, RunRecord, new_histogram};
 use crate::run::{Counters, RunConfig, RunResult, windows_from};
 
@@ -209,4 +210,44 @@ impl Appender {
     pub fn sync(&self) -> std::io::Result<()> {
         self.file.sync()
     }
+}
+
+/// Whether a journal entry fits the sweep: it is of this sweep, its run exists and, if it finished, it
+/// has every window. The error says which does not hold.
+pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &Entry) -> Result<(), String> {
+    if e.sweep != sweep_id {
+        return Err(format!(
+            "run {} is of another sweep (fingerprint {}, this sweep's is {sweep_id})",
+            e.run_id, e.sweep
+        ));
+    }
+    if e.run_id >= spec.n_runs() {
+        return Err(format!(
+            "run {} does not exist: the sweep has {} runs",
+            e.run_id,
+            spec.n_runs()
+        ));
+    }
+    let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();
+    if e.status == Status::Ok && e.episodes.len() != want {
+        return Err(format!(
+            "run {} has {} score windows, not {want}",
+            e.run_id,
+            e.episodes.len()
+        ));
+    }
+    Ok(())
+}
+
+/// The error of a journal with bad lines: the first, with its line number, and how many there are.
+pub(crate) fn bad_journal(path: &Path, bad: &[BadLine], first: &BadLine, when: &str) -> ConfigError {
+    ConfigError::new(
+        format!("{}:{}", path.display(), first.line),
+        format!(
+            "{} ({} bad line(s) {when}); run the same command with --repair to keep every good line and \
+             rerun only the runs of the bad ones",
+            first.why,
+            bad.len()
+        ),
+    )
 }

@@ -3,11 +3,12 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::driver::{bad_journal, create_out_dir, fits};
 use super::error::SweepError;
 use super::files::write_outputs;
 use super::journal::{self, Entry, Status};
+use super::journal::{bad_journal, fits};
 use super::manifest::{self, MERGED, Manifest};
+use super::open::create_out_dir;
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{DirLock, LOCK_FILE};
 use crate::base::{ConfigError, FileError};

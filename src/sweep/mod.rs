@@ -16,21 +16,23 @@ mod bounds;
 mod driver;
 mod error;
 mod files;
+mod grow;
 pub(crate) mod journal;
 pub mod manifest;
 mod maps;
 mod merge;
+mod open;
 mod shard;
 pub mod spec;
 
 use std::path::PathBuf;
 
 pub use bounds::{MAX_BOOTSTRAP, MAX_POINTS, MAX_RUNS, MAX_TOTAL_WINDOWS};
-pub(crate) use driver::create_out_dir;
 pub use driver::sweep;
 pub use error::SweepError;
 pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
+pub(crate) use open::create_out_dir;
 pub use shard::Shard;
 pub use spec::{GridPoint, PlotSpec, SweepSpec};
 
@@ -86,6 +88,9 @@ pub struct SweepReport {
     pub complete: bool,
     /// Every run was already done: nothing ran and no file was written.
     pub already_complete: bool,
+    /// When this config grew the directory's sweep (more seeds, longer axes): how many of its runs were
+    /// kept, renumbered into the new grid.
+    pub grown: Option<u64>,
     /// Ctrl-C stopped this invocation; what finished is kept, and running it again resumes.
     pub interrupted: bool,
     pub threads: usize,

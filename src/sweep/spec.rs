@@ -238,7 +238,7 @@ impl SweepSpec {
     }
 
     /// Which map and which value of each parameter grid point `index` takes.
-    fn picks(&self, index: usize) -> (usize, Vec<usize>) {
+    pub(crate) fn picks(&self, index: usize) -> (usize, Vec<usize>) {
         let mut rest = index;
         let mut picks = vec![0; self.values.len()];
         for (k, (vals, _)) in self.values.iter().enumerate().rev() {

@@ -90,3 +90,53 @@ fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
         "--baseline: depth has no value \"7\"",
     );
 }
+
+#[test]
+fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
+    use rgoal::study::compare::{CompareOptions, Metric, compare};
+    let dir = metrics_dir();
+    let opts = CompareOptions {
+        by: "depth".into(),
+        metric: Metric::Final,
+        baseline: None,
+        resamples: 200,
+    };
+    let fig = compare(dir.path(), &opts).unwrap().profile_figure(200);
+    assert_eq!(fig.series.len(), 2);
+    // The thresholds run from 0 to the largest score, 6, in 100 steps: tau = 3 is point 50.
+    let at = |s: usize, k: usize| fig.series[s].points[k];
+    assert_eq!((at(0, 0).0, at(0, 0).1), (0.0, 1.0));
+    assert_eq!((at(0, 50).0, at(0, 50).1), (3.0, 1.0 / 8.0)); // depth 0: 1 1 1 1 1 2 3 4
+    assert_eq!((at(1, 50).0, at(1, 50).1), (3.0, 3.0 / 8.0)); // depth 4: 2 2 2 2 3 4 5 6
+    assert_eq!(at(1, 100).1, 0.0);
+    for s in &fig.series {
+        for &(_, p, lo, hi) in &s.points {
+            assert!(lo <= p && p <= hi, "{p} outside [{lo}, {hi}]");
+        }
+    }
+    // Through the binary: a PNG, an SVG that parses, and any other extension refused.
+    let png = dir.path().join("profile.png");
+    let svg = dir.path().join("profile.svg");
+    for path in [&png, &svg] {
+        crate::common::rgoal()
+            .args(["compare", dir.path().to_str().unwrap(), "--by", "depth", "--plot"])
+            .arg(path)
+            .assert()
+            .success();
+    }
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    roxmltree::Document::parse(&std::fs::read_to_string(&svg).unwrap()).expect("the SVG parses as XML");
+    let pdf = dir.path().join("profile.pdf");
+    crate::common::refused(
+        &[
+            "compare",
+            dir.path().to_str().unwrap(),
+            "--by",
+            "depth",
+            "--plot",
+            pdf.to_str().unwrap(),
+        ],
+        "--plot",
+    );
+    assert!(!pdf.exists());
+}

@@ -9,6 +9,7 @@ mod compare;
 mod coverage;
 mod determinism;
 mod generated;
+mod grow;
 mod invariants;
 mod kernel;
 mod layers;

@@ -1,0 +1,199 @@
+//! Drawing learning-curve figures on any backend: the chart's axes, its bands and curves, its reference
+//! lines and its legend (placed by `super::legend`).
+
+use plotters::prelude::*;
+
+use super::curves::{Axes, Chart, CurveFigure, MARKER, Ranges, Series, Sizes};
+use super::format::{Draw, Format, render};
+use super::legend::{draw_legend, draw_outside_legend, legend_corner, legend_size};
+use super::style::{Dash, line_style, reference_style};
+use super::{FONT, PlotError};
+
+/// Draws a learning-curve figure as PNG bytes.
+pub fn render_curves(fig: &CurveFigure) -> Result<Vec<u8>, PlotError> {
+    render_curves_as(fig, Format::Png)
+}
+
+/// Draws a learning-curve figure as the bytes of a PNG or an SVG file.
+pub fn render_curves_as(fig: &CurveFigure, format: Format) -> Result<Vec<u8>, PlotError> {
+    render(fig, format)
+}
+
+impl Draw for CurveFigure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
+    {
+        draw_figure(root, self)
+    }
+}
+
+/// The whole figure on `root`: the title (with the note under it, if any) and the chart.
+fn draw_figure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &CurveFigure,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let ranges = Ranges::of(std::slice::from_ref(fig));
+    // With a note, the title and the note are drawn above the chart; without, the title is the chart's
+    // caption.
+    match &fig.note {
+        Some(note) => {
+            let below_title = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+            let grey = (FONT, 26).into_font().color(&RGBColor(90, 90, 90));
+            draw_chart(&below_title.titled(note, grey)?, fig, ranges, Sizes::FULL, None)
+        }
+        None => draw_chart(root, fig, ranges, Sizes::FULL, Some(&fig.title)),
+    }
+}
+
+/// Draws `fig`'s chart (bands, curves, reference lines, legend) on `area` with the given ranges.
+///
+/// The legend goes in the figure's preferred corner, or the first other corner where it covers no
+/// data (no point of a mean curve or of a band's edge, no marker); where every corner would, it goes
+/// outside the plot area, on its right.
+pub(crate) fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &CurveFigure,
+    r: Ranges,
+    z: Sizes,
+    caption: Option<&str>,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let axes = Axes::of(fig, r);
+    let legend = legend_size(fig, z)?;
+    let (w, h) = area.dim_in_pixel();
+    let corner = {
+        // The chart's geometry, from the same chart built on a scratch image of the same size.
+        let mut scratch = vec![255u8; (w as usize) * (h as usize) * 3];
+        let probe = BitMapBackend::with_buffer(&mut scratch, (w, h)).into_drawing_area();
+        let chart = build_chart(&probe, &axes, z, caption)?;
+        legend_corner(&chart, fig, &axes, legend)
+    };
+    match corner {
+        Some(position) => {
+            let mut chart = build_chart(area, &axes, z, caption)?;
+            draw_data(&mut chart, fig, &axes, z)?;
+            draw_legend(&mut chart, position, z)
+        }
+        None => {
+            let gap = z.margin.min(16);
+            let (left, _) = area.split_horizontally(w.saturating_sub(legend.0 as u32 + gap));
+            let mut chart = build_chart(&left, &axes, z, caption)?;
+            draw_data(&mut chart, fig, &axes, z)?;
+            // Plotters clips its legend to the plot area, so this one is drawn by hand, level with
+            // the plot area's top.
+            let top = chart.plotting_area().get_base_pixel().1 - area.get_base_pixel().1;
+            draw_outside_legend(area, fig, z, (w as i32 - legend.0 - 2, top), legend)
+        }
+    }
+}
+
+pub(crate) fn build_chart<'a, DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    a: &Axes,
+    z: Sizes,
+    caption: Option<&str>,
+) -> Result<Chart<'a, DB>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let mut builder = ChartBuilder::on(area);
+    if let Some(title) = caption {
+        builder.caption(title, (FONT, z.caption).into_font());
+    }
+    Ok(builder
+        .margin(z.margin)
+        .x_label_area_size(z.x_area)
+        .y_label_area_size(z.y_area)
+        .build_cartesian_2d(a.x0..a.x1, 0.0..a.y1)?)
+}
+
+/// The bands, the curves (with markers on a parameter's axis) and the reference lines.
+fn draw_data<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    fig: &CurveFigure,
+    a: &Axes,
+    z: Sizes,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let scale = a.scale;
+    chart
+        .configure_mesh()
+        .x_desc(&a.x_label)
+        .y_desc(&a.y_label)
+        .axis_desc_style((FONT, z.axis))
+        .label_style((FONT, z.labels))
+        .x_label_formatter(&|x| {
+            if scale == 1e6 {
+                format!("{x:.1}")
+            } else if scale == 1e3 {
+                format!("{x:.0}")
+            } else {
+                format!("{x}")
+            }
+        })
+        .y_label_formatter(&|y| format!("{y:.3}"))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(210, 210, 210))
+        .draw()?;
+
+    let style_of = |i: usize, s: &Series| match s.colour {
+        Some(c) => (c, Dash::Solid),
+        None => line_style(i),
+    };
+    for (i, s) in fig.series.iter().enumerate() {
+        let (c, _) = style_of(i, s);
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / scale, hi)).collect();
+        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / scale, lo)));
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
+    }
+    for (i, s) in fig.series.iter().enumerate() {
+        let (c, dash) = style_of(i, s);
+        let points = s.points.iter().map(|&(x, m, _, _)| (x / scale, m));
+        let drawn = match dash.pattern() {
+            None => chart.draw_series(LineSeries::new(points, c.stroke_width(3)))?,
+            Some((size, gap)) => chart.draw_series(DashedLineSeries::new(points, size, gap, c.stroke_width(3)))?,
+        };
+        drawn.label(&s.label).legend(move |(x, y)| match dash.pattern() {
+            None => PathElement::new(vec![(x, y), (x + 40, y)], c.stroke_width(5)).into_dyn(),
+            Some((size, gap)) => {
+                plotters::element::DashedPathElement::new(vec![(x, y), (x + 40, y)], size, gap, c.stroke_width(5))
+                    .into_dyn()
+            }
+        });
+        if a.markers {
+            chart.draw_series(
+                s.points
+                    .iter()
+                    .map(|&(x, m, _, _)| Circle::new((x / scale, m), MARKER, c.filled())),
+            )?;
+        }
+    }
+    for (k, (best, label)) in fig.references.iter().enumerate() {
+        let (style, dash) = reference_style(k);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(a.x0, *best), (a.x1, *best)],
+                dash,
+                8,
+                style,
+            ))?
+            .label(label)
+            .legend(move |(x, y)| {
+                plotters::element::DashedPathElement::new(vec![(x, y), (x + 40, y)], dash.min(10), 5, style)
+            });
+    }
+    Ok(())
+}

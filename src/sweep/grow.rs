@@ -1,0 +1,149 @@
+//! Growing a sweep: a config that adds seeds, or appends values to axes (a scalar becoming a list that
+//! starts with it counts), runs only the new runs on the old sweep's directory, and ends with files
+//! byte-identical to a fresh sweep of the new config.
+//!
+//! A run's random stream depends only on its settings and its seed index, never on its run id, so the
+//! old runs are the new sweep's runs of the same grid point and seed; only their run ids (the point
+//! times the seeds, plus the seed) and the sweep fingerprint on each journal line change. The journal is rewritten with those,
+//! as one commit in the manner of a database's: the new journal is written beside the old as
+//! [`GROWN_FILE`], then the new manifest replaces the old (the commit point), then the new journal
+//! replaces the old. A kill before the commit leaves the old sweep whole (the grown file is deleted when
+//! the directory is next opened); a kill after it leaves a grown file whose lines carry the manifest's
+//! fingerprint, which the next opening moves into place.
+
+use std::path::Path;
+
+use super::error::SweepError;
+use super::journal::{self, Entry};
+use super::journal::{bad_journal, fits};
+use super::manifest::Manifest;
+use super::spec::{OUTPUT_KEYS, SweepSpec};
+use crate::base::FileError;
+use crate::base::fs::write_atomic;
+
+/// The journal of a growing sweep, before it replaces the old one.
+pub const GROWN_FILE: &str = "journal.jsonl.grown";
+
+/// Whether the sweep of `new` grows the sweep of `old` (whose runs differ: see
+/// [`Manifest::same_runs`]). The error says what else differs, naming the directory's value as the
+/// directory's.
+pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
+    let runs_key = |k: &str| !OUTPUT_KEYS.contains(&k);
+    let items = |v: &toml::Value| match v {
+        toml::Value::Array(a) => a.clone(),
+        other => vec![other.clone()],
+    };
+    for (key, there) in old.config.iter().filter(|(k, _)| runs_key(k)) {
+        let Some(here) = new.config.get(key) else {
+            return Err(format!("`{key}` is set in the directory but not in this config"));
+        };
+        if here == there {
+            continue;
+        }
+        let grown = match (key.as_str(), there, here) {
+            ("seeds", toml::Value::Integer(a), toml::Value::Integer(b)) => b > a,
+            (_, _, toml::Value::Array(_)) => {
+                let (a, b) = (items(there), items(here));
+                b.len() > a.len() && b[..a.len()] == a[..]
+            }
+            _ => false,
+        };
+        if !grown {
+            return Err(format!(
+                "`{key}` is {there} in the directory but {here} in this config (a sweep grows only by more \
+                 seeds or by values appended to a list)"
+            ));
+        }
+    }
+    if let Some(key) = new.config.keys().find(|k| runs_key(k) && !old.config.contains_key(*k)) {
+        return Err(format!("`{key}` is set in this config but not in the directory"));
+    }
+    for (name, fingerprint) in &old.maps {
+        if new.maps.get(name) != Some(fingerprint) {
+            return Err(format!(
+                "map {name:?} is not the map of the directory's runs (grid fingerprint {fingerprint} there)"
+            ));
+        }
+    }
+    if !old.resumable_as(super::Shard::ALL.name().as_str()) || new.shard != super::Shard::ALL.name() {
+        return Err(format!(
+            "only a whole sweep grows (the directory is shard {}, this is shard {}): merge the shards, then \
+             grow the merged directory",
+            old.shard, new.shard
+        ));
+    }
+    Ok(())
+}
+
+/// Writes the old sweep's journal, renumbered for the new grid and marked with `new_id`, to
+/// [`GROWN_FILE`]. Returns how many runs it keeps. A bad line of the old journal refuses the growth.
+pub(crate) fn write_grown_journal(
+    dir: &Path,
+    old: &Manifest,
+    new: &SweepSpec,
+    new_id: &str,
+) -> Result<u64, SweepError> {
+    let text = toml::to_string(&old.config).expect("a table serialises");
+    let old_spec = SweepSpec::parse(&text, Path::new(""))?;
+    let old_points: Vec<_> = old_spec.points().collect();
+    let old_id = old.fingerprint();
+    let path = dir.join(journal::FILE);
+    let found = journal::read(&path, |e| fits(&old_spec, &old_points, &old_id, e))?;
+    if let Some(first) = found.bad.first() {
+        return Err(bad_journal(&path, &found.bad, first, "in the journal of the sweep being grown").into());
+    }
+    let mut entries: Vec<Entry> = found
+        .entries
+        .into_iter()
+        .map(|mut e| {
+            e.run_id = renumber(&old_spec, new, e.run_id);
+            e.sweep = new_id.to_string();
+            e
+        })
+        .collect();
+    entries.sort_by_key(|e| e.run_id);
+    entries.dedup_by_key(|e| e.run_id);
+    let grown: String = entries.iter().map(Entry::line).collect();
+    let grown_path = dir.join(GROWN_FILE);
+    write_atomic(&grown_path, grown.as_bytes()).map_err(FileError::write(&grown_path))?;
+    Ok(entries.len() as u64)
+}
+
+/// Finishes or undoes a growth that a kill interrupted: a grown journal whose lines are of the
+/// directory's manifest replaces the journal; any other is deleted.
+pub(crate) fn recover(dir: &Path, manifest: Option<&Manifest>) -> Result<(), FileError> {
+    let grown_path = dir.join(GROWN_FILE);
+    let Ok(bytes) = std::fs::read(&grown_path) else {
+        return Ok(());
+    };
+    let first = bytes
+        .split(|&b| b == b'\n')
+        .next()
+        .and_then(|l| Entry::parse_line(l).ok());
+    let committed = matches!((first, manifest), (Some(e), Some(m)) if e.sweep == m.fingerprint());
+    if committed {
+        std::fs::rename(&grown_path, dir.join(journal::FILE)).map_err(FileError::write(&grown_path))
+    } else {
+        std::fs::remove_file(&grown_path).map_err(FileError::write(&grown_path))
+    }
+}
+
+/// Moves the grown journal into place, once the new manifest is written.
+pub(crate) fn commit(dir: &Path) -> Result<(), FileError> {
+    let grown_path = dir.join(GROWN_FILE);
+    std::fs::rename(&grown_path, dir.join(journal::FILE)).map_err(FileError::write(&grown_path))
+}
+
+/// The run id in `new` of run `run_id` of `old`: the same map, the same value of each parameter and
+/// the same seed index.
+fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: u64) -> u64 {
+    let (map, picks) = old.picks((run_id / old.seeds) as usize);
+    let point = new
+        .values
+        .iter()
+        .zip(&picks)
+        .fold(map as u64, |index, ((vals, _), &k)| {
+            index * vals.len() as u64 + k as u64
+        });
+    point * new.seeds + run_id % old.seeds
+}

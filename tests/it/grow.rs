@@ -1,0 +1,168 @@
+//! Growing a finished (or unfinished) sweep: more seeds and values appended to axes run only the new
+//! runs, and the files end byte-identical to a fresh sweep of the new config; any other change is
+//! refused, naming the directory's value as the directory's; a growth killed before or after its commit
+//! point is undone or finished when the directory is next opened.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{assert_same_files, map, refused, rgoal, sweep};
+
+/// `a.toml`: 2 points x 2 seeds; `b.toml` grows it: a third seed, a value appended to `depth`, and
+/// `think` (a scalar, 0, in `a`) made a list that starts with 0.
+fn configs(dir: &Path) -> (PathBuf, PathBuf) {
+    let m = map("four-rooms.txt");
+    let a = dir.join("a.toml");
+    let b = dir.join("b.toml");
+    std::fs::write(
+        &a,
+        format!("map = {m:?}\nsteps = 20_000\nbin = 2_000\nseeds = 2\ndepth = [0, 2]\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        &b,
+        format!("map = {m:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n"),
+    )
+    .unwrap();
+    (a, b)
+}
+
+#[test]
+fn growing_a_sweep_runs_only_the_new_runs_and_equals_a_fresh_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = configs(dir.path());
+    let (grown, fresh) = (dir.path().join("grown"), dir.path().join("fresh"));
+    sweep(&a, &grown, &["--quiet"]);
+    let out = sweep(&b, &grown, &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("kept its 4 finished runs"), "{stderr}");
+    assert!(
+        stderr.contains("14 runs in this invocation (4 already done"),
+        "{stderr}"
+    );
+    sweep(&b, &fresh, &["--quiet"]);
+    assert_same_files(&grown, &fresh);
+    assert!(!grown.join("journal.jsonl.grown").exists());
+}
+
+#[test]
+fn an_unfinished_sweep_grows_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = configs(dir.path());
+    let (grown, fresh) = (dir.path().join("grown"), dir.path().join("fresh"));
+    sweep(&a, &grown, &["--quiet", "--limit", "3"]);
+    sweep(&b, &grown, &["--quiet", "--limit", "5"]);
+    sweep(&b, &grown, &["--quiet"]);
+    sweep(&b, &fresh, &["--quiet"]);
+    assert_same_files(&grown, &fresh);
+}
+
+#[test]
+fn other_changes_are_refused_naming_each_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, _) = configs(dir.path());
+    let out = dir.path().join("out");
+    sweep(&a, &out, &["--quiet"]);
+    let before = std::fs::read(out.join("journal.jsonl")).unwrap();
+    let m = map("four-rooms.txt");
+    for (body, culprit) in [
+        (
+            "seeds = 2\ndepth = [0, 4]\n",
+            "`depth` is [0, 2] in the directory but [0, 4] in this config",
+        ),
+        (
+            "seeds = 2\ndepth = [4, 0, 2]\n",
+            "`depth` is [0, 2] in the directory but [4, 0, 2]",
+        ),
+        (
+            "seeds = 1\ndepth = [0, 2]\n",
+            "`seeds` is 2 in the directory but 1 in this config",
+        ),
+        (
+            "seeds = 3\ndepth = [0, 2]\nbeta = 2.0\n",
+            "`beta` is 1.0 in the directory but 2.0",
+        ),
+    ] {
+        let cfg = dir.path().join("c.toml");
+        std::fs::write(&cfg, format!("map = {m:?}\nsteps = 20_000\nbin = 2_000\n{body}")).unwrap();
+        let args = [
+            "sweep",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        refused(&args, culprit);
+    }
+    assert_eq!(std::fs::read(out.join("journal.jsonl")).unwrap(), before);
+    // A shard cannot grow alone: its runs would belong to other shards of the new grid.
+    let shard = dir.path().join("shard");
+    sweep(&a, &shard, &["--quiet", "--shard", "0/2"]);
+    let (_, b) = configs(dir.path());
+    let args = [
+        "sweep",
+        "--config",
+        b.to_str().unwrap(),
+        "--out",
+        shard.to_str().unwrap(),
+        "--shard",
+        "0/2",
+    ];
+    refused(&args, "only a whole sweep grows");
+}
+
+#[test]
+fn a_growth_killed_before_its_commit_is_undone_and_one_killed_after_is_finished() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = configs(dir.path());
+    let (fresh, old) = (dir.path().join("fresh"), dir.path().join("old"));
+    sweep(&b, &fresh, &["--quiet"]);
+    sweep(&a, &old, &["--quiet"]);
+    let copy = |from: &Path, to: &Path| {
+        std::fs::create_dir_all(to).unwrap();
+        for e in std::fs::read_dir(from).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    };
+    // Before the commit: the old manifest and journal, and a grown journal beside them.
+    let before = dir.path().join("before");
+    copy(&old, &before);
+    std::fs::copy(fresh.join("journal.jsonl"), before.join("journal.jsonl.grown")).unwrap();
+    sweep(&a, &before, &["--quiet"]);
+    assert!(
+        !before.join("journal.jsonl.grown").exists(),
+        "the uncommitted growth is undone"
+    );
+    for f in ["journal.jsonl", "summary.csv"] {
+        assert_eq!(
+            std::fs::read(before.join(f)).unwrap(),
+            std::fs::read(old.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // After the commit: the new manifest, the old journal, and the grown one not yet moved into place.
+    let after = dir.path().join("after");
+    copy(&old, &after);
+    // The manifest a growth writes at its commit: the new config's, not yet complete.
+    let manifest = std::fs::read_to_string(fresh.join("manifest.toml")).unwrap();
+    assert!(manifest.contains("complete = true\n"));
+    std::fs::write(
+        after.join("manifest.toml"),
+        manifest.replace("complete = true\n", "complete = false\n"),
+    )
+    .unwrap();
+    std::fs::copy(fresh.join("journal.jsonl"), after.join("journal.jsonl.grown")).unwrap();
+    let out = rgoal()
+        .args([
+            "sweep",
+            "--config",
+            b.to_str().unwrap(),
+            "--out",
+            after.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!after.join("journal.jsonl.grown").exists());
+    assert_same_files(&after, &fresh);
+}
