@@ -3,7 +3,7 @@
 //! after `map` (the last key varies fastest), each point run with `seeds` seeds.
 //!
 //! Map paths are taken as written, relative to the directory rgoal runs in (like the paths given as
-//! flags), and the CSV columns show them as written; a generated map (see [`super::maps`]) is named by
+//! flags), and the CSV columns show them as written; a generated map (see `maps.rs`) is named by
 //! its label. The manifest records each map's fingerprint, so a resume that finds another map under the
 //! same name is refused.
 
