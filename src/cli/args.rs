@@ -188,6 +188,9 @@ pub(crate) struct PlotArgs {
     /// The parameter along the y axis of --kind heatmap.
     #[arg(long, value_name = "KEY")]
     pub y: Option<String>,
+    /// The per-run metric of --kind final and heatmap.
+    #[arg(long, value_enum, default_value_t = Metric::Final)]
+    pub metric: Metric,
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {
@@ -215,9 +218,13 @@ pub(crate) struct ReproduceArgs {
     #[arg(long)]
     pub quiet: bool,
     /// Run only these experiments, comma-separated (fig5, fig6, fig7, stackless, think-no-pretrain,
-    /// beta-annealing, landmark-use, variants).
+    /// beta-annealing, landmark-use, variants, and the studies sensitivity, maze-size, fig5-30m).
     #[arg(long, value_delimiter = ',')]
     pub only: Option<Vec<String>>,
+    /// Also run the studies beyond the paper (sensitivity, maze-size, fig5-30m: about 1.5 more minutes
+    /// on 2 cores).
+    #[arg(long, conflicts_with = "only")]
+    pub all: bool,
 }
 
 #[derive(Args)]

@@ -255,6 +255,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
         quiet: a.quiet,
         command: command_line(),
         only: a.only,
+        all: a.all,
     };
     let t0 = Instant::now();
     let reports = reproduce(&opts)?;
@@ -324,6 +325,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         kind: a.kind,
         x: a.x.clone(),
         y: a.y.clone(),
+        metric: a.metric,
     };
     let png = render_sweep_dir_with(&a.dir, format, &opts)?;
     write_file(&png_path, &png)?;

@@ -128,7 +128,7 @@ fn draw_data<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
-    let scale = a.scale;
+    let (scale, ys, y_top) = (a.scale, a.y_scale, a.y1);
     chart
         .configure_mesh()
         .x_desc(&a.x_label)
@@ -144,7 +144,12 @@ where
                 format!("{x}")
             }
         })
-        .y_label_formatter(&|y| format!("{y:.3}"))
+        .y_label_formatter(&|y| match y_top {
+            t if t >= 100.0 => format!("{y:.0}"),
+            t if t >= 10.0 => format!("{y:.1}"),
+            t if t >= 1.5 => format!("{y:.2}"),
+            _ => format!("{y:.3}"),
+        })
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(210, 210, 210))
         .draw()?;
@@ -155,13 +160,13 @@ where
     };
     for (i, s) in fig.series.iter().enumerate() {
         let (c, _) = style_of(i, s);
-        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / scale, hi)).collect();
-        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / scale, lo)));
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / scale, hi / ys)).collect();
+        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / scale, lo / ys)));
         chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
     }
     for (i, s) in fig.series.iter().enumerate() {
         let (c, dash) = style_of(i, s);
-        let points = s.points.iter().map(|&(x, m, _, _)| (x / scale, m));
+        let points = s.points.iter().map(|&(x, m, _, _)| (x / scale, m / ys));
         let drawn = match dash.pattern() {
             None => chart.draw_series(LineSeries::new(points, c.stroke_width(3)))?,
             Some((size, gap)) => chart.draw_series(DashedLineSeries::new(points, size, gap, c.stroke_width(3)))?,
@@ -177,7 +182,7 @@ where
             chart.draw_series(
                 s.points
                     .iter()
-                    .map(|&(x, m, _, _)| Circle::new((x / scale, m), MARKER, c.filled())),
+                    .map(|&(x, m, _, _)| Circle::new((x / scale, m / ys), MARKER, c.filled())),
             )?;
         }
     }
@@ -185,7 +190,7 @@ where
         let (style, dash) = reference_style(k);
         chart
             .draw_series(DashedLineSeries::new(
-                vec![(a.x0, *best), (a.x1, *best)],
+                vec![(a.x0, *best / ys), (a.x1, *best / ys)],
                 dash,
                 8,
                 style,

@@ -127,6 +127,8 @@ pub(crate) struct Axes {
     pub y1: f64,
     /// Real steps are drawn divided by this (1e6 or 1e3); a parameter's value as it is (1).
     pub scale: f64,
+    /// y is drawn divided by this: 1 for scores, 1e3 or 1e6 for counts of steps.
+    pub y_scale: f64,
     pub x_label: String,
     pub y_label: String,
     /// Whether the measured points are marked (on a parameter's axis).
@@ -144,15 +146,31 @@ impl Axes {
         } else {
             (1e6, fig.x_label.clone())
         };
+        // Large values (steps) in millions or thousands, named in the label, so that ticks stay short.
+        let (y_scale, y_label) = match r.y1 {
+            y if y >= 1e6 => (1e6, unit(&fig.y_label, "millions")),
+            y if y >= 1e4 => (1e3, unit(&fig.y_label, "thousands")),
+            _ => (1.0, fig.y_label.clone()),
+        };
         Axes {
             x0: r.x0 / scale,
             x1: r.x1 / scale,
-            y1: r.y1,
+            y1: r.y1 / y_scale,
             scale,
+            y_scale,
             x_label,
-            y_label: fig.y_label.clone(),
+            y_label,
             markers: fig.markers,
         }
+    }
+}
+
+/// An axis label with its unit: "steps (95% t-interval)" and "millions" give "steps, millions (95%
+/// t-interval)".
+fn unit(label: &str, unit: &str) -> String {
+    match label.find(" (") {
+        Some(i) => format!("{}, {unit}{}", &label[..i], &label[i..]),
+        None => format!("{label}, {unit}"),
     }
 }
 

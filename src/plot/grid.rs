@@ -1,5 +1,6 @@
-//! A grid of values over two parameters (a heat map of a score): one annotated cell per pair of values,
-//! coloured on a linear viridis scale from the smallest value to the largest.
+//! Grids of values over two parameters (heat maps of a score): one annotated cell per pair of values,
+//! coloured on a linear viridis scale from the smallest value to the largest of every panel, so that
+//! panels side by side compare by colour.
 
 use plotters::coord::ranged1d::{IntoSegmentedCoord, SegmentValue};
 use plotters::prelude::*;
@@ -8,7 +9,7 @@ use super::format::{Draw, Format, render};
 use super::heatmap::viridis;
 use super::{FONT, PlotError};
 
-/// Cells over x values (columns) and y values (rows).
+/// Panels of cells over x values (columns) and y values (rows), in rows of three.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GridFigure {
     pub title: String,
@@ -17,10 +18,18 @@ pub struct GridFigure {
     pub y_label: String,
     pub x_values: Vec<String>,
     pub y_values: Vec<String>,
-    /// `cells[y * x_values.len() + x]`; `None` where no run has the pair.
-    pub cells: Vec<Option<f64>>,
+    pub panels: Vec<GridPanel>,
     pub width: u32,
     pub height: u32,
+}
+
+/// One panel of a [`GridFigure`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridPanel {
+    /// Its caption (none if empty).
+    pub title: String,
+    /// `cells[y * x_values.len() + x]`; `None` where no run has the pair.
+    pub cells: Vec<Option<f64>>,
 }
 
 /// Draws the grid as the bytes of a PNG or an SVG file.
@@ -53,13 +62,38 @@ where
     if let Some(note) = &fig.note {
         area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
     }
-    let (nx, ny) = (fig.x_values.len(), fig.y_values.len());
-    let values: Vec<f64> = fig.cells.iter().flatten().copied().collect();
+    let values: Vec<f64> = fig
+        .panels
+        .iter()
+        .flat_map(|p| p.cells.iter().flatten().copied())
+        .collect();
     let (lo, hi) = values
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let columns = fig.panels.len().clamp(1, 3);
+    let rows = fig.panels.len().div_ceil(columns).max(1);
+    for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
+        draw_panel(cell, fig, panel, (lo, hi))?;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fig: &GridFigure,
+    panel: &GridPanel,
+    (lo, hi): (f64, f64),
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (nx, ny) = (fig.x_values.len(), fig.y_values.len());
     let t = |v: f64| if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
-    let mut chart = ChartBuilder::on(&area)
+    let mut builder = ChartBuilder::on(area);
+    if !panel.title.is_empty() {
+        builder.caption(&panel.title, (FONT, 30).into_font());
+    }
+    let mut chart = builder
         .margin(30)
         .x_label_area_size(80)
         .y_label_area_size(140)
@@ -84,7 +118,7 @@ where
     for y in 0..ny {
         for x in 0..nx {
             let corner = |i: usize, j: usize| (SegmentValue::Exact(i), SegmentValue::Exact(j));
-            let Some(v) = fig.cells[y * nx + x] else {
+            let Some(v) = panel.cells[y * nx + x] else {
                 chart.draw_series(std::iter::once(Rectangle::new(
                     [corner(x, y), corner(x + 1, y + 1)],
                     RGBColor(235, 235, 235).filled(),

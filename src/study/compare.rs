@@ -10,6 +10,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::StudyError;
+pub use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::base::rng::run_rng;
@@ -18,39 +19,6 @@ use crate::export::{ParamColumns, parse_rows};
 use crate::plot::{CurveFigure, Series};
 use crate::stats::{iqm, mean, probability_of_improvement, stratified_bootstrap};
 use crate::world::source::GENERATED_COLUMNS;
-
-/// The metric compared.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Metric {
-    /// Episodes per step over the last 10% of the main phase.
-    #[default]
-    Final,
-    /// Episodes per step over the whole main phase.
-    Auc,
-    /// `final` over the map's best possible score (comparable across maps).
-    #[value(name = "normalized_final")]
-    NormalizedFinal,
-}
-
-impl Metric {
-    /// The metric's column in `metrics.csv`.
-    pub fn column(self) -> &'static str {
-        match self {
-            Metric::Final => "final",
-            Metric::Auc => "auc",
-            Metric::NormalizedFinal => "normalized_final",
-        }
-    }
-
-    fn of(self, r: &MetricsRow) -> Option<f64> {
-        match self {
-            Metric::Final => Some(r.metrics.final_),
-            Metric::Auc => Some(r.metrics.auc),
-            Metric::NormalizedFinal => r.metrics.normalized_final,
-        }
-    }
-}
 
 /// How to compare.
 #[derive(Clone, Debug)]
@@ -141,6 +109,14 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
     };
     // value -> stratum -> scores, in the sweep's order.
     let mut groups: Vec<(String, Vec<Stratum>)> = Vec::new();
+    if opts.metric == Metric::StepsToHalf {
+        return Err(ConfigError::new(
+            "--metric",
+            "steps_to_half is lower-is-better and missing for runs that never reach half the best score; \
+             compare final, auc or normalized_final (or draw it: rgoal plot DIR --kind final --metric steps_to_half)",
+        )
+        .into());
+    }
     for r in &rows {
         let Some(score) = opts.metric.of(r) else {
             return Err(ConfigError::new(

@@ -7,6 +7,7 @@ use std::path::Path;
 use super::StudyError;
 use super::best::{Best, best_of_map};
 use super::final_score::{distinct, final_figure, heatmap_figure};
+use super::metric::Metric;
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
@@ -145,6 +146,8 @@ pub struct PlotOptions {
     pub x: Option<String>,
     /// The y axis of [`Kind::Heatmap`].
     pub y: Option<String>,
+    /// The per-run metric of [`Kind::Final`] and [`Kind::Heatmap`].
+    pub metric: Metric,
 }
 
 /// What `rgoal plot` draws.
@@ -153,10 +156,12 @@ pub enum Kind {
     /// Learning curves: episodes per step against real steps (`summary.csv`).
     #[default]
     Curves,
-    /// Each run's final score (`metrics.csv`) against the parameter `--x`: the mean over seeds and its
-    /// interval per value, a line per value of the other axes.
+    /// Each run's metric (`metrics.csv`; the final score unless `--metric` says otherwise) against the
+    /// parameter `--x`: the mean over seeds and its interval per value, a line per value of the other
+    /// axes.
     Final,
-    /// The mean final score over seeds in a cell per pair of values of `--x` and `--y`, annotated.
+    /// The mean metric over seeds in a cell per pair of values of `--x` and `--y`, annotated; a panel
+    /// per value of `--facet`.
     Heatmap,
 }
 
@@ -194,10 +199,10 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         }
     }
     if opts.kind != Kind::Curves {
-        if opts.facet.is_some() {
+        if opts.kind == Kind::Final && opts.facet.is_some() {
             return Err(ConfigError::new(
                 "--facet",
-                "--kind final and heatmap draw one chart: filter instead (--filter KEY=VALUE)",
+                "--kind final draws one chart: filter instead (--filter KEY=VALUE)",
             )
             .into());
         }
@@ -217,9 +222,13 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
                 ConfigError::new("--y", "--kind heatmap needs two parameters, e.g. --x alpha --y beta")
             })?;
             known("--y", y)?;
-            return Ok(render_grid(&heatmap_figure(&spec, &runs, x, y)?, format)?);
+            if let Some(f) = &opts.facet {
+                known("--facet", f)?;
+            }
+            let fig = heatmap_figure(&spec, &runs, (x, y), opts.metric, opts.facet.as_deref())?;
+            return Ok(render_grid(&fig, format)?);
         }
-        return Ok(render_curves_as(&final_figure(&spec, &runs, x)?, format)?);
+        return Ok(render_curves_as(&final_figure(&spec, &runs, x, opts.metric)?, format)?);
     }
     let Some(facet) = &opts.facet else {
         let best = best_of_rows(&spec, &rows);

@@ -10,8 +10,10 @@ mod error;
 pub mod figure;
 mod final_score;
 pub mod landmark_use;
+pub mod metric;
 pub mod reproduce;
 pub mod route;
+pub mod studies;
 pub mod throughput;
 pub mod variants;
 

@@ -4,13 +4,14 @@
 use std::path::{Path, PathBuf};
 
 use super::StudyError;
-use super::figure::render_sweep_dir;
+use super::figure::{render_sweep_dir, render_sweep_dir_with};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
+use super::studies::STUDIES;
 use super::variants;
 use crate::base::fs::{DirLock, write_file};
 use crate::base::{ConfigError, FileError};
-use crate::plot::render_maze;
+use crate::plot::{Format, render_maze};
 use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep};
 use crate::world::{Env, Maze};
 
@@ -45,8 +46,11 @@ pub struct ReproduceOptions {
     pub configs: PathBuf,
     pub quiet: bool,
     pub command: String,
-    /// Run only these experiments (names of [`experiments`] and [`LANDMARK_USE`]); `None` for all.
+    /// Run only these experiments (names of [`experiments`], [`LANDMARK_USE`], [`VARIANTS`] and the
+    /// [`STUDIES`]); `None` for all of the paper's and the variants' (and the studies' with `all`).
     pub only: Option<Vec<String>>,
+    /// Also run the studies beyond the paper ([`STUDIES`]).
+    pub all: bool,
 }
 
 /// What one experiment did.
@@ -70,8 +74,15 @@ pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
 /// `out/maze.png` and `out/route.png`.
 pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, StudyError> {
     let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
+    let study_wanted = |name: &str| match &opts.only {
+        Some(o) => o.iter().any(|n| n == name),
+        None => opts.all,
+    };
     if let Some(only) = &opts.only {
-        let known: Vec<&str> = experiments().chain([LANDMARK_USE, VARIANTS]).collect();
+        let known: Vec<&str> = experiments()
+            .chain([LANDMARK_USE, VARIANTS])
+            .chain(STUDIES.iter().map(|s| s.name))
+            .collect();
         if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
             return Err(ConfigError::new(
                 "--only",
@@ -96,6 +107,11 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
         .map(|name| Ok((name, load(name)?)))
         .collect::<Result<Vec<_>, StudyError>>()?;
     let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
+    let studies = STUDIES
+        .iter()
+        .filter(|s| study_wanted(s.name))
+        .map(|s| Ok((*s, load(s.name)?)))
+        .collect::<Result<Vec<_>, StudyError>>()?;
     let variant_sweeps = if wanted(VARIANTS) {
         variants::load(&config(VARIANTS)?)?
     } else {
@@ -129,6 +145,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
         for (file, png) in variants::figures(&dir, &variant_sweeps)? {
             write_file(&opts.out.join(file), &png)?;
         }
+    }
+    for (study, spec) in &studies {
+        let dir = opts.out.join(study.name);
+        let report = run_sweep(opts, study.name, spec, &dir)?;
+        let figure = opts.out.join(format!("{}.png", study.name));
+        write_file(
+            &figure,
+            &render_sweep_dir_with(&dir, Format::Png, &study.plot_options())?,
+        )?;
+        reports.push(ExperimentReport {
+            name: study.name.to_string(),
+            sweep: report,
+            figure,
+        });
     }
     if let Some(spec) = landmark_spec {
         let (csv, png) = landmark_use_figure(&spec, opts.threads)?;

@@ -213,7 +213,10 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
     );
     let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
     // A line per value of the other axis (think), depth along x, one marker per (line, depth).
-    assert!(texts.contains(&"The final score against depth (3 seeds)"), "{texts:?}");
+    assert!(
+        texts.contains(&"The final score against depth (3 runs per point)"),
+        "{texts:?}"
+    );
     assert!(texts.contains(&"think=0") && texts.contains(&"think=2"), "{texts:?}");
     assert!(texts.contains(&"depth"), "{texts:?}");
     assert_eq!(circles, 2 * 3);

@@ -172,3 +172,33 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         );
     }
 }
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: cargo test --release --test it reproduce::"
+)]
+fn the_studies_run_at_the_quick_scale_and_draw_their_figures() {
+    let out = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+            .args(["reproduce", "--quick", "--quiet", "--out"])
+            .arg(out.path())
+            .args(extra)
+            .status()
+            .unwrap()
+    };
+    assert!(run(&["--only", "sensitivity,maze-size,fig5-30m"]).success());
+    for name in ["sensitivity", "maze-size", "fig5-30m"] {
+        let png = std::fs::read(out.path().join(format!("{name}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000, "{name}.png");
+        assert!(out.path().join(name).join("metrics.csv").exists(), "{name}");
+    }
+    // The maze-size study is over generated maps: 2 sides x 3 layouts, named by their labels.
+    let metrics = std::fs::read_to_string(out.path().join("maze-size/metrics.csv")).unwrap();
+    for label in ["gen-s16-l12-r1", "gen-s16-l12-r3", "gen-s20-l12-r2"] {
+        assert!(metrics.contains(&format!(",{label},")), "{label}");
+    }
+    // The paper's experiments were not run.
+    assert!(!out.path().join("fig5").exists());
+}

@@ -1,0 +1,60 @@
+//! The studies beyond the paper that `rgoal reproduce --all` (or `--only NAME`) runs, each a sweep of
+//! `scripts/sweeps/NAME.toml` and one figure drawn from it as `rgoal plot` would draw it. The README
+//! reads each.
+
+use super::figure::{Kind, PlotOptions};
+use super::metric::Metric;
+
+/// A study: the stem of its config and outputs, and how its figure is drawn.
+#[derive(Copy, Clone, Debug)]
+pub struct Study {
+    pub name: &'static str,
+    /// What it asks, for the progress notes.
+    pub question: &'static str,
+    plot: fn() -> PlotOptions,
+}
+
+impl Study {
+    /// The `rgoal plot` options of the study's figure.
+    pub fn plot_options(&self) -> PlotOptions {
+        (self.plot)()
+    }
+}
+
+/// The studies, in the order they run: the cheapest first, so that the first figures come soon.
+pub const STUDIES: [Study; 3] = [
+    Study {
+        name: "sensitivity",
+        question: "how sensitive is RGoal to alpha and beta?",
+        // rgoal plot DIR --kind heatmap --x alpha --y beta --facet depth
+        plot: || PlotOptions {
+            kind: Kind::Heatmap,
+            x: Some("alpha".into()),
+            y: Some("beta".into()),
+            facet: Some("depth".into()),
+            ..PlotOptions::default()
+        },
+    },
+    Study {
+        name: "maze-size",
+        question: "do calls pay more as mazes grow?",
+        // rgoal plot DIR --kind final --x map_width --metric steps_to_half
+        plot: || PlotOptions {
+            kind: Kind::Final,
+            x: Some("map_width".into()),
+            metric: Metric::StepsToHalf,
+            ..PlotOptions::default()
+        },
+    },
+    Study {
+        name: "fig5-30m",
+        question: "does flat Sarsa end best?",
+        // rgoal plot DIR
+        plot: PlotOptions::default,
+    },
+];
+
+/// The study named `name`.
+pub fn study(name: &str) -> Option<Study> {
+    STUDIES.into_iter().find(|s| s.name == name)
+}
