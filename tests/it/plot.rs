@@ -312,3 +312,33 @@ fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (
         .collect();
     (texts, doc.descendants().filter(|n| n.has_tag_name("circle")).count())
 }
+
+#[test]
+fn a_heatmap_facets_into_panels_and_any_metric_can_be_drawn() {
+    let (dir, out) = small_sweep();
+    // A panel per value of think, each a grid over depth and think (one row: its own think value).
+    let args = ["--kind", "heatmap", "--x", "depth", "--y", "think", "--facet", "think"];
+    let (texts, _) = plot_svg(&out, &args, &dir.path().join("facet.svg"));
+    assert!(
+        texts.iter().any(|t| t == "think = 0") && texts.iter().any(|t| t == "think = 2"),
+        "{texts:?}"
+    );
+    // The metric of --kind final: its name in the title and the axis.
+    let args = ["--kind", "final", "--x", "depth", "--metric", "auc"];
+    let (texts, _) = plot_svg(&out, &args, &dir.path().join("auc.svg"));
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("The area under the curve against depth")),
+        "{texts:?}"
+    );
+    assert!(texts.iter().any(|t| t.starts_with("area under the curve")), "{texts:?}");
+    // steps_to_half: runs this short never reach half the best score; the figure says how many were
+    // counted at their length.
+    let args = ["--kind", "final", "--x", "depth", "--metric", "steps_to_half"];
+    let (texts, _) = plot_svg(&out, &args, &dir.path().join("half.svg"));
+    assert!(
+        texts.iter().any(|t| t.contains("never reached half the best score")),
+        "{texts:?}"
+    );
+}
