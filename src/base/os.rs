@@ -11,6 +11,13 @@ pub fn available_memory_bytes() -> Option<u64> {
     proc_kib("/proc/meminfo", "MemAvailable:")
 }
 
+/// The CPU time the calling thread has used, in nanoseconds (the first field of Linux's
+/// `/proc/thread-self/schedstat`), if the system reports it.
+pub fn thread_cpu_nanos() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
 /// The value in kB of the line starting with `key` in a `/proc` file, in bytes.
 fn proc_kib(file: &str, key: &str) -> Option<u64> {
     let text = std::fs::read_to_string(file).ok()?;

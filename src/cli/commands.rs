@@ -258,43 +258,11 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
         all: a.all,
     };
     let t0 = Instant::now();
-    let reports = reproduce(&opts)?;
+    let report = reproduce(&opts)?;
     if !a.quiet {
-        let (done, total): (u64, u64) = reports
-            .iter()
-            .filter(|r| r.sweep.already_complete)
-            .fold((0, 0), |(d, t), r| (d + 1, t + r.sweep.runs_in_shard));
-        if done > 0 && done == reports.len() as u64 {
-            note(&format!(
-                "reproduce: all {total} runs already complete in {}; nothing to run (the figures were drawn \
-                 again from their files; use --out DIR to run everything again)",
-                a.out.display()
-            ))?;
+        for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {
+            note(&line)?;
         }
-        for r in reports.iter().filter(|r| !r.sweep.already_complete) {
-            let s = &r.sweep;
-            note(&format!(
-                "{}: {} runs ({} run now, {} failed), {:.2} M real steps/s on {} threads; figure {}",
-                r.name,
-                s.runs_in_shard,
-                s.ran,
-                s.failed,
-                s.steps as f64 / s.wall_seconds.max(1e-9) / 1e6,
-                s.threads,
-                r.figure.display()
-            ))?;
-        }
-        let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == "landmark-use")) {
-            format!("{}, ", a.out.join("landmark-use.png").display())
-        } else {
-            String::new()
-        };
-        note(&format!(
-            "reproduce: done in {:.1} s; also {heat_map}{} and {}",
-            t0.elapsed().as_secs_f64(),
-            a.out.join("maze.png").display(),
-            a.out.join("route.png").display()
-        ))?;
     }
     Ok(())
 }

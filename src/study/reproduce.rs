@@ -2,17 +2,19 @@
 //! maze and a route. Also the figure of any sweep directory, for `rgoal plot`.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::StudyError;
 use super::figure::{render_sweep_dir, render_sweep_dir_with};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
-use super::studies::STUDIES;
+use super::studies::{STUDIES, Study};
 use super::variants;
 use crate::base::fs::{DirLock, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::{Format, render_maze};
-use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep};
+use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
 use crate::world::{Env, Maze};
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
@@ -72,7 +74,7 @@ pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
 
 /// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
 /// `out/maze.png` and `out/route.png`.
-pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, StudyError> {
+pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError> {
     let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
     let study_wanted = |name: &str| match &opts.only {
         Some(o) => o.iter().any(|n| n == name),
@@ -120,46 +122,81 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
     create_out_dir(&opts.out)?;
     let _lock = DirLock::acquire(&opts.out)?;
-    let mut reports = Vec::new();
-    for (name, spec) in specs {
-        let dir = opts.out.join(name);
-        let report = run_sweep(opts, name, &spec, &dir)?;
-        let figure = opts.out.join(format!("{name}.png"));
-        write_file(&figure, &render_sweep_dir(&dir)?)?;
-        reports.push(ExperimentReport {
-            name: name.to_string(),
-            sweep: report,
-            figure,
-        });
+    // Every run of every sweep in one work queue, the longest first; each figure is drawn as soon as its
+    // sweep is over (the variants' figures when the last variant sweep is).
+    let mut items: Vec<(String, &SweepSpec, Figure)> = Vec::new();
+    for (name, spec) in &specs {
+        items.push((name.to_string(), spec, Figure::Curves));
     }
-    if !variant_sweeps.is_empty() {
-        let dir = opts.out.join(VARIANTS);
-        for (name, spec) in &variant_sweeps {
-            let report = run_sweep(opts, &format!("{VARIANTS}/{name}"), spec, &dir.join(name))?;
-            reports.push(ExperimentReport {
-                name: format!("{VARIANTS}/{name}"),
-                sweep: report,
-                figure: opts.out.join(format!("{VARIANTS}-s*.png")),
-            });
-        }
-        for (file, png) in variants::figures(&dir, &variant_sweeps)? {
-            write_file(&opts.out.join(file), &png)?;
-        }
+    for (name, spec) in &variant_sweeps {
+        items.push((format!("{VARIANTS}/{name}"), spec, Figure::Variants));
     }
     for (study, spec) in &studies {
-        let dir = opts.out.join(study.name);
-        let report = run_sweep(opts, study.name, spec, &dir)?;
-        let figure = opts.out.join(format!("{}.png", study.name));
-        write_file(
-            &figure,
-            &render_sweep_dir_with(&dir, Format::Png, &study.plot_options())?,
-        )?;
-        reports.push(ExperimentReport {
-            name: study.name.to_string(),
-            sweep: report,
-            figure,
-        });
+        items.push((study.name.to_string(), spec, Figure::Study(*study)));
     }
+    let sweep_opts: Vec<SweepOptions> = items
+        .iter()
+        .map(|(name, _, _)| SweepOptions {
+            out: opts.out.join(name),
+            threads: opts.threads,
+            shard: Shard::ALL,
+            quiet: opts.quiet,
+            fail_fast: false,
+            limit: None,
+            repair: false,
+            command: opts.command.clone(),
+        })
+        .collect();
+    let queue: Vec<(&SweepSpec, &SweepOptions)> = items.iter().zip(&sweep_opts).map(|((_, s, _), o)| (*s, o)).collect();
+    let variants_left = AtomicUsize::new(variant_sweeps.len());
+    let draw_failure: Mutex<Option<StudyError>> = Mutex::new(None);
+    let draw = |i: usize, report: &SweepReport| {
+        if report.interrupted {
+            return;
+        }
+        let (name, _, figure) = &items[i];
+        let drawn = match figure {
+            Figure::Curves => render_sweep_dir(&sweep_opts[i].out)
+                .and_then(|png| Ok(write_file(&opts.out.join(format!("{name}.png")), &png)?)),
+            Figure::Study(study) => render_sweep_dir_with(&sweep_opts[i].out, Format::Png, &study.plot_options())
+                .and_then(|png| Ok(write_file(&opts.out.join(format!("{name}.png")), &png)?)),
+            Figure::Variants if variants_left.fetch_sub(1, Ordering::AcqRel) == 1 => {
+                variants::figures(&opts.out.join(VARIANTS), &variant_sweeps).and_then(|figures| {
+                    figures
+                        .into_iter()
+                        .try_for_each(|(file, png)| Ok(write_file(&opts.out.join(file), &png)?))
+                })
+            }
+            Figure::Variants => Ok(()),
+        };
+        if let Err(e) = drawn {
+            draw_failure.lock().expect("not poisoned").get_or_insert(e);
+        }
+    };
+    let ran = sweep_queue(&queue, opts.threads, opts.quiet, draw)?;
+    if let Some(e) = draw_failure.into_inner().expect("not poisoned") {
+        return Err(e);
+    }
+    if ran.reports.iter().any(|r| r.interrupted) {
+        let done: u64 = ran.reports.iter().map(|r| r.done_before + r.ran).sum();
+        let total: u64 = ran.reports.iter().map(|r| r.runs_in_shard).sum();
+        return Err(StudyError::Interrupted(format!(
+            "{done} of {total} runs are complete in {}; run the same command again to resume",
+            opts.out.display()
+        )));
+    }
+    let experiments = items
+        .iter()
+        .zip(&ran.reports)
+        .map(|((name, _, figure), report)| ExperimentReport {
+            name: name.clone(),
+            sweep: report.clone(),
+            figure: match figure {
+                Figure::Variants => opts.out.join(format!("{VARIANTS}-s*.png")),
+                _ => opts.out.join(format!("{name}.png")),
+            },
+        })
+        .collect();
     if let Some(spec) = landmark_spec {
         let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
         write_file(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
@@ -172,32 +209,82 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<Vec<ExperimentReport>, Study
     )?;
     // Training one agent takes about a second, so the quick version draws the same route.
     write_file(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
-    Ok(reports)
+    Ok(ReproduceReport {
+        experiments,
+        threads: ran.threads,
+        wall_seconds: ran.wall_seconds,
+        efficiency: ran.efficiency(),
+    })
 }
 
-/// Runs one experiment's sweep into `dir` (resuming what is there); Ctrl-C and the stop signals end
-/// the study with the resume hint.
-fn run_sweep(opts: &ReproduceOptions, name: &str, spec: &SweepSpec, dir: &Path) -> Result<SweepReport, StudyError> {
-    let report = sweep(
-        spec,
-        &SweepOptions {
-            out: dir.to_path_buf(),
-            threads: opts.threads,
-            shard: Shard::ALL,
-            quiet: opts.quiet,
-            fail_fast: false,
-            limit: None,
-            repair: false,
-            command: opts.command.clone(),
-        },
-    )?;
-    if report.interrupted {
-        return Err(StudyError::Interrupted(format!(
-            "{} of {} runs of {name} are complete in {}; run the same command again to resume",
-            report.done_before + report.ran,
-            report.runs_in_shard,
-            dir.display()
-        )));
+/// What each sweep of a reproduce draws, once it is over.
+enum Figure {
+    /// Its learning curves, as `rgoal plot` draws them.
+    Curves,
+    /// The variants' figures, once every variant sweep is over.
+    Variants,
+    /// A study's figure.
+    Study(Study),
+}
+
+/// What `reproduce` did: each sweep's report, and the work queue's threads, wall time and parallel
+/// efficiency (the CPU time of the runs over the wall time times the threads).
+#[derive(Clone, Debug)]
+pub struct ReproduceReport {
+    pub experiments: Vec<ExperimentReport>,
+    pub threads: usize,
+    pub wall_seconds: f64,
+    pub efficiency: f64,
+}
+
+impl ReproduceReport {
+    /// The lines `rgoal reproduce` prints at the end: what each sweep ran, the queue's speed and
+    /// efficiency, and where the other figures are; `seconds` is the whole command's time.
+    pub fn summary(&self, opts: &ReproduceOptions, seconds: f64) -> Vec<String> {
+        let mut lines = Vec::new();
+        let reports = &self.experiments;
+        let complete = reports.iter().filter(|r| r.sweep.already_complete);
+        let total: u64 = complete.clone().map(|r| r.sweep.runs_in_shard).sum();
+        if !reports.is_empty() && complete.count() == reports.len() {
+            lines.push(format!(
+                "reproduce: all {total} runs already complete in {}; nothing to run (the figures were drawn \
+                 again from their files; use --out DIR to run everything again)",
+                opts.out.display()
+            ));
+        }
+        for r in reports.iter().filter(|r| !r.sweep.already_complete) {
+            let s = &r.sweep;
+            lines.push(format!(
+                "{}: {} runs ({} run now, {} failed); figure {}",
+                r.name,
+                s.runs_in_shard,
+                s.ran,
+                s.failed,
+                r.figure.display()
+            ));
+        }
+        let (runs, steps) = reports
+            .iter()
+            .fold((0, 0), |(n, t), r| (n + r.sweep.ran, t + r.sweep.steps));
+        if runs > 0 {
+            lines.push(format!(
+                "reproduce: {runs} runs in one work queue, {:.2} M real steps/s on {} threads, parallel efficiency \
+                 {:.1}% (CPU time of the runs / (wall time x threads))",
+                steps as f64 / self.wall_seconds.max(1e-9) / 1e6,
+                self.threads,
+                100.0 * self.efficiency
+            ));
+        }
+        let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == LANDMARK_USE)) {
+            format!("{}, ", opts.out.join(format!("{LANDMARK_USE}.png")).display())
+        } else {
+            String::new()
+        };
+        lines.push(format!(
+            "reproduce: done in {seconds:.1} s; also {heat_map}{} and {}",
+            opts.out.join("maze.png").display(),
+            opts.out.join("route.png").display()
+        ));
+        lines
     }
-    Ok(report)
 }

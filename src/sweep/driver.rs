@@ -1,28 +1,17 @@
-//! [`sweep`]: open the directory (refusing another sweep's), read what the journal already holds, run
-//! the rest in parallel, each finished run appended at once, and at the end make every file from the
-//! journal.
+//! [`sweep`] and [`sweep_queue`]: open each directory (refusing another sweep's), read what its journal
+//! already holds, run the rest of every sweep in one work queue, the longest batches first, each
+//! finished run appended at once, and as each sweep ends make its files from its journal (`live.rs`).
 
-use std::path::{Path, PathBuf};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
-use rayon::prelude::*;
-
 use super::error::SweepError;
-use super::files::{runs_csv, runs_rows, write_outputs};
-use super::journal::{self, Entry, Status};
-use super::journal::{bad_journal, fits};
-use super::manifest;
-use super::open::{already_complete, open_dir, unusable};
-use super::spec::{GridPoint, SweepSpec};
+use super::live::{Live, Stage, open_sweep};
+use super::spec::SweepSpec;
 use super::{SweepOptions, SweepReport};
-use crate::base::fs::{RecordAppender, write_atomic};
-use crate::base::{ConfigError, FileError};
-use crate::export::csv_bytes;
-use crate::export::sweep::RUNS_FILE;
-use crate::run::{BATCH, RunError, RunSeed, check_memory};
-use crate::world::Env;
+use crate::base::ConfigError;
+use crate::run::BATCH;
 
 /// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
 /// finished run journaled at once; then `runs.csv`, `summary.csv`, `status.csv`, `episodes.csv` and
@@ -47,296 +36,130 @@ use crate::world::Env;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, SweepError> {
+    let mut queue = sweep_queue(&[(spec, opts)], opts.threads, opts.quiet, |_, _| {})?;
+    Ok(queue.reports.pop().expect("one sweep, one report"))
+}
+
+/// What [`sweep_queue`] did: each sweep's report, in the order given, and how busy the threads were.
+#[derive(Clone, Debug)]
+pub struct QueueReport {
+    pub reports: Vec<SweepReport>,
+    pub threads: usize,
+    pub wall_seconds: f64,
+    /// The CPU seconds the threads spent running runs, all threads together.
+    pub busy_seconds: f64,
+}
+
+impl QueueReport {
+    /// The parallel efficiency of the queue: the CPU time of the runs over the wall time times the
+    /// threads (1 when no thread ever waited, and nothing else took the cores).
+    pub fn efficiency(&self) -> f64 {
+        self.busy_seconds / (self.wall_seconds * self.threads as f64).max(1e-9)
+    }
+}
+
+/// Runs several sweeps as one work queue on one pool: every run still to do of every sweep, in batches
+/// of [`BATCH`], the batches with the most expected work first (real steps times one plus the thought
+/// episodes per real one), so that no thread idles behind the last long runs of one sweep while another
+/// sweep has work. Each sweep behaves as [`sweep`] alone would (its directory, lock, journal, resume and
+/// files; its `limit`, `repair` and `fail_fast`); `done(i, report)` is called as soon as sweep `i` is
+/// over, from the thread that finished it (a sweep already complete at once). The threads and the
+/// progress bar are the queue's: `threads` (else rayon's default) and `quiet`.
+pub fn sweep_queue(
+    sweeps: &[(&SweepSpec, &SweepOptions)],
+    threads: Option<usize>,
+    quiet: bool,
+    done: impl Fn(usize, &SweepReport) + Sync,
+) -> Result<QueueReport, SweepError> {
     let t0 = Instant::now();
-    let points: Vec<GridPoint> = spec.points().collect();
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads.unwrap_or(0))
+        .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| ConfigError::new("--threads", e.to_string()))?;
     let threads = pool.current_num_threads();
-    // At most a batch of runs per thread holds a Q table at once.
-    let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
-    let envs = load_maps(spec, &points, in_flight)?;
-    let dir = &opts.out;
-    let super::open::Opened {
-        lock: _lock,
-        mut manifest,
-        was_complete,
-        grown,
-    } = open_dir(dir, spec, opts, &envs)?;
-    let sweep_id = manifest.fingerprint();
-    // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
-    // manifest keeps the command and commit that made its runs).
-    if was_complete && let Some(done) = already_complete(dir, spec, &points, opts, &sweep_id)? {
-        return Ok(SweepReport {
-            runs_in_shard: manifest.runs_in_shard,
-            done_before: done,
-            ran: 0,
-            failed: 0,
-            first_failure: None,
-            repaired: Vec::new(),
-            complete: true,
-            already_complete: true,
-            grown,
-            interrupted: false,
-            threads,
-            steps: 0,
-            wall_seconds: t0.elapsed().as_secs_f64(),
-            peak_rss_bytes: crate::base::os::peak_rss_bytes(),
-        });
+    // Open every sweep before the first run: a bad directory or map stops the queue before any work.
+    let mut stages = Vec::with_capacity(sweeps.len());
+    for &(spec, opts) in sweeps {
+        stages.push(open_sweep(spec, opts, threads, t0)?);
     }
-    let manifest_path = dir.join(manifest::FILE);
-    write_atomic(&manifest_path, manifest.to_toml().as_bytes())
-        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
-    let Resumed {
-        sinks,
-        done_before,
-        todo,
-        repaired,
-    } = resume(dir, spec, &points, opts, &sweep_id)?;
-
-    let ran = pool.install(|| run_all(spec, &points, &envs, &todo, sinks, opts, &sweep_id))?;
-
-    // Every output file from the journal, in run order.
-    let journal_path = dir.join(journal::FILE);
-    let all = journal::read(&journal_path, |e| fits(spec, &points, &sweep_id, e))?;
-    if let Some(bad) = all.bad.first() {
-        // Only this process writes the journal (it holds the lock), so this is a bug or a failing disk.
-        return Err(bad_journal(&journal_path, &all.bad, bad, "after this sweep wrote it").into());
-    }
-    let mut entries = all.entries;
-    entries.sort_by_key(|e| e.run_id);
-    entries.dedup_by_key(|e| e.run_id);
-    let failed: Vec<&Entry> = entries.iter().filter(|e| e.status == Status::Failed).collect();
-    let first_failure = failed
-        .first()
-        .map(|e| format!("run {}: {}", e.run_id, e.error.clone().unwrap_or_default()));
-    manifest.runs_done = entries.len() as u64;
-    manifest.runs_failed = failed.len() as u64;
-    manifest.complete = manifest.runs_done == manifest.runs_in_shard;
-    manifest.finished = Some(manifest::now());
-    write_outputs(dir, spec, &points, &entries, &manifest)?;
-
-    Ok(SweepReport {
-        runs_in_shard: manifest.runs_in_shard,
-        done_before,
-        ran: ran.runs,
-        failed: manifest.runs_failed,
-        first_failure,
-        repaired,
-        grown,
-        complete: manifest.complete,
-        already_complete: false,
-        interrupted: crate::base::interrupt::requested(),
-        threads,
-        steps: ran.steps,
-        wall_seconds: t0.elapsed().as_secs_f64(),
-        peak_rss_bytes: crate::base::os::peak_rss_bytes(),
-    })
-}
-
-/// Loads the maps of a sweep and checks every grid point against its map, and that `agents` Q tables of
-/// each map fit in memory, before any is allocated.
-fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
-    let available = crate::base::os::available_memory_bytes();
-    let mut envs = Vec::with_capacity(spec.map_sources.len());
-    for (source, name) in spec.map_sources.iter().zip(&spec.maps) {
-        let maze = source.load()?;
-        check_memory(&maze, Path::new(name), agents, available)?;
-        envs.push(Env::new(maze));
-    }
-    for point in points {
-        point.config.validate_for(envs[point.map].maze())?;
-    }
-    Ok(envs)
-}
-
-/// The journal and `runs.csv` open for appending, both cut back to whole records.
-struct Sinks {
-    journal: journal::Appender,
-    journal_path: PathBuf,
-    runs: RecordAppender,
-    runs_path: PathBuf,
-}
-
-/// Where a sweep resumes: its open files, the runs done before, the runs to do, and the bad journal
-/// lines that `--repair` dropped.
-struct Resumed {
-    sinks: Sinks,
-    done_before: u64,
-    todo: Vec<u64>,
-    repaired: Vec<(usize, String)>,
-}
-
-/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` from it so
-/// that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
-/// A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
-/// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
-fn resume(
-    dir: &Path,
-    spec: &SweepSpec,
-    points: &[GridPoint],
-    opts: &SweepOptions,
-    sweep_id: &str,
-) -> Result<Resumed, SweepError> {
-    let journal_path = dir.join(journal::FILE);
-    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, e))?;
-    if let Some(first) = found.bad.first() {
-        if !opts.repair {
-            return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());
+    let mut reports: Vec<Option<SweepReport>> = vec![None; sweeps.len()];
+    let mut live: Vec<(usize, Live)> = Vec::new();
+    for (i, stage) in stages.into_iter().enumerate() {
+        match stage {
+            Stage::Complete(report) => {
+                done(i, &report);
+                reports[i] = Some(report);
+            }
+            Stage::Live(l) => live.push((i, *l)),
         }
-        let good: String = found.entries.iter().map(Entry::line).collect();
-        write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
-        found.valid_len = good.len() as u64;
     }
-    let mut done = vec![false; spec.n_runs() as usize];
-    for e in &found.entries {
-        done[e.run_id as usize] = true;
-    }
-    let done_before = done.iter().filter(|&&d| d).count() as u64;
-    let journal = journal::Appender::open(&journal_path, found.valid_len)
-        .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
-    let runs_path = dir.join(RUNS_FILE);
-    let mut sorted = found.entries;
-    sorted.sort_by_key(|e| e.run_id);
-    write_atomic(&runs_path, &runs_csv(spec, points, &sorted)).map_err(FileError::write(&runs_path))?;
-    drop(sorted);
-    let runs_len = std::fs::metadata(&runs_path)
-        .map_err(|e| unusable(&runs_path, "cannot read", e))?
-        .len();
-    let runs = RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?;
-    let mut todo: Vec<u64> = (0..spec.n_runs())
-        .filter(|&r| opts.shard.owns(r) && !done[r as usize])
+    // The batches of every live sweep, the most work first (a stable sort: ties keep the sweeps' order).
+    let mut batches: Vec<(usize, &[u64], f64)> = live
+        .iter()
+        .enumerate()
+        .flat_map(|(k, (_, l))| l.todo.chunks(BATCH).map(move |chunk| (k, chunk, l.cost(chunk))))
         .collect();
-    if let Some(limit) = opts.limit {
-        todo.truncate(limit as usize);
+    batches.sort_by(|a, b| b.2.total_cmp(&a.2));
+    for (_, l) in &live {
+        l.batches_left
+            .store(l.todo.chunks(BATCH).count() as u64, Ordering::Relaxed);
     }
-    let sinks = Sinks {
-        journal,
-        journal_path,
-        runs,
-        runs_path,
+    let bar = progress_bar(live.iter().map(|(_, l)| l.todo.len() as u64).sum(), quiet);
+    let finished: Vec<Mutex<Option<Result<SweepReport, SweepError>>>> = live.iter().map(|_| Mutex::new(None)).collect();
+    let end = |k: usize| {
+        let (i, l) = &live[k];
+        let report = l.finalize(threads, t0);
+        if let Ok(r) = &report {
+            done(*i, r);
+        }
+        *finished[k].lock().expect("not poisoned") = Some(report);
     };
-    let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
-    Ok(Resumed {
-        sinks,
-        done_before,
-        todo,
-        repaired,
-    })
-}
-
-/// What [`run_all`] did.
-struct Ran {
-    runs: u64,
-    steps: u64,
-}
-
-/// Runs `todo` on the current rayon pool, [`BATCH`] runs interleaved per task, and appends each run's
-/// journal line and rows as soon as it is over. Stops early on Ctrl-C, on a failed write, and with
-/// `--fail-fast` on the first failed run.
-fn run_all(
-    spec: &SweepSpec,
-    points: &[GridPoint],
-    envs: &[Env],
-    todo: &[u64],
-    sinks: Sinks,
-    opts: &SweepOptions,
-    sweep_id: &str,
-) -> Result<Ran, SweepError> {
-    let bar = progress_bar(todo.len() as u64, opts.quiet);
-    let (journal_path, runs_path) = (sinks.journal_path.clone(), sinks.runs_path.clone());
-    let sinks = Mutex::new(sinks);
-    let stop = AtomicBool::new(false);
-    let write_failure: Mutex<Option<FileError>> = Mutex::new(None);
-    let steps = AtomicU64::new(0);
-    let ran = AtomicU64::new(0);
-    let t_runs = Instant::now();
-    // What happens to a run once it is over: its journal line and its rows, at once, as whole lines.
-    let finish = |run_id: u64, outcome: Result<crate::run::record::RunRecord, String>| {
-        let point = &points[(run_id / spec.seeds) as usize];
-        let entry = match outcome {
-            Ok(record) => {
-                steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
-                Entry::ok(sweep_id, run_id, &record)
-            }
-            Err(e) => Entry::failed(sweep_id, run_id, e),
-        };
-        if entry.status == Status::Failed && opts.fail_fast {
-            stop.store(true, Ordering::Relaxed);
+    // A sweep with nothing to run (a resume whose runs are all there, or --limit 0) ends at once.
+    for (k, (_, l)) in live.iter().enumerate() {
+        if l.todo.is_empty() {
+            end(k);
         }
-        let rows = csv_bytes(&runs_rows(spec, point, &entry), None);
-        let mut guard = sinks.lock().expect("no writer panics while holding the lock");
-        let written = guard
-            .journal
-            .append(&entry)
-            .map_err(FileError::write(&journal_path))
-            .and_then(|()| guard.runs.append(&rows).map_err(FileError::write(&runs_path)));
-        drop(guard);
-        if let Err(e) = written {
-            stop.store(true, Ordering::Relaxed);
-            write_failure.lock().expect("not poisoned").get_or_insert(e);
-            return;
-        }
-        ran.fetch_add(1, Ordering::Relaxed);
-        bar.inc(1);
-        let secs = t_runs.elapsed().as_secs_f64().max(1e-9);
-        bar.set_message(format!(
-            "{:.1} M steps/s",
-            steps.load(Ordering::Relaxed) as f64 / secs / 1e6
-        ));
-    };
-    // A task runs BATCH runs interleaved: a table each, freed when the run is over.
-    todo.par_chunks(BATCH).for_each(|chunk| {
-        if stop.load(Ordering::Relaxed) || crate::base::interrupt::requested() {
-            return;
-        }
-        let jobs = chunk
-            .iter()
-            .map(|&run_id| {
-                let point = &points[(run_id / spec.seeds) as usize];
-                let seed = RunSeed {
-                    base: spec.base_seed,
-                    index: run_id % spec.seeds,
-                };
-                (&envs[point.map], &point.config, seed)
-            })
-            .collect();
-        let mut reported = vec![false; chunk.len()];
-        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            crate::run::record::run_records(jobs, |i, r| {
-                reported[i] = true;
-                // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
-                if !matches!(r, Err(RunError::Interrupted { .. })) {
-                    finish(chunk[i], r.map_err(|e| e.to_string()));
+    }
+    let next = AtomicUsize::new(0);
+    let busy_nanos = AtomicU64::new(0);
+    pool.scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|_| {
+                loop {
+                    let n = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&(k, chunk, _)) = batches.get(n) else {
+                        break;
+                    };
+                    let l = &live[k].1;
+                    // The thread's CPU time in the batch (its wall time where the system does not say).
+                    let (t, cpu) = (Instant::now(), crate::base::os::thread_cpu_nanos());
+                    l.run_batch(chunk, &bar);
+                    let used = match (cpu, crate::base::os::thread_cpu_nanos()) {
+                        (Some(a), Some(b)) => b.saturating_sub(a),
+                        _ => t.elapsed().as_nanos() as u64,
+                    };
+                    busy_nanos.fetch_add(used, Ordering::Relaxed);
+                    let steps: u64 = live.iter().map(|(_, l)| l.steps.load(Ordering::Relaxed)).sum();
+                    let secs = t0.elapsed().as_secs_f64().max(1e-9);
+                    bar.set_message(format!("{:.1} M steps/s", steps as f64 / secs / 1e6));
+                    if l.batches_left.fetch_sub(1, Ordering::AcqRel) == 1 {
+                        end(k);
+                    }
                 }
-            })
-        }));
-        if let Err(panic) = outcome {
-            let why = format!("internal error (a bug in rgoal): {}", panic_text(&panic));
-            for (&run_id, _) in chunk.iter().zip(&reported).filter(|(_, r)| !**r) {
-                finish(run_id, Err(why.clone()));
-            }
+            });
         }
     });
     bar.finish_and_clear();
-    if let Some(e) = write_failure.into_inner().expect("not poisoned") {
-        return Err(e.into());
+    for ((i, _), f) in live.iter().zip(finished) {
+        let report = f.into_inner().expect("not poisoned").expect("every live sweep ends")?;
+        reports[*i] = Some(report);
     }
-    let sinks = sinks.into_inner().expect("not poisoned");
-    sinks.journal.sync().map_err(FileError::write(&journal_path))?;
-    Ok(Ran {
-        runs: ran.into_inner(),
-        steps: steps.into_inner(),
+    Ok(QueueReport {
+        reports: reports.into_iter().map(|r| r.expect("every sweep reports")).collect(),
+        threads,
+        wall_seconds: t0.elapsed().as_secs_f64(),
+        busy_seconds: busy_nanos.into_inner() as f64 / 1e9,
     })
-}
-
-fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "a panic".into())
 }
 
 fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {

@@ -8,9 +8,11 @@
 //! shards, and at the end every output file is made from it in run order and written atomically, so
 //! the files are byte-identical whatever the thread count, the shard split or the interruptions.
 //!
-//! The files: `spec.rs` reads a config into a grid, `driver.rs` runs it, `journal.rs` and
-//! `manifest.rs` are the directory's record, `files.rs` makes the CSV files from the journal,
-//! `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
+//! The files: `spec.rs` reads a config into a grid (`maps.rs` its `map` key, generated maps included,
+//! `bounds.rs` its limits), `open.rs` opens and locks a directory, `grow.rs` grows a finished sweep,
+//! `driver.rs` runs one sweep or a queue of several on one pool, `journal.rs` and `manifest.rs` are the
+//! directory's record, `files.rs` makes the CSV files from the journal, `merge.rs` joins shards,
+//! `shard.rs` says which runs a shard owns.
 
 mod bounds;
 mod driver;
@@ -18,6 +20,7 @@ mod error;
 mod files;
 mod grow;
 pub(crate) mod journal;
+mod live;
 pub mod manifest;
 mod maps;
 mod merge;
@@ -28,7 +31,7 @@ pub mod spec;
 use std::path::PathBuf;
 
 pub use bounds::{MAX_BOOTSTRAP, MAX_POINTS, MAX_RUNS, MAX_TOTAL_WINDOWS};
-pub use driver::sweep;
+pub use driver::{QueueReport, sweep, sweep_queue};
 pub use error::SweepError;
 pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};

@@ -20,6 +20,7 @@ mod params;
 mod parsers;
 mod paths;
 mod plot;
+mod queue;
 mod reliability;
 mod reproduce;
 mod schedule;
