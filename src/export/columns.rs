@@ -58,6 +58,11 @@ impl ParamColumns {
         Self::header(MapColumns::NameAndGenerator)
     }
 
+    /// Whether `key` is a column of the map: its name or a generated map's parameter.
+    pub fn is_map_key(key: &str) -> bool {
+        key == "map" || GENERATED_COLUMNS.contains(&key)
+    }
+
     /// Which map columns these columns have.
     pub fn map_columns(&self) -> MapColumns {
         if self.0.len() == 1 + PARAMS.len() {

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use super::{PlotError, encode_png, register_fonts};
+use super::{FONT, PlotError, encode_png, register_fonts};
 
 /// The file formats of a figure, by the output's extension.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -30,6 +30,24 @@ pub trait Draw {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static;
+}
+
+/// Clears `root` to white and draws a multi-panel figure's title, and its note under it in smaller grey
+/// type; returns the area below them.
+pub(crate) fn heading<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    note: Option<&str>,
+) -> Result<DrawingArea<DB, plotters::coord::Shift>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let mut area = root.margin(14, 0, 0, 0).titled(title, (FONT, 40).into_font())?;
+    if let Some(note) = note {
+        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+    }
+    Ok(area)
 }
 
 /// The bytes of `fig` as a PNG or an SVG file.

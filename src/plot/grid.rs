@@ -5,7 +5,7 @@
 use plotters::coord::ranged1d::{IntoSegmentedCoord, SegmentValue};
 use plotters::prelude::*;
 
-use super::format::{Draw, Format, render};
+use super::format::{Draw, Format, heading, render};
 use super::heatmap::viridis;
 use super::{FONT, PlotError};
 
@@ -57,11 +57,7 @@ fn draw_grid<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE)?;
-    let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
-    if let Some(note) = &fig.note {
-        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
-    }
+    let area = heading(root, &fig.title, fig.note.as_deref())?;
     let values: Vec<f64> = fig
         .panels
         .iter()

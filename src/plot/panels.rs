@@ -3,10 +3,10 @@
 
 use plotters::prelude::*;
 
+use super::PlotError;
 use super::chart::draw_chart;
 use super::curves::{CurveFigure, Ranges, Sizes};
-use super::format::{Draw, Format, render};
-use super::{FONT, PlotError};
+use super::format::{Draw, Format, heading, render};
 
 /// Panels in rows of `columns`, under one title (and an optional note).
 #[derive(Clone, Debug, PartialEq)]
@@ -50,11 +50,7 @@ fn draw_panels<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE)?;
-    let mut area = root.margin(14, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
-    if let Some(note) = &fig.note {
-        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
-    }
+    let area = heading(root, &fig.title, fig.note.as_deref())?;
     let columns = fig.columns.max(1);
     let rows = fig.panels.len().div_ceil(columns).max(1);
     let ranges = Ranges::of(&fig.panels);

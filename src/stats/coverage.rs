@@ -83,6 +83,22 @@ fn normal(rng: &mut Xoshiro256PlusPlus) -> f64 {
     (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
 }
 
+/// The share of `replications` intervals that hold `truth`, each made by `interval` from fresh draws.
+fn share_holding(
+    truth: f64,
+    replications: usize,
+    rng: &mut Xoshiro256PlusPlus,
+    mut interval: impl FnMut(&mut Xoshiro256PlusPlus) -> (f64, f64),
+) -> f64 {
+    let held = (0..replications)
+        .filter(|_| {
+            let (lo, hi) = interval(rng);
+            lo <= truth && truth <= hi
+        })
+        .count();
+    held as f64 / replications as f64
+}
+
 /// The share of `replications` samples of `n` draws from `population` whose `method` interval holds the
 /// population mean.
 pub fn coverage(
@@ -93,15 +109,10 @@ pub fn coverage(
     resamples: usize,
     rng: &mut Xoshiro256PlusPlus,
 ) -> f64 {
-    let truth = population.mean();
-    let held = (0..replications)
-        .filter(|_| {
-            let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
-            let (lo, hi) = method.interval(&sample, resamples, rng);
-            lo <= truth && truth <= hi
-        })
-        .count();
-    held as f64 / replications as f64
+    share_holding(population.mean(), replications, rng, |rng| {
+        let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+        method.interval(&sample, resamples, rng)
+    })
 }
 
 /// `n` of the `pool`'s values drawn without replacement.
@@ -124,14 +135,9 @@ pub fn coverage_from_pool(
     resamples: usize,
     rng: &mut Xoshiro256PlusPlus,
 ) -> f64 {
-    let truth = mean(pool);
-    let held = (0..replications)
-        .filter(|_| {
-            let (lo, hi) = method.interval(&subset(pool, n, rng), resamples, rng);
-            lo <= truth && truth <= hi
-        })
-        .count();
-    held as f64 / replications as f64
+    share_holding(mean(pool), replications, rng, |rng| {
+        method.interval(&subset(pool, n, rng), resamples, rng)
+    })
 }
 
 /// The population's interquartile mean, from `draws` draws.
@@ -149,14 +155,10 @@ pub fn iqm_coverage(
     rng: &mut Xoshiro256PlusPlus,
 ) -> f64 {
     let truth = population_iqm(population, 1_000_000, rng);
-    let held = (0..replications)
-        .filter(|_| {
-            let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
-            let (lo, hi) = stratified_bootstrap(&[&sample], |s| iqm(&s[0]), resamples, rng);
-            lo <= truth && truth <= hi
-        })
-        .count();
-    held as f64 / replications as f64
+    share_holding(truth, replications, rng, |rng| {
+        let sample: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+        stratified_bootstrap(&[&sample], |s| iqm(&s[0]), resamples, rng)
+    })
 }
 
 /// The coverage of the probability of improvement's stratified-bootstrap interval (rliable's): setting
@@ -181,14 +183,9 @@ pub fn improvement_coverage(
         .filter(|_| population.draw(rng) + up > population.draw(rng))
         .count() as f64
         / pairs as f64;
-    let held = (0..replications)
-        .filter(|_| {
-            let x: Vec<f64> = (0..n).map(|_| population.draw(rng) + up).collect();
-            let y: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
-            let (lo, hi) =
-                stratified_bootstrap(&[&x, &y], |s| probability_of_improvement(&s[0], &s[1]), resamples, rng);
-            lo <= truth && truth <= hi
-        })
-        .count();
-    held as f64 / replications as f64
+    share_holding(truth, replications, rng, |rng| {
+        let x: Vec<f64> = (0..n).map(|_| population.draw(rng) + up).collect();
+        let y: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
+        stratified_bootstrap(&[&x, &y], |s| probability_of_improvement(&s[0], &s[1]), resamples, rng)
+    })
 }

@@ -95,7 +95,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
     }
     // A generated map's parameters vary with the map, so they never split a stratum further; and a
     // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them.
-    let is_map_key = |k: &str| k == "map" || GENERATED_COLUMNS.contains(&k);
+    let is_map_key = ParamColumns::is_map_key;
     let strata_axes: Vec<String> = axes
         .iter()
         .filter(|a| **a != opts.by && !GENERATED_COLUMNS.contains(*a) && !(is_map_key(&opts.by) && is_map_key(a)))

@@ -8,15 +8,9 @@ use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
 use crate::plot::{CurveFigure, GridFigure, GridPanel, Series};
 use crate::sweep::SweepSpec;
-use crate::world::source::GENERATED_COLUMNS;
 
 /// A line of the figure: its other axes' columns, its label, and the runs' values at each value of x.
 type Line = (ParamColumns, String, Vec<(f64, Vec<f64>)>);
-
-/// Whether `key` is a column of the map (its name or a generated map's parameter).
-fn is_map_key(key: &str) -> bool {
-    key == "map" || GENERATED_COLUMNS.contains(&key)
-}
 
 /// The value of `metric` for run `r`. A run that never reached half the best score has no
 /// `steps_to_half`: it counts as its length (a lower bound), and `censored` counts it.
@@ -61,7 +55,7 @@ pub(crate) fn final_figure(
             )
         })
     };
-    let blank = |k: &str| k == x || (is_map_key(x) && is_map_key(k));
+    let blank = |k: &str| k == x || (ParamColumns::is_map_key(x) && ParamColumns::is_map_key(k));
     // A line per value of the other parameter columns.
     let line_of = |r: &MetricsRow| {
         let mut p = r.params.clone();
@@ -163,11 +157,14 @@ pub(crate) fn heatmap_figure(
     facet: Option<&str>,
 ) -> Result<GridFigure, ConfigError> {
     // When a drawn key is a column of the map, a cell pools the maps that share its value.
-    let pooled = [Some(x), Some(y), facet].into_iter().flatten().any(is_map_key);
+    let pooled = [Some(x), Some(y), facet]
+        .into_iter()
+        .flatten()
+        .any(ParamColumns::is_map_key);
     let others: Vec<&str> = spec
         .axes()
         .into_iter()
-        .filter(|a| *a != x && *a != y && Some(*a) != facet && !(pooled && is_map_key(a)))
+        .filter(|a| *a != x && *a != y && Some(*a) != facet && !(pooled && ParamColumns::is_map_key(a)))
         .collect();
     for a in &others {
         let values = distinct(runs.iter().filter_map(|r| r.params.get(a)));

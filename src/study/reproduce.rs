@@ -6,10 +6,10 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::StudyError;
-use super::figure::{render_sweep_dir, render_sweep_dir_with};
+use super::figure::{PlotOptions, render_sweep_dir_with};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
-use super::studies::{STUDIES, Study};
+use super::studies::STUDIES;
 use super::variants;
 use crate::base::fs::{DirLock, write_file};
 use crate::base::{ConfigError, FileError};
@@ -126,13 +126,13 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     // sweep is over (the variants' figures when the last variant sweep is).
     let mut items: Vec<(String, &SweepSpec, Figure)> = Vec::new();
     for (name, spec) in &specs {
-        items.push((name.to_string(), spec, Figure::Curves));
+        items.push((name.to_string(), spec, Figure::Sweep(PlotOptions::default())));
     }
     for (name, spec) in &variant_sweeps {
         items.push((format!("{VARIANTS}/{name}"), spec, Figure::Variants));
     }
     for (study, spec) in &studies {
-        items.push((study.name.to_string(), spec, Figure::Study(*study)));
+        items.push((study.name.to_string(), spec, Figure::Sweep(study.plot_options())));
     }
     let sweep_opts: Vec<SweepOptions> = items
         .iter()
@@ -155,20 +155,19 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
             return;
         }
         let (name, _, figure) = &items[i];
-        let drawn = match figure {
-            Figure::Curves => render_sweep_dir(&sweep_opts[i].out)
-                .and_then(|png| Ok(write_file(&opts.out.join(format!("{name}.png")), &png)?)),
-            Figure::Study(study) => render_sweep_dir_with(&sweep_opts[i].out, Format::Png, &study.plot_options())
-                .and_then(|png| Ok(write_file(&opts.out.join(format!("{name}.png")), &png)?)),
+        let figures = match figure {
+            Figure::Sweep(plot) => render_sweep_dir_with(&sweep_opts[i].out, Format::Png, plot)
+                .map(|png| vec![(PathBuf::from(format!("{name}.png")), png)]),
             Figure::Variants if variants_left.fetch_sub(1, Ordering::AcqRel) == 1 => {
-                variants::figures(&opts.out.join(VARIANTS), &variant_sweeps).and_then(|figures| {
-                    figures
-                        .into_iter()
-                        .try_for_each(|(file, png)| Ok(write_file(&opts.out.join(file), &png)?))
-                })
+                variants::figures(&opts.out.join(VARIANTS), &variant_sweeps)
             }
-            Figure::Variants => Ok(()),
+            Figure::Variants => Ok(Vec::new()),
         };
+        let drawn = figures.and_then(|figures| {
+            figures
+                .into_iter()
+                .try_for_each(|(file, png)| Ok(write_file(&opts.out.join(file), &png)?))
+        });
         if let Err(e) = drawn {
             draw_failure.lock().expect("not poisoned").get_or_insert(e);
         }
@@ -219,12 +218,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
 
 /// What each sweep of a reproduce draws, once it is over.
 enum Figure {
-    /// Its learning curves, as `rgoal plot` draws them.
-    Curves,
+    /// Its figure as `rgoal plot` draws it with these options (the learning curves by default).
+    Sweep(PlotOptions),
     /// The variants' figures, once every variant sweep is over.
     Variants,
-    /// A study's figure.
-    Study(Study),
 }
 
 /// What `reproduce` did: each sweep's report, and the work queue's threads, wall time and parallel

@@ -122,7 +122,7 @@ pub(crate) fn recover(dir: &Path, manifest: Option<&Manifest>) -> Result<(), Fil
         .and_then(|l| Entry::parse_line(l).ok());
     let committed = matches!((first, manifest), (Some(e), Some(m)) if e.sweep == m.fingerprint());
     if committed {
-        std::fs::rename(&grown_path, dir.join(journal::FILE)).map_err(FileError::write(&grown_path))
+        commit(dir)
     } else {
         std::fs::remove_file(&grown_path).map_err(FileError::write(&grown_path))
     }

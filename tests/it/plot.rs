@@ -169,19 +169,7 @@ fn png_size(png: &[u8]) -> (u32, u32) {
 fn plot_facets_and_filters_a_sweep() {
     let (dir, out) = small_sweep();
     let o = out.to_str().unwrap();
-    let png = |args: &[&str]| {
-        let file = dir.path().join("fig.png");
-        let run = crate::common::rgoal()
-            .args([&["plot", o, "--out", file.to_str().unwrap()][..], args].concat())
-            .output()
-            .unwrap();
-        assert!(
-            run.status.success(),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        std::fs::read(file).unwrap()
-    };
+    let png = |args: &[&str]| plot_to(&out, args, &dir.path().join("fig.png"));
     // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row.
     let faceted = png(&["--facet", "depth"]);
     assert_eq!(png_size(&faceted), (1800, 700));
@@ -286,8 +274,8 @@ fn small_sweep() -> (tempfile::TempDir, std::path::PathBuf) {
     (dir, out)
 }
 
-/// `rgoal plot SWEEP ARGS --out FILE.svg`: the SVG's text elements (trimmed) and its number of circles.
-fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (Vec<String>, usize) {
+/// `rgoal plot SWEEP ARGS --out FILE`, which must succeed: the file's bytes.
+fn plot_to(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> Vec<u8> {
     let run = crate::common::rgoal()
         .arg("plot")
         .arg(sweep)
@@ -301,7 +289,12 @@ fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (
         "{args:?}: {}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let text = std::fs::read_to_string(file).unwrap();
+    std::fs::read(file).unwrap()
+}
+
+/// `rgoal plot SWEEP ARGS --out FILE.svg`: the SVG's text elements (trimmed) and its number of circles.
+fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (Vec<String>, usize) {
+    let text = String::from_utf8(plot_to(sweep, args, file)).expect("an SVG is UTF-8 text");
     let doc = roxmltree::Document::parse(&text).expect("the SVG parses as XML");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     let texts = doc
