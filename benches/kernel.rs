@@ -9,10 +9,11 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-use rgoal::__bench::{sample8, sample8_lanes};
+use rgoal::__bench::{expectation_weights, sample_weights, sample8, sample8_lanes};
 use rgoal::agent::{Action, Agent, AgentParams, Policy, QInit, QTable};
 use rgoal::base::rng::{run_rng, uniform_f32};
 use rgoal::policy;
+use rgoal::policy::weights::RowWeights;
 use rgoal::run::{RunConfig, RunSeed, run, run_reference};
 use rgoal::world::{Cell, Env, Landmark, Maze, Move};
 
@@ -59,47 +60,58 @@ fn softmax(c: &mut Criterion) {
             policy::expectation(black_box(&wide[i]), 1.0)
         })
     });
-    // The kernel's landmark rows: 8 moves and 20 calls padded to 24, as stored.
-    #[cfg(target_arch = "x86_64")]
-    {
-        use rgoal::__bench::{expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2};
-        let split: Vec<([f32; 8], Vec<f32>)> = wide
-            .iter()
-            .map(|r| {
-                let mut calls = r[8..].to_vec();
-                calls.resize(24, f32::NEG_INFINITY);
-                (r[..8].try_into().unwrap(), calls)
-            })
-            .collect();
-        g.bench_function("draw, 28 actions, split row (kernel, SSE2)", |b| {
-            b.iter(|| {
-                i = (i + 1) & 255;
-                sample_split_sse2(black_box(&split[i].0), &split[i].1, 1.0, 0.37)
-            })
-        });
-        g.bench_function("V expectation, 28 actions, split row (kernel, SSE2)", |b| {
-            b.iter(|| {
-                i = (i + 1) & 255;
-                expectation_split_sse2(black_box(&split[i].0), &split[i].1, 1.0)
-            })
-        });
-        if std::is_x86_feature_detected!("avx2") {
-            g.bench_function("draw, 28 actions, split row (kernel, AVX2)", |b| {
-                b.iter(|| {
-                    i = (i + 1) & 255;
-                    // SAFETY: the CPU has AVX2.
-                    unsafe { sample_split_avx2(black_box(&split[i].0), &split[i].1, 1.0, 0.37) }
-                })
-            });
-            g.bench_function("V expectation, 28 actions, split row (kernel, AVX2)", |b| {
-                b.iter(|| {
-                    i = (i + 1) & 255;
-                    // SAFETY: the CPU has AVX2.
-                    unsafe { expectation_split_avx2(black_box(&split[i].0), &split[i].1, 1.0) }
-                })
-            });
-        }
+    // The landmark rows' cached weights (policy::weights), as both agents keep them on the paper maze:
+    // 8 moves and 20 calls, weights in 4 chunks; the kernel's calls are read in whole chunks.
+    let mut cache = RowWeights::new(20, 1.0);
+    let row_of = |i: usize| (Landmark((i / 20) as u32), Landmark((i % 20) as u32));
+    for (i, r) in wide.iter().enumerate() {
+        let (m, g) = row_of(i);
+        cache.rebuild(m, g, r);
     }
+    let calls: Vec<Vec<f32>> = wide
+        .iter()
+        .map(|r| {
+            let mut c = r[8..].to_vec();
+            c.resize(24, 0.0);
+            c
+        })
+        .collect();
+    g.bench_function("draw, 28 actions, stored weights (definition)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, g) = row_of(i);
+            policy::weights::sample(black_box(cache.row(m, g)), 0.37)
+        })
+    });
+    g.bench_function("draw, 28 actions, stored weights (kernel, SSE2)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, g) = row_of(i);
+            sample_weights(black_box(cache.row(m, g)), 0.37)
+        })
+    });
+    g.bench_function("V expectation, 28 actions, stored weights (definition)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, g) = row_of(i);
+            policy::weights::expectation(black_box(cache.row(m, g)), &wide[i])
+        })
+    });
+    g.bench_function("V expectation, 28 actions, stored weights (kernel, SSE2)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, g) = row_of(i);
+            let moves: &[f32; 8] = wide[i][..8].try_into().unwrap();
+            expectation_weights(black_box(cache.row(m, g)), moves, &calls[i])
+        })
+    });
+    g.bench_function("weight of one updated value (landmark row)", |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, g) = row_of(i);
+            black_box(cache.set(m, g, i % 28, black_box(wide[i][i % 28])))
+        })
+    });
     g.finish();
 }
 

@@ -58,9 +58,5 @@ pub use world::{Env, MapError, Maze};
 /// it may change without notice.
 #[doc(hidden)]
 pub mod __bench {
-    #[cfg(target_arch = "x86_64")]
-    pub use crate::policy::split::{
-        expectation_split_avx2, expectation_split_sse2, sample_split_avx2, sample_split_sse2,
-    };
-    pub use crate::policy::split::{sample8, sample8_lanes};
+    pub use crate::policy::split::{expectation_weights, sample_weights, sample8, sample8_lanes};
 }

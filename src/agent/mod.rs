@@ -10,5 +10,5 @@ pub mod variant;
 
 pub use episode::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer, Transition};
 pub use qtable::{Action, QInit, QTable};
-pub use reference::{Agent, AgentParams, PendingEpisode};
+pub use reference::{Agent, AgentParams, PendingEpisode, QEdit};
 pub use variant::{BetaSchedule, Policy, Start, Target, Value, Variant};

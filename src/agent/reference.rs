@@ -8,13 +8,18 @@
 //! actions are the 8 moves, a call C_m per landmark m (push g, subgoal := m, reward Rc), and RET, taken
 //! whenever s == g (pop the stack, reward 0, no update). The episode ends as soon as s is the episode's
 //! goal G, also inside a subroutine.
+//!
+//! The softmax over a landmark row with its calls uses the row's cached weights
+//! ([`crate::policy::weights`]): the agent keeps them beside its table and records every update in them.
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::episode::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, Transition};
 use super::qtable::{Action, QInit, QTable};
 use super::variant::{Policy, Target, Value, Variant};
+use crate::base::rng::uniform_f32;
 use crate::policy;
+use crate::policy::weights::{RowWeights, Stored};
 use crate::world::{Cell, Env, Landmark, N_MOVES};
 
 /// The learning parameters of one agent.
@@ -50,6 +55,8 @@ impl Default for AgentParams {
 pub struct Agent<'e> {
     env: &'e Env,
     q: QTable,
+    /// The softmax weights of the landmark rows, kept as the values change.
+    weights: RowWeights,
     stack: Vec<Landmark>,
     params: AgentParams,
     /// The stackless variant keeps no stack, only the number of calls made since the subgoal was last
@@ -64,27 +71,32 @@ pub struct Agent<'e> {
 impl<'e> Agent<'e> {
     /// A new agent whose table is initialised from `init`, drawing its noise from `rng`.
     pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Agent<'e> {
-        Agent {
+        Agent::with_table(env, params, QTable::new(env, init, rng))
+    }
+
+    /// An agent with a given table (for hand-worked examples and tests).
+    pub fn with_table(env: &'e Env, params: AgentParams, q: QTable) -> Agent<'e> {
+        let mut agent = Agent {
             env,
-            q: QTable::new(env, init, rng),
+            q,
+            weights: RowWeights::new(env.maze().n_landmarks(), params.beta),
             stack: Vec::with_capacity(params.depth.min(1024) as usize),
             params,
             open_calls: 0,
             goal: Landmark(0),
             calls_enabled: true,
-        }
+        };
+        agent.rebuild_weights();
+        agent
     }
 
-    /// An agent with a given table (for hand-worked examples and tests).
-    pub fn with_table(env: &'e Env, params: AgentParams, q: QTable) -> Agent<'e> {
-        Agent {
-            env,
-            q,
-            stack: Vec::new(),
-            params,
-            open_calls: 0,
-            goal: Landmark(0),
-            calls_enabled: true,
+    /// Rebuilds the weights of every landmark row from the table.
+    fn rebuild_weights(&mut self) {
+        let maze = self.env.maze();
+        for m in maze.landmarks() {
+            for g in maze.landmarks() {
+                self.weights.rebuild(m, g, self.q.row(maze.landmark_cell(m), g));
+            }
         }
     }
 
@@ -95,17 +107,22 @@ impl<'e> Agent<'e> {
         self.calls_enabled = calls_enabled;
     }
 
-    /// Sets beta (a beta schedule changes it between episodes).
+    /// Sets beta (a beta schedule changes it between episodes); a new beta rebuilds the cached weights.
     pub fn set_beta(&mut self, beta: f32) {
         self.params.beta = beta;
+        if self.weights.set_beta(beta) {
+            self.rebuild_weights();
+        }
     }
 
     pub fn q(&self) -> &QTable {
         &self.q
     }
 
-    pub fn q_mut(&mut self) -> &mut QTable {
-        &mut self.q
+    /// The table, to change by hand (for hand-worked examples); the cached weights are rebuilt from it
+    /// when the returned guard is dropped.
+    pub fn q_mut(&mut self) -> QEdit<'_, 'e> {
+        QEdit(self)
     }
 
     pub fn params(&self) -> &AgentParams {
@@ -270,18 +287,31 @@ impl<'e> Agent<'e> {
         let live = self.live_row(s, g, calls_enabled);
         let v = &self.params.variant;
         Action::from_column(match v.policy {
+            // A landmark row with its calls: the row's cached weights.
+            Policy::Softmax if live.len() > N_MOVES => {
+                policy::weights::sample(self.landmark_weights(s, g), uniform_f32(rng))
+            }
+            // The 8 moves alone: their weights afresh.
             Policy::Softmax => policy::sample(live, self.params.beta, rng),
             Policy::EpsilonGreedy => policy::epsilon_greedy_sample(live, v.epsilon, rng),
         })
     }
 
-    /// The value of a row: its expectation under the policy (Eq. 6), or its max under [`Value::Max`].
-    /// Every finite entry of the row takes part, calls included, whatever the stack depth.
-    pub fn row_value(&self, row: &[f32]) -> f32 {
+    /// The cached weights of the row (s, g) of a landmark cell s.
+    fn landmark_weights(&self, s: Cell, g: Landmark) -> &[policy::weights::Chunk] {
+        let m = self.env.landmark_at(s).expect("only landmark rows have cached weights");
+        self.weights.row(m, g)
+    }
+
+    /// The value of the row of (the cell of landmark x, subgoal g): its expectation under the policy
+    /// (Eq. 6; for the softmax, under the row's cached weights), or its max under [`Value::Max`]. Every
+    /// entry of the row takes part, calls included, whatever the stack depth.
+    pub fn row_value(&self, x: Landmark, g: Landmark) -> f32 {
+        let row = self.q.row(self.env.landmark_cell(x), g);
         let v = &self.params.variant;
         match (v.value, v.policy) {
             (Value::Max, _) => policy::row_max(row),
-            (Value::Expectation, Policy::Softmax) => policy::expectation(row, self.params.beta),
+            (Value::Expectation, Policy::Softmax) => policy::weights::expectation(self.weights.row(x, g), row),
             (Value::Expectation, Policy::EpsilonGreedy) => policy::epsilon_greedy_expectation(row, v.epsilon),
         }
     }
@@ -292,12 +322,11 @@ impl<'e> Agent<'e> {
         if g2 == g {
             return 0.0;
         }
-        let value = |x: Landmark, of: Landmark| self.row_value(self.q.row(self.env.landmark_cell(x), of));
         if self.params.variant.stack {
-            value(g2, g)
+            self.row_value(g2, g)
         } else {
             let goal = self.goal;
-            let v_goal = |x: Landmark| if x == goal { 0.0 } else { value(x, goal) };
+            let v_goal = |x: Landmark| if x == goal { 0.0 } else { self.row_value(x, goal) };
             v_goal(g2) - v_goal(g)
         }
     }
@@ -306,8 +335,8 @@ impl<'e> Agent<'e> {
     /// The sum is evaluated left to right, ((r + Q') - Q) + V, and every faster kernel must do the same.
     /// Under the authors' Q-learning target, Q(s',g',a') is the largest finite Q of the whole stored row
     /// (s',g'), calls included whether or not they are available; under `q-learning-available`, the
-    /// largest Q of the actions available in (s',g'). Both are still 0 when a' is RET. Returns the new
-    /// value.
+    /// largest Q of the actions available in (s',g'). Both are still 0 when a' is RET. On a landmark cell
+    /// the new value's weight is recorded in the row's cached weights. Returns the new value.
     #[allow(clippy::too_many_arguments)]
     pub fn update(&mut self, s: Cell, g: Landmark, a: Action, r: f32, s2: Cell, g2: Landmark, a2: Action) -> f32 {
         let q_next = match (self.params.variant.target, a2) {
@@ -323,7 +352,35 @@ impl<'e> Agent<'e> {
         let td = r + q_next - q_sa + v;
         let q = q_sa + self.params.alpha * td;
         self.q.set(s, g, a, q);
+        if let (Some(m), Some(col)) = (self.env.landmark_at(s), a.column())
+            && self.weights.set(m, g, col, q) == Stored::RebuildRow
+        {
+            self.weights.rebuild(m, g, self.q.row(s, g));
+        }
         q
+    }
+}
+
+/// The agent's table open for changes by hand ([`Agent::q_mut`]): when it is dropped, the cached weights
+/// are rebuilt from the changed table, so that the agent's policy is that of its values.
+pub struct QEdit<'a, 'e>(&'a mut Agent<'e>);
+
+impl std::ops::Deref for QEdit<'_, '_> {
+    type Target = QTable;
+    fn deref(&self) -> &QTable {
+        &self.0.q
+    }
+}
+
+impl std::ops::DerefMut for QEdit<'_, '_> {
+    fn deref_mut(&mut self) -> &mut QTable {
+        &mut self.0.q
+    }
+}
+
+impl Drop for QEdit<'_, '_> {
+    fn drop(&mut self) {
+        self.0.rebuild_weights();
     }
 }
 

@@ -118,7 +118,7 @@ impl RunSummary {
             ));
         }
         s.push_str(&format!(
-            "  {:.3} s, {:.2} M steps/s, {:.2} M virtual transitions/s, Q table {:.1} KiB\n",
+            "  {:.3} s, {:.2} M steps/s, {:.2} M virtual transitions/s, Q table and weights {:.1} KiB\n",
             self.wall_seconds,
             self.steps_per_second / 1e6,
             self.virtual_transitions_per_second / 1e6,

@@ -7,8 +7,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use super::{Code, Kernel, NONE, RET};
 use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
 use crate::base::rng::uniform_f32;
-use crate::policy::split::{MAX_CHUNKS, expectation_split, sample_split, sample8};
-use crate::policy::{self, LANES};
+use crate::policy::split::{expectation_weights, sample_weights, sample8};
 use crate::world::{Cell, Landmark, N_MOVES};
 
 /// An episode in progress: where Fig. 3's loop stands (see [`Kernel::begin`] and [`Kernel::proceed`]).
@@ -37,12 +36,8 @@ impl Kernel<'_> {
         if !calls {
             return sample8(&self.move_row(s, g).0, self.params.beta, u) as Code;
         }
-        if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
-            let lm = self.landmark_of[s as usize];
-            return sample_split(&self.move_row(s, g).0, self.padded_call_row(lm, g), self.params.beta, u) as Code;
-        }
-        self.fill_scratch(s, g);
-        policy::sample_with(&self.scratch, self.params.beta, u) as Code
+        let m = self.landmark_of[s as usize];
+        sample_weights(self.weights.row(Landmark(m), Landmark(g)), u) as Code
     }
 
     /// V_g(g'), as the reference computes it.
@@ -51,11 +46,11 @@ impl Kernel<'_> {
             return 0.0;
         }
         let cell = self.cell_of[g2 as usize];
-        if self.n_landmarks.div_ceil(LANES) < MAX_CHUNKS {
-            return expectation_split(&self.move_row(cell, g).0, self.padded_call_row(g2, g), self.params.beta);
-        }
-        self.fill_scratch(cell, g);
-        policy::expectation(&self.scratch, self.params.beta)
+        expectation_weights(
+            self.weights.row(Landmark(g2), Landmark(g)),
+            &self.move_row(cell, g).0,
+            self.call_chunks(g2, g),
+        )
     }
 
     /// The stackless variant's V term, as the reference computes it: V_G(g') - V_G(g), with V_G(G) = 0.
@@ -145,7 +140,8 @@ impl Learner for Kernel<'_> {
         // and the step cap can end the episode, so this loop does just that. A move onto a landmark
         // leaves it with the move taken, for the general body to finish.
         let mut landed = None;
-        if !O::TRANSITIONS && !think && (a as usize) < N_MOVES {
+        // (From a landmark the general body takes the move: its update changes the row's weights.)
+        if !O::TRANSITIONS && !think && (a as usize) < N_MOVES && self.landmark_of[s as usize] == NONE {
             let beta = self.params.beta;
             let mut fast = 0u64;
             loop {
@@ -244,6 +240,10 @@ impl Learner for Kernel<'_> {
             let td = r + q_next - q_sa + v;
             let q = q_sa + alpha * td;
             *self.value_mut(s, g, a) = q;
+            let m = self.landmark_of[s as usize];
+            if m != NONE {
+                self.record_weight(m, g, a, q);
+            }
             if !q.is_finite() {
                 out.end = EpisodeEnd::NonFinite;
                 out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
@@ -292,5 +292,8 @@ impl Learner for Kernel<'_> {
 
     fn set_beta(&mut self, beta: f32) {
         self.params.beta = beta;
+        if self.weights.set_beta(beta) {
+            self.rebuild_weights();
+        }
     }
 }

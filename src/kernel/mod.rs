@@ -6,21 +6,25 @@
 //! - **Layout.** The 8 move values of every (s, g) are one 32-byte aligned block at index s * L + g, so
 //!   the row of the next state is one multiply-add away from (s', g') with no table lookup on the
 //!   critical path, and is one SIMD load. The call values of landmark cells live in a second block,
-//!   (landmark, g, m). Together they are the reference table's entries (242,560 bytes on the paper maze).
+//!   (landmark, g, m). Together they are the reference table's entries (242,592 bytes on the paper maze,
+//!   with 32 bytes of zeros at the end), and the weights of the landmark rows add 52,800.
 //! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
 //!   one 8-lane block: [`crate::policy::split::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
 //!   lanes, built from the same [`crate::policy`] lane functions, so the same bits come out.
-//! - **The rare paths** (a choice with calls available, the V term of a call) draw from the split row
-//!   with [`crate::policy::split`], the same lane operations on the two parts; rows wider than its 8
-//!   chunks are copied into a scratch row for the reference's own policy functions.
+//! - **The landmark rows** keep their softmax weights beside them, by the one definition of
+//!   [`crate::policy::weights`] (the reference keeps the same ones): a choice with calls available and the
+//!   V term of a call are a scan of stored weights and a dot product of them with the row
+//!   ([`crate::policy::split::sample_weights`], [`crate::policy::split::expectation_weights`]), and an
+//!   update on a landmark cell recomputes one weight.
 //!
 //! This file holds the tables and their layout; `episode.rs` holds Fig. 3's loop over them.
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::agent::{AgentParams, QInit, QTable};
+use crate::policy::weights::{RowWeights, Stored};
 use crate::policy::{LANES, Lanes};
-use crate::world::{Env, Maze, Move, N_MOVES};
+use crate::world::{Env, Landmark, Maze, Move, N_MOVES};
 
 mod episode;
 
@@ -44,12 +48,11 @@ pub struct Kernel<'e> {
     n_landmarks: usize,
     /// `moves[s * L + g]`: the move values of (s, g).
     moves: Vec<Block>,
-    /// `calls[(landmark(s) * L + g) * stride + m]`: Q(s, g, C_m) for landmark cells s. Each row is padded
-    /// with -inf to `stride`, a multiple of 8, so that it is whole 8-lane chunks; the reference pads its
-    /// last chunk with -inf in the same way.
+    /// `calls[(landmark(s) * L + g) * L + m]`: Q(s, g, C_m) for landmark cells s, then [`LANES`] zeros so
+    /// that a row can be read in whole 8-lane chunks (see [`Kernel::call_chunks`]).
     calls: Vec<f32>,
-    /// The padded length of a call row.
-    stride: usize,
+    /// The softmax weights of the landmark rows (landmark, g), kept as the values change.
+    weights: RowWeights,
     /// Per cell: its landmark, or NONE.
     landmark_of: Vec<u32>,
     /// Per landmark: its cell.
@@ -62,7 +65,7 @@ pub struct Kernel<'e> {
     open_calls: u32,
     /// The goal G of the episode in progress (the stackless variant returns to it).
     goal: u32,
-    /// A whole row (moves then calls) for the rare paths that use the reference's policy functions.
+    /// A whole row (moves then calls), to rebuild a row's weights from.
     scratch: Vec<f32>,
 }
 
@@ -76,26 +79,25 @@ impl<'e> Kernel<'e> {
     pub fn from_table(env: &'e Env, params: AgentParams, q: &QTable) -> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
-        let stride = l.div_ceil(LANES) * LANES;
         let mut moves = Vec::with_capacity(maze.n_cells() * l);
-        let mut calls = Vec::with_capacity(l * l * stride);
+        let mut calls = Vec::with_capacity(l * l * l + LANES);
         for s in maze.cells() {
             for g in maze.landmarks() {
                 let row = q.row(s, g);
                 moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
                 if maze.landmark_at(s).is_some() {
                     calls.extend_from_slice(&row[N_MOVES..]);
-                    calls.extend(std::iter::repeat_n(f32::NEG_INFINITY, stride - l));
                 }
             }
         }
-        Kernel {
+        calls.extend([0.0; LANES]);
+        let mut kernel = Kernel {
             env,
             params,
             n_landmarks: l,
             moves,
             calls,
-            stride,
+            weights: RowWeights::new(l, params.beta),
             landmark_of: maze
                 .cells()
                 .map(|c| maze.landmark_at(c).map_or(NONE, |l| l.0))
@@ -110,6 +112,31 @@ impl<'e> Kernel<'e> {
             open_calls: 0,
             goal: 0,
             scratch: Vec::with_capacity(N_MOVES + l),
+        };
+        kernel.rebuild_weights();
+        kernel
+    }
+
+    /// Rebuilds the weights of every landmark row from the values.
+    pub(crate) fn rebuild_weights(&mut self) {
+        for m in 0..self.n_landmarks as u32 {
+            for g in 0..self.n_landmarks as u32 {
+                self.rebuild_row(m, g);
+            }
+        }
+    }
+
+    /// Rebuilds the weights of the row (landmark m, g) from its values.
+    fn rebuild_row(&mut self, m: u32, g: u32) {
+        self.fill_scratch(self.cell_of[m as usize], g);
+        self.weights.rebuild(Landmark(m), Landmark(g), &self.scratch);
+    }
+
+    /// Records the new value q of action a in the row (s, g) of landmark m in the row's weights.
+    #[inline(always)]
+    pub(crate) fn record_weight(&mut self, m: u32, g: u32, a: Code, q: f32) {
+        if self.weights.set(Landmark(m), Landmark(g), a as usize, q) == Stored::RebuildRow {
+            self.rebuild_row(m, g);
         }
     }
 
@@ -159,14 +186,18 @@ impl<'e> Kernel<'e> {
     /// The call values of (landmark lm, g), without the padding.
     #[inline(always)]
     fn call_row(&self, lm: u32, g: u32) -> &[f32] {
-        &self.padded_call_row(lm, g)[..self.n_landmarks]
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+        &self.calls[o..o + self.n_landmarks]
     }
 
-    /// The call values of (landmark lm, g) with their -inf padding: whole chunks.
+    /// The call values of (landmark lm, g) in whole chunks: the row's L values, then as many of the values
+    /// that follow it (the next row's, or the zeros at the end) as fill its last chunk. Those lanes have
+    /// weight 0 in the row's weights, so the V term leaves them out as it leaves out the reference's
+    /// -inf padding.
     #[inline(always)]
-    fn padded_call_row(&self, lm: u32, g: u32) -> &[f32] {
-        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
-        &self.calls[o..o + self.stride]
+    fn call_chunks(&self, lm: u32, g: u32) -> &[f32] {
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+        &self.calls[o..o + self.n_landmarks.div_ceil(LANES) * LANES]
     }
 
     /// Q(s, g, a) for an encoded action (RET is 0).
@@ -187,7 +218,7 @@ impl<'e> Kernel<'e> {
             let b = self.block(s, g);
             &mut self.moves[b].0[a as usize]
         } else {
-            let o = (self.landmark_of[s as usize] as usize * self.n_landmarks + g as usize) * self.stride;
+            let o = (self.landmark_of[s as usize] as usize * self.n_landmarks + g as usize) * self.n_landmarks;
             &mut self.calls[o + a as usize - N_MOVES]
         }
     }
@@ -196,16 +227,17 @@ impl<'e> Kernel<'e> {
     fn fill_scratch(&mut self, s: u32, g: u32) {
         let lm = self.landmark_of[s as usize];
         let b = self.block(s, g);
-        let o = (lm as usize * self.n_landmarks + g as usize) * self.stride;
+        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
         self.scratch.clear();
         self.scratch.extend_from_slice(&self.moves[b].0);
         self.scratch.extend_from_slice(&self.calls[o..o + self.n_landmarks]);
     }
 
-    /// The bytes of Q values a kernel agent holds on `maze`, without building one: 8 moves per (cell,
-    /// landmark), and a call row padded to a multiple of 8 per (landmark, landmark).
+    /// The bytes of Q values and cached weights a kernel agent holds on `maze`, without building one: 8
+    /// moves per (cell, landmark), L calls per (landmark, landmark) and 8 zeros after them, and the
+    /// weights of the landmark rows.
     pub fn bytes_for(maze: &Maze) -> u64 {
         let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
-        (n * l * LANES as u64 + l * l * l.div_ceil(LANES as u64) * LANES as u64) * std::mem::size_of::<f32>() as u64
+        (n * l * LANES as u64 + l * l * l + LANES as u64) * std::mem::size_of::<f32>() as u64 + RowWeights::bytes_for(l)
     }
 }

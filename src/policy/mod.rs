@@ -16,7 +16,9 @@
 //!   libm call), the same in every lane and on every CPU;
 //! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` (`sum8`) and running sums
 //!   are the doubling scan `scan8`, whose last lane is that same tree;
-//! - chunk results are added in chunk order.
+//! - chunk results are added in chunk order;
+//! - a draw is [`row::draw`] and an expectation [`row::expect`] over a row's weights, whether the weights
+//!   are computed afresh (`row`) or kept beside a landmark row (`weights`).
 //!
 //! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
 //! the target: the results are bit-identical with SSE2, AVX2 or scalar code, so a shard run on another
@@ -24,16 +26,17 @@
 //!
 //! The files: `exp` holds the exp, `lanes` the definitions on one chunk (the tree sum, the doubling
 //! scan, the weights),
-//! `row` the functions on a whole row that the reference agent calls, `sse2` and `avx2` the same lane
-//! operations in SIMD registers, and `split` the kernel's draws over a row stored as 8 moves plus a
-//! padded call row.
+//! `row` the functions on a whole row that the reference agent calls, `weights` the cached weights of
+//! the landmark rows (their rules of offset, rebuild, underflow and overflow, and the draw and
+//! expectation over them), `sse2` the same lane operations in SIMD registers, and `split`
+//! the kernel's draws: over 8 moves, and over a landmark row's stored weights.
 
-pub(crate) mod avx2;
 pub(crate) mod exp;
 pub(crate) mod lanes;
 mod row;
 pub(crate) mod split;
 pub(crate) mod sse2;
+pub mod weights;
 
 /// The width of a chunk: the moves of a row are exactly one chunk.
 pub const LANES: usize = 8;
@@ -45,3 +48,4 @@ pub use row::{
     argmax, epsilon_greedy_expectation, epsilon_greedy_sample, expectation, mean_finite, probabilities, row_max,
     sample, sample_with,
 };
+pub(crate) use row::{draw, expect};

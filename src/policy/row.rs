@@ -26,25 +26,37 @@ pub fn row_max(row: &[f32]) -> f32 {
         .fold(f32::NEG_INFINITY, larger)
 }
 
-/// Draws a column of `row` from the softmax policy by inverse CDF with one uniform `u` in [0, 1): the
-/// first live column (weight above 0) whose running sum of weights exceeds `u` times the total. Running
-/// sums are `scan8` within a chunk plus the sum of the chunks before it, and the total is the running
-/// sum at the end of the row. If rounding leaves no column above the threshold, the last live column is
-/// drawn. Columns of weight 0 (masked, or underflowed) are never drawn.
+/// Draws a column of `row` from the softmax policy by inverse CDF with one uniform `u` in [0, 1), with
+/// the weights exp(beta (Q - max)) computed afresh: [`draw`] over them.
 pub fn sample_with(row: &[f32], beta: f32, u: f32) -> usize {
     let max = row_max(row);
-    let chunks = row.len().div_ceil(LANES);
+    draw(
+        row.len().div_ceil(LANES),
+        |k| {
+            let (q, len) = chunk(row, k);
+            weights8(q, len, max, beta)
+        },
+        u,
+    )
+}
+
+/// The inverse-CDF draw over a row's weights, given chunk by chunk (`weights(k)` is chunk k, and may be
+/// asked for twice): the first live column (weight above 0) whose running sum of weights exceeds `u`
+/// times the total. Running sums are `scan8` within a chunk plus the sum of the chunks before it, and
+/// the total is the running sum at the end of the row. If rounding leaves no column above the
+/// threshold, the last live column is drawn. Columns of weight 0 (masked, or underflowed) are never
+/// drawn. The one definition of a draw, for fresh and for cached weights.
+#[inline(always)]
+pub(crate) fn draw(chunks: usize, weights: impl Fn(usize) -> Lanes, u: f32) -> usize {
     let mut total = 0.0f32;
     for k in 0..chunks {
-        let (q, len) = chunk(row, k);
-        total += sum8(weights8(q, len, max, beta));
+        total += sum8(weights(k));
     }
     let target = u * total;
     let mut carry = 0.0f32;
     let mut last_live = 0;
     for k in 0..chunks {
-        let (q, len) = chunk(row, k);
-        let w = weights8(q, len, max, beta);
+        let w = weights(k);
         let p = scan8(w);
         for i in 0..LANES {
             if w[i] > 0.0 {
@@ -82,15 +94,25 @@ pub fn probabilities(row: &[f32], beta: f32) -> Vec<f32> {
 }
 
 /// The expectation of the row under its own softmax policy: sum_a pi(a) Q_a over the finite entries,
-/// as (sum of w Q) / (sum of w) with both sums in the chunked order. This is V_g(g') of the update rule
-/// when `row` is the row (g', g).
+/// with the weights computed afresh: [`expect`] over them. This is V_g(g') of the update rule when `row`
+/// is the row (g', g).
 pub fn expectation(row: &[f32], beta: f32) -> f32 {
     let max = row_max(row);
+    expect(row.len().div_ceil(LANES), |k| {
+        let (q, len) = chunk(row, k);
+        (weights8(q, len, max, beta), q)
+    })
+}
+
+/// The expectation of a row under the weights given chunk by chunk with its values (`chunk(k)` is
+/// (weights, values) of chunk k): (sum of w Q) / (sum of w), both sums in the chunked order. The one
+/// definition of the V term's arithmetic, for fresh and for cached weights.
+#[inline(always)]
+pub(crate) fn expect(chunks: usize, chunk: impl Fn(usize) -> (Lanes, Lanes)) -> f32 {
     let mut total = 0.0f32;
     let mut weighted = 0.0f32;
-    for k in 0..row.len().div_ceil(LANES) {
-        let (q, len) = chunk(row, k);
-        let w = weights8(q, len, max, beta);
+    for k in 0..chunks {
+        let (w, q) = chunk(k);
         let mut wq = [0.0; LANES];
         for i in 0..LANES {
             // Masked and padding lanes have weight 0 and a -inf value: leave them out, never 0 * -inf.

@@ -3,7 +3,7 @@
 //! order.
 #![cfg(target_arch = "x86_64")]
 
-use super::exp::{C1, C2, C3, C4, C5, EXP_FLOOR};
+use super::exp::{C1, C2, C3, C4, C5, EXP_CEIL, EXP_FLOOR};
 use super::{LANES, Lanes};
 use core::arch::x86_64::*;
 
@@ -31,7 +31,9 @@ pub fn store(lo: __m128, hi: __m128) -> Lanes {
 pub fn exp4(x: __m128) -> __m128 {
     // SAFETY: SSE2 is always available on x86_64.
     unsafe {
-        let x = _mm_andnot_ps(_mm_cmpgt_ps(x, _mm_setzero_ps()), x);
+        // minps(a, b) is `if a < b { a } else { b }`: the ceiling where x is above it, x itself where x
+        // is NaN, as the definition.
+        let x = _mm_min_ps(_mm_set1_ps(EXP_CEIL), x);
         let y = _mm_mul_ps(x, _mm_set1_ps(std::f32::consts::LOG2_E));
         let t = _mm_add_ps(y, _mm_set1_ps(ROUND));
         let n = _mm_sub_ps(t, _mm_set1_ps(ROUND));
@@ -114,21 +116,6 @@ pub fn sum8v(lo: __m128, hi: __m128) -> f32 {
         let ql = _mm_add_ps(pl, _mm_movehl_ps(pl, pl));
         let qh = _mm_add_ps(ph, _mm_movehl_ps(ph, ph));
         _mm_cvtss_f32(_mm_add_ps(qh, ql))
-    }
-}
-
-/// [`super::lanes::weights8`] of a whole chunk (len = 8): exp(beta (q - max)), 0 where q is -inf.
-#[inline(always)]
-pub fn weights8v(lo: __m128, hi: __m128, max: f32, beta: f32) -> (__m128, __m128) {
-    // SAFETY: SSE2 is always available on x86_64.
-    unsafe {
-        let (m, b, ninf) = (_mm_set1_ps(max), _mm_set1_ps(beta), _mm_set1_ps(f32::NEG_INFINITY));
-        let wl = exp4(_mm_mul_ps(b, _mm_sub_ps(lo, m)));
-        let wh = exp4(_mm_mul_ps(b, _mm_sub_ps(hi, m)));
-        (
-            _mm_and_ps(_mm_cmpneq_ps(lo, ninf), wl),
-            _mm_and_ps(_mm_cmpneq_ps(hi, ninf), wh),
-        )
     }
 }
 

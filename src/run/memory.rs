@@ -9,7 +9,7 @@ use crate::world::Maze;
 /// The Q tables of a map would not fit in the memory the system has available.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "{}: the Q table would need {} per agent ({cells} free cells x {landmarks} landmarks), and {agents} agent(s) \
+    "{}: the Q table and its weights would need {} per agent ({cells} free cells x {landmarks} landmarks), and {agents} agent(s) \
      run at once: {} in all, but this machine has {} available; use a map with fewer free cells or \
      landmarks, or fewer --threads",
     file.display(), bytes(*per_agent), bytes(per_agent.saturating_mul(*agents)), bytes(*available)

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::agent::QTable;
 use crate::kernel::Kernel;
+use crate::policy::weights::RowWeights;
 use crate::run::{Counters, RunConfig, RunError, RunSeed, run_batch, run_reference};
 use crate::world::Env;
 
@@ -104,7 +105,7 @@ pub fn throughput(
     let virtual_transitions: u64 = totals.iter().map(|c| c.virtual_transitions).sum();
     let q_bytes = match engine {
         Engine::Kernel => Kernel::bytes_for(env.maze()),
-        Engine::Reference => QTable::bytes_for(env.maze()),
+        Engine::Reference => QTable::bytes_for(env.maze()) + RowWeights::bytes_for(env.maze().n_landmarks() as u64),
     };
     Ok(ThroughputReport {
         engine,
@@ -132,7 +133,7 @@ impl ThroughputReport {
         format!(
             "throughput ({:?}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
              {:.2} M real steps/s ({:.2} M per thread), {:.2} M virtual transitions/s\n  \
-             Q table {:.1} KiB per agent, peak memory {rss}\n",
+             Q table and weights {:.1} KiB per agent, peak memory {rss}\n",
             self.engine,
             self.batch,
             self.agents,

@@ -53,7 +53,8 @@ fn primitive_step_between_floor_cells() {
 
 /// Row (c0, L1) of the hand-worked call: E = -2, the other 7 moves -4, C_0 = -3, C_1 = -4.
 fn hand_row(agent: &mut Agent) {
-    let row = agent.q_mut().row_mut(Cell(0), L1);
+    let mut q = agent.q_mut();
+    let row = q.row_mut(Cell(0), L1);
     row.copy_from_slice(&HAND_ROW);
 }
 
@@ -98,7 +99,8 @@ impl Observer for Log {
 /// the chosen action leads its row by at least 100, so every other weight is exp(-100) = 0 exactly.
 fn certain_corridor(agent: &mut Agent) {
     let set = |agent: &mut Agent, s: u32, g: Landmark, a: Action, v: f32| {
-        let row = agent.q_mut().row_mut(Cell(s), g);
+        let mut q = agent.q_mut();
+        let row = q.row_mut(Cell(s), g);
         row.fill(-200.0);
         row[a.column().unwrap()] = v;
     };

@@ -86,7 +86,8 @@ fn stackless_episode_with_nested_calls_resets_to_the_goal_by_hand() {
     let env = env(FOUR);
     let mut a = agent(&env, 2, stackless());
     let set = |a: &mut Agent, s: u32, g: Landmark, act: Action, v: f32| {
-        let row = a.q_mut().row_mut(Cell(s), g);
+        let mut q = a.q_mut();
+        let row = q.row_mut(Cell(s), g);
         row.fill(-200.0);
         row[act.column().unwrap()] = v;
     };
@@ -510,7 +511,8 @@ fn a_start_anywhere_episode_by_hand_and_in_a_run() {
     let env = env(CORRIDOR);
     let mut a = agent(&env, 100, Variant::default());
     for c in [1, 2] {
-        let row = a.q_mut().row_mut(Cell(c), L1);
+        let mut q = a.q_mut();
+        let row = q.row_mut(Cell(c), L1);
         row.fill(-300.0);
         row[0] = -1.0;
     }
