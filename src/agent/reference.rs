@@ -107,12 +107,11 @@ impl<'e> Agent<'e> {
         self.calls_enabled = calls_enabled;
     }
 
-    /// Sets beta (a beta schedule changes it between episodes); a new beta rebuilds the cached weights.
+    /// Sets beta (a beta schedule changes it between episodes); a new beta makes the cached weights
+    /// stale, each row rebuilt when it is next used.
     pub fn set_beta(&mut self, beta: f32) {
         self.params.beta = beta;
-        if self.weights.set_beta(beta) {
-            self.rebuild_weights();
-        }
+        self.weights.set_beta(beta);
     }
 
     pub fn q(&self) -> &QTable {
@@ -283,32 +282,40 @@ impl<'e> Agent<'e> {
 
     /// Chooses an action in (s, g) from the policy (softmax, or epsilon-greedy) over the available
     /// actions.
-    pub fn choose(&self, s: Cell, g: Landmark, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
-        let live = self.live_row(s, g, calls_enabled);
-        let v = &self.params.variant;
-        Action::from_column(match v.policy {
+    pub fn choose(&mut self, s: Cell, g: Landmark, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
+        let v = self.params.variant;
+        let calls = self.calls_available(s, calls_enabled);
+        if v.policy == Policy::Softmax && calls {
             // A landmark row with its calls: the row's cached weights.
-            Policy::Softmax if live.len() > N_MOVES => {
-                policy::weights::sample(self.landmark_weights(s, g), uniform_f32(rng))
-            }
+            let m = self.env.landmark_at(s).expect("calls are available only on landmarks");
+            return Action::from_column(policy::weights::sample(self.current_weights(m, g), uniform_f32(rng)));
+        }
+        let live = self.live_row(s, g, calls_enabled);
+        Action::from_column(match v.policy {
             // The 8 moves alone: their weights afresh.
             Policy::Softmax => policy::sample(live, self.params.beta, rng),
             Policy::EpsilonGreedy => policy::epsilon_greedy_sample(live, v.epsilon, rng),
         })
     }
 
-    /// The cached weights of the row (s, g) of a landmark cell s.
-    fn landmark_weights(&self, s: Cell, g: Landmark) -> &[policy::weights::Chunk] {
-        let m = self.env.landmark_at(s).expect("only landmark rows have cached weights");
+    /// The cached weights of the row of (the cell of landmark m, subgoal g), rebuilt first if a new beta
+    /// made them stale.
+    fn current_weights(&mut self, m: Landmark, g: Landmark) -> &[policy::weights::Chunk] {
+        if !self.weights.is_current(m, g) {
+            self.weights.rebuild(m, g, self.q.row(self.env.landmark_cell(m), g));
+        }
         self.weights.row(m, g)
     }
 
     /// The value of the row of (the cell of landmark x, subgoal g): its expectation under the policy
     /// (Eq. 6; for the softmax, under the row's cached weights), or its max under [`Value::Max`]. Every
     /// entry of the row takes part, calls included, whatever the stack depth.
-    pub fn row_value(&self, x: Landmark, g: Landmark) -> f32 {
+    pub fn row_value(&mut self, x: Landmark, g: Landmark) -> f32 {
+        let v = self.params.variant;
+        if (v.value, v.policy) == (Value::Expectation, Policy::Softmax) {
+            self.current_weights(x, g);
+        }
         let row = self.q.row(self.env.landmark_cell(x), g);
-        let v = &self.params.variant;
         match (v.value, v.policy) {
             (Value::Max, _) => policy::row_max(row),
             (Value::Expectation, Policy::Softmax) => policy::weights::expectation(self.weights.row(x, g), row),
@@ -318,7 +325,7 @@ impl<'e> Agent<'e> {
 
     /// The V term of the update for a transition from subgoal g to g': 0 when g' == g; otherwise V_g(g'),
     /// the value of the row (g', g); in the stackless variant V_G(g') - V_G(g), with V_G(G) = 0.
-    pub fn v_term(&self, g: Landmark, g2: Landmark) -> f32 {
+    pub fn v_term(&mut self, g: Landmark, g2: Landmark) -> f32 {
         if g2 == g {
             return 0.0;
         }
@@ -326,7 +333,7 @@ impl<'e> Agent<'e> {
             self.row_value(g2, g)
         } else {
             let goal = self.goal;
-            let v_goal = |x: Landmark| if x == goal { 0.0 } else { self.row_value(x, goal) };
+            let mut v_goal = |x: Landmark| if x == goal { 0.0 } else { self.row_value(x, goal) };
             v_goal(g2) - v_goal(g)
         }
     }

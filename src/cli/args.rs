@@ -45,6 +45,8 @@ pub(crate) enum Command {
     Coverage(CoverageArgs),
     /// Compare the values of one axis of a sweep: mean, IQM and probability of improvement.
     Compare(CompareArgs),
+    /// Whether two runs of the same sweep agree within their intervals (after a change of arithmetic).
+    Agree(AgreeArgs),
 }
 
 #[derive(Args)]
@@ -246,6 +248,17 @@ pub(crate) struct GenmapArgs {
     /// Where to write the map (stdout if absent).
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub(crate) struct AgreeArgs {
+    /// The sweep directory before the change (its metrics.csv, and summary.csv if it has one).
+    pub old: PathBuf,
+    /// The same sweep after the change.
+    pub new: PathBuf,
+    /// Print exactly one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args)]

@@ -17,6 +17,7 @@ use crate::plot::render_curves_as;
 use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
+use crate::study::agree::agree;
 use crate::study::compare::{CompareOptions, compare};
 use crate::study::coverage::{self, CoverageOptions};
 use crate::study::figure::{PlotOptions, render_sweep_dir_with};
@@ -41,6 +42,7 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Genmap(args) => cmd_genmap(args),
         Command::Coverage(args) => cmd_coverage(args),
         Command::Compare(args) => cmd_compare(args),
+        Command::Agree(args) => cmd_agree(args),
     }
 }
 
@@ -417,6 +419,27 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         ))
     } else {
         out(&c.to_human())
+    }
+}
+
+fn cmd_agree(a: AgreeArgs) -> Result<(), Error> {
+    let agreement = agree(&a.old, &a.new)?;
+    if a.json {
+        out(&format!(
+            "{}\n",
+            serde_json::to_string(&agreement).expect("an agreement serialises")
+        ))?;
+    } else {
+        out(&agreement.text(&a.old, &a.new))?;
+    }
+    if agreement.agree {
+        Ok(())
+    } else {
+        Err(Error::Disagree(format!(
+            "{} and {} disagree beyond chance (see the table)",
+            a.old.display(),
+            a.new.display()
+        )))
     }
 }
 

@@ -49,6 +49,9 @@ pub enum Error {
     /// `--fail-fast` stopped a sweep at its first failed run.
     #[error("stopped at the first failure (--fail-fast): {0}")]
     FailFast(String),
+    /// `rgoal agree` found two sweeps that differ beyond chance.
+    #[error("{0}")]
+    Disagree(String),
 }
 
 impl Error {
@@ -63,7 +66,8 @@ impl Error {
             | Error::Plot(_)
             | Error::Output(_)
             | Error::Incomplete(_)
-            | Error::FailFast(_) => EXIT_FAILURE,
+            | Error::FailFast(_)
+            | Error::Disagree(_) => EXIT_FAILURE,
             // 128 + the signal, as a shell reports a process the signal ended.
             Error::Interrupted(_) => match crate::base::interrupt::signal() {
                 0 => EXIT_INTERRUPTED,

@@ -37,7 +37,7 @@ impl Kernel<'_> {
             return sample8(&self.move_row(s, g).0, self.params.beta, u) as Code;
         }
         let m = self.landmark_of[s as usize];
-        sample_weights(self.weights.row(Landmark(m), Landmark(g)), u) as Code
+        sample_weights(self.current_weights(m, g), u) as Code
     }
 
     /// V_g(g'), as the reference computes it.
@@ -46,6 +46,7 @@ impl Kernel<'_> {
             return 0.0;
         }
         let cell = self.cell_of[g2 as usize];
+        self.current_weights(g2, g);
         expectation_weights(
             self.weights.row(Landmark(g2), Landmark(g)),
             &self.move_row(cell, g).0,
@@ -292,8 +293,6 @@ impl Learner for Kernel<'_> {
 
     fn set_beta(&mut self, beta: f32) {
         self.params.beta = beta;
-        if self.weights.set_beta(beta) {
-            self.rebuild_weights();
-        }
+        self.weights.set_beta(beta);
     }
 }

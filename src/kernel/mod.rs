@@ -126,6 +126,15 @@ impl<'e> Kernel<'e> {
         }
     }
 
+    /// The weights of the row (landmark m, g), rebuilt first if a new beta made them stale.
+    #[inline(always)]
+    pub(crate) fn current_weights(&mut self, m: u32, g: u32) -> &[crate::policy::weights::Chunk] {
+        if !self.weights.is_current(Landmark(m), Landmark(g)) {
+            self.rebuild_row(m, g);
+        }
+        self.weights.row(Landmark(m), Landmark(g))
+    }
+
     /// Rebuilds the weights of the row (landmark m, g) from its values.
     fn rebuild_row(&mut self, m: u32, g: u32) {
         self.fill_scratch(self.cell_of[m as usize], g);

@@ -7,8 +7,12 @@
 //! whatever `c` is; `c` only keeps the weights in range. The rules, the same for the reference agent
 //! and the kernel (both call these functions, so both hold the same bits):
 //!
-//! - **Rebuild** (when a row is built, when beta changes, and when a rule below asks for it): `c` is the
-//!   row's largest finite value, and every weight is computed afresh (the largest is exactly 1).
+//! - **Rebuild** (when a row is built, and when a rule below asks for it): `c` is the row's largest
+//!   finite value, and every weight is computed afresh (the largest is exactly 1).
+//! - **A new beta** (a beta schedule sets one before every episode) makes every row stale: a stale row
+//!   ignores updates and is rebuilt from its values when it is next read (a draw, a V term). Rows no
+//!   draw reads cost nothing, so a schedule that changes beta every episode rebuilds only the rows it
+//!   draws from.
 //! - **Update** of one value: `x = beta (Q_new - c)`. If `x` is above [`super::exp::EXP_CEIL`] (40: the
 //!   weight would pass e^40; or `x` is NaN), the row is rebuilt. Otherwise the one weight becomes
 //!   `exp(x)`; and if that weight is below [`WEIGHT_FLOOR`] (2^-40) and so is the row's largest weight,
@@ -25,7 +29,7 @@
 //! computes its weights afresh instead: one SIMD exp costs less than keeping them.
 
 use super::exp::{EXP_CEIL, exp};
-use super::lanes::larger;
+use super::lanes::{larger, weights8};
 use super::{LANES, Lanes, row_max};
 use crate::world::{Landmark, N_MOVES};
 
@@ -44,16 +48,22 @@ pub struct RowWeights {
     n_landmarks: usize,
     chunks: usize,
     beta: f32,
+    /// How many times beta has changed; a row built at an older count is stale.
+    generation: u64,
+    /// Per row: the generation it was built at.
+    built: Vec<u64>,
     offsets: Vec<f32>,
     weights: Vec<Chunk>,
 }
 
-/// What [`RowWeights::set`] did: stored the one weight, or found that the row must be rebuilt from its
-/// values (which the caller holds) with [`RowWeights::rebuild`].
+/// What [`RowWeights::set`] did: stored the one weight, found the row stale (nothing to store: it is
+/// rebuilt when next read), or found that the row must be rebuilt from its values (which the caller
+/// holds) with [`RowWeights::rebuild`].
 #[must_use]
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Stored {
     Weight,
+    Stale,
     RebuildRow,
 }
 
@@ -67,6 +77,8 @@ impl RowWeights {
             n_landmarks,
             chunks,
             beta,
+            generation: 0,
+            built: vec![0; rows],
             offsets: vec![0.0; rows],
             weights: vec![Chunk([0.0; LANES]); rows * chunks],
         }
@@ -75,7 +87,8 @@ impl RowWeights {
     /// The bytes the weights of a map with `n_landmarks` landmarks take, without building them.
     pub fn bytes_for(n_landmarks: u64) -> u64 {
         let chunks = (N_MOVES as u64 + n_landmarks).div_ceil(LANES as u64);
-        n_landmarks * n_landmarks * (chunks * LANES as u64 + 1) * std::mem::size_of::<f32>() as u64
+        // Per row: its weights, its offset and its generation.
+        n_landmarks * n_landmarks * ((chunks * LANES as u64 + 1) * std::mem::size_of::<f32>() as u64 + 8)
     }
 
     /// The beta the weights are computed with.
@@ -83,11 +96,19 @@ impl RowWeights {
         self.beta
     }
 
-    /// Takes a new beta; true when it differs from the old one, and then every row must be rebuilt.
-    pub fn set_beta(&mut self, beta: f32) -> bool {
-        let changed = beta.to_bits() != self.beta.to_bits();
-        self.beta = beta;
-        changed
+    /// Takes a new beta; if it differs from the old one, every row is stale from now on.
+    pub fn set_beta(&mut self, beta: f32) {
+        if beta.to_bits() != self.beta.to_bits() {
+            self.beta = beta;
+            self.generation += 1;
+        }
+    }
+
+    /// Whether the row of (m, g) was built under the current beta; a stale row must be rebuilt before
+    /// it is read.
+    #[inline(always)]
+    pub fn is_current(&self, m: Landmark, g: Landmark) -> bool {
+        self.built[self.index(m, g)] == self.generation
     }
 
     #[inline(always)]
@@ -95,10 +116,12 @@ impl RowWeights {
         m.index() * self.n_landmarks + g.index()
     }
 
-    /// The weights of the row of (the cell of landmark m, subgoal g), whole chunks.
+    /// The weights of the row of (the cell of landmark m, subgoal g), whole chunks. The row must be
+    /// current ([`RowWeights::is_current`]).
     #[inline(always)]
     pub fn row(&self, m: Landmark, g: Landmark) -> &[Chunk] {
         let r = self.index(m, g);
+        debug_assert_eq!(self.built[r], self.generation, "a stale row is read");
         &self.weights[r * self.chunks..(r + 1) * self.chunks]
     }
 
@@ -114,20 +137,28 @@ impl RowWeights {
         let r = self.index(m, g);
         let c = row_max(q);
         self.offsets[r] = c;
+        self.built[r] = self.generation;
         let beta = self.beta;
         let row = &mut self.weights[r * self.chunks..(r + 1) * self.chunks];
+        // The fresh weights, chunk by chunk: the very weights of `super::sample_with` (and lane for lane
+        // those of `weight`, the exp being the same in SIMD registers).
         for (k, chunk) in row.iter_mut().enumerate() {
-            for (i, w) in chunk.0.iter_mut().enumerate() {
-                *w = q.get(k * LANES + i).map_or(0.0, |&q| weight(q, c, beta));
-            }
+            let part = &q[k * LANES..q.len().min((k + 1) * LANES)];
+            let mut lanes = [f32::NEG_INFINITY; LANES];
+            lanes[..part.len()].copy_from_slice(part);
+            chunk.0 = weights8(lanes, part.len(), c, beta);
         }
     }
 
-    /// Records the new value `q` of column `col` of the row of (m, g): [`Stored::Weight`], or
-    /// [`Stored::RebuildRow`] if the rules ask for the row to be rebuilt (see the module's doc).
+    /// Records the new value `q` of column `col` of the row of (m, g): [`Stored::Weight`],
+    /// [`Stored::Stale`] if a new beta made the row stale, or [`Stored::RebuildRow`] if the rules ask for
+    /// it to be rebuilt (see the module's doc).
     #[inline]
     pub fn set(&mut self, m: Landmark, g: Landmark, col: usize, q: f32) -> Stored {
         let r = self.index(m, g);
+        if self.built[r] != self.generation {
+            return Stored::Stale;
+        }
         let x = self.beta * (q - self.offsets[r]);
         // Also NaN: a non-finite value ends the run, and a rebuild keeps the row well-defined until then.
         if x > EXP_CEIL || x.is_nan() {
@@ -140,16 +171,6 @@ impl RowWeights {
             return Stored::RebuildRow;
         }
         Stored::Weight
-    }
-}
-
-/// One weight: exp(beta (q - c)), 0 for a masked (-inf) value.
-#[inline(always)]
-fn weight(q: f32, c: f32, beta: f32) -> f32 {
-    if q == f32::NEG_INFINITY {
-        0.0
-    } else {
-        exp(beta * (q - c))
     }
 }
 
@@ -292,13 +313,23 @@ mod tests {
     }
 
     #[test]
-    fn a_new_beta_asks_for_a_rebuild_only_when_it_changes() {
-        let mut w = cache(&[-1.0; 10], 1.0);
-        assert!(!w.set_beta(1.0));
-        assert!(w.set_beta(2.0));
+    fn a_new_beta_makes_every_row_stale_until_it_is_rebuilt() {
+        let mut q = vec![-1.0; 10];
+        let mut w = cache(&q, 1.0);
+        w.set_beta(1.0);
+        assert!(w.is_current(M, G), "the same beta changes nothing");
+        w.set_beta(2.0);
         assert_eq!(w.beta(), 2.0);
-        // The paper's maze: 400 rows of 28 weights in 4 chunks, and an offset each.
-        assert_eq!(RowWeights::bytes_for(20), 400 * 33 * 4);
+        assert!(!w.is_current(M, G));
+        // An update of a stale row leaves it stale; its rebuild uses the new beta.
+        assert_eq!(set(&mut w, &mut q, 0, -2.0), Stored::Stale);
+        assert!(!w.is_current(M, G));
+        w.rebuild(M, G, &q);
+        assert!(w.is_current(M, G));
+        assert_eq!(w.offset(M, G), -1.0);
+        assert_eq!(w.row(M, G)[0].0[0], exp(-2.0));
+        // The paper's maze: 400 rows of 28 weights in 4 chunks, an offset and a generation each.
+        assert_eq!(RowWeights::bytes_for(20), 400 * (33 * 4 + 8));
         assert_eq!(RowWeights::new(20, 1.0).row(Landmark(19), Landmark(19)).len(), 4);
     }
 }

@@ -204,6 +204,26 @@ pub fn student_t_quantile(p: f64, df: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// P(X >= k) for X ~ Binomial(n, p): one minus the lower tail, summed in log space so that large n
+/// neither underflows nor overflows.
+pub fn binomial_upper_tail(n: u64, k: u64, p: f64) -> f64 {
+    if k == 0 {
+        return 1.0;
+    }
+    if k > n {
+        return 0.0;
+    }
+    let (lp, lq) = (p.ln(), (1.0 - p).ln());
+    // log C(n, i) p^i q^(n-i), from i = 0 up, by the ratio of neighbours.
+    let mut log_pmf = n as f64 * lq;
+    let mut below = 0.0;
+    for i in 0..k {
+        below += log_pmf.exp();
+        log_pmf += ((n - i) as f64 / (i + 1) as f64).ln() + lp - lq;
+    }
+    (1.0 - below).clamp(0.0, 1.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -232,5 +252,24 @@ mod tests {
         }
         close(student_t_quantile(0.025, 4.0), -2.776445105, 1e-6);
         close(student_t_cdf(2.0, 3.0), 0.930_337_2, 1e-6);
+    }
+
+    #[test]
+    fn binomial_tails_match_exact_sums() {
+        // Binomial(20, 0.05): P(X >= 1) = 1 - 0.95^20, P(X >= 3) by hand from the first three terms.
+        assert!((binomial_upper_tail(20, 1, 0.05) - (1.0 - 0.95f64.powi(20))).abs() < 1e-12);
+        let lower: f64 = (0..3u32)
+            .map(|i| {
+                let c = (0..i).fold(1.0, |c, j| c * f64::from(20 - j) / f64::from(j + 1));
+                c * 0.05f64.powi(i as i32) * 0.95f64.powi(20 - i as i32)
+            })
+            .sum();
+        assert!((binomial_upper_tail(20, 3, 0.05) - (1.0 - lower)).abs() < 1e-12);
+        assert_eq!(binomial_upper_tail(20, 0, 0.05), 1.0);
+        assert_eq!(binomial_upper_tail(20, 21, 0.05), 0.0);
+        // A million trials does not underflow: the mean is 50,000, so 60,000 or more is essentially never.
+        let far = binomial_upper_tail(1_000_000, 60_000, 0.05);
+        assert!((0.0..1e-12).contains(&far), "{far}");
+        assert!((binomial_upper_tail(1_000_000, 50_000, 0.05) - 0.5).abs() < 0.01);
     }
 }

@@ -1,8 +1,9 @@
 //! Studies built on runs and sweeps: the paper's experiments end to end ([`reproduce`]), the
 //! learning-curve figure of any sweep directory ([`figure`]), a trained agent's greedy route
-//! ([`route`]), which landmarks an agent calls ([`landmark_use`]) and the speed of many agents
-//! ([`throughput`]).
+//! ([`route`]), which landmarks an agent calls ([`landmark_use`]), the speed of many agents
+//! ([`throughput`]), and whether two runs of one sweep agree ([`agree`]).
 
+pub mod agree;
 mod best;
 pub mod compare;
 pub mod coverage;

@@ -1,0 +1,298 @@
+//! `rgoal agree OLD NEW`: whether two runs of the same sweep tell the same story. A change that alters
+//! results at the bit level on purpose (a new arithmetic, a new compiler) changes every trajectory
+//! after its first differing draw, so the files differ; the question is whether the curves moved
+//! beyond what the seeds' noise allows.
+//!
+//! Runs are paired by their id (the same grid point and seed in both; anything else is refused). Per
+//! grid point and per metric (`final`, `auc` of `metrics.csv`): the mean in each, and the 95%
+//! t-interval of the paired differences new - old. Per grid point also the share of its curve's
+//! windows (`summary.csv`) whose two 95% intervals overlap, which for two estimates of the same mean
+//! fails in about 0.6% of windows. The verdict, per metric: if the change moved nothing, each grid
+//! point's interval excludes 0 with probability 5%, so the count that do is Binomial(points, 0.05);
+//! the sweeps disagree when that count is improbable (P < 1%).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Serialize;
+
+use super::StudyError;
+use super::metric::Metric;
+use crate::base::ConfigError;
+use crate::base::fs::read_input;
+use crate::base::rng::run_rng;
+use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
+use crate::export::{ParamColumns, parse_rows};
+use crate::stats::dist::binomial_upper_tail;
+use crate::stats::{MeanInterval, mean};
+
+/// A window's 95% interval (low, high).
+type Interval = (f64, f64);
+
+/// The metrics compared run by run.
+pub const AGREE_METRICS: [Metric; 2] = [Metric::Final, Metric::Auc];
+
+/// Below this probability of the count of differing grid points (under "nothing moved"), the sweeps
+/// disagree.
+pub const DISAGREE_BELOW: f64 = 0.01;
+
+/// The comparison of two sweep directories.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Agreement {
+    /// The keys that take more than one value: they name the grid points.
+    pub axes: Vec<String>,
+    pub points: Vec<PointAgreement>,
+    pub verdicts: Vec<Verdict>,
+    pub agree: bool,
+}
+
+/// One grid point.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointAgreement {
+    /// `key=value` of each axis (or "the one grid point").
+    pub point: String,
+    /// Runs finished in both.
+    pub runs: usize,
+    /// Per metric of [`AGREE_METRICS`], in that order.
+    pub metrics: Vec<Paired>,
+    /// Windows of the curve in both, and those whose two 95% intervals overlap.
+    pub windows: usize,
+    pub overlapping: usize,
+}
+
+/// A metric at one grid point: its means, and the paired differences' mean with their 95% t-interval
+/// (none below 2 runs).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Paired {
+    pub metric: Metric,
+    pub old: f64,
+    pub new: f64,
+    pub difference: f64,
+    pub low: Option<f64>,
+    pub high: Option<f64>,
+}
+
+impl Paired {
+    /// Whether the interval of the difference leaves 0 out.
+    pub fn excludes_zero(&self) -> bool {
+        matches!((self.low, self.high), (Some(l), Some(h)) if l > 0.0 || h < 0.0)
+    }
+}
+
+/// The verdict for one metric over all grid points.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Verdict {
+    pub metric: Metric,
+    /// Grid points with an interval (2 runs or more).
+    pub tested: usize,
+    /// Of those, the ones whose interval leaves 0 out.
+    pub differing: usize,
+    /// How many would by chance alone: 5% of `tested`.
+    pub expected: f64,
+    /// P(at least `differing` of `tested`) if nothing moved.
+    pub p_value: f64,
+}
+
+/// Compares the sweep directories `old` and `new` (the same config, run twice).
+pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
+    let read_metrics = |dir: &Path| -> Result<Vec<MetricsRow>, StudyError> {
+        let path = dir.join(METRICS_FILE);
+        Ok(parse_rows(
+            &read_input(&path, 1 << 30, "the metrics")?,
+            &path.display().to_string(),
+        )?)
+    };
+    // A directory without summary.csv (a kept record of the metrics alone) has no curves to compare.
+    let read_summary = |dir: &Path| -> Result<Vec<SummaryRow>, StudyError> {
+        let path = dir.join(SUMMARY_FILE);
+        if !path.exists() {
+            return Ok(Vec::new());
+        }
+        Ok(parse_rows(
+            &read_input(&path, 1 << 30, "the summary")?,
+            &path.display().to_string(),
+        )?)
+    };
+    let (old_runs, new_runs) = (read_metrics(old)?, read_metrics(new)?);
+    let (old_curves, new_curves) = (read_summary(old)?, read_summary(new)?);
+
+    // Pair the runs by id; the same id must be the same grid point and seed.
+    let by_id: BTreeMap<u64, &MetricsRow> = old_runs.iter().map(|r| (r.run_id, r)).collect();
+    let mut pairs: Vec<(&MetricsRow, &MetricsRow)> = Vec::new();
+    for n in &new_runs {
+        let Some(o) = by_id.get(&n.run_id) else { continue };
+        if o.params != n.params || o.seed != n.seed {
+            return Err(ConfigError::new(
+                new.join(METRICS_FILE).display().to_string(),
+                format!(
+                    "run {} is not the run of the same id in {} (another grid point or seed): these are not \
+                     two runs of one sweep config",
+                    n.run_id,
+                    old.display()
+                ),
+            )
+            .into());
+        }
+        pairs.push((o, n));
+    }
+    if pairs.is_empty() {
+        return Err(ConfigError::new(
+            new.display().to_string(),
+            format!("no run of it is also in {}: nothing to compare", old.display()),
+        )
+        .into());
+    }
+
+    let axes = axes_of(pairs.iter().map(|(o, _)| &o.params));
+    let label = |p: &ParamColumns| -> String {
+        if axes.is_empty() {
+            "the one grid point".to_string()
+        } else {
+            axes.iter()
+                .map(|a| format!("{a}={}", p.get(a).unwrap_or("")))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    };
+    // Grid points in the sweep's order (run ids run grid point by grid point).
+    let mut groups: Vec<(ParamColumns, Vec<(&MetricsRow, &MetricsRow)>)> = Vec::new();
+    for &(o, n) in &pairs {
+        match groups.last_mut() {
+            Some((p, g)) if *p == o.params => g.push((o, n)),
+            _ => groups.push((o.params.clone(), vec![(o, n)])),
+        }
+    }
+    let curve = |rows: &[SummaryRow]| -> BTreeMap<(String, u64), Interval> {
+        rows.iter()
+            .map(|r| ((r.params.0.join(","), r.step), (r.ci_low, r.ci_high)))
+            .collect()
+    };
+    let (old_curve, new_curve) = (curve(&old_curves), curve(&new_curves));
+    let mut rng = run_rng(0, 0, 0);
+    let points: Vec<PointAgreement> = groups
+        .iter()
+        .map(|(params, runs)| {
+            let metrics = AGREE_METRICS
+                .iter()
+                .map(|&m| {
+                    let o: Vec<f64> = runs.iter().filter_map(|(o, _)| m.of(o)).collect();
+                    let n: Vec<f64> = runs.iter().filter_map(|(_, n)| m.of(n)).collect();
+                    let d: Vec<f64> = runs.iter().filter_map(|(o, n)| Some(m.of(n)? - m.of(o)?)).collect();
+                    let (low, high) = if d.len() >= 2 {
+                        let (l, h) = MeanInterval::StudentT.interval(&d, 0, &mut rng);
+                        (Some(l), Some(h))
+                    } else {
+                        (None, None)
+                    };
+                    Paired {
+                        metric: m,
+                        old: mean(&o),
+                        new: mean(&n),
+                        difference: mean(&d),
+                        low,
+                        high,
+                    }
+                })
+                .collect();
+            let key = params.0.join(",");
+            let windows: Vec<[Interval; 2]> = old_curve
+                .range((key.clone(), 0)..=(key, u64::MAX))
+                .filter_map(|(k, o)| Some([*o, *new_curve.get(k)?]))
+                .collect();
+            PointAgreement {
+                point: label(params),
+                runs: runs.len(),
+                metrics,
+                windows: windows.len(),
+                overlapping: windows.iter().filter(|[o, n]| o.0 <= n.1 && n.0 <= o.1).count(),
+            }
+        })
+        .collect();
+    let verdicts: Vec<Verdict> = AGREE_METRICS
+        .iter()
+        .enumerate()
+        .map(|(i, &metric)| {
+            let tested = points.iter().filter(|p| p.metrics[i].low.is_some()).count();
+            let differing = points.iter().filter(|p| p.metrics[i].excludes_zero()).count();
+            Verdict {
+                metric,
+                tested,
+                differing,
+                expected: 0.05 * tested as f64,
+                p_value: binomial_upper_tail(tested as u64, differing as u64, 0.05),
+            }
+        })
+        .collect();
+    let agree = verdicts.iter().all(|v| v.p_value >= DISAGREE_BELOW);
+    Ok(Agreement {
+        axes,
+        points,
+        verdicts,
+        agree,
+    })
+}
+
+/// The keys that take more than one value over `params`.
+fn axes_of<'a>(params: impl Iterator<Item = &'a ParamColumns> + Clone) -> Vec<String> {
+    let Some(first) = params.clone().next() else {
+        return Vec::new();
+    };
+    first
+        .keys()
+        .into_iter()
+        .filter(|k| params.clone().any(|p| p.get(k) != first.get(k)))
+        .map(str::to_string)
+        .collect()
+}
+
+impl Agreement {
+    /// The comparison as a table for people, with the verdict last.
+    pub fn text(&self, old: &Path, new: &Path) -> String {
+        let mut out = format!("agree: {} (old) against {} (new)\n", old.display(), new.display());
+        let width = self.points.iter().map(|p| p.point.len()).max().unwrap_or(0).max(10);
+        out += &format!("{:width$}  runs", "grid point");
+        for m in AGREE_METRICS {
+            out += &format!(
+                "  {:>8} old  {:>8} new  new - old [95% paired]      ",
+                m.column(),
+                m.column()
+            );
+        }
+        out += "  windows overlapping\n";
+        for p in &self.points {
+            out += &format!("{:width$}  {:>4}", p.point, p.runs);
+            for m in &p.metrics {
+                let interval = match (m.low, m.high) {
+                    (Some(l), Some(h)) => format!("[{l:+.5}, {h:+.5}]"),
+                    _ => "(one run: no interval)".to_string(),
+                };
+                let flag = if m.excludes_zero() { " *" } else { "  " };
+                out += &format!(
+                    "  {:>12.6}  {:>12.6}  {:+.6} {interval:<24}{flag}",
+                    m.old, m.new, m.difference
+                );
+            }
+            if p.windows == 0 {
+                out += "  (no summary.csv)\n";
+            } else {
+                out += &format!("  {}/{}\n", p.overlapping, p.windows);
+            }
+        }
+        for v in &self.verdicts {
+            out += &format!(
+                "{}: {} of {} grid point(s) differ at 95% (*), {:.2} expected by chance alone; P = {:.3}\n",
+                v.metric.column(),
+                v.differing,
+                v.tested,
+                v.expected,
+                v.p_value
+            );
+        }
+        out += if self.agree {
+            "the sweeps agree: no metric differs more often than chance allows\n"
+        } else {
+            "the sweeps DISAGREE: a metric differs at more grid points than chance allows (P < 0.01)\n"
+        };
+        out
+    }
+}
