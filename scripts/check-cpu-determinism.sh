@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Results must not depend on the CPU features a binary was built for or runs on: a shard run on another
 # machine must give the same bytes. This builds rgoal twice, for the baseline x86-64 target and with
-# -C target-cpu=native (AVX2/AVX-512 and FMA where the CPU has them), runs the same small sweep with
-# each (calls, thought-mode and pre-training included), and once more with the baseline build forced onto
-# its SSE2 code (RGOAL_SIMD=sse2; by default the split-row functions use AVX2 where the CPU has it), and
-# compares every output file byte for byte.
+# -C target-cpu=native (AVX2/AVX-512 and FMA where the CPU has them, which the compiler may use for
+# any loop it vectorises), runs the same small sweep with each (calls, thought-mode, pre-training and a
+# beta schedule included), and compares every output file byte for byte.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=$(mktemp -d)
@@ -17,15 +16,15 @@ seeds = 2
 depth = [0, 4, 100]
 think = [0, 10]
 pretrain = 50
+beta_schedule = ["constant", "geometric"]
+beta_end = 4.0
 TOML
 for flavour in baseline native; do
     if [ "$flavour" = native ]; then flags="-C target-cpu=native"; else flags=""; fi
     RUSTFLAGS="$flags" cargo build --release --quiet --target-dir "target/cpu-$flavour"
     "target/cpu-$flavour/release/rgoal" sweep --config "$work/sweep.toml" --out "$work/$flavour" --quiet
 done
-RGOAL_SIMD=sse2 target/cpu-baseline/release/rgoal sweep --config "$work/sweep.toml" --out "$work/sse2" --quiet
 for f in journal.jsonl runs.csv summary.csv episodes.csv status.csv metrics.csv; do
     cmp "$work/baseline/$f" "$work/native/$f"
-    cmp "$work/baseline/$f" "$work/sse2/$f"
 done
-echo "cpu determinism: the baseline, target-cpu=native and SSE2-only runs wrote identical files"
+echo "cpu determinism: the baseline and target-cpu=native builds wrote identical files"

@@ -1,6 +1,7 @@
 //! The integration tests, one crate (one link of the library) with a module per subject. `cargo test`
 //! runs them all; `cargo test --test it MODULE` runs one subject, e.g. `cargo test --test it kernel`.
 
+mod agree;
 mod bad_input;
 mod cli_run;
 mod cli_sweep;

@@ -202,3 +202,49 @@ fn the_studies_run_at_the_quick_scale_and_draw_their_figures() {
     // The paper's experiments were not run.
     assert!(!out.path().join("fig5").exists());
 }
+
+/// The cached softmax weights (issue 14) changed every result at the bit level: the quick figures must
+/// still tell the story they told before. `tests/data/before-cached-weights/` holds the `metrics.csv` of
+/// each quick sweep as the commit before the change wrote them (`rgoal reproduce --quick` at 8623aa9);
+/// `rgoal agree` pairs the runs and finds no metric that moved beyond the seeds' noise.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: cargo test --release --test it reproduce::"
+)]
+fn the_quick_figures_agree_with_those_before_the_cached_weights() {
+    let out = tempfile::tempdir().unwrap();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+        .args(["reproduce", "--quick", "--quiet", "--out"])
+        .arg(out.path())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let before = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/before-cached-weights");
+    let sweeps = [
+        "fig5",
+        "fig6",
+        "fig7",
+        "stackless",
+        "think-no-pretrain",
+        "beta-annealing",
+        "variants/paper",
+        "variants/epsilon-greedy",
+        "variants/max-v",
+        "variants/q-learning",
+        "variants/q-learning-available",
+        "variants/stackless",
+        "variants/start-anywhere",
+    ];
+    for sweep in sweeps {
+        let agree = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+            .arg("agree")
+            .arg(before.join(sweep))
+            .arg(out.path().join(sweep))
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&agree.stdout);
+        assert!(agree.status.success(), "{sweep}:\n{text}{}", String::from_utf8_lossy(&agree.stderr));
+        assert!(text.contains("the sweeps agree"), "{sweep}:\n{text}");
+    }
+}
