@@ -158,13 +158,7 @@ impl Default for Variant {
 impl Variant {
     /// Whether this is the paper's agent.
     pub fn is_paper(&self) -> bool {
-        self.stack && self.on_kernel()
-    }
-
-    /// Whether the fast kernel runs this variant: softmax, Sarsa targets and the expectation V, with a
-    /// stack or stackless. The others run on the reference agent.
-    pub fn on_kernel(&self) -> bool {
-        self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
+        self.stack && self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
     }
 }
 
@@ -209,28 +203,6 @@ mod tests {
                 ..Variant::default()
             }
             .is_paper()
-        );
-        // The kernel runs the stackless agent, not the other agent variants.
-        assert!(
-            Variant {
-                stack: false,
-                ..Variant::default()
-            }
-            .on_kernel()
-        );
-        assert!(
-            !Variant {
-                target: Target::QLearning,
-                ..Variant::default()
-            }
-            .on_kernel()
-        );
-        assert!(
-            !Variant {
-                policy: Policy::EpsilonGreedy,
-                ..Variant::default()
-            }
-            .on_kernel()
         );
         // epsilon alone changes nothing while the policy is softmax.
         assert!(

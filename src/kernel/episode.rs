@@ -6,8 +6,9 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Code, Kernel, NONE, RET};
 use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
+use crate::agent::{Policy, Target};
 use crate::base::rng::uniform_f32;
-use crate::policy::split::{expectation_weights, sample_weights, sample8};
+use crate::policy::split::sample8;
 use crate::world::{Cell, Landmark, N_MOVES};
 
 /// An episode in progress: where Fig. 3's loop stands (see [`Kernel::begin`] and [`Kernel::proceed`]).
@@ -23,46 +24,6 @@ pub struct Ongoing {
 }
 
 impl Kernel<'_> {
-    /// The reference's `choose`: the softmax over the available actions of (s, g).
-    #[inline(always)]
-    fn choose(&mut self, s: u32, g: u32, calls_enabled: bool, rng: &mut Xoshiro256PlusPlus) -> Code {
-        let u = uniform_f32(rng);
-        let open = if self.params.variant.stack {
-            self.stack.len() as u64
-        } else {
-            u64::from(self.open_calls)
-        };
-        let calls = calls_enabled && self.landmark_of[s as usize] != NONE && open < u64::from(self.params.depth);
-        if !calls {
-            return sample8(&self.move_row(s, g).0, self.params.beta, u) as Code;
-        }
-        let m = self.landmark_of[s as usize];
-        sample_weights(self.current_weights(m, g), u) as Code
-    }
-
-    /// V_g(g'), as the reference computes it.
-    fn v_term(&mut self, g: u32, g2: u32) -> f32 {
-        if g2 == g {
-            return 0.0;
-        }
-        let cell = self.cell_of[g2 as usize];
-        self.current_weights(g2, g);
-        expectation_weights(
-            self.weights.row(Landmark(g2), Landmark(g)),
-            &self.move_row(cell, g).0,
-            self.call_chunks(g2, g),
-        )
-    }
-
-    /// The stackless variant's V term, as the reference computes it: V_G(g') - V_G(g), with V_G(G) = 0.
-    fn v_term_stackless(&mut self, g: u32, g2: u32) -> f32 {
-        if g2 == g {
-            return 0.0;
-        }
-        let goal = self.goal;
-        self.v_term(goal, g2) - self.v_term(goal, g)
-    }
-
     fn decode(a: Code) -> Action {
         if a == RET {
             Action::Ret
@@ -143,8 +104,12 @@ impl Learner for Kernel<'_> {
         let mut landed = None;
         // (From a landmark the general body takes the move: its update changes the row's weights.)
         if !O::TRANSITIONS && !think && (a as usize) < N_MOVES && self.landmark_of[s as usize] == NONE {
-            let beta = self.params.beta;
             let mut fast = 0u64;
+            // The paper's choice and target, tested once here so that the loop is specialised to them
+            // (a loop-invariant condition, which the compiler hoists out of the loop).
+            let v = self.params.variant;
+            let paper = v.policy == Policy::Softmax && v.target == Target::Sarsa;
+            let beta = self.params.beta;
             loop {
                 let i = s as usize * N_MOVES + a as usize;
                 debug_assert!(i < self.step.len());
@@ -156,9 +121,17 @@ impl Learner for Kernel<'_> {
                     break;
                 }
                 // The choice sees the values before this step's update (Fig. 3), also after a wall hit.
-                let a2 = sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code;
+                let a2 = if paper {
+                    sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code
+                } else {
+                    self.choose_move(s2, g, rng)
+                };
                 // Eq. (9) exactly as the general body computes it (V = 0 for a move).
-                let q_next = self.move_row(s2, g).0[a2 as usize];
+                let q_next = if paper {
+                    self.move_row(s2, g).0[a2 as usize]
+                } else {
+                    self.move_target(s2, g, a2)
+                };
                 let q_sa = self.move_row(s, g).0[a as usize];
                 let q = q_sa + alpha * (r + q_next - q_sa + 0.0);
                 self.move_row_mut(s, g).0[a as usize] = q;
@@ -231,12 +204,8 @@ impl Learner for Kernel<'_> {
         let is_call = a != RET && (a as usize) >= N_MOVES;
         let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
         if updated {
-            let q_next = self.value(s2, g2, a2);
-            let v = if self.params.variant.stack {
-                self.v_term(g, g2)
-            } else {
-                self.v_term_stackless(g, g2)
-            };
+            let q_next = self.target(s2, g2, a2, limits.calls);
+            let v = self.v_term(g, g2);
             let q_sa = self.value(s, g, a);
             let td = r + q_next - q_sa + v;
             let q = q_sa + alpha * td;

@@ -27,6 +27,7 @@ use crate::policy::{LANES, Lanes};
 use crate::world::{Env, Landmark, Maze, Move, N_MOVES};
 
 mod episode;
+mod rules;
 
 /// The 8 move values of one (s, g), aligned so that they are one SIMD load.
 #[derive(Copy, Clone, Debug, PartialEq)]

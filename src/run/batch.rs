@@ -27,13 +27,7 @@ pub fn run_batch<'a, O: Observer>(
     mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
 ) {
     let mut runs: Vec<Slot<'a, O>> = Vec::with_capacity(jobs.len());
-    for (i, (env, config, seed, mut observer)) in jobs.into_iter().enumerate() {
-        // The agent variants run on the reference agent, one at a time (see `crate::agent::variant`).
-        if !config.variant().on_kernel() {
-            let result = super::run_reference(env, config, seed, &mut observer);
-            done(i, result.map(|r| (r, observer)));
-            continue;
-        }
+    for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
         match RunState::new(env, config, seed, observer, super::kernel_agent(env, config)) {
             Ok(r) => runs.push((i, r, None)),
             Err(e) => done(i, Err(e)),

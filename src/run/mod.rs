@@ -44,9 +44,6 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
-    if !config.variant().on_kernel() {
-        return run_reference(env, config, seed, observer);
-    }
     run_alone(env, config, seed, observer, kernel_agent(env, config))
 }
 

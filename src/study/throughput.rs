@@ -53,13 +53,6 @@ pub fn throughput(
     base_seed: u64,
 ) -> Result<ThroughputReport, RunError> {
     config.validate_for(env.maze())?;
-    // The agent variants run on the reference agent wherever they run (see `crate::agent::variant`), and the
-    // report says so.
-    let engine = if config.variant().on_kernel() {
-        engine
-    } else {
-        Engine::Reference
-    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

@@ -56,7 +56,11 @@ fn agree(old: &Path, new: &Path) -> (Option<i32>, serde_json::Value, String) {
 #[test]
 fn a_sweep_agrees_with_itself_and_with_noise_that_moves_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let (old, same, noisy) = (dir.path().join("old"), dir.path().join("same"), dir.path().join("noisy"));
+    let (old, same, noisy) = (
+        dir.path().join("old"),
+        dir.path().join("same"),
+        dir.path().join("noisy"),
+    );
     metrics(&old, DEPTHS, old_score);
     metrics(&same, DEPTHS, old_score);
     // Differences -0.002, -0.001, 0, 0.001, 0.002 at every grid point: mean 0.
@@ -72,7 +76,10 @@ fn a_sweep_agrees_with_itself_and_with_noise_that_moves_nothing() {
     for p in v["points"].as_array().unwrap() {
         let m = &p["metrics"][0];
         assert!(m["difference"].as_f64().unwrap().abs() < 1e-12, "{p}");
-        assert!(m["low"].as_f64().unwrap() < 0.0 && m["high"].as_f64().unwrap() > 0.0, "{p}");
+        assert!(
+            m["low"].as_f64().unwrap() < 0.0 && m["high"].as_f64().unwrap() > 0.0,
+            "{p}"
+        );
     }
     assert_eq!(v["verdicts"][0]["differing"], 0);
     assert_eq!(v["verdicts"][0]["p_value"], 1.0);
@@ -93,7 +100,10 @@ fn a_shift_at_every_grid_point_is_a_disagreement() {
     assert_eq!(verdict["tested"], 3);
     assert_eq!(verdict["differing"], 3);
     // All three of three at 5% each: P = 0.05^3.
-    assert!((verdict["p_value"].as_f64().unwrap() - 0.05f64.powi(3)).abs() < 1e-12, "{verdict}");
+    assert!(
+        (verdict["p_value"].as_f64().unwrap() - 0.05f64.powi(3)).abs() < 1e-12,
+        "{verdict}"
+    );
     assert!((v["points"][0]["metrics"][0]["difference"].as_f64().unwrap() - 0.01).abs() < 1e-12);
     assert_eq!(v["agree"], false);
     // The table for people says it too, and flags every grid point.
@@ -118,7 +128,11 @@ fn sweeps_of_another_grid_are_refused_by_the_run_that_differs() {
     );
     assert!(err.contains("other/metrics.csv"), "{err}");
     crate::common::refused(
-        &["agree", old.to_str().unwrap(), dir.path().join("missing").to_str().unwrap()],
+        &[
+            "agree",
+            old.to_str().unwrap(),
+            dir.path().join("missing").to_str().unwrap(),
+        ],
         "missing",
     );
 }

@@ -199,6 +199,56 @@ fn start_anywhere_and_beta_schedules_on_the_kernel() {
     }
 }
 
+/// The agent variants (epsilon-greedy, the two Q-learning targets, the max V, alone and together, with a
+/// stack or stackless, with and without thought-mode and pre-training) give the reference's trajectories
+/// and tables on the kernel too.
+#[test]
+fn every_agent_variant_on_the_kernel_equals_the_reference() {
+    use rgoal::agent::{Policy, Target, Value};
+    let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
+    let variants = [
+        (Policy::EpsilonGreedy, Target::Sarsa, Value::Expectation, true),
+        (Policy::EpsilonGreedy, Target::Sarsa, Value::Expectation, false),
+        (Policy::Softmax, Target::QLearning, Value::Expectation, true),
+        (Policy::Softmax, Target::QLearning, Value::Expectation, false),
+        (Policy::Softmax, Target::QLearningAvailable, Value::Expectation, true),
+        (Policy::Softmax, Target::Sarsa, Value::Max, true),
+        (Policy::Softmax, Target::Sarsa, Value::Max, false),
+        (Policy::EpsilonGreedy, Target::QLearning, Value::Max, true),
+        (
+            Policy::EpsilonGreedy,
+            Target::QLearningAvailable,
+            Value::Expectation,
+            false,
+        ),
+    ];
+    for (i, (policy, target, value, stack)) in variants.into_iter().enumerate() {
+        for (depth, think, pretrain) in [(4, 0, 0), (2, 2, 10), (100, 1, 0)] {
+            let config = RunConfig {
+                steps: 30_000,
+                bin: 5_000,
+                depth,
+                think,
+                pretrain,
+                policy,
+                epsilon: 0.2,
+                target,
+                value,
+                stack,
+                ..RunConfig::default()
+            };
+            check(
+                &env,
+                &config,
+                RunSeed {
+                    base: 9,
+                    index: i as u64,
+                },
+            );
+        }
+    }
+}
+
 #[test]
 fn interleaved_runs_equal_the_same_runs_alone() {
     let paper = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());

@@ -244,7 +244,11 @@ fn the_quick_figures_agree_with_those_before_the_cached_weights() {
             .output()
             .unwrap();
         let text = String::from_utf8_lossy(&agree.stdout);
-        assert!(agree.status.success(), "{sweep}:\n{text}{}", String::from_utf8_lossy(&agree.stderr));
+        assert!(
+            agree.status.success(),
+            "{sweep}:\n{text}{}",
+            String::from_utf8_lossy(&agree.stderr)
+        );
         assert!(text.contains("the sweeps agree"), "{sweep}:\n{text}");
     }
 }
