@@ -169,7 +169,7 @@ fn runs(c: &mut Criterion) {
     g.bench_function("1,000,000 steps, paper maze, S = 4 (reference)", |b| {
         b.iter(|| run_reference(&env, &long, seed, &mut ()).unwrap())
     });
-    // Two variants: the stackless agent on the kernel, epsilon-greedy on the reference agent.
+    // Two variants, both on the kernel: the stackless agent and epsilon-greedy.
     let stackless = RunConfig {
         stack: false,
         ..long.clone()
@@ -181,7 +181,7 @@ fn runs(c: &mut Criterion) {
         policy: Policy::EpsilonGreedy,
         ..long.clone()
     };
-    g.bench_function("1,000,000 steps, paper maze, S = 4, epsilon-greedy (reference)", |b| {
+    g.bench_function("1,000,000 steps, paper maze, S = 4, epsilon-greedy (kernel)", |b| {
         b.iter(|| run(&env, &greedy, seed).unwrap())
     });
     g.finish();

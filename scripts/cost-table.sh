@@ -13,7 +13,7 @@ import json, sys
 d = json.load(sys.stdin)
 print(f\"| $label | {d['steps_per_second']/1e6:.1f} | {d['virtual_transitions_per_second']/1e6:.2f} | {d['q_table_bytes_per_agent']/1024:,.0f} |\")"
 }
-echo "| setting (1 thread, kernel) | M real steps/s | M virtual transitions/s | Q table per agent (KiB) |"
+echo "| setting (1 thread, kernel) | M real steps/s | M virtual transitions/s | Q table and weights per agent (KiB) |"
 echo "|---|---|---|---|"
 row "paper maze (329 cells, 20 landmarks), S = 4" --map maps/paper-fig4.txt --depth 4 --agents 2 --steps 3000000
 row "large-100 (7,276 cells, 50 landmarks), S = 4" --map maps/large-100.txt --depth 4 --agents 2 --steps 3000000

@@ -8,15 +8,15 @@
 //! |---|---|
 //! | [`base`] | seeded random streams, stable hashes, safe file writes, OS facts, the Ctrl-C flag |
 //! | [`world`] | the maze: map parsing and its errors, cells and landmarks, moves, the environment, map generation, optimal routes |
-//! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, SSE2, AVX2, split-row draws |
+//! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, the landmark rows' cached weights, SSE2, the kernel's draws |
 //! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
-//! | `kernel` | the fast agent, proven bit-identical to the reference (`tests/it/kernel.rs`) |
+//! | `kernel` | the fast agent, every variant, proven bit-identical to the reference (`tests/it/kernel.rs`) |
 //! | [`run`](mod@run) | the run parameters (declared once), the schedule and its one driver, batches, results |
 //! | [`stats`] | statistics over seeds |
 //! | [`export`] | every CSV as typed rows, and one run's reports |
 //! | [`sweep`](mod@sweep) | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
 //! | [`plot`] | PNG figures: learning curves, heat maps, the maze and a route |
-//! | [`study`] | the paper's experiments, a sweep's figure, routes, landmark use, throughput |
+//! | [`study`] | the paper's experiments, a sweep's figure, comparisons and agreement, routes, landmark use, throughput |
 //! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |
 //!
 //! Used as a library: load a map, pick the parameters, run, read the curve.

@@ -9,7 +9,7 @@
 //!
 //! Floating-point sums depend on their order, and a sampled action depends on the sums, so this module
 //! fixes the order of every operation, and both the plain reference agent and the fast kernel
-//! (`crate::kernel`, with the split-row functions of `split`) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
+//! (`crate::kernel`, with the draws of `split`) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
 //! entries (the last one padded with weight 0):
 //!
 //! - `exp` uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
@@ -17,7 +17,7 @@
 //! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` (`sum8`) and running sums
 //!   are the doubling scan `scan8`, whose last lane is that same tree;
 //! - chunk results are added in chunk order;
-//! - a draw is [`row::draw`] and an expectation [`row::expect`] over a row's weights, whether the weights
+//! - a draw is [`draw`] and an expectation [`expect`] over a row's weights, whether the weights
 //!   are computed afresh (`row`) or kept beside a landmark row (`weights`).
 //!
 //! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
@@ -45,7 +45,6 @@ pub const LANES: usize = 8;
 pub type Lanes = [f32; LANES];
 
 pub use row::{
-    argmax, epsilon_greedy_expectation, epsilon_greedy_sample, expectation, mean_finite, probabilities, row_max,
-    sample, sample_with,
+    argmax, draw, epsilon_greedy_expectation, epsilon_greedy_sample, expect, expectation, mean_finite, probabilities,
+    row_max, sample, sample_with,
 };
-pub(crate) use row::{draw, expect};

@@ -47,7 +47,7 @@ pub fn sample_with(row: &[f32], beta: f32, u: f32) -> usize {
 /// threshold, the last live column is drawn. Columns of weight 0 (masked, or underflowed) are never
 /// drawn. The one definition of a draw, for fresh and for cached weights.
 #[inline(always)]
-pub(crate) fn draw(chunks: usize, weights: impl Fn(usize) -> Lanes, u: f32) -> usize {
+pub fn draw(chunks: usize, weights: impl Fn(usize) -> Lanes, u: f32) -> usize {
     let mut total = 0.0f32;
     for k in 0..chunks {
         total += sum8(weights(k));
@@ -108,7 +108,7 @@ pub fn expectation(row: &[f32], beta: f32) -> f32 {
 /// (weights, values) of chunk k): (sum of w Q) / (sum of w), both sums in the chunked order. The one
 /// definition of the V term's arithmetic, for fresh and for cached weights.
 #[inline(always)]
-pub(crate) fn expect(chunks: usize, chunk: impl Fn(usize) -> (Lanes, Lanes)) -> f32 {
+pub fn expect(chunks: usize, chunk: impl Fn(usize) -> (Lanes, Lanes)) -> f32 {
     let mut total = 0.0f32;
     let mut weighted = 0.0f32;
     for k in 0..chunks {

@@ -3,7 +3,7 @@
 //! A landmark row (a landmark cell s, any subgoal g: 8 moves and L calls) is where thought-mode and calls
 //! spend their time: every virtual transition draws over it, and every call takes the expectation of
 //! one. So each such row keeps, beside its Q values, an offset `c` and its weights
-//! `w_a = exp(beta (Q_a - c))` (the exp of [`super::exp`]). pi(a) = w_a / sum_b w_b is the softmax
+//! `w_a = exp(beta (Q_a - c))` (the exp of `policy::exp`). pi(a) = w_a / sum_b w_b is the softmax
 //! whatever `c` is; `c` only keeps the weights in range. The rules, the same for the reference agent
 //! and the kernel (both call these functions, so both hold the same bits):
 //!
@@ -13,7 +13,7 @@
 //!   ignores updates and is rebuilt from its values when it is next read (a draw, a V term). Rows no
 //!   draw reads cost nothing, so a schedule that changes beta every episode rebuilds only the rows it
 //!   draws from.
-//! - **Update** of one value: `x = beta (Q_new - c)`. If `x` is above [`super::exp::EXP_CEIL`] (40: the
+//! - **Update** of one value: `x = beta (Q_new - c)`. If `x` is above `EXP_CEIL` (40: the
 //!   weight would pass e^40; or `x` is NaN), the row is rebuilt. Otherwise the one weight becomes
 //!   `exp(x)`; and if that weight is below [`WEIGHT_FLOOR`] (2^-40) and so is the row's largest weight,
 //!   the row is rebuilt too (its weights were drifting towards underflow). So the largest weight of a
@@ -34,7 +34,7 @@ use super::{LANES, Lanes, row_max};
 use crate::world::{Landmark, N_MOVES};
 
 /// Below this, a row's largest weight asks for a rebuild (2^-40, about 9.1e-13).
-pub(crate) const WEIGHT_FLOOR: f32 = 1.0 / 1_099_511_627_776.0;
+pub const WEIGHT_FLOOR: f32 = 1.0 / 1_099_511_627_776.0;
 
 /// Eight weights, aligned so that a chunk is one SIMD load that never straddles a cache line.
 #[derive(Copy, Clone, Debug, PartialEq)]
