@@ -119,7 +119,7 @@ impl<'e> Kernel<'e> {
     }
 
     /// Rebuilds the weights of every landmark row from the values.
-    pub(crate) fn rebuild_weights(&mut self) {
+    fn rebuild_weights(&mut self) {
         for m in 0..self.n_landmarks as u32 {
             for g in 0..self.n_landmarks as u32 {
                 self.rebuild_row(m, g);
@@ -129,7 +129,7 @@ impl<'e> Kernel<'e> {
 
     /// The weights of the row (landmark m, g), rebuilt first if a new beta made them stale.
     #[inline(always)]
-    pub(crate) fn current_weights(&mut self, m: u32, g: u32) -> &[crate::policy::weights::Chunk] {
+    pub(super) fn current_weights(&mut self, m: u32, g: u32) -> &[crate::policy::weights::Chunk] {
         if !self.weights.is_current(Landmark(m), Landmark(g)) {
             self.rebuild_row(m, g);
         }
@@ -144,7 +144,7 @@ impl<'e> Kernel<'e> {
 
     /// Records the new value q of action a in the row (s, g) of landmark m in the row's weights.
     #[inline(always)]
-    pub(crate) fn record_weight(&mut self, m: u32, g: u32, a: Code, q: f32) {
+    pub(super) fn record_weight(&mut self, m: u32, g: u32, a: Code, q: f32) {
         if self.weights.set(Landmark(m), Landmark(g), a as usize, q) == Stored::RebuildRow {
             self.rebuild_row(m, g);
         }

@@ -45,6 +45,16 @@ fn mean_between(rows: &[SummaryRow], from: f64, to: f64) -> f64 {
     w.iter().sum::<f64>() / w.len() as f64
 }
 
+/// Runs `rgoal reproduce --quick --quiet --out OUT` with `extra` flags.
+fn quick(out: &Path, extra: &[&str]) -> std::process::ExitStatus {
+    std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
+        .args(["reproduce", "--quick", "--quiet", "--out"])
+        .arg(out)
+        .args(extra)
+        .status()
+        .unwrap()
+}
+
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -52,12 +62,7 @@ fn mean_between(rows: &[SummaryRow], from: f64, to: f64) -> f64 {
 )]
 fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
     let out = tempfile::tempdir().unwrap();
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
-        .args(["reproduce", "--quick", "--quiet", "--out"])
-        .arg(out.path())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    assert!(quick(out.path(), &[]).success());
     for png in [
         "fig5.png",
         "fig6.png",
@@ -180,14 +185,7 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
 )]
 fn the_studies_run_at_the_quick_scale_and_draw_their_figures() {
     let out = tempfile::tempdir().unwrap();
-    let run = |extra: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
-            .args(["reproduce", "--quick", "--quiet", "--out"])
-            .arg(out.path())
-            .args(extra)
-            .status()
-            .unwrap()
-    };
+    let run = |extra: &[&str]| quick(out.path(), extra);
     assert!(run(&["--only", "sensitivity,maze-size,fig5-30m"]).success());
     for name in ["sensitivity", "maze-size", "fig5-30m"] {
         let png = std::fs::read(out.path().join(format!("{name}.png"))).unwrap();
@@ -214,12 +212,7 @@ fn the_studies_run_at_the_quick_scale_and_draw_their_figures() {
 )]
 fn the_quick_figures_agree_with_those_before_the_cached_weights() {
     let out = tempfile::tempdir().unwrap();
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
-        .args(["reproduce", "--quick", "--quiet", "--out"])
-        .arg(out.path())
-        .status()
-        .unwrap();
-    assert!(status.success());
+    assert!(quick(out.path(), &[]).success());
     let before = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/before-cached-weights");
     let sweeps = [
         "fig5",
