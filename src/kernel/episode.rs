@@ -73,7 +73,8 @@ impl Learner for Kernel<'_> {
     }
 
     /// Goes on with an episode: at most `fast_steps` steps of the fast path, or one transition of the
-    /// general body. The episode's outcome when it ended, else `None` with `ep` saved where it stands.
+    /// general body (a thought episode: up to `fast_steps` of them). The episode's outcome when it ended,
+    /// else `None` with `ep` saved where it stands.
     /// Either way the transitions are those of Fig. 3's loop, one after the other.
     #[inline(always)]
     fn proceed<O: Observer>(
@@ -156,104 +157,113 @@ impl Learner for Kernel<'_> {
                 }
             }
         }
-        // # Take action.
-        let (s2, g2, r) = if let Some((s2, r)) = landed {
-            (s2, g, r)
-        } else if a == RET {
-            out.virtual_transitions += 1;
-            if self.params.variant.stack {
-                (
-                    s,
-                    self.stack.pop().expect("RET is chosen only inside a subroutine"),
-                    0.0,
-                )
-            } else {
-                // The stackless RGoal: the subgoal resets to the episode's goal.
-                self.open_calls = 0;
-                (s, self.goal, 0.0)
-            }
-        } else if (a as usize) >= N_MOVES {
-            out.virtual_transitions += 1;
-            out.calls += 1;
-            if self.params.variant.stack {
-                self.stack.push(g);
-            } else {
-                self.open_calls += 1;
-            }
-            (s, a - N_MOVES as u32, call_cost)
-        } else {
-            out.steps += 1;
-            if think {
-                out.virtual_transitions += 1;
-                (self.cell_of[g as usize], g, 0.0)
-            } else {
-                let i = s as usize * N_MOVES + a as usize;
-                debug_assert!(i < self.step.len());
-                // SAFETY: s is a cell of the map and a < 8 here, so i < cells * 8 = step.len().
-                let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+        // Thought episodes go on here for up to `fast_steps` transitions (they have no fast path, and a
+        // return to the caller per transition costs about as much as a transition); a real episode
+        // returns after one, to take the fast path again.
+        let mut left = fast_steps;
+        loop {
+            // # Take action.
+            let (s2, g2, r) = if let Some((s2, r)) = landed.take() {
                 (s2, g, r)
+            } else if a == RET {
+                out.virtual_transitions += 1;
+                if self.params.variant.stack {
+                    (
+                        s,
+                        self.stack.pop().expect("RET is chosen only inside a subroutine"),
+                        0.0,
+                    )
+                } else {
+                    // The stackless RGoal: the subgoal resets to the episode's goal.
+                    self.open_calls = 0;
+                    (s, self.goal, 0.0)
+                }
+            } else if (a as usize) >= N_MOVES {
+                out.virtual_transitions += 1;
+                out.calls += 1;
+                if self.params.variant.stack {
+                    self.stack.push(g);
+                } else {
+                    self.open_calls += 1;
+                }
+                (s, a - N_MOVES as u32, call_cost)
+            } else {
+                out.steps += 1;
+                if think {
+                    out.virtual_transitions += 1;
+                    (self.cell_of[g as usize], g, 0.0)
+                } else {
+                    let i = s as usize * N_MOVES + a as usize;
+                    debug_assert!(i < self.step.len());
+                    // SAFETY: s is a cell of the map and a < 8 here, so i < cells * 8 = step.len().
+                    let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+                    (s2, g, r)
+                }
+            };
+            // # Choose action.
+            let a2 = if s2 == self.cell_of[g2 as usize] {
+                RET
+            } else {
+                self.choose(s2, g2, limits.calls, rng)
+            };
+            // # Update.
+            let is_call = a != RET && (a as usize) >= N_MOVES;
+            let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
+            if updated {
+                let q_next = self.target(s2, g2, a2, limits.calls);
+                let v = self.v_term(g, g2);
+                let q_sa = self.value(s, g, a);
+                let td = r + q_next - q_sa + v;
+                let q = q_sa + alpha * td;
+                *self.value_mut(s, g, a) = q;
+                let m = self.landmark_of[s as usize];
+                if m != NONE {
+                    self.record_weight(m, g, a, q);
+                }
+                if !q.is_finite() {
+                    out.end = EpisodeEnd::NonFinite;
+                    out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                    return Some(*out);
+                }
             }
-        };
-        // # Choose action.
-        let a2 = if s2 == self.cell_of[g2 as usize] {
-            RET
-        } else {
-            self.choose(s2, g2, limits.calls, rng)
-        };
-        // # Update.
-        let is_call = a != RET && (a as usize) >= N_MOVES;
-        let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
-        if updated {
-            let q_next = self.target(s2, g2, a2, limits.calls);
-            let v = self.v_term(g, g2);
-            let q_sa = self.value(s, g, a);
-            let td = r + q_next - q_sa + v;
-            let q = q_sa + alpha * td;
-            *self.value_mut(s, g, a) = q;
-            let m = self.landmark_of[s as usize];
-            if m != NONE {
-                self.record_weight(m, g, a, q);
+            if O::TRANSITIONS {
+                observer.transition(&Transition {
+                    mode,
+                    s: Cell(s),
+                    g: Landmark(g),
+                    a: Self::decode(a),
+                    r,
+                    s2: Cell(s2),
+                    g2: Landmark(g2),
+                    a2: Self::decode(a2),
+                    depth: self.stack.len(),
+                    updated,
+                });
             }
-            if !q.is_finite() {
-                out.end = EpisodeEnd::NonFinite;
-                out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+            (s, g, a) = (s2, g2, a2);
+
+            if s == goal_cell {
+                out.end = EpisodeEnd::Goal;
                 return Some(*out);
             }
+            if !think && out.steps >= limits.budget {
+                out.end = EpisodeEnd::Budget;
+                return Some(*out);
+            }
+            if out.steps >= limits.max_steps {
+                out.end = EpisodeEnd::StepCap;
+                return Some(*out);
+            }
+            if out.virtual_transitions >= limits.max_virtual {
+                out.end = EpisodeEnd::VirtualCap;
+                return Some(*out);
+            }
+            left = left.saturating_sub(1);
+            if !think || left == 0 {
+                (*ep_s, *ep_g, *ep_a) = (s, g, a);
+                return None;
+            }
         }
-        if O::TRANSITIONS {
-            observer.transition(&Transition {
-                mode,
-                s: Cell(s),
-                g: Landmark(g),
-                a: Self::decode(a),
-                r,
-                s2: Cell(s2),
-                g2: Landmark(g2),
-                a2: Self::decode(a2),
-                depth: self.stack.len(),
-                updated,
-            });
-        }
-        (s, g, a) = (s2, g2, a2);
-
-        if s == goal_cell {
-            out.end = EpisodeEnd::Goal;
-            return Some(*out);
-        }
-        if !think && out.steps >= limits.budget {
-            out.end = EpisodeEnd::Budget;
-            return Some(*out);
-        }
-        if out.steps >= limits.max_steps {
-            out.end = EpisodeEnd::StepCap;
-            return Some(*out);
-        }
-        if out.virtual_transitions >= limits.max_virtual {
-            out.end = EpisodeEnd::VirtualCap;
-            return Some(*out);
-        }
-        (*ep_s, *ep_g, *ep_a) = (s, g, a);
-        None
     }
 
     fn table(&self) -> QTable {
