@@ -80,17 +80,26 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
     }
 
     /// One step of progress: the episode in progress goes on (with up to `fast_steps` steps of a fast
-    /// path), or the next episode starts. The run is done when [`RunState::is_done`] says so.
+    /// path), or the next episode starts. With `fast_steps` above 1 (a run alone on its thread) the run
+    /// goes on from episode to episode until the learner pauses mid-episode or the run is done, which
+    /// spares a return to the caller per episode (thought-mode makes millions of short ones). The run is
+    /// done when [`RunState::is_done`] says so.
     #[inline(always)]
     pub(crate) fn advance(&mut self, fast_steps: u64) -> Result<(), RunError> {
-        if let Some(ep) = &mut self.ongoing {
-            let Some(out) = self.learner.proceed(ep, fast_steps, &mut self.rng, &mut self.observer) else {
+        loop {
+            if let Some(ep) = &mut self.ongoing {
+                let Some(out) = self.learner.proceed(ep, fast_steps, &mut self.rng, &mut self.observer) else {
+                    return Ok(());
+                };
+                self.ongoing = None;
+                self.episode_over(&out)?;
+            } else {
+                self.start_next()?;
+            }
+            if fast_steps <= 1 || self.done {
                 return Ok(());
-            };
-            self.ongoing = None;
-            return self.episode_over(&out);
+            }
         }
-        self.start_next()
     }
 
     /// Starts the next thought episode of the pending draw, or its real episode, or draws the next pair.
