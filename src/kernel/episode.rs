@@ -11,6 +11,11 @@ use crate::base::rng::uniform_f32;
 use crate::policy::split::sample8;
 use crate::world::{Cell, Landmark, N_MOVES};
 
+/// The fewest transitions a thought episode takes per `proceed` call, also when runs are interleaved a
+/// step at a time: interleaving hides the latency of the fast path's moves, but thought-mode is bound by
+/// instructions, so its turns can be long and spare the calls.
+const THOUGHT_QUANTUM: u64 = 64;
+
 /// An episode in progress: where Fig. 3's loop stands (see [`Kernel::begin`] and [`Kernel::proceed`]).
 #[derive(Clone, Debug)]
 pub struct Ongoing {
@@ -160,7 +165,7 @@ impl Learner for Kernel<'_> {
         // Thought episodes go on here for up to `fast_steps` transitions (they have no fast path, and a
         // return to the caller per transition costs about as much as a transition); a real episode
         // returns after one, to take the fast path again.
-        let mut left = fast_steps;
+        let mut left = if think { fast_steps.max(THOUGHT_QUANTUM) } else { fast_steps };
         loop {
             // # Take action.
             let (s2, g2, r) = if let Some((s2, r)) = landed.take() {
