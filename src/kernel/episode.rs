@@ -162,10 +162,14 @@ impl Learner for Kernel<'_> {
                 }
             }
         }
-        // Thought episodes go on here for up to `fast_steps` transitions (they have no fast path, and a
-        // return to the caller per transition costs about as much as a transition); a real episode
-        // returns after one, to take the fast path again.
-        let mut left = if think { fast_steps.max(THOUGHT_QUANTUM) } else { fast_steps };
+        // Thought episodes go on here for up to `fast_steps` transitions, and at least THOUGHT_QUANTUM
+        // (they have no fast path, and a return to the caller per transition costs about as much as a
+        // transition); a real episode returns after one, to take the fast path again.
+        let mut left = if think {
+            fast_steps.max(THOUGHT_QUANTUM)
+        } else {
+            fast_steps
+        };
         loop {
             // # Take action.
             let (s2, g2, r) = if let Some((s2, r)) = landed.take() {
