@@ -77,6 +77,19 @@ impl ParamColumns {
         Self::header(self.map_columns())
     }
 
+    /// The keys that take more than one value over `rows` (a sweep's axes), in column order; none for no
+    /// rows.
+    pub fn varying<'a>(rows: impl Iterator<Item = &'a ParamColumns> + Clone) -> Vec<&'static str> {
+        let Some(first) = rows.clone().next() else {
+            return Vec::new();
+        };
+        first
+            .keys()
+            .into_iter()
+            .filter(|k| rows.clone().any(|p| p.get(k) != first.get(k)))
+            .collect()
+    }
+
     /// The value of column `key` (`map`, a generated map's parameter, or a run parameter's name).
     pub fn get(&self, key: &str) -> Option<&str> {
         let i = self.keys().iter().position(|h| *h == key)?;

@@ -17,7 +17,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::StudyError;
-use super::metric::Metric;
+use super::metric::{MAX_CSV_BYTES, Metric, read_metrics};
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::base::rng::run_rng;
@@ -95,13 +95,6 @@ pub struct Verdict {
 
 /// Compares the sweep directories `old` and `new` (the same config, run twice).
 pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
-    let read_metrics = |dir: &Path| -> Result<Vec<MetricsRow>, StudyError> {
-        let path = dir.join(METRICS_FILE);
-        Ok(parse_rows(
-            &read_input(&path, 1 << 30, "the metrics")?,
-            &path.display().to_string(),
-        )?)
-    };
     // A directory without summary.csv (a kept record of the metrics alone) has no curves to compare.
     let read_summary = |dir: &Path| -> Result<Vec<SummaryRow>, StudyError> {
         let path = dir.join(SUMMARY_FILE);
@@ -109,7 +102,7 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
             return Ok(Vec::new());
         }
         Ok(parse_rows(
-            &read_input(&path, 1 << 30, "the summary")?,
+            &read_input(&path, MAX_CSV_BYTES, "the summary")?,
             &path.display().to_string(),
         )?)
     };
@@ -143,7 +136,10 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
         .into());
     }
 
-    let axes = axes_of(pairs.iter().map(|(o, _)| &o.params));
+    let axes: Vec<String> = ParamColumns::varying(pairs.iter().map(|(o, _)| &o.params))
+        .into_iter()
+        .map(str::to_string)
+        .collect();
     let label = |p: &ParamColumns| -> String {
         if axes.is_empty() {
             "the one grid point".to_string()
@@ -230,19 +226,6 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
         verdicts,
         agree,
     })
-}
-
-/// The keys that take more than one value over `params`.
-fn axes_of<'a>(params: impl Iterator<Item = &'a ParamColumns> + Clone) -> Vec<String> {
-    let Some(first) = params.clone().next() else {
-        return Vec::new();
-    };
-    first
-        .keys()
-        .into_iter()
-        .filter(|k| params.clone().any(|p| p.get(k) != first.get(k)))
-        .map(str::to_string)
-        .collect()
 }
 
 impl Agreement {

@@ -11,11 +11,11 @@ use serde::Serialize;
 
 use super::StudyError;
 pub use super::metric::Metric;
+use super::metric::read_metrics;
 use crate::base::ConfigError;
-use crate::base::fs::read_input;
 use crate::base::rng::run_rng;
-use crate::export::sweep::{METRICS_FILE, MetricsRow};
-use crate::export::{ParamColumns, parse_rows};
+use crate::export::ParamColumns;
+use crate::export::sweep::MetricsRow;
 use crate::plot::{CurveFigure, Series};
 use crate::stats::{iqm, mean, probability_of_improvement, stratified_bootstrap};
 use crate::world::source::GENERATED_COLUMNS;
@@ -64,8 +64,7 @@ pub type Stratum = (Vec<String>, Vec<f64>);
 
 /// Compares the values of `opts.by` in the sweep directory `dir`.
 pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyError> {
-    let path = dir.join(METRICS_FILE);
-    let rows: Vec<MetricsRow> = parse_rows(&read_input(&path, 1 << 30, "the metrics")?, &path.display().to_string())?;
+    let rows = read_metrics(dir)?;
     let keys = rows.first().map_or_else(
         || ParamColumns::header(crate::export::MapColumns::Name),
         |r| r.params.keys(),
@@ -77,15 +76,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
         )
         .into());
     }
-    // The axes: the columns that take more than one value.
-    let axes: Vec<&str> = keys
-        .iter()
-        .copied()
-        .filter(|k| {
-            let first = rows.first().and_then(|r| r.params.get(k));
-            rows.iter().any(|r| r.params.get(k) != first)
-        })
-        .collect();
+    let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
     if !axes.contains(&opts.by.as_str()) {
         return Err(ConfigError::new(
             "--by",

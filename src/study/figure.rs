@@ -7,11 +7,11 @@ use std::path::Path;
 use super::StudyError;
 use super::best::{Best, best_of_map};
 use super::final_score::{distinct, final_figure, heatmap_figure};
-use super::metric::Metric;
+use super::metric::{MAX_CSV_BYTES, Metric, read_metrics};
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
 use crate::export::csv_header;
-use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
+use crate::export::sweep::{SUMMARY_FILE, SummaryRow};
 use crate::export::{ParamColumns, parse_rows};
 use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_grid, render_panels_as};
 use crate::run::Phase;
@@ -211,9 +211,7 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
             .as_deref()
             .ok_or_else(|| ConfigError::new("--x", "--kind final needs the parameter to draw along, e.g. --x depth"))?;
         known("--x", x)?;
-        let metrics_path = dir.join(METRICS_FILE);
-        let bytes = read_input(&metrics_path, MAX_SUMMARY_BYTES, "the metrics")?;
-        let mut runs: Vec<MetricsRow> = parse_rows(&bytes, &metrics_path.display().to_string())?;
+        let mut runs = read_metrics(dir)?;
         for (key, value) in &opts.filters {
             runs.retain(|r| r.params.get(key) == Some(value.as_str()));
         }
@@ -289,15 +287,12 @@ fn best_of_rows(spec: &SweepSpec, rows: &[SummaryRow]) -> Option<Best> {
 /// The summary rows of a sweep directory, checked as `rgoal plot` checks them.
 pub fn read_summary(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
     let summary_path = dir.join(SUMMARY_FILE);
-    let bytes = read_input(&summary_path, MAX_SUMMARY_BYTES, "the summary")?;
+    let bytes = read_input(&summary_path, MAX_CSV_BYTES, "the summary")?;
     let source = summary_path.display().to_string();
     let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
     check_summary(spec, &rows, &source)?;
     Ok(rows)
 }
-
-/// The largest `summary.csv` drawn (a sweep of a thousand points of 300 windows is 100 MB).
-const MAX_SUMMARY_BYTES: u64 = 1 << 30;
 
 /// Checks a summary before it is drawn, so that a damaged or hand-edited file is refused by its line and
 /// column rather than drawn wrong (or, with an infinite mean, not at all): at least one row; every mean
