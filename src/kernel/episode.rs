@@ -78,8 +78,8 @@ impl Learner for Kernel<'_> {
     }
 
     /// Goes on with an episode: at most `fast_steps` steps of the fast path, or one transition of the
-    /// general body (a thought episode: up to `fast_steps` of them). The episode's outcome when it ended,
-    /// else `None` with `ep` saved where it stands.
+    /// general body (a thought episode: up to `fast_steps` of them, and at least [`THOUGHT_QUANTUM`]). The
+    /// episode's outcome when it ended, else `None` with `ep` saved where it stands.
     /// Either way the transitions are those of Fig. 3's loop, one after the other.
     #[inline(always)]
     fn proceed<O: Observer>(

@@ -7,7 +7,7 @@
 //!   the row of the next state is one multiply-add away from (s', g') with no table lookup on the
 //!   critical path, and is one SIMD load. The call values of landmark cells live in a second block,
 //!   (landmark, g, m). Together they are the reference table's entries (242,592 bytes on the paper maze,
-//!   with 32 bytes of zeros at the end), and the weights of the landmark rows add 52,800.
+//!   with 32 bytes of zeros at the end), and the weights of the landmark rows add 56,000.
 //! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
 //!   one 8-lane block: [`crate::policy::split::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
 //!   lanes, built from the same [`crate::policy`] lane functions, so the same bits come out.
@@ -17,7 +17,8 @@
 //!   ([`crate::policy::split::sample_weights`], [`crate::policy::split::expectation_weights`]), and an
 //!   update on a landmark cell recomputes one weight.
 //!
-//! This file holds the tables and their layout; `episode.rs` holds Fig. 3's loop over them.
+//! This file holds the tables and their layout; `episode.rs` holds Fig. 3's loop over them, and
+//! `rules.rs` the agent's rules on them (choice, target, V term: the paper's and the variants').
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -66,7 +67,8 @@ pub struct Kernel<'e> {
     open_calls: u32,
     /// The goal G of the episode in progress (the stackless variant returns to it).
     goal: u32,
-    /// A whole row (moves then calls), to rebuild a row's weights from.
+    /// A whole landmark row (moves then calls): what a row's weights are rebuilt from, and what the
+    /// epsilon-greedy draw and expectation read.
     scratch: Vec<f32>,
 }
 
@@ -193,10 +195,16 @@ impl<'e> Kernel<'e> {
         unsafe { self.moves.get_unchecked_mut(b) }
     }
 
-    /// The call values of (landmark lm, g), without the padding.
+    /// Where the call values of (landmark lm, g) start in `calls`.
+    #[inline(always)]
+    fn call_offset(&self, lm: u32, g: u32) -> usize {
+        (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks
+    }
+
+    /// The call values of (landmark lm, g).
     #[inline(always)]
     fn call_row(&self, lm: u32, g: u32) -> &[f32] {
-        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+        let o = self.call_offset(lm, g);
         &self.calls[o..o + self.n_landmarks]
     }
 
@@ -206,7 +214,7 @@ impl<'e> Kernel<'e> {
     /// -inf padding.
     #[inline(always)]
     fn call_chunks(&self, lm: u32, g: u32) -> &[f32] {
-        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+        let o = self.call_offset(lm, g);
         &self.calls[o..o + self.n_landmarks.div_ceil(LANES) * LANES]
     }
 
@@ -228,7 +236,7 @@ impl<'e> Kernel<'e> {
             let b = self.block(s, g);
             &mut self.moves[b].0[a as usize]
         } else {
-            let o = (self.landmark_of[s as usize] as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+            let o = self.call_offset(self.landmark_of[s as usize], g);
             &mut self.calls[o + a as usize - N_MOVES]
         }
     }
@@ -237,7 +245,7 @@ impl<'e> Kernel<'e> {
     fn fill_scratch(&mut self, s: u32, g: u32) {
         let lm = self.landmark_of[s as usize];
         let b = self.block(s, g);
-        let o = (lm as usize * self.n_landmarks + g as usize) * self.n_landmarks;
+        let o = self.call_offset(lm, g);
         self.scratch.clear();
         self.scratch.extend_from_slice(&self.moves[b].0);
         self.scratch.extend_from_slice(&self.calls[o..o + self.n_landmarks]);

@@ -10,7 +10,7 @@ use crate::base::rng::uniform_f32;
 
 /// Chunk `k` of `row`, padded with -inf, and its number of real entries.
 #[inline(always)]
-fn chunk(row: &[f32], k: usize) -> (Lanes, usize) {
+pub(crate) fn chunk(row: &[f32], k: usize) -> (Lanes, usize) {
     let part = &row[k * LANES..row.len().min((k + 1) * LANES)];
     let mut q = [f32::NEG_INFINITY; LANES];
     q[..part.len()].copy_from_slice(part);

@@ -30,6 +30,7 @@
 
 use super::exp::{EXP_CEIL, exp};
 use super::lanes::{larger, weights8};
+use super::row::chunk;
 use super::{LANES, Lanes, row_max};
 use crate::world::{Landmark, N_MOVES};
 
@@ -142,11 +143,9 @@ impl RowWeights {
         let row = &mut self.weights[r * self.chunks..(r + 1) * self.chunks];
         // The fresh weights, chunk by chunk: the very weights of `super::sample_with` (and lane for lane
         // those of `weight`, the exp being the same in SIMD registers).
-        for (k, chunk) in row.iter_mut().enumerate() {
-            let part = &q[k * LANES..q.len().min((k + 1) * LANES)];
-            let mut lanes = [f32::NEG_INFINITY; LANES];
-            lanes[..part.len()].copy_from_slice(part);
-            chunk.0 = weights8(lanes, part.len(), c, beta);
+        for (k, w) in row.iter_mut().enumerate() {
+            let (lanes, len) = chunk(q, k);
+            w.0 = weights8(lanes, len, c, beta);
         }
     }
 
@@ -187,12 +186,7 @@ pub fn sample(w: &[Chunk], u: f32) -> usize {
 /// The expectation of the row `q` (its values, `width` of them) under its stored weights `w`:
 /// [`super::expect`] over them.
 pub fn expectation(w: &[Chunk], q: &[f32]) -> f32 {
-    super::expect(w.len(), |k| {
-        let mut v = [f32::NEG_INFINITY; LANES];
-        let part = &q[k * LANES..q.len().min((k + 1) * LANES)];
-        v[..part.len()].copy_from_slice(part);
-        (w[k].0, v)
-    })
+    super::expect(w.len(), |k| (w[k].0, chunk(q, k).0))
 }
 
 #[cfg(test)]
