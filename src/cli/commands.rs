@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::args::*;
 use super::error::Error;
-use super::output::{note, out};
+use super::output::{note, out, out_result};
 use crate::base::ConfigError;
 use crate::base::fs::{check_output, write_file};
 use crate::base::os::available_memory_bytes;
@@ -380,15 +380,7 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
         a.batch,
         a.params.base_seed,
     )?;
-    if a.json {
-        out(&format!(
-            "{}\n",
-            serde_json::to_string(&report).expect("a report serialises")
-        ))?;
-    } else {
-        out(&report.to_human())?;
-    }
-    Ok(())
+    out_result(a.json, &report, || report.to_human())
 }
 
 fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
@@ -412,26 +404,12 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         write_file(path, &render_curves_as(&c.profile_figure(a.resamples), format)?)?;
         note(&format!("wrote {}", path.display()))?;
     }
-    if a.json {
-        out(&format!(
-            "{}\n",
-            serde_json::to_string(&c).expect("a comparison serialises")
-        ))
-    } else {
-        out(&c.to_human())
-    }
+    out_result(a.json, &c, || c.to_human())
 }
 
 fn cmd_agree(a: AgreeArgs) -> Result<(), Error> {
     let agreement = agree(&a.old, &a.new)?;
-    if a.json {
-        out(&format!(
-            "{}\n",
-            serde_json::to_string(&agreement).expect("an agreement serialises")
-        ))?;
-    } else {
-        out(&agreement.text(&a.old, &a.new))?;
-    }
+    out_result(a.json, &agreement, || agreement.text(&a.old, &a.new))?;
     if agreement.agree {
         Ok(())
     } else {
