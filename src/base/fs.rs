@@ -98,6 +98,14 @@ pub(crate) fn write_target(path: &Path) -> PathBuf {
 /// complete.
 pub fn check_output(path: &Path, inputs: &[&Path]) -> Result<(), FileError> {
     let refuse = |m: String| Err(FileError::unusable(path, m));
+    if let Some(hop) = descriptor_hop(path) {
+        return refuse(format!(
+            "this names an open file descriptor ({}), and rgoal writes a file by renaming a whole new file \
+             into place, which would replace the file behind the descriptor instead of writing to it: give \
+             the path of the file itself",
+            hop.display()
+        ));
+    }
     if let Ok(meta) = std::fs::metadata(path) {
         if let Some(what) = not_a_file(&meta) {
             return refuse(format!(
@@ -148,9 +156,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
             "this is {what}, not a file; it was not replaced"
         )));
     }
+    if let Some(hop) = descriptor_hop(path) {
+        return Err(std::io::Error::other(format!(
+            "{} is an open file descriptor; it was not replaced",
+            hop.display()
+        )));
+    }
+    let old = std::fs::metadata(&target).ok();
     let tmp = temp_path(&target);
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
+        if let Some(old) = &old {
+            keep_mode_and_owner(&f, old)?;
+        }
         f.write_all(bytes)?;
         f.sync_all()?;
         drop(f);
@@ -162,18 +180,137 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written.map_err(explain_full_disk)
 }
 
+/// Gives the replacement of a file the old file's permission bits and, where this process may (as
+/// root, or for a group it is in), its owner and group: replacing a file must not widen who may read it
+/// (a 0600 file stays 0600).
+fn keep_mode_and_owner(new: &std::fs::File, old: &std::fs::Metadata) -> std::io::Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    new.set_permissions(old.permissions())?;
+    // Changing the owner is allowed only to root; a user keeps the group where it is one of theirs.
+    // Failing to is no reason to fail the write: the permission bits already hold.
+    let _ = std::os::unix::fs::fchown(new, Some(old.uid()), Some(old.gid()));
+    let _ = std::os::unix::fs::fchown(new, None, Some(old.gid()));
+    Ok(())
+}
+
+/// The first hop of `path` or of its chain of symlinks that names an open file descriptor
+/// (`/dev/stdout`, `/dev/fd/N`, `/proc/self/fd/N`), if any. Renaming a file over such a path would not
+/// write to the descriptor: it would replace whatever file the descriptor's owner opened.
+fn descriptor_hop(path: &Path) -> Option<PathBuf> {
+    let names_descriptor = |p: &Path| {
+        let text = p.to_string_lossy();
+        let parts: Vec<&str> = text.split('/').collect();
+        matches!(text.as_ref(), "/dev/stdin" | "/dev/stdout" | "/dev/stderr")
+            || text.starts_with("/dev/fd/")
+            || (parts.len() >= 4 && parts[0].is_empty() && parts[1] == "proc" && parts[3] == "fd")
+    };
+    let mut hop = path.to_path_buf();
+    for _ in 0..40 {
+        if names_descriptor(&hop) {
+            return Some(hop);
+        }
+        match std::fs::read_link(&hop) {
+            Ok(next) => {
+                hop = match hop.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                }
+            }
+            Err(_) => return None,
+        }
+    }
+    None
+}
+
+/// Checks that `name`, which becomes a file or directory name under an output directory, is one plain
+/// file-name component: not empty, not `.` or `..`, no `/`, no control character, and short enough for
+/// its temporary file. Anything else could write outside the output (`../../victim`), into it
+/// (`""`), or nest (`a/b`). The error says what is wrong.
+pub(crate) fn check_plain_name(name: &str) -> Result<(), String> {
+    let why = if name.is_empty() {
+        "is empty"
+    } else if name == "." || name == ".." {
+        "is a directory's own name"
+    } else if name.contains('/') {
+        "holds a '/'"
+    } else if name.chars().any(char::is_control) {
+        "holds a control character"
+    } else if name.len() > NAME_MAX - 32 {
+        "is too long for a file name"
+    } else {
+        return Ok(());
+    };
+    Err(format!(
+        "the name {name:?} becomes a directory name, and it {why}: use letters, digits, '-', '_' and '.' only"
+    ))
+}
+
 /// [`write_atomic`], with a failure that names the file.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     write_atomic(path, bytes).map_err(FileError::write(path))
 }
 
-/// The temporary file beside `path`, named for this process, so that two processes never share one.
+/// The longest file name the file systems rgoal runs on accept (Linux's `NAME_MAX`), in bytes.
+const NAME_MAX: usize = 255;
+
+/// The temporary file beside `path`, named for this process, so that two processes never share one:
+/// `.NAME.PID.tmp`. A name too long for that to fit (a 250-byte name is a valid file name) is cut, and a
+/// hash of the whole name keeps two such names apart: `.PREFIX~HASH.PID.tmp`.
 fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+    use std::os::unix::ffi::{OsStrExt, OsStringExt};
+    let name = path.file_name().map(|n| n.as_bytes().to_vec()).unwrap_or_default();
+    let suffix = format!(".{}{TEMP_SUFFIX}", std::process::id());
+    let mut temp = vec![b'.'];
+    if 1 + name.len() + suffix.len() <= NAME_MAX {
+        temp.extend_from_slice(&name);
+    } else {
+        let mut h = crate::base::hash::Fnv1a::new();
+        h.write(&name);
+        let hash = format!("~{:016x}", h.finish());
+        let keep = NAME_MAX - 1 - suffix.len() - hash.len();
+        temp.extend_from_slice(&name[..keep]);
+        temp.extend_from_slice(hash.as_bytes());
+    }
+    temp.extend_from_slice(suffix.as_bytes());
+    path.with_file_name(std::ffi::OsString::from_vec(temp))
+}
+
+/// How every temporary file of [`write_atomic`] ends.
+const TEMP_SUFFIX: &str = ".tmp";
+
+/// Removes the temporary files that [`write_atomic`] left in `dir` when its process was killed between
+/// writing and renaming: the `.NAME.PID.tmp` files whose process is gone. A file of a process that
+/// still runs (or of this one) is left alone, and so is anything rgoal did not name. Returns how many
+/// were removed. Call it while holding the directory's [`DirLock`], when the directory is opened.
+pub(crate) fn remove_stale_temps(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for entry in entries.filter_map(Result::ok) {
+        let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+        if is_file && is_stale_temp(&entry.file_name().to_string_lossy()) && std::fs::remove_file(entry.path()).is_ok()
+        {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// Whether `name` is a temporary file of [`write_atomic`] whose process is gone (a write that a kill cut
+/// short): rgoal's own leftover, which [`remove_stale_temps`] removes.
+pub(crate) fn is_stale_temp(name: &str) -> bool {
+    temp_owner(name).is_some_and(|pid| pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists())
+}
+
+/// The process id in the name of a temporary file of [`write_atomic`] (`.NAME.PID.tmp`), if it is one.
+fn temp_owner(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?.strip_suffix(TEMP_SUFFIX)?;
+    let (stem, pid) = rest.rsplit_once('.')?;
+    if stem.is_empty() || pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok()
 }
 
 /// Reads an input file of at most `limit` bytes. A directory, a FIFO, a device or a socket is refused
