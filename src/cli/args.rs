@@ -130,8 +130,8 @@ pub(crate) struct RouteArgs {
     /// The goal landmark.
     #[arg(long)]
     pub to: u32,
-    /// The greedy route's step cap.
-    #[arg(long, default_value_t = 10_000, value_parser = at_least_one::<u64>)]
+    /// The greedy route's step cap (at most 10,000,000).
+    #[arg(long, default_value_t = 10_000, value_parser = route_steps)]
     pub max_route_steps: u64,
     /// Where to write the picture.
     #[arg(long, default_value = "route.png")]
@@ -143,7 +143,7 @@ pub(crate) struct ThroughputArgs {
     #[command(flatten)]
     pub params: ParamArgs,
     /// Independent agents (seed indices 0..N); default: 2 per thread.
-    #[arg(long, value_parser = at_least_one::<u64>)]
+    #[arg(long, value_parser = agent_count)]
     pub agents: Option<u64>,
     /// Worker threads (default: RAYON_NUM_THREADS, else every core).
     #[arg(long, value_parser = thread_count)]
@@ -274,8 +274,8 @@ pub(crate) struct CompareArgs {
     /// The value the others are compared with (default: the first).
     #[arg(long)]
     pub baseline: Option<String>,
-    /// Bootstrap resamples per interval.
-    #[arg(long, default_value_t = 2000, value_parser = at_least_one::<usize>)]
+    /// Bootstrap resamples per interval (at most 100,000).
+    #[arg(long, default_value_t = 2000, value_parser = resample_count)]
     pub resamples: usize,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
@@ -297,28 +297,62 @@ pub(crate) struct CoverageArgs {
     /// The windows of the sweep to measure at, by the real step count at their end.
     #[arg(long, value_delimiter = ',', default_values_t = [300_000u64, 2_500_000, 3_000_000])]
     pub steps: Vec<u64>,
-    /// The seed counts to measure at.
-    #[arg(long, value_delimiter = ',', default_values_t = [3usize, 5, 10, 30], value_parser = at_least_two)]
+    /// The seed counts to measure at (each 2 to 100,000).
+    #[arg(long, value_delimiter = ',', default_values_t = [3usize, 5, 10, 30], value_parser = seed_count)]
     pub sizes: Vec<usize>,
-    /// Samples (or subsets) per cell.
-    #[arg(long, default_value_t = 2000, value_parser = at_least_one::<usize>)]
+    /// Samples (or subsets) per cell (at most 1,000,000).
+    #[arg(long, default_value_t = 2000, value_parser = replication_count)]
     pub replications: usize,
-    /// Bootstrap resamples per interval.
-    #[arg(long, default_value_t = 1000, value_parser = at_least_one::<usize>)]
+    /// Bootstrap resamples per interval (at most 100,000).
+    #[arg(long, default_value_t = 1000, value_parser = resample_count)]
     pub resamples: usize,
 }
 
-fn at_least_two(text: &str) -> Result<usize, String> {
-    match text.parse::<usize>() {
-        Ok(n) if n >= 2 => Ok(n),
-        Ok(_) => Err("an interval needs at least 2 seeds".into()),
+/// The most seeds per sample of `coverage --sizes` (a sample is drawn from a pool twice its size).
+const MAX_SIZE: usize = 100_000;
+/// The most samples per cell of `coverage --replications`.
+const MAX_REPLICATIONS: usize = 1_000_000;
+/// The most steps of a greedy route (`route --max-route-steps`): the route's cells are kept for the
+/// picture, 8 bytes a step.
+const MAX_ROUTE_STEPS: u64 = 10_000_000;
+
+fn seed_count(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if n < 2 => Err("an interval needs at least 2 seeds".into()),
+        Ok(n) => at_most(n, MAX_SIZE),
         Err(_) => Err(format!("expected a whole number, got {text:?}")),
     }
 }
 
+fn replication_count(text: &str) -> Result<usize, String> {
+    at_most(at_least_one(text)?, MAX_REPLICATIONS)
+}
+
+/// A bootstrap's resamples: at least 1 and at most a sweep's `bootstrap` limit.
+fn resample_count(text: &str) -> Result<usize, String> {
+    at_most(at_least_one(text)?, crate::sweep::MAX_BOOTSTRAP as usize)
+}
+
+/// Agents of `throughput`: at least 1 and at most a sweep's run limit.
+fn agent_count(text: &str) -> Result<u64, String> {
+    let n: u64 = at_least_one(text)?;
+    if n > crate::sweep::MAX_RUNS {
+        return Err(format!("must be at most {}, got {n}", crate::sweep::MAX_RUNS));
+    }
+    Ok(n)
+}
+
+fn route_steps(text: &str) -> Result<u64, String> {
+    let n: u64 = at_least_one(text)?;
+    if n > MAX_ROUTE_STEPS {
+        return Err(format!("must be at most {MAX_ROUTE_STEPS}, got {n}"));
+    }
+    Ok(n)
+}
+
 /// Reads a count that must be at least 1 (threads, agents, a batch), so that 0 is refused by its flag.
 fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(text: &str) -> Result<T, String> {
-    match text.parse::<T>() {
+    match text.trim().parse::<T>() {
         Ok(n) if n != T::from(0) => Ok(n),
         Ok(_) => Err("must be at least 1".into()),
         Err(_) => Err(format!("expected a whole number, got {text:?}")),
@@ -343,4 +377,24 @@ fn at_most(n: usize, max: usize) -> Result<usize, String> {
         return Err(format!("must be at most {max}, got {n}"));
     }
     Ok(n)
+}
+
+/// Refuses an environment that would make rgoal misbehave before any work: a `RAYON_NUM_THREADS` above
+/// the cap of `--threads` (rayon would spawn that many threads for the pools that take its default),
+/// or one rayon cannot read (it would silently use every core instead).
+pub(crate) fn check_environment() -> Result<(), crate::base::ConfigError> {
+    let bad = |m: String| crate::base::ConfigError::new("RAYON_NUM_THREADS", m);
+    let Some(value) = std::env::var_os("RAYON_NUM_THREADS") else {
+        return Ok(());
+    };
+    let text = value.to_string_lossy();
+    match text.trim().parse::<usize>() {
+        Ok(n) if n <= MAX_THREADS => Ok(()),
+        Ok(n) => Err(bad(format!(
+            "must be at most {MAX_THREADS}, as --threads, got {n}; unset it or give --threads"
+        ))),
+        Err(_) => Err(bad(format!(
+            "expected a whole number of threads (0 for every core), got {text:?}; unset it or give --threads"
+        ))),
+    }
 }

@@ -25,7 +25,10 @@ pub use error::{EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, Error};
 pub fn main() -> ExitCode {
     let cli = args::Cli::parse();
     crate::base::interrupt::install_handler();
-    match commands::dispatch(cli.command) {
+    let done = args::check_environment()
+        .map_err(Error::from)
+        .and_then(|()| commands::dispatch(cli.command));
+    match done {
         Ok(()) => ExitCode::from(EXIT_OK),
         Err(e) => {
             // If stderr is gone too, the exit status is all that is left to tell.

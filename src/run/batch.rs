@@ -26,6 +26,8 @@ pub fn run_batch<'a, O: Observer>(
     jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
     mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
 ) {
+    // A first signal asks these runs to stop (see `base::interrupt`) rather than ending the process.
+    let _in_flight = crate::base::interrupt::RunsInFlight::enter();
     let mut runs: Vec<Slot<'a, O>> = Vec::with_capacity(jobs.len());
     for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
         match RunState::new(env, config, seed, observer, super::kernel_agent(env, config)) {

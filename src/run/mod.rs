@@ -25,7 +25,7 @@ use crate::world::Env;
 
 pub use batch::{BATCH, run_batch};
 pub use error::RunError;
-pub use memory::{MemoryError, check_memory};
+pub use memory::{MemoryError, check_memory, memory_need};
 pub use param::{Fingerprint, Param, Value};
 pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, Phase, RunMetrics, RunResult, Window, windows_from};
@@ -72,6 +72,7 @@ fn run_alone<L: Learner, O: Observer>(
     observer: &mut O,
     make: impl FnOnce(&mut Xoshiro256PlusPlus) -> L,
 ) -> Result<RunResult, RunError> {
+    let _in_flight = crate::base::interrupt::RunsInFlight::enter();
     let mut state = schedule::RunState::new(env, config, seed, observer, make)?;
     while !state.is_done() {
         state.advance(u64::MAX)?;

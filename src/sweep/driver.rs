@@ -122,6 +122,9 @@ pub fn sweep_queue(
     }
     let next = AtomicUsize::new(0);
     let busy_nanos = AtomicU64::new(0);
+    // While the pool runs, a first signal stops the runs and lets each sweep keep what finished; before
+    // and after it, there is nothing in flight to keep, and a signal ends the process at once.
+    let in_flight = crate::base::interrupt::RunsInFlight::enter();
     pool.scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|_| {
@@ -149,6 +152,7 @@ pub fn sweep_queue(
             });
         }
     });
+    drop(in_flight);
     bar.finish_and_clear();
     for ((i, _), f) in live.iter().zip(finished) {
         let report = f.into_inner().expect("not poisoned").expect("every live sweep ends")?;
