@@ -7,9 +7,9 @@ use std::time::Instant;
 use super::args::*;
 use super::error::Error;
 use super::output::{note, out, out_result};
-use crate::base::ConfigError;
 use crate::base::fs::{check_output, write_file};
 use crate::base::os::available_memory_bytes;
+use crate::base::{ConfigError, FileError};
 use crate::export::run::{RunSummary, windows_csv};
 use crate::kernel::Kernel;
 use crate::plot::Format;
@@ -166,9 +166,24 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             a.out.display()
         ))?;
     }
-    for (line, why) in &report.repaired {
+    if let Some((line, why)) = report.repaired.first() {
+        let more = match report.repaired.len() {
+            1 => String::new(),
+            n => format!(" and {} more", n - 1),
+        };
         note(&format!(
-            "repaired: dropped line {line} of the journal ({why}); its run ran again"
+            "repaired the journal: dropped {} bad line(s) (line {line}: {why}{more}); a run they held is run \
+             again like any run not done, and this invocation ran {} run(s)",
+            report.repaired.len(),
+            report.ran
+        ))?;
+    }
+    if report.resummarised && !a.quiet {
+        note(&format!(
+            "sweep: all {} runs were already complete in {}; the config summarises or draws them otherwise \
+             (interval, bootstrap or [plot]), so its files were made again from the journal (no run ran)",
+            report.runs_in_shard,
+            a.out.display()
         ))?;
     }
     if report.interrupted {
@@ -283,7 +298,39 @@ fn figure_format(path: &Path, flag: &str) -> Result<Format, ConfigError> {
     })
 }
 
+/// Refuses a path given as a sweep directory that is not a directory, before anything else is said of
+/// it (an output beside it, say).
+fn sweep_dir(dir: &Path) -> Result<(), FileError> {
+    match std::fs::metadata(dir) {
+        Ok(meta) if meta.is_dir() => Ok(()),
+        Ok(_) => Err(FileError::unusable(
+            dir,
+            "this is a file, not a sweep directory: give the directory that `rgoal sweep --out` wrote",
+        )),
+        Err(e) => Err(FileError::unusable(
+            dir,
+            format!("not a sweep directory ({e}): give the directory that `rgoal sweep --out` wrote"),
+        )),
+    }
+}
+
+/// Refuses a picture's path that does not end in `.png` before any work (the maze and route pictures
+/// are PNG only), rather than writing a PNG under another name.
+fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
+    match Format::of(path) {
+        Some(Format::Png) => Ok(()),
+        _ => Err(ConfigError::new(
+            flag,
+            format!(
+                "{}: this picture is written as PNG; give a file name ending in .png",
+                path.display()
+            ),
+        )),
+    }
+}
+
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
+    sweep_dir(&a.dir)?;
     let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
     let format = figure_format(&png_path, "--out")?;
     // The sweep directory's own files are this command's inputs and the record of the sweep.
@@ -306,6 +353,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
 fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
     let maze = Maze::load(&a.map)?;
     check_output(&a.out, &[&a.map])?;
+    png_path(&a.out, "--out")?;
     let title = format!(
         "{}: {} x {}, {} landmarks",
         a.map.display(),
@@ -329,6 +377,7 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         }
     }
     check_output(&a.out, &[&a.params.map])?;
+    png_path(&a.out, "--out")?;
     let env = Env::new(maze);
     let q = train(&env, &config, a.params.seed())?;
     let trace = greedy_route(
@@ -384,6 +433,7 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
 }
 
 fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
+    sweep_dir(&a.dir)?;
     let opts = CompareOptions {
         by: a.by.clone(),
         metric: a.metric,
@@ -408,6 +458,8 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
 }
 
 fn cmd_agree(a: AgreeArgs) -> Result<(), Error> {
+    sweep_dir(&a.old)?;
+    sweep_dir(&a.new)?;
     let agreement = agree(&a.old, &a.new)?;
     out_result(a.json, &agreement, || agreement.text(&a.old, &a.new))?;
     if agreement.agree {
@@ -430,7 +482,10 @@ fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {
     };
     let t0 = Instant::now();
     let cells = match &a.dir {
-        Some(dir) => coverage::real(dir, &a.steps, &opts)?,
+        Some(dir) => {
+            sweep_dir(dir)?;
+            coverage::real(dir, &a.steps, &opts)?
+        }
         None => coverage::simulated(&opts),
     };
     out(&coverage::markdown(&cells, &a.sizes))?;

@@ -17,6 +17,7 @@ use super::error::SweepError;
 use super::journal::{self, Entry};
 use super::journal::{bad_journal, fits};
 use super::manifest::Manifest;
+use super::shard::Shard;
 use super::spec::{OUTPUT_KEYS, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
@@ -83,12 +84,12 @@ pub(crate) fn write_grown_journal(
     new: &SweepSpec,
     new_id: &str,
 ) -> Result<u64, SweepError> {
-    let text = toml::to_string(&old.config).expect("a table serialises");
-    let old_spec = SweepSpec::parse(&text, Path::new(""))?;
+    let old_spec = old.spec(dir)?;
     let old_points: Vec<_> = old_spec.points().collect();
     let old_id = old.fingerprint();
     let path = dir.join(journal::FILE);
-    let found = journal::read(&path, |e| fits(&old_spec, &old_points, &old_id, e))?;
+    // Only a whole sweep (or a merge) grows: every run is the directory's.
+    let found = journal::read(&path, |e| fits(&old_spec, &old_points, &old_id, Shard::ALL, e))?;
     if let Some(first) = found.bad.first() {
         return Err(bad_journal(&path, &found.bad, first, "in the journal of the sweep being grown").into());
     }
@@ -113,19 +114,38 @@ pub(crate) fn write_grown_journal(
 /// directory's manifest replaces the journal; any other is deleted.
 pub(crate) fn recover(dir: &Path, manifest: Option<&Manifest>) -> Result<(), FileError> {
     let grown_path = dir.join(GROWN_FILE);
-    let Ok(bytes) = std::fs::read(&grown_path) else {
+    if !grown_path.exists() {
         return Ok(());
+    }
+    if is_committed(dir, manifest) {
+        commit(dir)
+    } else {
+        std::fs::remove_file(&grown_path).map_err(FileError::write(&grown_path))
+    }
+}
+
+/// The journal that holds a directory's runs without changing the directory (for a reader such as
+/// `merge`): the grown journal of a growth that committed but was not finished (its lines carry the
+/// manifest's fingerprint), else the journal.
+pub(crate) fn committed_journal(dir: &Path, manifest: &Manifest) -> std::path::PathBuf {
+    if is_committed(dir, Some(manifest)) {
+        dir.join(GROWN_FILE)
+    } else {
+        dir.join(journal::FILE)
+    }
+}
+
+/// Whether `dir` holds a grown journal whose first line is of `manifest`'s sweep: a growth past its
+/// commit point.
+fn is_committed(dir: &Path, manifest: Option<&Manifest>) -> bool {
+    let Ok(bytes) = std::fs::read(dir.join(GROWN_FILE)) else {
+        return false;
     };
     let first = bytes
         .split(|&b| b == b'\n')
         .next()
         .and_then(|l| Entry::parse_line(l).ok());
-    let committed = matches!((first, manifest), (Some(e), Some(m)) if e.sweep == m.fingerprint());
-    if committed {
-        commit(dir)
-    } else {
-        std::fs::remove_file(&grown_path).map_err(FileError::write(&grown_path))
-    }
+    matches!((first, manifest), (Some(e), Some(m)) if e.sweep == m.fingerprint())
 }
 
 /// Moves the grown journal into place, once the new manifest is written.

@@ -13,6 +13,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::shard::Shard;
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{RecordAppender, read_input_if_any};
 use crate::base::{ConfigError, FileError};
@@ -212,9 +213,16 @@ impl Appender {
     }
 }
 
-/// Whether a journal entry fits the sweep: it is of this sweep, its run exists and, if it finished, it
-/// has every window. The error says which does not hold.
-pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &Entry) -> Result<(), String> {
+/// Whether a journal entry fits the sweep and the directory: it is of this sweep, its run exists, it is
+/// a run of the directory's `shard` and, if it finished, it has every window. The error says which does
+/// not hold.
+pub(crate) fn fits(
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    sweep_id: &str,
+    shard: Shard,
+    e: &Entry,
+) -> Result<(), String> {
     if e.sweep != sweep_id {
         return Err(format!(
             "run {} is of another sweep (fingerprint {}, this sweep's is {sweep_id})",
@@ -226,6 +234,16 @@ pub(crate) fn fits(spec: &SweepSpec, points: &[GridPoint], sweep_id: &str, e: &E
             "run {} does not exist: the sweep has {} runs",
             e.run_id,
             spec.n_runs()
+        ));
+    }
+    if !shard.owns(e.run_id) {
+        return Err(format!(
+            "run {} is not a run of this directory's shard {} (its runs have run_id % {} == {}): the line \
+             is another shard's",
+            e.run_id,
+            shard.name(),
+            shard.n,
+            shard.k
         ));
     }
     let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();

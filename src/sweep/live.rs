@@ -44,6 +44,8 @@ pub(crate) struct Live<'a> {
     pub(crate) todo: Vec<u64>,
     repaired: Vec<(usize, String)>,
     grown: Option<u64>,
+    /// Every run was done and only the summary's settings changed.
+    resummarise: bool,
     /// Set by a failed write, or by a failed run with `fail_fast`: the sweep's other batches are skipped.
     stop: AtomicBool,
     write_failure: Mutex<Option<FileError>>,
@@ -68,12 +70,18 @@ pub(crate) fn open_sweep<'a>(
         lock,
         manifest,
         was_complete,
+        outputs_changed,
         grown,
     } = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
     // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
-    // manifest keeps the command and commit that made its runs).
-    if was_complete && let Some(done) = already_complete(dir, spec, &points, opts, &sweep_id)? {
+    // manifest keeps the command and commit that made its runs). Unless the config summarises or draws
+    // them otherwise: then the files are made again from the journal, with no run.
+    let complete = match was_complete {
+        true => already_complete(dir, spec, &points, opts, &sweep_id)?,
+        false => None,
+    };
+    if let (Some(done), false) = (complete, outputs_changed) {
         return Ok(Stage::Complete(SweepReport {
             runs_in_shard: manifest.runs_in_shard,
             done_before: done,
@@ -81,6 +89,7 @@ pub(crate) fn open_sweep<'a>(
             failed: 0,
             first_failure: None,
             repaired: Vec::new(),
+            resummarised: false,
             complete: true,
             already_complete: true,
             grown,
@@ -92,7 +101,7 @@ pub(crate) fn open_sweep<'a>(
         }));
     }
     let manifest_path = dir.join(manifest::FILE);
-    write_atomic(&manifest_path, manifest.to_toml().as_bytes())
+    write_atomic(&manifest_path, manifest.encode()?.as_bytes())
         .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
     let Resumed {
         sinks,
@@ -115,6 +124,7 @@ pub(crate) fn open_sweep<'a>(
         todo,
         repaired,
         grown,
+        resummarise: complete.is_some() && outputs_changed,
         stop: AtomicBool::new(false),
         write_failure: Mutex::new(None),
         steps: AtomicU64::new(0),
@@ -218,7 +228,9 @@ impl Live<'_> {
             .sync()
             .map_err(FileError::write(&self.journal_path))?;
         let (spec, points, dir) = (self.spec, &self.points, &self.opts.out);
-        let all = journal::read(&self.journal_path, |e| fits(spec, points, &self.sweep_id, e))?;
+        let all = journal::read(&self.journal_path, |e| {
+            fits(spec, points, &self.sweep_id, self.opts.shard, e)
+        })?;
         if let Some(bad) = all.bad.first() {
             // Only this process writes the journal (it holds the lock), so this is a bug or a failing disk.
             return Err(bad_journal(&self.journal_path, &all.bad, bad, "after this sweep wrote it").into());
@@ -243,6 +255,7 @@ impl Live<'_> {
             failed: manifest.runs_failed,
             first_failure,
             repaired: self.repaired.clone(),
+            resummarised: self.resummarise,
             grown: self.grown,
             complete: manifest.complete,
             already_complete: false,
@@ -300,7 +313,7 @@ fn resume(
     sweep_id: &str,
 ) -> Result<Resumed, SweepError> {
     let journal_path = dir.join(journal::FILE);
-    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, e))?;
+    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, opts.shard, e))?;
     if let Some(first) = found.bad.first() {
         if !opts.repair {
             return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());

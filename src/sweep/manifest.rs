@@ -6,12 +6,19 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::OUTPUT_KEYS;
+use super::shard::Shard;
+use super::spec::{OUTPUT_KEYS, SweepSpec};
 use crate::base::ConfigError;
 use crate::base::fs::read_input_if_any;
 
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";
+
+/// The largest manifest read back. Every writer checks it first ([`Manifest::encode`]), so that rgoal
+/// never writes a manifest it would then refuse to read (and strand the runs it describes). A
+/// manifest holds the resolved config, whose generated maps each become a table of their own, so it
+/// may be several times its config's size (a config is at most 1 MiB).
+pub const MAX_BYTES: u64 = 16 << 20;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -59,11 +66,51 @@ impl Manifest {
         toml::to_string(self).expect("a manifest always serialises")
     }
 
+    /// The manifest as written, if rgoal can read it back: at most [`MAX_BYTES`], with room to spare
+    /// for the counts and times a later invocation writes. Check it before the first run.
+    pub fn encode(&self) -> Result<String, ConfigError> {
+        let text = self.to_toml();
+        // A later invocation changes the counts, the times and the command line.
+        let room = 64 << 10;
+        if text.len() as u64 + room > MAX_BYTES {
+            return Err(ConfigError::new(
+                "grid",
+                format!(
+                    "the sweep's manifest would be {} bytes, more than the {} that rgoal reads back (its \
+                     axes and maps are listed in it): split the sweep into several",
+                    text.len(),
+                    MAX_BYTES - room
+                ),
+            ));
+        }
+        Ok(text)
+    }
+
+    /// The sweep this manifest's config describes (map paths as written in it).
+    pub fn spec(&self, dir: &Path) -> Result<SweepSpec, ConfigError> {
+        let text = toml::to_string(&self.config).expect("a table serialises");
+        SweepSpec::parse(&text, Path::new(""))
+            .map_err(|e| ConfigError::new(format!("{}: {}", dir.join(FILE).display(), e.key), e.message))
+    }
+
+    /// The runs this directory's journal may hold: its shard's, or every run for a merge.
+    pub fn shard_runs(&self, dir: &Path) -> Result<Shard, ConfigError> {
+        if self.shard == MERGED {
+            return Ok(Shard::ALL);
+        }
+        Shard::parse(&self.shard).map_err(|e| {
+            ConfigError::new(
+                format!("{}: shard", dir.join(FILE).display()),
+                format!("{:?} is not a shard name ({})", self.shard, e.message),
+            )
+        })
+    }
+
     /// Reads a manifest, or `None` if the directory has none.
     pub fn read(dir: &Path) -> Result<Option<Manifest>, ConfigError> {
         let path = dir.join(FILE);
         let bad = |m: String| ConfigError::new(path.display().to_string(), m);
-        let Some(bytes) = read_input_if_any(&path, 1 << 20, "a manifest").map_err(|e| bad(e.reason()))? else {
+        let Some(bytes) = read_input_if_any(&path, MAX_BYTES, "a manifest").map_err(|e| bad(e.reason()))? else {
             return Ok(None);
         };
         let text = String::from_utf8_lossy(&bytes);

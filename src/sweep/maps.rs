@@ -75,6 +75,10 @@ pub(crate) fn resolved(name: &str, source: &MapSource) -> toml::Value {
 /// The maps of one item of `map` (at `key`): a path, or a `generate` table, which may make several.
 fn one_item(v: &toml::Value, key: &str, base: &Path) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
     match v {
+        toml::Value::String(s) if s.trim().is_empty() => Err(ConfigError::new(
+            key,
+            "an empty path: give the map file, e.g. \"maps/paper-fig4.txt\"",
+        )),
         toml::Value::String(s) => Ok((vec![(s.clone(), MapSource::File(base.join(s)))], false)),
         toml::Value::Table(t) => {
             let Some(toml::Value::Table(g)) = t.get("generate").filter(|_| t.len() == 1) else {

@@ -5,12 +5,13 @@ use std::path::{Path, PathBuf};
 
 use super::error::SweepError;
 use super::files::write_outputs;
-use super::journal::{self, Entry, Status};
-use super::journal::{bad_journal, fits};
+use super::grow::committed_journal;
+use super::journal::{self, BadLine, Entry, Status, fits};
 use super::manifest::{self, MERGED, Manifest};
 use super::open::create_out_dir;
-use super::spec::{GridPoint, SweepSpec};
-use crate::base::fs::{DirLock, LOCK_FILE};
+use super::shard::Shard;
+use super::spec::GridPoint;
+use crate::base::fs::{DirLock, LOCK_FILE, is_stale_temp, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
 
 /// How to merge.
@@ -40,6 +41,11 @@ pub struct MergeReport {
 /// Joins the sweep directories `dirs` (shards of one sweep, or earlier partial merges of it) into
 /// `opts.out`, with files byte-identical to a single-machine sweep of the same config when every run is
 /// there. Every directory is read and checked before anything is written.
+///
+/// A merge never loses a finished run: when `opts.out` is an earlier merge of the same sweep, its runs
+/// are an input too. And a merge that was stopped (a kill, a full disk) is finished by running it again:
+/// its first write is a manifest that says "incomplete merge", so the directory is known for an earlier
+/// merge of this sweep whatever else it holds.
 pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, SweepError> {
     let mut manifests = Vec::new();
     for d in dirs {
@@ -65,27 +71,31 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
                 )
             })?;
     }
-    let toml_text = toml::to_string(&first.config).expect("a table serialises");
-    let spec = SweepSpec::parse(&toml_text, Path::new(".")).map_err(|e| {
-        ConfigError::new(
-            format!("{}: {}", dirs[0].join(manifest::FILE).display(), e.key),
-            e.message,
-        )
-    })?;
+    let spec = first.spec(&dirs[0])?;
     let points: Vec<GridPoint> = spec.points().collect();
     let sweep_id = first.fingerprint();
 
+    // The target is checked (and, if it exists, locked) before anything is read from it or written.
+    let out = &opts.out;
+    let mut lock = None;
+    let mut inputs: Vec<(PathBuf, PathBuf, Shard)> = Vec::new();
+    for (d, m) in dirs.iter().zip(&manifests) {
+        inputs.push((d.clone(), committed_journal(d, m), m.shard_runs(d)?));
+    }
+    if out.is_dir() {
+        lock = Some(DirLock::acquire(out)?);
+        if let MergeTarget::EarlierMerge = check_merge_target(out, first)? {
+            inputs.push((out.clone(), out.join(journal::FILE), Shard::ALL));
+        }
+    } else {
+        check_merge_target(out, first)?;
+    }
+
     let mut by_id: BTreeMap<u64, Entry> = BTreeMap::new();
-    for d in dirs {
-        let path = d.join(journal::FILE);
-        let found = journal::read(&path, |e| fits(&spec, &points, &sweep_id, e))?;
+    for (dir, path, shard) in &inputs {
+        let found = journal::read(path, |e| fits(&spec, &points, &sweep_id, *shard, e))?;
         if let Some(bad) = found.bad.first() {
-            let mut e = bad_journal(&path, &found.bad, bad, "in this shard");
-            e.message = e.message.replace(
-                "run the same command with --repair",
-                "repair the shard first (rgoal sweep with its config, --out that directory and --repair)",
-            );
-            return Err(e.into());
+            return Err(bad_input_journal(dir == out, path, &found.bad, bad).into());
         }
         for e in found.entries {
             if let Some(old) = by_id.get(&e.run_id)
@@ -119,10 +129,6 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         return Ok(report);
     }
 
-    let out = &opts.out;
-    create_out_dir(out)?;
-    let _lock = DirLock::acquire(out)?;
-    check_merge_target(out, first)?;
     let manifest = Manifest {
         command: opts.command.clone(),
         started: manifests.iter().map(|m| m.started.clone()).min().unwrap_or_default(),
@@ -134,20 +140,74 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         runs_failed,
         ..first.clone()
     };
+    // Checked before the first write: a manifest rgoal could not read back would strand the merge.
+    manifest.encode()?;
+    if lock.is_none() {
+        create_out_dir(out)?;
+        lock = Some(DirLock::acquire(out)?);
+        // Another merge may have made the directory since it was checked.
+        check_merge_target(out, first)?;
+    }
+    remove_stale_temps(out);
+    // The first write says "an incomplete merge of this sweep", so that a merge stopped anywhere after
+    // it is finished by the same command (the files it did write are rewritten from the inputs).
+    let provisional = Manifest {
+        finished: None,
+        complete: false,
+        ..manifest.clone()
+    };
+    let path = out.join(manifest::FILE);
+    write_atomic(&path, provisional.encode()?.as_bytes()).map_err(FileError::write(&path))?;
     write_outputs(out, &spec, &points, &entries, &manifest)?;
+    drop(lock);
     report.written = true;
     Ok(report)
 }
 
+/// What a merge target holds, once [`check_merge_target`] accepts it.
+enum MergeTarget {
+    /// Nothing yet (or nothing but rgoal's lock and the temporary files of a killed rgoal).
+    Empty,
+    /// An earlier merge of the same sweep, complete or not: its runs are an input of the merge.
+    EarlierMerge,
+}
+
+/// The error of a journal with bad lines among a merge's inputs: repair the shard (or the earlier
+/// merge) with `rgoal sweep --repair` first.
+fn bad_input_journal(is_target: bool, path: &Path, bad: &[BadLine], first: &BadLine) -> ConfigError {
+    let (when, fix) = if is_target {
+        (
+            "in the earlier merge in --out",
+            "repair it first (rgoal sweep with its config, --out that directory and --repair), or merge into \
+             another directory",
+        )
+    } else {
+        (
+            "in this shard",
+            "repair the shard first (rgoal sweep with its config, --out that directory and --repair)",
+        )
+    };
+    ConfigError::new(
+        format!("{}:{}", path.display(), first.line),
+        format!("{} ({} bad line(s) {when}); {fix}", first.why, bad.len()),
+    )
+}
+
 /// Refuses a merge target that holds anything but an earlier merge of the same sweep, so that a merge
 /// never overwrites another sweep's files, or a shard's.
-fn check_merge_target(out: &Path, sweep: &Manifest) -> Result<(), SweepError> {
+fn check_merge_target(out: &Path, sweep: &Manifest) -> Result<MergeTarget, SweepError> {
+    if !out.exists() {
+        return Ok(MergeTarget::Empty);
+    }
     let holds_files = std::fs::read_dir(out)
         .map_err(|e| FileError::unusable(out, format!("cannot read the directory: {e}")))?
         .filter_map(Result::ok)
-        .any(|e| e.file_name() != LOCK_FILE);
+        .any(|e| {
+            let name = e.file_name();
+            name != LOCK_FILE && !is_stale_temp(&name.to_string_lossy())
+        });
     if !holds_files {
-        return Ok(());
+        return Ok(MergeTarget::Empty);
     }
     let refuse = |why: String| {
         FileError::unusable(
@@ -170,5 +230,5 @@ fn check_merge_target(out: &Path, sweep: &Manifest) -> Result<(), SweepError> {
     there
         .same_runs(sweep, "this directory", "the shards")
         .map_err(|why| refuse(format!("this directory holds a merge of another sweep ({why})")))?;
-    Ok(())
+    Ok(MergeTarget::EarlierMerge)
 }

@@ -86,8 +86,12 @@ pub struct SweepReport {
     pub failed: u64,
     /// The first failure, if any.
     pub first_failure: Option<String>,
-    /// The bad journal lines that `repair` dropped (their runs ran again): line number and why.
+    /// The bad journal lines that `repair` dropped (their runs, where the line named one of this shard,
+    /// became runs to do): line number and why.
     pub repaired: Vec<(usize, String)>,
+    /// Every run was already done, but the config changes how they are summarised (`interval`,
+    /// `bootstrap`, `[plot]`): the files were made again from the journal, and no run ran.
+    pub resummarised: bool,
     pub complete: bool,
     /// Every run was already done: nothing ran and no file was written.
     pub already_complete: bool,

@@ -8,9 +8,10 @@ use super::error::SweepError;
 use super::grow::{grows, write_grown_journal};
 use super::journal::{self, fits};
 use super::manifest::{self, Manifest};
-use super::spec::{GridPoint, SweepSpec};
-use crate::base::fs::{DirLock, write_atomic};
+use super::spec::{GridPoint, OUTPUT_KEYS, SweepSpec};
+use crate::base::fs::{DirLock, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
+use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
 use crate::world::Env;
 
 /// Creates the directory and takes its lock, and checks that the sweep it holds is this one, or one
@@ -51,7 +52,10 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
             format!("{m}; this directory holds another sweep: use another --out, or delete it to start over"),
         )
     };
+    // Whatever a killed rgoal left half-written here is its own, and nobody else's: the lock is held.
+    remove_stale_temps(dir);
     let mut was_complete = false;
+    let mut outputs_changed = false;
     let mut grown = None;
     let on_disk = Manifest::read(dir)?;
     super::grow::recover(dir, on_disk.as_ref())?;
@@ -62,14 +66,16 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 // and goes on; any other is refused.
                 grows(&old, &manifest).map_err(|m| refuse(format!("the config differs: {m}")))?;
                 manifest.started = old.started.clone();
+                let text = manifest.encode()?;
                 grown = Some(write_grown_journal(dir, &old, spec, &manifest.fingerprint())?);
                 let path = dir.join(manifest::FILE);
-                write_atomic(&path, manifest.to_toml().as_bytes()).map_err(FileError::write(&path))?;
+                write_atomic(&path, text.as_bytes()).map_err(FileError::write(&path))?;
                 super::grow::commit(dir)?;
                 return Ok(Opened {
                     lock,
                     manifest,
                     was_complete,
+                    outputs_changed,
                     grown,
                 });
             }
@@ -77,6 +83,9 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 let (there, here) = (&old.shard, &manifest.shard);
                 return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
             }
+            outputs_changed = OUTPUT_KEYS
+                .iter()
+                .any(|k| old.config.get(*k) != manifest.config.get(*k));
             manifest.started = old.started;
             was_complete = old.complete;
         }
@@ -92,15 +101,33 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
             )
             .into());
         }
-        None => {}
+        // Files under the names a sweep writes, without a manifest, are not a sweep rgoal made (or
+        // its manifest is gone): they may be anybody's, and a sweep would overwrite them.
+        None => {
+            if let Some(name) = OUTPUT_FILES.iter().find(|f| dir.join(f).exists()) {
+                return Err(FileError::unusable(
+                    &dir.join(name),
+                    format!(
+                        "this directory holds a {name} but no {}: it is not a sweep directory rgoal made, and a \
+                         sweep would overwrite it; use another --out (a new or empty directory)",
+                        manifest::FILE
+                    ),
+                )
+                .into());
+            }
+        }
     }
     Ok(Opened {
         lock,
         manifest,
         was_complete,
+        outputs_changed,
         grown,
     })
 }
+
+/// The files a sweep writes beside its manifest and journal.
+const OUTPUT_FILES: [&str; 5] = [RUNS_FILE, SUMMARY_FILE, STATUS_FILE, METRICS_FILE, EPISODES_FILE];
 
 /// A sweep directory opened by [`open_dir`].
 pub(crate) struct Opened {
@@ -110,6 +137,9 @@ pub(crate) struct Opened {
     pub manifest: Manifest,
     /// Whether the directory's manifest said the sweep was complete.
     pub was_complete: bool,
+    /// Whether this config summarises or draws the runs otherwise than the directory's manifest says
+    /// (`interval`, `bootstrap`, `[plot]`): the files must be made again even if no run is left.
+    pub outputs_changed: bool,
     /// When this config grew the directory's sweep: how many of its runs were kept.
     pub grown: Option<u64>,
 }
@@ -123,7 +153,9 @@ pub(crate) fn already_complete(
     opts: &SweepOptions,
     sweep_id: &str,
 ) -> Result<Option<u64>, SweepError> {
-    let found = journal::read(&dir.join(journal::FILE), |e| fits(spec, points, sweep_id, e))?;
+    let found = journal::read(&dir.join(journal::FILE), |e| {
+        fits(spec, points, sweep_id, opts.shard, e)
+    })?;
     if !found.bad.is_empty() {
         return Ok(None);
     }

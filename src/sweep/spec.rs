@@ -126,10 +126,28 @@ impl SweepSpec {
                 None => values.push((vec![(p.get)(&defaults)], false)),
                 Some(v) => {
                     let (vals, axis) = values_of(p.name, v)?;
-                    // Check the type of every value now, so a bad one is named by its place in the list.
+                    // Check the type of every value now, so a bad one is named by its place in the list,
+                    // and that no value comes twice: two grid points of one value would run the same
+                    // seeds twice, and every CSV would hold each of their rows twice. Values are
+                    // compared as the run takes them (`1` and `1.0` are one alpha, `0.0` and `-0.0` one
+                    // beta).
+                    let mut taken: Vec<Value> = Vec::with_capacity(vals.len());
                     for (i, val) in vals.iter().enumerate() {
                         let mut probe = RunConfig::default();
                         (p.set)(&mut probe, val).map_err(|m| ConfigError::new(index_key(p.name, axis, i), m))?;
+                        let value = (p.get)(&probe);
+                        if let Some(j) = taken.iter().position(|t| *t == value) {
+                            return Err(ConfigError::new(
+                                index_key(p.name, axis, i),
+                                format!(
+                                    "{} is the value of {} again; give each value of an axis once (more seeds \
+                                     are `seeds`)",
+                                    val.to_toml(),
+                                    index_key(p.name, axis, j)
+                                ),
+                            ));
+                        }
+                        taken.push(value);
                     }
                     values.push((vals, axis));
                 }
@@ -186,8 +204,22 @@ impl SweepSpec {
             bootstrap: spec.bootstrap,
         }
         .check()?;
-        if let Some(legend) = spec.plot.as_ref().and_then(|p| p.legend.as_deref()) {
-            super::bounds::check_placeholders(legend)?;
+        if let Some(plot) = &spec.plot {
+            for (key, text) in [("plot.title", &plot.title), ("plot.legend", &plot.legend)] {
+                if let Some(text) = text
+                    && let Some(c) = text.chars().find(|c| c.is_control())
+                {
+                    return Err(ConfigError::new(
+                        key,
+                        format!(
+                            "{text:?} holds the control character {c:?}; a figure's text is one line of printable text"
+                        ),
+                    ));
+                }
+            }
+            if let Some(legend) = plot.legend.as_deref() {
+                super::bounds::check_placeholders(legend)?;
+            }
         }
         for point in spec.points() {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
@@ -407,6 +439,18 @@ mod tests {
         assert_eq!(err("map = \"m\"\ndepth = [[1]]\n").key, "depth[0]");
         assert_eq!(err("map = 3\n").key, "map");
         assert_eq!(err("map = \"m\"\ndepth = 1\ndepth = 2\n").key, "toml");
+    }
+
+    /// `depth = [4, 4]` ran every seed twice, and `plot` then refused the sweep's own summary.
+    #[test]
+    fn a_value_twice_in_an_axis_is_refused_by_its_place() {
+        let err = |text: &str| parse(text).unwrap_err();
+        let e = err("map = \"m\"\ndepth = [4, 4]\n");
+        assert_eq!(e.key, "depth[1]");
+        assert!(e.message.contains("depth[0] again"), "{}", e.message);
+        assert_eq!(err("map = \"m\"\nalpha = [0.5, 1, 1.0]\n").key, "alpha[2]");
+        assert_eq!(err("map = \"m\"\nbeta = [0.0, -0.0]\n").key, "beta[1]");
+        assert!(parse("map = \"m\"\nbeta = [0.0, 0.5]\n").is_ok());
     }
 
     /// `legend = "S={dpeth}"` was printed literally in every label.

@@ -245,7 +245,7 @@ fn a_bad_journal_line_anywhere_is_reported_by_number_and_repair_reruns_only_its_
         let repaired = sweep(&config, &out, &["--repair"]);
         let note = String::from_utf8_lossy(&repaired.stderr);
         assert!(
-            note.contains(&format!("dropped line {line} of the journal")),
+            note.contains(&format!("dropped 1 bad line(s) (line {line}: ")),
             "{name}: {note}"
         );
         assert!(note.contains("18 of 18 in shard 0/1 now done"), "{name}: {note}");
