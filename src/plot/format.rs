@@ -71,7 +71,18 @@ pub fn render<F: Draw>(fig: &F, format: Format) -> Result<Vec<u8>, PlotError> {
                 fig.draw(&root)?;
                 root.present()?;
             }
-            Ok(svg.into_bytes())
+            Ok(xml_chars(svg).into_bytes())
         }
     }
+}
+
+/// `svg` with every character that XML 1.0 forbids (the control characters but tab, line feed and
+/// carriage return) replaced by U+FFFD: text from a config or a map name may hold one, and plotters
+/// writes text as it is, which would make the file no XML at all.
+fn xml_chars(svg: String) -> String {
+    let forbidden = |c: char| (c as u32) < 0x20 && !matches!(c, '\t' | '\n' | '\r');
+    if !svg.contains(forbidden) {
+        return svg;
+    }
+    svg.chars().map(|c| if forbidden(c) { '\u{FFFD}' } else { c }).collect()
 }

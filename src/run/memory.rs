@@ -3,22 +3,26 @@
 
 use std::path::{Path, PathBuf};
 
+use super::BATCH;
+use crate::agent::QTable;
 use crate::kernel::Kernel;
 use crate::world::Maze;
 
 /// The Q tables of a map would not fit in the memory the system has available.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
-    "{}: the Q table and its weights would need {} per agent ({cells} free cells x {landmarks} landmarks), and {agents} agent(s) \
-     run at once: {} in all, but this machine has {} available; use a map with fewer free cells or \
-     landmarks, or fewer --threads",
-    file.display(), bytes(*per_agent), bytes(per_agent.saturating_mul(*agents)), bytes(*available)
+    "{}: the agents' tables would need {} ({cells} free cells x {landmarks} landmarks, {agents} agent(s) at once: \
+     {} per agent for its Q table, weights and step table, plus the table each is built from and the map's own), but \
+     this machine has {} available; use a map with fewer free cells or landmarks, or fewer --threads",
+    file.display(), bytes(*need), bytes(*per_agent), bytes(*available)
 )]
 pub struct MemoryError {
     pub file: PathBuf,
     pub cells: usize,
     pub landmarks: usize,
     pub per_agent: u64,
+    /// Every table of the agents and the map together.
+    pub need: u64,
     pub agents: u64,
     pub available: u64,
 }
@@ -32,14 +36,37 @@ fn bytes(n: u64) -> String {
     }
 }
 
-/// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` tables of it, plus its
-/// transition tables, would not fit in `available` bytes (the system's free memory, when it is known).
-/// Without this, a huge map would be met by the allocator's abort instead of a message.
+/// The bytes that `agents` kernel agents on `maze` take at once, as they are built and run, besides the
+/// maze itself (already in memory when this is asked), counted table by table, because a check that
+/// counted only the Q values let a 5000 x 5000 map through at 1.1 GiB that then took 5.4 GB:
+///
+/// - per agent, the kernel's tables: its Q values and weights ([`Kernel::bytes_for`]), its step table
+///   (8 moves x a cell and an f32 per cell) and its landmark index (4 bytes per cell);
+/// - per agent being built, the table in the reference layout that the kernel is copied from (its
+///   values and its 12-byte per-cell index), freed once it is copied: one at a time per thread, and a
+///   thread builds a batch of [`BATCH`] agents;
+/// - once, the environment's transition and reward tables (8 moves x a cell and an f32 per cell).
+pub fn memory_need(maze: &Maze, agents: u64) -> u64 {
+    let cells = maze.n_cells() as u64;
+    let agents = agents.max(1);
+    let per_agent = Kernel::bytes_for(maze)
+        .saturating_add(cells.saturating_mul(8 * 8))
+        .saturating_add(cells.saturating_mul(4));
+    let building = QTable::bytes_for(maze).saturating_add(cells.saturating_mul(12));
+    let builders = agents.div_ceil(BATCH as u64);
+    let env_bytes = cells.saturating_mul(8 * 8);
+    per_agent
+        .saturating_mul(agents)
+        .saturating_add(building.saturating_mul(builders))
+        .saturating_add(env_bytes)
+}
+
+/// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` agents of it, with
+/// every table they need ([`memory_need`]), would not fit in `available` bytes (the system's free
+/// memory, when it is known). Without this, a huge map would be met by the allocator's abort instead
+/// of a message.
 pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64>) -> Result<(), MemoryError> {
-    let per_agent = Kernel::bytes_for(maze);
-    // The transition and reward tables, shared by all agents: 8 moves x (a cell and an f32) per cell.
-    let env_bytes = maze.n_cells() as u64 * 8 * 8;
-    let need = per_agent.saturating_mul(agents.max(1)).saturating_add(env_bytes);
+    let need = memory_need(maze, agents);
     let limit = available.unwrap_or(isize::MAX as u64).min(isize::MAX as u64);
     if need <= limit {
         return Ok(());
@@ -48,7 +75,8 @@ pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64
         file: file.to_path_buf(),
         cells: maze.n_cells(),
         landmarks: maze.n_landmarks(),
-        per_agent,
+        per_agent: Kernel::bytes_for(maze).saturating_add(maze.n_cells() as u64 * 68),
+        need,
         agents: agents.max(1),
         available: limit,
     })

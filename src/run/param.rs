@@ -166,7 +166,16 @@ impl ParamValue for u32 {
 impl ParamValue for f32 {
     const VALUE_NAME: &'static str = "X";
     fn from_value(v: &Value) -> Result<f32, String> {
-        as_float(v).map(|x| x as f32)
+        as_float(v).and_then(|x| {
+            let y = x as f32;
+            // A finite number past f32's range would become an infinity: say what was written.
+            if x.is_finite() && !y.is_finite() {
+                return Err(format!(
+                    "must be within the range of the 32-bit floats the table holds (about ±3.4e38), got {x:e}"
+                ));
+            }
+            Ok(y)
+        })
     }
     fn to_value(&self) -> Value {
         // Through the shortest decimal form, so that 0.1f32 is 0.1 and not 0.10000000149011612.
@@ -180,10 +189,18 @@ impl ParamValue for f32 {
     }
     fn parse(text: &str) -> Result<Value, String> {
         // Read as an f32 first, so that a flag gives the same f32 as a parser of f32 would.
-        text.trim()
+        let x = text
+            .trim()
             .parse::<f32>()
-            .map(|x| Value::Float(f64::from(x)))
-            .map_err(|_| format!("expected a number, got {text:?}"))
+            .map_err(|_| format!("expected a number, got {text:?}"))?;
+        // A finite number past f32's range parses as an infinity: say what was written.
+        if x.is_infinite() && text.trim().parse::<f64>().is_ok_and(f64::is_finite) {
+            return Err(format!(
+                "must be within the range of the 32-bit floats the table holds (about ±3.4e38), got {}",
+                text.trim()
+            ));
+        }
+        Ok(Value::Float(f64::from(x)))
     }
 }
 

@@ -17,14 +17,15 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::StudyError;
-use super::metric::{MAX_CSV_BYTES, Metric, read_metrics};
+use super::inputs::{read_metrics, read_summary};
+use super::metric::Metric;
 use crate::base::ConfigError;
-use crate::base::fs::read_input;
 use crate::base::rng::run_rng;
+use crate::export::ParamColumns;
 use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
-use crate::export::{ParamColumns, parse_rows};
 use crate::stats::dist::binomial_upper_tail;
 use crate::stats::{MeanInterval, mean};
+use crate::sweep::manifest::Manifest;
 
 /// A window's 95% interval (low, high).
 type Interval = (f64, f64);
@@ -97,14 +98,11 @@ pub struct Verdict {
 pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
     // A directory without summary.csv (a kept record of the metrics alone) has no curves to compare.
     let read_summary = |dir: &Path| -> Result<Vec<SummaryRow>, StudyError> {
-        let path = dir.join(SUMMARY_FILE);
-        if !path.exists() {
+        if !dir.join(SUMMARY_FILE).exists() {
             return Ok(Vec::new());
         }
-        Ok(parse_rows(
-            &read_input(&path, MAX_CSV_BYTES, "the summary")?,
-            &path.display().to_string(),
-        )?)
+        let spec = Manifest::read(dir)?.map(|m| m.spec(dir)).transpose()?;
+        read_summary(dir, spec.as_ref())
     };
     let (old_runs, new_runs) = (read_metrics(old)?, read_metrics(new)?);
     let (old_curves, new_curves) = (read_summary(old)?, read_summary(new)?);

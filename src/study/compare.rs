@@ -10,8 +10,8 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::StudyError;
+use super::inputs::read_metrics;
 pub use super::metric::Metric;
-use super::metric::read_metrics;
 use crate::base::ConfigError;
 use crate::base::rng::run_rng;
 use crate::export::ParamColumns;

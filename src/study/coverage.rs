@@ -2,15 +2,15 @@
 //! simulated seeds from known populations (`--simulated`), or on a large sweep of real runs: the mean of
 //! all its seeds at a window stands for the truth, and subsets of n seeds are drawn from them.
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use rayon::prelude::*;
 
 use super::StudyError;
-use crate::base::fs::read_input;
+use super::inputs::read_runs;
 use crate::base::rng::run_rng;
-use crate::export::parse_rows;
-use crate::export::sweep::{RUNS_FILE, RunsRow};
+use crate::export::ParamColumns;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{Population, coverage, coverage_from_pool, improvement_coverage, iqm_coverage};
 
@@ -90,36 +90,59 @@ pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
 }
 
 /// The coverage of every method of the mean on the runs of a sweep directory, at the windows ending at
-/// `steps`: per grid point and window, the pool of its seeds' scores is the truth's stand-in.
+/// `steps`: per grid point and window, the pool of its seeds' scores is the truth's stand-in. Each grid
+/// point is measured on its own (its seeds are one population; two grid points are two).
 pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cell>, StudyError> {
-    let path = dir.join(RUNS_FILE);
-    let rows: Vec<RunsRow> = parse_rows(&read_input(&path, 16 << 30, "runs.csv")?, &path.display().to_string())?;
+    let rows = read_runs(dir)?;
+    let path = dir.join(crate::export::sweep::RUNS_FILE);
+    let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
+    let mut points: Vec<&ParamColumns> = Vec::new();
+    let mut scores: HashMap<(&ParamColumns, u64), Vec<f64>> = HashMap::new();
+    for r in &rows {
+        if points.last() != Some(&&r.params) && !points.contains(&&r.params) {
+            points.push(&r.params);
+        }
+        scores
+            .entry((&r.params, r.window.step))
+            .or_default()
+            .push(r.window.episodes_per_step());
+    }
+    let need = 2 * opts.sizes.iter().copied().max().unwrap_or(1);
     let mut pools: Vec<(String, Vec<f64>)> = Vec::new();
     for &step in steps {
-        let pool: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.window.step == step)
-            .map(|r| r.window.episodes_per_step())
-            .collect();
-        if pool.len() < 2 * opts.sizes.iter().copied().max().unwrap_or(1) {
-            return Err(crate::base::ConfigError::new(
-                "--steps",
+        for &point in &points {
+            let pool = scores.remove(&(point, step)).unwrap_or_default();
+            let name = if axes.is_empty() {
+                "real runs".to_string()
+            } else {
+                let values: Vec<String> = axes
+                    .iter()
+                    .map(|a| format!("{a}={}", point.get(a).unwrap_or("")))
+                    .collect();
+                format!("real runs of {}", values.join(", "))
+            };
+            if pool.len() < need {
+                return Err(crate::base::ConfigError::new(
+                    "--steps",
+                    format!(
+                        "{name}: the window ending at step {step} has {} seeds in {}, too few to draw subsets of \
+                         {} from (at least {need})",
+                        pool.len(),
+                        path.display(),
+                        need / 2
+                    ),
+                )
+                .into());
+            }
+            pools.push((
                 format!(
-                    "the window ending at step {step} has {} seeds in {}: too few to draw subsets from",
-                    pool.len(),
-                    path.display()
+                    "{name}, window at {:.2}M steps ({} seeds)",
+                    step as f64 / 1e6,
+                    pool.len()
                 ),
-            )
-            .into());
+                pool,
+            ));
         }
-        pools.push((
-            format!(
-                "real runs, window at {:.2}M steps ({} seeds)",
-                step as f64 / 1e6,
-                pool.len()
-            ),
-            pool,
-        ));
     }
     let mut jobs = Vec::new();
     for (p, _) in pools.iter().enumerate() {

@@ -7,12 +7,11 @@ use std::path::Path;
 use super::StudyError;
 use super::best::{Best, best_of_map};
 use super::final_score::{distinct, final_figure, heatmap_figure};
-use super::metric::{MAX_CSV_BYTES, Metric, read_metrics};
-use crate::base::fs::read_input;
+use super::inputs::{read_metrics, read_summary};
+use super::metric::Metric;
 use crate::base::{ConfigError, FileError};
-use crate::export::csv_header;
-use crate::export::sweep::{SUMMARY_FILE, SummaryRow};
-use crate::export::{ParamColumns, parse_rows};
+use crate::export::ParamColumns;
+use crate::export::sweep::SummaryRow;
 use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_grid, render_panels_as};
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
@@ -172,7 +171,7 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
     let text = toml::to_string(&manifest.config).expect("a table serialises");
     let spec = SweepSpec::parse(&text, Path::new(""))
         .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
-    let rows = read_summary(dir, &spec)?;
+    let rows = read_summary(dir, Some(&spec))?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
     let keys = ParamColumns::header(spec.map_columns());
     let known = |flag: &str, key: &str| -> Result<(), ConfigError> {
@@ -282,87 +281,4 @@ fn best_of_rows(spec: &SweepSpec, rows: &[SummaryRow]) -> Option<Best> {
             .and_then(|i| best_of_map(spec, i)),
         _ => None,
     }
-}
-
-/// The summary rows of a sweep directory, checked as `rgoal plot` checks them.
-pub fn read_summary(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
-    let summary_path = dir.join(SUMMARY_FILE);
-    let bytes = read_input(&summary_path, MAX_CSV_BYTES, "the summary")?;
-    let source = summary_path.display().to_string();
-    let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
-    check_summary(spec, &rows, &source)?;
-    Ok(rows)
-}
-
-/// Checks a summary before it is drawn, so that a damaged or hand-edited file is refused by its line and
-/// column rather than drawn wrong (or, with an infinite mean, not at all): at least one row; every mean
-/// and bound finite and non-negative with `ci_low <= mean <= ci_high`; `n` at least 1; steps positive
-/// and increasing within a grid point; every row of a grid point of the manifest, and as many rows as
-/// its runs have windows.
-fn check_summary(spec: &SweepSpec, rows: &[SummaryRow], source: &str) -> Result<(), ConfigError> {
-    let header = csv_header::<SummaryRow>(spec.map_columns());
-    let column = |name: &str| header.iter().position(|h| h == name).expect("a summary column") + 1;
-    let at = |i: usize, name: &str, m: String| ConfigError::new(format!("{source}:{}:{}", i + 2, column(name)), m);
-    if rows.is_empty() {
-        return Err(ConfigError::new(
-            format!("{source}:2"),
-            "no rows: the sweep has no finished run to draw yet".to_string(),
-        ));
-    }
-    let windows: std::collections::HashMap<ParamColumns, usize> = spec
-        .points()
-        .map(|p| (spec.columns(&p), p.config.n_windows()))
-        .collect();
-    let mut seen: Vec<(&ParamColumns, usize, u64)> = Vec::new();
-    for (i, r) in rows.iter().enumerate() {
-        for (name, v) in [("mean", r.mean), ("ci_low", r.ci_low), ("ci_high", r.ci_high)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(at(i, name, format!("{name} is {v}; a score is a finite number >= 0")));
-            }
-        }
-        if !(r.ci_low <= r.mean && r.mean <= r.ci_high) {
-            let m = format!(
-                "the interval [{}, {}] does not hold the mean {}",
-                r.ci_low, r.ci_high, r.mean
-            );
-            return Err(at(i, "mean", m));
-        }
-        if r.n == 0 {
-            return Err(at(i, "n", "n is 0; a summary row holds at least one seed".into()));
-        }
-        if !windows.contains_key(&r.params) {
-            return Err(ConfigError::new(
-                format!("{source}:{}", i + 2),
-                "the parameters of this row are not a grid point of the sweep's manifest".to_string(),
-            ));
-        }
-        match seen.last_mut() {
-            Some((params, count, last)) if *params == &r.params => {
-                if r.step <= *last {
-                    return Err(at(i, "step", format!("step {} does not follow step {last}", r.step)));
-                }
-                *count += 1;
-                *last = r.step;
-            }
-            _ => {
-                if r.step == 0 {
-                    return Err(at(i, "step", "step 0: a window ends after at least one step".into()));
-                }
-                seen.push((&r.params, 1, r.step));
-            }
-        }
-    }
-    for (params, count, _) in seen {
-        let want = windows[params];
-        if count != want {
-            return Err(ConfigError::new(
-                source.to_string(),
-                format!(
-                    "a grid point has {count} rows but its runs have {want} windows (map {})",
-                    params.get("map").unwrap_or("")
-                ),
-            ));
-        }
-    }
-    Ok(())
 }

@@ -1,26 +1,8 @@
 //! The per-run metrics of `metrics.csv` that figures and comparisons are made of.
 
-use std::path::Path;
-
 use serde::Serialize;
 
-use super::StudyError;
-use crate::base::fs::read_input;
-use crate::export::parse_rows;
-use crate::export::sweep::{METRICS_FILE, MetricsRow};
-
-/// The largest `metrics.csv` or `summary.csv` read (a sweep of a thousand points of 300 windows has a
-/// summary of 100 MB).
-pub(crate) const MAX_CSV_BYTES: u64 = 1 << 30;
-
-/// The runs of a sweep directory's `metrics.csv`.
-pub fn read_metrics(dir: &Path) -> Result<Vec<MetricsRow>, StudyError> {
-    let path = dir.join(METRICS_FILE);
-    Ok(parse_rows(
-        &read_input(&path, MAX_CSV_BYTES, "the metrics")?,
-        &path.display().to_string(),
-    )?)
-}
+use crate::export::sweep::MetricsRow;
 
 /// A per-run metric.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]

@@ -10,6 +10,7 @@ pub mod coverage;
 mod error;
 pub mod figure;
 mod final_score;
+pub mod inputs;
 pub mod landmark_use;
 pub mod metric;
 pub mod reproduce;

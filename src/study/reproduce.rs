@@ -11,7 +11,7 @@ use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
 use super::studies::STUDIES;
 use super::variants;
-use crate::base::fs::{DirLock, write_file};
+use crate::base::fs::{DirLock, remove_stale_temps, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::{Format, render_maze};
 use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
@@ -119,9 +119,23 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     } else {
         Vec::new()
     };
+    // The maps drawn after the sweeps are read now, so that a missing one stops reproduce before any
+    // run, not after all of them.
+    if !Path::new(PAPER_MAP).is_file() {
+        let message = "the paper's maze (for maze.png and route.png) is not here: run rgoal reproduce in the rgoal \
+                       repository, where maps/ is";
+        return Err(FileError::unusable(Path::new(PAPER_MAP), message).into());
+    }
+    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
+    if let Some(spec) = &landmark_spec {
+        for source in &spec.map_sources {
+            source.load()?;
+        }
+    }
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
     create_out_dir(&opts.out)?;
     let _lock = DirLock::acquire(&opts.out)?;
+    remove_stale_temps(&opts.out);
     // Every run of every sweep in one work queue, the longest first; each figure is drawn as soon as its
     // sweep is over (the variants' figures when the last variant sweep is).
     let mut items: Vec<(String, &SweepSpec, Figure)> = Vec::new();
@@ -201,7 +215,6 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
         write_file(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
         write_file(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
     }
-    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
     write_file(
         &opts.out.join("maze.png"),
         &render_maze(env.maze(), "The maze of the paper's Fig. 4: 20 landmarks", None)?,

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 
 use super::StudyError;
 use super::best::best_of;
-use super::figure::read_summary;
+use super::inputs::read_summary;
 use crate::base::ConfigError;
-use crate::base::fs::read_input;
+use crate::base::fs::{check_plain_name, read_input};
 use crate::export::sweep::SummaryRow;
 use crate::plot::{CurveFigure, PanelFigure, RGBColor, Series, render_panels};
 use crate::sweep::SweepSpec;
@@ -42,6 +42,8 @@ pub fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
     names.sort_by_key(|n| (n.as_str() != PAPER, switches.keys().position(|k| k == *n)));
     let mut sweeps = Vec::new();
     for name in names {
+        // Each switch is run into a directory of its name under the output.
+        check_plain_name(name).map_err(|m| bad(&format!("switches.{name:?}"), m))?;
         let Some(toml::Value::Table(keys)) = switches.get(name) else {
             return Err(bad(&format!("switches.{name}"), "expected a table of keys".into()).into());
         };
@@ -62,7 +64,7 @@ pub fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
 pub fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<(PathBuf, Vec<u8>)>, StudyError> {
     let summaries: Vec<Vec<SummaryRow>> = sweeps
         .iter()
-        .map(|(name, spec)| read_summary(&dir.join(name), spec))
+        .map(|(name, spec)| read_summary(&dir.join(name), Some(spec)))
         .collect::<Result<_, _>>()?;
     let best = best_of(&sweeps[0].1);
     let mut depths: Vec<String> = summaries[0]

@@ -130,11 +130,12 @@ fn a_map_too_large_for_memory_is_refused_before_allocating() {
     }
     let file = s.file("huge.txt", &text);
     let t0 = std::time::Instant::now();
-    let err = refused(
-        &["run", "--map", &file],
-        "the Q table and its weights would need 49.5 GiB per agent",
+    let err = refused(&["run", "--map", &file], "the agents' tables would need");
+    assert!(
+        err.contains("2560000 free cells x 625 landmarks, 1 agent(s) at once"),
+        "{err}"
     );
-    assert!(err.contains("2560000 free cells x 625 landmarks"), "{err}");
+    assert!(err.contains("49.7 GiB per agent"), "{err}");
     assert!(err.contains("available"), "{err}");
     let config = s.file("huge.toml", format!("map = {file:?}\nseeds = 10\n"));
     let out = s.path("huge.out");
@@ -148,13 +149,10 @@ fn a_map_too_large_for_memory_is_refused_before_allocating() {
             "--threads",
             "2",
         ],
-        "6 agent(s) run at once",
+        "6 agent(s) at once",
     );
     assert!(!out.exists());
-    refused(
-        &["throughput", "--map", &file],
-        "the Q table and its weights would need",
-    );
+    refused(&["throughput", "--map", &file], "the agents' tables would need");
     // Allocating and filling 49 GiB would take far longer than parsing the map.
     assert!(t0.elapsed().as_secs() < 60);
 }
