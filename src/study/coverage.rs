@@ -97,9 +97,10 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
     let path = dir.join(crate::export::sweep::RUNS_FILE);
     let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
     let mut points: Vec<&ParamColumns> = Vec::new();
+    let mut seen: std::collections::HashSet<&ParamColumns> = std::collections::HashSet::new();
     let mut scores: HashMap<(&ParamColumns, u64), Vec<f64>> = HashMap::new();
     for r in &rows {
-        if points.last() != Some(&&r.params) && !points.contains(&&r.params) {
+        if seen.insert(&r.params) {
             points.push(&r.params);
         }
         scores

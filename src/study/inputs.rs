@@ -104,7 +104,19 @@ impl<'a> Locator<'a> {
 }
 
 fn out_of_range(name: &str, v: f64) -> String {
-    format!("{name} is {v}; a score is a finite number from 0 to {MAX_SCORE} episodes per step")
+    format!(
+        "{name} is {}; a score is a finite number from 0 to {MAX_SCORE} episodes per step",
+        number(v)
+    )
+}
+
+/// A number as a person would write it: 1e200 rather than its 201 digits.
+fn number(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 /// Checks the rows of a `metrics.csv`: every score finite and in [0, [`MAX_SCORE`]]; `steps_to_half`

@@ -14,6 +14,40 @@ pub const MAX_RUNS: u64 = 10_000_000;
 /// The most score windows of all runs together (each is 8 bytes in the journal's memory image).
 pub const MAX_TOTAL_WINDOWS: u64 = 200_000_000;
 
+/// The largest manifest rgoal reads back. Every writer checks it first, so that rgoal never writes a
+/// manifest it would then refuse to read (and strand the runs it describes). A manifest holds the
+/// resolved config, whose generated maps each become a table of their own, so it may be many times
+/// its config's size (a config is at most 1 MiB).
+pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;
+/// What a manifest may grow by after its first write: a later invocation writes other counts, times
+/// and command line.
+pub(crate) const MANIFEST_ROOM: u64 = 64 << 10;
+
+/// Refuses, before any map is made or loaded, a sweep whose manifest would be larger than rgoal reads
+/// back: its resolved config (`resolved_bytes` as TOML) and, per map, its fingerprint and best score
+/// under its name (`map_names`).
+pub(crate) fn check_manifest_size<'a>(
+    resolved_bytes: usize,
+    map_names: impl Iterator<Item = &'a String>,
+) -> Result<(), ConfigError> {
+    // A map's two entries: `"NAME" = "0123456789abcdef"` and `"NAME" = 0.0123456789012345`, quoted.
+    let maps: u64 = map_names.map(|n| 2 * n.len() as u64 + 64).sum();
+    // The manifest's own fields: versions, commit, command line, times, counts.
+    let fields = 8 << 10;
+    let estimate = resolved_bytes as u64 + maps + fields;
+    if estimate + MANIFEST_ROOM > MAX_MANIFEST_BYTES {
+        return Err(ConfigError::new(
+            "grid",
+            format!(
+                "the sweep's manifest would be about {estimate} bytes (it lists every axis value and map), \
+                 more than the {} that rgoal reads back: split the sweep into several",
+                MAX_MANIFEST_BYTES - MANIFEST_ROOM
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// What of a sweep config becomes memory: its maps, the values of each parameter (in `PARAMS` order),
 /// the names of its axes, its seeds and its bootstrap resamples.
 pub(crate) struct Sizes<'a> {

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::bounds::{MANIFEST_ROOM, MAX_MANIFEST_BYTES};
 use super::shard::Shard;
 use super::spec::{OUTPUT_KEYS, SweepSpec};
 use crate::base::ConfigError;
@@ -14,11 +15,8 @@ use crate::base::fs::read_input_if_any;
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";
 
-/// The largest manifest read back. Every writer checks it first ([`Manifest::encode`]), so that rgoal
-/// never writes a manifest it would then refuse to read (and strand the runs it describes). A
-/// manifest holds the resolved config, whose generated maps each become a table of their own, so it
-/// may be several times its config's size (a config is at most 1 MiB).
-pub const MAX_BYTES: u64 = 16 << 20;
+/// The largest manifest read back (see [`super::bounds::MAX_MANIFEST_BYTES`]).
+pub const MAX_BYTES: u64 = MAX_MANIFEST_BYTES;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -70,8 +68,7 @@ impl Manifest {
     /// for the counts and times a later invocation writes. Check it before the first run.
     pub fn encode(&self) -> Result<String, ConfigError> {
         let text = self.to_toml();
-        // A later invocation changes the counts, the times and the command line.
-        let room = 64 << 10;
+        let room = MANIFEST_ROOM;
         if text.len() as u64 + room > MAX_BYTES {
             return Err(ConfigError::new(
                 "grid",

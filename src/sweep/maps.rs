@@ -27,8 +27,52 @@ pub const MAX_GENERATED_MAPS: u64 = 10_000;
 const GENERATE_KEYS: [&str; 7] = ["size", "width", "height", "landmarks", "room", "wall_density", "seed"];
 
 /// The maps of the `map` value `v`, each with its name, and whether `map` is an axis (written as a
-/// list, or a `generate` table with a list in it). Relative paths are resolved against `base`.
+/// list, or a `generate` table with a list in it). Relative paths are resolved against `base`. Every
+/// generated map is made once to check that the generator takes its parameters.
+#[cfg(test)]
 pub(crate) fn maps_of(v: &toml::Value, base: &Path) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
+    let parsed = parse_maps(v, base)?;
+    check_generated(&parsed.unchecked)?;
+    Ok((parsed.maps, parsed.axis))
+}
+
+/// A generated map whose parameters are still to be checked by making it (see [`check_generated`]):
+/// the config key of its `generate` table, its parameters, and whether the table gave `size`.
+pub(crate) struct Unchecked {
+    key: String,
+    spec: MapSpec,
+    by_size: bool,
+}
+
+/// Makes every generated map once, so that parameters the generator refuses are named by the config's
+/// key before any run starts. It is the costly part of reading a config (a map a few milliseconds), so
+/// it comes after every cheap check.
+pub(crate) fn check_generated(maps: &[Unchecked]) -> Result<(), ConfigError> {
+    for m in maps {
+        generate(&m.spec).map_err(|e| {
+            let k = match e.key.as_str() {
+                "width" | "height" if m.by_size => "size",
+                k => k,
+            };
+            ConfigError::new(format!("{}.{k}", m.key), format!("{}: {}", label(&m.spec), e.message))
+        })?;
+    }
+    Ok(())
+}
+
+/// The maps of a `map` value, before the generated ones are made.
+pub(crate) struct ParsedMaps {
+    /// Each map's name and source.
+    pub maps: Vec<(String, MapSource)>,
+    /// Whether `map` is an axis.
+    pub axis: bool,
+    /// The generated maps, for [`check_generated`].
+    pub unchecked: Vec<Unchecked>,
+}
+
+/// [`maps_of`] without making the generated maps: they are returned to be checked.
+pub(crate) fn parse_maps(v: &toml::Value, base: &Path) -> Result<ParsedMaps, ConfigError> {
+    let mut unchecked = Vec::new();
     let (maps, axis) = match v {
         toml::Value::Array(items) => {
             if items.is_empty() {
@@ -36,21 +80,22 @@ pub(crate) fn maps_of(v: &toml::Value, base: &Path) -> Result<(Vec<(String, MapS
             }
             let mut maps = Vec::new();
             for (i, item) in items.iter().enumerate() {
-                maps.extend(one_item(item, &format!("map[{i}]"), base)?.0);
+                maps.extend(one_item(item, &format!("map[{i}]"), base, &mut unchecked)?.0);
             }
             (maps, true)
         }
-        other => one_item(other, "map", base)?,
+        other => one_item(other, "map", base, &mut unchecked)?,
     };
+    let mut first: std::collections::HashMap<&str, usize> = std::collections::HashMap::with_capacity(maps.len());
     for (i, (name, _)) in maps.iter().enumerate() {
-        if let Some(j) = maps[..i].iter().position(|(n, _)| n == name) {
+        if let Some(j) = first.insert(name, i) {
             return Err(ConfigError::new(
                 "map",
                 format!("map {} and map {} are both {name:?}; give each map once", j + 1, i + 1),
             ));
         }
     }
-    Ok((maps, axis))
+    Ok(ParsedMaps { maps, axis, unchecked })
 }
 
 /// The resolved form of one map: its path as written, or a `generate` table of single values.
@@ -73,7 +118,12 @@ pub(crate) fn resolved(name: &str, source: &MapSource) -> toml::Value {
 }
 
 /// The maps of one item of `map` (at `key`): a path, or a `generate` table, which may make several.
-fn one_item(v: &toml::Value, key: &str, base: &Path) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
+fn one_item(
+    v: &toml::Value,
+    key: &str,
+    base: &Path,
+    unchecked: &mut Vec<Unchecked>,
+) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
     match v {
         toml::Value::String(s) if s.trim().is_empty() => Err(ConfigError::new(
             key,
@@ -87,7 +137,7 @@ fn one_item(v: &toml::Value, key: &str, base: &Path) -> Result<(Vec<(String, Map
                     "a map table must be { generate = { size = ..., landmarks = ... } }",
                 ));
             };
-            generated(g, &format!("{key}.generate"))
+            generated(g, &format!("{key}.generate"), unchecked)
         }
         other => Err(ConfigError::new(
             key,
@@ -97,7 +147,11 @@ fn one_item(v: &toml::Value, key: &str, base: &Path) -> Result<(Vec<(String, Map
 }
 
 /// The maps of a `generate` table at `key`, in the order of the module doc, and whether it has a list.
-fn generated(g: &toml::Table, key: &str) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
+fn generated(
+    g: &toml::Table,
+    key: &str,
+    unchecked: &mut Vec<Unchecked>,
+) -> Result<(Vec<(String, MapSource)>, bool), ConfigError> {
     if let Some(k) = g.keys().find(|k| !GENERATE_KEYS.contains(&k.as_str())) {
         return Err(ConfigError::new(
             format!("{key}.{k}"),
@@ -207,15 +261,11 @@ fn generated(g: &toml::Table, key: &str) -> Result<(Vec<(String, MapSource)>, bo
                             wall_density,
                             seed,
                         };
-                        // Generate it now, so that parameters the generator refuses are named by the
-                        // config's key before any run starts.
-                        generate(&spec).map_err(|e| {
-                            let k = match e.key.as_str() {
-                                "width" | "height" if by_size => "size",
-                                k => k,
-                            };
-                            ConfigError::new(format!("{key}.{k}"), format!("{}: {}", label(&spec), e.message))
-                        })?;
+                        unchecked.push(Unchecked {
+                            key: key.to_string(),
+                            spec,
+                            by_size,
+                        });
                         maps.push((label(&spec), MapSource::Generated(spec)));
                     }
                 }

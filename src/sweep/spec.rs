@@ -107,7 +107,11 @@ impl SweepSpec {
             }
         }
 
-        let (maps, map_is_axis) = match table.get("map") {
+        let super::maps::ParsedMaps {
+            maps,
+            axis: map_is_axis,
+            unchecked: unchecked_maps,
+        } = match table.get("map") {
             None => {
                 return Err(ConfigError::new(
                     "map",
@@ -115,7 +119,7 @@ impl SweepSpec {
                      map = { generate = { size = 24, landmarks = 12, seed = [1, 2, 3] } }",
                 ));
             }
-            Some(v) => super::maps::maps_of(v, base)?,
+            Some(v) => super::maps::parse_maps(v, base)?,
         };
         let (maps, map_sources) = maps.into_iter().unzip();
 
@@ -224,6 +228,9 @@ impl SweepSpec {
         for point in spec.points() {
             point.config.validate().map_err(|e| spec.locate(e, &point))?;
         }
+        let resolved = toml::to_string(&spec.resolved()).expect("a table serialises");
+        super::bounds::check_manifest_size(resolved.len(), spec.maps.iter())?;
+        super::maps::check_generated(&unchecked_maps)?;
         Ok(spec)
     }
 

@@ -11,6 +11,7 @@ mod coverage;
 mod determinism;
 mod generated;
 mod grow;
+mod hostile;
 mod invariants;
 mod kernel;
 mod layers;
