@@ -166,26 +166,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             a.out.display()
         ))?;
     }
-    if let Some((line, why)) = report.repaired.first() {
-        let more = match report.repaired.len() {
-            1 => String::new(),
-            n => format!(" and {} more", n - 1),
-        };
-        note(&format!(
-            "repaired the journal: dropped {} bad line(s) (line {line}: {why}{more}); a run they held is run \
-             again like any run not done, and this invocation ran {} run(s)",
-            report.repaired.len(),
-            report.ran
-        ))?;
-    }
-    if report.resummarised && !a.quiet {
-        note(&format!(
-            "sweep: all {} runs were already complete in {}; the config summarises or draws them otherwise \
-             (interval, bootstrap or [plot]), so its files were made again from the journal (no run ran)",
-            report.runs_in_shard,
-            a.out.display()
-        ))?;
-    }
+    note_repair_and_resummary(&report, a.quiet, &a.out)?;
     if report.interrupted {
         return Err(Error::Interrupted(format!(
             "{} of {} runs are complete in {} ({} failed); resume with: {}",
@@ -228,6 +209,32 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         if a.fail_fast {
             return Err(Error::FailFast(failure.clone()));
         }
+    }
+    Ok(())
+}
+
+/// The notes of a sweep whose journal `--repair` mended, or whose files were made again for a changed
+/// summary.
+fn note_repair_and_resummary(report: &crate::sweep::SweepReport, quiet: bool, out_dir: &Path) -> Result<(), Error> {
+    if let Some((line, why)) = report.repaired.first() {
+        let more = match report.repaired.len() {
+            1 => String::new(),
+            n => format!(" and {} more", n - 1),
+        };
+        note(&format!(
+            "repaired the journal: dropped {} bad line(s) (line {line}: {why}{more}); a run they held is run \
+             again like any run not done, and this invocation ran {} run(s)",
+            report.repaired.len(),
+            report.ran
+        ))?;
+    }
+    if report.resummarised && !quiet {
+        note(&format!(
+            "sweep: all {} runs were already complete in {}; the config summarises or draws them otherwise \
+             (interval, bootstrap or [plot]), so its files were made again from the journal (no run ran)",
+            report.runs_in_shard,
+            out_dir.display()
+        ))?;
     }
     Ok(())
 }

@@ -40,7 +40,7 @@ fn bytes(n: u64) -> String {
 /// maze itself (already in memory when this is asked), counted table by table, because a check that
 /// counted only the Q values let a 5000 x 5000 map through at 1.1 GiB that then took 5.4 GB:
 ///
-/// - per agent, the kernel's tables: its Q values and weights ([`Kernel::bytes_for`]), its step table
+/// - per agent, the kernel's tables: its Q values and weights (`Kernel::bytes_for`), its step table
 ///   (8 moves x a cell and an f32 per cell) and its landmark index (4 bytes per cell);
 /// - per agent being built, the table in the reference layout that the kernel is copied from (its
 ///   values and its 12-byte per-cell index), freed once it is copied: one at a time per thread, and a

@@ -119,19 +119,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     } else {
         Vec::new()
     };
-    // The maps drawn after the sweeps are read now, so that a missing one stops reproduce before any
-    // run, not after all of them.
-    if !Path::new(PAPER_MAP).is_file() {
-        let message = "the paper's maze (for maze.png and route.png) is not here: run rgoal reproduce in the rgoal \
-                       repository, where maps/ is";
-        return Err(FileError::unusable(Path::new(PAPER_MAP), message).into());
-    }
-    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
-    if let Some(spec) = &landmark_spec {
-        for source in &spec.map_sources {
-            source.load()?;
-        }
-    }
+    let env = load_drawn_maps(landmark_spec.as_ref())?;
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
     create_out_dir(&opts.out)?;
     let _lock = DirLock::acquire(&opts.out)?;
@@ -230,6 +218,21 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
 }
 
 /// What each sweep of a reproduce draws, once it is over.
+/// Reads the maps that `reproduce` draws after its sweeps (the paper's maze, and the landmark-use
+/// study's), so that a missing one stops it before any run, not after all of them.
+fn load_drawn_maps(landmark_spec: Option<&SweepSpec>) -> Result<Env, StudyError> {
+    if !Path::new(PAPER_MAP).is_file() {
+        let message = "the paper's maze (for maze.png and route.png) is not here: run rgoal reproduce in the rgoal \
+                       repository, where maps/ is";
+        return Err(FileError::unusable(Path::new(PAPER_MAP), message).into());
+    }
+    let env = Env::new(Maze::load(Path::new(PAPER_MAP))?);
+    for source in landmark_spec.iter().flat_map(|s| &s.map_sources) {
+        source.load()?;
+    }
+    Ok(env)
+}
+
 enum Figure {
     /// Its figure as `rgoal plot` draws it with these options (the learning curves by default).
     Sweep(PlotOptions),

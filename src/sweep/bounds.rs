@@ -129,6 +129,25 @@ impl Sizes<'_> {
     }
 }
 
+/// Refuses a `[plot]` title or legend with a control character (a figure's text is one line; in an SVG
+/// most control characters are not even XML), and a legend whose placeholders are not columns.
+pub(crate) fn check_plot_text(plot: &super::PlotSpec) -> Result<(), ConfigError> {
+    for (key, text) in [("plot.title", &plot.title), ("plot.legend", &plot.legend)] {
+        if let Some(text) = text
+            && let Some(c) = text.chars().find(|c| c.is_control())
+        {
+            return Err(ConfigError::new(
+                key,
+                format!("{text:?} holds the control character {c:?}; a figure's text is one line of printable text"),
+            ));
+        }
+    }
+    match plot.legend.as_deref() {
+        Some(legend) => check_placeholders(legend),
+        None => Ok(()),
+    }
+}
+
 /// Refuses a legend template whose `{placeholder}` is not a column (a misspelt key would be printed as
 /// it is, in every label).
 pub(crate) fn check_placeholders(template: &str) -> Result<(), ConfigError> {

@@ -15,7 +15,7 @@ use crate::base::fs::read_input_if_any;
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";
 
-/// The largest manifest read back (see [`super::bounds::MAX_MANIFEST_BYTES`]).
+/// The largest manifest read back: 16 MiB. Writers check it before the first run ([`Manifest::encode`]).
 pub const MAX_BYTES: u64 = MAX_MANIFEST_BYTES;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

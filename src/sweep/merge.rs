@@ -91,26 +91,7 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         check_merge_target(out, first)?;
     }
 
-    let mut by_id: BTreeMap<u64, Entry> = BTreeMap::new();
-    for (dir, path, shard) in &inputs {
-        let found = journal::read(path, |e| fits(&spec, &points, &sweep_id, *shard, e))?;
-        if let Some(bad) = found.bad.first() {
-            return Err(bad_input_journal(dir == out, path, &found.bad, bad).into());
-        }
-        for e in found.entries {
-            if let Some(old) = by_id.get(&e.run_id)
-                && *old != e
-            {
-                return Err(ConfigError::new(
-                    path.display().to_string(),
-                    format!("run {} differs from the same run in another directory", e.run_id),
-                )
-                .into());
-            }
-            by_id.insert(e.run_id, e);
-        }
-    }
-    let entries: Vec<Entry> = by_id.into_values().collect();
+    let entries = read_inputs(&inputs, out, &spec, &points, &sweep_id)?;
     let runs_failed = entries.iter().filter(|e| e.status == Status::Failed).count() as u64;
     let mut have = vec![false; spec.n_runs() as usize];
     for e in &entries {
@@ -162,6 +143,37 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     drop(lock);
     report.written = true;
     Ok(report)
+}
+
+/// The runs of every input journal (directory, journal path, the directory's shard), one entry per run in
+/// run order; a bad line, or a run that differs between two inputs, refuses the merge.
+fn read_inputs(
+    inputs: &[(PathBuf, PathBuf, Shard)],
+    out: &Path,
+    spec: &super::spec::SweepSpec,
+    points: &[GridPoint],
+    sweep_id: &str,
+) -> Result<Vec<Entry>, SweepError> {
+    let mut by_id: BTreeMap<u64, Entry> = BTreeMap::new();
+    for (dir, path, shard) in inputs {
+        let found = journal::read(path, |e| fits(spec, points, sweep_id, *shard, e))?;
+        if let Some(bad) = found.bad.first() {
+            return Err(bad_input_journal(dir == out, path, &found.bad, bad).into());
+        }
+        for e in found.entries {
+            if let Some(old) = by_id.get(&e.run_id)
+                && *old != e
+            {
+                return Err(ConfigError::new(
+                    path.display().to_string(),
+                    format!("run {} differs from the same run in another directory", e.run_id),
+                )
+                .into());
+            }
+            by_id.insert(e.run_id, e);
+        }
+    }
+    Ok(by_id.into_values().collect())
 }
 
 /// What a merge target holds, once [`check_merge_target`] accepts it.

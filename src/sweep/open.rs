@@ -103,19 +103,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         }
         // Files under the names a sweep writes, without a manifest, are not a sweep rgoal made (or
         // its manifest is gone): they may be anybody's, and a sweep would overwrite them.
-        None => {
-            if let Some(name) = OUTPUT_FILES.iter().find(|f| dir.join(f).exists()) {
-                return Err(FileError::unusable(
-                    &dir.join(name),
-                    format!(
-                        "this directory holds a {name} but no {}: it is not a sweep directory rgoal made, and a \
-                         sweep would overwrite it; use another --out (a new or empty directory)",
-                        manifest::FILE
-                    ),
-                )
-                .into());
-            }
-        }
+        None => refuse_foreign_files(dir)?,
     }
     Ok(Opened {
         lock,
@@ -124,6 +112,21 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         outputs_changed,
         grown,
     })
+}
+
+/// Refuses a directory without a manifest that holds files under the names a sweep writes.
+fn refuse_foreign_files(dir: &Path) -> Result<(), FileError> {
+    match OUTPUT_FILES.iter().find(|f| dir.join(f).exists()) {
+        Some(name) => Err(FileError::unusable(
+            &dir.join(name),
+            format!(
+                "this directory holds a {name} but no {}: it is not a sweep directory rgoal made, and a sweep \
+                 would overwrite it; use another --out (a new or empty directory)",
+                manifest::FILE
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// The files a sweep writes beside its manifest and journal.

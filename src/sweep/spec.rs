@@ -130,29 +130,7 @@ impl SweepSpec {
                 None => values.push((vec![(p.get)(&defaults)], false)),
                 Some(v) => {
                     let (vals, axis) = values_of(p.name, v)?;
-                    // Check the type of every value now, so a bad one is named by its place in the list,
-                    // and that no value comes twice: two grid points of one value would run the same
-                    // seeds twice, and every CSV would hold each of their rows twice. Values are
-                    // compared as the run takes them (`1` and `1.0` are one alpha, `0.0` and `-0.0` one
-                    // beta).
-                    let mut taken: Vec<Value> = Vec::with_capacity(vals.len());
-                    for (i, val) in vals.iter().enumerate() {
-                        let mut probe = RunConfig::default();
-                        (p.set)(&mut probe, val).map_err(|m| ConfigError::new(index_key(p.name, axis, i), m))?;
-                        let value = (p.get)(&probe);
-                        if let Some(j) = taken.iter().position(|t| *t == value) {
-                            return Err(ConfigError::new(
-                                index_key(p.name, axis, i),
-                                format!(
-                                    "{} is the value of {} again; give each value of an axis once (more seeds \
-                                     are `seeds`)",
-                                    val.to_toml(),
-                                    index_key(p.name, axis, j)
-                                ),
-                            ));
-                        }
-                        taken.push(value);
-                    }
+                    check_values(p, &vals, axis)?;
                     values.push((vals, axis));
                 }
             }
@@ -209,29 +187,21 @@ impl SweepSpec {
         }
         .check()?;
         if let Some(plot) = &spec.plot {
-            for (key, text) in [("plot.title", &plot.title), ("plot.legend", &plot.legend)] {
-                if let Some(text) = text
-                    && let Some(c) = text.chars().find(|c| c.is_control())
-                {
-                    return Err(ConfigError::new(
-                        key,
-                        format!(
-                            "{text:?} holds the control character {c:?}; a figure's text is one line of printable text"
-                        ),
-                    ));
-                }
-            }
-            if let Some(legend) = plot.legend.as_deref() {
-                super::bounds::check_placeholders(legend)?;
-            }
+            super::bounds::check_plot_text(plot)?;
         }
-        for point in spec.points() {
-            point.config.validate().map_err(|e| spec.locate(e, &point))?;
-        }
-        let resolved = toml::to_string(&spec.resolved()).expect("a table serialises");
-        super::bounds::check_manifest_size(resolved.len(), spec.maps.iter())?;
-        super::maps::check_generated(&unchecked_maps)?;
+        spec.check_grid(&unchecked_maps)?;
         Ok(spec)
+    }
+
+    /// The checks of the whole grid, cheapest first: every point's values, the size of the manifest
+    /// that lists them, and last the generated maps, each made once (the costly part).
+    fn check_grid(&self, unchecked_maps: &[super::maps::Unchecked]) -> Result<(), ConfigError> {
+        for point in self.points() {
+            point.config.validate().map_err(|e| self.locate(e, &point))?;
+        }
+        let resolved = toml::to_string(&self.resolved()).expect("a table serialises");
+        super::bounds::check_manifest_size(resolved.len(), self.maps.iter())?;
+        super::maps::check_generated(unchecked_maps)
     }
 
     /// Which map columns the sweep's CSVs have: a generated map's parameters if any map is generated.
@@ -352,6 +322,31 @@ impl SweepSpec {
             None => e,
         }
     }
+}
+
+/// Checks the type of every value of parameter `p` now, so that a bad one is named by its place in the
+/// list, and that no value comes twice: two grid points of one value would run the same seeds twice, and
+/// every CSV would hold each of their rows twice. Values are compared as the run takes them (`1` and
+/// `1.0` are one alpha, `0.0` and `-0.0` one beta).
+fn check_values(p: &crate::run::Param, vals: &[Value], axis: bool) -> Result<(), ConfigError> {
+    let mut taken: Vec<Value> = Vec::with_capacity(vals.len());
+    for (i, val) in vals.iter().enumerate() {
+        let mut probe = RunConfig::default();
+        (p.set)(&mut probe, val).map_err(|m| ConfigError::new(index_key(p.name, axis, i), m))?;
+        let value = (p.get)(&probe);
+        if let Some(j) = taken.iter().position(|t| *t == value) {
+            return Err(ConfigError::new(
+                index_key(p.name, axis, i),
+                format!(
+                    "{} is the value of {} again; give each value of an axis once (more seeds are `seeds`)",
+                    val.to_toml(),
+                    index_key(p.name, axis, j)
+                ),
+            ));
+        }
+        taken.push(value);
+    }
+    Ok(())
 }
 
 /// The values of a key: a list (an axis) or a scalar.

@@ -124,6 +124,103 @@ fn a_merge_stopped_by_a_full_disk_is_finished_by_the_same_command() {
     assert!(!out.join(".summary.csv.4294967.tmp").exists());
 }
 
+/// A small tmpfs mounted for one test, unmounted when dropped; `None` where mounting is not allowed
+/// (not root, no `mount`, a container without the right).
+struct Tmpfs(PathBuf);
+
+impl Tmpfs {
+    fn mount(at: &Path, size: &str) -> Option<Tmpfs> {
+        std::fs::create_dir_all(at).ok()?;
+        let ok = StdCommand::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(at)
+            .stderr(Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        ok.then(|| Tmpfs(at.to_path_buf()))
+    }
+
+    fn resize(&self, size: &str) {
+        let ok = StdCommand::new("mount")
+            .args(["-o", &format!("remount,size={size}")])
+            .arg(&self.0)
+            .status()
+            .unwrap();
+        assert!(ok.success());
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = StdCommand::new("umount").arg(&self.0).status();
+    }
+}
+
+/// The same on a real full disk: a 48 KiB tmpfs, where the merge's runs.csv finds no space (ENOSPC), then
+/// room made and the same command run again.
+#[test]
+fn a_merge_on_a_full_tmpfs_is_finished_once_there_is_space() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, parts, whole) = shards(dir.path());
+    let Some(disk) = Tmpfs::mount(&dir.path().join("disk"), "48k") else {
+        eprintln!("SKIPPED: cannot mount a tmpfs here (needs root)");
+        return;
+    };
+    let out = disk.0.join("merged");
+    let full = merge(&[&parts[0], &parts[1], &parts[2]], &out, &[]);
+    let err = String::from_utf8_lossy(&full.stderr);
+    assert_eq!(full.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("the disk is full") && err.contains("run the same command again"),
+        "{err}"
+    );
+    disk.resize("4m");
+    ok(&merge(&[&parts[0], &parts[1], &parts[2]], &out, &[]));
+    assert_same_files(&out, &whole);
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+/// A merge killed (SIGKILL, by strace's fault injection) at each of its renames, then run again, ends
+/// with the files of an uninterrupted merge: there is no moment at which a kill strands it.
+#[test]
+fn a_merge_killed_at_any_rename_is_finished_by_the_same_command() {
+    let has_strace = StdCommand::new("strace")
+        .arg("-V")
+        .stdout(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if !has_strace {
+        eprintln!("SKIPPED: strace is not installed (.ci/run installs it)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let (_, parts, whole) = shards(dir.path());
+    let bin = assert_cmd::cargo::cargo_bin("rgoal");
+    // The provisional manifest, the six CSV files and the journal, and the final manifest.
+    for n in 1..=8 {
+        let out = dir.path().join(format!("killed-{n}"));
+        let killed = StdCommand::new("strace")
+            .args(["-f", "-qq", "-o", "/dev/null", "-e", "trace=rename,renameat,renameat2"])
+            .arg("-e")
+            .arg(format!("inject=rename,renameat,renameat2:signal=SIGKILL:when={n}"))
+            .arg(&bin)
+            .arg("merge")
+            .args(&parts)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(!killed.status.success(), "rename {n}: the merge was not killed");
+        ok(&merge(&[&parts[0], &parts[1], &parts[2]], &out, &[]));
+        assert_same_files(&out, &whole);
+    }
+}
+
 /// A shard directory that held another shard's journal lines was accepted, and its summary averaged
 /// both shards' runs.
 #[test]
