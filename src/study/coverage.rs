@@ -135,14 +135,12 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
                 )
                 .into());
             }
-            pools.push((
-                format!(
-                    "{name}, window at {:.2}M steps ({} seeds)",
-                    step as f64 / 1e6,
-                    pool.len()
-                ),
-                pool,
-            ));
+            // Millions with two decimals, as the paper's axes; a short run's window by its step count.
+            let at = match step {
+                s if s >= 100_000 => format!("{:.2}M", s as f64 / 1e6),
+                s => s.to_string(),
+            };
+            pools.push((format!("{name}, window at {at} steps ({} seeds)", pool.len()), pool));
         }
     }
     let mut jobs = Vec::new();

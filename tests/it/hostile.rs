@@ -768,7 +768,7 @@ fn coverage_of_a_sweep_measures_each_grid_point_on_its_own() {
     ok(&run);
     let table = String::from_utf8_lossy(&run.stdout);
     for point in [
-        "real runs of depth=0, window at 0.00M steps (6 seeds)",
+        "real runs of depth=0, window at 4000 steps (6 seeds)",
         "real runs of depth=4",
     ] {
         assert!(table.contains(point), "{table}");
