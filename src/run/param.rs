@@ -120,11 +120,13 @@ fn as_float(v: &Value) -> Result<f64, String> {
 
 fn parse_int(text: &str) -> Result<Value, String> {
     let text = text.trim();
-    text.parse::<i64>().map(Value::Int).map_err(|_| match text.parse::<i128>() {
-        // A whole number, only too large: say so, rather than that it is not one.
-        Ok(_) => format!("must be at most {}, got {text}", i64::MAX),
-        Err(_) => format!("expected a whole number, got {text:?}"),
-    })
+    text.parse::<i64>()
+        .map(Value::Int)
+        .map_err(|_| match text.parse::<i128>() {
+            // A whole number, only too large: say so, rather than that it is not one.
+            Ok(_) => format!("must be at most {}, got {text}", i64::MAX),
+            Err(_) => format!("expected a whole number, got {text:?}"),
+        })
 }
 
 impl ParamValue for u64 {

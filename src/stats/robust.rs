@@ -18,19 +18,18 @@ pub fn iqm(values: &[f64]) -> f64 {
 }
 
 /// The probability that a score of `x` beats a score of `y`: P(X > Y) + P(X = Y) / 2 over all pairs
-/// (the Mann-Whitney U statistic over n m).
+/// (the Mann-Whitney U statistic over n m), by ranks: `y` sorted once, and each score of `x` placed in
+/// it by two binary searches, so O((n + m) log m) rather than n m comparisons (2 x 2,500 runs: 6.25
+/// million pairs). The count of wins and half-wins is a sum of halves, exact in f64, so it equals the
+/// pairwise count bit for bit (tested).
 pub fn probability_of_improvement(x: &[f64], y: &[f64]) -> f64 {
+    let mut sorted = y.to_vec();
+    sorted.sort_by(f64::total_cmp);
     let mut wins = 0.0;
-    for a in x {
-        for b in y {
-            wins += if a > b {
-                1.0
-            } else if a == b {
-                0.5
-            } else {
-                0.0
-            };
-        }
+    for &a in x {
+        let below = sorted.partition_point(|&b| b < a);
+        let up_to = sorted.partition_point(|&b| b <= a);
+        wins += below as f64 + 0.5 * (up_to - below) as f64;
     }
     wins / (x.len() * y.len()) as f64
 }
@@ -65,6 +64,48 @@ pub fn stratified_bootstrap(
 mod tests {
     use super::*;
     use crate::base::rng::run_rng;
+
+    /// The definition, pair by pair.
+    fn pairwise(x: &[f64], y: &[f64]) -> f64 {
+        let mut wins = 0.0;
+        for a in x {
+            for b in y {
+                wins += if a > b {
+                    1.0
+                } else if a == b {
+                    0.5
+                } else {
+                    0.0
+                };
+            }
+        }
+        wins / (x.len() * y.len()) as f64
+    }
+
+    /// By ranks, bit for bit the pairwise count, on random data with many ties (scores on a coarse
+    /// grid, as episode counts are), signed zeros among them, and on continuous data.
+    #[test]
+    fn probability_of_improvement_by_ranks_equals_the_pairwise_count() {
+        let mut rng = run_rng(7, 7, 7);
+        for trial in 0..300u64 {
+            let (n, m) = (
+                1 + uniform_below(&mut rng, 60) as usize,
+                1 + uniform_below(&mut rng, 60) as usize,
+            );
+            let draw = |rng: &mut Xoshiro256PlusPlus| match trial % 3 {
+                0 => uniform_below(rng, 7) as f64 * 0.25,
+                1 => [-0.0, 0.0, 1.0][uniform_below(rng, 3) as usize],
+                _ => uniform_below(rng, 1 << 30) as f64 / 7.0,
+            };
+            let x: Vec<f64> = (0..n).map(|_| draw(&mut rng)).collect();
+            let y: Vec<f64> = (0..m).map(|_| draw(&mut rng)).collect();
+            assert_eq!(
+                probability_of_improvement(&x, &y).to_bits(),
+                pairwise(&x, &y).to_bits(),
+                "{x:?} {y:?}"
+            );
+        }
+    }
 
     #[test]
     fn iqm_and_probability_of_improvement_by_hand() {

@@ -555,7 +555,10 @@ fn every_numeric_flag_is_bounded() {
             "--max-route-steps",
         ),
         (vec!["run", "--map", &four, "--steps", &max], "--steps"),
-        (vec!["run", "--map", &four, "--max-episode-steps", &max], "--max-episode-steps"),
+        (
+            vec!["run", "--map", &four, "--max-episode-steps", &max],
+            "--max-episode-steps",
+        ),
     ] {
         let err = refused(&args, flag);
         assert!(err.contains("must be at most"), "{args:?}: {err}");
