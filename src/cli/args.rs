@@ -274,6 +274,12 @@ pub(crate) struct CompareArgs {
     /// The value the others are compared with (default: the first).
     #[arg(long)]
     pub baseline: Option<String>,
+    /// Compare only the runs whose column KEY holds VALUE (as written in the CSV); repeatable.
+    #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
+    pub filter: Vec<(String, String)>,
+    /// One comparison per value of this column (one table, or one JSON group, each).
+    #[arg(long, value_name = "KEY")]
+    pub within: Option<String>,
     /// Bootstrap resamples per interval (at most 100,000).
     #[arg(long, default_value_t = 2000, value_parser = resample_count)]
     pub resamples: usize,

@@ -18,7 +18,7 @@ use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
 use crate::study::agree::agree;
-use crate::study::compare::{CompareOptions, compare};
+use crate::study::compare::{CompareOptions, compare, compare_within};
 use crate::study::coverage::{self, CoverageOptions};
 use crate::study::figure::{PlotOptions, render_sweep_dir_with};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
@@ -446,8 +446,25 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         metric: a.metric,
         baseline: a.baseline.clone(),
         resamples: a.resamples,
+        filters: a.filter.clone(),
+        within: a.within.clone(),
     };
     let plot = match &a.plot {
+        Some(_) if a.within.is_some() => {
+            return Err(ConfigError::new(
+                "--plot",
+                "draws the profiles of one comparison: give --filter KEY=VALUE instead of --within",
+            )
+            .into());
+        }
+        Some(_) if a.metric.lower_is_better() => {
+            return Err(ConfigError::new(
+                "--plot",
+                "a performance profile is the fraction of runs above each score, for a higher-is-better metric: \
+                 compare final, auc or normalized_final",
+            )
+            .into());
+        }
         Some(path) => {
             let format = figure_format(path, "--plot")?;
             let inputs = sweep_files(&a.dir);
@@ -456,6 +473,17 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         }
         None => None,
     };
+    if let Some(within) = &a.within {
+        let groups = compare_within(&a.dir, &opts)?;
+        let json = serde_json::json!({ "within": within, "groups": groups });
+        return out_result(a.json, &json, || {
+            groups
+                .iter()
+                .map(|g| format!("{within} = {}:\n{}", g.value, g.comparison.to_human()))
+                .collect::<Vec<_>>()
+                .join("\n")
+        });
+    }
     let c = compare(&a.dir, &opts)?;
     if let Some((path, format)) = plot {
         write_file(path, &render_curves_as(&c.profile_figure(a.resamples), format)?)?;

@@ -43,6 +43,11 @@ impl Metric {
         }
     }
 
+    /// Whether a lower value is better (fewer steps to half the best score).
+    pub fn lower_is_better(self) -> bool {
+        self == Metric::StepsToHalf
+    }
+
     /// The metric of a run, if it has one.
     pub fn of(self, r: &MetricsRow) -> Option<f64> {
         match self {

@@ -58,7 +58,21 @@ fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
     assert_eq!(d4["iqm"], 2.75);
     // P(depth 4 > depth 0): think 0: 14 of 16 pairs (ties half), think 2: all; the mean over strata.
     assert_eq!(d4["p_improvement"], (14.0 / 16.0 + 1.0) / 2.0);
-    assert_eq!(d0["p_improvement"], 0.5);
+    // The baseline is said to be one, and has no improvement, difference or ratio over itself.
+    assert_eq!(d0["is_baseline"], true);
+    assert!(d0["p_improvement"].is_null() && d0["difference"].is_null() && d0["ratio"].is_null());
+    // The difference and the ratio of the means: 26 / 8 against 14 / 8.
+    assert_eq!(d4["difference"]["estimate"], 26.0 / 8.0 - 14.0 / 8.0);
+    assert_eq!(d4["ratio"]["estimate"], (26.0 / 8.0) / (14.0 / 8.0));
+    for key in ["difference", "ratio"] {
+        let e = &d4[key];
+        let (lo, x, hi) = (
+            e["low"].as_f64().unwrap(),
+            e["estimate"].as_f64().unwrap(),
+            e["high"].as_f64().unwrap(),
+        );
+        assert!(lo <= x && x <= hi, "{key}: {x} outside [{lo}, {hi}]");
+    }
     let (lo, hi) = (d4["iqm_low"].as_f64().unwrap(), d4["iqm_high"].as_f64().unwrap());
     assert!(lo <= 2.75 && 2.75 <= hi && lo >= 2.0 && hi <= 6.0, "{lo} {hi}");
     // The constant stratum stays constant in every resample: P never falls below think 2's 1 / 2.
@@ -80,11 +94,20 @@ fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
         .unwrap();
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["values"][0]["p_improvement"], (2.0 / 16.0 + 0.0) / 2.0);
+    assert_eq!(v["values"][1]["is_baseline"], true);
     assert_eq!(v["values"][1]["iqm"], 2.75 / 8.0);
     let refused = crate::common::refused;
     let d = dir.path().to_str().unwrap();
     refused(&["compare", d, "--by", "seedz"], "--by: unknown key");
     refused(&["compare", d, "--by", "alpha"], "--by: alpha takes one value");
+    refused(
+        &["compare", d, "--by", "depth", "--filter", "think=7"],
+        "--filter: no run has think = 7",
+    );
+    refused(
+        &["compare", d, "--by", "depth", "--within", "depth"],
+        "--within: is the key compared",
+    );
     refused(
         &["compare", d, "--by", "depth", "--baseline", "7"],
         "--baseline: depth has no value \"7\"",
@@ -98,8 +121,8 @@ fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
     let opts = CompareOptions {
         by: "depth".into(),
         metric: Metric::Final,
-        baseline: None,
         resamples: 200,
+        ..CompareOptions::default()
     };
     let fig = compare(dir.path(), &opts).unwrap().profile_figure(200);
     assert_eq!(fig.series.len(), 2);
@@ -139,4 +162,122 @@ fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
         "--plot",
     );
     assert!(!pdf.exists());
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = crate::common::rgoal().args(args).arg("--json").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// `--within think` is one comparison per value of think, each equal to `--filter think=VALUE`.
+#[test]
+fn compare_within_a_key_is_the_comparison_of_each_of_its_values_filtered() {
+    let dir = metrics_dir();
+    let d = dir.path().to_str().unwrap();
+    let within = json(&["compare", d, "--by", "depth", "--within", "think"]);
+    assert_eq!(within["within"], "think");
+    let groups = within["groups"].as_array().unwrap();
+    assert_eq!(groups.len(), 2);
+    for (g, think) in groups.iter().zip(["0", "2"]) {
+        assert_eq!(g["value"], think);
+        let filtered = json(&["compare", d, "--by", "depth", "--filter", &format!("think={think}")]);
+        assert_eq!(g["comparison"]["values"], filtered["values"]);
+        assert_eq!(filtered["filters"], serde_json::json!([format!("think={think}")]));
+    }
+    // think = 0: depth 0 has 1 2 3 4, depth 4 has 3 4 5 6: 14 of 16 pairs (ties half).
+    assert_eq!(groups[0]["comparison"]["values"][1]["p_improvement"], 14.0 / 16.0);
+    // think = 2: 1 1 1 1 against 2 2 2 2, difference 1, ratio 2.
+    let d4 = &groups[1]["comparison"]["values"][1];
+    assert_eq!(
+        (d4["difference"]["estimate"].clone(), d4["ratio"]["estimate"].clone()),
+        (1.0.into(), 2.0.into())
+    );
+    // Constant runs give a constant resample: the intervals are points.
+    assert_eq!(
+        (d4["ratio"]["low"].clone(), d4["ratio"]["high"].clone()),
+        (2.0.into(), 2.0.into())
+    );
+}
+
+/// `steps_to_half` was refused ("lower-is-better and missing"). Runs that never reach half the best
+/// score are censored at their budget: counted, ranked after every run that did (ties among themselves),
+/// at the budget in the restricted mean, and the IQM is known only while they stay out of its middle half.
+#[test]
+fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
+    let dir = tempfile::tempdir().unwrap();
+    // steps 1000; depth 0: 400 600 800 and one censored; depth 4: 200 300 and two censored.
+    let cells: [(u32, [Option<u64>; 4]); 2] = [
+        (0, [Some(400), Some(600), Some(800), None]),
+        (4, [Some(200), Some(300), None, None]),
+    ];
+    let mut rows = Vec::new();
+    for (depth, halves) in cells {
+        let config = RunConfig {
+            depth,
+            steps: 1000,
+            bin: 100,
+            ..RunConfig::default()
+        };
+        for (seed, h) in halves.into_iter().enumerate() {
+            rows.push(MetricsRow {
+                run_id: rows.len() as u64,
+                params: ParamColumns::of("m.txt", &config),
+                seed: seed as u64,
+                metrics: RunMetrics {
+                    final_: 0.01,
+                    auc: 0.01,
+                    steps_to_half: h,
+                    best_possible: None,
+                    normalized_final: None,
+                },
+            });
+        }
+    }
+    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, Some(MapColumns::Name))).unwrap();
+    let v = json(&[
+        "compare",
+        dir.path().to_str().unwrap(),
+        "--by",
+        "depth",
+        "--metric",
+        "steps_to_half",
+    ]);
+    assert_eq!(v["lower_is_better"], true);
+    let (d0, d4) = (&v["values"][0], &v["values"][1]);
+    assert_eq!((d0["censored"].clone(), d4["censored"].clone()), (1.into(), 2.into()));
+    // Restricted means: (400 + 600 + 800 + 1000) / 4 and (200 + 300 + 1000 + 1000) / 4.
+    assert_eq!(d0["mean"], 700.0);
+    assert_eq!(d4["mean"], 625.0);
+    // IQM of 4 runs drops one from each end: depth 0 keeps 600 800; depth 4 keeps 300 and a censored run.
+    assert_eq!(d0["iqm"], 700.0);
+    assert!(d4["iqm"].is_null());
+    // P(depth 4 lower than depth 0), pair by pair: 200 and 300 beat all 4 (8); each censored run beats
+    // none of the 3 finished and ties the censored one (2 x 0.5): 9 of 16.
+    assert_eq!(d4["p_improvement"], 9.0 / 16.0);
+    assert_eq!(d4["difference"]["estimate"], -75.0);
+    let dir_s = dir.path().to_str().unwrap();
+    let text = crate::common::rgoal()
+        .args(["compare", dir_s, "--by", "depth", "--metric", "steps_to_half"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("lower is better") && text.contains("censored") && text.contains("above the budget"),
+        "{text}"
+    );
+    let png = dir.path().join("p.png");
+    crate::common::refused(
+        &[
+            "compare",
+            dir_s,
+            "--by",
+            "depth",
+            "--metric",
+            "steps_to_half",
+            "--plot",
+            png.to_str().unwrap(),
+        ],
+        "--plot",
+    );
 }
