@@ -301,10 +301,10 @@ pub(crate) struct CoverageArgs {
     #[arg(long)]
     pub simulated: bool,
     /// The windows of the sweep to measure at, by the real step count at their end.
-    #[arg(long, value_delimiter = ',', default_values_t = [300_000u64, 2_500_000, 3_000_000])]
+    #[arg(long, value_delimiter = ',', default_value = "300000,2500000,3000000")]
     pub steps: Vec<u64>,
     /// The seed counts to measure at (each 2 to 100,000).
-    #[arg(long, value_delimiter = ',', default_values_t = [3usize, 5, 10, 30], value_parser = seed_count)]
+    #[arg(long, value_delimiter = ',', default_value = "3,5,10,30", value_parser = seed_count)]
     pub sizes: Vec<usize>,
     /// Samples (or subsets) per cell (at most 1,000,000).
     #[arg(long, default_value_t = 2000, value_parser = replication_count)]

@@ -565,6 +565,27 @@ fn every_numeric_flag_is_bounded() {
     }
 }
 
+/// `coverage --steps` takes commas while `--help` showed its default with spaces: every list flag shows
+/// its default in the form it takes.
+#[test]
+fn list_flags_show_their_defaults_in_the_form_they_take() {
+    let help = rgoal().args(["coverage", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.contains("[default: 300000,2500000,3000000]") && help.contains("[default: 3,5,10,30]"),
+        "{help}"
+    );
+    // The form is the one parsed: the second value of "3,1" is read, and refused.
+    refused(
+        &["coverage", "--simulated", "--sizes", "3,1"],
+        "an interval needs at least 2 seeds",
+    );
+    refused(
+        &["coverage", "/no/such/sweep", "--steps", "1000,2000", "--sizes", "3,5"],
+        "sweep directory",
+    );
+}
+
 /// `RAYON_NUM_THREADS=100000` spawned thousands of threads, wrote nothing and ignored SIGTERM.
 #[test]
 fn rayon_num_threads_has_the_cap_of_threads() {
