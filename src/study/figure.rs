@@ -113,9 +113,12 @@ fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best
             format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
         ));
         let pretrain_drawn = !plot.after_pretrain && rows.iter().any(|r| r.phase == Phase::Pretrain);
-        if let (true, Some(p)) = (pretrain_drawn, b.pretrain) {
-            fig.references
-                .push((p, format!("best possible in pre-training: {p:.4} (near pairs)")));
+        for &(near, p) in b.pretrain.iter().filter(|_| pretrain_drawn) {
+            let label = match b.pretrain.len() {
+                1 => format!("best possible in pre-training: {p:.4} (near pairs)"),
+                _ => format!("best possible in pre-training, near_distance = {near}: {p:.4}"),
+            };
+            fig.references.push((p, label));
         }
     }
     fig
@@ -270,15 +273,21 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
     Ok(render_panels_as(&fig, format)?)
 }
 
-/// The best scores of the one map of `rows`, for its dashed line; `None` when they hold several maps
-/// (no one line is right for all) or the map cannot be loaded.
+/// The best scores of the one map of `rows`, for its dashed line (pre-training's for each near distance
+/// of `rows`, not the first grid point's); `None` when they hold several maps (no one line is right for
+/// all) or the map cannot be loaded.
 fn best_of_rows(spec: &SweepSpec, rows: &[SummaryRow]) -> Option<Best> {
+    let mut nears: Vec<f64> = distinct(rows.iter().filter_map(|r| r.params.get("near_distance")))
+        .iter()
+        .filter_map(|d| d.parse().ok())
+        .collect();
+    nears.sort_by(f64::total_cmp);
     match distinct(rows.iter().filter_map(|r| r.params.get("map"))).as_slice() {
         [one] => spec
             .maps
             .iter()
             .position(|m| m == one)
-            .and_then(|i| best_of_map(spec, i)),
+            .and_then(|i| best_of_map(spec, i, &nears)),
         _ => None,
     }
 }

@@ -99,7 +99,7 @@ pub fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<(PathBu
                     ],
                 );
                 panel.y_label = format!("episodes per step ({})", interval.label());
-                if let Some(b) = best {
+                if let Some(b) = &best {
                     panel.references.push((b.main, format!("best possible: {:.4}", b.main)));
                 }
                 panel

@@ -335,3 +335,51 @@ fn a_heatmap_facets_into_panels_and_any_metric_can_be_drawn() {
         "{texts:?}"
     );
 }
+
+/// With `near_distance` as an axis, the pre-training best-possible line was the first grid point's,
+/// drawn for every series: each near distance drawn now has its own line, and a filtered one its own.
+#[test]
+fn each_near_distance_drawn_has_its_own_pretraining_best_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("near.toml");
+    let text = format!(
+        "map = {:?}\nsteps = 4000\nbin = 1000\npretrain = 2\nseeds = 2\nnear_distance = [4, 8]\n",
+        crate::common::map("paper-fig4.txt")
+    );
+    std::fs::write(&config, text).unwrap();
+    let out = dir.path().join("near");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let best_lines = |texts: &[String]| -> Vec<String> {
+        texts
+            .iter()
+            .filter(|t| t.starts_with("best possible in pre-training"))
+            .cloned()
+            .collect()
+    };
+    let (texts, _) = plot_svg(&out, &[], &dir.path().join("both.svg"));
+    let lines = best_lines(&texts);
+    assert_eq!(lines.len(), 2, "{texts:?}");
+    assert!(
+        lines[0].contains("near_distance = 4: ") && lines[1].contains("near_distance = 8: "),
+        "{lines:?}"
+    );
+    let value = |line: &str| line.rsplit(' ').next().unwrap().to_string();
+    assert_ne!(
+        value(&lines[0]),
+        value(&lines[1]),
+        "two near distances, two best scores"
+    );
+    for (near, line) in [("4", &lines[0]), ("8", &lines[1])] {
+        let (texts, _) = plot_svg(
+            &out,
+            &["--filter", &format!("near_distance={near}")],
+            &dir.path().join("one.svg"),
+        );
+        let one = best_lines(&texts);
+        assert_eq!(one.len(), 1, "{texts:?}");
+        assert!(
+            one[0].contains(&value(line)),
+            "near_distance = {near}: {one:?} against {line}"
+        );
+    }
+}
