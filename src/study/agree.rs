@@ -3,7 +3,8 @@
 //! after its first differing draw, so the files differ; the question is whether the curves moved
 //! beyond what the seeds' noise allows.
 //!
-//! Runs are paired by their id (the same grid point and seed in both; anything else is refused). Per
+//! Runs are paired by their settings and seed (so a grown sweep, whose runs are renumbered, is paired
+//! with the sweep it grew from; runs without a counterpart are counted and left out). Per
 //! grid point and per metric (`final`, `auc` of `metrics.csv`): the mean in each, and the 95%
 //! t-interval of the paired differences new - old. Per grid point also the share of its curve's
 //! windows (`summary.csv`) whose two 95% intervals overlap, which for two estimates of the same mean
@@ -11,7 +12,7 @@
 //! point's interval excludes 0 with probability 5%, so the count that do is Binomial(points, 0.05);
 //! the sweeps disagree when that count is improbable (P < 1%).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use serde::Serialize;
@@ -22,7 +23,7 @@ use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::rng::run_rng;
 use crate::export::ParamColumns;
-use crate::export::sweep::{METRICS_FILE, MetricsRow, SUMMARY_FILE, SummaryRow};
+use crate::export::sweep::{MetricsRow, SUMMARY_FILE, SummaryRow};
 use crate::stats::dist::binomial_upper_tail;
 use crate::stats::{MeanInterval, mean};
 use crate::sweep::manifest::Manifest;
@@ -42,6 +43,10 @@ pub const DISAGREE_BELOW: f64 = 0.01;
 pub struct Agreement {
     /// The keys that take more than one value: they name the grid points.
     pub axes: Vec<String>,
+    /// Runs of each with no run of the same settings and seed in the other (a grown sweep's new runs,
+    /// say): they are not compared.
+    pub unpaired_old: usize,
+    pub unpaired_new: usize,
     pub points: Vec<PointAgreement>,
     pub verdicts: Vec<Verdict>,
     pub agree: bool,
@@ -107,25 +112,17 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
     let (old_runs, new_runs) = (read_metrics(old)?, read_metrics(new)?);
     let (old_curves, new_curves) = (read_summary(old)?, read_summary(new)?);
 
-    // Pair the runs by id; the same id must be the same grid point and seed.
-    let by_id: BTreeMap<u64, &MetricsRow> = old_runs.iter().map(|r| (r.run_id, r)).collect();
+    // Pair the runs by their settings and seed, not their ids: a grown sweep renumbers its old runs,
+    // and a run's random stream is a function of its settings and seed alone.
+    let by_run: HashMap<(&ParamColumns, u64), &MetricsRow> =
+        old_runs.iter().map(|r| ((&r.params, r.seed), r)).collect();
     let mut pairs: Vec<(&MetricsRow, &MetricsRow)> = Vec::new();
     for n in &new_runs {
-        let Some(o) = by_id.get(&n.run_id) else { continue };
-        if o.params != n.params || o.seed != n.seed {
-            return Err(ConfigError::new(
-                new.join(METRICS_FILE).display().to_string(),
-                format!(
-                    "run {} is not the run of the same id in {} (another grid point or seed): these are not \
-                     two runs of one sweep config",
-                    n.run_id,
-                    old.display()
-                ),
-            )
-            .into());
+        if let Some(o) = by_run.get(&(&n.params, n.seed)) {
+            pairs.push((o, n));
         }
-        pairs.push((o, n));
     }
+    let (unpaired_old, unpaired_new) = (old_runs.len() - pairs.len(), new_runs.len() - pairs.len());
     if pairs.is_empty() {
         return Err(ConfigError::new(
             new.display().to_string(),
@@ -220,6 +217,8 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
     let agree = verdicts.iter().all(|v| v.p_value >= DISAGREE_BELOW);
     Ok(Agreement {
         axes,
+        unpaired_old,
+        unpaired_new,
         points,
         verdicts,
         agree,
@@ -230,6 +229,11 @@ impl Agreement {
     /// The comparison as a table for people, with the verdict last.
     pub fn text(&self, old: &Path, new: &Path) -> String {
         let mut out = format!("agree: {} (old) against {} (new)\n", old.display(), new.display());
+        let paired: usize = self.points.iter().map(|p| p.runs).sum();
+        out += &format!(
+            "runs paired by settings and seed: {paired}; without a counterpart: {} in old, {} in new\n",
+            self.unpaired_old, self.unpaired_new
+        );
         let width = self.points.iter().map(|p| p.point.len()).max().unwrap_or(0).max(10);
         out += &format!("{:width$}  runs", "grid point");
         for m in AGREE_METRICS {

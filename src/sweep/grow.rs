@@ -50,10 +50,7 @@ pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
             _ => false,
         };
         if !grown {
-            return Err(format!(
-                "`{key}` is {there} in the directory but {here} in this config (a sweep grows only by more \
-                 seeds or by values appended to a list)"
-            ));
+            return Err(changed(key, there, here));
         }
     }
     if let Some(key) = new.config.keys().find(|k| runs_key(k) && !old.config.contains_key(*k)) {
@@ -74,6 +71,27 @@ pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// Says how the value of `key` changed in a few words: both values when they are short, else the first
+/// place where the lists differ (a 1,000-value axis with a value inserted was once refused in a
+/// 2,000-character line).
+fn changed(key: &str, there: &toml::Value, here: &toml::Value) -> String {
+    const WHY: &str = "(a sweep grows only by more seeds or by values appended to a list)";
+    let (t, h) = (there.to_string(), here.to_string());
+    if t.len() + h.len() <= 120 {
+        return format!("`{key}` is {t} in the directory but {h} in this config {WHY}");
+    }
+    let items = |v: &toml::Value| match v {
+        toml::Value::Array(a) => a.clone(),
+        other => vec![other.clone()],
+    };
+    let (a, b) = (items(there), items(here));
+    let detail = match a.iter().zip(&b).position(|(x, y)| x != y) {
+        Some(i) => format!("`{key}`[{i}] is {} in the directory but {} in this config", a[i], b[i]),
+        None => format!("`{key}` ends after value {} in this config", b.len()),
+    };
+    format!("{detail} ({} values there, {} here) {WHY}", a.len(), b.len())
 }
 
 /// Writes the old sweep's journal, renumbered for the new grid and marked with `new_id`, to

@@ -116,17 +116,31 @@ fn a_shift_at_every_grid_point_is_a_disagreement() {
     assert!(text.contains("final: 3 of 3 grid point(s) differ at 95%"), "{text}");
 }
 
+/// Runs are paired by settings and seed, not by id: sweeps of two grids are compared on the grid points
+/// they share, and the runs without a counterpart are counted.
 #[test]
-fn sweeps_of_another_grid_are_refused_by_the_run_that_differs() {
+fn sweeps_of_another_grid_are_compared_on_the_runs_they_share() {
     let dir = tempfile::tempdir().unwrap();
     let (old, other) = (dir.path().join("old"), dir.path().join("other"));
     metrics(&old, DEPTHS, old_score);
     metrics(&other, [0, 2, 100], old_score);
-    let err = crate::common::refused(
-        &["agree", old.to_str().unwrap(), other.to_str().unwrap()],
-        "run 5 is not the run of the same id",
+    let out = crate::common::rgoal()
+        .args(["agree", old.to_str().unwrap(), other.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let shared = DEPTHS.iter().filter(|d| [0, 2, 100].contains(d)).count();
+    assert_eq!(v["points"].as_array().unwrap().len(), shared, "{v}");
+    assert!(
+        v["unpaired_old"].as_u64().unwrap() > 0 && v["unpaired_new"].as_u64().unwrap() > 0,
+        "{v}"
     );
-    assert!(err.contains("other/metrics.csv"), "{err}");
+    let (none, nothing) = (dir.path().join("none"), [7u32, 9, 11]);
+    metrics(&none, nothing, old_score);
+    crate::common::refused(
+        &["agree", old.to_str().unwrap(), none.to_str().unwrap()],
+        "nothing to compare",
+    );
     crate::common::refused(
         &[
             "agree",
@@ -135,4 +149,40 @@ fn sweeps_of_another_grid_are_refused_by_the_run_that_differs() {
         ],
         "missing",
     );
+}
+
+/// `agree` could not check a growth: its runs are renumbered. Paired by settings and seed, a grown sweep
+/// agrees with the sweep it grew from, and its new runs are counted as without a counterpart.
+#[test]
+fn a_grown_sweep_agrees_with_the_sweep_it_grew_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("map = {:?}\n{text}", crate::common::map("four-rooms.txt"))).unwrap();
+        p
+    };
+    let small = write("a.toml", "steps = 4000\nbin = 2000\nseeds = 2\ndepth = [0, 2]\n");
+    let grown = write("b.toml", "steps = 4000\nbin = 2000\nseeds = 3\ndepth = [0, 2, 4]\n");
+    let (before, after) = (dir.path().join("before"), dir.path().join("after"));
+    crate::common::sweep(&small, &before, &["--quiet"]);
+    crate::common::sweep(&small, &after, &["--quiet"]);
+    crate::common::sweep(&grown, &after, &["--quiet"]);
+    let out = crate::common::rgoal()
+        .args(["agree", before.to_str().unwrap(), after.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["agree"], true);
+    assert_eq!(
+        (v["unpaired_old"].clone(), v["unpaired_new"].clone()),
+        (0.into(), 5.into())
+    );
+    // The kept runs are the same runs: every difference is 0.
+    for p in v["points"].as_array().unwrap() {
+        assert_eq!(p["runs"], 2);
+        for m in p["metrics"].as_array().unwrap() {
+            assert_eq!(m["difference"], 0.0, "{p}");
+        }
+    }
 }

@@ -166,3 +166,38 @@ fn a_growth_killed_before_its_commit_is_undone_and_one_killed_after_is_finished(
     assert!(!after.join("journal.jsonl.grown").exists());
     assert_same_files(&after, &fresh);
 }
+
+/// Inserting a value into a 1,000-value axis was refused in a 2,000-character line: the refusal names
+/// the first place the lists differ, in a few words.
+#[test]
+fn a_refused_growth_of_a_long_axis_is_described_in_a_few_words() {
+    let dir = tempfile::tempdir().unwrap();
+    let values: Vec<u64> = (0..1000).map(|i| 1_000_000 + 10 * i).collect();
+    let mut inserted = values.clone();
+    inserted.insert(100, 1_000_005);
+    let write = |name: &str, v: &[u64]| {
+        let list: Vec<String> = v.iter().map(u64::to_string).collect();
+        let text = format!(
+            "map = {:?}\nsteps = 2000\nbin = 1000\nseeds = 1\nmax_episode_virtual = [{}]\n",
+            crate::common::map("four-rooms.txt"),
+            list.join(", ")
+        );
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let (old, new) = (write("old.toml", &values), write("new.toml", &inserted));
+    let out = dir.path().join("out");
+    crate::common::sweep(&old, &out, &["--quiet", "--limit", "1"]);
+    let err = crate::common::refused(
+        &[
+            "sweep",
+            "--config",
+            new.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "`max_episode_virtual`[100] is 1001000 in the directory but 1000005 in this config (1000 values there, 1001 here)",
+    );
+    assert!(err.len() < 400, "{} characters: {err}", err.len());
+}
