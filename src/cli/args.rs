@@ -193,6 +193,13 @@ pub(crate) struct PlotArgs {
     /// The per-run metric of --kind final and heatmap.
     #[arg(long, value_enum, default_value_t = Metric::Final)]
     pub metric: Metric,
+    /// The figure's title, instead of the config's [plot] title (the seed count is added).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// The legend label of a series, instead of the config's [plot] legend: {key} becomes the series'
+    /// value of key, e.g. "S = {depth}".
+    #[arg(long, value_name = "TEMPLATE")]
+    pub legend: Option<String>,
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {

@@ -350,6 +350,8 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         x: a.x.clone(),
         y: a.y.clone(),
         metric: a.metric,
+        title: a.title.clone(),
+        legend: a.legend.clone(),
     };
     let png = render_sweep_dir_with(&a.dir, format, &opts)?;
     write_file(&png_path, &png)?;

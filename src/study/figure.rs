@@ -150,6 +150,10 @@ pub struct PlotOptions {
     pub y: Option<String>,
     /// The per-run metric of [`Kind::Final`] and [`Kind::Heatmap`].
     pub metric: Metric,
+    /// The figure's title, instead of the `[plot]` table's (the seed count is added to it).
+    pub title: Option<String>,
+    /// The legend template, instead of the `[plot]` table's: `{key}` becomes the series' value of key.
+    pub legend: Option<String>,
 }
 
 /// What `rgoal plot` draws.
@@ -171,9 +175,16 @@ pub enum Kind {
 pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
-    let text = toml::to_string(&manifest.config).expect("a table serialises");
-    let spec = SweepSpec::parse(&text, Path::new(""))
-        .map_err(|e| ConfigError::new(format!("{}: {}", dir.join("manifest.toml").display(), e.key), e.message))?;
+    let mut spec = manifest.spec(dir)?;
+    if opts.title.is_some() || opts.legend.is_some() {
+        // The flags replace the directory's `[plot]` table's title and legend, checked as a config's.
+        let mut plot = spec.plot.clone().unwrap_or_default();
+        plot.title = opts.title.clone().or(plot.title);
+        plot.legend = opts.legend.clone().or(plot.legend);
+        plot.check()
+            .map_err(|e| ConfigError::new(format!("--{}", e.key.trim_start_matches("plot.")), e.message))?;
+        spec.plot = Some(plot);
+    }
     let rows = read_summary(dir, Some(&spec))?;
     // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
     let keys = ParamColumns::header(spec.map_columns());

@@ -47,6 +47,14 @@ pub struct PlotSpec {
     pub no_best: bool,
 }
 
+impl PlotSpec {
+    /// Refuses a title or legend with a control character, and a legend whose placeholders are not
+    /// columns; the error names the key (`plot.title`, `plot.legend`).
+    pub fn check(&self) -> Result<(), ConfigError> {
+        super::bounds::check_plot_text(self)
+    }
+}
+
 /// A parsed sweep config.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {

@@ -383,3 +383,20 @@ fn each_near_distance_drawn_has_its_own_pretraining_best_line() {
         );
     }
 }
+
+/// `plot` had no `--title` or `--legend`: a new title or labels meant editing the sweep's config and
+/// summarising it again. The flags replace the `[plot]` table's, checked as a config's.
+#[test]
+fn plot_title_and_legend_flags_replace_the_plot_table() {
+    let (dir, out) = small_sweep();
+    let args = ["--title", "Does depth pay", "--legend", "S = {depth}, T = {think}"];
+    let (texts, _) = plot_svg(&out, &args, &dir.path().join("t.svg"));
+    assert!(texts.iter().any(|t| t == "Does depth pay (3 seeds)"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "S = 100, T = 2"), "{texts:?}");
+    let d = out.to_str().unwrap();
+    crate::common::refused(
+        &["plot", d, "--legend", "S = {dpeth}"],
+        "--legend: unknown placeholder {dpeth}",
+    );
+    crate::common::refused(&["plot", d, "--title", "a\u{7}b"], "--title: ");
+}
