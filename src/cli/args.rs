@@ -270,8 +270,10 @@ pub(crate) struct AgreeArgs {
 
 #[derive(Args)]
 pub(crate) struct CompareArgs {
-    /// The sweep directory (its metrics.csv is read).
-    pub dir: PathBuf,
+    /// The sweep directory (its metrics.csv is read); several directories of one study are taken as
+    /// one, their grids joined.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
     /// The axis whose values are compared.
     #[arg(long, value_name = "KEY")]
     pub by: String,

@@ -18,7 +18,7 @@ use crate::plot::render_maze;
 use crate::run::record::run_record;
 use crate::run::{RunConfig, RunSeed, check_memory};
 use crate::study::agree::agree;
-use crate::study::compare::{CompareOptions, compare, compare_within};
+use crate::study::compare::{CompareOptions, compare_dirs, compare_within};
 use crate::study::coverage::{self, CoverageOptions};
 use crate::study::figure::{PlotOptions, render_sweep_dir_with};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
@@ -442,7 +442,9 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
 }
 
 fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
-    sweep_dir(&a.dir)?;
+    for dir in &a.dirs {
+        sweep_dir(dir)?;
+    }
     let opts = CompareOptions {
         by: a.by.clone(),
         metric: a.metric,
@@ -469,14 +471,14 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         }
         Some(path) => {
             let format = figure_format(path, "--plot")?;
-            let inputs = sweep_files(&a.dir);
+            let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
             check_output(path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
             Some((path, format))
         }
         None => None,
     };
     if let Some(within) = &a.within {
-        let groups = compare_within(&a.dir, &opts)?;
+        let groups = compare_within(&a.dirs, &opts)?;
         let json = serde_json::json!({ "within": within, "groups": groups });
         return out_result(a.json, &json, || {
             groups
@@ -486,7 +488,7 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
                 .join("\n")
         });
     }
-    let c = compare(&a.dir, &opts)?;
+    let c = compare_dirs(&a.dirs, &opts)?;
     if let Some((path, format)) = plot {
         write_file(path, &render_curves_as(&c.profile_figure(a.resamples), format)?)?;
         note(&format!("wrote {}", path.display()))?;

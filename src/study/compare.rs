@@ -5,7 +5,7 @@
 //! other axes (maps included): a resample draws runs within each, so that every setting keeps its mix.
 //! Measured coverage of these intervals: the README's statistics section (they hold from 10 seeds).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
@@ -100,7 +100,14 @@ pub type Stratum = (Vec<String>, Vec<f64>);
 
 /// Compares the values of `opts.by` in the sweep directory `dir` (the runs that pass `opts.filters`).
 pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyError> {
-    let rows = read_metrics(dir)?;
+    compare_dirs(&[dir.to_path_buf()], opts)
+}
+
+/// [`compare`] over the runs of several directories of one study taken as one (sweeps run apart, say
+/// T = 0 and T = 10): their grids joined. Their columns must be the same, and no run (its settings and
+/// seed) may be in two of them.
+pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Comparison, StudyError> {
+    let rows = read_joined(dirs)?;
     let keys = keys_of(&rows);
     known(&keys, "--by", &opts.by)?;
     let rows = filtered(&rows, &keys, &opts.filters)?;
@@ -109,8 +116,8 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
 
 /// One comparison of the values of `opts.by` per value of `opts.within` (in numeric order where the
 /// values are numbers), each over the runs with that value.
-pub fn compare_within(dir: &Path, opts: &CompareOptions) -> Result<Vec<Group>, StudyError> {
-    let rows = read_metrics(dir)?;
+pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Group>, StudyError> {
+    let rows = read_joined(dirs)?;
     let keys = keys_of(&rows);
     known(&keys, "--by", &opts.by)?;
     let Some(within) = opts.within.as_deref() else {
@@ -140,6 +147,49 @@ pub fn compare_within(dir: &Path, opts: &CompareOptions) -> Result<Vec<Group>, S
             Ok(Group { value: v, comparison })
         })
         .collect()
+}
+
+/// The runs of every directory's `metrics.csv`, in the order given. A directory whose columns differ
+/// from the first's (a generated map's columns in one only), or a run of the same settings and seed in
+/// two directories, is refused: the join would compare unlike runs or count one twice.
+fn read_joined(dirs: &[PathBuf]) -> Result<Vec<MetricsRow>, StudyError> {
+    let mut rows: Vec<MetricsRow> = Vec::new();
+    let mut seen: std::collections::HashMap<(ParamColumns, u64), usize> = std::collections::HashMap::new();
+    for (k, dir) in dirs.iter().enumerate() {
+        let these = read_metrics(dir)?;
+        if let (Some(first), Some(this)) = (rows.first(), these.first())
+            && first.params.map_columns() != this.params.map_columns()
+        {
+            return Err(ConfigError::new(
+                dir.display().to_string(),
+                format!(
+                    "its metrics.csv has other columns than {}'s (a generated map's in one only): these are not \
+                     one study",
+                    dirs[0].display()
+                ),
+            )
+            .into());
+        }
+        for r in these {
+            if let Some(j) = seen.insert((r.params.clone(), r.seed), k)
+                && j != k
+            {
+                return Err(ConfigError::new(
+                    dir.display().to_string(),
+                    format!(
+                        "run {} (seed {}) has the settings and seed of a run in {}: a run may be in one \
+                         directory only",
+                        r.run_id,
+                        r.seed,
+                        dirs[j].display()
+                    ),
+                )
+                .into());
+            }
+            rows.push(r);
+        }
+    }
+    Ok(rows)
 }
 
 fn keys_of(rows: &[MetricsRow]) -> Vec<&'static str> {

@@ -281,3 +281,33 @@ fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
         "--plot",
     );
 }
+
+/// Two directories of one study (T = 0 and T = 2, run apart) could not be compared. Taken as one, they
+/// give the comparison of the one sweep that holds both: a run is the same run whatever its sweep.
+#[test]
+fn compare_takes_several_directories_of_one_study_as_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, think: &str| {
+        let p = dir.path().join(name);
+        let text = format!(
+            "map = {:?}\nsteps = 4000\nbin = 2000\nseeds = 3\ndepth = [0, 2]\nthink = {think}\n",
+            crate::common::map("four-rooms.txt")
+        );
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let (t0, t2, both) = (dir.path().join("t0"), dir.path().join("t2"), dir.path().join("both"));
+    crate::common::sweep(&write("t0.toml", "0"), &t0, &["--quiet"]);
+    crate::common::sweep(&write("t2.toml", "2"), &t2, &["--quiet"]);
+    crate::common::sweep(&write("both.toml", "[0, 2]"), &both, &["--quiet"]);
+    let s = |p: &std::path::Path| p.to_str().unwrap().to_string();
+    for by in ["think", "depth"] {
+        let joined = json(&["compare", &s(&t0), &s(&t2), "--by", by]);
+        let one = json(&["compare", &s(&both), "--by", by]);
+        assert_eq!(joined, one, "--by {by}");
+    }
+    crate::common::refused(
+        &["compare", &s(&t0), &s(&t0), "--by", "depth"],
+        "a run may be in one directory only",
+    );
+}
