@@ -126,8 +126,15 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     if lock.is_none() {
         create_out_dir(out)?;
         lock = Some(DirLock::acquire(out)?);
-        // Another merge may have made the directory since it was checked.
-        check_merge_target(out, first)?;
+        // Another merge may have made the directory since it was checked: its runs were not read, so
+        // writing now could drop them.
+        if let MergeTarget::EarlierMerge = check_merge_target(out, first)? {
+            return Err(FileError::unusable(
+                out,
+                "another merge wrote this directory while this one read its inputs; run the same command again",
+            )
+            .into());
+        }
     }
     remove_stale_temps(out);
     // The first write says "an incomplete merge of this sweep", so that a merge stopped anywhere after
