@@ -192,11 +192,14 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
             let message = format!("steps_to_half is {s}, beyond the run's {} steps", point.config.steps);
             return Err(at.cell(i, "steps_to_half", message));
         }
+        // A manifest of an older rgoal may have no best scores: then there is nothing to check against.
         let known = manifest.best_possible.get(&spec.maps[point.map]).copied();
-        if m.best_possible.is_some() && m.best_possible != known {
+        if let (Some(b), Some(k)) = (m.best_possible, known)
+            && b != k
+        {
             let message = format!(
-                "best_possible is {:?}, but the manifest gives {known:?} for map {}",
-                m.best_possible, spec.maps[point.map]
+                "best_possible is {b}, but the manifest gives {k} for map {}",
+                spec.maps[point.map]
             );
             return Err(at.cell(i, "best_possible", message));
         }

@@ -756,6 +756,23 @@ fn bad_metric_rows_are_refused_by_agree_and_compare_naming_file_line_and_column(
         refused(&["agree", s(&bad), s(&good)], &want);
         refused(&["compare", s(&bad), "--by", "depth"], &want);
     }
+    // A best score consistent with its row but not the manifest's for the map.
+    let odd = dir.path().join("odd-best");
+    std::fs::create_dir(&odd).unwrap();
+    for f in std::fs::read_dir(&good).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, odd.join(f.file_name().unwrap())).unwrap();
+    }
+    for (field, value) in [("final", "0.7"), ("best_possible", "7"), ("normalized_final", "0.1")] {
+        edit_csv(&odd.join("metrics.csv"), 1, field, value);
+    }
+    refused(
+        &["compare", s(&odd), "--by", "depth"],
+        &format!(
+            "metrics.csv:2:{}: best_possible is 7, but the manifest gives",
+            col("best_possible")
+        ),
+    );
     // Without a manifest (a kept record of the metrics alone) the rows are still checked.
     let kept = dir.path().join("kept");
     std::fs::create_dir(&kept).unwrap();
