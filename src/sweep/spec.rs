@@ -337,12 +337,22 @@ impl SweepSpec {
 /// every CSV would hold each of their rows twice. Values are compared as the run takes them (`1` and
 /// `1.0` are one alpha, `0.0` and `-0.0` one beta).
 fn check_values(p: &crate::run::Param, vals: &[Value], axis: bool) -> Result<(), ConfigError> {
-    let mut taken: Vec<Value> = Vec::with_capacity(vals.len());
+    // A hashable form of a value as the run takes it: -0.0 is 0.0 (NaN was refused by `set`). A map of
+    // them keeps the check linear (an axis may have a million values).
+    let key = |v: &Value| -> (u8, u64, String) {
+        match v {
+            Value::Int(i) => (0, *i as u64, String::new()),
+            Value::Float(f) => (1, (f + 0.0).to_bits(), String::new()),
+            Value::Str(s) => (2, 0, s.clone()),
+            Value::Bool(b) => (3, u64::from(*b), String::new()),
+        }
+    };
+    let mut taken: std::collections::HashMap<(u8, u64, String), usize> =
+        std::collections::HashMap::with_capacity(vals.len());
     for (i, val) in vals.iter().enumerate() {
         let mut probe = RunConfig::default();
         (p.set)(&mut probe, val).map_err(|m| ConfigError::new(index_key(p.name, axis, i), m))?;
-        let value = (p.get)(&probe);
-        if let Some(j) = taken.iter().position(|t| *t == value) {
+        if let Some(j) = taken.insert(key(&(p.get)(&probe)), i) {
             return Err(ConfigError::new(
                 index_key(p.name, axis, i),
                 format!(
@@ -352,7 +362,6 @@ fn check_values(p: &crate::run::Param, vals: &[Value], axis: bool) -> Result<(),
                 ),
             ));
         }
-        taken.push(value);
     }
     Ok(())
 }
