@@ -94,12 +94,15 @@ depth = [0, 4]
 TOML
 out=$work/cluster
 
+# Waits for the queue to empty. This guards against a hang, not against a slow machine: the resubmitted
+# shards run about 1,300 runs of 3M steps each on one CPU, 2 minutes at 40 M steps/s but 7 to 10 minutes
+# where the machine gives 8 to 11 M/s (measured on this VM, December 2026), so the bound is generous.
 wait_idle() {
-    for _ in $(seq 600); do
+    for _ in $(seq 2400); do
         [ -z "$(squeue -h)" ] && return 0
         sleep 1
     done
-    say "FAILED: jobs still queued after 10 minutes"; squeue; exit 1
+    say "FAILED: jobs still queued after 40 minutes"; squeue; exit 1
 }
 
 say "1. submitting 2 shards under a 1-minute time limit"
