@@ -4,6 +4,7 @@
 //! improvement over a baseline value with its interval. The strata are the combinations of the sweep's
 //! other axes (maps included): a resample draws runs within each, so that every setting keeps its mix.
 //! Measured coverage of these intervals: the README's statistics section (they hold from 10 seeds).
+//! The figure and the table of a comparison are drawn in `compare_view.rs`.
 
 use std::path::{Path, PathBuf};
 
@@ -16,7 +17,6 @@ use crate::base::ConfigError;
 use crate::base::rng::run_rng;
 use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
-use crate::plot::{CurveFigure, Series};
 use crate::stats::{iqm, mean, probability_of_improvement, stratified_bootstrap};
 use crate::world::source::GENERATED_COLUMNS;
 
@@ -458,142 +458,4 @@ fn difference_and_ratio(
             high: r_high,
         },
     )
-}
-
-/// The number of thresholds at which a performance profile is evaluated.
-const PROFILE_POINTS: usize = 101;
-
-impl Comparison {
-    /// The performance profile of each value (rliable's run-score distribution): the fraction of its
-    /// runs whose score exceeds a threshold tau, for tau from 0 to the largest score, with a 95%
-    /// stratified-bootstrap band. Each threshold is evaluated on the same resamples (one seed per
-    /// value), so a band is as monotone as its curve.
-    pub fn profile_figure(&self, resamples: usize) -> CurveFigure {
-        let top = self
-            .values
-            .iter()
-            .flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()))
-            .fold(0.0f64, f64::max);
-        let taus: Vec<f64> = (0..PROFILE_POINTS)
-            .map(|k| top * k as f64 / (PROFILE_POINTS - 1) as f64)
-            .collect();
-        let above = |scores: &[f64], tau: f64| scores.iter().filter(|&&x| x > tau).count() as f64 / scores.len() as f64;
-        let series = self
-            .values
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let slices: Vec<&[f64]> = v.strata.iter().map(|(_, s)| s.as_slice()).collect();
-                let pooled: Vec<f64> = slices.iter().flat_map(|s| s.iter().copied()).collect();
-                let points = taus
-                    .iter()
-                    .map(|&tau| {
-                        let mut rng = run_rng(0x9E4F_0F11E, i as u64, 0);
-                        let (lo, hi) = stratified_bootstrap(
-                            &slices,
-                            |s| above(&s.iter().flatten().copied().collect::<Vec<_>>(), tau),
-                            resamples,
-                            &mut rng,
-                        );
-                        (tau, above(&pooled, tau), lo, hi)
-                    })
-                    .collect();
-                Series {
-                    label: format!("{} = {} ({} runs)", self.by, v.value, v.n),
-                    points,
-                    colour: None,
-                }
-            })
-            .collect();
-        let mut fig = CurveFigure::new(
-            format!("Performance profiles of {} by {}", self.metric.column(), self.by),
-            series,
-        );
-        fig.x_is_steps = false;
-        fig.markers = false;
-        fig.x_label = format!("threshold tau on {}", self.metric.column());
-        fig.y_label = "fraction of runs with a score > tau (95% stratified bootstrap)".into();
-        fig.legend_lower_right = false;
-        fig
-    }
-
-    /// A table for a person at a terminal.
-    pub fn to_human(&self) -> String {
-        let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
-        let direction = if self.lower_is_better {
-            "lower is better"
-        } else {
-            "higher is better"
-        };
-        let mut s = format!(
-            "{} by {} ({direction}; strata: {}; filters: {}; 95% stratified-bootstrap intervals)\n",
-            self.metric.column(),
-            self.by,
-            list(&self.strata_axes),
-            list(&self.filters)
-        );
-        let censored = self.values.iter().any(|v| v.censored > 0);
-        let mean = if censored { "restr. mean" } else { "mean" };
-        s.push_str(&format!(
-            "{:>12} {:>5}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
-            self.by,
-            "n",
-            if censored {
-                format!(" {:>8}", "censored")
-            } else {
-                String::new()
-            },
-            mean,
-            "IQM [interval]",
-            format!("P(better than {}) [interval]", self.baseline),
-            "difference [interval]",
-            "ratio [interval]"
-        ));
-        let interval = |e: Option<f64>, lo: Option<f64>, hi: Option<f64>| match (e, lo, hi) {
-            (Some(e), Some(l), Some(h)) => format!("{} [{}, {}]", number(e), number(l), number(h)),
-            (None, _, _) => "above the budget".to_string(),
-            (Some(e), _, _) => format!("{} [above the budget]", number(e)),
-        };
-        for v in &self.values {
-            let (p, d, r) = if v.is_baseline {
-                ("baseline".to_string(), "-".to_string(), "-".to_string())
-            } else {
-                let est = |e: &Option<Estimate>| {
-                    e.map_or("-".into(), |e| {
-                        format!("{} [{}, {}]", number(e.estimate), number(e.low), number(e.high))
-                    })
-                };
-                let p = match (v.p_improvement, v.p_low, v.p_high) {
-                    (Some(p), Some(l), Some(h)) => format!("{p:.3} [{l:.3}, {h:.3}]"),
-                    _ => "no stratum in common".to_string(),
-                };
-                (p, est(&v.difference), est(&v.ratio))
-            };
-            s.push_str(&format!(
-                "{:>12} {:>5}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
-                v.value,
-                v.n,
-                if censored {
-                    format!(" {:>8}", v.censored)
-                } else {
-                    String::new()
-                },
-                number(v.mean),
-                interval(v.iqm, v.iqm_low, v.iqm_high),
-                p,
-                d,
-                r
-            ));
-        }
-        s
-    }
-}
-
-/// A number for the table: a step count as a whole number, a score with 5 decimals.
-fn number(x: f64) -> String {
-    if x.abs() >= 1000.0 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.5}")
-    }
 }

@@ -6,6 +6,7 @@
 pub mod agree;
 mod best;
 pub mod compare;
+mod compare_view;
 pub mod coverage;
 mod error;
 pub mod figure;

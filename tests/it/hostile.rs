@@ -54,6 +54,15 @@ fn config(dir: &Path, name: &str, text: &str) -> PathBuf {
     path
 }
 
+/// A new directory `to` holding a copy of every file of `from` (a sweep directory to damage).
+fn copy_files(from: &Path, to: &Path) {
+    std::fs::create_dir(to).unwrap();
+    for f in std::fs::read_dir(from).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, to.join(f.file_name().unwrap())).unwrap();
+    }
+}
+
 /// Every file under `dir` with its bytes, to show that a refused command changed nothing.
 fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
@@ -746,11 +755,7 @@ fn bad_metric_rows_are_refused_by_agree_and_compare_naming_file_line_and_column(
         ),
     ] {
         let bad = dir.path().join(format!("bad-{field}-{value}"));
-        std::fs::create_dir(&bad).unwrap();
-        for f in std::fs::read_dir(&good).unwrap() {
-            let f = f.unwrap().path();
-            std::fs::copy(&f, bad.join(f.file_name().unwrap())).unwrap();
-        }
+        copy_files(&good, &bad);
         edit_csv(&bad.join("metrics.csv"), 2, field, value);
         refused(&["agree", s(&good), s(&bad)], &want);
         refused(&["agree", s(&bad), s(&good)], &want);
@@ -758,11 +763,7 @@ fn bad_metric_rows_are_refused_by_agree_and_compare_naming_file_line_and_column(
     }
     // A best score consistent with its row but not the manifest's for the map.
     let odd = dir.path().join("odd-best");
-    std::fs::create_dir(&odd).unwrap();
-    for f in std::fs::read_dir(&good).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, odd.join(f.file_name().unwrap())).unwrap();
-    }
+    copy_files(&good, &odd);
     for (field, value) in [("final", "0.7"), ("best_possible", "7"), ("normalized_final", "0.1")] {
         edit_csv(&odd.join("metrics.csv"), 1, field, value);
     }
