@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
 use crate::run::{BATCH, DEFAULT_BASE_SEED};
-use crate::study::compare::Metric;
+use crate::study::compare::{MapsAs, Metric};
 use crate::study::figure::Kind;
 
 #[derive(Parser)]
@@ -289,6 +289,10 @@ pub(crate) struct CompareArgs {
     /// One comparison per value of this column (one table, or one JSON group, each).
     #[arg(long, value_name = "KEY")]
     pub within: Option<String>,
+    /// What the intervals resample where runs pool several maps: auto (generated maps are replicates,
+    /// map files fixed), fixed (runs within each map) or replicates (maps, then runs within them).
+    #[arg(long, value_enum, default_value_t = MapsAs::Auto)]
+    pub maps: MapsAs,
     /// Bootstrap resamples per interval (at most 100,000).
     #[arg(long, default_value_t = 2000, value_parser = resample_count)]
     pub resamples: usize,

@@ -452,6 +452,7 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         resamples: a.resamples,
         filters: a.filter.clone(),
         within: a.within.clone(),
+        maps: a.maps,
     };
     let plot = match &a.plot {
         Some(_) if a.within.is_some() => {

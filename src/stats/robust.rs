@@ -60,6 +60,54 @@ pub fn stratified_bootstrap(
     (quantile(&stats, 0.025), quantile(&stats, 0.975))
 }
 
+/// A cluster of a [`nested_bootstrap`]: its cells, each cell its samples (say a map's strata, each with
+/// the runs of two settings).
+pub type Cluster<'a> = Vec<Vec<&'a [f64]>>;
+
+/// The 95% percentile interval of `stat` by a two-level (nested) bootstrap, for data whose units of
+/// replication are clusters (generated maps, which are draws of a layout generator) of cells of runs:
+/// each resample draws, within every class (maps of one size, say), as many clusters as the class has,
+/// with replacement; then, within every cell of every drawn cluster, each sample's values with
+/// replacement. `stat` sees the drawn cells, a cluster drawn twice giving its cells twice. Resampling
+/// the clusters first carries the between-cluster variance into the interval, which a resample of runs
+/// alone treats as fixed (Davison and Hinkley 1997, section 3.8; Field and Welsh 2007).
+///
+/// A class of one cluster draws no cluster, so classes of one cluster each are the stratified bootstrap.
+pub fn nested_bootstrap(
+    classes: &[Vec<Cluster<'_>>],
+    stat: impl Fn(&[Vec<Vec<f64>>]) -> f64,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> (f64, f64) {
+    let mut stats: Vec<f64> = (0..resamples)
+        .map(|_| {
+            let mut drawn: Vec<Vec<Vec<f64>>> = Vec::new();
+            for class in classes {
+                for _ in 0..class.len() {
+                    let cluster = match class.len() {
+                        1 => &class[0],
+                        n => &class[uniform_below(rng, n as u32) as usize],
+                    };
+                    for cell in cluster {
+                        drawn.push(
+                            cell.iter()
+                                .map(|s| {
+                                    (0..s.len())
+                                        .map(|_| s[uniform_below(rng, s.len() as u32) as usize])
+                                        .collect()
+                                })
+                                .collect(),
+                        );
+                    }
+                }
+            }
+            stat(&drawn)
+        })
+        .collect();
+    stats.sort_by(f64::total_cmp);
+    (quantile(&stats, 0.025), quantile(&stats, 0.975))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,5 +177,46 @@ mod tests {
         let x = [0.1, 0.4, 0.2, 0.3, 0.5];
         let (lo, hi) = stratified_bootstrap(&[&x], |s| iqm(&s[0]), 2000, &mut run_rng(2, 2, 2));
         assert!(lo < iqm(&x) && iqm(&x) < hi, "{lo} {hi}");
+    }
+    #[test]
+    fn nested_bootstrap_of_single_clusters_is_the_stratified_bootstrap() {
+        let mut rng = run_rng(5, 0, 0);
+        let strata: Vec<Vec<f64>> = (0..4)
+            .map(|k| {
+                (0..7 + k)
+                    .map(|_| f64::from(crate::base::rng::uniform_f32(&mut rng)))
+                    .collect()
+            })
+            .collect();
+        let slices: Vec<&[f64]> = strata.iter().map(|s| s.as_slice()).collect();
+        let classes: Vec<Vec<Cluster>> = slices.iter().map(|s| vec![vec![vec![*s]]]).collect();
+        let flat = |cells: &[Vec<f64>]| iqm(&cells.iter().flatten().copied().collect::<Vec<_>>());
+        let a = stratified_bootstrap(&slices, flat, 500, &mut run_rng(1, 1, 1));
+        let b = nested_bootstrap(
+            &classes,
+            |c| flat(&c.iter().map(|cell| cell[0].clone()).collect::<Vec<_>>()),
+            500,
+            &mut run_rng(1, 1, 1),
+        );
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn nested_bootstrap_widens_with_the_spread_between_clusters() {
+        // Three clusters of 20 runs: the runs agree within a cluster, the clusters differ. Resampling runs
+        // alone sees no spread; resampling clusters sees it.
+        let clusters: Vec<Vec<f64>> = [1.0, 2.0, 3.0].iter().map(|&c| vec![c; 20]).collect();
+        let within: Vec<Vec<Cluster>> = clusters.iter().map(|c| vec![vec![vec![c.as_slice()]]]).collect();
+        let across: Vec<Vec<Cluster>> = vec![clusters.iter().map(|c| vec![vec![c.as_slice()]]).collect()];
+        let mean_of = |c: &[Vec<Vec<f64>>]| {
+            let all: Vec<f64> = c.iter().flat_map(|cell| cell[0].iter().copied()).collect();
+            all.iter().sum::<f64>() / all.len() as f64
+        };
+        assert_eq!(
+            nested_bootstrap(&within, mean_of, 400, &mut run_rng(2, 0, 0)),
+            (2.0, 2.0)
+        );
+        let (lo, hi) = nested_bootstrap(&across, mean_of, 400, &mut run_rng(2, 0, 0));
+        assert!(lo < 1.7 && hi > 2.3, "{lo} {hi}");
     }
 }

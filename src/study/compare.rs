@@ -11,13 +11,15 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::StudyError;
+use super::final_score::distinct;
 use super::inputs::read_metrics;
 pub use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::rng::run_rng;
-use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
-use crate::stats::{iqm, mean, probability_of_improvement, stratified_bootstrap};
+use crate::export::{MapColumns, ParamColumns};
+use crate::stats::robust::Cluster;
+use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// How to compare.
@@ -32,6 +34,8 @@ pub struct CompareOptions {
     pub filters: Vec<(String, String)>,
     /// One comparison per value of this key (see [`compare_within`]).
     pub within: Option<String>,
+    /// Whether the maps are fixed or replicates (what the intervals resample).
+    pub maps: MapsAs,
 }
 
 /// An estimate with its 95% stratified-bootstrap interval.
@@ -49,6 +53,10 @@ pub struct Compared {
     /// Whether this is the baseline value (which has no improvement, difference or ratio).
     pub is_baseline: bool,
     pub n: usize,
+    /// The distinct seeds among its runs.
+    pub seeds: usize,
+    /// The maps its runs pool, where maps are replicates (else 1 per map the strata name, counted 1).
+    pub maps: usize,
     /// Runs whose metric is censored: for `steps_to_half`, runs that never reached half the best score
     /// within their steps (counted as taking longer than every run that did).
     pub censored: usize,
@@ -83,6 +91,11 @@ pub struct Comparison {
     pub baseline: String,
     /// The other axes, whose combinations are the strata.
     pub strata_axes: Vec<String>,
+    /// The maps the compared runs are on.
+    pub maps: usize,
+    /// Whether the intervals resample the maps, then the runs within them (maps as replicates: a
+    /// two-level bootstrap), rather than the runs within fixed maps.
+    pub maps_resampled: bool,
     /// The filters the runs were chosen by, as `KEY=VALUE`.
     pub filters: Vec<String>,
     pub values: Vec<Compared>,
@@ -131,7 +144,7 @@ pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Gro
         return Err(ConfigError::new("--within", "is the key compared (--by): give another key").into());
     }
     let rows = filtered(&rows, &keys, &opts.filters)?;
-    let values = super::final_score::distinct(rows.iter().filter_map(|r| r.params.get(within)));
+    let values = distinct(rows.iter().filter_map(|r| r.params.get(within)));
     values
         .into_iter()
         .map(|v| {
@@ -218,7 +231,7 @@ fn filtered<'a>(
     let mut kept: Vec<&MetricsRow> = rows.iter().collect();
     for (key, value) in filters {
         known(keys, "--filter", key)?;
-        let values = super::final_score::distinct(kept.iter().filter_map(|r| r.params.get(key)));
+        let values = distinct(kept.iter().filter_map(|r| r.params.get(key)));
         kept.retain(|r| r.params.get(key) == Some(value.as_str()));
         if kept.is_empty() {
             return Err(ConfigError::new(
@@ -250,8 +263,44 @@ fn scores(metric: Metric, r: &MetricsRow) -> Result<(f64, f64), ConfigError> {
     }
 }
 
+/// Where a comparison's maps come from, which decides what its intervals resample.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MapsAs {
+    /// Generated maps are replicates (draws of a generator, whose layouts vary), map files are fixed.
+    #[default]
+    Auto,
+    /// The maps are the maps of interest: the intervals resample runs within each map (a stratum).
+    Fixed,
+    /// The maps are a sample of layouts: the intervals resample maps (within each generator setting,
+    /// its size and landmark count), then runs within the drawn maps.
+    Replicates,
+}
+
+/// The runs of one value of the axis in one cell: a stratum of the other axes within a map. `class` and
+/// `cluster` are the map's generator setting and its name when maps are replicates; else both are empty
+/// and the map, if it varies, is part of the stratum.
+#[derive(Clone, Debug)]
+struct Cell {
+    key: CellKey,
+    ranked: Vec<f64>,
+    means: Vec<f64>,
+}
+
+/// (class, cluster, stratum).
+type CellKey = (Vec<String>, String, Vec<String>);
+
+/// The generated map's columns that make a class of layouts: all but its seed.
+const CLASS_COLUMNS: [&str; 5] = [
+    "map_width",
+    "map_height",
+    "map_landmarks",
+    "map_room",
+    "map_wall_density",
+];
+
 /// Compares the values of `opts.by` among `rows`.
-fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
+pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
     if !axes.contains(&opts.by.as_str()) {
         return Err(ConfigError::new(
@@ -260,45 +309,65 @@ fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Compariso
         )
         .into());
     }
-    // A generated map's parameters vary with the map, so they never split a stratum further; and a
-    // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them.
     let is_map_key = ParamColumns::is_map_key;
+    let generated = rows
+        .first()
+        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let maps = distinct(rows.iter().filter_map(|r| r.params.get("map"))).len();
+    let replicates = !is_map_key(&opts.by)
+        && maps > 1
+        && match opts.maps {
+            MapsAs::Auto => generated,
+            MapsAs::Fixed => false,
+            MapsAs::Replicates => true,
+        };
+    // A generated map's parameters vary with the map, so they never split a stratum further; and a
+    // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them. Maps
+    // that are replicates are clusters, not strata.
     let strata_axes: Vec<String> = axes
         .iter()
-        .filter(|a| **a != opts.by && !GENERATED_COLUMNS.contains(*a) && !(is_map_key(&opts.by) && is_map_key(a)))
+        .filter(|a| {
+            **a != opts.by
+                && !GENERATED_COLUMNS.contains(*a)
+                && !(is_map_key(&opts.by) && is_map_key(a))
+                && !(replicates && **a == "map")
+        })
         .map(|a| a.to_string())
         .collect();
-    let stratum_of = |r: &MetricsRow| -> Vec<String> {
-        strata_axes
-            .iter()
-            .map(|a| r.params.get(a).unwrap_or("").to_string())
-            .collect()
+    let key_of = |r: &MetricsRow| -> CellKey {
+        let get = |a: &str| r.params.get(a).unwrap_or("").to_string();
+        let stratum = strata_axes.iter().map(|a| get(a)).collect();
+        if replicates {
+            (CLASS_COLUMNS.iter().map(|a| get(a)).collect(), get("map"), stratum)
+        } else {
+            (Vec::new(), String::new(), stratum)
+        }
     };
-    // value -> stratum -> (rank scores, mean scores), values in numeric order where they are numbers.
-    let order = super::final_score::distinct(rows.iter().filter_map(|r| r.params.get(&opts.by)));
-    let mut groups: Vec<(String, Vec<Stratum>, Vec<Stratum>)> =
-        order.iter().map(|v| (v.clone(), Vec::new(), Vec::new())).collect();
+    // value -> cells, values in numeric order where they are numbers.
+    let order = distinct(rows.iter().filter_map(|r| r.params.get(&opts.by)));
+    let mut groups: Vec<(String, Vec<Cell>)> = order.iter().map(|v| (v.clone(), Vec::new())).collect();
+    let mut seeds: Vec<std::collections::BTreeSet<u64>> = vec![Default::default(); order.len()];
     for r in rows {
         let (rank, mean_score) = scores(opts.metric, r)?;
         let value = r.params.get(&opts.by).unwrap_or("");
-        let (_, ranked, means) = groups
-            .iter_mut()
-            .find(|(v, _, _)| v == value)
-            .expect("a value of the rows");
-        let s = stratum_of(r);
-        match ranked.iter().position(|(k, _)| *k == s) {
+        let g = order.iter().position(|v| v == value).expect("a value of the rows");
+        seeds[g].insert(r.seed);
+        let key = key_of(r);
+        let cells = &mut groups[g].1;
+        match cells.iter().position(|c| c.key == key) {
             Some(i) => {
-                ranked[i].1.push(rank);
-                means[i].1.push(mean_score);
+                cells[i].ranked.push(rank);
+                cells[i].means.push(mean_score);
             }
-            None => {
-                ranked.push((s.clone(), vec![rank]));
-                means.push((s, vec![mean_score]));
-            }
+            None => cells.push(Cell {
+                key,
+                ranked: vec![rank],
+                means: vec![mean_score],
+            }),
         }
     }
     let baseline = opts.baseline.clone().unwrap_or_else(|| groups[0].0.clone());
-    let Some(b) = groups.iter().position(|(v, _, _)| *v == baseline) else {
+    let Some(b) = groups.iter().position(|(v, _)| *v == baseline) else {
         return Err(ConfigError::new(
             "--baseline",
             format!(
@@ -313,14 +382,15 @@ fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Compariso
     let values = groups
         .iter()
         .enumerate()
-        .map(|(i, (value, ranked, means))| {
+        .map(|(i, (value, cells))| {
             let mut rng = run_rng(0xC0_4BA2E, i as u64, 0);
-            let mut c = describe(value, ranked, means, opts.resamples, &mut rng);
+            let mut c = describe(value, cells, opts.resamples, &mut rng);
+            c.seeds = seeds[i].len();
             c.is_baseline = i == b;
             if i != b {
-                let (base_ranked, base_means) = (&groups[b].1, &groups[b].2);
-                improvement(&mut c, ranked, base_ranked, lower, opts.resamples, &mut rng);
-                let (d, r) = difference_and_ratio(means, base_means, opts.resamples, &mut rng);
+                let base = &groups[b].1;
+                improvement(&mut c, cells, base, lower, opts.resamples, &mut rng);
+                let (d, r) = difference_and_ratio(cells, base, opts.resamples, &mut rng);
                 (c.difference, c.ratio) = (Some(d), Some(r));
             }
             c
@@ -332,26 +402,56 @@ fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Compariso
         lower_is_better: lower,
         baseline,
         strata_axes,
+        maps,
+        maps_resampled: replicates,
         filters: opts.filters.iter().map(|(k, v)| format!("{k}={v}")).collect(),
         values,
     })
 }
 
+/// The resampling design of some cells: grouped by class, then by cluster, in order of first appearance,
+/// each cell with the samples `samples` gives it.
+fn design<'a, T>(cells: &'a [(CellKey, T)], samples: impl Fn(&'a T) -> Vec<&'a [f64]>) -> Vec<Vec<Cluster<'a>>> {
+    let mut classes: Vec<(&Vec<String>, Vec<(&String, Cluster<'a>)>)> = Vec::new();
+    for ((class, cluster, _), t) in cells {
+        let at = match classes.iter().position(|(c, _)| *c == class) {
+            Some(i) => i,
+            None => {
+                classes.push((class, Vec::new()));
+                classes.len() - 1
+            }
+        };
+        let clusters = &mut classes[at].1;
+        // Where maps are fixed, every cell is a cluster of its own (the stratified bootstrap).
+        match clusters.iter().position(|(c, _)| *c == cluster && !cluster.is_empty()) {
+            Some(i) => clusters[i].1.push(samples(t)),
+            None => clusters.push((cluster, vec![samples(t)])),
+        }
+    }
+    classes
+        .into_iter()
+        .flat_map(|(class, clusters)| {
+            let clusters: Vec<Cluster<'a>> = clusters.into_iter().map(|(_, c)| c).collect();
+            // Fixed maps: each cell its own class, so that no cell is drawn in another's place.
+            if class.is_empty() && cells.iter().all(|((_, c, _), _)| c.is_empty()) {
+                clusters.into_iter().map(|c| vec![c]).collect::<Vec<_>>()
+            } else {
+                vec![clusters]
+            }
+        })
+        .collect()
+}
+
 /// A value's runs described: its count, censored runs, mean and IQM with its interval.
-fn describe(
-    value: &str,
-    ranked: &[Stratum],
-    means: &[Stratum],
-    resamples: usize,
-    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
-) -> Compared {
-    let pooled: Vec<f64> = ranked.iter().flat_map(|(_, s)| s.iter().copied()).collect();
-    let pooled_means: Vec<f64> = means.iter().flat_map(|(_, s)| s.iter().copied()).collect();
-    let slices: Vec<&[f64]> = ranked.iter().map(|(_, s)| s.as_slice()).collect();
+fn describe(value: &str, cells: &[Cell], resamples: usize, rng: &mut rand_xoshiro::Xoshiro256PlusPlus) -> Compared {
+    let pooled: Vec<f64> = cells.iter().flat_map(|c| c.ranked.iter().copied()).collect();
+    let pooled_means: Vec<f64> = cells.iter().flat_map(|c| c.means.iter().copied()).collect();
+    let keyed: Vec<(CellKey, &Cell)> = cells.iter().map(|c| (c.key.clone(), c)).collect();
+    let classes = design(&keyed, |c| vec![c.ranked.as_slice()]);
     let finite = |x: f64| x.is_finite().then_some(x);
-    let (iqm_low, iqm_high) = stratified_bootstrap(
-        &slices,
-        |s| iqm(&s.iter().flatten().copied().collect::<Vec<_>>()),
+    let (iqm_low, iqm_high) = nested_bootstrap(
+        &classes,
+        |s| iqm(&s.iter().flat_map(|c| c[0].iter().copied()).collect::<Vec<_>>()),
         resamples,
         rng,
     );
@@ -359,6 +459,8 @@ fn describe(
         value: value.to_string(),
         is_baseline: false,
         n: pooled.len(),
+        seeds: 0,
+        maps: distinct(cells.iter().map(|c| c.key.1.as_str())).len(),
         censored: pooled.iter().filter(|x| x.is_infinite()).count(),
         mean: mean(&pooled_means),
         iqm: finite(iqm(&pooled)),
@@ -369,67 +471,88 @@ fn describe(
         p_high: None,
         difference: None,
         ratio: None,
-        strata: ranked.to_vec(),
+        strata: cells
+            .iter()
+            .map(|c| {
+                let mut k = c.key.2.clone();
+                if !c.key.1.is_empty() {
+                    k.insert(0, c.key.1.clone());
+                }
+                (k, c.ranked.clone())
+            })
+            .collect(),
     }
 }
 
-/// The probability of improvement of `c` over the baseline, in the strata both have, with its interval.
+/// The probability of improvement of `c` over the baseline, in the cells both have, with its interval.
 /// For a lower-is-better metric the scores are negated, so that "improvement" is "lower" (a censored
 /// run, infinite, ties with another censored run).
 fn improvement(
     c: &mut Compared,
-    ranked: &[Stratum],
-    base: &[Stratum],
+    cells: &[Cell],
+    base: &[Cell],
     lower_is_better: bool,
     resamples: usize,
     rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
 ) {
     let sign = if lower_is_better { -1.0 } else { 1.0 };
     let oriented = |s: &[f64]| -> Vec<f64> { s.iter().map(|x| sign * x).collect() };
-    let paired: Vec<(Vec<f64>, Vec<f64>)> = ranked
+    let paired: Vec<(CellKey, (Vec<f64>, Vec<f64>))> = cells
         .iter()
-        .filter_map(|(k, x)| {
+        .filter_map(|x| {
             base.iter()
-                .find(|(b, _)| b == k)
-                .map(|(_, y)| (oriented(x), oriented(y)))
+                .find(|y| y.key == x.key)
+                .map(|y| (x.key.clone(), (oriented(&x.ranked), oriented(&y.ranked))))
         })
         .collect();
     if paired.is_empty() {
         return;
     }
-    let p_of = |pairs: &[(Vec<f64>, Vec<f64>)]| {
-        pairs.iter().map(|(x, y)| probability_of_improvement(x, y)).sum::<f64>() / pairs.len() as f64
+    let p_of = |cells: &[Vec<Vec<f64>>]| {
+        cells
+            .iter()
+            .map(|c| probability_of_improvement(&c[0], &c[1]))
+            .sum::<f64>()
+            / cells.len() as f64
     };
-    let flat: Vec<&[f64]> = paired.iter().flat_map(|(x, y)| [x.as_slice(), y.as_slice()]).collect();
-    let (p_low, p_high) = stratified_bootstrap(
-        &flat,
-        |s| p_of(&s.chunks(2).map(|c| (c[0].clone(), c[1].clone())).collect::<Vec<_>>()),
-        resamples,
-        rng,
-    );
-    (c.p_improvement, c.p_low, c.p_high) = (Some(p_of(&paired)), Some(p_low), Some(p_high));
+    let whole: Vec<Vec<Vec<f64>>> = paired.iter().map(|(_, (x, y))| vec![x.clone(), y.clone()]).collect();
+    let classes = design(&paired, |(x, y)| vec![x.as_slice(), y.as_slice()]);
+    let (p_low, p_high) = nested_bootstrap(&classes, p_of, resamples, rng);
+    (c.p_improvement, c.p_low, c.p_high) = (Some(p_of(&whole)), Some(p_low), Some(p_high));
 }
 
-/// This value's mean minus the baseline's, and their ratio, each with a 95% stratified-bootstrap
-/// interval: a resample draws the runs of each stratum of either, with replacement, independently.
+/// This value's mean minus the baseline's, and their ratio, each with a 95% interval: a resample draws
+/// the maps where they are replicates (the same maps for both), then the runs of each cell of either,
+/// with replacement, independently.
 fn difference_and_ratio(
-    means: &[Stratum],
-    base: &[Stratum],
+    cells: &[Cell],
+    base: &[Cell],
     resamples: usize,
     rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
 ) -> (Estimate, Estimate) {
-    let mine: Vec<&[f64]> = means.iter().map(|(_, s)| s.as_slice()).collect();
-    let theirs: Vec<&[f64]> = base.iter().map(|(_, s)| s.as_slice()).collect();
-    let both: Vec<&[f64]> = mine.iter().chain(&theirs).copied().collect();
-    let split = mine.len();
-    let means_of = |s: &[Vec<f64>]| {
-        let m = |part: &[Vec<f64>]| mean(&part.iter().flatten().copied().collect::<Vec<_>>());
-        (m(&s[..split]), m(&s[split..]))
+    let empty: Vec<f64> = Vec::new();
+    let mut keys: Vec<CellKey> = cells.iter().map(|c| c.key.clone()).collect();
+    keys.extend(
+        base.iter()
+            .map(|c| c.key.clone())
+            .filter(|k| !cells.iter().any(|c| c.key == *k)),
+    );
+    fn find<'a>(side: &'a [Cell], k: &CellKey, empty: &'a Vec<f64>) -> &'a Vec<f64> {
+        side.iter().find(|c| c.key == *k).map_or(empty, |c| &c.means)
+    }
+    let both: Vec<(CellKey, (&Vec<f64>, &Vec<f64>))> = keys
+        .into_iter()
+        .map(|k| (k.clone(), (find(cells, &k, &empty), find(base, &k, &empty))))
+        .collect();
+    let means_of = |s: &[Vec<Vec<f64>>]| {
+        let m = |side: usize| mean(&s.iter().flat_map(|c| c[side].iter().copied()).collect::<Vec<_>>());
+        (m(0), m(1))
     };
-    let whole: Vec<Vec<f64>> = both.iter().map(|s| s.to_vec()).collect();
+    let whole: Vec<Vec<Vec<f64>>> = both.iter().map(|(_, (x, y))| vec![x.to_vec(), y.to_vec()]).collect();
     let (x, y) = means_of(&whole);
-    let (d_low, d_high) = stratified_bootstrap(
-        &both,
+    let classes = design(&both, |(x, y)| vec![x.as_slice(), y.as_slice()]);
+    let (d_low, d_high) = nested_bootstrap(
+        &classes,
         |s| {
             let (a, b) = means_of(s);
             a - b
@@ -437,8 +560,8 @@ fn difference_and_ratio(
         resamples,
         rng,
     );
-    let (r_low, r_high) = stratified_bootstrap(
-        &both,
+    let (r_low, r_high) = nested_bootstrap(
+        &classes,
         |s| {
             let (a, b) = means_of(s);
             a / b

@@ -71,19 +71,33 @@ impl Comparison {
         } else {
             "higher is better"
         };
+        let method = if self.maps_resampled {
+            format!(
+                "maps as replicates: 95% two-level bootstrap intervals over {} maps (maps resampled, then seeds \
+                 within them)",
+                self.maps
+            )
+        } else {
+            "95% stratified-bootstrap intervals".to_string()
+        };
         let mut s = format!(
-            "{} by {} ({direction}; strata: {}; filters: {}; 95% stratified-bootstrap intervals)\n",
+            "{} by {} ({direction}; strata: {}; filters: {}; {method})\n",
             self.metric.column(),
             self.by,
             list(&self.strata_axes),
             list(&self.filters)
         );
         let censored = self.values.iter().any(|v| v.censored > 0);
+        let w = if self.maps_resampled { 19 } else { 5 };
         let mean = if censored { "restr. mean" } else { "mean" };
         s.push_str(&format!(
-            "{:>12} {:>5}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
+            "{:>12} {:>w$}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
             self.by,
-            "n",
+            if self.maps_resampled {
+                "runs (seeds x maps)"
+            } else {
+                "n"
+            },
             if censored {
                 format!(" {:>8}", "censored")
             } else {
@@ -116,9 +130,13 @@ impl Comparison {
                 (p, est(&v.difference), est(&v.ratio))
             };
             s.push_str(&format!(
-                "{:>12} {:>5}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
+                "{:>12} {:>w$}{} {:>11} {:>34} {:>24} {:>36} {:>30}\n",
                 v.value,
-                v.n,
+                if self.maps_resampled {
+                    format!("{} ({} x {})", v.n, v.seeds, v.maps)
+                } else {
+                    v.n.to_string()
+                },
                 if censored {
                     format!(" {:>8}", v.censored)
                 } else {

@@ -311,3 +311,78 @@ fn compare_takes_several_directories_of_one_study_as_one() {
         "a run may be in one directory only",
     );
 }
+
+/// A sweep directory holding only `metrics.csv` over four generated layouts of one size, depth in
+/// {0, 4}, 3 seeds each. Within a map every run of a depth scores the same; depth 4's gain over depth 0
+/// is 0, 1, 2 and 3 on the four maps.
+fn layouts_dir() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let mut rows = Vec::new();
+    for layout in 1..=4u32 {
+        for depth in [0, 4] {
+            let config = RunConfig {
+                depth,
+                ..RunConfig::default()
+            };
+            let generator = ["20", "20", "8", "10", "0.1", &layout.to_string()].map(String::from);
+            let score = 10.0 + f64::from(layout) + if depth == 4 { f64::from(layout - 1) } else { 0.0 };
+            for seed in 0..3u64 {
+                rows.push(MetricsRow {
+                    run_id: rows.len() as u64,
+                    params: ParamColumns::with_generator(&format!("gen-s20-l8-r{layout}"), generator.clone(), &config),
+                    seed,
+                    metrics: RunMetrics {
+                        final_: score,
+                        auc: score,
+                        steps_to_half: None,
+                        best_possible: None,
+                        normalized_final: None,
+                    },
+                });
+            }
+        }
+    }
+    let bytes = csv_bytes(&rows, Some(MapColumns::NameAndGenerator));
+    std::fs::write(dir.path().join("metrics.csv"), bytes).unwrap();
+    dir
+}
+
+/// Generated maps are draws of a layout generator: the interval of a comparison that pools them must
+/// carry the spread between layouts (resample maps, then seeds), which resampling seeds within fixed
+/// maps misses; every table and JSON says how many seeds and maps it has.
+#[test]
+fn compare_resamples_generated_maps_as_replicates() {
+    let dir = layouts_dir();
+    let d = dir.path().to_str().unwrap();
+    let v = json(&["compare", d, "--by", "depth"]);
+    assert_eq!(
+        (v["maps"].clone(), v["maps_resampled"].clone()),
+        (4.into(), true.into())
+    );
+    let d4 = &v["values"][1];
+    assert_eq!(
+        (d4["n"].clone(), d4["seeds"].clone(), d4["maps"].clone()),
+        (12.into(), 3.into(), 4.into())
+    );
+    let diff = &d4["difference"];
+    assert_eq!(diff["estimate"], 1.5);
+    let (lo, hi) = (diff["low"].as_f64().unwrap(), diff["high"].as_f64().unwrap());
+    assert!(
+        lo < 1.0 && hi > 2.0,
+        "the layouts' gains 0..3 give a wide interval: [{lo}, {hi}]"
+    );
+    // The same runs with the maps fixed: constant within each map, so the interval is a point.
+    let fixed = json(&["compare", d, "--by", "depth", "--maps", "fixed"]);
+    assert_eq!(fixed["maps_resampled"], false);
+    let diff = &fixed["values"][1]["difference"];
+    assert_eq!((diff["low"].clone(), diff["high"].clone()), (1.5.into(), 1.5.into()));
+    let out = crate::common::rgoal()
+        .args(["compare", d, "--by", "depth"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("two-level bootstrap intervals over 4 maps") && text.contains("12 (3 x 4)"),
+        "{text}"
+    );
+}
