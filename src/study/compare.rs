@@ -290,6 +290,12 @@ struct Cell {
 /// (class, cluster, stratum).
 type CellKey = (Vec<String>, String, Vec<String>);
 
+/// Cells of two samples each: a value's and the baseline's.
+type Paired<T> = Vec<(CellKey, (T, T))>;
+
+/// A class of clusters being grouped: its key, and each cluster's name and cells.
+type Grouping<'a> = (&'a Vec<String>, Vec<(&'a String, Cluster<'a>)>);
+
 /// The generated map's columns that make a class of layouts: all but its seed.
 const CLASS_COLUMNS: [&str; 5] = [
     "map_width",
@@ -327,10 +333,11 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
     let strata_axes: Vec<String> = axes
         .iter()
         .filter(|a| {
-            **a != opts.by
-                && !GENERATED_COLUMNS.contains(*a)
-                && !(is_map_key(&opts.by) && is_map_key(a))
-                && !(replicates && **a == "map")
+            let left_out = **a == opts.by
+                || GENERATED_COLUMNS.contains(*a)
+                || (is_map_key(&opts.by) && is_map_key(a))
+                || (replicates && **a == "map");
+            !left_out
         })
         .map(|a| a.to_string())
         .collect();
@@ -412,7 +419,7 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
 /// The resampling design of some cells: grouped by class, then by cluster, in order of first appearance,
 /// each cell with the samples `samples` gives it.
 fn design<'a, T>(cells: &'a [(CellKey, T)], samples: impl Fn(&'a T) -> Vec<&'a [f64]>) -> Vec<Vec<Cluster<'a>>> {
-    let mut classes: Vec<(&Vec<String>, Vec<(&String, Cluster<'a>)>)> = Vec::new();
+    let mut classes: Vec<Grouping<'a>> = Vec::new();
     for ((class, cluster, _), t) in cells {
         let at = match classes.iter().position(|(c, _)| *c == class) {
             Some(i) => i,
@@ -497,7 +504,7 @@ fn improvement(
 ) {
     let sign = if lower_is_better { -1.0 } else { 1.0 };
     let oriented = |s: &[f64]| -> Vec<f64> { s.iter().map(|x| sign * x).collect() };
-    let paired: Vec<(CellKey, (Vec<f64>, Vec<f64>))> = cells
+    let paired: Paired<Vec<f64>> = cells
         .iter()
         .filter_map(|x| {
             base.iter()
@@ -540,7 +547,7 @@ fn difference_and_ratio(
     fn find<'a>(side: &'a [Cell], k: &CellKey, empty: &'a Vec<f64>) -> &'a Vec<f64> {
         side.iter().find(|c| c.key == *k).map_or(empty, |c| &c.means)
     }
-    let both: Vec<(CellKey, (&Vec<f64>, &Vec<f64>))> = keys
+    let both: Paired<&Vec<f64>> = keys
         .into_iter()
         .map(|k| (k.clone(), (find(cells, &k, &empty), find(base, &k, &empty))))
         .collect();
