@@ -7,7 +7,8 @@ use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
 use crate::run::{BATCH, DEFAULT_BASE_SEED};
-use crate::study::compare::{MapsAs, Metric};
+use crate::study::compare::{MapsAs, Metric, RESAMPLES};
+use crate::study::effect::Effect;
 use crate::study::figure::Kind;
 
 #[derive(Parser)]
@@ -181,16 +182,17 @@ pub(crate) struct PlotArgs {
     /// A panel per value of this column, on shared axes.
     #[arg(long, value_name = "KEY")]
     pub facet: Option<String>,
-    /// What to draw: learning curves, each run's final score against --x, or a heat map over --x and --y.
+    /// What to draw: learning curves, each run's final score against --x, a heat map over --x and --y,
+    /// or the effect of --by against --x.
     #[arg(long, value_enum, default_value_t = Kind::Curves)]
     pub kind: Kind,
-    /// The parameter along the x axis of --kind final and heatmap.
+    /// The parameter along the x axis of --kind final, heatmap and effect.
     #[arg(long, value_name = "KEY")]
     pub x: Option<String>,
     /// The parameter along the y axis of --kind heatmap.
     #[arg(long, value_name = "KEY")]
     pub y: Option<String>,
-    /// The per-run metric of --kind final and heatmap.
+    /// The per-run metric of --kind final, heatmap and effect.
     #[arg(long, value_enum, default_value_t = Metric::Final)]
     pub metric: Metric,
     /// The figure's title, instead of the config's [plot] title (the seed count is added).
@@ -200,6 +202,28 @@ pub(crate) struct PlotArgs {
     /// value of key, e.g. "S = {depth}".
     #[arg(long, value_name = "TEMPLATE")]
     pub legend: Option<String>,
+    /// The axis whose effect --kind effect draws (each value against --baseline).
+    #[arg(long, value_name = "KEY")]
+    pub by: Option<String>,
+    /// The value of --by the others are compared with (default: the first in numeric order).
+    #[arg(long)]
+    pub baseline: Option<String>,
+    /// The effect --kind effect draws: the ratio of the means or their difference.
+    #[arg(long, value_enum, default_value_t = Effect::Ratio)]
+    pub effect: Effect,
+    /// What intervals over several maps resample: auto (generated maps are replicates, map files
+    /// fixed), fixed or replicates.
+    #[arg(long, value_enum, default_value_t = MapsAs::Auto)]
+    pub maps: MapsAs,
+    /// A logarithmic x axis (--kind final and effect).
+    #[arg(long)]
+    pub log_x: bool,
+    /// A logarithmic y axis (--kind final and effect).
+    #[arg(long)]
+    pub log_y: bool,
+    /// Also write every number drawn to this .csv or .json file: panel, series, x, estimate, low, high, n.
+    #[arg(long, value_name = "FILE")]
+    pub data: Option<PathBuf>,
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {
@@ -294,7 +318,7 @@ pub(crate) struct CompareArgs {
     #[arg(long, value_enum, default_value_t = MapsAs::Auto)]
     pub maps: MapsAs,
     /// Bootstrap resamples per interval (at most 100,000).
-    #[arg(long, default_value_t = 2000, value_parser = resample_count)]
+    #[arg(long, default_value_t = RESAMPLES, value_parser = resample_count)]
     pub resamples: usize,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]

@@ -20,7 +20,8 @@ use crate::run::{RunConfig, RunSeed, check_memory};
 use crate::study::agree::agree;
 use crate::study::compare::{CompareOptions, compare_dirs, compare_within};
 use crate::study::coverage::{self, CoverageOptions};
-use crate::study::figure::{PlotOptions, render_sweep_dir_with};
+use crate::study::drawn;
+use crate::study::figure::{PlotOptions, plot_sweep_dir};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
 use crate::study::throughput::{Engine, throughput};
@@ -338,11 +339,21 @@ fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     sweep_dir(&a.dir)?;
-    let png_path = a.out.unwrap_or_else(|| a.dir.join("curves.png"));
+    let png_path = a.out.clone().unwrap_or_else(|| a.dir.join("curves.png"));
     let format = figure_format(&png_path, "--out")?;
     // The sweep directory's own files are this command's inputs and the record of the sweep.
     let inputs = sweep_files(&a.dir);
-    check_output(&png_path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    check_output(&png_path, &inputs)?;
+    let data_format = match &a.data {
+        Some(path) => {
+            let mut taken = inputs.clone();
+            taken.push(&png_path);
+            check_output(path, &taken)?;
+            Some(data_format(path)?)
+        }
+        None => None,
+    };
     let opts = PlotOptions {
         filters: a.filter.clone(),
         facet: a.facet.clone(),
@@ -352,11 +363,47 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         metric: a.metric,
         title: a.title.clone(),
         legend: a.legend.clone(),
+        by: a.by.clone(),
+        baseline: a.baseline.clone(),
+        effect: a.effect,
+        maps: a.maps,
+        log_x: a.log_x,
+        log_y: a.log_y,
     };
-    let png = render_sweep_dir_with(&a.dir, format, &opts)?;
-    write_file(&png_path, &png)?;
+    let plotted = plot_sweep_dir(&a.dir, &opts)?;
+    let bytes = plotted.figure.render(format)?;
+    write_file(&png_path, &bytes)?;
     note(&format!("wrote {}", png_path.display()))?;
+    if let (Some(path), Some(json)) = (&a.data, data_format) {
+        let bytes = if json {
+            drawn::to_json(&plotted.data)
+        } else {
+            drawn::to_csv(&plotted.data)
+        };
+        write_file(path, &bytes)?;
+        note(&format!("wrote {} ({} points)", path.display(), plotted.data.len()))?;
+    }
     Ok(())
+}
+
+/// Whether `--data FILE` is JSON (else CSV), by its extension.
+fn data_format(path: &Path) -> Result<bool, ConfigError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("json") => Ok(true),
+        Some("csv") => Ok(false),
+        _ => Err(ConfigError::new(
+            "--data",
+            format!(
+                "{} must end in .csv or .json (the format is chosen by the extension)",
+                path.display()
+            ),
+        )),
+    }
 }
 
 fn cmd_maze(a: MazeArgs) -> Result<(), Error> {

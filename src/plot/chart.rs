@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 
 use super::curves::{Axes, Chart, CurveFigure, MARKER, Ranges, Series, Sizes};
-use super::format::{Draw, Format, render};
+use super::format::{Draw, Format, fitted, human, render, wrapped};
 use super::legend::{draw_legend, draw_outside_legend, legend_corner, legend_size};
 use super::style::{Dash, line_style, reference_style};
 use super::{FONT, PlotError};
@@ -46,9 +46,13 @@ where
     // caption.
     match &fig.note {
         Some(note) => {
-            let below_title = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, 40).into_font())?;
+            let size = fitted(root, &fig.title, 40);
+            let mut area = root.margin(16, 0, 0, 0).titled(&fig.title, (FONT, size).into_font())?;
             let grey = (FONT, 26).into_font().color(&RGBColor(90, 90, 90));
-            draw_chart(&below_title.titled(note, grey)?, fig, ranges, Sizes::FULL, None)
+            for line in wrapped(root, note, 26) {
+                area = area.titled(&line, grey.clone())?;
+            }
+            draw_chart(&area, fig, ranges, Sizes::FULL, None)
         }
         None => draw_chart(root, fig, ranges, Sizes::FULL, Some(&fig.title)),
     }
@@ -83,6 +87,7 @@ where
         Some(position) => {
             let mut chart = build_chart(area, &axes, z, caption)?;
             draw_data(&mut chart, fig, &axes, z)?;
+            draw_ticks(area, &chart, fig, &axes, z)?;
             draw_legend(&mut chart, position, z)
         }
         None => {
@@ -90,12 +95,41 @@ where
             let (left, _) = area.split_horizontally(w.saturating_sub(legend.0 as u32 + gap));
             let mut chart = build_chart(&left, &axes, z, caption)?;
             draw_data(&mut chart, fig, &axes, z)?;
+            draw_ticks(&left, &chart, fig, &axes, z)?;
             // Plotters clips its legend to the plot area, so this one is drawn by hand, level with
             // the plot area's top.
             let top = chart.plotting_area().get_base_pixel().1 - area.get_base_pixel().1;
             draw_outside_legend(area, fig, z, (w as i32 - legend.0 - 2, top), legend)
         }
     }
+}
+
+/// The x axis's ticks at given values (a parameter's), with their labels, under the plot area.
+fn draw_ticks<'a, DB: DrawingBackend + 'a>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart<'a, DB>,
+    fig: &CurveFigure,
+    a: &Axes,
+    z: Sizes,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let Some(ticks) = &fig.x_ticks else {
+        return Ok(());
+    };
+    let (bx, by) = area.get_base_pixel();
+    let style = TextStyle::from((FONT, z.labels).into_font()).pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Center,
+        plotters::style::text_anchor::VPos::Top,
+    ));
+    for (x, label) in ticks {
+        let (px, py) = chart.backend_coord(&(a.tx(*x), a.y0));
+        let (px, py) = (px - bx, py - by);
+        area.draw(&PathElement::new(vec![(px, py), (px, py + 6)], BLACK.stroke_width(1)))?;
+        area.draw(&Text::new(label.clone(), (px, py + 10), style.clone()))?;
+    }
+    Ok(())
 }
 
 pub(crate) fn build_chart<'a, DB: DrawingBackend>(
@@ -109,13 +143,13 @@ where
 {
     let mut builder = ChartBuilder::on(area);
     if let Some(title) = caption {
-        builder.caption(title, (FONT, z.caption).into_font());
+        builder.caption(title, (FONT, fitted(area, title, z.caption)).into_font());
     }
     Ok(builder
         .margin(z.margin)
         .x_label_area_size(z.x_area)
         .y_label_area_size(z.y_area)
-        .build_cartesian_2d(a.x0..a.x1, 0.0..a.y1)?)
+        .build_cartesian_2d(a.x0..a.x1, a.y0..a.y1)?)
 }
 
 /// The bands, the curves (with markers on a parameter's axis) and the reference lines.
@@ -128,31 +162,41 @@ fn draw_data<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
-    let (scale, ys, y_top) = (a.scale, a.y_scale, a.y1);
-    chart
-        .configure_mesh()
-        .x_desc(&a.x_label)
+    let (scale, y_top) = (a.scale, a.y1);
+    let (log_x, log_y) = (a.log_x, a.log_y);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&a.x_label)
         .y_desc(&a.y_label)
         .axis_desc_style((FONT, z.axis))
         .label_style((FONT, z.labels))
-        .x_label_formatter(&|x| {
-            if scale == 1e6 {
-                format!("{x:.1}")
-            } else if scale == 1e3 {
-                format!("{x:.0}")
-            } else {
-                format!("{x}")
-            }
-        })
-        .y_label_formatter(&|y| match y_top {
-            t if t >= 100.0 => format!("{y:.0}"),
-            t if t >= 10.0 => format!("{y:.1}"),
-            t if t >= 1.5 => format!("{y:.2}"),
-            _ => format!("{y:.3}"),
-        })
         .light_line_style(RGBColor(235, 235, 235))
-        .bold_line_style(RGBColor(210, 210, 210))
-        .draw()?;
+        .bold_line_style(RGBColor(210, 210, 210));
+    let x_format = |x: &f64| {
+        if log_x {
+            human(10f64.powf(*x))
+        } else if scale == 1e6 {
+            format!("{x:.1}")
+        } else if scale == 1e3 {
+            format!("{x:.0}")
+        } else {
+            human(*x)
+        }
+    };
+    let y_format = |y: &f64| match y_top {
+        _ if log_y => human(10f64.powf(*y)),
+        t if t >= 100.0 => format!("{y:.0}"),
+        t if t >= 10.0 => format!("{y:.1}"),
+        t if t >= 1.5 => format!("{y:.2}"),
+        _ => format!("{y:.3}"),
+    };
+    mesh.y_label_formatter(&y_format);
+    // Ticks at given values are drawn by `draw_ticks`: the mesh draws no x labels then.
+    let no_label = |_: &f64| String::new();
+    match &fig.x_ticks {
+        Some(_) => mesh.x_label_formatter(&no_label),
+        None => mesh.x_label_formatter(&x_format),
+    };
+    mesh.draw()?;
 
     let style_of = |i: usize, s: &Series| match s.colour {
         Some(c) => (c, Dash::Solid),
@@ -160,13 +204,13 @@ where
     };
     for (i, s) in fig.series.iter().enumerate() {
         let (c, _) = style_of(i, s);
-        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (x / scale, hi / ys)).collect();
-        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (x / scale, lo / ys)));
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (a.tx(x), a.ty(hi))).collect();
+        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (a.tx(x), a.ty(lo))));
         chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
     }
     for (i, s) in fig.series.iter().enumerate() {
         let (c, dash) = style_of(i, s);
-        let points = s.points.iter().map(|&(x, m, _, _)| (x / scale, m / ys));
+        let points = s.points.iter().map(|&(x, m, _, _)| (a.tx(x), a.ty(m)));
         let drawn = match dash.pattern() {
             None => chart.draw_series(LineSeries::new(points, c.stroke_width(3)))?,
             Some((size, gap)) => chart.draw_series(DashedLineSeries::new(points, size, gap, c.stroke_width(3)))?,
@@ -182,7 +226,7 @@ where
             chart.draw_series(
                 s.points
                     .iter()
-                    .map(|&(x, m, _, _)| Circle::new((x / scale, m / ys), MARKER, c.filled())),
+                    .map(|&(x, m, _, _)| Circle::new((a.tx(x), a.ty(m)), MARKER, c.filled())),
             )?;
         }
     }
@@ -190,7 +234,7 @@ where
         let (style, dash) = reference_style(k);
         chart
             .draw_series(DashedLineSeries::new(
-                vec![(a.x0, *best / ys), (a.x1, *best / ys)],
+                vec![(a.x0, a.ty(*best)), (a.x1, a.ty(*best))],
                 dash,
                 8,
                 style,

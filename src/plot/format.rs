@@ -43,11 +43,57 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
-    let mut area = root.margin(14, 0, 0, 0).titled(title, (FONT, 40).into_font())?;
+    let size = fitted(root, title, 40);
+    let mut area = root.margin(14, 0, 0, 0).titled(title, (FONT, size).into_font())?;
     if let Some(note) = note {
-        area = area.titled(note, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+        for line in wrapped(root, note, 24) {
+            area = area.titled(&line, (FONT, 24).into_font().color(&RGBColor(90, 90, 90)))?;
+        }
     }
     Ok(area)
+}
+
+/// `text` in lines that fit the width of `area` at type size `size`, broken after its "; " separators
+/// (a line that cannot be broken stays whole).
+pub(crate) fn wrapped<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    text: &str,
+    size: u32,
+) -> Vec<String> {
+    let room = area.dim_in_pixel().0.saturating_sub(40);
+    let fits = |t: &str| {
+        area.estimate_text_size(t, &TextStyle::from((FONT, size).into_font()))
+            .is_ok_and(|(w, _)| w <= room)
+    };
+    let mut lines: Vec<String> = Vec::new();
+    for part in text.split("; ") {
+        match lines.last_mut() {
+            Some(line) if fits(&format!("{line}; {part}")) => {
+                line.push_str("; ");
+                line.push_str(part);
+            }
+            Some(line) => {
+                line.push(';');
+                lines.push(part.to_string());
+            }
+            None => lines.push(part.to_string()),
+        }
+    }
+    lines
+}
+
+/// The largest type size up to `size` (and down to 60% of it) at which `text` fits the width of `area`
+/// with a margin, so that a long title or note is not clipped at the figure's edges.
+pub(crate) fn fitted<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, text: &str, size: u32) -> u32 {
+    let room = area.dim_in_pixel().0.saturating_sub(40);
+    let smallest = size * 3 / 5;
+    (smallest..=size)
+        .rev()
+        .find(|&s| {
+            area.estimate_text_size(text, &TextStyle::from((FONT, s).into_font()))
+                .is_ok_and(|(w, _)| w <= room)
+        })
+        .unwrap_or(smallest)
 }
 
 /// The bytes of `fig` as a PNG or an SVG file.
@@ -85,4 +131,54 @@ fn xml_chars(svg: String) -> String {
         return svg;
     }
     svg.chars().map(|c| if forbidden(c) { '\u{FFFD}' } else { c }).collect()
+}
+
+/// A number for people: three significant digits, thousands as k and millions as M from 10,000 on
+/// (1743333.33 is 1.74M, 20000 is 20k, 0.30000000000000004 is 0.3, 16 is 16).
+pub fn human(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let (value, suffix) = match x.abs() {
+        a if a >= 1e9 => (x / 1e9, "G"),
+        a if a >= 1e6 => (x / 1e6, "M"),
+        a if a >= 1e4 => (x / 1e3, "k"),
+        _ => (x, ""),
+    };
+    if value == 0.0 {
+        return "0".into();
+    }
+    let digits = (2 - value.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{value:.digits$}");
+    let text = if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    };
+    format!("{text}{suffix}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::human;
+
+    #[test]
+    fn numbers_for_people_have_three_significant_digits() {
+        let cases = [
+            (1_743_333.333, "1.74M"),
+            (20_000.0, "20k"),
+            (350_000.0, "350k"),
+            (0.300_000_000_000_000_04, "0.3"),
+            (16.0, "16"),
+            (0.012_54, "0.0125"),
+            (1.0, "1"),
+            (-0.05, "-0.05"),
+            (0.0, "0"),
+            (2500.0, "2500"),
+            (3_000_000.0, "3M"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(human(x), want, "{x}");
+        }
+    }
 }

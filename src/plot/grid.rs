@@ -5,7 +5,7 @@
 use plotters::coord::ranged1d::{IntoSegmentedCoord, SegmentValue};
 use plotters::prelude::*;
 
-use super::format::{Draw, Format, heading, render};
+use super::format::{Draw, Format, heading, human, render};
 use super::heatmap::viridis;
 use super::{FONT, PlotError};
 
@@ -19,6 +19,8 @@ pub struct GridFigure {
     pub x_values: Vec<String>,
     pub y_values: Vec<String>,
     pub panels: Vec<GridPanel>,
+    /// A colour bar at the right, with this label (the metric and its direction).
+    pub scale_label: Option<String>,
     pub width: u32,
     pub height: u32,
 }
@@ -68,10 +70,71 @@ where
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
     let columns = fig.panels.len().clamp(1, 3);
     let rows = fig.panels.len().div_ceil(columns).max(1);
+    let area = match &fig.scale_label {
+        Some(label) => {
+            let (w, _) = area.dim_in_pixel();
+            let (left, right) = area.split_horizontally(w.saturating_sub(COLOUR_BAR_WIDTH));
+            draw_colour_bar(&right, label, (lo, hi))?;
+            left
+        }
+        None => area,
+    };
     for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
         draw_panel(cell, fig, panel, (lo, hi))?;
     }
     Ok(())
+}
+
+/// The width of the colour bar's strip, its labels included.
+const COLOUR_BAR_WIDTH: u32 = 230;
+
+/// A vertical colour bar from `lo` (bottom) to `hi` (top), its ends and middle labelled, and `label`
+/// along it.
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    label: &str,
+    (lo, hi): (f64, f64),
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (_, h) = area.dim_in_pixel();
+    let (top, bottom) = (110i32, h as i32 - 110);
+    let (x0, x1) = (20i32, 56i32);
+    let steps = 100;
+    for k in 0..steps {
+        let y = bottom - (bottom - top) * (k + 1) / steps;
+        let y_next = bottom - (bottom - top) * k / steps;
+        let colour = viridis((f64::from(k) + 0.5) / f64::from(steps));
+        area.draw(&Rectangle::new([(x0, y), (x1, y_next)], colour.filled()))?;
+    }
+    area.draw(&Rectangle::new([(x0, top), (x1, bottom)], BLACK.stroke_width(1)))?;
+    let style = TextStyle::from((FONT, 22).into_font()).pos(plotters::style::text_anchor::Pos::new(
+        plotters::style::text_anchor::HPos::Left,
+        plotters::style::text_anchor::VPos::Center,
+    ));
+    let ticks: Vec<(f64, i32)> = if hi > lo {
+        vec![(lo, bottom), ((lo + hi) / 2.0, (top + bottom) / 2), (hi, top)]
+    } else {
+        vec![(lo, (top + bottom) / 2)]
+    };
+    for (v, y) in ticks {
+        area.draw(&PathElement::new(vec![(x1, y), (x1 + 6, y)], BLACK.stroke_width(1)))?;
+        area.draw(&Text::new(cell_text(v), (x1 + 10, y), style.clone()))?;
+    }
+    let along = TextStyle::from((FONT, 24).into_font().transform(FontTransform::Rotate270)).pos(
+        plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Center,
+        ),
+    );
+    area.draw(&Text::new(label.to_string(), (x1 + 150, (top + bottom) / 2), along))?;
+    Ok(())
+}
+
+/// A cell's number: 4 decimals for a score, three significant digits (1.74M) for a large value.
+fn cell_text(v: f64) -> String {
+    if v.abs() >= 10.0 { human(v) } else { format!("{v:.4}") }
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -136,7 +199,7 @@ where
                         plotters::style::text_anchor::VPos::Center,
                     ));
             chart.draw_series(std::iter::once(Text::new(
-                format!("{v:.4}"),
+                cell_text(v),
                 (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y)),
                 style,
             )))?;

@@ -131,7 +131,7 @@ pub(crate) fn legend_corner<'a, DB: DrawingBackend + 'a>(
             let px: Vec<(i32, i32)> = s
                 .points
                 .iter()
-                .map(|p| chart.backend_coord(&(p.0 / a.scale, pick(p) / a.y_scale)))
+                .map(|p| chart.backend_coord(&(a.tx(p.0), a.ty(pick(p)))))
                 .collect();
             if let [only] = px.as_slice() {
                 points.push(*only);

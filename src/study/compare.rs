@@ -11,16 +11,20 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::StudyError;
-use super::final_score::distinct;
+use super::final_score::{distinct, numeric_order};
 use super::inputs::read_metrics;
 pub use super::metric::Metric;
 use crate::base::ConfigError;
+use crate::base::hash::Fnv1a;
 use crate::base::rng::run_rng;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
 use crate::stats::robust::Cluster;
 use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
 use crate::world::source::GENERATED_COLUMNS;
+
+/// Bootstrap resamples per interval unless told otherwise (`compare --resamples`; the effect figure's).
+pub const RESAMPLES: usize = 2000;
 
 /// How to compare.
 #[derive(Clone, Debug, Default)]
@@ -144,7 +148,7 @@ pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Gro
         return Err(ConfigError::new("--within", "is the key compared (--by): give another key").into());
     }
     let rows = filtered(&rows, &keys, &opts.filters)?;
-    let values = distinct(rows.iter().filter_map(|r| r.params.get(within)));
+    let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(within))));
     values
         .into_iter()
         .map(|v| {
@@ -277,6 +281,17 @@ pub enum MapsAs {
     Replicates,
 }
 
+impl MapsAs {
+    /// Whether runs on several maps are pooled as replicates, for runs whose maps are `generated`.
+    pub fn pools(self, generated: bool) -> bool {
+        match self {
+            MapsAs::Auto => generated,
+            MapsAs::Fixed => false,
+            MapsAs::Replicates => true,
+        }
+    }
+}
+
 /// The runs of one value of the axis in one cell: a stratum of the other axes within a map. `class` and
 /// `cluster` are the map's generator setting and its name when maps are replicates; else both are empty
 /// and the map, if it varies, is part of the stratum.
@@ -297,7 +312,7 @@ type Paired<T> = Vec<(CellKey, (T, T))>;
 type Grouping<'a> = (&'a Vec<String>, Vec<(&'a String, Cluster<'a>)>);
 
 /// The generated map's columns that make a class of layouts: all but its seed.
-const CLASS_COLUMNS: [&str; 5] = [
+pub(crate) const CLASS_COLUMNS: [&str; 5] = [
     "map_width",
     "map_height",
     "map_landmarks",
@@ -320,13 +335,7 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .first()
         .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
     let maps = distinct(rows.iter().filter_map(|r| r.params.get("map"))).len();
-    let replicates = !is_map_key(&opts.by)
-        && maps > 1
-        && match opts.maps {
-            MapsAs::Auto => generated,
-            MapsAs::Fixed => false,
-            MapsAs::Replicates => true,
-        };
+    let replicates = !is_map_key(&opts.by) && maps > 1 && opts.maps.pools(generated);
     // A generated map's parameters vary with the map, so they never split a stratum further; and a
     // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them. Maps
     // that are replicates are clusters, not strata.
@@ -351,7 +360,7 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         }
     };
     // value -> cells, values in numeric order where they are numbers.
-    let order = distinct(rows.iter().filter_map(|r| r.params.get(&opts.by)));
+    let order = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(&opts.by))));
     let mut groups: Vec<(String, Vec<Cell>)> = order.iter().map(|v| (v.clone(), Vec::new())).collect();
     let mut seeds: Vec<std::collections::BTreeSet<u64>> = vec![Default::default(); order.len()];
     for r in rows {
@@ -390,7 +399,12 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .iter()
         .enumerate()
         .map(|(i, (value, cells))| {
-            let mut rng = run_rng(0xC0_4BA2E, i as u64, 0);
+            // Each value's stream is named by the value, so that the same runs give the same intervals
+            // whichever other values are compared beside them (an effect figure's point is the compare
+            // of two values).
+            let mut name = Fnv1a::new();
+            name.write(value.as_bytes());
+            let mut rng = run_rng(0xC0_4BA2E, name.finish(), 0);
             let mut c = describe(value, cells, opts.resamples, &mut rng);
             c.seeds = seeds[i].len();
             c.is_baseline = i == b;

@@ -6,13 +6,18 @@ use std::path::Path;
 
 use super::StudyError;
 use super::best::{Best, best_of_map};
-use super::final_score::{distinct, final_figure, heatmap_figure};
+use super::compare::{MapsAs, RESAMPLES};
+use super::drawn::Drawn;
+use super::effect::{Effect, EffectOptions, effect_panel};
+use super::final_score::{distinct, final_figure, heatmap_figure, numeric_order};
 use super::inputs::{read_metrics, read_summary};
 use super::metric::Metric;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
-use crate::export::sweep::SummaryRow;
-use crate::plot::{CurveFigure, Format, PanelFigure, Series, render_curves_as, render_grid, render_panels_as};
+use crate::export::sweep::{MetricsRow, SummaryRow};
+use crate::plot::{
+    CurveFigure, Format, GridFigure, PanelFigure, PlotError, Series, render_curves_as, render_grid, render_panels_as,
+};
 use crate::run::Phase;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
@@ -58,12 +63,19 @@ pub fn point_label(spec: &SweepSpec, point: &GridPoint) -> String {
 /// The figure of a sweep. `best` holds the best scores possible (drawn dashed unless the `[plot]` table
 /// says `no_best`; the pre-training one only where pre-training is drawn).
 pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -> CurveFigure {
-    sweep_figure_without(spec, rows, best, None)
+    sweep_figure_drawn(spec, rows, best, None, "").0
 }
 
 /// [`sweep_figure`] with legend labels that leave out the key `skip` (a facet's) and every axis that
-/// takes one value in `rows` (a filtered one's).
-fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>, skip: Option<&str>) -> CurveFigure {
+/// takes one value in `rows` (a filtered one's), and the numbers drawn (in the panel titled `panel`).
+fn sweep_figure_drawn(
+    spec: &SweepSpec,
+    rows: &[SummaryRow],
+    best: Option<Best>,
+    skip: Option<&str>,
+    panel: &str,
+) -> (CurveFigure, Vec<Drawn>) {
+    let mut drawn = Vec::new();
     let plot = spec.plot.clone().unwrap_or_default();
     let mut skip: Vec<&str> = skip.into_iter().collect();
     for axis in spec.axes() {
@@ -85,11 +97,17 @@ fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best
         }
         seeds = seeds.max(row.n);
         fewest = fewest.min(row.n);
-        series
-            .last_mut()
-            .expect("pushed above")
-            .points
-            .push((row.step as f64, row.mean, row.ci_low, row.ci_high));
+        let line = series.last_mut().expect("pushed above");
+        line.points.push((row.step as f64, row.mean, row.ci_low, row.ci_high));
+        drawn.push(Drawn {
+            panel: panel.to_string(),
+            series: line.label.clone(),
+            x: row.step.to_string(),
+            estimate: row.mean,
+            low: Some(row.ci_low),
+            high: Some(row.ci_high),
+            n: row.n as usize,
+        });
     }
     let title = plot.title.clone().unwrap_or_else(|| "RGoal learning curves".into());
     // Below the seed count at which the interval was measured to hold its level, the figure says so
@@ -121,18 +139,7 @@ fn sweep_figure_without(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best
             fig.references.push((p, label));
         }
     }
-    fig
-}
-
-/// The learning-curve figure of a sweep directory, from its manifest and `summary.csv`, with the best
-/// score possible when the sweep has one map and it can be loaded.
-pub fn render_sweep_dir(dir: &Path) -> Result<Vec<u8>, StudyError> {
-    render_sweep_dir_as(dir, Format::Png)
-}
-
-/// [`render_sweep_dir`] as a PNG or an SVG file.
-pub fn render_sweep_dir_as(dir: &Path, format: Format) -> Result<Vec<u8>, StudyError> {
-    render_sweep_dir_with(dir, format, &PlotOptions::default())
+    (fig, drawn)
 }
 
 /// What `rgoal plot` draws of a sweep: only the rows that match every filter, in one chart or in a
@@ -144,16 +151,25 @@ pub struct PlotOptions {
     pub facet: Option<String>,
     /// What is drawn.
     pub kind: Kind,
-    /// The x axis of [`Kind::Final`] and [`Kind::Heatmap`].
+    /// The x axis of [`Kind::Final`], [`Kind::Heatmap`] and [`Kind::Effect`].
     pub x: Option<String>,
     /// The y axis of [`Kind::Heatmap`].
     pub y: Option<String>,
-    /// The per-run metric of [`Kind::Final`] and [`Kind::Heatmap`].
+    /// The per-run metric of [`Kind::Final`], [`Kind::Heatmap`] and [`Kind::Effect`].
     pub metric: Metric,
     /// The figure's title, instead of the `[plot]` table's (the seed count is added to it).
     pub title: Option<String>,
     /// The legend template, instead of the `[plot]` table's: `{key}` becomes the series' value of key.
     pub legend: Option<String>,
+    /// The axis whose effect [`Kind::Effect`] draws, its baseline value, and the effect's form.
+    pub by: Option<String>,
+    pub baseline: Option<String>,
+    pub effect: Effect,
+    /// Whether generated maps are replicates (what the intervals of pooled maps resample).
+    pub maps: MapsAs,
+    /// Logarithmic axes.
+    pub log_x: bool,
+    pub log_y: bool,
 }
 
 /// What `rgoal plot` draws.
@@ -169,10 +185,46 @@ pub enum Kind {
     /// The mean metric over seeds in a cell per pair of values of `--x` and `--y`, annotated; a panel
     /// per value of `--facet`.
     Heatmap,
+    /// The effect of `--by` (each value against `--baseline`: a ratio or a difference of means) on the
+    /// metric against `--x`, a line per value of the other axes, with 95% intervals and a line at no
+    /// effect.
+    Effect,
 }
 
-/// [`render_sweep_dir_as`] with filters and a facet.
+/// A figure of a sweep directory, and the numbers it draws (`plot --data`).
+#[derive(Clone, Debug)]
+pub struct Plotted {
+    pub figure: Figure,
+    pub data: Vec<Drawn>,
+}
+
+/// The figures `rgoal plot` draws.
+#[derive(Clone, Debug)]
+pub enum Figure {
+    Curves(CurveFigure),
+    Panels(PanelFigure),
+    Grid(GridFigure),
+}
+
+impl Figure {
+    /// The figure as the bytes of a PNG or an SVG file.
+    pub fn render(&self, format: Format) -> Result<Vec<u8>, PlotError> {
+        match self {
+            Figure::Curves(f) => render_curves_as(f, format),
+            Figure::Panels(f) => render_panels_as(f, format),
+            Figure::Grid(f) => render_grid(f, format),
+        }
+    }
+}
+
+/// The figure `opts` asks for of the sweep directory `dir`, as the bytes of a PNG or an SVG file.
 pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
+    Ok(plot_sweep_dir(dir, opts)?.figure.render(format)?)
+}
+
+/// The figure `opts` asks for of the sweep directory `dir` (its manifest and `summary.csv`, or
+/// `metrics.csv` for a figure of a per-run metric), and the numbers it draws.
+pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let mut spec = manifest.spec(dir)?;
@@ -185,68 +237,214 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
             .map_err(|e| ConfigError::new(format!("--{}", e.key.trim_start_matches("plot.")), e.message))?;
         spec.plot = Some(plot);
     }
-    let rows = read_summary(dir, Some(&spec))?;
-    // The best scores need the map; a sweep over several maps, or whose map is gone, is drawn without.
     let keys = ParamColumns::header(spec.map_columns());
-    let known = |flag: &str, key: &str| -> Result<(), ConfigError> {
-        if keys.contains(&key) {
-            Ok(())
-        } else {
-            Err(ConfigError::new(
+    let known = |flag: &str, key: Option<&str>| -> Result<(), ConfigError> {
+        match key {
+            Some(key) if !keys.contains(&key) => Err(ConfigError::new(
                 flag,
                 format!("unknown key {key:?}; the keys are {}", keys.join(", ")),
-            ))
+            )),
+            _ => Ok(()),
         }
     };
-    let mut rows = rows;
-    for (key, value) in &opts.filters {
-        known("--filter", key)?;
-        let values: Vec<String> = distinct(rows.iter().filter_map(|r| r.params.get(key)));
-        rows.retain(|r| r.params.get(key) == Some(value.as_str()));
+    for (key, _) in &opts.filters {
+        known("--filter", Some(key))?;
+    }
+    known("--facet", opts.facet.as_deref())?;
+    known("--x", opts.x.as_deref())?;
+    known("--y", opts.y.as_deref())?;
+    known("--by", opts.by.as_deref())?;
+    if opts.kind == Kind::Curves {
+        let mut rows = read_summary(dir, Some(&spec))?;
+        keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
+        return Ok(curves(&spec, &rows, opts));
+    }
+    let needs = |flag: &str, what: &str| ConfigError::new(flag, what.to_string());
+    let x = opts.x.as_deref().ok_or_else(|| {
+        needs(
+            "--x",
+            "--kind final, heatmap and effect need the parameter to draw along, e.g. --x depth",
+        )
+    })?;
+    let mut runs = read_metrics(dir)?;
+    keep_filtered(&mut runs, &opts.filters, |r| &r.params)?;
+    let runs: Vec<&MetricsRow> = runs.iter().collect();
+    match opts.kind {
+        Kind::Heatmap => {
+            let y = opts
+                .y
+                .as_deref()
+                .ok_or_else(|| needs("--y", "--kind heatmap needs two parameters, e.g. --x alpha --y beta"))?;
+            let owned: Vec<MetricsRow> = runs.iter().map(|r| (*r).clone()).collect();
+            let (fig, data) = heatmap_figure(&spec, &owned, (x, y), opts.metric, opts.facet.as_deref())?;
+            Ok(Plotted {
+                figure: Figure::Grid(fig),
+                data,
+            })
+        }
+        Kind::Effect => {
+            let by = opts.by.as_deref().ok_or_else(|| {
+                needs(
+                    "--by",
+                    "--kind effect needs the axis whose effect it draws, e.g. --by depth",
+                )
+            })?;
+            let e = EffectOptions {
+                x,
+                by,
+                baseline: opts.baseline.clone(),
+                metric: opts.metric,
+                effect: opts.effect,
+                maps: opts.maps,
+                resamples: RESAMPLES,
+                legend: spec.plot.as_ref().and_then(|p| p.legend.clone()),
+            };
+            if opts.facet.as_deref().is_some_and(|f| f == x || f == by) {
+                return Err(needs("--facet", "is --x or --by: give another key").into());
+            }
+            faceted(&runs, opts, |these, panel| effect_panel(these, &e, panel))
+        }
+        _ => {
+            if opts.facet.as_deref() == Some(x) {
+                return Err(needs("--facet", "is --x: give another key").into());
+            }
+            faceted(&runs, opts, |these, panel| {
+                Ok(final_figure(&spec, these, x, opts.metric, opts.maps, panel)?)
+            })
+        }
+    }
+}
+
+/// Keeps the rows that pass every filter; a filter no row passes is refused with the values there are.
+fn keep_filtered<T>(
+    rows: &mut Vec<T>,
+    filters: &[(String, String)],
+    params: impl Fn(&T) -> &ParamColumns,
+) -> Result<(), ConfigError> {
+    for (key, value) in filters {
+        let values: Vec<String> = distinct(rows.iter().filter_map(|r| params(r).get(key)));
+        rows.retain(|r| params(r).get(key) == Some(value.as_str()));
         if rows.is_empty() {
             return Err(ConfigError::new(
                 "--filter",
                 format!("no row has {key} = {value}; its values are {}", values.join(", ")),
-            )
-            .into());
+            ));
         }
     }
-    if opts.kind != Kind::Curves {
-        if opts.kind == Kind::Final && opts.facet.is_some() {
-            return Err(ConfigError::new(
-                "--facet",
-                "--kind final draws one chart: filter instead (--filter KEY=VALUE)",
-            )
-            .into());
-        }
-        let x = opts
-            .x
-            .as_deref()
-            .ok_or_else(|| ConfigError::new("--x", "--kind final needs the parameter to draw along, e.g. --x depth"))?;
-        known("--x", x)?;
-        let mut runs = read_metrics(dir)?;
-        for (key, value) in &opts.filters {
-            runs.retain(|r| r.params.get(key) == Some(value.as_str()));
-        }
-        if opts.kind == Kind::Heatmap {
-            let y = opts.y.as_deref().ok_or_else(|| {
-                ConfigError::new("--y", "--kind heatmap needs two parameters, e.g. --x alpha --y beta")
-            })?;
-            known("--y", y)?;
-            if let Some(f) = &opts.facet {
-                known("--facet", f)?;
-            }
-            let fig = heatmap_figure(&spec, &runs, (x, y), opts.metric, opts.facet.as_deref())?;
-            return Ok(render_grid(&fig, format)?);
-        }
-        return Ok(render_curves_as(&final_figure(&spec, &runs, x, opts.metric)?, format)?);
-    }
-    let Some(facet) = &opts.facet else {
-        let best = best_of_rows(&spec, &rows);
-        return Ok(render_curves_as(&sweep_figure(&spec, &rows, best), format)?);
+    Ok(())
+}
+
+/// A figure of a per-run metric in one chart, or in a panel per value of the facet key (in numeric
+/// order) on shared axes, each series in the same colour in every panel.
+fn faceted(
+    runs: &[&MetricsRow],
+    opts: &PlotOptions,
+    panel: impl Fn(&[&MetricsRow], &str) -> Result<(CurveFigure, Vec<Drawn>), StudyError>,
+) -> Result<Plotted, StudyError> {
+    let logs = |mut f: CurveFigure| {
+        (f.log_x, f.log_y) = (opts.log_x, opts.log_y);
+        f
     };
-    known("--facet", facet)?;
-    let values = distinct(rows.iter().filter_map(|r| r.params.get(facet)));
+    let Some(facet) = &opts.facet else {
+        let (fig, data) = panel(runs, "")?;
+        check_log(&fig, opts)?;
+        return Ok(Plotted {
+            figure: Figure::Curves(logs(fig)),
+            data,
+        });
+    };
+    let values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(facet))));
+    let mut panels = Vec::new();
+    let mut data = Vec::new();
+    let mut title = String::new();
+    for v in &values {
+        let these: Vec<&MetricsRow> = runs
+            .iter()
+            .copied()
+            .filter(|r| r.params.get(facet) == Some(v.as_str()))
+            .collect();
+        let whole = panel(&these, "")?.0;
+        title = format!("{} by {facet}", whole.title);
+        let (fig, d) = panel(&these, &format!("{facet} = {v}"))?;
+        check_log(&fig, opts)?;
+        panels.push(logs(fig));
+        data.extend(d);
+    }
+    Ok(Plotted {
+        figure: Figure::Panels(panel_grid(title, panels)),
+        data,
+    })
+}
+
+/// Refuses a logarithmic axis where a value drawn on it is not positive.
+fn check_log(fig: &CurveFigure, opts: &PlotOptions) -> Result<(), ConfigError> {
+    let points = || fig.series.iter().flat_map(|s| s.points.iter());
+    if opts.log_x && points().any(|p| p.0 <= 0.0) {
+        return Err(ConfigError::new(
+            "--log-x",
+            "the x axis has a value at or below 0, which a log axis cannot show",
+        ));
+    }
+    if opts.log_y && (points().any(|p| p.1 <= 0.0 || p.2 <= 0.0) || fig.references.iter().any(|r| r.0 <= 0.0)) {
+        return Err(ConfigError::new(
+            "--log-y",
+            "a value or an interval's end drawn on the y axis is at or below 0, which a log axis cannot show \
+             (a difference can be: draw --effect ratio)",
+        ));
+    }
+    Ok(())
+}
+
+/// Panels in a grid under one title: one legend for the grid (the first panel's, whose series every panel
+/// shares, coloured alike), the panels in rows of up to three.
+fn panel_grid(title: String, mut panels: Vec<CurveFigure>) -> PanelFigure {
+    // The same label gets the same colour in every panel.
+    let mut labels: Vec<String> = Vec::new();
+    for p in &panels {
+        for s in &p.series {
+            if !labels.contains(&s.label) {
+                labels.push(s.label.clone());
+            }
+        }
+    }
+    for p in &mut panels {
+        for s in &mut p.series {
+            let i = labels.iter().position(|l| *l == s.label).expect("collected above");
+            s.colour = Some(crate::plot::colour(i));
+        }
+    }
+    let note = panels.first().and_then(|p| p.note.clone());
+    for p in &mut panels {
+        p.note = None;
+    }
+    let columns = match panels.len() {
+        1 => 1,
+        2 | 4 => 2,
+        _ => 3,
+    };
+    let rows = panels.len().div_ceil(columns);
+    PanelFigure {
+        title,
+        note,
+        columns,
+        width: 1800,
+        height: 150 + 600 * rows as u32,
+        panels,
+    }
+}
+
+/// The learning curves of `rows` (filtered), in one chart or in a panel per value of the facet key.
+fn curves(spec: &SweepSpec, rows: &[SummaryRow], opts: &PlotOptions) -> Plotted {
+    let Some(facet) = &opts.facet else {
+        let best = best_of_rows(spec, rows);
+        let (fig, data) = sweep_figure_drawn(spec, rows, best, None, "");
+        return Plotted {
+            figure: Figure::Curves(fig),
+            data,
+        };
+    };
+    let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(facet))));
+    let mut data = Vec::new();
     let panels: Vec<CurveFigure> = values
         .iter()
         .map(|v| {
@@ -255,9 +453,11 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
                 .filter(|r| r.params.get(facet) == Some(v.as_str()))
                 .cloned()
                 .collect();
-            let best = best_of_rows(&spec, &these);
-            let mut panel = sweep_figure_without(&spec, &these, best, Some(facet));
-            panel.title = format!("{facet} = {v}");
+            let best = best_of_rows(spec, &these);
+            let title = format!("{facet} = {v}");
+            let (mut panel, d) = sweep_figure_drawn(spec, &these, best, Some(facet), &title);
+            data.extend(d);
+            panel.title = title;
             panel
         })
         .collect();
@@ -281,7 +481,10 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
         height: if panels.len() > columns { 1150 } else { 700 },
         panels,
     };
-    Ok(render_panels_as(&fig, format)?)
+    Plotted {
+        figure: Figure::Panels(fig),
+        data,
+    }
 }
 
 /// The best scores of the one map of `rows`, for its dashed line (pre-training's for each near distance

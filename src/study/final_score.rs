@@ -2,15 +2,16 @@
 //! over two (`--kind heatmap`), a panel per value of a facet key.
 
 use super::best::best_of;
+use super::compare::{CLASS_COLUMNS, MapsAs};
+use super::drawn::Drawn;
 use super::metric::Metric;
 use crate::base::ConfigError;
-use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
+use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, GridFigure, GridPanel, Series};
+use crate::stats::nested_bootstrap;
+use crate::stats::robust::Cluster;
 use crate::sweep::SweepSpec;
-
-/// A line of the figure: its other axes' columns, its label, and the runs' values at each value of x.
-type Line = (ParamColumns, String, Vec<(f64, Vec<f64>)>);
 
 /// The value of `metric` for run `r`. A run that never reached half the best score has no
 /// `steps_to_half`: it counts as its length (a lower bound), and `censored` counts it.
@@ -34,16 +35,23 @@ fn value_of(metric: Metric, r: &MetricsRow, censored: &mut usize) -> Result<f64,
     }
 }
 
+/// A point of a line: x, the value as written, and the runs' values by map.
+type Point = (f64, String, Vec<(String, Vec<String>, f64)>);
+
 /// Each run's `metric` against the column `x`: per line (a value of the other axes), per value of `x`,
-/// the mean over its runs and the sweep's 95% interval (cut at 0). When `x` is a column of the map
-/// (`map_width`, say), the maps are not lines: each point pools the runs of every map with that value
-/// (the layouts of a size, and their seeds).
+/// the mean over its runs and its 95% interval (cut at 0), in the panel titled `panel`, and the numbers
+/// drawn. Generated maps are replicates (unless `maps` says they are fixed): a point pools the layouts
+/// of its setting and its interval resamples them, then the seeds within them (a two-level bootstrap);
+/// else the sweep's interval over its runs. When `x` is a column of the map (`map_width`, say), the
+/// maps are never lines.
 pub(crate) fn final_figure(
     spec: &SweepSpec,
-    runs: &[MetricsRow],
+    runs: &[&MetricsRow],
     x: &str,
     metric: Metric,
-) -> Result<CurveFigure, ConfigError> {
+    maps: MapsAs,
+    panel: &str,
+) -> Result<(CurveFigure, Vec<Drawn>), ConfigError> {
     let number = |r: &MetricsRow| -> Result<f64, ConfigError> {
         let v = r.params.get(x).unwrap_or("");
         v.parse().map_err(|_| {
@@ -55,7 +63,15 @@ pub(crate) fn final_figure(
             )
         })
     };
-    let blank = |k: &str| k == x || (ParamColumns::is_map_key(x) && ParamColumns::is_map_key(k));
+    let generated = runs
+        .first()
+        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let pooled = maps.pools(generated);
+    let blank = |k: &str| {
+        k == x
+            || (ParamColumns::is_map_key(x) && !pooled && ParamColumns::is_map_key(k))
+            || ((pooled || ParamColumns::is_map_key(x)) && (k == "map" || k == "map_seed"))
+    };
     // A line per value of the other parameter columns.
     let line_of = |r: &MetricsRow| {
         let mut p = r.params.clone();
@@ -66,8 +82,14 @@ pub(crate) fn final_figure(
         }
         p
     };
+    let class_of = |r: &MetricsRow| -> Vec<String> {
+        CLASS_COLUMNS
+            .iter()
+            .map(|a| r.params.get(a).unwrap_or("").to_string())
+            .collect()
+    };
     let mut censored = 0;
-    let mut lines: Vec<Line> = Vec::new();
+    let mut lines: Vec<(ParamColumns, String, Vec<Point>)> = Vec::new();
     for r in runs {
         let (key, xv, v) = (line_of(r), number(r)?, value_of(metric, r, &mut censored)?);
         let at = match lines.iter().position(|(k, _, _)| *k == key) {
@@ -88,26 +110,49 @@ pub(crate) fn final_figure(
             }
         };
         let points = &mut lines[at].2;
-        match points.iter_mut().find(|(p, _)| *p == xv) {
-            Some((_, vs)) => vs.push(v),
-            None => points.push((xv, vec![v])),
+        let map = r.params.get("map").unwrap_or("").to_string();
+        let entry = (map, class_of(r), v);
+        match points.iter_mut().find(|(p, _, _)| *p == xv) {
+            Some((_, _, vs)) => vs.push(entry),
+            None => points.push((xv, r.params.get(x).unwrap_or("").to_string(), vec![entry])),
         }
     }
-    let mut per_point = 0;
+    let (mut per_point, mut seeds, mut most_maps) = (0, 0, 0);
+    let mut resampled = false;
+    let mut drawn = Vec::new();
+    let mut xs: Vec<(f64, String)> = Vec::new();
     let series: Vec<Series> = lines
         .into_iter()
         .map(|(_, label, mut points)| {
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let points = points
                 .into_iter()
-                .map(|(xv, vs)| {
+                .map(|(xv, written, entries)| {
+                    let vs: Vec<f64> = entries.iter().map(|e| e.2).collect();
+                    let names = distinct(entries.iter().map(|e| e.0.as_str()));
                     per_point = per_point.max(vs.len());
+                    most_maps = most_maps.max(names.len());
+                    seeds = seeds.max(vs.len() / names.len().max(1));
                     let m = vs.iter().sum::<f64>() / vs.len() as f64;
-                    let (lo, hi) = spec.interval.interval(
-                        &vs,
-                        spec.bootstrap as usize,
-                        &mut crate::base::rng::run_rng(0xF1A1, 0, 0),
-                    );
+                    let mut rng = crate::base::rng::run_rng(0xF1A1, 0, 0);
+                    let (lo, hi) = if pooled && names.len() > 1 {
+                        resampled = true;
+                        maps_then_seeds(&entries, &names, spec.bootstrap as usize, &mut rng)
+                    } else {
+                        spec.interval.interval(&vs, spec.bootstrap as usize, &mut rng)
+                    };
+                    if !xs.iter().any(|(p, _)| *p == xv) {
+                        xs.push((xv, written.clone()));
+                    }
+                    drawn.push(Drawn {
+                        panel: panel.to_string(),
+                        series: label.clone(),
+                        x: written,
+                        estimate: m,
+                        low: Some(lo.max(0.0)),
+                        high: Some(hi),
+                        n: vs.len(),
+                    });
                     (xv, m, lo.max(0.0), hi)
                 })
                 .collect();
@@ -124,7 +169,15 @@ pub(crate) fn final_figure(
         Metric::StepsToHalf => "Steps to half the best score",
         Metric::NormalizedFinal => "The final score / best possible",
     };
-    let mut fig = CurveFigure::new(format!("{what} against {x} ({per_point} runs per point)"), series);
+    let per = if most_maps > 1 && pooled {
+        format!("{seeds} seeds x {most_maps} maps per point")
+    } else {
+        format!("{per_point} runs per point")
+    };
+    let mut fig = CurveFigure::new(format!("{what} against {x} ({per})"), series);
+    if !panel.is_empty() {
+        fig.title = panel.to_string();
+    }
     let mut notes: Vec<String> = spec.plot.as_ref().and_then(|p| p.title.clone()).into_iter().collect();
     if censored > 0 {
         notes.push(format!(
@@ -132,18 +185,77 @@ pub(crate) fn final_figure(
             runs.len()
         ));
     }
+    if metric.lower_is_better() {
+        notes.push("lower is better".into());
+    }
     fig.note = (!notes.is_empty()).then(|| notes.join("; "));
     fig.x_is_steps = false;
     fig.markers = true;
     fig.x_label = x.to_string();
-    fig.y_label = format!("{} ({})", metric.label(), spec.interval.label());
+    let method = if resampled {
+        "95% two-level bootstrap: maps, then seeds"
+    } else {
+        spec.interval.label()
+    };
+    fig.y_label = format!("{} ({method})", metric.label());
+    xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if xs.len() <= 12 {
+        fig.x_ticks = Some(xs);
+    }
     if let (Metric::Final, Some(b)) = (metric, best_of(spec)) {
         fig.references.push((
             b.main,
             format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
         ));
     }
-    Ok(fig)
+    Ok((fig, drawn))
+}
+
+/// The 95% interval of the mean of a point's runs by the two-level bootstrap: the maps of each generator
+/// setting resampled, then the runs within each drawn map.
+fn maps_then_seeds(
+    entries: &[(String, Vec<String>, f64)],
+    names: &[String],
+    resamples: usize,
+    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
+) -> (f64, f64) {
+    let per_map: Vec<(Vec<String>, Vec<f64>)> = names
+        .iter()
+        .map(|n| {
+            let these: Vec<&(String, Vec<String>, f64)> = entries.iter().filter(|e| e.0 == *n).collect();
+            (these[0].1.clone(), these.iter().map(|e| e.2).collect())
+        })
+        .collect();
+    let class_keys = distinct_keys(per_map.iter().map(|(c, _)| c));
+    let classes: Vec<Vec<Cluster>> = class_keys
+        .iter()
+        .map(|k| {
+            per_map
+                .iter()
+                .filter(|(c, _)| c == k)
+                .map(|(_, vs)| vec![vec![vs.as_slice()]])
+                .collect()
+        })
+        .collect();
+    nested_bootstrap(
+        &classes,
+        |cells| {
+            let all: Vec<f64> = cells.iter().flat_map(|c| c[0].iter().copied()).collect();
+            all.iter().sum::<f64>() / all.len() as f64
+        },
+        resamples,
+        rng,
+    )
+}
+
+fn distinct_keys<'a>(keys: impl Iterator<Item = &'a Vec<String>>) -> Vec<Vec<String>> {
+    let mut out: Vec<Vec<String>> = Vec::new();
+    for k in keys {
+        if !out.contains(k) {
+            out.push(k.clone());
+        }
+    }
+    out
 }
 
 /// The mean of `metric` over seeds per pair of values of `x` and `y`, a panel per value of `facet`.
@@ -155,7 +267,7 @@ pub(crate) fn heatmap_figure(
     (x, y): (&str, &str),
     metric: Metric,
     facet: Option<&str>,
-) -> Result<GridFigure, ConfigError> {
+) -> Result<(GridFigure, Vec<Drawn>), ConfigError> {
     // When a drawn key is a column of the map, a cell pools the maps that share its value.
     let pooled = [Some(x), Some(y), facet]
         .into_iter()
@@ -179,18 +291,7 @@ pub(crate) fn heatmap_figure(
             ));
         }
     }
-    // Values in numeric order when they are numbers, else as they first appear.
-    let ordered = |key: &str| {
-        let mut v = distinct(runs.iter().filter_map(|r| r.params.get(key)));
-        if v.iter().all(|s| s.parse::<f64>().is_ok()) {
-            v.sort_by(|a, b| {
-                a.parse::<f64>()
-                    .unwrap_or(0.0)
-                    .total_cmp(&b.parse::<f64>().unwrap_or(0.0))
-            });
-        }
-        v
-    };
+    let ordered = |key: &str| numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(key))));
     let (xs, ys) = (ordered(x), ordered(y));
     let facets: Vec<Option<String>> = match facet {
         Some(f) => ordered(f).into_iter().map(Some).collect(),
@@ -198,9 +299,12 @@ pub(crate) fn heatmap_figure(
     };
     let mut censored = 0;
     let mut seeds = 0;
+    let mut most_maps = 0;
     let mut panels = Vec::new();
+    let mut drawn = Vec::new();
     for value in &facets {
         let mut sums = vec![(0.0f64, 0usize); xs.len() * ys.len()];
+        let mut maps: Vec<Vec<&str>> = vec![Vec::new(); xs.len() * ys.len()];
         for r in runs
             .iter()
             .filter(|r| value.is_none() || r.params.get(facet.unwrap_or("")) == value.as_deref())
@@ -216,13 +320,33 @@ pub(crate) fn heatmap_figure(
             let cell = &mut sums[j * xs.len() + i];
             cell.0 += value_of(metric, r, &mut censored)?;
             cell.1 += 1;
+            let map = r.params.get("map").unwrap_or("");
+            if !maps[j * xs.len() + i].contains(&map) {
+                maps[j * xs.len() + i].push(map);
+            }
         }
-        seeds = sums.iter().map(|c| c.1).max().unwrap_or(0).max(seeds);
+        for (c, (_, n)) in sums.iter().enumerate() {
+            let m = maps[c].len().max(1);
+            most_maps = most_maps.max(m);
+            seeds = seeds.max(*n / m);
+        }
+        let title = match (facet, value) {
+            (Some(f), Some(v)) => format!("{f} = {v}"),
+            _ => String::new(),
+        };
+        for (c, &(s, n)) in sums.iter().enumerate().filter(|(_, (_, n))| *n > 0) {
+            drawn.push(Drawn {
+                panel: title.clone(),
+                series: format!("{y} = {}", ys[c / xs.len()]),
+                x: xs[c % xs.len()].clone(),
+                estimate: s / n as f64,
+                low: None,
+                high: None,
+                n,
+            });
+        }
         panels.push(GridPanel {
-            title: match (facet, value) {
-                (Some(f), Some(v)) => format!("{f} = {v}"),
-                _ => String::new(),
-            },
+            title,
             cells: sums.into_iter().map(|(s, n)| (n > 0).then(|| s / n as f64)).collect(),
         });
     }
@@ -244,8 +368,22 @@ pub(crate) fn heatmap_figure(
         Metric::Final => "final score".to_string(),
         m => m.column().to_string(),
     };
-    Ok(GridFigure {
-        title: format!("The {name} over {x} and {y} (mean over {seeds} seeds)"),
+    let over = if most_maps > 1 {
+        format!("{seeds} seeds x {most_maps} maps")
+    } else {
+        format!("{seeds} seeds")
+    };
+    let fig = GridFigure {
+        title: format!("The {name} over {x} and {y} (mean over {over})"),
+        scale_label: Some(format!(
+            "{} ({})",
+            metric.column(),
+            if metric.lower_is_better() {
+                "lower is better"
+            } else {
+                "higher is better"
+            }
+        )),
         note: Some(note),
         x_label: x.to_string(),
         y_label: y.to_string(),
@@ -258,7 +396,8 @@ pub(crate) fn heatmap_figure(
         },
         height: 1000 * panels.len().div_ceil(3) as u32,
         panels,
-    })
+    };
+    Ok((fig, drawn))
 }
 
 /// The distinct values, in the order they first appear.
@@ -270,4 +409,16 @@ pub(crate) fn distinct<'a>(values: impl Iterator<Item = &'a str>) -> Vec<String>
         }
     }
     out
+}
+
+/// Values in numeric order when they are all numbers, else as they are (the order they first appear).
+pub(crate) fn numeric_order(mut values: Vec<String>) -> Vec<String> {
+    if values.iter().all(|s| s.parse::<f64>().is_ok()) {
+        values.sort_by(|a, b| {
+            a.parse::<f64>()
+                .unwrap_or(0.0)
+                .total_cmp(&b.parse::<f64>().unwrap_or(0.0))
+        });
+    }
+    values
 }

@@ -8,6 +8,8 @@ mod best;
 pub mod compare;
 mod compare_view;
 pub mod coverage;
+pub mod drawn;
+pub mod effect;
 mod error;
 pub mod figure;
 mod final_score;

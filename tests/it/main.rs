@@ -22,6 +22,7 @@ mod params;
 mod parsers;
 mod paths;
 mod plot;
+mod plot_data;
 mod queue;
 mod reliability;
 mod reproduce;

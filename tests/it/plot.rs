@@ -209,13 +209,27 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
     assert!(texts.contains(&"depth"), "{texts:?}");
     assert_eq!(circles, 2 * 3);
     let refused = crate::common::refused;
-    refused(&["plot", o, "--kind", "final"], "--x: --kind final needs the parameter");
+    refused(
+        &["plot", o, "--kind", "final"],
+        "--x: --kind final, heatmap and effect need the parameter",
+    );
     refused(&["plot", o, "--kind", "final", "--x", "map"], "--x: column map holds");
     refused(
-        &["plot", o, "--kind", "final", "--x", "depth", "--facet", "think"],
-        "--facet",
+        &["plot", o, "--kind", "final", "--x", "depth", "--facet", "depth"],
+        "--facet: is --x",
     );
     refused(&["plot", o, "--kind", "histogram"], "--kind");
+    // Faceted by think: a panel per value, each with its one line of 3 depths, titled by its value.
+    let (texts, circles) = plot_svg(
+        &out,
+        &["--kind", "final", "--x", "depth", "--facet", "think"],
+        &dir.path().join("final-facets.svg"),
+    );
+    assert_eq!(circles, 2 * 3);
+    assert!(
+        texts.iter().any(|t| t == "think = 0") && texts.iter().any(|t| t == "think = 2"),
+        "{texts:?}"
+    );
 }
 
 #[test]
@@ -226,9 +240,11 @@ fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
     let heatmap = ["--kind", "heatmap", "--x", "depth", "--y", "think"];
     let (texts, _) = plot_svg(&out, &heatmap, &dir.path().join("heat.svg"));
     let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
-    // 3 depths x 2 thinks: six annotated cells (the values with four decimals), and the axes' values.
+    // 3 depths x 2 thinks: six annotated cells (the values with four decimals), the colour bar's three
+    // labels (its ends and middle) and the metric with its direction, and the axes' values.
     let cells = texts.iter().filter(|t| t.starts_with("0.") && t.len() == 6).count();
-    assert_eq!(cells, 6, "{texts:?}");
+    assert_eq!(cells, 6 + 3, "{texts:?}");
+    assert!(texts.contains(&"final (higher is better)"), "{texts:?}");
     for label in ["0", "2", "100", "depth", "think"] {
         assert!(texts.contains(&label), "{label}: {texts:?}");
     }

@@ -1,0 +1,256 @@
+//! The effect figure (`plot --kind effect`): the effect of one axis (`--by`, a value against a baseline)
+//! on a per-run metric, against another axis (`--x`), a line per value of the remaining axes, each point
+//! with its 95% interval and a reference line at no effect. It answers an interaction question ("how
+//! does the benefit of calls depend on the number of landmarks, with and without thought-mode?") in one
+//! picture; every point is the `compare` of its runs, so the figure and `compare --filter` agree.
+
+use super::StudyError;
+use super::compare::{CompareOptions, Compared, MapsAs, compare_rows};
+use super::drawn::Drawn;
+use super::final_score::{distinct, numeric_order};
+use super::metric::Metric;
+use crate::base::ConfigError;
+use crate::export::sweep::MetricsRow;
+use crate::export::{MapColumns, ParamColumns};
+use crate::plot::{CurveFigure, Series};
+
+/// What an effect is: the value's mean over the baseline's, or minus it.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Effect {
+    #[default]
+    Ratio,
+    Difference,
+}
+
+impl Effect {
+    /// The value of no effect, where the reference line is drawn.
+    pub fn none(self) -> f64 {
+        match self {
+            Effect::Ratio => 1.0,
+            Effect::Difference => 0.0,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Effect::Ratio => "ratio",
+            Effect::Difference => "difference",
+        }
+    }
+}
+
+/// How an effect figure is made.
+#[derive(Clone, Debug)]
+pub(crate) struct EffectOptions<'a> {
+    pub x: &'a str,
+    pub by: &'a str,
+    pub baseline: Option<String>,
+    pub metric: Metric,
+    pub effect: Effect,
+    pub maps: MapsAs,
+    pub resamples: usize,
+    /// The legend template (`{key}` becomes a series' value of key).
+    pub legend: Option<String>,
+}
+
+/// The effect of `o.by` against `o.x` among `runs` (one panel, titled `panel`), and the numbers drawn.
+pub(crate) fn effect_panel(
+    runs: &[&MetricsRow],
+    o: &EffectOptions,
+    panel: &str,
+) -> Result<(CurveFigure, Vec<Drawn>), StudyError> {
+    if o.x == o.by {
+        return Err(ConfigError::new("--x", "is the key whose effect is drawn (--by): give another key").into());
+    }
+    let by_values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.by))));
+    if by_values.len() < 2 {
+        return Err(ConfigError::new(
+            "--by",
+            format!("{} takes one value in these runs: there is no effect to draw", o.by),
+        )
+        .into());
+    }
+    let baseline = o.baseline.clone().unwrap_or_else(|| by_values[0].clone());
+    if !by_values.contains(&baseline) {
+        return Err(ConfigError::new(
+            "--baseline",
+            format!(
+                "{} has no value {baseline:?}; its values are {}",
+                o.by,
+                by_values.join(", ")
+            ),
+        )
+        .into());
+    }
+    let others: Vec<&String> = by_values.iter().filter(|v| **v != baseline).collect();
+    let xs = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.x))));
+    let numeric: Option<Vec<f64>> = xs.iter().map(|v| v.parse::<f64>().ok()).collect();
+    let position = |i: usize| numeric.as_ref().map_or(i as f64, |n| n[i]);
+    // Lines: the remaining axes, but not the layout of a generated map when maps are replicates (the
+    // points pool the layouts, and their intervals resample them).
+    let generated = runs
+        .first()
+        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let pooled_maps = o.maps.pools(generated) || ParamColumns::is_map_key(o.x);
+    let line_axes: Vec<&str> = ParamColumns::varying(runs.iter().map(|r| &r.params))
+        .into_iter()
+        .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
+        .collect();
+    let line_of = |r: &MetricsRow| -> Vec<String> {
+        line_axes
+            .iter()
+            .map(|a| r.params.get(a).unwrap_or("").to_string())
+            .collect()
+    };
+    let mut lines: Vec<Vec<String>> = Vec::new();
+    for r in runs {
+        let l = line_of(r);
+        if !lines.contains(&l) {
+            lines.push(l);
+        }
+    }
+    lines.sort_by(|a, b| compare_values(a, b));
+    let mut series = Vec::new();
+    let mut drawn = Vec::new();
+    let (mut seeds, mut maps, mut censored) = (0, 0, 0);
+    let mut resampled = false;
+    for line in &lines {
+        for value in &others {
+            let label = label(o, &line_axes, line, value, &baseline, others.len());
+            let mut points = Vec::new();
+            for (i, xv) in xs.iter().enumerate() {
+                let cell: Vec<&MetricsRow> = runs
+                    .iter()
+                    .copied()
+                    .filter(|r| r.params.get(o.x) == Some(xv.as_str()) && line_of(r) == *line)
+                    .filter(|r| r.params.get(o.by).is_some_and(|v| v == value.as_str() || v == baseline))
+                    .collect();
+                let has = |v: &str| cell.iter().any(|r| r.params.get(o.by) == Some(v));
+                if !has(value) || !has(&baseline) {
+                    continue;
+                }
+                let opts = CompareOptions {
+                    by: o.by.to_string(),
+                    metric: o.metric,
+                    baseline: Some(baseline.clone()),
+                    resamples: o.resamples,
+                    filters: Vec::new(),
+                    within: None,
+                    maps: o.maps,
+                };
+                let c = compare_rows(&cell, &opts)?;
+                resampled |= c.maps_resampled;
+                let find = |v: &str| c.values.iter().find(|x| x.value == v).expect("a value of the cell");
+                let (mine, base): (&Compared, &Compared) = (find(value), find(&baseline));
+                let e = match o.effect {
+                    Effect::Ratio => mine.ratio,
+                    Effect::Difference => mine.difference,
+                }
+                .expect("a value other than the baseline has an effect");
+                seeds = seeds.max(mine.seeds).max(base.seeds);
+                maps = maps.max(mine.maps).max(base.maps);
+                censored += mine.censored + base.censored;
+                points.push((position(i), e.estimate, e.low, e.high));
+                drawn.push(Drawn {
+                    panel: panel.to_string(),
+                    series: label.clone(),
+                    x: xv.clone(),
+                    estimate: e.estimate,
+                    low: Some(e.low),
+                    high: Some(e.high),
+                    n: mine.n + base.n,
+                });
+            }
+            series.push(Series {
+                label,
+                points,
+                colour: None,
+            });
+        }
+    }
+    let what = match o.metric {
+        Metric::Final => "final score".to_string(),
+        m => m.column().to_string(),
+    };
+    let per_point = if maps > 1 {
+        format!("{seeds} seeds x {maps} maps per value and point")
+    } else {
+        format!("{seeds} seeds per value and point")
+    };
+    let mut fig = CurveFigure::new(format!("The effect of {} on the {what}, against {}", o.by, o.x), series);
+    fig.title = panel_title(panel, fig.title);
+    fig.x_is_steps = false;
+    fig.markers = true;
+    fig.y_from_zero = false;
+    fig.x_label = o.x.to_string();
+    let method = if resampled {
+        "95% two-level bootstrap intervals: maps, then seeds"
+    } else {
+        "95% stratified-bootstrap intervals"
+    };
+    let mean = if censored > 0 { "restricted mean" } else { "mean" };
+    let m = o.metric.column();
+    fig.y_label = match o.effect {
+        Effect::Ratio => format!("{mean} {m} / {m} at {} = {baseline}", o.by),
+        Effect::Difference => format!("{mean} {m} minus {m} at {} = {baseline}", o.by),
+    };
+    fig.references.push((
+        o.effect.none(),
+        format!("no effect ({} {})", o.effect.name(), o.effect.none()),
+    ));
+    let mut notes = vec![per_point, method.to_string()];
+    if o.metric.lower_is_better() {
+        notes.push(format!(
+            "lower is better: below the dashed line {} needs fewer steps than {} = {baseline}",
+            o.by, o.by
+        ));
+    }
+    if censored > 0 {
+        notes.push(format!(
+            "{censored} runs never reached half the best score: counted at their step budget"
+        ));
+    }
+    fig.note = Some(notes.join("; "));
+    if xs.len() <= 12 {
+        fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
+    }
+    Ok((fig, drawn))
+}
+
+/// A panel's own title, or the figure's title when it stands alone.
+fn panel_title(panel: &str, title: String) -> String {
+    if panel.is_empty() { title } else { panel.to_string() }
+}
+
+/// A series' legend label: the template with `{key}` replaced, or the line's axes as `key=value`, and
+/// the compared value where there are several.
+fn label(o: &EffectOptions, axes: &[&str], line: &[String], value: &str, baseline: &str, values: usize) -> String {
+    if let Some(template) = &o.legend {
+        let mut out = template.replace(&format!("{{{}}}", o.by), value);
+        for (k, v) in axes.iter().zip(line) {
+            out = out.replace(&format!("{{{k}}}"), v);
+        }
+        return out;
+    }
+    let mut parts: Vec<String> = axes.iter().zip(line).map(|(k, v)| format!("{k}={v}")).collect();
+    if values > 1 || parts.is_empty() {
+        parts.push(format!("{}={value} vs {baseline}", o.by));
+    }
+    parts.join(", ")
+}
+
+/// Two lists of values in numeric order, entry by entry (text after numbers, text in order).
+fn compare_values(a: &[String], b: &[String]) -> std::cmp::Ordering {
+    for (x, y) in a.iter().zip(b) {
+        let o = match (x.parse::<f64>(), y.parse::<f64>()) {
+            (Ok(p), Ok(q)) => p.total_cmp(&q),
+            (Ok(_), Err(_)) => std::cmp::Ordering::Less,
+            (Err(_), Ok(_)) => std::cmp::Ordering::Greater,
+            _ => x.cmp(y),
+        };
+        if o != std::cmp::Ordering::Equal {
+            return o;
+        }
+    }
+    a.len().cmp(&b.len())
+}

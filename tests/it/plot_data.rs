@@ -1,0 +1,227 @@
+//! `plot --kind effect` and `plot --data`: every number a figure draws, written out, and equal to a
+//! recomputation from the sweep's own CSV files here.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use rgoal::study::inputs::{read_metrics, read_summary};
+
+/// A small sweep (depth in {0, 2, 100} x think in {0, 2}, 3 seeds), made once per test.
+fn small_sweep() -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let out = dir.path().join("sweep");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    (dir, out)
+}
+
+/// `rgoal plot SWEEP ARGS --out DIR/fig.svg --data DIR/NAME`: the data file's rows as JSON values.
+fn data_of(sweep: &Path, args: &[&str], name: &str) -> Vec<serde_json::Value> {
+    let dir = sweep.parent().unwrap();
+    let (fig, data) = (dir.join("fig.svg"), dir.join(name));
+    let run = crate::common::rgoal()
+        .arg("plot")
+        .arg(sweep)
+        .args(args)
+        .arg("--out")
+        .arg(&fig)
+        .arg("--data")
+        .arg(&data)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(fig.exists());
+    let bytes = std::fs::read(&data).unwrap();
+    if name.ends_with(".json") {
+        serde_json::from_slice::<Vec<serde_json::Value>>(&bytes).unwrap()
+    } else {
+        let mut r = csv::Reader::from_reader(bytes.as_slice());
+        let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(header, ["panel", "series", "x", "estimate", "low", "high", "n"]);
+        r.records()
+            .map(|rec| {
+                let rec = rec.unwrap();
+                let num = |i: usize| {
+                    rec[i]
+                        .parse::<f64>()
+                        .map_or(serde_json::Value::Null, serde_json::Value::from)
+                };
+                serde_json::json!({
+                    "panel": &rec[0], "series": &rec[1], "x": &rec[2],
+                    "estimate": num(3), "low": num(4), "high": num(5), "n": rec[6].parse::<u64>().unwrap(),
+                })
+            })
+            .collect()
+    }
+}
+
+/// The mean final score of the runs with these (key, value) columns, and their count.
+fn mean_final(sweep: &Path, at: &[(&str, &str)]) -> (f64, usize) {
+    let runs = read_metrics(sweep).unwrap();
+    let these: Vec<f64> = runs
+        .iter()
+        .filter(|r| at.iter().all(|(k, v)| r.params.get(k) == Some(*v)))
+        .map(|r| r.metrics.final_)
+        .collect();
+    (these.iter().sum::<f64>() / these.len() as f64, these.len())
+}
+
+#[test]
+fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
+    let (_dir, sweep) = small_sweep();
+    let s = sweep.to_str().unwrap();
+    for (effect, file) in [("difference", "d.csv"), ("ratio", "r.json")] {
+        let rows = data_of(
+            &sweep,
+            &["--kind", "effect", "--x", "think", "--by", "depth", "--effect", effect],
+            file,
+        );
+        // depth 2 and depth 100 each against depth 0, at think 0 and 2.
+        assert_eq!(rows.len(), 4, "{rows:?}");
+        for row in &rows {
+            let think = row["x"].as_str().unwrap();
+            let series = row["series"].as_str().unwrap();
+            let depth = series
+                .strip_prefix("depth=")
+                .and_then(|t| t.strip_suffix(" vs 0"))
+                .unwrap();
+            let (mine, n1) = mean_final(&sweep, &[("depth", depth), ("think", think)]);
+            let (base, n0) = mean_final(&sweep, &[("depth", "0"), ("think", think)]);
+            let want = if effect == "difference" {
+                mine - base
+            } else {
+                mine / base
+            };
+            let got = row["estimate"].as_f64().unwrap();
+            assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-12), "{row}: {want}");
+            assert_eq!(row["n"].as_u64().unwrap() as usize, n1 + n0);
+            let (lo, hi) = (row["low"].as_f64().unwrap(), row["high"].as_f64().unwrap());
+            assert!(lo <= got + 1e-12 && got <= hi + 1e-12, "{row}");
+        }
+    }
+    // Each point is the compare of its runs: the same estimate and interval.
+    let rows = data_of(&sweep, &["--kind", "effect", "--x", "think", "--by", "depth"], "e.json");
+    let out = crate::common::rgoal()
+        .args(["compare", s, "--by", "depth", "--filter", "think=2", "--json"])
+        .output()
+        .unwrap();
+    let c: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let row = rows
+        .iter()
+        .find(|r| r["x"] == "2" && r["series"] == "depth=100 vs 0")
+        .unwrap();
+    let ratio = &c["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["value"] == "100")
+        .unwrap()["ratio"];
+    assert_eq!(
+        (&row["estimate"], &row["low"], &row["high"]),
+        (&ratio["estimate"], &ratio["low"], &ratio["high"])
+    );
+}
+
+#[test]
+fn data_of_every_kind_equals_its_csv_source() {
+    let (_dir, sweep) = small_sweep();
+    // Final scores against depth: a point per (think, depth), the mean of its 3 runs.
+    let rows = data_of(&sweep, &["--kind", "final", "--x", "depth"], "f.csv");
+    assert_eq!(rows.len(), 6);
+    for row in &rows {
+        let think = row["series"].as_str().unwrap().strip_prefix("think=").unwrap();
+        let (want, n) = mean_final(&sweep, &[("depth", row["x"].as_str().unwrap()), ("think", think)]);
+        assert!((row["estimate"].as_f64().unwrap() - want).abs() < 1e-12, "{row}");
+        assert_eq!(row["n"], n as u64);
+    }
+    // A heat map's cells: the same means, with no interval.
+    let rows = data_of(&sweep, &["--kind", "heatmap", "--x", "depth", "--y", "think"], "h.json");
+    assert_eq!(rows.len(), 6);
+    for row in &rows {
+        let think = row["series"].as_str().unwrap().strip_prefix("think = ").unwrap();
+        let (want, _) = mean_final(&sweep, &[("depth", row["x"].as_str().unwrap()), ("think", think)]);
+        assert!((row["estimate"].as_f64().unwrap() - want).abs() < 1e-12, "{row}");
+        assert_eq!(row["low"], serde_json::Value::Null);
+    }
+    // Learning curves, faceted: every window of summary.csv, its mean and interval as written.
+    let rows = data_of(&sweep, &["--facet", "think"], "c.csv");
+    let summary = read_summary(&sweep, None).unwrap();
+    assert_eq!(rows.len(), summary.len());
+    type Window = (f64, f64, f64, u64);
+    let mut by_key: BTreeMap<(String, String, u64), Window> = BTreeMap::new();
+    for r in &summary {
+        let key = (
+            r.params.get("depth").unwrap().to_string(),
+            r.params.get("think").unwrap().to_string(),
+            r.step,
+        );
+        by_key.insert(key, (r.mean, r.ci_low, r.ci_high, r.n));
+    }
+    for row in &rows {
+        let think = row["panel"].as_str().unwrap().strip_prefix("think = ").unwrap();
+        let depth = row["series"].as_str().unwrap().strip_prefix("depth=").unwrap();
+        let step: u64 = row["x"].as_str().unwrap().parse().unwrap();
+        let (m, lo, hi, n) = by_key[&(depth.to_string(), think.to_string(), step)];
+        assert_eq!(
+            (row["estimate"].as_f64(), row["low"].as_f64(), row["high"].as_f64()),
+            (Some(m), Some(lo), Some(hi))
+        );
+        assert_eq!(row["n"], n);
+    }
+}
+
+#[test]
+fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
+    let (dir, sweep) = small_sweep();
+    let s = sweep.to_str().unwrap();
+    let refused = crate::common::refused;
+    refused(
+        &["plot", s, "--kind", "effect", "--x", "think"],
+        "--by: --kind effect needs",
+    );
+    refused(
+        &["plot", s, "--kind", "effect", "--x", "think", "--by", "think"],
+        "--x: is the key",
+    );
+    refused(
+        &[
+            "plot",
+            s,
+            "--kind",
+            "effect",
+            "--x",
+            "think",
+            "--by",
+            "depth",
+            "--baseline",
+            "7",
+        ],
+        "--baseline",
+    );
+    refused(
+        &[
+            "plot",
+            s,
+            "--kind",
+            "effect",
+            "--x",
+            "think",
+            "--by",
+            "depth",
+            "--effect",
+            "difference",
+            "--log-y",
+        ],
+        "--log-y",
+    );
+    let txt = dir.path().join("d.txt");
+    refused(&["plot", s, "--data", txt.to_str().unwrap()], "--data");
+    assert!(
+        !txt.exists() && !sweep.join("curves.png").exists(),
+        "nothing written on refusal"
+    );
+}
