@@ -192,8 +192,10 @@ pub(crate) struct PlotArgs {
     /// The parameter along the y axis of --kind heatmap.
     #[arg(long, value_name = "KEY")]
     pub y: Option<String>,
-    /// The per-run metric of --kind final, heatmap and effect.
-    #[arg(long, value_enum, default_value_t = Metric::Final)]
+    /// The per-run metric of --kind final, heatmap and effect: final, auc, steps_to_half,
+    /// steps_to_half_main, normalized_final, or mean:A-B (episodes per step over main-phase steps
+    /// [A, B), e.g. mean:0-500k).
+    #[arg(long, default_value = "final", value_parser = metric)]
     pub metric: Metric,
     /// The figure's title, instead of the config's [plot] title (the seed count is added).
     #[arg(long)]
@@ -224,6 +226,10 @@ pub(crate) struct PlotArgs {
     /// Also write every number drawn to this .csv or .json file: panel, series, x, estimate, low, high, n.
     #[arg(long, value_name = "FILE")]
     pub data: Option<PathBuf>,
+}
+
+fn metric(text: &str) -> Result<Metric, String> {
+    text.parse()
 }
 
 fn key_value(text: &str) -> Result<(String, String), String> {
@@ -301,8 +307,9 @@ pub(crate) struct CompareArgs {
     /// The axis whose values are compared.
     #[arg(long, value_name = "KEY")]
     pub by: String,
-    /// The per-run metric compared.
-    #[arg(long, value_enum, default_value_t = Metric::Final)]
+    /// The per-run metric compared: final, auc, steps_to_half, steps_to_half_main, normalized_final, or
+    /// mean:A-B (episodes per step over main-phase steps [A, B), e.g. mean:0-500k).
+    #[arg(long, default_value = "final", value_parser = metric)]
     pub metric: Metric,
     /// The value the others are compared with (default: the first).
     #[arg(long)]

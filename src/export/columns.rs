@@ -103,6 +103,9 @@ impl ParamColumns {
 pub trait CsvRow: Sized {
     const LEADING: &'static [&'static str];
     const TRAILING: &'static [&'static str];
+    /// How many of the last `TRAILING` columns a file of an older rgoal may lack: they were added
+    /// later, and read as empty where missing.
+    const ADDED: usize = 0;
 
     fn params(&self) -> &ParamColumns;
     /// The values of the `LEADING` columns, in order.
@@ -159,7 +162,12 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
     } else {
         MapColumns::Name
     };
-    let want = csv_header::<R>(map);
+    let mut want = csv_header::<R>(map);
+    // A file of an older rgoal, without the columns added since: the same header, shorter.
+    let missing = want.len().saturating_sub(got.len());
+    if missing > 0 && missing <= R::ADDED {
+        want.truncate(got.len());
+    }
     if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k).map(String::as_str)) {
         return Err(ConfigError::new(
             format!("{source}:1"),
@@ -176,7 +184,8 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
     for (i, rec) in r.records().enumerate() {
         let at = format!("{source}:{}", i + 2);
         let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
-        let fields: Vec<&str> = rec.iter().collect();
+        let mut fields: Vec<&str> = rec.iter().collect();
+        fields.resize(fields.len() + missing.min(R::ADDED), "");
         let params = ParamColumns(fields[lead..lead + np].iter().map(|s| s.to_string()).collect());
         let row =
             R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(&at, m))?;

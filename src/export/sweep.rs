@@ -154,13 +154,18 @@ impl CsvRow for StatusRow {
 
 /// `metrics.csv`: one row per finished run with its scalar metrics (see [`RunMetrics`]): the main-phase
 /// score over its last 10% of windows, over all of it, the first step at half the best possible score,
-/// the best possible score, and the final score over it. Empty cells where a metric has no value.
+/// the best possible score, the final score over it, the steps to half on the main phase's clock, the
+/// main phase's length, and the map's near pairs at the run's near distance. Empty cells where a metric
+/// has no value (and the last three in a file of an older rgoal, which is read all the same).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsRow {
     pub run_id: u64,
     pub params: ParamColumns,
     pub seed: u64,
     pub metrics: RunMetrics,
+    /// The ordered landmark pairs within the run's near distance on its map: pre-training's tasks
+    /// (`None` in a file of an older rgoal).
+    pub near_pairs: Option<u64>,
 }
 
 fn optional<T: ToString>(v: Option<T>) -> String {
@@ -184,7 +189,11 @@ impl CsvRow for MetricsRow {
         "steps_to_half",
         "best_possible",
         "normalized_final",
+        "steps_to_half_main",
+        "main_steps",
+        "near_pairs",
     ];
+    const ADDED: usize = 3;
 
     fn params(&self) -> &ParamColumns {
         &self.params
@@ -201,6 +210,9 @@ impl CsvRow for MetricsRow {
             optional(m.steps_to_half),
             optional(m.best_possible),
             optional(m.normalized_final),
+            optional(m.steps_to_half_main),
+            optional(m.main_steps),
+            optional(self.near_pairs),
         ]
     }
     fn from_columns(leading: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
@@ -214,7 +226,11 @@ impl CsvRow for MetricsRow {
                 steps_to_half: read_optional(t[3], "steps_to_half")?,
                 best_possible: read_optional(t[4], "best_possible")?,
                 normalized_final: read_optional(t[5], "normalized_final")?,
+                steps_to_half_main: read_optional(t[6], "steps_to_half_main")?,
+                main_steps: read_optional(t[7], "main_steps")?,
+                window_mean: None,
             },
+            near_pairs: read_optional(t[8], "near_pairs")?,
         })
     }
 }
@@ -432,13 +448,57 @@ mod tests {
                 steps_to_half,
                 best_possible,
                 normalized_final: best_possible.map(|b| 0.061 / b),
+                steps_to_half_main: steps_to_half.map(|s| s - 500_000),
+                main_steps: Some(2_500_000),
+                window_mean: None,
             },
+            near_pairs: Some(58),
         };
         let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
         assert_eq!(
             parse_rows::<MetricsRow>(&csv_bytes(&metrics, Some(MapColumns::Name)), "m.csv").unwrap(),
             metrics
         );
+    }
+
+    /// A `metrics.csv` of an older rgoal, without the columns added since (steps_to_half_main,
+    /// main_steps, near_pairs), is read with those empty; a file missing more is refused.
+    #[test]
+    fn an_older_metrics_csv_is_read_without_its_later_columns() {
+        let row = MetricsRow {
+            run_id: 3,
+            params: ParamColumns::of("m.txt", &RunConfig::default()),
+            seed: 1,
+            metrics: RunMetrics {
+                final_: 0.05,
+                auc: 0.02,
+                steps_to_half: Some(1_000),
+                best_possible: Some(0.1),
+                normalized_final: Some(0.5),
+                steps_to_half_main: Some(500),
+                main_steps: Some(2_000),
+                window_mean: None,
+            },
+            near_pairs: Some(60),
+        };
+        let text = String::from_utf8(csv_bytes(std::slice::from_ref(&row), Some(MapColumns::Name))).unwrap();
+        let cut = |n: usize| -> String {
+            text.lines()
+                .map(|l| l.rsplitn(n + 1, ',').last().unwrap().to_string() + "\n")
+                .collect()
+        };
+        let old = parse_rows::<MetricsRow>(cut(3).as_bytes(), "m.csv").unwrap();
+        let want = MetricsRow {
+            metrics: RunMetrics {
+                steps_to_half_main: None,
+                main_steps: None,
+                ..row.metrics
+            },
+            near_pairs: None,
+            ..row
+        };
+        assert_eq!(old, vec![want]);
+        assert!(parse_rows::<MetricsRow>(cut(4).as_bytes(), "m.csv").is_err());
     }
 
     #[test]

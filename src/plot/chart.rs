@@ -73,7 +73,23 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let axes = Axes::of(fig, r);
+    let mut axes = Axes::of(fig, r);
+    // The y axis's description runs along the plot area's height: smaller type where it is longer.
+    let (_, h) = area.dim_in_pixel();
+    let along = h.saturating_sub(z.x_area + 2 * z.margin + z.caption * 2);
+    axes.y_desc_size = (z.axis * 3 / 5..=z.axis)
+        .rev()
+        .find(|&s| {
+            area.estimate_text_size(&axes.y_label, &TextStyle::from((FONT, s).into_font()))
+                .is_ok_and(|(w, _)| w <= along)
+        })
+        .unwrap_or(z.axis * 3 / 5);
+    if !fig.legend {
+        let mut chart = build_chart(area, &axes, z, caption)?;
+        draw_data(&mut chart, fig, &axes, z)?;
+        draw_ticks(area, &chart, fig, &axes, z)?;
+        return label_references(area, &chart, fig, &axes, z);
+    }
     let legend = legend_size(fig, z)?;
     let (w, h) = area.dim_in_pixel();
     let corner = {
@@ -102,6 +118,33 @@ where
             draw_outside_legend(area, fig, z, (w as i32 - legend.0 - 2, top), legend)
         }
     }
+}
+
+/// Each reference line's label written on the line, at the plot area's right end (a panel without a
+/// legend of its own).
+fn label_references<'a, DB: DrawingBackend + 'a>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart<'a, DB>,
+    fig: &CurveFigure,
+    a: &Axes,
+    z: Sizes,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let (bx, by) = area.get_base_pixel();
+    let style = (FONT, z.labels)
+        .into_font()
+        .color(&RGBColor(60, 60, 60))
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Right,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
+    for (value, label) in &fig.references {
+        let (px, py) = chart.backend_coord(&(a.x1, a.ty(*value)));
+        area.draw(&Text::new(label.clone(), (px - bx - 6, py - by - 4), style.clone()))?;
+    }
+    Ok(())
 }
 
 /// The x axis's ticks at given values (a parameter's), with their labels, under the plot area.
@@ -167,7 +210,7 @@ where
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(&a.x_label)
         .y_desc(&a.y_label)
-        .axis_desc_style((FONT, z.axis))
+        .axis_desc_style((FONT, a.y_desc_size))
         .label_style((FONT, z.labels))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(210, 210, 210));

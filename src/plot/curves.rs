@@ -40,6 +40,9 @@ pub struct CurveFigure {
     /// Logarithmic axes (every value drawn on them must be positive).
     pub log_x: bool,
     pub log_y: bool,
+    /// Whether the chart draws its own legend; a panel of a grid does not (the grid draws one for all,
+    /// and each reference line is labelled where it is drawn).
+    pub legend: bool,
     pub width: u32,
     pub height: u32,
 }
@@ -60,6 +63,7 @@ impl CurveFigure {
             x_ticks: None,
             log_x: false,
             log_y: false,
+            legend: true,
             width: 1600,
             height: 1000,
         }
@@ -200,6 +204,8 @@ pub(crate) struct Axes {
     pub y_label: String,
     /// Whether the measured points are marked (on a parameter's axis).
     pub markers: bool,
+    /// The type size of the axes' descriptions.
+    pub y_desc_size: u32,
 }
 
 impl Axes {
@@ -232,6 +238,7 @@ impl Axes {
             x_label,
             y_label,
             markers: fig.markers,
+            y_desc_size: 28,
         };
         (a.x0, a.x1, a.y0, a.y1) = (a.tx(r.x0), a.tx(r.x1), a.ty(r.y0), a.ty(r.y1));
         a

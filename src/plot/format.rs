@@ -139,12 +139,21 @@ pub fn human(x: f64) -> String {
     if !x.is_finite() {
         return format!("{x}");
     }
-    let (value, suffix) = match x.abs() {
+    // The unit after rounding to three digits, so that 999,950 is 1M rather than 1000k.
+    let rounded = |v: f64| {
+        if v == 0.0 {
+            return 0.0;
+        }
+        let scale = 10f64.powi(2 - v.abs().log10().floor() as i32);
+        (v * scale).round() / scale
+    };
+    let (value, suffix) = match rounded(x).abs() {
         a if a >= 1e9 => (x / 1e9, "G"),
         a if a >= 1e6 => (x / 1e6, "M"),
         a if a >= 1e4 => (x / 1e3, "k"),
         _ => (x, ""),
     };
+    let value = rounded(value);
     if value == 0.0 {
         return "0".into();
     }
@@ -176,6 +185,8 @@ mod tests {
             (0.0, "0"),
             (2500.0, "2500"),
             (3_000_000.0, "3M"),
+            (999_950.0, "1M"),
+            (9_999.0, "10k"),
         ];
         for (x, want) in cases {
             assert_eq!(human(x), want, "{x}");

@@ -3,10 +3,11 @@
 
 use plotters::prelude::*;
 
-use super::PlotError;
 use super::chart::draw_chart;
 use super::curves::{CurveFigure, Ranges, Sizes};
 use super::format::{Draw, Format, heading, render};
+use super::style::{Dash, line_style};
+use super::{FONT, PlotError};
 
 /// Panels in rows of `columns`, under one title (and an optional note).
 #[derive(Clone, Debug, PartialEq)]
@@ -32,7 +33,8 @@ pub fn render_panels_as(fig: &PanelFigure, format: Format) -> Result<Vec<u8>, Pl
 
 impl Draw for PanelFigure {
     fn size(&self) -> (u32, u32) {
-        (self.width, self.height)
+        // The grid's legend is added under the panels.
+        (self.width, self.height + legend_layout(self).2)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
@@ -54,8 +56,66 @@ where
     let columns = fig.columns.max(1);
     let rows = fig.panels.len().div_ceil(columns).max(1);
     let ranges = Ranges::of(&fig.panels);
-    for (cell, panel) in area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
-        draw_chart(cell, panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+    // One legend for the grid, under it: every panel keeps its whole area for its data.
+    let entries = legend_entries(&fig.panels);
+    let (w, h) = area.dim_in_pixel();
+    let z = Sizes::FULL;
+    let (widest, per_row, legend_h) = legend_layout(fig);
+    let (panels_area, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
+    for (cell, panel) in panels_area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
+        let mut panel = panel.clone();
+        panel.legend = false;
+        draw_chart(cell, &panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+    }
+    let font = (FONT, z.legend).into_font();
+    let left = (w.saturating_sub(widest * per_row.min(entries.len()) as u32) / 2) as i32;
+    for (k, (label, colour, dash)) in entries.iter().enumerate() {
+        let (col, row) = ((k % per_row) as i32, (k / per_row) as i32);
+        let (x, y) = (left + col * widest as i32, 15 + row * ROW as i32);
+        let mid = y + z.legend as i32 / 2 + 2;
+        let line = vec![(x, mid), (x + 40, mid)];
+        let style = colour.stroke_width(5);
+        match dash.pattern() {
+            None => legend_area.draw(&PathElement::new(line, style))?,
+            Some((size, gap)) => {
+                legend_area.draw(&plotters::element::DashedPathElement::new(line, size, gap, style))?
+            }
+        }
+        legend_area.draw(&Text::new(label.clone(), (x + ENTRY_SAMPLE as i32, y), font.clone()))?;
     }
     Ok(())
+}
+
+/// The grid legend's entry width, entries per row and height in pixels (from the labels' lengths: DejaVu
+/// Sans averages under 0.6 em per character).
+fn legend_layout(fig: &PanelFigure) -> (u32, usize, u32) {
+    let entries = legend_entries(&fig.panels);
+    let chars = entries.iter().map(|(l, _, _)| l.chars().count()).max().unwrap_or(0) as u32;
+    let widest = chars * Sizes::FULL.legend * 3 / 5 + ENTRY_SAMPLE + 40;
+    let per_row = (fig.width.saturating_sub(40) / widest.max(1)).max(1) as usize;
+    let rows = entries.len().div_ceil(per_row) as u32;
+    let height = if entries.is_empty() { 0 } else { rows * ROW + 30 };
+    (widest, per_row, height)
+}
+
+/// The width of a legend entry's line sample and its gap to the label, and a legend row's height.
+const ENTRY_SAMPLE: u32 = 52;
+const ROW: u32 = 34;
+
+/// The series of every panel, once per label, each drawn as in its panels.
+fn legend_entries(panels: &[CurveFigure]) -> Vec<(String, RGBColor, Dash)> {
+    let mut entries: Vec<(String, RGBColor, Dash)> = Vec::new();
+    for p in panels {
+        for (i, s) in p.series.iter().enumerate() {
+            if entries.iter().any(|(l, _, _)| *l == s.label) {
+                continue;
+            }
+            let (c, d) = match s.colour {
+                Some(c) => (c, Dash::Solid),
+                None => line_style(i),
+            };
+            entries.push((s.label.clone(), c, d));
+        }
+    }
+    entries
 }

@@ -94,18 +94,22 @@ impl RunResult {
         let final_ = rate(&main[main.len() - tail..]);
         let steps_to_half =
             best_possible.and_then(|b| main.iter().find(|w| w.episodes_per_step() >= b / 2.0).map(|w| w.step));
+        let main_start = self.main_start;
         RunMetrics {
             final_,
             auc: rate(&main),
             steps_to_half,
             best_possible,
             normalized_final: best_possible.filter(|b| *b > 0.0).map(|b| final_ / b),
+            steps_to_half_main: steps_to_half.zip(main_start).map(|(s, m)| s - m),
+            main_steps: main_start.map(|m| self.windows.last().map_or(m, |w| w.step) - m),
+            window_mean: None,
         }
     }
 }
 
 /// A run's scalar metrics (`metrics.csv`), over its main-phase windows.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Serialize)]
 pub struct RunMetrics {
     /// Episodes per step over the last 10% of the main-phase windows (at least one).
     #[serde(rename = "final")]
@@ -118,6 +122,15 @@ pub struct RunMetrics {
     pub best_possible: Option<f64>,
     /// `final` over `best_possible`.
     pub normalized_final: Option<f64>,
+    /// `steps_to_half` on the main phase's clock: real steps from the first step of the main phase (the
+    /// end of pre-training) to the end of that window. With no pre-training, `steps_to_half`.
+    pub steps_to_half_main: Option<u64>,
+    /// The main phase's length in real steps (`None` in a file of an older rgoal, which lacks it).
+    pub main_steps: Option<u64>,
+    /// The mean score over a span of the main phase (`--metric mean:A-B`), computed from `runs.csv` by
+    /// the analysis that asks for it; never written.
+    #[serde(skip)]
+    pub window_mean: Option<f64>,
 }
 
 /// The score windows of a run from its episode counts per window and the step at which its main phase
@@ -177,6 +190,8 @@ mod tests {
         // Half of 0.09 is 0.045: the window ending at 400 (0.05) is the first to reach it.
         assert_eq!(m.steps_to_half, Some(400));
         assert_eq!(m.normalized_final, Some(0.08 / 0.09));
+        // On the main phase's clock, from step 150: 250 steps to half, a main phase of 300 steps.
+        assert_eq!((m.steps_to_half_main, m.main_steps), (Some(250), Some(300)));
         // Without a best score, nothing relative to it.
         let m = result.metrics(None);
         assert_eq!(

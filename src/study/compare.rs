@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use super::StudyError;
 use super::final_score::{distinct, numeric_order};
-use super::inputs::read_metrics;
+use super::inputs::read_metrics_for;
 pub use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::hash::Fnv1a;
@@ -102,6 +102,12 @@ pub struct Comparison {
     pub maps_resampled: bool,
     /// The filters the runs were chosen by, as `KEY=VALUE`.
     pub filters: Vec<String>,
+    /// The shortest and the longest main phase among the runs, in real steps (what `final`, `auc` and
+    /// `mean:A-B` average over; `None` in a file of an older rgoal).
+    pub main_steps: Option<(u64, u64)>,
+    /// The longest window among the runs (`bin`): main phases that differ by less are one design (a
+    /// main phase begins at the end of the episode that crosses pre-training's budget).
+    pub bin: u64,
     pub values: Vec<Compared>,
 }
 
@@ -124,7 +130,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
 /// T = 0 and T = 10): their grids joined. Their columns must be the same, and no run (its settings and
 /// seed) may be in two of them.
 pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Comparison, StudyError> {
-    let rows = read_joined(dirs)?;
+    let rows = read_joined(dirs, opts.metric)?;
     let keys = keys_of(&rows);
     known(&keys, "--by", &opts.by)?;
     let rows = filtered(&rows, &keys, &opts.filters)?;
@@ -134,7 +140,7 @@ pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Compariso
 /// One comparison of the values of `opts.by` per value of `opts.within` (in numeric order where the
 /// values are numbers), each over the runs with that value.
 pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Group>, StudyError> {
-    let rows = read_joined(dirs)?;
+    let rows = read_joined(dirs, opts.metric)?;
     let keys = keys_of(&rows);
     known(&keys, "--by", &opts.by)?;
     let Some(within) = opts.within.as_deref() else {
@@ -169,11 +175,11 @@ pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Gro
 /// The runs of every directory's `metrics.csv`, in the order given. A directory whose columns differ
 /// from the first's (a generated map's columns in one only), or a run of the same settings and seed in
 /// two directories, is refused: the join would compare unlike runs or count one twice.
-fn read_joined(dirs: &[PathBuf]) -> Result<Vec<MetricsRow>, StudyError> {
+fn read_joined(dirs: &[PathBuf], metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
     let mut rows: Vec<MetricsRow> = Vec::new();
     let mut seen: std::collections::HashMap<(ParamColumns, u64), usize> = std::collections::HashMap::new();
     for (k, dir) in dirs.iter().enumerate() {
-        let these = read_metrics(dir)?;
+        let these = read_metrics_for(dir, metric)?;
         if let (Some(first), Some(this)) = (rows.first(), these.first())
             && first.params.map_columns() != this.params.map_columns()
         {
@@ -247,24 +253,38 @@ fn filtered<'a>(
     Ok(kept)
 }
 
-/// A run's score for ranking and its score for means: for `steps_to_half`, a run that never reached half
-/// the best score ranks after every run that did (infinity), and counts at its step budget in a mean.
+/// A run's score for ranking and its score for means: for a time to half the best score, a run that
+/// never reached half ranks after every run that did (infinity), and counts at its step budget in a mean.
 fn scores(metric: Metric, r: &MetricsRow) -> Result<(f64, f64), ConfigError> {
-    match (metric, metric.of(r)) {
-        (_, Some(v)) => Ok((v, v)),
-        (Metric::StepsToHalf, None) => {
-            let budget = r
-                .params
-                .get("steps")
-                .and_then(|s| s.parse::<f64>().ok())
-                .unwrap_or(f64::INFINITY);
-            Ok((f64::INFINITY, budget))
+    match metric.of(r) {
+        Some(v) => Ok((v, v)),
+        None if metric.censored() => {
+            missing_column(metric, r)?;
+            Ok((f64::INFINITY, metric.budget(r)))
         }
-        (_, None) => Err(ConfigError::new(
-            "--metric",
-            "normalized_final needs each map's best possible score, which this sweep's metrics lack",
-        )),
+        None => Err(no_value(metric, r)),
     }
+}
+
+/// Refuses a metric a file of an older rgoal lacks (its runs would all look censored).
+pub(crate) fn missing_column(metric: Metric, r: &MetricsRow) -> Result<(), ConfigError> {
+    if metric == Metric::StepsToHalfMain && r.metrics.main_steps.is_none() {
+        return Err(ConfigError::new(
+            "--metric",
+            "steps_to_half_main: this metrics.csv was written by an older rgoal and lacks it; run the sweep's \
+             command again to write it anew (no run runs), or use steps_to_half",
+        ));
+    }
+    Ok(())
+}
+
+/// Why a run has no value of `metric`.
+pub(crate) fn no_value(metric: Metric, r: &MetricsRow) -> ConfigError {
+    let why = match metric {
+        Metric::Mean { .. } => "its runs.csv holds no main-phase window inside the span",
+        _ => "its map's best possible score is unknown",
+    };
+    ConfigError::new("--metric", format!("run {} has no {metric}: {why}", r.run_id))
 }
 
 /// Where a comparison's maps come from, which decides what its intervals resample.
@@ -339,10 +359,12 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
     // A generated map's parameters vary with the map, so they never split a stratum further; and a
     // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them. Maps
     // that are replicates are clusters, not strata.
+    let derived = steps_follow_pretrain(rows);
     let strata_axes: Vec<String> = axes
         .iter()
         .filter(|a| {
             let left_out = **a == opts.by
+                || (derived && **a == "steps")
                 || GENERATED_COLUMNS.contains(*a)
                 || (is_map_key(&opts.by) && is_map_key(a))
                 || (replicates && **a == "map");
@@ -426,8 +448,35 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         maps,
         maps_resampled: replicates,
         filters: opts.filters.iter().map(|(k, v)| format!("{k}={v}")).collect(),
+        main_steps: rows
+            .iter()
+            .map(|r| r.metrics.main_steps)
+            .collect::<Option<Vec<u64>>>()
+            .and_then(|m| Some((*m.iter().min()?, *m.iter().max()?))),
+        bin: rows
+            .iter()
+            .filter_map(|r| r.params.get("bin")?.parse().ok())
+            .max()
+            .unwrap_or(0),
         values,
     })
+}
+
+/// Whether the runs' `steps` vary only as their pre-training budgets do (a sweep with `main_steps`: every
+/// main phase the same length): `steps` is then no axis of its own, and never splits a stratum or a line.
+pub(crate) fn steps_follow_pretrain(rows: &[&MetricsRow]) -> bool {
+    let main = |r: &MetricsRow| -> Option<i128> {
+        let steps: i128 = r.params.get("steps")?.parse().ok()?;
+        let pretrain: i128 = r.params.get("pretrain")?.parse().ok()?;
+        Some(steps - pretrain * 1000)
+    };
+    let firsts = rows.first().map(|r| (main(r), r.params.get("steps")));
+    match firsts {
+        Some((Some(m), steps)) => {
+            rows.iter().all(|r| main(r) == Some(m)) && rows.iter().any(|r| r.params.get("steps") != steps)
+        }
+        _ => false,
+    }
 }
 
 /// The resampling design of some cells: grouped by class, then by cluster, in order of first appearance,

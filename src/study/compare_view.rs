@@ -3,7 +3,7 @@
 
 use super::compare::{Comparison, Estimate};
 use crate::base::rng::run_rng;
-use crate::plot::{CurveFigure, Series};
+use crate::plot::{CurveFigure, Series, human};
 use crate::stats::stratified_bootstrap;
 
 /// The number of thresholds at which a performance profile is evaluated.
@@ -80,9 +80,23 @@ impl Comparison {
         } else {
             "95% stratified-bootstrap intervals".to_string()
         };
+        let phase = match self.main_steps {
+            // A main phase begins at the first episode's end after pre-training's budget: lengths that
+            // differ by less than a window are the same design.
+            Some((lo, hi)) if hi - lo < self.bin.max(1) => {
+                format!("; over a main phase of {} steps", human(hi as f64))
+            }
+            Some((lo, hi)) => format!(
+                "; the main phases differ in length ({} to {} steps): final, auc and mean average over different \
+                 spans (give the sweep main_steps to make them equal)",
+                human(lo as f64),
+                human(hi as f64)
+            ),
+            None => String::new(),
+        };
         let mut s = format!(
-            "{} by {} ({direction}; strata: {}; filters: {}; {method})\n",
-            self.metric.column(),
+            "{} by {} ({direction}; strata: {}; filters: {}; {method}{phase})\n",
+            self.metric,
             self.by,
             list(&self.strata_axes),
             list(&self.filters)

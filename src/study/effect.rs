@@ -5,7 +5,7 @@
 //! picture; every point is the `compare` of its runs, so the figure and `compare --filter` agree.
 
 use super::StudyError;
-use super::compare::{CompareOptions, Compared, MapsAs, compare_rows};
+use super::compare::{CompareOptions, Compared, MapsAs, compare_rows, steps_follow_pretrain};
 use super::drawn::Drawn;
 use super::final_score::{distinct, numeric_order};
 use super::metric::Metric;
@@ -92,9 +92,11 @@ pub(crate) fn effect_panel(
         .first()
         .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
     let pooled_maps = o.maps.pools(generated) || ParamColumns::is_map_key(o.x);
+    let derived = steps_follow_pretrain(runs);
     let line_axes: Vec<&str> = ParamColumns::varying(runs.iter().map(|r| &r.params))
         .into_iter()
         .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
+        .filter(|a| !(derived && *a == "steps"))
         .collect();
     let line_of = |r: &MetricsRow| -> Vec<String> {
         line_axes

@@ -10,7 +10,7 @@ use super::compare::{MapsAs, RESAMPLES};
 use super::drawn::Drawn;
 use super::effect::{Effect, EffectOptions, effect_panel};
 use super::final_score::{distinct, final_figure, heatmap_figure, numeric_order};
-use super::inputs::{read_metrics, read_summary};
+use super::inputs::{read_metrics_for, read_summary};
 use super::metric::Metric;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
@@ -251,12 +251,40 @@ pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyEr
         known("--filter", Some(key))?;
     }
     known("--facet", opts.facet.as_deref())?;
-    known("--x", opts.x.as_deref())?;
+    let main_clock = opts.kind == Kind::Curves && opts.x.as_deref() == Some("main");
+    if opts.kind == Kind::Curves && opts.x.is_some() && !main_clock {
+        return Err(ConfigError::new(
+            "--x",
+            "learning curves are drawn against real steps, or with --x main against steps since pre-training \
+             ended; another --x is for --kind final, heatmap or effect",
+        )
+        .into());
+    }
+    if !main_clock {
+        known("--x", opts.x.as_deref())?;
+    }
     known("--y", opts.y.as_deref())?;
     known("--by", opts.by.as_deref())?;
     if opts.kind == Kind::Curves {
         let mut rows = read_summary(dir, Some(&spec))?;
         keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
+        if main_clock {
+            // The main phase's clock: steps since pre-training's budget (P x 1000 real steps) ran out, so
+            // that runs of different P line up where their main phases begin.
+            rows.retain(|r| r.phase == Phase::Main);
+            for r in &mut rows {
+                let p: u64 = r.params.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0);
+                r.step = r.step.saturating_sub(p * 1000);
+            }
+            let mut plotted = curves(&spec, &rows, opts);
+            let label = "real steps after pre-training (millions)";
+            match &mut plotted.figure {
+                Figure::Curves(f) => f.x_label = label.into(),
+                Figure::Panels(f) => f.panels.iter_mut().for_each(|p| p.x_label = label.into()),
+                Figure::Grid(_) => {}
+            }
+            return Ok(plotted);
+        }
         return Ok(curves(&spec, &rows, opts));
     }
     let needs = |flag: &str, what: &str| ConfigError::new(flag, what.to_string());
@@ -266,7 +294,7 @@ pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyEr
             "--kind final, heatmap and effect need the parameter to draw along, e.g. --x depth",
         )
     })?;
-    let mut runs = read_metrics(dir)?;
+    let mut runs = read_metrics_for(dir, opts.metric)?;
     keep_filtered(&mut runs, &opts.filters, |r| &r.params)?;
     let runs: Vec<&MetricsRow> = runs.iter().collect();
     match opts.kind {
@@ -413,7 +441,22 @@ fn panel_grid(title: String, mut panels: Vec<CurveFigure>) -> PanelFigure {
             s.colour = Some(crate::plot::colour(i));
         }
     }
-    let note = panels.first().and_then(|p| p.note.clone());
+    // The panels' notes under the grid's title: once if they agree, else each by its panel.
+    let notes: Vec<(String, String)> = panels
+        .iter()
+        .filter_map(|p| p.note.clone().map(|n| (p.title.clone(), n)))
+        .collect();
+    let note = match notes.as_slice() {
+        [] => None,
+        [(_, first), ..] if notes.iter().all(|(_, n)| n == first) => Some(first.clone()),
+        _ => Some(
+            notes
+                .iter()
+                .map(|(t, n)| format!("{t}: {n}"))
+                .collect::<Vec<_>>()
+                .join("; "),
+        ),
+    };
     for p in &mut panels {
         p.note = None;
     }

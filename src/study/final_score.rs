@@ -2,7 +2,7 @@
 //! over two (`--kind heatmap`), a panel per value of a facet key.
 
 use super::best::best_of;
-use super::compare::{CLASS_COLUMNS, MapsAs};
+use super::compare::{CLASS_COLUMNS, MapsAs, missing_column, no_value, steps_follow_pretrain};
 use super::drawn::Drawn;
 use super::metric::Metric;
 use crate::base::ConfigError;
@@ -13,26 +13,18 @@ use crate::stats::nested_bootstrap;
 use crate::stats::robust::Cluster;
 use crate::sweep::SweepSpec;
 
-/// The value of `metric` for run `r`. A run that never reached half the best score has no
-/// `steps_to_half`: it counts as its length (a lower bound), and `censored` counts it.
+/// The value of `metric` for run `r`. A run that never reached half the best score has no time to
+/// half: it counts as its budget (a lower bound), and `censored` counts it.
 fn value_of(metric: Metric, r: &MetricsRow, censored: &mut usize) -> Result<f64, ConfigError> {
     if let Some(v) = metric.of(r) {
         return Ok(v);
     }
-    match metric {
-        Metric::StepsToHalf => {
-            *censored += 1;
-            Ok(r.params.get("steps").and_then(|s| s.parse().ok()).unwrap_or(0.0))
-        }
-        _ => Err(ConfigError::new(
-            "--metric",
-            format!(
-                "run {} has no {}: its map's best possible score is unknown",
-                r.run_id,
-                metric.column()
-            ),
-        )),
+    if !metric.censored() {
+        return Err(no_value(metric, r));
     }
+    missing_column(metric, r)?;
+    *censored += 1;
+    Ok(metric.budget(r))
 }
 
 /// A point of a line: x, the value as written, and the runs' values by map.
@@ -67,8 +59,10 @@ pub(crate) fn final_figure(
         .first()
         .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
     let pooled = maps.pools(generated);
+    let derived = steps_follow_pretrain(runs);
     let blank = |k: &str| {
-        k == x
+        (derived && k == "steps")
+            || k == x
             || (ParamColumns::is_map_key(x) && !pooled && ParamColumns::is_map_key(k))
             || ((pooled || ParamColumns::is_map_key(x)) && (k == "map" || k == "map_seed"))
     };
@@ -164,21 +158,29 @@ pub(crate) fn final_figure(
         })
         .collect();
     let what = match metric {
-        Metric::Final => "The final score",
-        Metric::Auc => "The area under the curve",
-        Metric::StepsToHalf => "Steps to half the best score",
-        Metric::NormalizedFinal => "The final score / best possible",
+        Metric::Final => "The final score".to_string(),
+        Metric::Auc => "The area under the curve".to_string(),
+        Metric::StepsToHalf => "Steps to half the best score".to_string(),
+        Metric::StepsToHalfMain => "Steps after pre-training to half the best score".to_string(),
+        Metric::NormalizedFinal => "The final score / best possible".to_string(),
+        m @ Metric::Mean { .. } => format!("The {m} score"),
     };
     let per = if most_maps > 1 && pooled {
         format!("{seeds} seeds x {most_maps} maps per point")
     } else {
         format!("{per_point} runs per point")
     };
-    let mut fig = CurveFigure::new(format!("{what} against {x} ({per})"), series);
+    let mut fig = CurveFigure::new(format!("{what} against {x}"), series);
     if !panel.is_empty() {
         fig.title = panel.to_string();
     }
+    let method = if resampled {
+        "95% two-level bootstrap intervals: maps, then seeds"
+    } else {
+        spec.interval.label()
+    };
     let mut notes: Vec<String> = spec.plot.as_ref().and_then(|p| p.title.clone()).into_iter().collect();
+    notes.push(format!("{per}; {method}"));
     if censored > 0 {
         notes.push(format!(
             "{censored} of {} runs never reached half the best score: counted at their length (a lower bound)",
@@ -192,12 +194,7 @@ pub(crate) fn final_figure(
     fig.x_is_steps = false;
     fig.markers = true;
     fig.x_label = x.to_string();
-    let method = if resampled {
-        "95% two-level bootstrap: maps, then seeds"
-    } else {
-        spec.interval.label()
-    };
-    fig.y_label = format!("{} ({method})", metric.label());
+    fig.y_label = metric.label();
     xs.sort_by(|a, b| a.0.total_cmp(&b.0));
     if xs.len() <= 12 {
         fig.x_ticks = Some(xs);

@@ -8,6 +8,7 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::StudyError;
+use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
@@ -32,6 +33,54 @@ pub fn read_metrics(dir: &Path) -> Result<Vec<MetricsRow>, StudyError> {
     let manifest = Manifest::read(dir)?;
     let spec = manifest.as_ref().map(|m| m.spec(dir)).transpose()?;
     check_metrics(&rows, manifest.as_ref().zip(spec.as_ref()), &source)?;
+    Ok(rows)
+}
+
+/// [`read_metrics`], with the value of `metric` for each run where it is not a column: for
+/// `mean:A-B`, the run's episodes per step over the whole main-phase windows of `runs.csv` that lie in
+/// main-phase steps [A, B) (the main phase's clock starts at its first step; the first main window,
+/// which may begin in pre-training, counts from 0).
+pub fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
+    let mut rows = read_metrics(dir)?;
+    let Metric::Mean { from, to } = metric else {
+        return Ok(rows);
+    };
+    let mut spans: HashMap<u64, (u64, u64)> = HashMap::new();
+    let main_start: HashMap<u64, Option<u64>> = rows
+        .iter()
+        .map(|r| {
+            let total = r.params.get("steps").and_then(|s| s.parse::<u64>().ok());
+            (r.run_id, total.zip(r.metrics.main_steps).map(|(t, m)| t - m))
+        })
+        .collect();
+    if main_start.values().any(Option::is_none) {
+        return Err(ConfigError::new(
+            "--metric",
+            format!(
+                "{metric}: {} was written by an older rgoal and lacks main_steps; run the sweep's command again \
+                 to write it anew (no run runs)",
+                dir.join(METRICS_FILE).display()
+            ),
+        )
+        .into());
+    }
+    for w in read_runs(dir)? {
+        let Some(Some(start)) = main_start.get(&w.run_id) else {
+            continue;
+        };
+        let end = w.window.step.saturating_sub(*start);
+        let begin = end.saturating_sub(w.window.len);
+        if w.window.phase == crate::run::Phase::Main && begin >= from && end <= to {
+            let e = spans.entry(w.run_id).or_default();
+            (e.0, e.1) = (e.0 + w.window.episodes, e.1 + w.window.len);
+        }
+    }
+    for r in &mut rows {
+        r.metrics.window_mean = spans
+            .get(&r.run_id)
+            .filter(|(_, len)| *len > 0)
+            .map(|(episodes, len)| *episodes as f64 / *len as f64);
+    }
     Ok(rows)
 }
 

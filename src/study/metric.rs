@@ -1,60 +1,186 @@
-//! The per-run metrics of `metrics.csv` that figures and comparisons are made of.
+//! The per-run metrics that figures and comparisons are made of: the columns of `metrics.csv`, and the
+//! mean score over a span of the main phase (`mean:A-B`), computed from `runs.csv`.
 
 use serde::Serialize;
 
 use crate::export::sweep::MetricsRow;
 
 /// A per-run metric.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Metric {
     /// Episodes per step over the last 10% of the main phase.
     #[default]
     Final,
     /// Episodes per step over the whole main phase.
     Auc,
-    /// The first step at which a window reaches half the map's best possible score (lower is better;
-    /// a run that never does has none).
-    #[value(name = "steps_to_half")]
+    /// The first step at which a window reaches half the map's best possible score, counted from the
+    /// run's start, pre-training included (lower is better; a run that never does has none).
     StepsToHalf,
+    /// [`Metric::StepsToHalf`] on the main phase's clock: real steps after pre-training ended.
+    StepsToHalfMain,
     /// `final` over the map's best possible score (comparable across maps).
-    #[value(name = "normalized_final")]
     NormalizedFinal,
+    /// Episodes per step over main-phase steps [from, to), counted from the main phase's start: whole
+    /// windows of `runs.csv`.
+    Mean { from: u64, to: u64 },
+}
+
+/// The names `--metric` takes, for its help and its errors.
+pub const METRIC_NAMES: &str = "final, auc, steps_to_half, steps_to_half_main, normalized_final or mean:A-B";
+
+impl std::str::FromStr for Metric {
+    type Err = String;
+
+    /// `final`, `auc`, `steps_to_half`, `steps_to_half_main`, `normalized_final`, or `mean:A-B` with A
+    /// and B real steps of the main phase (`mean:0-500000`, `mean:0-500k`, `mean:2.5M-3M`).
+    fn from_str(text: &str) -> Result<Metric, String> {
+        Ok(match text {
+            "final" => Metric::Final,
+            "auc" => Metric::Auc,
+            "steps_to_half" => Metric::StepsToHalf,
+            "steps_to_half_main" => Metric::StepsToHalfMain,
+            "normalized_final" => Metric::NormalizedFinal,
+            _ => {
+                let span = text
+                    .strip_prefix("mean:")
+                    .ok_or_else(|| format!("{text:?} is not a metric; the metrics are {METRIC_NAMES}"))?;
+                let (a, b) = span
+                    .split_once('-')
+                    .ok_or_else(|| format!("{text:?}: give the span as mean:A-B, e.g. mean:0-500000"))?;
+                let (from, to) = (steps(a)?, steps(b)?);
+                if from >= to {
+                    return Err(format!("{text:?}: the span's start {from} is not before its end {to}"));
+                }
+                Metric::Mean { from, to }
+            }
+        })
+    }
+}
+
+/// A step count as written: digits with `_` allowed, or a number with the suffix k or M (`500k`, `2.5M`).
+fn steps(text: &str) -> Result<u64, String> {
+    let t = text.trim().replace('_', "");
+    let (number, scale) = match t.strip_suffix(['k', 'K']) {
+        Some(n) => (n, 1e3),
+        None => match t.strip_suffix('M') {
+            Some(n) => (n, 1e6),
+            None => (t.as_str(), 1.0),
+        },
+    };
+    let v: f64 = number
+        .parse()
+        .map_err(|_| format!("{text:?} is not a step count (write 500000, 500k or 0.5M)"))?;
+    let v = v * scale;
+    if !(0.0..=1e15).contains(&v) || v.fract() != 0.0 {
+        return Err(format!("{text:?} is not a whole, non-negative step count"));
+    }
+    Ok(v as u64)
+}
+
+impl std::fmt::Display for Metric {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Metric::Mean { from, to } => write!(f, "mean:{from}-{to}"),
+            m => f.write_str(m.column()),
+        }
+    }
+}
+
+impl Serialize for Metric {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
+    }
 }
 
 impl Metric {
-    /// The metric's column in `metrics.csv`.
+    /// The metric's column in `metrics.csv` (`mean` for a span's mean, which has none).
     pub fn column(self) -> &'static str {
         match self {
             Metric::Final => "final",
             Metric::Auc => "auc",
             Metric::StepsToHalf => "steps_to_half",
+            Metric::StepsToHalfMain => "steps_to_half_main",
             Metric::NormalizedFinal => "normalized_final",
+            Metric::Mean { .. } => "mean",
         }
     }
 
     /// What the metric is, for an axis.
-    pub fn label(self) -> &'static str {
+    pub fn label(self) -> String {
         match self {
-            Metric::Final => "final score, episodes per step",
-            Metric::Auc => "area under the curve, episodes per step",
-            Metric::StepsToHalf => "real steps to half the best possible score",
-            Metric::NormalizedFinal => "final score / best possible",
+            Metric::Final => "final score, episodes per step".into(),
+            Metric::Auc => "area under the curve, episodes per step".into(),
+            Metric::StepsToHalf => "real steps to half the best possible score".into(),
+            Metric::StepsToHalfMain => "real steps after pre-training to half the best possible score".into(),
+            Metric::NormalizedFinal => "final score / best possible".into(),
+            Metric::Mean { from, to } => format!(
+                "episodes per step over main-phase steps {}-{}",
+                crate::plot::human(from as f64),
+                crate::plot::human(to as f64)
+            ),
         }
     }
 
     /// Whether a lower value is better (fewer steps to half the best score).
     pub fn lower_is_better(self) -> bool {
-        self == Metric::StepsToHalf
+        matches!(self, Metric::StepsToHalf | Metric::StepsToHalfMain)
     }
 
-    /// The metric of a run, if it has one.
+    /// Whether the metric is a time to an event that some runs never reach (censored at their budget).
+    pub fn censored(self) -> bool {
+        self.lower_is_better()
+    }
+
+    /// The metric of a run, if it has one (a span's mean once [`with_window_means`] has read it).
     pub fn of(self, r: &MetricsRow) -> Option<f64> {
         match self {
             Metric::Final => Some(r.metrics.final_),
             Metric::Auc => Some(r.metrics.auc),
             Metric::StepsToHalf => r.metrics.steps_to_half.map(|s| s as f64),
+            Metric::StepsToHalfMain => r.metrics.steps_to_half_main.map(|s| s as f64),
             Metric::NormalizedFinal => r.metrics.normalized_final,
+            Metric::Mean { .. } => r.metrics.window_mean,
+        }
+    }
+
+    /// The budget at which a run that never reached half the best score is censored: its total steps,
+    /// or its main phase's for the main phase's clock.
+    pub fn budget(self, r: &MetricsRow) -> f64 {
+        let total = r.params.get("steps").and_then(|s| s.parse::<f64>().ok());
+        let main = r.metrics.main_steps.map(|s| s as f64).or_else(|| {
+            let p = r.params.get("pretrain").and_then(|s| s.parse::<f64>().ok())?;
+            Some(total? - p * 1000.0)
+        });
+        match self {
+            Metric::StepsToHalfMain => main,
+            _ => total,
+        }
+        .unwrap_or(f64::INFINITY)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_parse_by_name_and_spans_with_units() {
+        assert_eq!("final".parse::<Metric>(), Ok(Metric::Final));
+        assert_eq!("steps_to_half_main".parse::<Metric>(), Ok(Metric::StepsToHalfMain));
+        assert_eq!(
+            "mean:0-500k".parse::<Metric>(),
+            Ok(Metric::Mean { from: 0, to: 500_000 })
+        );
+        assert_eq!(
+            "mean:2.5M-3_000_000".parse::<Metric>(),
+            Ok(Metric::Mean {
+                from: 2_500_000,
+                to: 3_000_000
+            })
+        );
+        assert_eq!(Metric::Mean { from: 0, to: 500_000 }.to_string(), "mean:0-500000");
+        for bad in ["fast", "mean:", "mean:5-1", "mean:a-b", "mean:0.5-1", "mean:-1-5"] {
+            assert!(bad.parse::<Metric>().is_err(), "{bad}");
         }
     }
 }

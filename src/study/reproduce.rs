@@ -128,13 +128,17 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     // sweep is over (the variants' figures when the last variant sweep is).
     let mut items: Vec<(String, &SweepSpec, Figure)> = Vec::new();
     for (name, spec) in &specs {
-        items.push((name.to_string(), spec, Figure::Sweep(PlotOptions::default())));
+        items.push((name.to_string(), spec, Figure::Sweep(Box::default())));
     }
     for (name, spec) in &variant_sweeps {
         items.push((format!("{VARIANTS}/{name}"), spec, Figure::Variants));
     }
     for (study, spec) in &studies {
-        items.push((study.name.to_string(), spec, Figure::Sweep(study.plot_options())));
+        items.push((
+            study.name.to_string(),
+            spec,
+            Figure::Sweep(Box::new(study.plot_options())),
+        ));
     }
     let sweep_opts: Vec<SweepOptions> = items
         .iter()
@@ -235,7 +239,7 @@ fn load_drawn_maps(landmark_spec: Option<&SweepSpec>) -> Result<Env, StudyError>
 
 enum Figure {
     /// Its figure as `rgoal plot` draws it with these options (the learning curves by default).
-    Sweep(PlotOptions),
+    Sweep(Box<PlotOptions>),
     /// The variants' figures, once every variant sweep is over.
     Variants,
 }

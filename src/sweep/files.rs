@@ -70,19 +70,29 @@ fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<
 }
 
 /// `metrics.csv`: the scalar metrics of every finished run, with its map's best score possible from
-/// the manifest.
+/// the manifest and the count of its near pairs (loaded once per map and near distance).
 fn metrics_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry], manifest: &Manifest) -> Vec<u8> {
+    let mut mazes: std::collections::HashMap<usize, Option<crate::world::Maze>> = std::collections::HashMap::new();
+    let mut near: std::collections::HashMap<(usize, u64), Option<u64>> = std::collections::HashMap::new();
     let rows: Vec<MetricsRow> = entries
         .iter()
         .filter(|e| e.status == Status::Ok)
         .map(|e| {
             let point = point_of(spec, points, e.run_id);
             let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
+            let d = point.config.near_distance;
+            let near_pairs = *near.entry((point.map, d.to_bits())).or_insert_with(|| {
+                let maze = mazes
+                    .entry(point.map)
+                    .or_insert_with(|| spec.map_sources[point.map].load().ok());
+                maze.as_ref().map(|m| m.near_pairs(d).len() as u64)
+            });
             MetricsRow {
                 run_id: e.run_id,
                 params: spec.columns(point),
                 seed: e.run_id % spec.seeds,
                 metrics: e.result(&point.config).metrics(best),
+                near_pairs,
             }
         })
         .collect();

@@ -19,7 +19,15 @@ use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 6] = ["map", "seeds", "base_seed", "bootstrap", "interval", "plot"];
+const SWEEP_KEYS: [&str; 7] = [
+    "map",
+    "seeds",
+    "base_seed",
+    "bootstrap",
+    "interval",
+    "plot",
+    "main_steps",
+];
 
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
@@ -75,6 +83,10 @@ pub struct SweepSpec {
     pub interval: MeanInterval,
     /// How to draw the curves (`None` if the config has no `[plot]` table).
     pub plot: Option<PlotSpec>,
+    /// The main phase's length in real steps, the same at every grid point: a point's `steps` is then
+    /// its pre-training budget (`pretrain` x 1000) plus this, so that runs of different P get equal main
+    /// phases (`steps` is not given then).
+    pub main_steps: Option<u64>,
 }
 
 /// One point of the grid.
@@ -154,7 +166,25 @@ impl SweepSpec {
                 )),
             }
         };
+        let main_steps = match table.get("main_steps") {
+            None => None,
+            Some(_) if table.contains_key("steps") => {
+                return Err(ConfigError::new(
+                    "main_steps",
+                    "give steps (the total, pre-training included) or main_steps (the main phase's length, the \
+                     same at every point), not both",
+                ));
+            }
+            Some(toml::Value::Integer(i)) if *i >= 1 => Some(*i as u64),
+            Some(other) => {
+                return Err(ConfigError::new(
+                    "main_steps",
+                    format!("expected a single integer of at least 1 (real steps), got {other}"),
+                ));
+            }
+        };
         let spec = SweepSpec {
+            main_steps,
             maps,
             map_sources,
             map_is_axis,
@@ -250,6 +280,9 @@ impl SweepSpec {
             for (((vals, _), p), &k) in self.values.iter().zip(PARAMS).zip(&picks) {
                 (p.set)(&mut config, &vals[k]).expect("values were type-checked when parsed");
             }
+            if let Some(main) = self.main_steps {
+                config.steps = config.pretrain.saturating_mul(1000).saturating_add(main);
+            }
             GridPoint { index, map, config }
         })
     }
@@ -306,10 +339,17 @@ impl SweepSpec {
         t.insert("bootstrap".into(), toml::Value::Integer(self.bootstrap as i64));
         t.insert("interval".into(), toml::Value::String(self.interval.name().into()));
         for ((vals, axis), p) in self.values.iter().zip(PARAMS) {
+            // With main_steps, each point's steps follow from it (and steps was not given).
+            if p.name == "steps" && self.main_steps.is_some() {
+                continue;
+            }
             t.insert(
                 p.name.into(),
                 list_or_scalar(vals.iter().map(Value::to_toml).collect(), *axis),
             );
+        }
+        if let Some(main) = self.main_steps {
+            t.insert("main_steps".into(), toml::Value::Integer(main as i64));
         }
         if let Some(plot) = &self.plot {
             t.insert(

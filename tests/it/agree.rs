@@ -25,12 +25,14 @@ fn metrics(dir: &Path, depths: [u32; 3], score: impl Fn(u32, u64) -> f64) {
                 run_id: rows.len() as u64,
                 params: ParamColumns::of("m.txt", &config),
                 seed,
+                near_pairs: None,
                 metrics: RunMetrics {
                     final_: f,
                     auc: f / 2.0,
                     steps_to_half: None,
                     best_possible: Some(0.08),
                     normalized_final: Some(f / 0.08),
+                    ..RunMetrics::default()
                 },
             });
         }

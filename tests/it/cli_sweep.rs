@@ -53,7 +53,10 @@ fn outputs_have_the_documented_headers_and_rows() {
     let metrics = read("metrics.csv");
     assert_eq!(
         metrics.lines().next().unwrap(),
-        format!("run_id,{params},seed,final,auc,steps_to_half,best_possible,normalized_final")
+        format!(
+            "run_id,{params},seed,final,auc,steps_to_half,best_possible,normalized_final,steps_to_half_main,\
+             main_steps,near_pairs"
+        )
     );
     assert_eq!(metrics.lines().count(), 1 + 18);
     let env = rgoal::world::Env::new(rgoal::world::Maze::load(Path::new(&map("four-rooms.txt"))).unwrap());
@@ -66,6 +69,17 @@ fn outputs_have_the_documented_headers_and_rows() {
         assert_eq!(run.metrics.final_, last.window.episodes_per_step());
         assert_eq!(run.metrics.best_possible, Some(best));
         assert_eq!(run.metrics.normalized_final, Some(run.metrics.final_ / best));
+        // The near pairs of the map at the run's near distance; the main phase's clock starts where
+        // its main phase began (steps minus its length).
+        let near: f64 = run.params.get("near_distance").unwrap().parse().unwrap();
+        assert_eq!(run.near_pairs, Some(env.maze().near_pairs(near).len() as u64));
+        let steps: u64 = run.params.get("steps").unwrap().parse().unwrap();
+        let main = run.metrics.main_steps.unwrap();
+        assert!(main <= steps);
+        assert_eq!(
+            run.metrics.steps_to_half_main,
+            run.metrics.steps_to_half.map(|s| s - (steps - main))
+        );
     }
     assert!(status.lines().skip(1).all(|l| l.contains(",ok,")));
     // Every summary interval contains its mean.

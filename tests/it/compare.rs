@@ -25,12 +25,14 @@ fn metrics_dir() -> tempfile::TempDir {
                 run_id: rows.len() as u64,
                 params: ParamColumns::of("m.txt", &config),
                 seed: seed as u64,
+                near_pairs: None,
                 metrics: RunMetrics {
                     final_: f,
                     auc: f / 2.0,
                     steps_to_half: None,
                     best_possible: Some(8.0),
                     normalized_final: Some(f / 8.0),
+                    ..RunMetrics::default()
                 },
             });
         }
@@ -224,12 +226,14 @@ fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
                 run_id: rows.len() as u64,
                 params: ParamColumns::of("m.txt", &config),
                 seed: seed as u64,
+                near_pairs: None,
                 metrics: RunMetrics {
                     final_: 0.01,
                     auc: 0.01,
                     steps_to_half: h,
                     best_possible: None,
                     normalized_final: None,
+                    ..RunMetrics::default()
                 },
             });
         }
@@ -331,12 +335,14 @@ fn layouts_dir() -> tempfile::TempDir {
                     run_id: rows.len() as u64,
                     params: ParamColumns::with_generator(&format!("gen-s20-l8-r{layout}"), generator.clone(), &config),
                     seed,
+                    near_pairs: None,
                     metrics: RunMetrics {
                         final_: score,
                         auc: score,
                         steps_to_half: None,
                         best_possible: None,
                         normalized_final: None,
+                        ..RunMetrics::default()
                     },
                 });
             }

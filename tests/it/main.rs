@@ -16,6 +16,7 @@ mod invariants;
 mod kernel;
 mod layers;
 mod learning;
+mod main_phase;
 mod maps;
 mod numerics;
 mod params;

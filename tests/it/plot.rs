@@ -170,9 +170,10 @@ fn plot_facets_and_filters_a_sweep() {
     let (dir, out) = small_sweep();
     let o = out.to_str().unwrap();
     let png = |args: &[&str]| plot_to(&out, args, &dir.path().join("fig.png"));
-    // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row.
+    // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row, and one
+    // legend for the grid under them (the two values of think).
     let faceted = png(&["--facet", "depth"]);
-    assert_eq!(png_size(&faceted), (1800, 700));
+    assert_eq!(png_size(&faceted), (1800, 700 + 34 + 30));
     let filtered = png(&["--filter", "think=2"]);
     assert_eq!(png_size(&filtered), (1600, 1000));
     assert_ne!(filtered, png(&[]), "the filter drew every row");
@@ -202,7 +203,7 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
     let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
     // A line per value of the other axis (think), depth along x, one marker per (line, depth).
     assert!(
-        texts.contains(&"The final score against depth (3 runs per point)"),
+        texts.contains(&"The final score against depth") && texts.iter().any(|t| t.starts_with("3 runs per point")),
         "{texts:?}"
     );
     assert!(texts.contains(&"think=0") && texts.contains(&"think=2"), "{texts:?}");
