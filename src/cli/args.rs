@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
 use crate::run::{BATCH, DEFAULT_BASE_SEED};
+use crate::stats::MeanInterval;
 use crate::study::compare::{MapsAs, Metric, RESAMPLES};
 use crate::study::effect::Effect;
 use crate::study::figure::Kind;
@@ -223,9 +224,21 @@ pub(crate) struct PlotArgs {
     /// A logarithmic y axis (--kind final and effect).
     #[arg(long)]
     pub log_y: bool,
+    /// The 95% interval of the mean to draw (--kind curves and final), instead of the sweep's:
+    /// student-t, percentile-bootstrap, bca-bootstrap or studentized-bootstrap (curves are recomputed
+    /// from runs.csv).
+    #[arg(long, value_name = "METHOD", value_parser = interval_method)]
+    pub interval: Option<MeanInterval>,
     /// Also write every number drawn to this .csv or .json file: panel, series, x, estimate, low, high, n.
     #[arg(long, value_name = "FILE")]
     pub data: Option<PathBuf>,
+}
+
+fn interval_method(text: &str) -> Result<MeanInterval, String> {
+    MeanInterval::ALL.into_iter().find(|m| m.name() == text).ok_or_else(|| {
+        let names: Vec<&str> = MeanInterval::ALL.iter().map(|m| m.name()).collect();
+        format!("{text:?} is not an interval; the intervals are {}", names.join(", "))
+    })
 }
 
 fn metric(text: &str) -> Result<Metric, String> {

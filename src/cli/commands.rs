@@ -369,6 +369,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         maps: a.maps,
         log_x: a.log_x,
         log_y: a.log_y,
+        interval: a.interval,
     };
     let plotted = plot_sweep_dir(&a.dir, &opts)?;
     let bytes = plotted.figure.render(format)?;

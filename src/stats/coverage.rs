@@ -9,7 +9,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::interval::MeanInterval;
 use super::mean;
-use super::robust::{iqm, probability_of_improvement, stratified_bootstrap};
+use super::robust::{Cluster, iqm, nested_bootstrap, probability_of_improvement, stratified_bootstrap};
 use crate::base::rng::uniform_below;
 
 /// A population of per-seed scores with a known mean.
@@ -187,5 +187,50 @@ pub fn improvement_coverage(
         let x: Vec<f64> = (0..n).map(|_| population.draw(rng) + up).collect();
         let y: Vec<f64> = (0..n).map(|_| population.draw(rng)).collect();
         stratified_bootstrap(&[&x, &y], |s| probability_of_improvement(&s[0], &s[1]), resamples, rng)
+    })
+}
+
+/// A study over generated layouts, as a population: each of `maps` layouts has its own level, N(0.05,
+/// 0.01^2), and its own effect of the setting compared, N(0.01, 0.005^2) (the benefit of calls differs
+/// from maze to maze); a seed scores its layout's level (plus its effect, for the setting) plus
+/// N(0, 0.01^2). The truth is the mean effect over layouts, 0.01.
+pub const LAYOUT_EFFECT: f64 = 0.01;
+
+/// The coverage of the interval of a difference of means (a setting against a baseline, `n` seeds of
+/// each on each of `maps` layouts) that `compare` gives: with the maps as replicates (`nested`: the
+/// two-level bootstrap, maps then seeds) or as fixed strata (the stratified bootstrap, seeds within
+/// maps). The second answers "on these layouts"; only the first covers the mean over layouts.
+pub fn layout_coverage(
+    n: usize,
+    maps: usize,
+    nested: bool,
+    replications: usize,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    share_holding(LAYOUT_EFFECT, replications, rng, |rng| {
+        let samples: Vec<(Vec<f64>, Vec<f64>)> = (0..maps)
+            .map(|_| {
+                let level = 0.05 + 0.01 * normal(rng);
+                let effect = LAYOUT_EFFECT + 0.005 * normal(rng);
+                let x = (0..n).map(|_| level + effect + 0.01 * normal(rng)).collect();
+                let y = (0..n).map(|_| level + 0.01 * normal(rng)).collect();
+                (x, y)
+            })
+            .collect();
+        let clusters: Vec<Cluster> = samples
+            .iter()
+            .map(|(x, y)| vec![vec![x.as_slice(), y.as_slice()]])
+            .collect();
+        let classes: Vec<Vec<Cluster>> = if nested {
+            vec![clusters]
+        } else {
+            clusters.into_iter().map(|c| vec![c]).collect()
+        };
+        let difference = |cells: &[Vec<Vec<f64>>]| {
+            let side = |k: usize| mean(&cells.iter().flat_map(|c| c[k].iter().copied()).collect::<Vec<_>>());
+            side(0) - side(1)
+        };
+        nested_bootstrap(&classes, difference, resamples, rng)
     })
 }

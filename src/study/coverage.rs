@@ -12,7 +12,12 @@ use super::inputs::read_runs;
 use crate::base::rng::run_rng;
 use crate::export::ParamColumns;
 use crate::stats::MeanInterval;
-use crate::stats::coverage::{Population, coverage, coverage_from_pool, improvement_coverage, iqm_coverage};
+use crate::stats::coverage::{
+    Population, coverage, coverage_from_pool, improvement_coverage, iqm_coverage, layout_coverage,
+};
+
+/// The layouts of the simulated study over generated maps.
+const LAYOUT_MAPS: usize = 5;
 
 /// How to measure.
 #[derive(Clone, Debug)]
@@ -65,11 +70,33 @@ pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
             jobs.push(("P(improvement)", None, population, n));
         }
     }
+    // The difference of means over generated layouts, maps as replicates or fixed, after the rest (so
+    // that the cells above keep their streams).
+    let layouts = jobs.len();
+    for nested in [true, false] {
+        for &n in &opts.sizes {
+            jobs.push((if nested { "nested" } else { "fixed" }, None, Population::Normal, n));
+        }
+    }
     jobs.into_par_iter()
         .enumerate()
         .map(|(i, (statistic, method, population, n))| {
             let mut rng = run_rng(opts.seed, 0xC0FE, i as u64);
             let (r, b) = (opts.replications, opts.resamples);
+            if i >= layouts {
+                let nested = statistic == "nested";
+                return Cell {
+                    statistic: "difference",
+                    method: if nested {
+                        "two-level bootstrap (maps, then seeds)"
+                    } else {
+                        "stratified bootstrap (maps fixed)"
+                    },
+                    data: format!("{LAYOUT_MAPS} layouts, effect varying by layout"),
+                    n,
+                    coverage: layout_coverage(n, LAYOUT_MAPS, nested, r, b, &mut rng),
+                };
+            }
             let (method_name, coverage) = match (statistic, method) {
                 ("mean", Some(m)) => (m.name(), coverage(m, population, n, r, b, &mut rng)),
                 ("IQM", _) => ("stratified-bootstrap", iqm_coverage(population, n, r, b, &mut rng)),

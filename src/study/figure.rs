@@ -10,7 +10,9 @@ use super::compare::{MapsAs, RESAMPLES};
 use super::drawn::Drawn;
 use super::effect::{Effect, EffectOptions, effect_panel};
 use super::final_score::{distinct, final_figure, heatmap_figure, numeric_order};
-use super::inputs::{read_metrics_for, read_summary};
+use std::collections::{BTreeMap, HashMap};
+
+use super::inputs::{read_metrics_for, read_runs, read_summary};
 use super::metric::Metric;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
@@ -18,7 +20,9 @@ use crate::export::sweep::{MetricsRow, SummaryRow};
 use crate::plot::{
     CurveFigure, Format, GridFigure, PanelFigure, PlotError, Series, render_curves_as, render_grid, render_panels_as,
 };
-use crate::run::Phase;
+use crate::run::{Phase, Window};
+use crate::stats::MeanInterval;
+use crate::sweep::files::window_summary;
 use crate::sweep::manifest::Manifest;
 use crate::sweep::{GridPoint, SweepSpec};
 use crate::world::source::short_name;
@@ -170,6 +174,8 @@ pub struct PlotOptions {
     /// Logarithmic axes.
     pub log_x: bool,
     pub log_y: bool,
+    /// The interval of the mean to draw instead of the sweep's (curves are recomputed from `runs.csv`).
+    pub interval: Option<MeanInterval>,
 }
 
 /// What `rgoal plot` draws.
@@ -225,6 +231,10 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
 /// The figure `opts` asks for of the sweep directory `dir` (its manifest and `summary.csv`, or
 /// `metrics.csv` for a figure of a per-run metric), and the numbers it draws.
 pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    Ok(check_series(plot_unchecked(dir, opts)?)?)
+}
+
+fn plot_unchecked(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let mut spec = manifest.spec(dir)?;
@@ -265,8 +275,24 @@ pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyEr
     }
     known("--y", opts.y.as_deref())?;
     known("--by", opts.by.as_deref())?;
+    if let Some(method) = opts.interval {
+        if matches!(opts.kind, Kind::Effect | Kind::Heatmap) {
+            return Err(ConfigError::new(
+                "--interval",
+                "is for --kind curves and final: an effect's intervals are the bootstrap's of compare, and a \
+                 heat map draws none",
+            )
+            .into());
+        }
+        spec.interval = method;
+    }
     if opts.kind == Kind::Curves {
-        let mut rows = read_summary(dir, Some(&spec))?;
+        let recompute = opts.interval.is_some_and(|m| Some(m) != manifest_interval(&manifest));
+        let mut rows = if recompute {
+            summary_from_runs(dir, &spec)?
+        } else {
+            read_summary(dir, Some(&spec))?
+        };
         keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
         if main_clock {
             // The main phase's clock: steps since pre-training's budget (P x 1000 real steps) ran out, so
@@ -341,6 +367,94 @@ pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyEr
             })
         }
     }
+}
+
+/// The most series a figure (or a facet grid) draws: past the 32 styles of `plot::style`, two series
+/// would look alike.
+pub const MAX_SERIES: usize = 32;
+
+/// Refuses a figure with more series than there are distinct styles, and makes repeated labels
+/// unique (a legend template that leaves out a key that varies), saying so in the note.
+fn check_series(mut plotted: Plotted) -> Result<Plotted, ConfigError> {
+    let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
+        Figure::Curves(f) => vec![f],
+        Figure::Panels(p) => p.panels.iter_mut().collect(),
+        Figure::Grid(_) => return Ok(plotted),
+    };
+    let mut labels: Vec<String> = Vec::new();
+    let mut repeated = false;
+    for fig in figures {
+        let mut seen: Vec<String> = Vec::new();
+        for s in &mut fig.series {
+            let base = s.label.clone();
+            let mut k = 1;
+            while seen.contains(&s.label) {
+                k += 1;
+                s.label = format!("{base} ({k})");
+                repeated = true;
+            }
+            seen.push(s.label.clone());
+            if !labels.contains(&s.label) {
+                labels.push(s.label.clone());
+            }
+        }
+    }
+    if labels.len() > MAX_SERIES {
+        return Err(ConfigError::new(
+            "--filter",
+            format!(
+                "the figure would draw {} series, more than the {MAX_SERIES} that stay distinct; draw fewer with \
+                 --filter KEY=VALUE, or spread them over panels with --facet KEY",
+                labels.len()
+            ),
+        ));
+    }
+    if repeated {
+        let warning = "some series had the same label (the legend leaves out a key that varies): numbered (2), (3)";
+        match &mut plotted.figure {
+            Figure::Curves(f) => f.note = Some(f.note.take().map_or(warning.into(), |n| format!("{n}; {warning}"))),
+            Figure::Panels(p) => p.note = Some(p.note.take().map_or(warning.into(), |n| format!("{n}; {warning}"))),
+            Figure::Grid(_) => {}
+        }
+    }
+    Ok(plotted)
+}
+
+/// The interval method a sweep's `summary.csv` was written with.
+fn manifest_interval(manifest: &Manifest) -> Option<MeanInterval> {
+    let name = manifest
+        .config
+        .get("interval")
+        .and_then(|v| v.as_str())
+        .unwrap_or(MeanInterval::CHOSEN.name());
+    MeanInterval::ALL.into_iter().find(|m| m.name() == name)
+}
+
+/// The summary of every grid point and window, recomputed from `runs.csv` with `spec`'s interval
+/// (`plot --interval`): the rows `summary.csv` would hold had the sweep been run with it.
+fn summary_from_runs(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
+    let mut by_point: HashMap<ParamColumns, BTreeMap<u64, Vec<Window>>> = HashMap::new();
+    for r in read_runs(dir)? {
+        by_point
+            .entry(r.params)
+            .or_default()
+            .entry(r.run_id)
+            .or_default()
+            .push(r.window);
+    }
+    let mut rows = Vec::new();
+    for point in spec.points() {
+        let params = spec.columns(&point);
+        let Some(runs) = by_point.get(&params) else {
+            continue;
+        };
+        let windows = runs.values().map(Vec::len).min().unwrap_or(0);
+        for k in 0..windows {
+            let at: Vec<&Window> = runs.values().map(|w| &w[k]).collect();
+            rows.push(window_summary(spec, point.index, k, &params, &at));
+        }
+    }
+    Ok(rows)
 }
 
 /// Keeps the rows that pass every filter; a filter no row passes is refused with the values there are.

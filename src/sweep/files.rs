@@ -11,12 +11,12 @@ use super::spec::{GridPoint, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
 use crate::base::rng::run_rng;
-use crate::export::csv_bytes;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow,
     SummaryRow,
 };
-use crate::run::Phase;
+use crate::export::{ParamColumns, csv_bytes};
+use crate::run::{Phase, Window};
 
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
 const BOOTSTRAP_SEED: u64 = 0xB007_5743;
@@ -124,32 +124,45 @@ pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[En
             let results: Vec<_> = group.iter().map(|e| e.result(&point.config)).collect();
             (0..point.config.n_windows())
                 .map(|k| {
-                    let scores: Vec<f64> = results.iter().map(|r| r.windows[k].episodes_per_step()).collect();
-                    // The mean from the integer counts, one division: 56 / 100,000 prints as 0.00056,
-                    // where a mean of the rates would print 0.0005600000000000001.
-                    let episodes: u64 = results.iter().map(|r| r.windows[k].episodes).sum();
-                    let len = results[0].windows[k].len;
-                    let mean = episodes as f64 / (len as f64 * scores.len() as f64);
-                    let main = results.iter().any(|r| r.windows[k].phase == Phase::Main);
-                    let mut rng = run_rng(BOOTSTRAP_SEED, point.index as u64, k as u64);
-                    let (ci_low, ci_high) = spec.interval.interval(&scores, spec.bootstrap as usize, &mut rng);
-                    // A score is never negative, so an interval cut at 0 holds the truth exactly when
-                    // the uncut one does: the cut changes no coverage, and no band dips below the axis.
-                    let ci_low = if ci_low < 0.0 { 0.0 } else { ci_low };
-                    SummaryRow {
-                        params: params.clone(),
-                        phase: if main { Phase::Main } else { Phase::Pretrain },
-                        step: results[0].windows[k].step,
-                        n: scores.len() as u64,
-                        mean,
-                        ci_low,
-                        ci_high,
-                    }
+                    let windows: Vec<&Window> = results.iter().map(|r| &r.windows[k]).collect();
+                    window_summary(spec, point.index, k, &params, &windows)
                 })
                 .collect()
         })
         .collect();
     blocks.into_iter().flatten().collect()
+}
+
+/// The summary of window `k` of grid point `point` over its seeds' windows: the mean score and its 95%
+/// interval by the sweep's `interval` method, from the point's and window's own random stream.
+pub(crate) fn window_summary(
+    spec: &SweepSpec,
+    point: usize,
+    k: usize,
+    params: &ParamColumns,
+    windows: &[&Window],
+) -> SummaryRow {
+    let scores: Vec<f64> = windows.iter().map(|w| w.episodes_per_step()).collect();
+    // The mean from the integer counts, one division: 56 / 100,000 prints as 0.00056, where a mean of
+    // the rates would print 0.0005600000000000001.
+    let episodes: u64 = windows.iter().map(|w| w.episodes).sum();
+    let len = windows[0].len;
+    let mean = episodes as f64 / (len as f64 * scores.len() as f64);
+    let main = windows.iter().any(|w| w.phase == Phase::Main);
+    let mut rng = run_rng(BOOTSTRAP_SEED, point as u64, k as u64);
+    let (ci_low, ci_high) = spec.interval.interval(&scores, spec.bootstrap as usize, &mut rng);
+    // A score is never negative, so an interval cut at 0 holds the truth exactly when the uncut one
+    // does: the cut changes no coverage, and no band dips below the axis.
+    let ci_low = if ci_low < 0.0 { 0.0 } else { ci_low };
+    SummaryRow {
+        params: params.clone(),
+        phase: if main { Phase::Main } else { Phase::Pretrain },
+        step: windows[0].step,
+        n: scores.len() as u64,
+        mean,
+        ci_low,
+        ci_high,
+    }
 }
 
 fn episodes_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {

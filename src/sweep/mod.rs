@@ -17,7 +17,7 @@
 mod bounds;
 mod driver;
 mod error;
-mod files;
+pub(crate) mod files;
 mod grow;
 pub(crate) mod journal;
 mod live;

@@ -225,3 +225,98 @@ fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
         "nothing written on refusal"
     );
 }
+
+/// Past the 32 styles that stay distinct, a figure is refused with what to do; a legend template that
+/// leaves out a varying key gives repeated labels, which are numbered and the figure says so.
+#[test]
+fn too_many_series_are_refused_and_repeated_labels_numbered() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("many.toml");
+    let depths: Vec<String> = (0..33).map(|d| d.to_string()).collect();
+    std::fs::write(
+        &config,
+        format!(
+            "map = {:?}\nsteps = 2_000\nbin = 1_000\nseeds = 1\ndepth = [{}]\n",
+            crate::common::map("four-rooms.txt"),
+            depths.join(", ")
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("many");
+    crate::common::sweep(&config, &out, &["--quiet"]);
+    let o = out.to_str().unwrap();
+    crate::common::refused(
+        &["plot", o],
+        "--filter: the figure would draw 33 series, more than the 32",
+    );
+    let svg = dir.path().join("two.svg");
+    let run = crate::common::rgoal()
+        .args(["plot", o, "--filter", "depth=1", "--legend", "calls", "--out"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    // One series: nothing repeated. Two with the same label: numbered.
+    assert!(!std::fs::read_to_string(&svg).unwrap().contains("numbered"));
+    let small = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(small.path());
+    let sweep = small.path().join("s");
+    crate::common::sweep(&config, &sweep, &["--quiet"]);
+    let run = crate::common::rgoal()
+        .arg("plot")
+        .arg(&sweep)
+        .args(["--filter", "think=0", "--legend", "calls", "--out"])
+        .arg(&svg)
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("calls (2)") && text.contains("calls (3)") && text.contains("numbered"),
+        "{text}"
+    );
+}
+
+/// `plot --interval METHOD` draws the bands the sweep would have written with that method: recomputed
+/// from runs.csv, equal to the summary.csv of the same sweep run with `interval = METHOD`.
+#[test]
+fn another_interval_is_recomputed_from_runs_csv_as_the_sweep_would_write_it() {
+    let (dir, sweep) = small_sweep();
+    let config = dir.path().join("sweep.toml");
+    let other = dir.path().join("percentile.toml");
+    let text = std::fs::read_to_string(&config).unwrap() + "interval = \"percentile-bootstrap\"\n";
+    std::fs::write(&other, text).unwrap();
+    let percentile = dir.path().join("percentile");
+    crate::common::sweep(&other, &percentile, &["--quiet"]);
+    let rows = data_of(&sweep, &["--interval", "percentile-bootstrap"], "p.csv");
+    let summary = read_summary(&percentile, None).unwrap();
+    assert_eq!(rows.len(), summary.len());
+    for (row, s) in rows.iter().zip(&summary) {
+        assert_eq!(row["x"], s.step.to_string());
+        assert_eq!(
+            (row["estimate"].as_f64(), row["low"].as_f64(), row["high"].as_f64()),
+            (Some(s.mean), Some(s.ci_low), Some(s.ci_high))
+        );
+    }
+    let svg = std::fs::read_to_string(dir.path().join("fig.svg")).unwrap();
+    assert!(
+        svg.contains("percentile bootstrap") || svg.contains("percentile-bootstrap"),
+        "the method is named"
+    );
+    crate::common::refused(
+        &[
+            "plot",
+            sweep.to_str().unwrap(),
+            "--kind",
+            "heatmap",
+            "--x",
+            "depth",
+            "--y",
+            "think",
+            "--interval",
+            "student-t",
+        ],
+        "--interval",
+    );
+    crate::common::refused(&["plot", sweep.to_str().unwrap(), "--interval", "wide"], "--interval");
+}
