@@ -91,3 +91,28 @@ fn iqm_and_probability_of_improvement_hold_from_ten_seeds_and_not_at_three() {
         assert!(c < 0.85, "IQM at n = 3 covered {c}: the README says it does not hold");
     }
 }
+
+/// Over generated layouts whose effect differs from layout to layout, the two-level bootstrap (maps as
+/// replicates) holds its level at the seed counts people use; resampling seeds within fixed maps does
+/// not, and gets worse with more seeds (it measures "on these five layouts" ever more precisely).
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: cargo test --release --test it coverage::")]
+fn maps_as_replicates_cover_the_mean_effect_over_layouts_and_fixed_maps_do_not() {
+    use rgoal::stats::coverage::layout_coverage;
+    let cov = |n, nested| {
+        layout_coverage(
+            n,
+            5,
+            nested,
+            REPLICATIONS,
+            RESAMPLES,
+            &mut rgoal::base::rng::run_rng(16, n as u64, 9),
+        )
+    };
+    for n in [3, 10] {
+        let (two_level, fixed) = (cov(n, true), cov(n, false));
+        assert!(two_level >= 0.92, "n {n}: two-level {two_level}");
+        assert!(fixed <= 0.85, "n {n}: fixed {fixed}");
+    }
+    assert!(cov(30, false) < cov(3, false), "fixed maps get worse with more seeds");
+}
