@@ -1,5 +1,5 @@
-//! Growing a sweep: a config that adds seeds, or appends values to axes (a scalar becoming a list that
-//! starts with it counts), runs only the new runs on the old sweep's directory, and ends with files
+//! Growing a sweep: a config that adds seeds, or adds values anywhere in axes (a scalar becoming a list
+//! that holds it counts, and so does a layout seed added inside a `generate` table), runs only the new runs on the old sweep's directory, and ends with files
 //! byte-identical to a fresh sweep of the new config.
 //!
 //! A run's random stream depends only on its settings and its seed index, never on its run id, so the
@@ -43,9 +43,11 @@ pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
         }
         let grown = match (key.as_str(), there, here) {
             ("seeds", toml::Value::Integer(a), toml::Value::Integer(b)) => b > a,
+            // Values added anywhere in a list (the old ones kept): the old runs are the new grid's runs of
+            // the same values, wherever those now stand.
             (_, _, toml::Value::Array(_)) => {
                 let (a, b) = (items(there), items(here));
-                b.len() > a.len() && b[..a.len()] == a[..]
+                b.len() > a.len() && a.iter().all(|v| b.contains(v))
             }
             _ => false,
         };
@@ -77,7 +79,7 @@ pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
 /// place where the lists differ (a 1,000-value axis with a value inserted was once refused in a
 /// 2,000-character line).
 fn changed(key: &str, there: &toml::Value, here: &toml::Value) -> String {
-    const WHY: &str = "(a sweep grows only by more seeds or by values appended to a list)";
+    const WHY: &str = "(a sweep grows only by more seeds or by values added to a list, the old ones kept)";
     let (t, h) = (there.to_string(), here.to_string());
     if t.len() + h.len() <= 120 {
         return format!("`{key}` is {t} in the directory but {h} in this config {WHY}");
@@ -87,9 +89,12 @@ fn changed(key: &str, there: &toml::Value, here: &toml::Value) -> String {
         other => vec![other.clone()],
     };
     let (a, b) = (items(there), items(here));
-    let detail = match a.iter().zip(&b).position(|(x, y)| x != y) {
-        Some(i) => format!("`{key}`[{i}] is {} in the directory but {} in this config", a[i], b[i]),
-        None => format!("`{key}` ends after value {} in this config", b.len()),
+    let detail = match a.iter().position(|x| !b.contains(x)) {
+        Some(i) => format!("`{key}`[{i}] = {} of the directory is not in this config's list", a[i]),
+        None => format!(
+            "`{key}` has {} values in this config, no more than the directory's",
+            b.len()
+        ),
     };
     format!("{detail} ({} values there, {} here) {WHY}", a.len(), b.len())
 }
@@ -173,15 +178,23 @@ pub(crate) fn commit(dir: &Path) -> Result<(), FileError> {
 }
 
 /// The run id in `new` of run `run_id` of `old`: the same map, the same value of each parameter and
-/// the same seed index.
+/// the same seed index, found by value (a value added before it moves it).
 fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: u64) -> u64 {
     let (map, picks) = old.picks((run_id / old.seeds) as usize);
-    let point = new
-        .values
+    let new_map = new
+        .maps
         .iter()
-        .zip(&picks)
-        .fold(map as u64, |index, ((vals, _), &k)| {
-            index * vals.len() as u64 + k as u64
-        });
+        .position(|m| *m == old.maps[map])
+        .expect("grows() checked that every old map is a new map");
+    let point = new.values.iter().zip(&old.values).zip(&picks).fold(
+        new_map as u64,
+        |index, (((vals, _), (old_vals, _)), &k)| {
+            let at = vals
+                .iter()
+                .position(|v| *v == old_vals[k])
+                .expect("grows() checked that every old value is a new value");
+            index * vals.len() as u64 + at as u64
+        },
+    );
     point * new.seeds + run_id % old.seeds
 }

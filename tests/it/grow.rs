@@ -1,5 +1,5 @@
-//! Growing a finished (or unfinished) sweep: more seeds and values appended to axes run only the new
-//! runs, and the files end byte-identical to a fresh sweep of the new config; any other change is
+//! Growing a finished (or unfinished) sweep: more seeds and values added anywhere in axes (a layout seed
+//! inside a `generate` table too) run only the new runs, and the files end byte-identical to a fresh sweep of the new config; any other change is
 //! refused, naming the directory's value as the directory's; a growth killed before or after its commit
 //! point is undone or finished when the directory is next opened.
 
@@ -70,8 +70,8 @@ fn other_changes_are_refused_naming_each_side() {
             "`depth` is [0, 2] in the directory but [0, 4] in this config",
         ),
         (
-            "seeds = 2\ndepth = [4, 0, 2]\n",
-            "`depth` is [0, 2] in the directory but [4, 0, 2]",
+            "seeds = 2\ndepth = [2, 0]\n",
+            "`depth` is [0, 2] in the directory but [2, 0]",
         ),
         (
             "seeds = 1\ndepth = [0, 2]\n",
@@ -167,14 +167,14 @@ fn a_growth_killed_before_its_commit_is_undone_and_one_killed_after_is_finished(
     assert_same_files(&after, &fresh);
 }
 
-/// Inserting a value into a 1,000-value axis was refused in a 2,000-character line: the refusal names
-/// the first place the lists differ, in a few words.
+/// Changing a value of a 1,000-value axis was refused in a 2,000-character line: the refusal names the
+/// first value of the directory's the new list lacks, in a few words.
 #[test]
 fn a_refused_growth_of_a_long_axis_is_described_in_a_few_words() {
     let dir = tempfile::tempdir().unwrap();
     let values: Vec<u64> = (0..1000).map(|i| 1_000_000 + 10 * i).collect();
     let mut inserted = values.clone();
-    inserted.insert(100, 1_000_005);
+    inserted[100] = 1_000_005;
     let write = |name: &str, v: &[u64]| {
         let list: Vec<String> = v.iter().map(u64::to_string).collect();
         let text = format!(
@@ -197,7 +197,33 @@ fn a_refused_growth_of_a_long_axis_is_described_in_a_few_words() {
             "--out",
             out.to_str().unwrap(),
         ],
-        "`max_episode_virtual`[100] is 1001000 in the directory but 1000005 in this config (1000 values there, 1001 here)",
+        "`max_episode_virtual`[100] = 1001000 of the directory is not in this config's list (1000 values there, 1000 here)",
     );
     assert!(err.len() < 400, "{} characters: {err}", err.len());
+}
+
+/// Inserting 24 between 16 and 32 was refused as "not an append", and so was a layout seed added inside a
+/// `generate` table: runs are keyed by their settings and seed, so both grow the sweep, run only the new
+/// runs, and end byte-identical to a fresh sweep of the new config.
+#[test]
+fn values_inserted_mid_axis_and_a_layout_seed_inside_generate_grow_a_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, seeds: &str, depths: &str| {
+        let p = dir.path().join(name);
+        let text = format!(
+            "map = {{ generate = {{ size = 12, landmarks = 4, room = 4, seed = [{seeds}] }} }}\nsteps = 4000\n\
+             bin = 1000\nseeds = 2\ndepth = [{depths}]\n"
+        );
+        std::fs::write(&p, text).unwrap();
+        p
+    };
+    let old = write("old.toml", "1, 3", "0, 8");
+    let new = write("new.toml", "1, 2, 3", "0, 4, 8");
+    let (grown, fresh) = (dir.path().join("grown"), dir.path().join("fresh"));
+    sweep(&old, &grown, &["--quiet"]);
+    let out = sweep(&new, &grown, &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("kept its 8 finished runs"), "{stderr}");
+    sweep(&new, &fresh, &["--quiet"]);
+    assert_same_files(&grown, &fresh);
 }
