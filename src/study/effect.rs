@@ -97,6 +97,8 @@ pub(crate) fn effect_panel(
         .into_iter()
         .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
         .filter(|a| !(derived && *a == "steps"))
+        // A map's column that follows from x (its height, when x is its width) is no line of its own.
+        .filter(|a| !(ParamColumns::is_map_key(a) && follows(runs, o.x, a)))
         .collect();
     let line_of = |r: &MetricsRow| -> Vec<String> {
         line_axes
@@ -170,10 +172,7 @@ pub(crate) fn effect_panel(
             });
         }
     }
-    let what = match o.metric {
-        Metric::Final => "final score".to_string(),
-        m => m.column().to_string(),
-    };
+    let what = o.metric.short();
     let per_point = if maps > 1 {
         format!("{seeds} seeds x {maps} maps per value and point")
     } else {
@@ -191,10 +190,10 @@ pub(crate) fn effect_panel(
         "95% stratified-bootstrap intervals"
     };
     let mean = if censored > 0 { "restricted mean" } else { "mean" };
-    let m = o.metric.column();
+    // The metric is the title's; the axis says what the number is.
     fig.y_label = match o.effect {
-        Effect::Ratio => format!("{mean} {m} / {m} at {} = {baseline}", o.by),
-        Effect::Difference => format!("{mean} {m} minus {m} at {} = {baseline}", o.by),
+        Effect::Ratio => format!("ratio of the {mean} to {} = {baseline}'s", o.by),
+        Effect::Difference => format!("difference of the {mean} from {} = {baseline}'s", o.by),
     };
     fig.references.push((
         o.effect.none(),
@@ -255,4 +254,13 @@ fn compare_values(a: &[String], b: &[String]) -> std::cmp::Ordering {
         }
     }
     a.len().cmp(&b.len())
+}
+
+/// Whether column `key` takes one value at each value of column `x` among `runs` (it is a function of x).
+fn follows(runs: &[&MetricsRow], x: &str, key: &str) -> bool {
+    let mut seen: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    runs.iter().all(|r| {
+        let (xv, kv) = (r.params.get(x).unwrap_or(""), r.params.get(key).unwrap_or(""));
+        *seen.entry(xv).or_insert(kv) == kv
+    })
 }

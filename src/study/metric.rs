@@ -105,6 +105,19 @@ impl Metric {
         }
     }
 
+    /// The metric in a few words, for a title: its column, or the span of a mean.
+    pub fn short(self) -> String {
+        match self {
+            Metric::Final => "final score".into(),
+            Metric::Mean { from, to } => format!(
+                "score over main-phase steps {}-{}",
+                crate::plot::human(from as f64),
+                crate::plot::human(to as f64)
+            ),
+            m => m.column().into(),
+        }
+    }
+
     /// What the metric is, for an axis.
     pub fn label(self) -> String {
         match self {

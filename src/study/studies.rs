@@ -22,7 +22,7 @@ impl Study {
 }
 
 /// The studies, in the order they run: the cheapest first, so that the first figures come soon.
-pub const STUDIES: [Study; 3] = [
+pub const STUDIES: [Study; 5] = [
     Study {
         name: "sensitivity",
         question: "how sensitive is RGoal to alpha and beta?",
@@ -42,6 +42,30 @@ pub const STUDIES: [Study; 3] = [
         plot: || PlotOptions {
             kind: Kind::Final,
             x: Some("map_width".into()),
+            metric: Metric::StepsToHalf,
+            ..PlotOptions::default()
+        },
+    },
+    Study {
+        name: "pretrain-size",
+        question: "does pre-training pay off more on larger mazes, early or at the end?",
+        // rgoal plot DIR --kind effect --x map_width --by pretrain --metric mean:0-1M
+        plot: || PlotOptions {
+            kind: Kind::Effect,
+            x: Some("map_width".into()),
+            by: Some("pretrain".into()),
+            metric: Metric::Mean { from: 0, to: 1_000_000 },
+            ..PlotOptions::default()
+        },
+    },
+    Study {
+        name: "landmarks",
+        question: "how does the benefit of calls depend on the number of landmarks, with and without thought-mode?",
+        // rgoal plot DIR --kind effect --x map_landmarks --by depth --metric steps_to_half
+        plot: || PlotOptions {
+            kind: Kind::Effect,
+            x: Some("map_landmarks".into()),
+            by: Some("depth".into()),
             metric: Metric::StepsToHalf,
             ..PlotOptions::default()
         },
