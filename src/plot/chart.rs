@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use super::curves::{Axes, Chart, CurveFigure, MARKER, Ranges, Series, Sizes};
 use super::format::{Draw, Format, fitted, human, render, wrapped};
 use super::legend::{draw_legend, draw_outside_legend, legend_corner, legend_size};
-use super::style::{Dash, line_style, reference_style};
+use super::style::reference_style;
 use super::{FONT, PlotError};
 
 /// Draws a learning-curve figure as PNG bytes.
@@ -158,10 +158,30 @@ fn draw_ticks<'a, DB: DrawingBackend + 'a>(
 where
     DB::ErrorType: 'static,
 {
+    let (bx, by) = area.get_base_pixel();
+    if a.log_y {
+        let style = TextStyle::from((FONT, z.labels).into_font()).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Right,
+            plotters::style::text_anchor::VPos::Center,
+        ));
+        let (lo, hi) = (a.y0.floor() as i32, a.y1.ceil() as i32);
+        for e in lo..=hi {
+            for m in [1.0, 2.0, 5.0] {
+                let v = m * 10f64.powi(e);
+                let y = v.log10();
+                if y < a.y0 || y > a.y1 {
+                    continue;
+                }
+                let (px, py) = chart.backend_coord(&(a.x0, y));
+                let (px, py) = (px - bx, py - by);
+                area.draw(&PathElement::new(vec![(px - 6, py), (px, py)], BLACK.stroke_width(1)))?;
+                area.draw(&Text::new(human(v), (px - 10, py), style.clone()))?;
+            }
+        }
+    }
     let Some(ticks) = &fig.x_ticks else {
         return Ok(());
     };
-    let (bx, by) = area.get_base_pixel();
     let style = TextStyle::from((FONT, z.labels).into_font()).pos(plotters::style::text_anchor::Pos::new(
         plotters::style::text_anchor::HPos::Center,
         plotters::style::text_anchor::VPos::Top,
@@ -207,6 +227,7 @@ where
 {
     let (scale, y_top) = (a.scale, a.y1);
     let (log_x, log_y) = (a.log_x, a.log_y);
+    let no_label = |_: &f64| String::new();
     let mut mesh = chart.configure_mesh();
     mesh.x_desc(&a.x_label)
         .y_desc(&a.y_label)
@@ -232,19 +253,19 @@ where
         t if t >= 1.5 => format!("{y:.2}"),
         _ => format!("{y:.3}"),
     };
-    mesh.y_label_formatter(&y_format);
+    // A log axis's ticks are drawn by `draw_ticks` at 1, 2 and 5 times the powers of ten.
+    match log_y {
+        true => mesh.y_label_formatter(&no_label),
+        false => mesh.y_label_formatter(&y_format),
+    };
     // Ticks at given values are drawn by `draw_ticks`: the mesh draws no x labels then.
-    let no_label = |_: &f64| String::new();
     match &fig.x_ticks {
         Some(_) => mesh.x_label_formatter(&no_label),
         None => mesh.x_label_formatter(&x_format),
     };
     mesh.draw()?;
 
-    let style_of = |i: usize, s: &Series| match s.colour {
-        Some(c) => (c, Dash::Solid),
-        None => line_style(i),
-    };
+    let style_of = |i: usize, s: &Series| s.style_at(i);
     for (i, s) in fig.series.iter().enumerate() {
         let (c, _) = style_of(i, s);
         let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (a.tx(x), a.ty(hi))).collect();

@@ -5,7 +5,7 @@
 use plotters::prelude::*;
 
 use super::curves::{Axes, Chart, CurveFigure, MARKER, Sizes};
-use super::style::{Dash, line_style, reference_style};
+use super::style::reference_style;
 use super::{FONT, PlotError};
 
 pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a>(
@@ -50,10 +50,7 @@ where
         .iter()
         .enumerate()
         .map(|(i, s)| {
-            let (c, dash) = match s.colour {
-                Some(c) => (c, Dash::Solid),
-                None => line_style(i),
-            };
+            let (c, dash) = s.style_at(i);
             (s.label.as_str(), c.stroke_width(5), dash.pattern())
         })
         .chain(fig.references.iter().enumerate().map(|(k, (_, label))| {
@@ -176,6 +173,7 @@ mod tests {
             label: label.into(),
             points: (0..=10).map(|k| (k as f64 * 1e5, y, y, y)).collect(),
             colour: None,
+            style: None,
         }
     }
 

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use super::chart::draw_chart;
 use super::curves::{CurveFigure, Ranges, Sizes};
 use super::format::{Draw, Format, heading, render};
-use super::style::{Dash, line_style};
+use super::style::Dash;
 use super::{FONT, PlotError};
 
 /// Panels in rows of `columns`, under one title (and an optional note).
@@ -62,10 +62,14 @@ where
     let z = Sizes::FULL;
     let (widest, per_row, legend_h) = legend_layout(fig);
     let (panels_area, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
+    let shared = shares_legend(fig);
     for (cell, panel) in panels_area.split_evenly((rows, columns)).iter().zip(&fig.panels) {
         let mut panel = panel.clone();
-        panel.legend = false;
+        panel.legend = !shared;
         draw_chart(cell, &panel, ranges, Sizes::PANEL, Some(&panel.title))?;
+    }
+    if !shared {
+        return Ok(());
     }
     let font = (FONT, z.legend).into_font();
     let left = (w.saturating_sub(widest * per_row.min(entries.len()) as u32) / 2) as i32;
@@ -89,18 +93,33 @@ where
 /// The grid legend's entry width, entries per row and height in pixels (from the labels' lengths: DejaVu
 /// Sans averages under 0.6 em per character).
 fn legend_layout(fig: &PanelFigure) -> (u32, usize, u32) {
-    let entries = legend_entries(&fig.panels);
+    let entries = if shares_legend(fig) {
+        legend_entries(&fig.panels)
+    } else {
+        Vec::new()
+    };
     let chars = entries.iter().map(|(l, _, _)| l.chars().count()).max().unwrap_or(0) as u32;
     let widest = chars * Sizes::FULL.legend * 3 / 5 + ENTRY_SAMPLE + 40;
     let per_row = (fig.width.saturating_sub(40) / widest.max(1)).max(1) as usize;
     let rows = entries.len().div_ceil(per_row) as u32;
-    let height = if entries.is_empty() { 0 } else { rows * ROW + 30 };
+    let height = if entries.is_empty() { 0 } else { rows * ROW + 50 };
     (widest, per_row, height)
 }
 
 /// The width of a legend entry's line sample and its gap to the label, and a legend row's height.
 const ENTRY_SAMPLE: u32 = 52;
 const ROW: u32 = 34;
+
+/// Whether one legend under the grid can name every series: each style stands for one label. Where
+/// panels reuse a style for different labels (each panel's own setting against a shared baseline, as
+/// the variants' figures draw), every panel keeps a legend of its own.
+fn shares_legend(fig: &PanelFigure) -> bool {
+    let entries = legend_entries(&fig.panels);
+    entries
+        .iter()
+        .enumerate()
+        .all(|(i, (_, c, d))| !entries[..i].iter().any(|(_, c2, d2)| c2 == c && d2 == d))
+}
 
 /// The series of every panel, once per label, each drawn as in its panels.
 fn legend_entries(panels: &[CurveFigure]) -> Vec<(String, RGBColor, Dash)> {
@@ -110,10 +129,7 @@ fn legend_entries(panels: &[CurveFigure]) -> Vec<(String, RGBColor, Dash)> {
             if entries.iter().any(|(l, _, _)| *l == s.label) {
                 continue;
             }
-            let (c, d) = match s.colour {
-                Some(c) => (c, Dash::Solid),
-                None => line_style(i),
-            };
+            let (c, d) = s.style_at(i);
             entries.push((s.label.clone(), c, d));
         }
     }

@@ -11,9 +11,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::StudyError;
-use super::final_score::{distinct, numeric_order};
 use super::inputs::read_metrics_for;
 pub use super::metric::Metric;
+use super::metric::{missing_column, no_value};
+use super::select::{CLASS_COLUMNS, distinct, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
 use crate::base::hash::Fnv1a;
 use crate::base::rng::run_rng;
@@ -266,27 +267,6 @@ fn scores(metric: Metric, r: &MetricsRow) -> Result<(f64, f64), ConfigError> {
     }
 }
 
-/// Refuses a metric a file of an older rgoal lacks (its runs would all look censored).
-pub(crate) fn missing_column(metric: Metric, r: &MetricsRow) -> Result<(), ConfigError> {
-    if metric == Metric::StepsToHalfMain && r.metrics.main_steps.is_none() {
-        return Err(ConfigError::new(
-            "--metric",
-            "steps_to_half_main: this metrics.csv was written by an older rgoal and lacks it; run the sweep's \
-             command again to write it anew (no run runs), or use steps_to_half",
-        ));
-    }
-    Ok(())
-}
-
-/// Why a run has no value of `metric`.
-pub(crate) fn no_value(metric: Metric, r: &MetricsRow) -> ConfigError {
-    let why = match metric {
-        Metric::Mean { .. } => "its runs.csv holds no main-phase window inside the span",
-        _ => "its map's best possible score is unknown",
-    };
-    ConfigError::new("--metric", format!("run {} has no {metric}: {why}", r.run_id))
-}
-
 /// Where a comparison's maps come from, which decides what its intervals resample.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -330,15 +310,6 @@ type Paired<T> = Vec<(CellKey, (T, T))>;
 
 /// A class of clusters being grouped: its key, and each cluster's name and cells.
 type Grouping<'a> = (&'a Vec<String>, Vec<(&'a String, Cluster<'a>)>);
-
-/// The generated map's columns that make a class of layouts: all but its seed.
-pub(crate) const CLASS_COLUMNS: [&str; 5] = [
-    "map_width",
-    "map_height",
-    "map_landmarks",
-    "map_room",
-    "map_wall_density",
-];
 
 /// Compares the values of `opts.by` among `rows`.
 pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
@@ -460,23 +431,6 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
             .unwrap_or(0),
         values,
     })
-}
-
-/// Whether the runs' `steps` vary only as their pre-training budgets do (a sweep with `main_steps`: every
-/// main phase the same length): `steps` is then no axis of its own, and never splits a stratum or a line.
-pub(crate) fn steps_follow_pretrain(rows: &[&MetricsRow]) -> bool {
-    let main = |r: &MetricsRow| -> Option<i128> {
-        let steps: i128 = r.params.get("steps")?.parse().ok()?;
-        let pretrain: i128 = r.params.get("pretrain")?.parse().ok()?;
-        Some(steps - pretrain * 1000)
-    };
-    let firsts = rows.first().map(|r| (main(r), r.params.get("steps")));
-    match firsts {
-        Some((Some(m), steps)) => {
-            rows.iter().all(|r| main(r) == Some(m)) && rows.iter().any(|r| r.params.get("steps") != steps)
-        }
-        _ => false,
-    }
 }
 
 /// The resampling design of some cells: grouped by class, then by cluster, in order of first appearance,

@@ -48,6 +48,7 @@ impl Comparison {
                     label: format!("{} = {} ({} runs)", self.by, v.value, v.n),
                     points,
                     colour: None,
+                    style: None,
                 }
             })
             .collect();

@@ -5,10 +5,10 @@
 //! picture; every point is the `compare` of its runs, so the figure and `compare --filter` agree.
 
 use super::StudyError;
-use super::compare::{CompareOptions, Compared, MapsAs, compare_rows, steps_follow_pretrain};
+use super::compare::{CompareOptions, Compared, MapsAs, compare_rows};
 use super::drawn::Drawn;
-use super::final_score::{distinct, numeric_order};
 use super::metric::Metric;
+use super::select::{distinct, follows, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
@@ -59,29 +59,7 @@ pub(crate) fn effect_panel(
     o: &EffectOptions,
     panel: &str,
 ) -> Result<(CurveFigure, Vec<Drawn>), StudyError> {
-    if o.x == o.by {
-        return Err(ConfigError::new("--x", "is the key whose effect is drawn (--by): give another key").into());
-    }
-    let by_values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.by))));
-    if by_values.len() < 2 {
-        return Err(ConfigError::new(
-            "--by",
-            format!("{} takes one value in these runs: there is no effect to draw", o.by),
-        )
-        .into());
-    }
-    let baseline = o.baseline.clone().unwrap_or_else(|| by_values[0].clone());
-    if !by_values.contains(&baseline) {
-        return Err(ConfigError::new(
-            "--baseline",
-            format!(
-                "{} has no value {baseline:?}; its values are {}",
-                o.by,
-                by_values.join(", ")
-            ),
-        )
-        .into());
-    }
+    let (by_values, baseline) = values_and_baseline(runs, o)?;
     let others: Vec<&String> = by_values.iter().filter(|v| **v != baseline).collect();
     let xs = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.x))));
     let numeric: Option<Vec<f64>> = xs.iter().map(|v| v.parse::<f64>().ok()).collect();
@@ -169,17 +147,82 @@ pub(crate) fn effect_panel(
                 label,
                 points,
                 colour: None,
+                style: None,
             });
         }
     }
+    let mut fig = CurveFigure::new(String::new(), series);
+    annotate(
+        &mut fig,
+        o,
+        panel,
+        &baseline,
+        Counts {
+            seeds,
+            maps,
+            censored,
+            resampled,
+        },
+    );
+    if xs.len() <= 12 {
+        fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
+    }
+    Ok((fig, drawn))
+}
+
+/// The values of `o.by` among `runs` in numeric order, and the baseline among them (by default the
+/// first); refused where there is no effect to draw.
+fn values_and_baseline(runs: &[&MetricsRow], o: &EffectOptions) -> Result<(Vec<String>, String), StudyError> {
+    if o.x == o.by {
+        return Err(ConfigError::new("--x", "is the key whose effect is drawn (--by): give another key").into());
+    }
+    let by_values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.by))));
+    if by_values.len() < 2 {
+        return Err(ConfigError::new(
+            "--by",
+            format!("{} takes one value in these runs: there is no effect to draw", o.by),
+        )
+        .into());
+    }
+    let baseline = o.baseline.clone().unwrap_or_else(|| by_values[0].clone());
+    if !by_values.contains(&baseline) {
+        return Err(ConfigError::new(
+            "--baseline",
+            format!(
+                "{} has no value {baseline:?}; its values are {}",
+                o.by,
+                by_values.join(", ")
+            ),
+        )
+        .into());
+    }
+    Ok((by_values, baseline))
+}
+
+/// What an effect figure's points rest on: the most seeds and maps behind a value at a point, the
+/// censored runs, and whether the intervals resampled maps.
+struct Counts {
+    seeds: usize,
+    maps: usize,
+    censored: usize,
+    resampled: bool,
+}
+
+/// The effect figure's title (or the panel's), axes, no-effect line and notes.
+fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &str, c: Counts) {
+    let Counts {
+        seeds,
+        maps,
+        censored,
+        resampled,
+    } = c;
     let what = o.metric.short();
     let per_point = if maps > 1 {
         format!("{seeds} seeds x {maps} maps per value and point")
     } else {
         format!("{seeds} seeds per value and point")
     };
-    let mut fig = CurveFigure::new(format!("The effect of {} on the {what}, against {}", o.by, o.x), series);
-    fig.title = panel_title(panel, fig.title);
+    fig.title = panel_title(panel, format!("The effect of {} on the {what}, against {}", o.by, o.x));
     fig.x_is_steps = false;
     fig.markers = true;
     fig.y_from_zero = false;
@@ -212,10 +255,6 @@ pub(crate) fn effect_panel(
         ));
     }
     fig.note = Some(notes.join("; "));
-    if xs.len() <= 12 {
-        fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
-    }
-    Ok((fig, drawn))
 }
 
 /// A panel's own title, or the figure's title when it stands alone.
@@ -254,13 +293,4 @@ fn compare_values(a: &[String], b: &[String]) -> std::cmp::Ordering {
         }
     }
     a.len().cmp(&b.len())
-}
-
-/// Whether column `key` takes one value at each value of column `x` among `runs` (it is a function of x).
-fn follows(runs: &[&MetricsRow], x: &str, key: &str) -> bool {
-    let mut seen: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
-    runs.iter().all(|r| {
-        let (xv, kv) = (r.params.get(x).unwrap_or(""), r.params.get(key).unwrap_or(""));
-        *seen.entry(xv).or_insert(kv) == kv
-    })
 }

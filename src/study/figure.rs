@@ -9,7 +9,8 @@ use super::best::{Best, best_of_map};
 use super::compare::{MapsAs, RESAMPLES};
 use super::drawn::Drawn;
 use super::effect::{Effect, EffectOptions, effect_panel};
-use super::final_score::{distinct, final_figure, heatmap_figure, numeric_order};
+use super::final_score::{final_figure, heatmap_figure};
+use super::select::{distinct, numeric_order};
 use std::collections::{BTreeMap, HashMap};
 
 use super::inputs::{read_metrics_for, read_runs, read_summary};
@@ -95,6 +96,7 @@ fn sweep_figure_drawn(
             series.push(Series {
                 label: label_without(spec, &row.params, &skip),
                 colour: None,
+                style: None,
                 points: Vec::new(),
             });
             last = Some(&row.params);
@@ -410,6 +412,16 @@ fn check_series(mut plotted: Plotted) -> Result<Plotted, ConfigError> {
         ));
     }
     if repeated {
+        // The numbered labels are series of their own: a style each, the same in every panel.
+        if let Figure::Panels(p) = &mut plotted.figure {
+            let mut labels: Vec<String> = Vec::new();
+            for s in p.panels.iter_mut().flat_map(|f| f.series.iter_mut()) {
+                if !labels.contains(&s.label) {
+                    labels.push(s.label.clone());
+                }
+                s.style = labels.iter().position(|l| *l == s.label);
+            }
+        }
         let warning = "some series had the same label (the legend leaves out a key that varies): numbered (2), (3)";
         match &mut plotted.figure {
             Figure::Curves(f) => f.note = Some(f.note.take().map_or(warning.into(), |n| format!("{n}; {warning}"))),
@@ -551,8 +563,7 @@ fn panel_grid(title: String, mut panels: Vec<CurveFigure>) -> PanelFigure {
     }
     for p in &mut panels {
         for s in &mut p.series {
-            let i = labels.iter().position(|l| *l == s.label).expect("collected above");
-            s.colour = Some(crate::plot::colour(i));
+            s.style = labels.iter().position(|l| *l == s.label);
         }
     }
     // The panels' notes under the grid's title: once if they agree, else each by its panel.
@@ -618,6 +629,15 @@ fn curves(spec: &SweepSpec, rows: &[SummaryRow], opts: &PlotOptions) -> Plotted 
             panel
         })
         .collect();
+    // The same label gets the same style in every panel, so that one legend names them all.
+    let mut panels = panels;
+    let mut labels: Vec<String> = Vec::new();
+    for s in panels.iter_mut().flat_map(|p| p.series.iter_mut()) {
+        if !labels.contains(&s.label) {
+            labels.push(s.label.clone());
+        }
+        s.style = labels.iter().position(|l| *l == s.label);
+    }
     let first = panels.first().expect("a filtered sweep keeps a row");
     let columns = match panels.len() {
         1 => 1,

@@ -2,9 +2,11 @@
 //! over two (`--kind heatmap`), a panel per value of a facet key.
 
 use super::best::best_of;
-use super::compare::{CLASS_COLUMNS, MapsAs, missing_column, no_value, steps_follow_pretrain};
+use super::compare::MapsAs;
 use super::drawn::Drawn;
 use super::metric::Metric;
+use super::metric::{missing_column, no_value};
+use super::select::{CLASS_COLUMNS, distinct, follows, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
@@ -60,9 +62,15 @@ pub(crate) fn final_figure(
         .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
     let pooled = maps.pools(generated);
     let derived = steps_follow_pretrain(runs);
+    // A map's columns that follow from x (its height, when x is its width) are no lines of their own.
+    let following: Vec<&str> = r_keys(runs)
+        .into_iter()
+        .filter(|k| ParamColumns::is_map_key(k) && follows(runs, x, k))
+        .collect();
     let blank = |k: &str| {
         (derived && k == "steps")
             || k == x
+            || following.contains(&k)
             || (ParamColumns::is_map_key(x) && !pooled && ParamColumns::is_map_key(k))
             || ((pooled || ParamColumns::is_map_key(x)) && (k == "map" || k == "map_seed"))
     };
@@ -122,19 +130,11 @@ pub(crate) fn final_figure(
             let points = points
                 .into_iter()
                 .map(|(xv, written, entries)| {
-                    let vs: Vec<f64> = entries.iter().map(|e| e.2).collect();
-                    let names = distinct(entries.iter().map(|e| e.0.as_str()));
+                    let (vs, names, m, (lo, hi)) = point_interval(spec, &entries, pooled);
                     per_point = per_point.max(vs.len());
                     most_maps = most_maps.max(names.len());
                     seeds = seeds.max(vs.len() / names.len().max(1));
-                    let m = vs.iter().sum::<f64>() / vs.len() as f64;
-                    let mut rng = crate::base::rng::run_rng(0xF1A1, 0, 0);
-                    let (lo, hi) = if pooled && names.len() > 1 {
-                        resampled = true;
-                        maps_then_seeds(&entries, &names, spec.bootstrap as usize, &mut rng)
-                    } else {
-                        spec.interval.interval(&vs, spec.bootstrap as usize, &mut rng)
-                    };
+                    resampled |= pooled && names.len() > 1;
                     if !xs.iter().any(|(p, _)| *p == xv) {
                         xs.push((xv, written.clone()));
                     }
@@ -153,44 +153,32 @@ pub(crate) fn final_figure(
             Series {
                 label,
                 colour: None,
+                style: None,
                 points,
             }
         })
         .collect();
-    let what = match metric {
-        Metric::Final => "The final score".to_string(),
-        Metric::Auc => "The area under the curve".to_string(),
-        Metric::StepsToHalf => "Steps to half the best score".to_string(),
-        Metric::StepsToHalfMain => "Steps after pre-training to half the best score".to_string(),
-        Metric::NormalizedFinal => "The final score / best possible".to_string(),
-        m @ Metric::Mean { .. } => format!("The {m} score"),
-    };
     let per = if most_maps > 1 && pooled {
         format!("{seeds} seeds x {most_maps} maps per point")
     } else {
         format!("{per_point} runs per point")
     };
-    let mut fig = CurveFigure::new(format!("{what} against {x}"), series);
-    if !panel.is_empty() {
-        fig.title = panel.to_string();
-    }
     let method = if resampled {
         "95% two-level bootstrap intervals: maps, then seeds"
     } else {
         spec.interval.label()
     };
-    let mut notes: Vec<String> = spec.plot.as_ref().and_then(|p| p.title.clone()).into_iter().collect();
-    notes.push(format!("{per}; {method}"));
-    if censored > 0 {
-        notes.push(format!(
-            "{censored} of {} runs never reached half the best score: counted at their length (a lower bound)",
-            runs.len()
-        ));
+    let mut fig = CurveFigure::new(format!("The {} against {x}", metric.short()), series);
+    if !panel.is_empty() {
+        fig.title = panel.to_string();
     }
-    if metric.lower_is_better() {
-        notes.push("lower is better".into());
-    }
-    fig.note = (!notes.is_empty()).then(|| notes.join("; "));
+    fig.note = Some(final_note(
+        spec,
+        metric,
+        &format!("{per}; {method}"),
+        censored,
+        runs.len(),
+    ));
     fig.x_is_steps = false;
     fig.markers = true;
     fig.x_label = x.to_string();
@@ -206,6 +194,41 @@ pub(crate) fn final_figure(
         ));
     }
     Ok((fig, drawn))
+}
+
+/// A final-score figure's note: the config's title, what each point rests on, and what to know of
+/// censored runs and the metric's direction.
+fn final_note(spec: &SweepSpec, metric: Metric, points: &str, censored: usize, runs: usize) -> String {
+    let mut notes: Vec<String> = spec.plot.as_ref().and_then(|p| p.title.clone()).into_iter().collect();
+    notes.push(points.to_string());
+    if censored > 0 {
+        notes.push(format!(
+            "{censored} of {runs} runs never reached half the best score: counted at their length (a lower bound)"
+        ));
+    }
+    if metric.lower_is_better() {
+        notes.push("lower is better".into());
+    }
+    notes.join("; ")
+}
+
+/// A point's runs (their values and maps), their mean and its 95% interval: by the two-level bootstrap
+/// where the point pools several maps as replicates, else by the sweep's interval.
+fn point_interval(
+    spec: &SweepSpec,
+    entries: &[(String, Vec<String>, f64)],
+    pooled: bool,
+) -> (Vec<f64>, Vec<String>, f64, (f64, f64)) {
+    let vs: Vec<f64> = entries.iter().map(|e| e.2).collect();
+    let names = distinct(entries.iter().map(|e| e.0.as_str()));
+    let m = vs.iter().sum::<f64>() / vs.len() as f64;
+    let mut rng = crate::base::rng::run_rng(0xF1A1, 0, 0);
+    let interval = if pooled && names.len() > 1 {
+        maps_then_seeds(entries, &names, spec.bootstrap as usize, &mut rng)
+    } else {
+        spec.interval.interval(&vs, spec.bootstrap as usize, &mut rng)
+    };
+    (vs, names, m, interval)
 }
 
 /// The 95% interval of the mean of a point's runs by the two-level bootstrap: the maps of each generator
@@ -397,25 +420,7 @@ pub(crate) fn heatmap_figure(
     Ok((fig, drawn))
 }
 
-/// The distinct values, in the order they first appear.
-pub(crate) fn distinct<'a>(values: impl Iterator<Item = &'a str>) -> Vec<String> {
-    let mut out: Vec<String> = Vec::new();
-    for v in values {
-        if !out.iter().any(|o| o == v) {
-            out.push(v.to_string());
-        }
-    }
-    out
-}
-
-/// Values in numeric order when they are all numbers, else as they are (the order they first appear).
-pub(crate) fn numeric_order(mut values: Vec<String>) -> Vec<String> {
-    if values.iter().all(|s| s.parse::<f64>().is_ok()) {
-        values.sort_by(|a, b| {
-            a.parse::<f64>()
-                .unwrap_or(0.0)
-                .total_cmp(&b.parse::<f64>().unwrap_or(0.0))
-        });
-    }
-    values
+/// The column names of `runs`' rows.
+fn r_keys(runs: &[&MetricsRow]) -> Vec<&'static str> {
+    runs.first().map(|r| r.params.keys()).unwrap_or_default()
 }

@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use crate::base::ConfigError;
 use crate::export::sweep::MetricsRow;
 
 /// A per-run metric.
@@ -114,7 +115,10 @@ impl Metric {
                 crate::plot::human(from as f64),
                 crate::plot::human(to as f64)
             ),
-            m => m.column().into(),
+            Metric::Auc => "area under the curve".into(),
+            Metric::StepsToHalf => "steps to half the best score".into(),
+            Metric::StepsToHalfMain => "steps after pre-training to half the best score".into(),
+            Metric::NormalizedFinal => "final score / best possible".into(),
         }
     }
 
@@ -170,6 +174,27 @@ impl Metric {
         }
         .unwrap_or(f64::INFINITY)
     }
+}
+
+/// Refuses a metric a file of an older rgoal lacks (its runs would all look censored).
+pub(crate) fn missing_column(metric: Metric, r: &MetricsRow) -> Result<(), ConfigError> {
+    if metric == Metric::StepsToHalfMain && r.metrics.main_steps.is_none() {
+        return Err(ConfigError::new(
+            "--metric",
+            "steps_to_half_main: this metrics.csv was written by an older rgoal and lacks it; run the sweep's \
+             command again to write it anew (no run runs), or use steps_to_half",
+        ));
+    }
+    Ok(())
+}
+
+/// Why a run has no value of `metric`.
+pub(crate) fn no_value(metric: Metric, r: &MetricsRow) -> ConfigError {
+    let why = match metric {
+        Metric::Mean { .. } => "its runs.csv holds no main-phase window inside the span",
+        _ => "its map's best possible score is unknown",
+    };
+    ConfigError::new("--metric", format!("run {} has no {metric}: {why}", r.run_id))
 }
 
 #[cfg(test)]

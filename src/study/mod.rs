@@ -18,6 +18,7 @@ pub mod landmark_use;
 pub mod metric;
 pub mod reproduce;
 pub mod route;
+mod select;
 pub mod studies;
 pub mod throughput;
 pub mod variants;

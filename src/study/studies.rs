@@ -49,12 +49,13 @@ pub const STUDIES: [Study; 5] = [
     Study {
         name: "pretrain-size",
         question: "does pre-training pay off more on larger mazes, early or at the end?",
-        // rgoal plot DIR --kind effect --x map_width --by pretrain --metric mean:0-1M
+        // rgoal plot DIR --kind effect --x map_width --by pretrain --metric mean:0-1M --log-y
         plot: || PlotOptions {
             kind: Kind::Effect,
             x: Some("map_width".into()),
             by: Some("pretrain".into()),
             metric: Metric::Mean { from: 0, to: 1_000_000 },
+            log_y: true,
             ..PlotOptions::default()
         },
     },

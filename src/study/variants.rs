@@ -78,6 +78,7 @@ pub fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<(PathBu
     let curve = |rows: &[SummaryRow], depth: &str, label: String, colour: RGBColor| Series {
         label,
         colour: Some(colour),
+        style: None,
         points: rows
             .iter()
             .filter(|r| r.params.get("depth") == Some(depth))

@@ -25,6 +25,7 @@ fn figure() -> CurveFigure {
     let series = (0..3)
         .map(|k| Series {
             colour: None,
+            style: None,
             label: format!("S = {k}"),
             points: (1..=50)
                 .map(|i| {
@@ -173,7 +174,7 @@ fn plot_facets_and_filters_a_sweep() {
     // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row, and one
     // legend for the grid under them (the two values of think).
     let faceted = png(&["--facet", "depth"]);
-    assert_eq!(png_size(&faceted), (1800, 700 + 34 + 30));
+    assert_eq!(png_size(&faceted), (1800, 700 + 34 + 50));
     let filtered = png(&["--filter", "think=2"]);
     assert_eq!(png_size(&filtered), (1600, 1000));
     assert_ne!(filtered, png(&[]), "the filter drew every row");
