@@ -148,7 +148,7 @@ impl Metric {
         self.lower_is_better()
     }
 
-    /// The metric of a run, if it has one (a span's mean once [`with_window_means`] has read it).
+    /// The metric of a run, if it has one (a span's mean once [`super::inputs::read_metrics_for`] has read it).
     pub fn of(self, r: &MetricsRow) -> Option<f64> {
         match self {
             Metric::Final => Some(r.metrics.final_),
