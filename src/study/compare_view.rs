@@ -11,17 +11,17 @@ const PROFILE_POINTS: usize = 101;
 
 impl Comparison {
     /// The performance profile of each value (rliable's run-score distribution): the fraction of its
-    /// runs whose score exceeds a threshold tau, for tau from 0 to the largest score, with a 95%
+    /// runs whose score exceeds a threshold tau, for tau from the smallest score to the largest, with a 95%
     /// stratified-bootstrap band. Each threshold is evaluated on the same resamples (one seed per
     /// value), so a band is as monotone as its curve.
     pub fn profile_figure(&self, resamples: usize) -> CurveFigure {
-        let top = self
-            .values
-            .iter()
-            .flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()))
-            .fold(0.0f64, f64::max);
+        // Thresholds over the scores' range (from 0 the curves would sit at 1 over most of the axis
+        // when every score is far from 0).
+        let scores = || self.values.iter().flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()));
+        let top = scores().fold(0.0f64, f64::max);
+        let bottom = scores().fold(top, f64::min).min(top);
         let taus: Vec<f64> = (0..PROFILE_POINTS)
-            .map(|k| top * k as f64 / (PROFILE_POINTS - 1) as f64)
+            .map(|k| bottom + (top - bottom) * k as f64 / (PROFILE_POINTS - 1) as f64)
             .collect();
         let above = |scores: &[f64], tau: f64| scores.iter().filter(|&&x| x > tau).count() as f64 / scores.len() as f64;
         let series = self

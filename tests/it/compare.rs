@@ -128,11 +128,13 @@ fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
     };
     let fig = compare(dir.path(), &opts).unwrap().profile_figure(200);
     assert_eq!(fig.series.len(), 2);
-    // The thresholds run from 0 to the largest score, 6, in 100 steps: tau = 3 is point 50.
+    // The thresholds run over the scores' range, from 1 to 6, in 100 steps: tau = 3.5 is point 50 (a
+    // range from 0 left the curves at 1 over a sixth of the axis here, three quarters in a real study).
     let at = |s: usize, k: usize| fig.series[s].points[k];
-    assert_eq!((at(0, 0).0, at(0, 0).1), (0.0, 1.0));
-    assert_eq!((at(0, 50).0, at(0, 50).1), (3.0, 1.0 / 8.0)); // depth 0: 1 1 1 1 1 2 3 4
-    assert_eq!((at(1, 50).0, at(1, 50).1), (3.0, 3.0 / 8.0)); // depth 4: 2 2 2 2 3 4 5 6
+    assert_eq!((at(0, 0).0, at(0, 0).1), (1.0, 3.0 / 8.0));
+    assert_eq!((at(1, 0).0, at(1, 0).1), (1.0, 1.0));
+    assert_eq!((at(0, 50).0, at(0, 50).1), (3.5, 1.0 / 8.0)); // depth 0: 1 1 1 1 1 2 3 4
+    assert_eq!((at(1, 50).0, at(1, 50).1), (3.5, 3.0 / 8.0)); // depth 4: 2 2 2 2 3 4 5 6
     assert_eq!(at(1, 100).1, 0.0);
     for s in &fig.series {
         for &(_, p, lo, hi) in &s.points {
