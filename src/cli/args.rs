@@ -172,8 +172,10 @@ pub(crate) struct MazeArgs {
 
 #[derive(Args)]
 pub(crate) struct PlotArgs {
-    /// The sweep directory (its manifest.toml and summary.csv are read).
-    pub dir: PathBuf,
+    /// The sweep directory (its manifest.toml and summary.csv are read); several directories of one
+    /// study are drawn as one, their grids joined (then --out is needed).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
     /// Where to write the figure (default DIR/curves.png): a .png or an .svg file.
     #[arg(long)]
     pub out: Option<PathBuf>,

@@ -21,7 +21,7 @@ use crate::study::agree::agree;
 use crate::study::compare::{CompareOptions, compare_dirs, compare_within};
 use crate::study::coverage::{self, CoverageOptions};
 use crate::study::drawn;
-use crate::study::figure::{PlotOptions, plot_sweep_dir};
+use crate::study::figure::{PlotOptions, plot_sweep_dirs};
 use crate::study::reproduce::{ReproduceOptions, reproduce};
 use crate::study::route::{greedy_route, train};
 use crate::study::throughput::{Engine, throughput};
@@ -338,11 +338,23 @@ fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
 }
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
-    sweep_dir(&a.dir)?;
-    let png_path = a.out.clone().unwrap_or_else(|| a.dir.join("curves.png"));
+    for dir in &a.dirs {
+        sweep_dir(dir)?;
+    }
+    let png_path = match (&a.out, a.dirs.as_slice()) {
+        (Some(out), _) => out.clone(),
+        (None, [dir]) => dir.join("curves.png"),
+        (None, _) => {
+            return Err(ConfigError::new(
+                "--out",
+                "a figure of several directories needs --out FILE (it belongs to none of them)",
+            )
+            .into());
+        }
+    };
     let format = figure_format(&png_path, "--out")?;
-    // The sweep directory's own files are this command's inputs and the record of the sweep.
-    let inputs = sweep_files(&a.dir);
+    // The sweep directories' own files are this command's inputs and the record of the sweeps.
+    let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     check_output(&png_path, &inputs)?;
     let data_format = match &a.data {
@@ -371,7 +383,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         log_y: a.log_y,
         interval: a.interval,
     };
-    let plotted = plot_sweep_dir(&a.dir, &opts)?;
+    let plotted = plot_sweep_dirs(&a.dirs, &opts)?;
     let bytes = plotted.figure.render(format)?;
     write_file(&png_path, &bytes)?;
     note(&format!("wrote {}", png_path.display()))?;

@@ -176,7 +176,7 @@ pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Gro
 /// The runs of every directory's `metrics.csv`, in the order given. A directory whose columns differ
 /// from the first's (a generated map's columns in one only), or a run of the same settings and seed in
 /// two directories, is refused: the join would compare unlike runs or count one twice.
-fn read_joined(dirs: &[PathBuf], metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
+pub(crate) fn read_joined(dirs: &[PathBuf], metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
     let mut rows: Vec<MetricsRow> = Vec::new();
     let mut seen: std::collections::HashMap<(ParamColumns, u64), usize> = std::collections::HashMap::new();
     for (k, dir) in dirs.iter().enumerate() {

@@ -17,7 +17,11 @@ impl Comparison {
     pub fn profile_figure(&self, resamples: usize) -> CurveFigure {
         // Thresholds over the scores' range (from 0 the curves would sit at 1 over most of the axis
         // when every score is far from 0).
-        let scores = || self.values.iter().flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()));
+        let scores = || {
+            self.values
+                .iter()
+                .flat_map(|v| v.strata.iter().flat_map(|(_, s)| s.iter().copied()))
+        };
         let top = scores().fold(0.0f64, f64::max);
         let bottom = scores().fold(top, f64::min).min(top);
         let taus: Vec<f64> = (0..PROFILE_POINTS)

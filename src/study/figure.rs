@@ -13,7 +13,8 @@ use super::final_score::{final_figure, heatmap_figure};
 use super::select::{distinct, numeric_order};
 use std::collections::{BTreeMap, HashMap};
 
-use super::inputs::{read_metrics_for, read_runs, read_summary};
+use super::compare::read_joined;
+use super::inputs::{read_runs, read_summary};
 use super::metric::Metric;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
@@ -233,10 +234,18 @@ pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> 
 /// The figure `opts` asks for of the sweep directory `dir` (its manifest and `summary.csv`, or
 /// `metrics.csv` for a figure of a per-run metric), and the numbers it draws.
 pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
-    Ok(check_series(plot_unchecked(dir, opts)?)?)
+    plot_sweep_dirs(&[dir.to_path_buf()], opts)
 }
 
-fn plot_unchecked(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
+/// [`plot_sweep_dir`] of several directories of one study, drawn as one: their grids joined (their
+/// columns the same and no run in two, as `compare` joins them); the first directory's manifest gives
+/// the figure's settings, and every column that varies across them is an axis of the figure.
+pub fn plot_sweep_dirs(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    Ok(check_series(plot_unchecked(dirs, opts)?)?)
+}
+
+fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    let dir = dirs.first().map(|d| d.as_path()).unwrap_or(Path::new("."));
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let mut spec = manifest.spec(dir)?;
@@ -290,11 +299,46 @@ fn plot_unchecked(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError>
     }
     if opts.kind == Kind::Curves {
         let recompute = opts.interval.is_some_and(|m| Some(m) != manifest_interval(&manifest));
-        let mut rows = if recompute {
-            summary_from_runs(dir, &spec)?
-        } else {
-            read_summary(dir, Some(&spec))?
-        };
+        let mut rows: Vec<SummaryRow> = Vec::new();
+        for d in dirs {
+            let these = if recompute || dirs.len() > 1 {
+                let manifest = Manifest::read(d)?
+                    .ok_or_else(|| FileError::unusable(d, "no manifest.toml here: not a sweep directory"))?;
+                let mut own = manifest.spec(d)?;
+                own.interval = spec.interval;
+                if recompute {
+                    summary_from_runs(d, &own)?
+                } else {
+                    read_summary(d, Some(&own))?
+                }
+            } else {
+                read_summary(d, Some(&spec))?
+            };
+            if let (Some(a), Some(b)) = (rows.first(), these.first())
+                && a.params.map_columns() != b.params.map_columns()
+            {
+                return Err(ConfigError::new(
+                    d.display().to_string(),
+                    format!(
+                        "its summary.csv has other columns than {}'s: these are not one study",
+                        dir.display()
+                    ),
+                )
+                .into());
+            }
+            if let Some(r) = these.iter().find(|r| rows.iter().any(|o| o.params == r.params)) {
+                return Err(ConfigError::new(
+                    d.display().to_string(),
+                    format!(
+                        "the grid point {} is also in an earlier directory: a point may be in one directory only",
+                        r.params.0.join(",")
+                    ),
+                )
+                .into());
+            }
+            rows.extend(these);
+        }
+        mark_axes(&mut spec, rows.iter().map(|r| &r.params));
         keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
         if main_clock {
             // The main phase's clock: steps since pre-training's budget (P x 1000 real steps) ran out, so
@@ -322,7 +366,8 @@ fn plot_unchecked(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError>
             "--kind final, heatmap and effect need the parameter to draw along, e.g. --x depth",
         )
     })?;
-    let mut runs = read_metrics_for(dir, opts.metric)?;
+    let mut runs = read_joined(dirs, opts.metric)?;
+    mark_axes(&mut spec, runs.iter().map(|r| &r.params));
     keep_filtered(&mut runs, &opts.filters, |r| &r.params)?;
     let runs: Vec<&MetricsRow> = runs.iter().collect();
     match opts.kind {
@@ -430,6 +475,16 @@ fn check_series(mut plotted: Plotted) -> Result<Plotted, ConfigError> {
         }
     }
     Ok(plotted)
+}
+
+/// Makes every column that varies among `rows` an axis of `spec` (directories joined: a key fixed in
+/// each, T = 0 in one and T = 10 in the other, varies in the figure), so that labels name it.
+fn mark_axes<'a>(spec: &mut SweepSpec, rows: impl Iterator<Item = &'a ParamColumns> + Clone) {
+    let varying = ParamColumns::varying(rows);
+    spec.map_is_axis |= varying.contains(&"map");
+    for ((_, axis), p) in spec.values.iter_mut().zip(crate::run::PARAMS.iter()) {
+        *axis |= varying.contains(&p.name);
+    }
 }
 
 /// The interval method a sweep's `summary.csv` was written with.

@@ -320,3 +320,50 @@ fn another_interval_is_recomputed_from_runs_csv_as_the_sweep_would_write_it() {
     );
     crate::common::refused(&["plot", sweep.to_str().unwrap(), "--interval", "wide"], "--interval");
 }
+
+/// Two directories of one study (think = 0 and think = 2, run apart) are drawn as one: the same numbers,
+/// labelled by the key that differs between them, as one sweep holding both; --out is needed, and a
+/// directory whose points are also in another is refused.
+#[test]
+fn several_directories_of_one_study_plot_as_one_sweep() {
+    let (dir, whole) = small_sweep();
+    let config = std::fs::read_to_string(dir.path().join("sweep.toml")).unwrap();
+    let mut parts = Vec::new();
+    for think in ["0", "2"] {
+        let cfg = dir.path().join(format!("think{think}.toml"));
+        std::fs::write(&cfg, config.replace("think = [0, 2]", &format!("think = {think}"))).unwrap();
+        let out = dir.path().join(format!("think{think}"));
+        crate::common::sweep(&cfg, &out, &["--quiet"]);
+        parts.push(out);
+    }
+    let joined = |args: &[&str], name: &str| -> Vec<serde_json::Value> {
+        let data = dir.path().join(name);
+        let run = crate::common::rgoal()
+            .arg("plot")
+            .args(&parts)
+            .args(args)
+            .arg("--out")
+            .arg(dir.path().join("joined.svg"))
+            .arg("--data")
+            .arg(&data)
+            .output()
+            .unwrap();
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        serde_json::from_slice(&std::fs::read(&data).unwrap()).unwrap()
+    };
+    let sorted = |mut v: Vec<serde_json::Value>| {
+        v.sort_by_key(|r| r.to_string());
+        v
+    };
+    for (args, name) in [(vec!["--kind", "final", "--x", "depth"], "f.json"), (vec![], "c.json")] {
+        let one = data_of(&whole, &args, name);
+        assert_eq!(sorted(joined(&args, name)), sorted(one), "{args:?}");
+    }
+    let p: Vec<&str> = parts.iter().map(|p| p.to_str().unwrap()).collect();
+    crate::common::refused(&["plot", p[0], p[1]], "--out: a figure of several directories");
+    let twice = dir.path().join("twice.svg");
+    crate::common::refused(
+        &["plot", p[0], whole.to_str().unwrap(), "--out", twice.to_str().unwrap()],
+        "also in an earlier directory",
+    );
+}
