@@ -384,10 +384,7 @@ pub(crate) fn heatmap_figure(
     if censored > 0 {
         note = format!("{note}; {censored} runs never reached half: counted at their length");
     }
-    let name = match metric {
-        Metric::Final => "final score".to_string(),
-        m => m.column().to_string(),
-    };
+    let name = metric.short();
     let over = if most_maps > 1 {
         format!("{seeds} seeds x {most_maps} maps")
     } else {
