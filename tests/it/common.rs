@@ -196,3 +196,13 @@ pub fn kill_config(dir: &Path) -> PathBuf {
     std::fs::write(&path, text).unwrap();
     path
 }
+
+/// A small sweep of `small_config` (depth in {0, 2, 100} x think in {0, 2}, 3 seeds), in a fresh
+/// directory: the directory and the sweep's output.
+pub fn small_sweep() -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let out = dir.path().join("sweep");
+    sweep(&config, &out, &["--quiet"]);
+    (dir, out)
+}

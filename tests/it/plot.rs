@@ -168,7 +168,7 @@ fn png_size(png: &[u8]) -> (u32, u32) {
 
 #[test]
 fn plot_facets_and_filters_a_sweep() {
-    let (dir, out) = small_sweep();
+    let (dir, out) = crate::common::small_sweep();
     let o = out.to_str().unwrap();
     let png = |args: &[&str]| plot_to(&out, args, &dir.path().join("fig.png"));
     // small_config: depth in {0, 2, 100} x think in {0, 2}. A panel per depth: three in a row, and one
@@ -194,7 +194,7 @@ fn plot_facets_and_filters_a_sweep() {
 
 #[test]
 fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_draw() {
-    let (dir, out) = small_sweep();
+    let (dir, out) = crate::common::small_sweep();
     let o = out.to_str().unwrap();
     let (texts, circles) = plot_svg(
         &out,
@@ -236,7 +236,7 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
 
 #[test]
 fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
-    let (dir, out) = small_sweep();
+    let (dir, out) = crate::common::small_sweep();
     let o = out.to_str().unwrap();
     let config = dir.path().join("sweep.toml");
     let heatmap = ["--kind", "heatmap", "--x", "depth", "--y", "think"];
@@ -282,16 +282,6 @@ fn plot_draws_a_heatmap_of_the_final_score_over_two_parameters() {
         .success();
 }
 
-/// A sweep of `common::small_config` (depth in {0, 2, 100} x think in {0, 2}, 3 seeds) in a new
-/// temporary directory: the directory, and the sweep's.
-fn small_sweep() -> (tempfile::TempDir, std::path::PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let config = crate::common::small_config(dir.path());
-    let out = dir.path().join("sweep");
-    crate::common::sweep(&config, &out, &["--quiet"]);
-    (dir, out)
-}
-
 /// `rgoal plot SWEEP ARGS --out FILE`, which must succeed: the file's bytes.
 fn plot_to(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> Vec<u8> {
     let run = crate::common::rgoal()
@@ -326,7 +316,7 @@ fn plot_svg(sweep: &std::path::Path, args: &[&str], file: &std::path::Path) -> (
 
 #[test]
 fn a_heatmap_facets_into_panels_and_any_metric_can_be_drawn() {
-    let (dir, out) = small_sweep();
+    let (dir, out) = crate::common::small_sweep();
     // A panel per value of think, each a grid over depth and think (one row: its own think value).
     let args = ["--kind", "heatmap", "--x", "depth", "--y", "think", "--facet", "think"];
     let (texts, _) = plot_svg(&out, &args, &dir.path().join("facet.svg"));
@@ -406,7 +396,7 @@ fn each_near_distance_drawn_has_its_own_pretraining_best_line() {
 /// summarising it again. The flags replace the `[plot]` table's, checked as a config's.
 #[test]
 fn plot_title_and_legend_flags_replace_the_plot_table() {
-    let (dir, out) = small_sweep();
+    let (dir, out) = crate::common::small_sweep();
     let args = ["--title", "Does depth pay", "--legend", "S = {depth}, T = {think}"];
     let (texts, _) = plot_svg(&out, &args, &dir.path().join("t.svg"));
     assert!(texts.iter().any(|t| t == "Does depth pay (3 seeds)"), "{texts:?}");

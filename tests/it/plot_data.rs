@@ -6,15 +6,6 @@ use std::path::Path;
 
 use rgoal::study::inputs::{read_metrics, read_summary};
 
-/// A small sweep (depth in {0, 2, 100} x think in {0, 2}, 3 seeds), made once per test.
-fn small_sweep() -> (tempfile::TempDir, std::path::PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let config = crate::common::small_config(dir.path());
-    let out = dir.path().join("sweep");
-    crate::common::sweep(&config, &out, &["--quiet"]);
-    (dir, out)
-}
-
 /// `rgoal plot SWEEP ARGS --out DIR/fig.svg --data DIR/NAME`: the data file's rows as JSON values.
 fn data_of(sweep: &Path, args: &[&str], name: &str) -> Vec<serde_json::Value> {
     let dir = sweep.parent().unwrap();
@@ -72,7 +63,7 @@ fn mean_final(sweep: &Path, at: &[(&str, &str)]) -> (f64, usize) {
 
 #[test]
 fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
-    let (_dir, sweep) = small_sweep();
+    let (_dir, sweep) = crate::common::small_sweep();
     let s = sweep.to_str().unwrap();
     for (effect, file) in [("difference", "d.csv"), ("ratio", "r.json")] {
         let rows = data_of(
@@ -128,7 +119,7 @@ fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
 
 #[test]
 fn data_of_every_kind_equals_its_csv_source() {
-    let (_dir, sweep) = small_sweep();
+    let (_dir, sweep) = crate::common::small_sweep();
     // Final scores against depth: a point per (think, depth), the mean of its 3 runs.
     let rows = data_of(&sweep, &["--kind", "final", "--x", "depth"], "f.csv");
     assert_eq!(rows.len(), 6);
@@ -176,7 +167,7 @@ fn data_of_every_kind_equals_its_csv_source() {
 
 #[test]
 fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
-    let (dir, sweep) = small_sweep();
+    let (dir, sweep) = crate::common::small_sweep();
     let s = sweep.to_str().unwrap();
     let refused = crate::common::refused;
     refused(
@@ -281,7 +272,7 @@ fn too_many_series_are_refused_and_repeated_labels_numbered() {
 /// from runs.csv, equal to the summary.csv of the same sweep run with `interval = METHOD`.
 #[test]
 fn another_interval_is_recomputed_from_runs_csv_as_the_sweep_would_write_it() {
-    let (dir, sweep) = small_sweep();
+    let (dir, sweep) = crate::common::small_sweep();
     let config = dir.path().join("sweep.toml");
     let other = dir.path().join("percentile.toml");
     let text = std::fs::read_to_string(&config).unwrap() + "interval = \"percentile-bootstrap\"\n";
@@ -326,7 +317,7 @@ fn another_interval_is_recomputed_from_runs_csv_as_the_sweep_would_write_it() {
 /// directory whose points are also in another is refused.
 #[test]
 fn several_directories_of_one_study_plot_as_one_sweep() {
-    let (dir, whole) = small_sweep();
+    let (dir, whole) = crate::common::small_sweep();
     let config = std::fs::read_to_string(dir.path().join("sweep.toml")).unwrap();
     let mut parts = Vec::new();
     for think in ["0", "2"] {
