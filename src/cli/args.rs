@@ -49,6 +49,18 @@ pub(crate) enum Command {
     Compare(CompareArgs),
     /// Whether two runs of the same sweep agree within their intervals (after a change of arithmetic).
     Agree(AgreeArgs),
+    /// Write one self-contained HTML page of sweep directories: grid, runs, curves, metrics, comparisons.
+    Report(ReportArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct ReportArgs {
+    /// The sweep directories (a section each, with a table of contents for several).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Where to write the page (default DIR/report.html for one directory): an .html file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args)]

@@ -37,6 +37,7 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Merge(args) => cmd_merge(args),
         Command::Reproduce(args) => cmd_reproduce(args),
         Command::Plot(args) => cmd_plot(args),
+        Command::Report(args) => cmd_report(args),
         Command::Maze(args) => cmd_maze(args),
         Command::Route(args) => cmd_route(args),
         Command::Throughput(args) => cmd_throughput(args),
@@ -396,6 +397,32 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         write_file(path, &bytes)?;
         note(&format!("wrote {} ({} points)", path.display(), plotted.data.len()))?;
     }
+    Ok(())
+}
+
+fn cmd_report(a: ReportArgs) -> Result<(), Error> {
+    for dir in &a.dirs {
+        sweep_dir(dir)?;
+    }
+    let path = match (&a.out, a.dirs.as_slice()) {
+        (Some(out), _) => out.clone(),
+        (None, [dir]) => dir.join("report.html"),
+        (None, _) => {
+            return Err(ConfigError::new("--out", "a report of several directories needs --out FILE.html").into());
+        }
+    };
+    if !path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm"))
+    {
+        return Err(ConfigError::new("--out", format!("{} must end in .html", path.display())).into());
+    }
+    let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
+    check_output(&path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+    let html = crate::report::report(&a.dirs)?;
+    write_file(&path, html.as_bytes())?;
+    note(&format!("wrote {}", path.display()))?;
     Ok(())
 }
 

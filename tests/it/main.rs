@@ -26,6 +26,7 @@ mod plot;
 mod plot_data;
 mod queue;
 mod reliability;
+mod report;
 mod reproduce;
 mod schedule;
 mod scripts;
