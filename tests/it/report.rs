@@ -133,3 +133,27 @@ fn the_report_opens_in_a_real_browser_with_no_console_error() {
     assert_eq!(dom.matches("<table").count(), html.matches("<table>").count());
     assert!(dom.contains("Metrics by grid point"));
 }
+
+/// A sweep with failed runs gets a page that says so, each failure with its error, rather than a refusal.
+#[test]
+fn failed_runs_are_reported_with_their_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("fail.toml");
+    // An initial value near -f32::MAX overflows to -inf at the first update: those runs fail.
+    std::fs::write(
+        &config,
+        format!(
+            "map = {:?}\nsteps = 5_000\nbin = 1_000\nseeds = 2\ninit_value = [-50, -3.4e38]\n",
+            crate::common::map("four-rooms.txt")
+        ),
+    )
+    .unwrap();
+    let sweep = dir.path().join("s");
+    crate::common::sweep(&config, &sweep, &["--quiet"]);
+    let html = report(&[&sweep], &dir.path().join("r.html"));
+    assert!(
+        html.contains("2 done, <span class=\"bad\">2 failed</span>, 0 not run"),
+        "{html}"
+    );
+    assert_eq!(html.matches("became -inf").count(), 2, "each failure with its error");
+}
