@@ -136,9 +136,13 @@ impl Ranges {
         }
         // Curves of steps start at step 0 unless the figure shows only a later part of the runs; a
         // parameter's axis spans its values.
-        let steps = figs.iter().all(|f| f.x_is_steps);
+        let steps = figs.iter().all(|f| f.x_is_steps) && !log_x;
         let x0 = if steps && x0 <= (x1 - x0) * 0.05 + 1.0 { 0.0 } else { x0 };
-        let (x0, x1) = if x1 > x0 { (x0, x1) } else { (x0 - 0.5, x1 + 0.5) };
+        let (x0, x1) = match (x1 > x0, log_x) {
+            (true, _) => (x0, x1),
+            (false, true) => (x0 / 2.0, x1 * 2.0),
+            (false, false) => (x0 - 0.5, x1 + 0.5),
+        };
         let y1 = if y1 > 0.0 { y1 * 1.1 } else { 1.0 };
         Ranges { x0, x1, y0: 0.0, y1 }
     }
@@ -226,7 +230,9 @@ impl Axes {
     pub(crate) fn of(fig: &CurveFigure, r: Ranges) -> Axes {
         // Steps in millions, or in thousands for a run shorter than a million steps, so that the ticks
         // read 10, 20, 30 rather than 0.0, 0.0, 0.0.
-        let (scale, x_label) = if !fig.x_is_steps || fig.log_x {
+        let (scale, x_label) = if fig.log_x {
+            (1.0, fig.x_label.replace(" (millions)", ""))
+        } else if !fig.x_is_steps {
             (1.0, fig.x_label.clone())
         } else if r.x1 < 1e6 {
             (1e3, fig.x_label.replace("(millions)", "(thousands)"))
@@ -255,6 +261,13 @@ impl Axes {
             y_desc_size: 28,
         };
         (a.x0, a.x1, a.y0, a.y1) = (a.tx(r.x0), a.tx(r.x1), a.ty(r.y0), a.ty(r.y1));
+        // A range that is not finite (the log of 0) would send plotters' tick search spinning: never.
+        if !(a.x0.is_finite() && a.x1.is_finite() && a.x0 < a.x1) {
+            (a.x0, a.x1) = (0.0, 1.0);
+        }
+        if !(a.y0.is_finite() && a.y1.is_finite() && a.y0 < a.y1) {
+            (a.y0, a.y1) = (0.0, 1.0);
+        }
         a
     }
 

@@ -286,6 +286,13 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
     }
     known("--y", opts.y.as_deref())?;
     known("--by", opts.by.as_deref())?;
+    if opts.kind == Kind::Heatmap && (opts.log_x || opts.log_y) {
+        return Err(ConfigError::new(
+            if opts.log_x { "--log-x" } else { "--log-y" },
+            "a heat map's axes are its values, one cell each: there is no scale to take the log of",
+        )
+        .into());
+    }
     if let Some(method) = opts.interval {
         if matches!(opts.kind, Kind::Effect | Kind::Heatmap) {
             return Err(ConfigError::new(
@@ -348,7 +355,7 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
                 let p: u64 = r.params.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0);
                 r.step = r.step.saturating_sub(p * 1000);
             }
-            let mut plotted = curves(&spec, &rows, opts);
+            let mut plotted = with_logs(curves(&spec, &rows, opts), opts)?;
             let label = "real steps after pre-training (millions)";
             match &mut plotted.figure {
                 Figure::Curves(f) => f.x_label = label.into(),
@@ -357,7 +364,7 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
             }
             return Ok(plotted);
         }
-        return Ok(curves(&spec, &rows, opts));
+        return with_logs(curves(&spec, &rows, opts), opts);
     }
     let needs = |flag: &str, what: &str| ConfigError::new(flag, what.to_string());
     let x = opts.x.as_deref().ok_or_else(|| {
@@ -522,6 +529,21 @@ fn summary_from_runs(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, St
         }
     }
     Ok(rows)
+}
+
+/// The learning curves with the log axes `opts` asks for, refused where a value drawn is not positive
+/// (a score of 0, the first windows' usually).
+fn with_logs(mut plotted: Plotted, opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
+        Figure::Curves(f) => vec![f],
+        Figure::Panels(p) => p.panels.iter_mut().collect(),
+        Figure::Grid(_) => Vec::new(),
+    };
+    for f in figures {
+        check_log(f, opts)?;
+        (f.log_x, f.log_y) = (opts.log_x, opts.log_y);
+    }
+    Ok(plotted)
 }
 
 /// Keeps the rows that pass every filter; a filter no row passes is refused with the values there are.

@@ -209,6 +209,20 @@ fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
         ],
         "--log-y",
     );
+    refused(
+        &[
+            "plot", s, "--kind", "heatmap", "--x", "depth", "--y", "think", "--log-x",
+        ],
+        "--log-x: a heat map",
+    );
+    // Learning curves take a log x axis (the windows' steps are positive).
+    let log = dir.path().join("log.svg");
+    let run = crate::common::rgoal()
+        .args(["plot", s, "--log-x", "--out"])
+        .arg(&log)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let txt = dir.path().join("d.txt");
     refused(&["plot", s, "--data", txt.to_str().unwrap()], "--data");
     assert!(
