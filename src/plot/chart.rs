@@ -179,8 +179,20 @@ where
             }
         }
     }
-    let Some(ticks) = &fig.x_ticks else {
-        return Ok(());
+    // A log x axis without given ticks: 1, 2 and 5 times the powers of ten, as the y axis.
+    let decades: Vec<(f64, String)>;
+    let ticks = match (&fig.x_ticks, a.log_x) {
+        (Some(t), _) => t,
+        (None, true) => {
+            let (lo, hi) = (a.x0.floor() as i32, a.x1.ceil() as i32);
+            decades = (lo..=hi)
+                .flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(e)))
+                .filter(|v| (a.x0..=a.x1).contains(&v.log10()))
+                .map(|v| (v, human(v)))
+                .collect();
+            &decades
+        }
+        (None, false) => return Ok(()),
     };
     let style = TextStyle::from((FONT, z.labels).into_font()).pos(plotters::style::text_anchor::Pos::new(
         plotters::style::text_anchor::HPos::Center,
@@ -259,9 +271,9 @@ where
         false => mesh.y_label_formatter(&y_format),
     };
     // Ticks at given values are drawn by `draw_ticks`: the mesh draws no x labels then.
-    match &fig.x_ticks {
-        Some(_) => mesh.x_label_formatter(&no_label),
-        None => mesh.x_label_formatter(&x_format),
+    match (&fig.x_ticks, log_x) {
+        (None, false) => mesh.x_label_formatter(&x_format),
+        _ => mesh.x_label_formatter(&no_label),
     };
     mesh.draw()?;
 
