@@ -16,10 +16,12 @@ mod final_score;
 pub mod inputs;
 pub mod landmark_use;
 pub mod metric;
+pub mod plotted;
 pub mod reproduce;
 pub mod route;
 mod select;
 pub mod studies;
+mod sweep_curves;
 pub mod throughput;
 pub mod variants;
 

@@ -1,0 +1,139 @@
+//! What `rgoal plot` makes: a figure of one of three kinds and the numbers it draws, and the log axes'
+//! checks that every kind of curve figure shares.
+
+use super::StudyError;
+use super::compare::MapsAs;
+use super::drawn::Drawn;
+use super::effect::Effect;
+use super::metric::Metric;
+use crate::base::ConfigError;
+use crate::plot::{
+    CurveFigure, Format, GridFigure, PanelFigure, PlotError, render_curves_as, render_grid, render_panels_as,
+};
+use crate::stats::MeanInterval;
+
+/// A figure of a sweep directory, and the numbers it draws (`plot --data`).
+/// What `rgoal plot` draws of a sweep: only the rows that match every filter, in one chart or in a
+/// panel per value of the facet key.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlotOptions {
+    /// (key, value as written in the CSV columns).
+    pub filters: Vec<(String, String)>,
+    pub facet: Option<String>,
+    /// What is drawn.
+    pub kind: Kind,
+    /// The x axis of [`Kind::Final`], [`Kind::Heatmap`] and [`Kind::Effect`].
+    pub x: Option<String>,
+    /// The y axis of [`Kind::Heatmap`].
+    pub y: Option<String>,
+    /// The per-run metric of [`Kind::Final`], [`Kind::Heatmap`] and [`Kind::Effect`].
+    pub metric: Metric,
+    /// The figure's title, instead of the `[plot]` table's (the seed count is added to it).
+    pub title: Option<String>,
+    /// The legend template, instead of the `[plot]` table's: `{key}` becomes the series' value of key.
+    pub legend: Option<String>,
+    /// The axis whose effect [`Kind::Effect`] draws, its baseline value, and the effect's form.
+    pub by: Option<String>,
+    pub baseline: Option<String>,
+    pub effect: Effect,
+    /// Whether generated maps are replicates (what the intervals of pooled maps resample).
+    pub maps: MapsAs,
+    /// Logarithmic axes.
+    pub log_x: bool,
+    pub log_y: bool,
+    /// The interval of the mean to draw instead of the sweep's (curves are recomputed from `runs.csv`).
+    pub interval: Option<MeanInterval>,
+}
+
+/// What `rgoal plot` draws.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Kind {
+    /// Learning curves: episodes per step against real steps (`summary.csv`).
+    #[default]
+    Curves,
+    /// Each run's metric (`metrics.csv`; the final score unless `--metric` says otherwise) against the
+    /// parameter `--x`: the mean over seeds and its interval per value, a line per value of the other
+    /// axes.
+    Final,
+    /// The mean metric over seeds in a cell per pair of values of `--x` and `--y`, annotated; a panel
+    /// per value of `--facet`.
+    Heatmap,
+    /// The effect of `--by` (each value against `--baseline`: a ratio or a difference of means) on the
+    /// metric against `--x`, a line per value of the other axes, with 95% intervals and a line at no
+    /// effect.
+    Effect,
+}
+
+#[derive(Clone, Debug)]
+pub struct Plotted {
+    pub figure: Figure,
+    pub data: Vec<Drawn>,
+}
+
+/// The figures `rgoal plot` draws.
+#[derive(Clone, Debug)]
+pub enum Figure {
+    Curves(CurveFigure),
+    Panels(PanelFigure),
+    Grid(GridFigure),
+}
+
+impl Figure {
+    /// The figure as the bytes of a PNG or an SVG file.
+    pub fn render(&self, format: Format) -> Result<Vec<u8>, PlotError> {
+        match self {
+            Figure::Curves(f) => render_curves_as(f, format),
+            Figure::Panels(f) => render_panels_as(f, format),
+            Figure::Grid(f) => render_grid(f, format),
+        }
+    }
+}
+
+/// The learning curves with the log axes `opts` asks for, refused where a value drawn is not positive
+/// (a score of 0, the first windows' usually).
+pub(crate) fn with_logs(mut plotted: Plotted, opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
+        Figure::Curves(f) => vec![f],
+        Figure::Panels(p) => p.panels.iter_mut().collect(),
+        Figure::Grid(_) => Vec::new(),
+    };
+    for f in figures {
+        check_log(f, opts)?;
+        (f.log_x, f.log_y) = (opts.log_x, opts.log_y);
+    }
+    Ok(plotted)
+}
+
+/// Refuses a logarithmic axis where a value drawn on it is not positive.
+pub(crate) fn check_log(fig: &CurveFigure, opts: &PlotOptions) -> Result<(), ConfigError> {
+    let points = || fig.series.iter().flat_map(|s| s.points.iter());
+    if opts.log_x && points().any(|p| p.0 <= 0.0) {
+        return Err(ConfigError::new(
+            "--log-x",
+            "the x axis has a value at or below 0, which a log axis cannot show",
+        ));
+    }
+    if opts.log_y && (points().any(|p| p.1 <= 0.0 || p.2 <= 0.0) || fig.references.iter().any(|r| r.0 <= 0.0)) {
+        return Err(ConfigError::new(
+            "--log-y",
+            "a value or an interval's end drawn on the y axis is at or below 0, which a log axis cannot show \
+             (a difference can be: draw --effect ratio)",
+        ));
+    }
+    Ok(())
+}
+
+/// Gives every series of `panels` the style of its label, in order of first appearance: the same label
+/// looks the same in every panel, so that one legend under the grid names them all.
+pub(crate) fn style_by_label(panels: &mut [CurveFigure]) {
+    let mut labels: Vec<String> = Vec::new();
+    for s in panels.iter_mut().flat_map(|p| p.series.iter_mut()) {
+        s.style = Some(match labels.iter().position(|l| *l == s.label) {
+            Some(i) => i,
+            None => {
+                labels.push(s.label.clone());
+                labels.len() - 1
+            }
+        });
+    }
+}

@@ -1,0 +1,324 @@
+//! A sweep's learning curves from its `summary.csv` (or recomputed from `runs.csv` with another
+//! interval): one line per grid point, labelled by the config's `[plot]` table or by its axes, the dashed
+//! lines of the best scores possible, a panel per value of a facet key, and the main phase's clock.
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use super::StudyError;
+use super::best::{Best, best_of_map};
+use super::drawn::Drawn;
+use super::inputs::{read_runs, read_summary};
+use super::plotted::{Figure, PlotOptions, Plotted, style_by_label};
+use super::select::{distinct, numeric_order};
+use crate::base::{ConfigError, FileError};
+use crate::export::ParamColumns;
+use crate::export::sweep::SummaryRow;
+use crate::plot::{CurveFigure, PanelFigure, Series};
+use crate::run::{Phase, Window};
+use crate::stats::MeanInterval;
+use crate::sweep::files::window_summary;
+use crate::sweep::manifest::Manifest;
+use crate::sweep::{GridPoint, SweepSpec};
+use crate::world::source::short_name;
+
+/// The legend label of a grid point: the `[plot]` legend template with `{key}` replaced by the point's
+/// columns, or the axes as `key=value`. A map is named short: a file by its stem (`paper-fig4`), a
+/// generated map by its label.
+fn label(spec: &SweepSpec, params: &ParamColumns) -> String {
+    label_without(spec, params, &[])
+}
+
+/// [`label`], leaving out the keys `skip` (a facet's, which the panel's title names, and axes that
+/// take one value in the figure).
+fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: &[&str]) -> String {
+    let value = |key: &str| {
+        params
+            .get(key)
+            .map(|v| if key == "map" { short_name(v) } else { v }.to_string())
+    };
+    if let Some(template) = spec.plot.as_ref().and_then(|p| p.legend.clone()) {
+        let mut out = template;
+        for key in params.keys() {
+            out = out.replace(&format!("{{{key}}}"), &value(key).unwrap_or_default());
+        }
+        return out;
+    }
+    let axes: Vec<&str> = spec.axes().into_iter().filter(|a| !skip.contains(a)).collect();
+    if axes.is_empty() {
+        return "all runs".into();
+    }
+    axes.iter()
+        .map(|k| format!("{k}={}", value(k).unwrap_or_default()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The legend label of one grid point of `spec`, as the sweep's figure labels it.
+pub fn point_label(spec: &SweepSpec, point: &GridPoint) -> String {
+    label(spec, &spec.columns(point))
+}
+
+/// The figure of a sweep. `best` holds the best scores possible (drawn dashed unless the `[plot]` table
+/// says `no_best`; the pre-training one only where pre-training is drawn).
+pub fn sweep_figure(spec: &SweepSpec, rows: &[SummaryRow], best: Option<Best>) -> CurveFigure {
+    sweep_figure_drawn(spec, rows, best, None, "").0
+}
+
+/// [`sweep_figure`] with legend labels that leave out the key `skip` (a facet's) and every axis that
+/// takes one value in `rows` (a filtered one's), and the numbers drawn (in the panel titled `panel`).
+fn sweep_figure_drawn(
+    spec: &SweepSpec,
+    rows: &[SummaryRow],
+    best: Option<Best>,
+    skip: Option<&str>,
+    panel: &str,
+) -> (CurveFigure, Vec<Drawn>) {
+    let mut drawn = Vec::new();
+    let plot = spec.plot.clone().unwrap_or_default();
+    let mut skip: Vec<&str> = skip.into_iter().collect();
+    for axis in spec.axes() {
+        if distinct(rows.iter().filter_map(|r| r.params.get(axis))).len() == 1 {
+            skip.push(axis);
+        }
+    }
+    let mut series: Vec<Series> = Vec::new();
+    let mut last: Option<&ParamColumns> = None;
+    let (mut seeds, mut fewest) = (0, u64::MAX);
+    for row in rows.iter().filter(|r| r.phase == Phase::Main || !plot.after_pretrain) {
+        if last != Some(&row.params) {
+            series.push(Series {
+                label: label_without(spec, &row.params, &skip),
+                colour: None,
+                style: None,
+                points: Vec::new(),
+            });
+            last = Some(&row.params);
+        }
+        seeds = seeds.max(row.n);
+        fewest = fewest.min(row.n);
+        let line = series.last_mut().expect("pushed above");
+        line.points.push((row.step as f64, row.mean, row.ci_low, row.ci_high));
+        drawn.push(Drawn {
+            panel: panel.to_string(),
+            series: line.label.clone(),
+            x: row.step.to_string(),
+            estimate: row.mean,
+            low: Some(row.ci_low),
+            high: Some(row.ci_high),
+            n: row.n as usize,
+        });
+    }
+    let title = plot.title.clone().unwrap_or_else(|| "RGoal learning curves".into());
+    // Below the seed count at which the interval was measured to hold its level, the figure says so
+    // rather than draw a band that claims more than it has (see `MeanInterval::holds_from`).
+    let mut fig = CurveFigure::new(format!("{title} ({seeds} seeds)"), series);
+    if fewest < spec.interval.holds_from() as u64 {
+        fig.note = Some(format!(
+            "n = {fewest}: the bands are indicative only (a {} holds its level from {} seeds on; see the README)",
+            spec.interval.label(),
+            spec.interval.holds_from()
+        ));
+    }
+    fig.y_label = format!("episodes per step (mean over seeds, {})", spec.interval.label());
+    if plot.after_pretrain {
+        fig.x_label = "real steps (millions), main phase only: pre-training not shown".into();
+        fig.legend_lower_right = true;
+    }
+    if let (false, Some(b)) = (plot.no_best, best) {
+        fig.references.push((
+            b.main,
+            format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
+        ));
+        let pretrain_drawn = !plot.after_pretrain && rows.iter().any(|r| r.phase == Phase::Pretrain);
+        for &(near, p) in b.pretrain.iter().filter(|_| pretrain_drawn) {
+            let label = match b.pretrain.len() {
+                1 => format!("best possible in pre-training: {p:.4} (near pairs)"),
+                _ => format!("best possible in pre-training, near_distance = {near}: {p:.4}"),
+            };
+            fig.references.push((p, label));
+        }
+    }
+    (fig, drawn)
+}
+
+/// The interval method a sweep's `summary.csv` was written with.
+pub(crate) fn manifest_interval(manifest: &Manifest) -> Option<MeanInterval> {
+    let name = manifest
+        .config
+        .get("interval")
+        .and_then(|v| v.as_str())
+        .unwrap_or(MeanInterval::CHOSEN.name());
+    MeanInterval::ALL.into_iter().find(|m| m.name() == name)
+}
+
+/// The summary of every grid point and window, recomputed from `runs.csv` with `spec`'s interval
+/// (`plot --interval`): the rows `summary.csv` would hold had the sweep been run with it.
+pub(crate) fn summary_from_runs(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
+    let mut by_point: HashMap<ParamColumns, BTreeMap<u64, Vec<Window>>> = HashMap::new();
+    for r in read_runs(dir)? {
+        by_point
+            .entry(r.params)
+            .or_default()
+            .entry(r.run_id)
+            .or_default()
+            .push(r.window);
+    }
+    let mut rows = Vec::new();
+    for point in spec.points() {
+        let params = spec.columns(&point);
+        let Some(runs) = by_point.get(&params) else {
+            continue;
+        };
+        let windows = runs.values().map(Vec::len).min().unwrap_or(0);
+        for k in 0..windows {
+            let at: Vec<&Window> = runs.values().map(|w| &w[k]).collect();
+            rows.push(window_summary(spec, point.index, k, &params, &at));
+        }
+    }
+    Ok(rows)
+}
+
+/// The learning curves of `rows` (filtered), in one chart or in a panel per value of the facet key.
+pub(crate) fn curves(spec: &SweepSpec, rows: &[SummaryRow], opts: &PlotOptions) -> Plotted {
+    let Some(facet) = &opts.facet else {
+        let best = best_of_rows(spec, rows);
+        let (fig, data) = sweep_figure_drawn(spec, rows, best, None, "");
+        return Plotted {
+            figure: Figure::Curves(fig),
+            data,
+        };
+    };
+    let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(facet))));
+    let mut data = Vec::new();
+    let panels: Vec<CurveFigure> = values
+        .iter()
+        .map(|v| {
+            let these: Vec<SummaryRow> = rows
+                .iter()
+                .filter(|r| r.params.get(facet) == Some(v.as_str()))
+                .cloned()
+                .collect();
+            let best = best_of_rows(spec, &these);
+            let title = format!("{facet} = {v}");
+            let (mut panel, d) = sweep_figure_drawn(spec, &these, best, Some(facet), &title);
+            data.extend(d);
+            panel.title = title;
+            panel
+        })
+        .collect();
+    let mut panels = panels;
+    style_by_label(&mut panels);
+    let first = panels.first().expect("a filtered sweep keeps a row");
+    let columns = match panels.len() {
+        1 => 1,
+        2 | 4 => 2,
+        _ => 3,
+    };
+    let fig = PanelFigure {
+        title: format!(
+            "{} by {facet}",
+            spec.plot
+                .as_ref()
+                .and_then(|p| p.title.clone())
+                .unwrap_or_else(|| "RGoal learning curves".into())
+        ),
+        note: first.note.clone(),
+        columns,
+        width: 1800,
+        height: if panels.len() > columns { 1150 } else { 700 },
+        panels,
+    };
+    Plotted {
+        figure: Figure::Panels(fig),
+        data,
+    }
+}
+
+/// The best scores of the one map of `rows`, for its dashed line (pre-training's for each near distance
+/// of `rows`, not the first grid point's); `None` when they hold several maps (no one line is right for
+/// all) or the map cannot be loaded.
+pub(crate) fn best_of_rows(spec: &SweepSpec, rows: &[SummaryRow]) -> Option<Best> {
+    let mut nears: Vec<f64> = distinct(rows.iter().filter_map(|r| r.params.get("near_distance")))
+        .iter()
+        .filter_map(|d| d.parse().ok())
+        .collect();
+    nears.sort_by(f64::total_cmp);
+    match distinct(rows.iter().filter_map(|r| r.params.get("map"))).as_slice() {
+        [one] => spec
+            .maps
+            .iter()
+            .position(|m| m == one)
+            .and_then(|i| best_of_map(spec, i, &nears)),
+        _ => None,
+    }
+}
+
+/// The summary rows of every directory of one study, joined: from `summary.csv`, or recomputed from
+/// `runs.csv` with `spec`'s interval (`recompute`); every directory read with its own grid. A directory
+/// whose columns differ from the first's, or that holds a grid point of an earlier one, is refused.
+pub(crate) fn joined_summary(
+    dirs: &[PathBuf],
+    spec: &SweepSpec,
+    recompute: bool,
+) -> Result<Vec<SummaryRow>, StudyError> {
+    let dir = dirs.first().map_or(Path::new("."), |d| d.as_path());
+    let mut rows: Vec<SummaryRow> = Vec::new();
+    for d in dirs {
+        let these = if recompute || dirs.len() > 1 {
+            let manifest = Manifest::read(d)?
+                .ok_or_else(|| FileError::unusable(d, "no manifest.toml here: not a sweep directory"))?;
+            let mut own = manifest.spec(d)?;
+            own.interval = spec.interval;
+            if recompute {
+                summary_from_runs(d, &own)?
+            } else {
+                read_summary(d, Some(&own))?
+            }
+        } else {
+            read_summary(d, Some(spec))?
+        };
+        if let (Some(a), Some(b)) = (rows.first(), these.first())
+            && a.params.map_columns() != b.params.map_columns()
+        {
+            return Err(ConfigError::new(
+                d.display().to_string(),
+                format!(
+                    "its summary.csv has other columns than {}'s: these are not one study",
+                    dir.display()
+                ),
+            )
+            .into());
+        }
+        if let Some(r) = these.iter().find(|r| rows.iter().any(|o| o.params == r.params)) {
+            return Err(ConfigError::new(
+                d.display().to_string(),
+                format!(
+                    "the grid point {} is also in an earlier directory: a point may be in one directory only",
+                    r.params.0.join(",")
+                ),
+            )
+            .into());
+        }
+        rows.extend(these);
+    }
+    Ok(rows)
+}
+
+/// The learning curves on the main phase's clock: steps since pre-training's budget (P x 1000 real
+/// steps) ran out, so that runs of different P line up where their main phases begin.
+pub(crate) fn main_clock_curves(spec: &SweepSpec, mut rows: Vec<SummaryRow>, opts: &PlotOptions) -> Plotted {
+    rows.retain(|r| r.phase == Phase::Main);
+    for r in &mut rows {
+        let p: u64 = r.params.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0);
+        r.step = r.step.saturating_sub(p * 1000);
+    }
+    let mut plotted = curves(spec, &rows, opts);
+    let label = "real steps after pre-training (millions)";
+    match &mut plotted.figure {
+        Figure::Curves(f) => f.x_label = label.into(),
+        Figure::Panels(f) => f.panels.iter_mut().for_each(|p| p.x_label = label.into()),
+        Figure::Grid(_) => {}
+    }
+    plotted
+}
