@@ -142,6 +142,7 @@ pub fn sweep_queue(
                         _ => t.elapsed().as_nanos() as u64,
                     };
                     busy_nanos.fetch_add(used, Ordering::Relaxed);
+                    l.busy_nanos.fetch_add(used, Ordering::Relaxed);
                     let steps: u64 = live.iter().map(|(_, l)| l.steps.load(Ordering::Relaxed)).sum();
                     let secs = t0.elapsed().as_secs_f64().max(1e-9);
                     bar.set_message(format!("{:.1} M steps/s", steps as f64 / secs / 1e6));

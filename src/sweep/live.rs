@@ -50,6 +50,10 @@ pub(crate) struct Live<'a> {
     stop: AtomicBool,
     write_failure: Mutex<Option<FileError>>,
     pub(crate) steps: AtomicU64,
+    /// The CPU time this invocation's threads spent in this sweep's runs, all threads together.
+    pub(crate) busy_nanos: AtomicU64,
+    /// When this invocation opened the sweep, for its entry in the manifest's history.
+    started: String,
     ran: AtomicU64,
     pub(crate) batches_left: AtomicU64,
 }
@@ -128,6 +132,8 @@ pub(crate) fn open_sweep<'a>(
         stop: AtomicBool::new(false),
         write_failure: Mutex::new(None),
         steps: AtomicU64::new(0),
+        busy_nanos: AtomicU64::new(0),
+        started: manifest::now(),
         ran: AtomicU64::new(0),
         batches_left: AtomicU64::new(0),
     })))
@@ -246,7 +252,17 @@ impl Live<'_> {
         manifest.runs_done = entries.len() as u64;
         manifest.runs_failed = failed.len() as u64;
         manifest.complete = manifest.runs_done == manifest.runs_in_shard;
-        manifest.finished = Some(manifest::now());
+        let cpu_seconds = self.busy_nanos.load(Ordering::Relaxed) as f64 / 1e9;
+        let invocation = manifest::Invocation::ended_now(
+            &self.opts.command,
+            &manifest.shard,
+            self.started.clone(),
+            self.ran.load(Ordering::Relaxed),
+            threads,
+            (t0.elapsed().as_secs_f64(), cpu_seconds),
+        );
+        manifest.finished = Some(invocation.finished.clone());
+        manifest.invocations.push(invocation);
         write_outputs(dir, spec, points, &entries, &manifest)?;
         Ok(SweepReport {
             runs_in_shard: manifest.runs_in_shard,

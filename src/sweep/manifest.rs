@@ -44,8 +44,88 @@ pub struct Manifest {
     /// Each map's best score possible in the main phase (optimal routes), for `metrics.csv`.
     #[serde(default)]
     pub best_possible: BTreeMap<String, f64>,
+    /// Every invocation that ran runs into this directory, made its files or merged it, oldest first
+    /// (empty in a manifest written before rgoal kept them: its `command` is then the only record).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub invocations: Vec<Invocation>,
     /// The resolved config: every key, with the lists of the grid's axes.
     pub config: toml::Table,
+}
+
+/// One invocation of rgoal on a sweep directory: the command, the build that ran it, the machine, and
+/// what it cost. Nothing here enters a result file: it is the directory's history, for its report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Invocation {
+    pub command: String,
+    pub rgoal_version: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub git_commit: Option<String>,
+    /// Whether the build's sources differed from its commit (`None` when the build could not ask git).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub git_dirty: Option<bool>,
+    /// The shard it ran (`K/N`), or `merged`.
+    pub shard: String,
+    /// When it started and ended (RFC 3339, UTC).
+    pub started: String,
+    pub finished: String,
+    /// The runs it ran (0 for one that only made the files again, or merged).
+    pub runs: u64,
+    /// Its worker threads, wall time, and the CPU time its threads spent in runs.
+    pub threads: usize,
+    pub wall_seconds: f64,
+    pub cpu_seconds: f64,
+    pub machine: Machine,
+}
+
+/// The machine an invocation ran on, as the system describes it (empty where it does not say).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Machine {
+    pub host: String,
+    pub cpu: String,
+    /// The logical CPUs this process may use.
+    pub cpus: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_bytes: Option<u64>,
+}
+
+impl Machine {
+    /// This machine.
+    pub fn this() -> Machine {
+        Machine {
+            host: crate::base::os::host_name().unwrap_or_default(),
+            cpu: crate::base::os::cpu_model().unwrap_or_default(),
+            cpus: std::thread::available_parallelism().map_or(0, |n| n.get()),
+            memory_bytes: crate::base::os::total_memory_bytes(),
+        }
+    }
+}
+
+impl Invocation {
+    /// An invocation of this build on this machine, from its start to now.
+    pub fn ended_now(
+        command: &str,
+        shard: &str,
+        started: String,
+        runs: u64,
+        threads: usize,
+        times: (f64, f64),
+    ) -> Self {
+        Invocation {
+            command: command.to_string(),
+            rgoal_version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: git_commit(),
+            git_dirty: git_dirty(),
+            shard: shard.to_string(),
+            started,
+            finished: now(),
+            runs,
+            threads,
+            // To the millisecond: the manifest is read by people, and no clock is finer than that here.
+            wall_seconds: (times.0 * 1e3).round() / 1e3,
+            cpu_seconds: (times.1 * 1e3).round() / 1e3,
+            machine: Machine::this(),
+        }
+    }
 }
 
 /// The commit rgoal was built from, when the build could ask git.
@@ -53,6 +133,15 @@ pub fn git_commit() -> Option<String> {
     option_env!("RGOAL_GIT_COMMIT")
         .map(str::to_string)
         .filter(|s| !s.is_empty())
+}
+
+/// Whether rgoal was built from sources that differ from its commit, when the build could ask git.
+pub fn git_dirty() -> Option<bool> {
+    match option_env!("RGOAL_GIT_DIRTY") {
+        Some("true") => Some(true),
+        Some("false") => Some(false),
+        _ => None,
+    }
 }
 
 pub fn now() -> String {
@@ -199,6 +288,7 @@ mod tests {
             base_seed: 0,
             maps: BTreeMap::from([("m.txt".to_string(), "00ff".to_string())]),
             best_possible: BTreeMap::new(),
+            invocations: Vec::new(),
             config,
         }
     }

@@ -7,7 +7,7 @@ use super::error::SweepError;
 use super::files::write_outputs;
 use super::grow::committed_journal;
 use super::journal::{self, BadLine, Entry, Status, fits};
-use super::manifest::{self, MERGED, Manifest};
+use super::manifest::{self, Invocation, MERGED, Manifest};
 use super::open::create_out_dir;
 use super::shard::Shard;
 use super::spec::GridPoint;
@@ -47,6 +47,7 @@ pub struct MergeReport {
 /// its first write is a manifest that says "incomplete merge", so the directory is known for an earlier
 /// merge of this sweep whatever else it holds.
 pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, SweepError> {
+    let (t0, started) = (std::time::Instant::now(), manifest::now());
     let mut manifests = Vec::new();
     for d in dirs {
         match Manifest::read(d)? {
@@ -82,10 +83,13 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     for (d, m) in dirs.iter().zip(&manifests) {
         inputs.push((d.clone(), committed_journal(d, m), m.shard_runs(d)?));
     }
+    // The history of the merged directory: every input's, and an earlier merge's, each once.
+    let mut history: Vec<Invocation> = manifests.iter().flat_map(|m| m.invocations.clone()).collect();
     if out.is_dir() {
         lock = Some(DirLock::acquire(out)?);
         if let MergeTarget::EarlierMerge = check_merge_target(out, first)? {
             inputs.push((out.clone(), out.join(journal::FILE), Shard::ALL));
+            history.extend(Manifest::read(out)?.map(|m| m.invocations).unwrap_or_default());
         }
     } else {
         check_merge_target(out, first)?;
@@ -110,8 +114,13 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         return Ok(report);
     }
 
+    history.sort_by(|a, b| (&a.started, &a.shard, &a.finished).cmp(&(&b.started, &b.shard, &b.finished)));
+    history.dedup();
+    let wall = t0.elapsed().as_secs_f64();
+    history.push(Invocation::ended_now(&opts.command, MERGED, started, 0, 1, (wall, 0.0)));
     let manifest = Manifest {
         command: opts.command.clone(),
+        invocations: history,
         started: manifests.iter().map(|m| m.started.clone()).min().unwrap_or_default(),
         finished: Some(manifest::now()),
         complete: report.missing == 0,

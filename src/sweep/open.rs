@@ -44,6 +44,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
             .zip(envs)
             .map(|(m, e)| (m.clone(), crate::world::routes::best_episodes_per_step(e)))
             .collect(),
+        invocations: Vec::new(),
         config: spec.resolved(),
     };
     let refuse = |m: String| {
@@ -66,6 +67,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 // and goes on; any other is refused.
                 grows(&old, &manifest).map_err(|m| refuse(format!("the config differs: {m}")))?;
                 manifest.started = old.started.clone();
+                manifest.invocations = old.invocations.clone();
                 let text = manifest.encode()?;
                 grown = Some(write_grown_journal(dir, &old, spec, &manifest.fingerprint())?);
                 let path = dir.join(manifest::FILE);
@@ -87,6 +89,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 .iter()
                 .any(|k| old.config.get(*k) != manifest.config.get(*k));
             manifest.started = old.started;
+            manifest.invocations = old.invocations;
             was_complete = old.complete;
         }
         // Runs without the manifest that says which sweep they are of cannot be adopted.
