@@ -109,6 +109,14 @@ impl From<StudyError> for Error {
             StudyError::Run(e) => Error::Run(e),
             StudyError::Plot(e) => Error::Plot(e),
             StudyError::Interrupted(m) => Error::Interrupted(m),
+            StudyError::TooManySeries(n) => Error::Config(ConfigError::new(
+                "--filter",
+                format!(
+                    "the figure would draw {n} series, more than the {} that stay distinct; draw fewer with \
+                     --filter KEY=VALUE, or spread them over panels with --facet KEY",
+                    crate::study::figure::MAX_SERIES
+                ),
+            )),
         }
     }
 }

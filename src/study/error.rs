@@ -22,6 +22,13 @@ pub enum StudyError {
     /// A figure could not be drawn.
     #[error("{0}")]
     Plot(#[from] PlotError),
+    /// A figure would draw more series than there are distinct styles ([`super::figure::MAX_SERIES`]).
+    #[error(
+        "the figure would draw {0} series, more than the {max} that stay distinct; draw fewer (a filter), or \
+         spread them over panels (a facet)",
+        max = super::figure::MAX_SERIES
+    )]
+    TooManySeries(usize),
     /// Ctrl-C stopped the study; the message says what was kept and how to go on.
     #[error("interrupted: {0}")]
     Interrupted(String),

@@ -38,7 +38,7 @@ pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyEr
 /// columns the same and no run in two, as `compare` joins them); the first directory's manifest gives
 /// the figure's settings, and every column that varies across them is an axis of the figure.
 pub fn plot_sweep_dirs(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
-    Ok(check_series(plot_unchecked(dirs, opts)?)?)
+    check_series(plot_unchecked(dirs, opts)?)
 }
 
 fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
@@ -182,7 +182,7 @@ pub const MAX_SERIES: usize = 32;
 
 /// Refuses a figure with more series than there are distinct styles, and makes repeated labels
 /// unique (a legend template that leaves out a key that varies), saying so in the note.
-fn check_series(mut plotted: Plotted) -> Result<Plotted, ConfigError> {
+fn check_series(mut plotted: Plotted) -> Result<Plotted, StudyError> {
     let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
         Figure::Curves(f) => vec![f],
         Figure::Panels(p) => p.panels.iter_mut().collect(),
@@ -207,14 +207,7 @@ fn check_series(mut plotted: Plotted) -> Result<Plotted, ConfigError> {
         }
     }
     if labels.len() > MAX_SERIES {
-        return Err(ConfigError::new(
-            "--filter",
-            format!(
-                "the figure would draw {} series, more than the {MAX_SERIES} that stay distinct; draw fewer with \
-                 --filter KEY=VALUE, or spread them over panels with --facet KEY",
-                labels.len()
-            ),
-        ));
+        return Err(StudyError::TooManySeries(labels.len()));
     }
     if repeated {
         // The numbered labels are series of their own: a style each, the same in every panel.

@@ -97,8 +97,15 @@ pub(crate) fn final_figure(
         let at = match lines.iter().position(|(k, _, _)| *k == key) {
             Some(i) => i,
             None => {
-                // The legend template would name the x column's value: label by the other axes.
-                let axes: Vec<&str> = spec.axes().into_iter().filter(|a| !blank(a)).collect();
+                // The legend template would name the x column's value: label by the other axes, and by
+                // the map generator's settings that vary (a landmark count is an axis of its own).
+                let mut axes: Vec<&str> = spec.axes().into_iter().filter(|a| !blank(a)).collect();
+                for k in CLASS_COLUMNS {
+                    let twin = axes.iter().any(|a| follows(runs, a, k) && follows(runs, k, a));
+                    if !blank(k) && !twin && distinct(runs.iter().map(|r| r.params.get(k).unwrap_or(""))).len() > 1 {
+                        axes.push(k);
+                    }
+                }
                 let label = if axes.is_empty() {
                     "mean over seeds".to_string()
                 } else {

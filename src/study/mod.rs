@@ -19,7 +19,7 @@ pub mod metric;
 pub mod plotted;
 pub mod reproduce;
 pub mod route;
-mod select;
+pub(crate) mod select;
 pub mod studies;
 mod sweep_curves;
 pub mod throughput;
