@@ -58,9 +58,14 @@ pub(crate) struct ReportArgs {
     /// The sweep directories (a section each, with a table of contents for several).
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
-    /// Where to write the page (default DIR/report.html for one directory): an .html file.
+    /// Where to write the page (default DIR/report.html for one directory, unless only --markdown is
+    /// asked for): an .html file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also (or only) write the report as GitHub-flavoured Markdown: an .md file, its figures as SVG
+    /// files in FILE-figures/ beside it.
+    #[arg(long)]
+    pub markdown: Option<PathBuf>,
 }
 
 #[derive(Args)]

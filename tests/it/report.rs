@@ -25,17 +25,27 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
     let out = dir.path().join("r.html");
     let html = report(&[&sweep], &out);
     assert!(html.starts_with("<!DOCTYPE html>"));
-    // The grid, the metrics by grid point, a comparison per axis (depth, think), the best scores.
-    assert_eq!(html.matches("<table>").count(), 5, "{html}");
-    assert_eq!(html.matches("<svg").count(), 1, "the curves, inline");
+    // The history, the grid, the metrics by grid point, a comparison per axis (depth, think), the
+    // intervals' coverage, the best scores.
+    assert_eq!(html.matches("<table>").count(), 7, "{html}");
+    // The curves, the final score by each axis, the effect of each axis: inline.
+    assert_eq!(html.matches("<svg").count(), 5);
     for part in [
+        "<h3>Provenance</h3>",
         "<h3>Grid</h3>",
         "<h3>Runs</h3>",
-        "18 done, <span class=\"\">0 failed</span>, 0 not run",
+        "18 done, 0 failed, 0 not run.",
+        "<h3>Learning curves</h3>",
+        "<h3>Final score by depth</h3>",
+        "<h3>The effect of think on the final score, by depth</h3>",
+        "<code>rgoal plot DIR --kind effect --x depth --by think</code>",
         "final by depth",
         "final by think",
+        "<h3>Intervals</h3>",
+        "coverage at n = 3",
         "<h3>The config as it ran</h3>",
         "95% t-interval",
+        "this sweep has 3, so its bands are indicative only",
     ] {
         assert!(html.contains(part), "{part}");
     }
@@ -56,6 +66,22 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
                 html.contains(&format!("<td class=\"n\">{mean}</td>")),
                 "depth {depth}, think {think}: {mean}"
             );
+        }
+    }
+    // Every comparison's mean is compare's.
+    for axis in ["depth", "think"] {
+        let out = crate::common::rgoal()
+            .args(["compare", sweep.to_str().unwrap(), "--by", axis, "--json"])
+            .output()
+            .unwrap();
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        for v in json["values"].as_array().unwrap() {
+            let (value, mean) = (v["value"].as_str().unwrap(), v["mean"].as_f64().unwrap());
+            let row = format!(
+                "<tr><td class=\"n\">{value}</td><td class=\"n\">{}</td><td class=\"n\">{mean:.5}</td>",
+                v["n"]
+            );
+            assert!(html.contains(&row), "{axis} = {value}: {row}");
         }
     }
     // Two reports of the same files are the same page, byte for byte.
@@ -86,6 +112,10 @@ fn text_from_a_config_is_escaped_and_bad_requests_are_refused() {
     refused(&["report", s, "--out", txt.to_str().unwrap()], "--out");
     assert!(!txt.exists());
     refused(&["report", s, s], "--out: a report of several directories");
+    refused(
+        &["report", s, "--out", "/nonexistent-rgoal-dir/r.html"],
+        "cannot create the output file",
+    );
     refused(&["report", dir.path().join("nothing").to_str().unwrap()], "nothing");
     refused(
         &["report", s, "--out", sweep.join("metrics.csv").to_str().unwrap()],
@@ -152,8 +182,96 @@ fn failed_runs_are_reported_with_their_errors() {
     crate::common::sweep(&config, &sweep, &["--quiet"]);
     let html = report(&[&sweep], &dir.path().join("r.html"));
     assert!(
-        html.contains("2 done, <span class=\"bad\">2 failed</span>, 0 not run"),
+        html.contains("2 done, <span class=\"bad\">2 failed</span>, 0 not run."),
         "{html}"
     );
     assert_eq!(html.matches("became -inf").count(), 2, "each failure with its error");
+}
+
+/// `--markdown`: the same content as GitHub-flavoured Markdown, each figure an SVG file beside it; a
+/// refused request writes nothing.
+#[test]
+fn the_markdown_report_has_its_figures_beside_it() {
+    let (dir, sweep) = crate::common::small_sweep();
+    let md = dir.path().join("notes.md");
+    let html = dir.path().join("page.html");
+    let s = sweep.to_str().unwrap();
+    crate::common::refused(
+        &[
+            "report",
+            s,
+            "--out",
+            html.to_str().unwrap(),
+            "--markdown",
+            dir.path().join("n.txt").to_str().unwrap(),
+        ],
+        "--markdown",
+    );
+    assert!(!html.exists(), "nothing written on refusal");
+    let run = crate::common::rgoal()
+        .args(["report", s, "--markdown", md.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(!sweep.join("report.html").exists(), "only the Markdown was asked for");
+    let text = std::fs::read_to_string(&md).unwrap();
+    let figures = dir.path().join("notes-figures");
+    let mut files: Vec<String> = std::fs::read_dir(&figures)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "sweep-1-effect-depth.svg",
+            "sweep-1-effect-think.svg",
+            "sweep-1-final-depth.svg",
+            "sweep-1-final-think.svg",
+            "sweep-1-main.svg"
+        ]
+    );
+    for f in &files {
+        assert!(text.contains(&format!("](notes-figures/{f})")), "{f} linked");
+        // Each is an SVG document of its own (with its namespace), as a viewer needs.
+        let svg = std::fs::read_to_string(figures.join(f)).unwrap();
+        roxmltree::Document::parse(&svg).unwrap();
+        assert!(svg.contains("xmlns=\"http://www.w3.org/2000/svg\""));
+    }
+    // The same tables as the page: the history, grid, metrics, two comparisons, coverage, best scores.
+    assert_eq!(text.matches("\n|---|").count(), 7, "{text}");
+    assert!(text.contains("18 done, 0 failed, 0 not run."));
+}
+
+/// Every invocation is in the report: a sweep stopped by --limit and resumed has two rows, and a merge of
+/// two shards keeps both shards' and adds its own.
+#[test]
+fn the_report_lists_every_invocation_that_made_the_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = crate::common::small_config(dir.path());
+    let whole = dir.path().join("whole");
+    crate::common::sweep(&config, &whole, &["--quiet", "--limit", "5"]);
+    crate::common::sweep(&config, &whole, &["--quiet"]);
+    let html = report(&[&whole], &dir.path().join("w.html"));
+    assert!(html.contains("<td class=\"n\">1</td>") && html.contains("<td class=\"n\">2</td>"));
+    assert!(html.contains("--limit 5</td>"), "the first command, not only the last");
+    assert!(html.contains("2 invocation(s) ran 18 run(s)"), "{html}");
+    assert!(html.contains("Invocations 1 to 2: rgoal"), "{html}");
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    crate::common::sweep(&config, &a, &["--quiet", "--shard", "0/2"]);
+    crate::common::sweep(&config, &b, &["--quiet", "--shard", "1/2"]);
+    let merged = dir.path().join("m");
+    let run = crate::common::rgoal()
+        .arg("merge")
+        .args([&a, &b])
+        .arg("--out")
+        .arg(&merged)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let html = report(&[&merged], &dir.path().join("m.html"));
+    assert!(html.contains("3 invocation(s) ran 18 run(s)"), "{html}");
+    for shard in ["0/2", "1/2", "merged"] {
+        assert!(html.contains(&format!("<td>{shard}</td>")), "{shard}");
+    }
 }

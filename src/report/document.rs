@@ -1,0 +1,163 @@
+//! What a report says, apart from how it is written: sections of headings, paragraphs, tables, figures
+//! and preformatted text. The sweep's section is built once as a [`Document`]; `html.rs` and
+//! `markdown.rs` are pure functions from it to bytes, so the page and the Markdown say the same thing.
+
+/// A whole report: its title, what precedes the sections, and the sections.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Document {
+    pub title: String,
+    pub intro: Vec<Block>,
+    pub sections: Vec<Section>,
+}
+
+/// A section of a report: an anchor (unique in the document), a title and its blocks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Section {
+    pub id: String,
+    pub title: String,
+    pub blocks: Vec<Block>,
+}
+
+/// A block of a section.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Block {
+    /// A heading under the section's (level 3, or 4 beneath a level 3).
+    Heading(u8, String),
+    /// A paragraph of running text.
+    Paragraph(Vec<Inline>),
+    /// A paragraph of lesser matter: where a number comes from, how to redraw a figure.
+    Note(Vec<Inline>),
+    /// A bulleted list, an item a line of text.
+    List(Vec<Vec<Inline>>),
+    /// A table: the header row and the rows, every cell plain text.
+    Table {
+        headers: Vec<String>,
+        rows: Vec<Vec<String>>,
+    },
+    /// A figure: its file stem (unique in the section, for Markdown's files), the SVG document, and
+    /// its description (the image's alternative text).
+    Figure { name: String, svg: String, alt: String },
+    /// Text shown as written, in a monospace block (a config).
+    Preformatted(String),
+}
+
+/// A run of text in a paragraph.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Inline {
+    Text(String),
+    /// A command, a file name, a key: shown in monospace.
+    Code(String),
+    /// Text that needs the reader's attention (failures, indicative bands).
+    Warning(String),
+    /// Emphasised text (a note's lead sentence).
+    Strong(String),
+}
+
+/// Plain text.
+pub fn text(s: impl Into<String>) -> Inline {
+    Inline::Text(s.into())
+}
+
+/// Monospace text.
+pub fn code(s: impl Into<String>) -> Inline {
+    Inline::Code(s.into())
+}
+
+/// A paragraph of one run of plain text.
+pub fn paragraph(s: impl Into<String>) -> Block {
+    Block::Paragraph(vec![text(s)])
+}
+
+/// A level-3 heading.
+pub fn heading(s: impl Into<String>) -> Block {
+    Block::Heading(3, s.into())
+}
+
+/// A table from borrowed headers.
+pub fn table(headers: &[&str], rows: Vec<Vec<String>>) -> Block {
+    Block::Table {
+        headers: headers.iter().map(|h| h.to_string()).collect(),
+        rows,
+    }
+}
+
+/// The blocks of a short Markdown text (a study's notes): paragraphs separated by blank lines, `- `
+/// items, `#`-headings, and `code` spans; anything else is kept as text.
+pub fn from_markdown(source: &str) -> Vec<Block> {
+    let mut blocks = Vec::new();
+    // The lines of the paragraph or list being read (a list item's continuations joined to it).
+    let mut lines: Vec<String> = Vec::new();
+    let flush = |lines: &mut Vec<String>, blocks: &mut Vec<Block>| {
+        if lines.is_empty() {
+            return;
+        }
+        if lines.iter().all(|l| l.starts_with("- ")) {
+            blocks.push(Block::List(lines.iter().map(|l| inlines(&l[2..])).collect()));
+        } else {
+            blocks.push(Block::Paragraph(inlines(&lines.join(" "))));
+        }
+        lines.clear();
+    };
+    for line in source.lines().map(str::trim_end) {
+        let in_list = lines.first().is_some_and(|l| l.starts_with("- "));
+        if line.trim().is_empty() {
+            flush(&mut lines, &mut blocks);
+        } else if let Some(h) = line.strip_prefix('#') {
+            flush(&mut lines, &mut blocks);
+            blocks.push(Block::Heading(4, h.trim_start_matches('#').trim().to_string()));
+        } else if in_list && !line.starts_with("- ") {
+            if let Some(last) = lines.last_mut() {
+                last.push(' ');
+                last.push_str(line.trim());
+            }
+        } else {
+            lines.push(line.to_string());
+        }
+    }
+    flush(&mut lines, &mut blocks);
+    blocks
+}
+
+/// The inline runs of a line: text with `code` spans and `**strong**` runs.
+fn inlines(line: &str) -> Vec<Inline> {
+    let mut out = Vec::new();
+    let mut strong = false;
+    for (k, part) in line.split('`').enumerate() {
+        if k % 2 == 1 {
+            out.push(code(part));
+            continue;
+        }
+        for (j, run) in part.split("**").enumerate() {
+            if j > 0 {
+                strong = !strong;
+            }
+            if !run.is_empty() {
+                out.push(if strong { Inline::Strong(run.into()) } else { text(run) });
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn notes_in_markdown_become_paragraphs_lists_and_code() {
+        let blocks = from_markdown("# Claim\n**The paper** says\n`depth = 0` is worst.\n\n- one\n  more\n- two `x`\n");
+        assert_eq!(
+            blocks,
+            vec![
+                Block::Heading(4, "Claim".into()),
+                Block::Paragraph(vec![
+                    Inline::Strong("The paper".into()),
+                    text(" says "),
+                    code("depth = 0"),
+                    text(" is worst.")
+                ]),
+                Block::List(vec![vec![text("one more")], vec![text("two "), code("x")]]),
+            ]
+        );
+    }
+}

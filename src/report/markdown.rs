@@ -1,0 +1,193 @@
+//! A [`Document`] as GitHub-flavoured Markdown, with its figures as SVG files beside it. A pure function
+//! from the document to the text and the files' names and bytes; the caller writes them.
+
+use super::document::{Block, Document, Inline};
+
+/// A report in Markdown: the text, and each figure as (file name in the figures' directory, SVG bytes).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Markdown {
+    pub text: String,
+    pub figures: Vec<(String, Vec<u8>)>,
+}
+
+/// The Markdown of `doc`; its figures are linked as `figures_dir/<section>-<figure>.svg`, a path relative
+/// to the Markdown file.
+pub fn render(doc: &Document, figures_dir: &str) -> Markdown {
+    let mut md = Markdown {
+        text: format!("# {}\n\n", escape(&doc.title)),
+        figures: Vec::new(),
+    };
+    blocks(&mut md, "intro", &doc.intro, figures_dir);
+    if doc.sections.len() > 1 {
+        md.text.push_str("## Contents\n\n");
+        for (k, s) in doc.sections.iter().enumerate() {
+            md.text
+                .push_str(&format!("{}. [{}](#{})\n", k + 1, escape(&s.title), anchor(&s.title)));
+        }
+        md.text.push('\n');
+    }
+    for s in &doc.sections {
+        md.text.push_str(&format!("## {}\n\n", escape(&s.title)));
+        blocks(&mut md, &s.id, &s.blocks, figures_dir);
+    }
+    md
+}
+
+fn blocks(md: &mut Markdown, section: &str, blocks: &[Block], figures_dir: &str) {
+    for b in blocks {
+        let out = &mut md.text;
+        match b {
+            Block::Heading(level, t) => out.push_str(&format!("{} {}\n\n", "#".repeat(*level as usize), escape(t))),
+            Block::Paragraph(runs) => out.push_str(&format!("{}\n\n", inline(runs))),
+            Block::Note(runs) => out.push_str(&format!("<sub>{}</sub>\n\n", inline(runs))),
+            Block::List(items) => {
+                for item in items {
+                    out.push_str(&format!("- {}\n", inline(item)));
+                }
+                out.push('\n');
+            }
+            Block::Table { headers, rows } => {
+                out.push_str(&row(headers));
+                out.push_str(&format!("|{}\n", "---|".repeat(headers.len())));
+                for r in rows {
+                    out.push_str(&row(r));
+                }
+                out.push('\n');
+            }
+            Block::Figure { name, svg, alt } => {
+                let file = format!("{}-{}.svg", file_safe(section), file_safe(name));
+                out.push_str(&format!(
+                    "![{}]({}/{file})\n\n",
+                    escape(&alt.replace(['[', ']'], "")),
+                    figures_dir
+                ));
+                md.figures.push((file, svg.clone().into_bytes()));
+            }
+            Block::Preformatted(t) => {
+                let fence = "`".repeat(longest_run(t, '`').max(2) + 1);
+                out.push_str(&format!("{fence}toml\n{}\n{fence}\n\n", t.trim_end()));
+            }
+        }
+    }
+}
+
+fn row(cells: &[String]) -> String {
+    let cells: Vec<String> = cells.iter().map(|c| escape(c).replace('|', "\\|")).collect();
+    format!("| {} |\n", cells.join(" | "))
+}
+
+fn inline(runs: &[Inline]) -> String {
+    runs.iter()
+        .map(|r| match r {
+            Inline::Text(t) => escape(t),
+            Inline::Code(t) => {
+                let fence = "`".repeat(longest_run(t, '`') + 1);
+                let pad = if t.starts_with('`') || t.ends_with('`') {
+                    " "
+                } else {
+                    ""
+                };
+                format!("{fence}{pad}{t}{pad}{fence}")
+            }
+            Inline::Warning(t) | Inline::Strong(t) => format!("**{}**", escape(t)),
+        })
+        .collect()
+}
+
+/// Text with Markdown's and HTML's meaningful characters escaped, on one line: a map name or a title
+/// from a config is shown as written, never read as markup or a link.
+fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '\n' | '\r' => out.push(' '),
+            '\\' | '`' | '*' | '_' | '[' | ']' | '#' | '!' | '~' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// GitHub's anchor of a heading: lower case, spaces to hyphens, punctuation dropped.
+fn anchor(title: &str) -> String {
+    title
+        .to_lowercase()
+        .chars()
+        .filter_map(|c| match c {
+            ' ' => Some('-'),
+            c if c.is_alphanumeric() || c == '-' || c == '_' => Some(c),
+            _ => None,
+        })
+        .collect()
+}
+
+/// A name as a file name: letters, digits, `-` and `_` kept, anything else a `-`.
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+fn longest_run(text: &str, c: char) -> usize {
+    let (mut best, mut run) = (0, 0);
+    for x in text.chars() {
+        run = if x == c { run + 1 } else { 0 };
+        best = best.max(run);
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::document::{Section, code, table, text};
+    use super::*;
+
+    #[test]
+    fn a_document_in_markdown_with_its_figures_beside() {
+        let doc = Document {
+            title: "Calls <b>".into(),
+            intro: Vec::new(),
+            sections: vec![
+                Section {
+                    id: "sweep-1".into(),
+                    title: "Depth & think".into(),
+                    blocks: vec![
+                        Block::Paragraph(vec![text("see "), code("a`b"), text(" *now*")]),
+                        table(&["map", "final"], vec![vec!["a|b.txt".into(), "0.5".into()]]),
+                        Block::Figure {
+                            name: "curves".into(),
+                            svg: "<svg/>".into(),
+                            alt: "Learning [curves]".into(),
+                        },
+                        Block::Preformatted("x = \"```\"".into()),
+                    ],
+                },
+                Section {
+                    id: "sweep-2".into(),
+                    title: "Two".into(),
+                    blocks: Vec::new(),
+                },
+            ],
+        };
+        let md = render(&doc, "r-figures");
+        assert_eq!(
+            md.text,
+            "# Calls &lt;b&gt;\n\n## Contents\n\n1. [Depth &amp; think](#depth--think)\n2. [Two](#two)\n\n\
+             ## Depth &amp; think\n\nsee ``a`b`` \\*now\\*\n\n| map | final |\n|---|---|\n| a\\|b.txt | 0.5 |\n\n\
+             ![Learning curves](r-figures/sweep-1-curves.svg)\n\n````toml\nx = \"```\"\n````\n\n## Two\n\n"
+        );
+        assert_eq!(md.figures, vec![("sweep-1-curves.svg".to_string(), b"<svg/>".to_vec())]);
+    }
+}
