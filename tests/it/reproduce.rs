@@ -80,6 +80,25 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000, "{png}");
     }
 
+    // The page of it all, beside the figures: a section per experiment, each with its notes.
+    let page = std::fs::read_to_string(out.path().join("report.html")).unwrap();
+    for id in [
+        "fig5",
+        "fig6",
+        "fig7",
+        "stackless",
+        "think-no-pretrain",
+        "beta-annealing",
+        "variants-paper",
+    ] {
+        assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
+    }
+    assert!(
+        page.contains("The paper: a deeper stack converges faster"),
+        "fig5's notes"
+    );
+    assert!(!page.contains("Not drawn") && !page.contains("Too many series"));
+
     // Fig. 5: the last 300,000 steps. Calls help: S = 4 and S = 100 end far above flat Sarsa (S = 0),
     // and a deeper stack beats a shallower one (S = 2 above S = 1).
     let fig5 = by(&out.path().join("fig5"), "depth");
