@@ -93,11 +93,14 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
 fn text_from_a_config_is_escaped_and_bad_requests_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("c.toml");
+    // A map whose file name is markup, as a map name can be.
+    let map = dir.path().join("<b>rooms&co\".txt");
+    std::fs::copy(crate::common::map("four-rooms.txt"), &map).unwrap();
     std::fs::write(
         &config,
         format!(
             "map = {:?}\nsteps = 4000\nbin = 1000\nseeds = 2\ndepth = [0, 4]\n[plot]\ntitle = \"<script>alert('x')</script> & co\"\n",
-            crate::common::map("four-rooms.txt")
+            map.display().to_string()
         ),
     )
     .unwrap();
@@ -106,6 +109,11 @@ fn text_from_a_config_is_escaped_and_bad_requests_are_refused() {
     let html = report(&[&sweep], &dir.path().join("r.html"));
     assert!(!html.contains("<script"), "a config's text is never markup");
     assert!(html.contains("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; co"));
+    assert!(!html.contains("<b>rooms"), "a map's name is never markup");
+    assert!(
+        html.contains("&lt;b&gt;rooms&amp;co&quot;.txt"),
+        "the map's name shown as written"
+    );
     let s = sweep.to_str().unwrap();
     let refused = crate::common::refused;
     let txt = dir.path().join("r.txt");
