@@ -76,7 +76,9 @@ pub(crate) fn provenance(dir: &Path, m: &Manifest) -> Vec<Block> {
         .fold((0.0, 0.0), |(w, c), i| (w + i.wall_seconds, c + i.cpu_seconds));
     let runs: u64 = m.invocations.iter().map(|i| i.runs).sum();
     blocks.push(Block::Note(vec![text(format!(
-        "{} invocation(s) ran {runs} run(s) in {} of wall time and {} of CPU time in runs, all threads together.",
+        "{} invocation(s) ran {runs} run(s) in {} elapsed and {} of CPU time in runs, all threads together. \
+         Elapsed is from an invocation's start to this sweep's end: `reproduce` runs its sweeps in one work \
+         queue, so their elapsed times overlap.",
         m.invocations.len(),
         duration(wall),
         duration(cpu)

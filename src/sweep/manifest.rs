@@ -70,7 +70,9 @@ pub struct Invocation {
     pub finished: String,
     /// The runs it ran (0 for one that only made the files again, or merged).
     pub runs: u64,
-    /// Its worker threads, wall time, and the CPU time its threads spent in runs.
+    /// Its worker threads; the wall time from its start until this sweep's files were written (in a
+    /// queue of sweeps, as `reproduce` runs, the sweeps' times overlap); and the CPU time its threads
+    /// spent in this sweep's runs.
     pub threads: usize,
     pub wall_seconds: f64,
     pub cpu_seconds: f64,
