@@ -39,8 +39,8 @@ pub(crate) fn provenance(dir: &Path, m: &Manifest) -> Vec<Block> {
             "shard",
             "runs",
             "threads",
-            "wall",
-            "CPU",
+            "elapsed",
+            "CPU in runs",
         ],
         rows,
     ));
@@ -75,14 +75,17 @@ pub(crate) fn provenance(dir: &Path, m: &Manifest) -> Vec<Block> {
         .iter()
         .fold((0.0, 0.0), |(w, c), i| (w + i.wall_seconds, c + i.cpu_seconds));
     let runs: u64 = m.invocations.iter().map(|i| i.runs).sum();
-    blocks.push(Block::Note(vec![text(format!(
-        "{} invocation(s) ran {runs} run(s) in {} elapsed and {} of CPU time in runs, all threads together. \
-         Elapsed is from an invocation's start to this sweep's end: `reproduce` runs its sweeps in one work \
-         queue, so their elapsed times overlap.",
-        m.invocations.len(),
-        duration(wall),
-        duration(cpu)
-    ))]));
+    blocks.push(Block::Note(vec![
+        text(format!(
+            "{} invocation(s) ran {runs} run(s) in {} elapsed and {} of CPU time in runs, all threads together. \
+             Elapsed is from an invocation's start to this sweep's end: ",
+            m.invocations.len(),
+            duration(wall),
+            duration(cpu)
+        )),
+        code("reproduce"),
+        text(" runs its sweeps in one work queue, so their elapsed times overlap."),
+    ]));
     blocks
 }
 
