@@ -50,6 +50,25 @@ pub struct QInit {
     pub noise: f32,
 }
 
+impl QInit {
+    /// The initial values of one row, in the order the table's rows are initialised (cell, then
+    /// subgoal): 0 if the row's cell is its subgoal's, else the value less the noise, one draw from `rng`
+    /// per entry (none if `noise` is 0). The reference table and the kernel both call it, row by row in
+    /// that order, so that their tables hold the same values from the same draws.
+    #[inline]
+    pub fn fill_row(&self, at_subgoal: bool, row: &mut [f32], rng: &mut Xoshiro256PlusPlus) {
+        if at_subgoal {
+            row.fill(0.0);
+        } else if self.noise == 0.0 {
+            row.fill(self.value);
+        } else {
+            for v in row {
+                *v = self.value - self.noise * uniform_f32(rng);
+            }
+        }
+    }
+}
+
 impl Default for QInit {
     fn default() -> Self {
         QInit {
@@ -101,17 +120,12 @@ impl QTable {
             width.push(w as u32);
             offset += w * l;
         }
-        let mut values = Vec::with_capacity(offset);
+        let mut values = vec![0.0f32; offset];
         for cell in maze.cells() {
             let w = width[cell.index()] as usize;
             for g in maze.landmarks() {
-                if maze.landmark_cell(g) == cell {
-                    values.extend(std::iter::repeat_n(0.0f32, w));
-                } else if init.noise == 0.0 {
-                    values.extend(std::iter::repeat_n(init.value, w));
-                } else {
-                    values.extend((0..w).map(|_| init.value - init.noise * uniform_f32(rng)));
-                }
+                let at = start[cell.index()] + g.index() * w;
+                init.fill_row(maze.landmark_cell(g) == cell, &mut values[at..at + w], rng);
             }
         }
         debug_assert_eq!(values.len() as u64, Self::entries_for(maze));

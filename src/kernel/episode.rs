@@ -224,8 +224,11 @@ impl Learner for Kernel<'_> {
                 let q_sa = self.value(s, g, a);
                 let td = r + q_next - q_sa + v;
                 let q = q_sa + alpha * td;
-                *self.value_mut(s, g, a) = q;
                 let m = self.landmark_of[s as usize];
+                if m != NONE {
+                    self.build_untouched_row(m, g);
+                }
+                *self.value_mut(s, g, a) = q;
                 if m != NONE {
                     self.record_weight(m, g, a, q);
                 }

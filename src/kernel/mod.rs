@@ -25,7 +25,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::agent::{AgentParams, QInit, QTable};
 use crate::policy::weights::{RowWeights, Stored};
 use crate::policy::{LANES, Lanes};
-use crate::world::{Env, Landmark, Maze, Move, N_MOVES};
+use crate::world::{Env, Landmark, Maze, N_MOVES};
 
 mod episode;
 mod rules;
@@ -40,7 +40,7 @@ type Code = u32;
 const RET: Code = u32::MAX;
 
 /// No landmark on this cell.
-const NONE: u32 = u32::MAX;
+const NONE: u32 = crate::world::NO_LANDMARK;
 
 /// One agent of the fast kernel.
 #[derive(Clone, Debug)]
@@ -55,13 +55,13 @@ pub struct Kernel<'e> {
     calls: Vec<f32>,
     /// The softmax weights of the landmark rows (landmark, g), kept as the values change.
     weights: RowWeights,
-    /// Per cell: its landmark, or NONE.
-    landmark_of: Vec<u32>,
+    /// Per cell: its landmark, or NONE (the map's, shared by every agent on it: [`Env`]).
+    landmark_of: &'e [u32],
     /// Per landmark: its cell.
-    cell_of: Vec<u32>,
+    cell_of: &'e [u32],
     /// `step[s * 8 + m]`: the next cell and the reward of move m from s (the environment's tables, packed
     /// together so that a move is one load).
-    step: Vec<(u32, f32)>,
+    step: &'e [(u32, f32)],
     stack: Vec<u32>,
     /// The stackless variant's count of calls made since the subgoal was last reset to the goal.
     open_calls: u32,
@@ -74,58 +74,50 @@ pub struct Kernel<'e> {
 
 impl<'e> Kernel<'e> {
     /// A new agent whose table is initialised exactly as the reference's, from the same draws.
+    ///
+    /// The table is built in the kernel's layout straight away, row by row in the reference's order
+    /// ([`QInit::fill_row`]); the landmark rows' weights are built on first use (a row is read to choose
+    /// an action before it is first updated, so they are those of its initial values, as if built here).
     pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
-        Kernel::from_table(env, params, &QTable::new(env, init, rng))
-    }
-
-    /// An agent with the values of a reference-layout table.
-    pub fn from_table(env: &'e Env, params: AgentParams, q: &QTable) -> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
         let mut moves = Vec::with_capacity(maze.n_cells() * l);
         let mut calls = Vec::with_capacity(l * l * l + LANES);
+        let mut row = vec![0.0f32; N_MOVES + l];
         for s in maze.cells() {
+            let width = if maze.landmark_at(s).is_some() {
+                N_MOVES + l
+            } else {
+                N_MOVES
+            };
             for g in maze.landmarks() {
-                let row = q.row(s, g);
+                init.fill_row(maze.landmark_cell(g) == s, &mut row[..width], rng);
                 moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
-                if maze.landmark_at(s).is_some() {
-                    calls.extend_from_slice(&row[N_MOVES..]);
-                }
+                calls.extend_from_slice(&row[N_MOVES..width]);
             }
         }
         calls.extend([0.0; LANES]);
-        let mut kernel = Kernel {
+        Kernel::with_values(env, params, moves, calls)
+    }
+
+    /// An agent with these move and call values (in the kernel's layout), its landmark rows' weights
+    /// built as each is first read.
+    fn with_values(env: &'e Env, params: AgentParams, moves: Vec<Block>, calls: Vec<f32>) -> Kernel<'e> {
+        let l = env.n_landmarks();
+        Kernel {
             env,
             params,
             n_landmarks: l,
             moves,
             calls,
             weights: RowWeights::new(l, params.beta),
-            landmark_of: maze
-                .cells()
-                .map(|c| maze.landmark_at(c).map_or(NONE, |l| l.0))
-                .collect(),
-            cell_of: maze.landmarks().map(|l| maze.landmark_cell(l).0).collect(),
-            step: maze
-                .cells()
-                .flat_map(|c| Move::ALL.map(|m| env.step(c, m)))
-                .map(|(c, r)| (c.0, r))
-                .collect(),
+            landmark_of: env.landmark_codes(),
+            cell_of: env.landmark_cells(),
+            step: env.step_table(),
             stack: Vec::with_capacity(params.depth.min(1024) as usize),
             open_calls: 0,
             goal: 0,
             scratch: Vec::with_capacity(N_MOVES + l),
-        };
-        kernel.rebuild_weights();
-        kernel
-    }
-
-    /// Rebuilds the weights of every landmark row from the values.
-    fn rebuild_weights(&mut self) {
-        for m in 0..self.n_landmarks as u32 {
-            for g in 0..self.n_landmarks as u32 {
-                self.rebuild_row(m, g);
-            }
         }
     }
 
@@ -142,6 +134,17 @@ impl<'e> Kernel<'e> {
     fn rebuild_row(&mut self, m: u32, g: u32) {
         self.fill_scratch(self.cell_of[m as usize], g);
         self.weights.rebuild(Landmark(m), Landmark(g), &self.scratch);
+    }
+
+    /// Builds the weights of the row (landmark m, g) if it has not been built yet and beta has not changed,
+    /// before one of its values changes: they are then the weights of its initial values, which a row
+    /// built when the agent was made would hold (a choice that leaves the calls out, at a full stack,
+    /// updates a row without reading its weights).
+    #[inline(always)]
+    pub(super) fn build_untouched_row(&mut self, m: u32, g: u32) {
+        if self.weights.untouched(Landmark(m), Landmark(g)) {
+            self.rebuild_row(m, g);
+        }
     }
 
     /// Records the new value q of action a in the row (s, g) of landmark m in the row's weights.

@@ -57,6 +57,9 @@ pub struct RowWeights {
     weights: Vec<Chunk>,
 }
 
+/// The generation of a row never built: no generation is ever this one.
+const NEVER_BUILT: u64 = u64::MAX;
+
 /// What [`RowWeights::set`] did: stored the one weight, found the row stale (nothing to store: it is
 /// rebuilt when next read), or found that the row must be rebuilt from its values (which the caller
 /// holds) with [`RowWeights::rebuild`].
@@ -69,8 +72,8 @@ pub enum Stored {
 }
 
 impl RowWeights {
-    /// Room for the L x L landmark rows of a map with `n_landmarks` landmarks under `beta`; each row must
-    /// be [`RowWeights::rebuild`] before it is read.
+    /// Room for the L x L landmark rows of a map with `n_landmarks` landmarks under `beta`, every row stale:
+    /// each must be [`RowWeights::rebuild`] before it is read.
     pub fn new(n_landmarks: usize, beta: f32) -> RowWeights {
         let chunks = (N_MOVES + n_landmarks).div_ceil(LANES);
         let rows = n_landmarks * n_landmarks;
@@ -79,7 +82,7 @@ impl RowWeights {
             chunks,
             beta,
             generation: 0,
-            built: vec![0; rows],
+            built: vec![NEVER_BUILT; rows],
             offsets: vec![0.0; rows],
             weights: vec![Chunk([0.0; LANES]); rows * chunks],
         }
@@ -110,6 +113,14 @@ impl RowWeights {
     #[inline(always)]
     pub fn is_current(&self, m: Landmark, g: Landmark) -> bool {
         self.built[self.index(m, g)] == self.generation
+    }
+
+    /// Whether the row of (m, g) has never been built and beta has never changed: its weights, built
+    /// now, would be those of its values when the weights were made, so a caller that builds rows on
+    /// first use must build it before one of its values changes.
+    #[inline(always)]
+    pub fn untouched(&self, m: Landmark, g: Landmark) -> bool {
+        self.generation == 0 && self.built[self.index(m, g)] == NEVER_BUILT
     }
 
     #[inline(always)]
@@ -324,6 +335,18 @@ mod tests {
         assert_eq!(w.row(M, G)[0].0[0], exp(-2.0));
         // The paper's maze: 400 rows of 28 weights in 4 chunks, an offset and a generation each.
         assert_eq!(RowWeights::bytes_for(20), 400 * (33 * 4 + 8));
-        assert_eq!(RowWeights::new(20, 1.0).row(Landmark(19), Landmark(19)).len(), 4);
+        // A new row is stale, and untouched until it is built or beta changes.
+        let (m, g) = (Landmark(19), Landmark(19));
+        let mut fresh = RowWeights::new(20, 1.0);
+        assert!(!fresh.is_current(m, g) && fresh.untouched(m, g));
+        fresh.rebuild(m, g, &[-1.0; 28]);
+        assert!(fresh.is_current(m, g) && !fresh.untouched(m, g));
+        assert_eq!(fresh.row(m, g).len(), 4);
+        let mut annealed = RowWeights::new(20, 1.0);
+        annealed.set_beta(2.0);
+        assert!(
+            !annealed.untouched(m, g),
+            "after a new beta a row is stale, as a built one would be"
+        );
     }
 }

@@ -5,42 +5,63 @@ use super::grid::{Cell, Landmark};
 use super::maze::Maze;
 use super::moves::{DIAGONAL_REWARD, Move, N_MOVES, STRAIGHT_REWARD};
 
-/// The maze with its transition and reward tables. Immutable and shared by every agent on the map.
+/// The maze with its transition and reward tables. Immutable and shared by every agent on the map: the
+/// kernel's agents borrow its tables rather than build their own.
 #[derive(Clone, Debug)]
 pub struct Env {
     maze: Maze,
-    /// `next[cell * 8 + move]`: the cell after the move (the same cell after a wall hit).
-    next: Vec<Cell>,
-    /// `reward[cell * 8 + move]`: the move's reward.
-    reward: Vec<f32>,
+    /// `steps[cell * 8 + move]`: the cell after the move (the same cell after a wall hit) and the move's
+    /// reward, packed together so that a move is one load.
+    steps: Vec<(u32, f32)>,
+    /// Per cell: its landmark's index, or [`NO_LANDMARK`].
+    landmark_of: Vec<u32>,
+    /// Per landmark: its cell's index.
+    cell_of: Vec<u32>,
 }
+
+/// The landmark index of a cell that holds none, in [`Env::landmark_codes`].
+pub const NO_LANDMARK: u32 = u32::MAX;
 
 impl Env {
     pub fn new(maze: Maze) -> Env {
-        let n = maze.n_cells();
-        let mut next = Vec::with_capacity(n * N_MOVES);
-        let mut reward = Vec::with_capacity(n * N_MOVES);
+        let mut steps = Vec::with_capacity(maze.n_cells() * N_MOVES);
         for cell in maze.cells() {
             let p = maze.pos(cell);
             for m in Move::ALL {
                 let (dr, dc) = m.delta();
-                match maze.cell_at(i64::from(p.row) + dr, i64::from(p.col) + dc) {
-                    Some(to) => {
-                        next.push(to);
-                        reward.push(if m.is_diagonal() {
-                            DIAGONAL_REWARD
-                        } else {
-                            STRAIGHT_REWARD
-                        });
-                    }
-                    None => {
-                        next.push(cell);
-                        reward.push(STRAIGHT_REWARD);
-                    }
-                }
+                steps.push(match maze.cell_at(i64::from(p.row) + dr, i64::from(p.col) + dc) {
+                    Some(to) if m.is_diagonal() => (to.0, DIAGONAL_REWARD),
+                    Some(to) => (to.0, STRAIGHT_REWARD),
+                    None => (cell.0, STRAIGHT_REWARD),
+                });
             }
         }
-        Env { maze, next, reward }
+        let landmark_of = maze
+            .cells()
+            .map(|c| maze.landmark_at(c).map_or(NO_LANDMARK, |l| l.0))
+            .collect();
+        let cell_of = maze.landmarks().map(|l| maze.landmark_cell(l).0).collect();
+        Env {
+            maze,
+            steps,
+            landmark_of,
+            cell_of,
+        }
+    }
+
+    /// `[cell * 8 + move]`: the next cell's index and the reward of every move from every cell.
+    pub(crate) fn step_table(&self) -> &[(u32, f32)] {
+        &self.steps
+    }
+
+    /// Per cell: its landmark's index, or [`NO_LANDMARK`].
+    pub(crate) fn landmark_codes(&self) -> &[u32] {
+        &self.landmark_of
+    }
+
+    /// Per landmark: its cell's index.
+    pub(crate) fn landmark_cells(&self) -> &[u32] {
+        &self.cell_of
     }
 
     pub fn maze(&self) -> &Maze {
@@ -58,8 +79,8 @@ impl Env {
     /// Takes move `m` from `cell`: the next cell and the reward.
     #[inline]
     pub fn step(&self, cell: Cell, m: Move) -> (Cell, f32) {
-        let i = cell.index() * N_MOVES + m.index();
-        (self.next[i], self.reward[i])
+        let (next, reward) = self.steps[cell.index() * N_MOVES + m.index()];
+        (Cell(next), reward)
     }
 
     #[inline]

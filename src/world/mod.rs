@@ -13,7 +13,7 @@ mod parse;
 pub mod routes;
 pub mod source;
 
-pub use env::Env;
+pub use env::{Env, NO_LANDMARK};
 pub use grid::{Cell, Landmark, Pos, Tile};
 pub use map_error::{MapError, MapErrorKind};
 pub use maze::{MAX_GRID_CELLS, Maze};
