@@ -148,42 +148,91 @@ pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
 /// replaced. A path that is not a regular file is refused, never replaced. If anything fails (a full
 /// disk), the temporary file is removed and `path` keeps its old contents.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let target = write_target(path);
-    if let Ok(meta) = std::fs::metadata(&target)
-        && let Some(what) = not_a_file(&meta)
-    {
-        return Err(std::io::Error::other(format!(
-            "this is {what}, not a file; it was not replaced"
-        )));
-    }
-    if let Some(hop) = descriptor_hop(path) {
-        return Err(std::io::Error::other(format!(
-            "{} is an open file descriptor; it was not replaced",
-            hop.display()
-        )));
-    }
-    let old = std::fs::metadata(&target).ok();
-    let tmp = temp_path(&target);
-    let written = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        if let Some(old) = &old {
-            keep_mode_and_owner(&f, old)?;
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes).map_err(explain_full_disk)?;
+    file.commit()
+}
+
+/// A file written as [`write_atomic`] writes one, but a piece at a time: its bytes go to a temporary
+/// file beside `path` (buffered), and [`AtomicFile::commit`] renames it over `path`. Dropped without a
+/// commit, it removes the temporary file and `path` keeps its old contents. What a sweep writes from a
+/// journal too large to hold as bytes goes through one.
+pub struct AtomicFile {
+    target: PathBuf,
+    tmp: PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    /// Opens the temporary file of `path`, refusing a path that is not a regular file or names an open
+    /// descriptor (see [`write_atomic`]).
+    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+        let target = write_target(path);
+        if let Ok(meta) = std::fs::metadata(&target)
+            && let Some(what) = not_a_file(&meta)
+        {
+            return Err(std::io::Error::other(format!(
+                "this is {what}, not a file; it was not replaced"
+            )));
         }
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        drop(f);
-        std::fs::rename(&tmp, &target)?;
-        // The rename is durable once the directory is synced (as sqlite syncs a journal's directory);
-        // a file system that cannot sync a directory still keeps the old file or the new, never a torn one.
-        if let Some(dir) = target.parent().filter(|d| !d.as_os_str().is_empty()) {
-            let _ = std::fs::File::open(dir).and_then(|d| d.sync_all());
+        if let Some(hop) = descriptor_hop(path) {
+            return Err(std::io::Error::other(format!(
+                "{} is an open file descriptor; it was not replaced",
+                hop.display()
+            )));
         }
-        Ok(())
-    })();
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+        let old = std::fs::metadata(&target).ok();
+        let tmp = temp_path(&target);
+        let f = std::fs::File::create(&tmp).map_err(explain_full_disk)?;
+        let file = AtomicFile {
+            target,
+            tmp,
+            file: Some(std::io::BufWriter::with_capacity(1 << 16, f)),
+        };
+        if let (Some(old), Some(f)) = (&old, &file.file) {
+            keep_mode_and_owner(f.get_ref(), old)?;
+        }
+        Ok(file)
     }
-    written.map_err(explain_full_disk)
+
+    /// Flushes and syncs the file and renames it over its path; the rename is made durable by syncing
+    /// the directory (as sqlite syncs a journal's directory).
+    pub fn commit(mut self) -> std::io::Result<()> {
+        let written = (|| {
+            let f = self.file.take().expect("a file is committed once");
+            let f = f.into_inner().map_err(|e| e.into_error())?;
+            f.sync_all()?;
+            drop(f);
+            std::fs::rename(&self.tmp, &self.target)?;
+            // A file system that cannot sync a directory still keeps the old file or the new, never a torn one.
+            if let Some(dir) = self.target.parent().filter(|d| !d.as_os_str().is_empty()) {
+                let _ = std::fs::File::open(dir).and_then(|d| d.sync_all());
+            }
+            Ok(())
+        })();
+        if written.is_err() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+        written.map_err(explain_full_disk)
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.as_mut().expect("not committed").write(buf)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.as_mut().expect("not committed").flush()
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
 }
 
 /// Gives the replacement of a file the old file's permission bits and, where this process may (as

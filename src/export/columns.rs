@@ -131,20 +131,47 @@ pub fn csv_header<R: CsvRow>(map: MapColumns) -> Vec<String> {
 /// The CSV bytes of `rows`, with the header of rows with the map columns `header` first if it is given
 /// (a file grown by appending rows writes it once).
 pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<MapColumns>) -> Vec<u8> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    if let Some(map) = header {
-        w.write_record(csv_header::<R>(map))
-            .expect("writing to memory cannot fail");
-    }
+    let mut sink = CsvSink::<R, _>::new(Vec::new(), header).expect("writing to memory cannot fail");
     for r in rows {
+        sink.push(r).expect("writing to memory cannot fail");
+    }
+    sink.into_inner().expect("writing to memory cannot fail")
+}
+
+/// Rows of `R` written one at a time to `W` as CSV, byte for byte as [`csv_bytes`] writes them all at
+/// once: what writes a file too large to hold as rows.
+pub struct CsvSink<R, W: std::io::Write> {
+    w: csv::Writer<W>,
+    rows: std::marker::PhantomData<fn(&R)>,
+}
+
+impl<R: CsvRow, W: std::io::Write> CsvSink<R, W> {
+    /// A sink into `w`, which first gets the header of rows with the map columns `header`, if given.
+    pub fn new(w: W, header: Option<MapColumns>) -> std::io::Result<Self> {
+        let mut w = csv::Writer::from_writer(w);
+        if let Some(map) = header {
+            w.write_record(csv_header::<R>(map))?;
+        }
+        Ok(CsvSink {
+            w,
+            rows: std::marker::PhantomData,
+        })
+    }
+
+    /// Writes one row.
+    pub fn push(&mut self, r: &R) -> std::io::Result<()> {
         let record = r
             .leading()
             .into_iter()
             .chain(r.params().0.iter().cloned())
             .chain(r.trailing());
-        w.write_record(record).expect("writing to memory cannot fail");
+        Ok(self.w.write_record(record)?)
     }
-    w.into_inner().expect("writing to memory cannot fail")
+
+    /// The writer, every row flushed into it.
+    pub fn into_inner(self) -> std::io::Result<W> {
+        self.w.into_inner().map_err(|e| e.into_error())
+    }
 }
 
 /// Reads the rows of a CSV of `R`; `source` names the file in errors, which give the line. The header

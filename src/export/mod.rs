@@ -7,4 +7,4 @@ mod columns;
 pub mod run;
 pub mod sweep;
 
-pub use columns::{CsvRow, MapColumns, ParamColumns, csv_bytes, csv_header, parse_rows};
+pub use columns::{CsvRow, CsvSink, MapColumns, ParamColumns, csv_bytes, csv_header, parse_rows};

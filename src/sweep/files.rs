@@ -1,6 +1,8 @@
 //! A sweep directory's output files, made from its journal entries (sorted by run id) as typed rows of
 //! [`crate::export`], and written each atomically.
 
+use std::collections::HashMap;
+use std::io::Write;
 use std::path::Path;
 
 use rayon::prelude::*;
@@ -9,13 +11,13 @@ use super::journal::{self, Entry, Status};
 use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::FileError;
-use crate::base::fs::write_atomic;
+use crate::base::fs::{AtomicFile, write_atomic};
 use crate::base::rng::run_rng;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow,
     SummaryRow,
 };
-use crate::export::{ParamColumns, csv_bytes};
+use crate::export::{CsvSink, ParamColumns, csv_bytes};
 use crate::run::{Phase, Window};
 
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
@@ -31,106 +33,97 @@ pub(crate) fn runs_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> V
     if entry.status != Status::Ok {
         return Vec::new();
     }
-    let params = spec.columns(point);
-    entry
-        .result(&point.config)
-        .windows
-        .into_iter()
-        .map(|window| RunsRow {
-            run_id: entry.run_id,
-            params: params.clone(),
-            seed: entry.run_id % spec.seeds,
-            window,
-        })
-        .collect()
+    window_rows(spec, &spec.columns(point), entry.run_id, &entry.result(&point.config)).collect()
 }
 
-/// `runs.csv`: one row per run and window.
-pub(crate) fn runs_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
-    let rows: Vec<RunsRow> = entries
-        .iter()
-        .flat_map(|e| runs_rows(spec, point_of(spec, points, e.run_id), e))
-        .collect();
-    csv_bytes(&rows, Some(spec.map_columns()))
+/// The `runs.csv` row of each window of the finished run `run_id`.
+fn window_rows<'a>(
+    spec: &SweepSpec,
+    params: &'a ParamColumns,
+    run_id: u64,
+    result: &'a crate::run::RunResult,
+) -> impl Iterator<Item = RunsRow> + 'a {
+    let seed = run_id % spec.seeds;
+    result.windows.iter().map(move |window| RunsRow {
+        run_id,
+        params: params.clone(),
+        seed,
+        window: *window,
+    })
 }
 
-fn status_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
-    let rows: Vec<StatusRow> = entries
-        .iter()
-        .map(|e| StatusRow {
-            run_id: e.run_id,
-            params: spec.columns(point_of(spec, points, e.run_id)),
-            seed: e.run_id % spec.seeds,
-            ok: e.status == Status::Ok,
-            error: e.error.clone().unwrap_or_default(),
-            counters: e.counters,
-        })
-        .collect();
-    csv_bytes(&rows, Some(spec.map_columns()))
+/// Writes `runs.csv` (one row per run and window) atomically, a run at a time: the rows are never all
+/// in memory.
+pub(crate) fn write_runs_csv(
+    path: &Path,
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    entries: &[Entry],
+) -> Result<(), FileError> {
+    let mut file = AtomicFile::create(path).map_err(FileError::write(path))?;
+    file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.map_columns())))
+        .map_err(FileError::write(path))?;
+    for e in entries {
+        let rows = csv_bytes(&runs_rows(spec, point_of(spec, points, e.run_id), e), None);
+        file.write_all(&rows).map_err(FileError::write(path))?;
+    }
+    file.commit().map_err(FileError::write(path))
 }
 
-/// `metrics.csv`: the scalar metrics of every finished run, with its map's best score possible from
-/// the manifest and the count of its near pairs (loaded once per map and near distance).
-fn metrics_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry], manifest: &Manifest) -> Vec<u8> {
-    let mut mazes: std::collections::HashMap<usize, Option<crate::world::Maze>> = std::collections::HashMap::new();
-    let mut near: std::collections::HashMap<(usize, u64), Option<u64>> = std::collections::HashMap::new();
-    let rows: Vec<MetricsRow> = entries
-        .iter()
-        .filter(|e| e.status == Status::Ok)
-        .map(|e| {
-            let point = point_of(spec, points, e.run_id);
-            let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
-            let d = point.config.near_distance;
-            let near_pairs = *near.entry((point.map, d.to_bits())).or_insert_with(|| {
-                let maze = mazes
-                    .entry(point.map)
-                    .or_insert_with(|| spec.map_sources[point.map].load().ok());
-                maze.as_ref().map(|m| m.near_pairs(d).len() as u64)
-            });
-            MetricsRow {
-                run_id: e.run_id,
-                params: spec.columns(point),
-                seed: e.run_id % spec.seeds,
-                metrics: e.result(&point.config).metrics(best),
-                near_pairs,
-            }
-        })
-        .collect();
-    csv_bytes(&rows, Some(spec.map_columns()))
+fn status_row(spec: &SweepSpec, point: &GridPoint, e: &Entry) -> StatusRow {
+    StatusRow {
+        run_id: e.run_id,
+        params: spec.columns(point),
+        seed: e.run_id % spec.seeds,
+        ok: e.status == Status::Ok,
+        error: e.error.clone().unwrap_or_default(),
+        counters: e.counters,
+    }
 }
 
-/// The finished, successful entries of each grid point, in point order (points without any are left
-/// out).
-fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, Vec<&'a Entry>)> {
-    let mut groups: Vec<(usize, Vec<&Entry>)> = Vec::new();
-    for e in entries.iter().filter(|e| e.status == Status::Ok) {
+/// The count of near pairs of each (map, near distance) of the grid (a map loaded once for all its
+/// distances), for `metrics.csv`.
+fn near_pairs(spec: &SweepSpec, points: &[GridPoint]) -> HashMap<(usize, u64), Option<u64>> {
+    let mut mazes: HashMap<usize, Option<crate::world::Maze>> = HashMap::new();
+    let mut near = HashMap::new();
+    for point in points {
+        let d = point.config.near_distance;
+        near.entry((point.map, d.to_bits())).or_insert_with(|| {
+            let maze = mazes
+                .entry(point.map)
+                .or_insert_with(|| spec.map_sources[point.map].load().ok());
+            maze.as_ref().map(|m| m.near_pairs(d).len() as u64)
+        });
+    }
+    near
+}
+
+/// The entries of each grid point, in point order (points without any are left out): runs are
+/// numbered point by point, so each point's entries are one slice of `entries` (sorted by run id).
+fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, &'a [Entry])> {
+    let mut groups: Vec<(usize, &[Entry])> = Vec::new();
+    let mut start = 0;
+    for (i, e) in entries.iter().enumerate() {
         let p = (e.run_id / spec.seeds) as usize;
-        match groups.last_mut() {
-            Some((q, group)) if *q == p => group.push(e),
-            _ => groups.push((p, vec![e])),
+        let next = entries.get(i + 1).map(|n| (n.run_id / spec.seeds) as usize);
+        if next != Some(p) {
+            groups.push((p, &entries[start..=i]));
+            start = i + 1;
         }
     }
     groups
 }
 
-/// The summary of every grid point and window: the mean score over the seeds that finished and its 95%
-/// interval by the sweep's `interval` method (Student's t unless the config says otherwise).
-pub(crate) fn summary_rows(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<SummaryRow> {
-    let blocks: Vec<Vec<SummaryRow>> = by_point(spec, entries)
-        .into_par_iter()
-        .map(|(p, group)| {
-            let point = &points[p];
-            let params = spec.columns(point);
-            let results: Vec<_> = group.iter().map(|e| e.result(&point.config)).collect();
-            (0..point.config.n_windows())
-                .map(|k| {
-                    let windows: Vec<&Window> = results.iter().map(|r| &r.windows[k]).collect();
-                    window_summary(spec, point.index, k, &params, &windows)
-                })
-                .collect()
+/// The summary of one grid point, window by window: the mean score over the seeds that finished and its
+/// 95% interval by the sweep's `interval` method (Student's t unless the config says otherwise).
+fn point_summary(spec: &SweepSpec, point: &GridPoint, results: &[crate::run::RunResult]) -> Vec<SummaryRow> {
+    let params = spec.columns(point);
+    (0..point.config.n_windows())
+        .map(|k| {
+            let windows: Vec<&Window> = results.iter().map(|r| &r.windows[k]).collect();
+            window_summary(spec, point.index, k, &params, &windows)
         })
-        .collect();
-    blocks.into_iter().flatten().collect()
+        .collect()
 }
 
 /// The summary of window `k` of grid point `point` over its seeds' windows: the mean score and its 95%
@@ -165,37 +158,50 @@ pub(crate) fn window_summary(
     }
 }
 
-fn episodes_csv(spec: &SweepSpec, points: &[GridPoint], entries: &[Entry]) -> Vec<u8> {
-    let mut rows = Vec::new();
-    for (p, group) in by_point(spec, entries) {
-        let params = spec.columns(&points[p]);
-        let mut pre = crate::run::record::new_histogram();
-        let mut main = crate::run::record::new_histogram();
-        for e in &group {
-            let l = e.lengths();
-            pre.add(&l.pretrain).expect("auto-resizing histograms add");
-            main.add(&l.main).expect("auto-resizing histograms add");
-        }
-        for (phase, h) in [(Phase::Pretrain, &pre), (Phase::Main, &main)] {
-            if h.is_empty() {
-                continue;
-            }
-            rows.push(EpisodesRow {
-                params: params.clone(),
-                phase,
-                runs: group.len() as u64,
-                episodes: h.len(),
-                p50: h.value_at_quantile(0.5),
-                p90: h.value_at_quantile(0.9),
-                p99: h.value_at_quantile(0.99),
-                max: h.max(),
-            });
-        }
+/// The episode-length rows of one grid point's finished runs: one per phase that had episodes.
+fn point_episodes(spec: &SweepSpec, point: &GridPoint, ok: &[&Entry]) -> Vec<EpisodesRow> {
+    let params = spec.columns(point);
+    let mut pre = crate::run::record::new_histogram();
+    let mut main = crate::run::record::new_histogram();
+    for e in ok {
+        let l = e.lengths();
+        pre.add(&l.pretrain).expect("auto-resizing histograms add");
+        main.add(&l.main).expect("auto-resizing histograms add");
     }
-    csv_bytes(&rows, Some(spec.map_columns()))
+    [(Phase::Pretrain, &pre), (Phase::Main, &main)]
+        .into_iter()
+        .filter(|(_, h)| !h.is_empty())
+        .map(|(phase, h)| EpisodesRow {
+            params: params.clone(),
+            phase,
+            runs: ok.len() as u64,
+            episodes: h.len(),
+            p50: h.value_at_quantile(0.5),
+            p90: h.value_at_quantile(0.9),
+            p99: h.value_at_quantile(0.99),
+            max: h.max(),
+        })
+        .collect()
 }
 
-/// Writes every output file of a sweep directory from its journal entries, each atomically.
+/// The output files of a sweep directory, in the order they are renamed into place.
+const OUTPUTS: [&str; 6] = [
+    journal::FILE,
+    RUNS_FILE,
+    STATUS_FILE,
+    SUMMARY_FILE,
+    EPISODES_FILE,
+    METRICS_FILE,
+];
+
+/// How many runs' rows are made at once (in parallel) before they are written: what bounds the memory
+/// of writing the files, whatever the number of runs.
+const RUNS_AT_ONCE: usize = 256;
+
+/// Writes every output file of a sweep directory from its journal entries (sorted by run id, one per
+/// run): each into a temporary file, a slice of grid points at a time (their rows made in parallel,
+/// then written in order), then each renamed into place, the manifest last. The rows of all the runs
+/// are never in memory at once.
 pub(crate) fn write_outputs(
     dir: &Path,
     spec: &SweepSpec,
@@ -203,22 +209,97 @@ pub(crate) fn write_outputs(
     entries: &[Entry],
     manifest: &Manifest,
 ) -> Result<(), FileError> {
-    let journal: String = entries.iter().map(Entry::line).collect();
-    let files: [(&str, Vec<u8>); 7] = [
-        (journal::FILE, journal.into_bytes()),
-        (RUNS_FILE, runs_csv(spec, points, entries)),
-        (STATUS_FILE, status_csv(spec, points, entries)),
-        (
-            SUMMARY_FILE,
-            csv_bytes(&summary_rows(spec, points, entries), Some(spec.map_columns())),
-        ),
-        (EPISODES_FILE, episodes_csv(spec, points, entries)),
-        (METRICS_FILE, metrics_csv(spec, points, entries, manifest)),
-        (manifest::FILE, manifest.to_toml().into_bytes()),
-    ];
-    for (name, bytes) in files {
-        let path = dir.join(name);
-        write_atomic(&path, &bytes).map_err(FileError::write(&path))?;
+    let paths = OUTPUTS.map(|name| dir.join(name));
+    let mut files = Vec::with_capacity(OUTPUTS.len());
+    for path in &paths {
+        files.push(AtomicFile::create(path).map_err(FileError::write(path))?);
     }
-    Ok(())
+    let map = Some(spec.map_columns());
+    let headers: [Vec<u8>; 6] = [
+        Vec::new(),
+        csv_bytes::<RunsRow>(&[], map),
+        csv_bytes::<StatusRow>(&[], map),
+        csv_bytes::<SummaryRow>(&[], map),
+        csv_bytes::<EpisodesRow>(&[], map),
+        csv_bytes::<MetricsRow>(&[], map),
+    ];
+    for ((file, header), path) in files.iter_mut().zip(&headers).zip(&paths) {
+        file.write_all(header).map_err(FileError::write(path))?;
+    }
+    let near = near_pairs(spec, points);
+    let groups = by_point(spec, entries);
+    let mut start = 0;
+    while start < groups.len() {
+        // Whole grid points, at least one, up to about RUNS_AT_ONCE runs.
+        let mut end = start + 1;
+        let mut runs = groups[start].1.len();
+        while end < groups.len() && runs + groups[end].1.len() <= RUNS_AT_ONCE {
+            runs += groups[end].1.len();
+            end += 1;
+        }
+        let pieces: Vec<[Vec<u8>; 6]> = groups[start..end]
+            .par_iter()
+            .map(|&(p, group)| point_files(spec, &points[p], group, manifest, &near))
+            .collect();
+        for piece in pieces {
+            for ((file, bytes), path) in files.iter_mut().zip(&piece).zip(&paths) {
+                file.write_all(bytes).map_err(FileError::write(path))?;
+            }
+        }
+        start = end;
+    }
+    for (file, path) in files.into_iter().zip(&paths) {
+        file.commit().map_err(FileError::write(path))?;
+    }
+    let path = dir.join(manifest::FILE);
+    write_atomic(&path, manifest.to_toml().as_bytes()).map_err(FileError::write(&path))
+}
+
+/// The bytes one grid point's runs add to each output file, in [`OUTPUTS`]' order.
+fn point_files(
+    spec: &SweepSpec,
+    point: &GridPoint,
+    group: &[Entry],
+    manifest: &Manifest,
+    near: &HashMap<(usize, u64), Option<u64>>,
+) -> [Vec<u8>; 6] {
+    let journal: String = group.iter().map(Entry::line).collect();
+    let ok: Vec<&Entry> = group.iter().filter(|e| e.status == Status::Ok).collect();
+    let results: Vec<crate::run::RunResult> = ok.iter().map(|e| e.result(&point.config)).collect();
+    let params = spec.columns(point);
+    let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
+    for (e, result) in ok.iter().zip(&results) {
+        for row in window_rows(spec, &params, e.run_id, result) {
+            runs.push(&row).expect("writing to memory cannot fail");
+        }
+    }
+    let status: Vec<StatusRow> = group.iter().map(|e| status_row(spec, point, e)).collect();
+    let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
+    let near_pairs = near
+        .get(&(point.map, point.config.near_distance.to_bits()))
+        .copied()
+        .flatten();
+    let metrics: Vec<MetricsRow> = ok
+        .iter()
+        .zip(&results)
+        .map(|(e, result)| MetricsRow {
+            run_id: e.run_id,
+            params: params.clone(),
+            seed: e.run_id % spec.seeds,
+            metrics: result.metrics(best),
+            near_pairs,
+        })
+        .collect();
+    let (summary, episodes) = match ok.is_empty() {
+        true => (Vec::new(), Vec::new()),
+        false => (point_summary(spec, point, &results), point_episodes(spec, point, &ok)),
+    };
+    [
+        journal.into_bytes(),
+        runs.into_inner().expect("writing to memory cannot fail"),
+        csv_bytes(&status, None),
+        csv_bytes(&summary, None),
+        csv_bytes(&episodes, None),
+        csv_bytes(&metrics, None),
+    ]
 }

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use super::error::SweepError;
-use super::files::{runs_csv, runs_rows, write_outputs};
+use super::files::{runs_rows, write_outputs, write_runs_csv};
 use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
@@ -348,7 +348,7 @@ fn resume(
     let runs_path = dir.join(RUNS_FILE);
     let mut sorted = found.entries;
     sorted.sort_by_key(|e| e.run_id);
-    write_atomic(&runs_path, &runs_csv(spec, points, &sorted)).map_err(FileError::write(&runs_path))?;
+    write_runs_csv(&runs_path, spec, points, &sorted)?;
     drop(sorted);
     let runs_len = std::fs::metadata(&runs_path)
         .map_err(|e| unusable(&runs_path, "cannot read", e))?
