@@ -7,7 +7,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::journal::{self, Entry, Status};
+use super::journal::{self, Entry, Index, Span, Status};
 use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::FileError;
@@ -98,16 +98,40 @@ fn near_pairs(spec: &SweepSpec, points: &[GridPoint]) -> HashMap<(usize, u64), O
     near
 }
 
-/// The entries of each grid point, in point order (points without any are left out): runs are
-/// numbered point by point, so each point's entries are one slice of `entries` (sorted by run id).
-fn by_point<'a>(spec: &SweepSpec, entries: &'a [Entry]) -> Vec<(usize, &'a [Entry])> {
-    let mut groups: Vec<(usize, &[Entry])> = Vec::new();
+/// The entries a sweep's files are made from, sorted by run id, one per run: in memory, or in a journal
+/// by its [`Index`] (read back a slice of runs at a time, so that they are never all in memory).
+pub(crate) enum Entries<'a> {
+    InMemory(&'a [Entry]),
+    Journal { path: &'a Path, spans: &'a [Span] },
+}
+
+impl Entries<'_> {
+    fn run_ids(&self) -> Vec<u64> {
+        match self {
+            Entries::InMemory(entries) => entries.iter().map(|e| e.run_id).collect(),
+            Entries::Journal { spans, .. } => spans.iter().map(|s| s.run_id).collect(),
+        }
+    }
+
+    /// The entries `range` (positions in run order).
+    fn load(&self, range: std::ops::Range<usize>) -> Result<std::borrow::Cow<'_, [Entry]>, FileError> {
+        match self {
+            Entries::InMemory(entries) => Ok(std::borrow::Cow::Borrowed(&entries[range])),
+            Entries::Journal { path, spans } => Ok(std::borrow::Cow::Owned(Index::entries(path, &spans[range])?)),
+        }
+    }
+}
+
+/// The positions of each grid point's entries, in point order (points without any are left out): runs
+/// are numbered point by point, so each point's entries are consecutive in run order.
+fn by_point(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<usize>)> {
+    let mut groups: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
     let mut start = 0;
-    for (i, e) in entries.iter().enumerate() {
-        let p = (e.run_id / spec.seeds) as usize;
-        let next = entries.get(i + 1).map(|n| (n.run_id / spec.seeds) as usize);
+    for (i, &r) in run_ids.iter().enumerate() {
+        let p = (r / spec.seeds) as usize;
+        let next = run_ids.get(i + 1).map(|n| (n / spec.seeds) as usize);
         if next != Some(p) {
-            groups.push((p, &entries[start..=i]));
+            groups.push((p, start..i + 1));
             start = i + 1;
         }
     }
@@ -206,7 +230,7 @@ pub(crate) fn write_outputs(
     dir: &Path,
     spec: &SweepSpec,
     points: &[GridPoint],
-    entries: &[Entry],
+    entries: Entries,
     manifest: &Manifest,
 ) -> Result<(), FileError> {
     let paths = OUTPUTS.map(|name| dir.join(name));
@@ -227,7 +251,7 @@ pub(crate) fn write_outputs(
         file.write_all(header).map_err(FileError::write(path))?;
     }
     let near = near_pairs(spec, points);
-    let groups = by_point(spec, entries);
+    let groups = by_point(spec, &entries.run_ids());
     let mut start = 0;
     while start < groups.len() {
         // Whole grid points, at least one, up to about RUNS_AT_ONCE runs.
@@ -237,9 +261,14 @@ pub(crate) fn write_outputs(
             runs += groups[end].1.len();
             end += 1;
         }
+        let first = groups[start].1.start;
+        let loaded = entries.load(first..groups[end - 1].1.end)?;
         let pieces: Vec<[Vec<u8>; 6]> = groups[start..end]
             .par_iter()
-            .map(|&(p, group)| point_files(spec, &points[p], group, manifest, &near))
+            .map(|(p, range)| {
+                let group = &loaded[range.start - first..range.end - first];
+                point_files(spec, &points[*p], group, manifest, &near)
+            })
             .collect();
         for piece in pieces {
             for ((file, bytes), path) in files.iter_mut().zip(&piece).zip(&paths) {

@@ -190,6 +190,83 @@ pub(crate) fn read(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) ->
     Ok(contents)
 }
 
+/// Where a good entry of a journal is: its run, whether it failed, and its line's bytes in the file.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Span {
+    pub run_id: u64,
+    pub failed: bool,
+    offset: u64,
+    len: u32,
+}
+
+/// What [`index`] found: [`Contents`] without the entries, only where they are (24 bytes a run).
+pub(crate) struct Index {
+    /// The good lines' spans, sorted by run id, one per run (the first in file order of a run written
+    /// twice, as [`read`]'s entries are deduplicated).
+    pub spans: Vec<Span>,
+    pub bad: Vec<BadLine>,
+}
+
+/// Reads a journal as [`read`] does, line by line, keeping only where each good entry is: a journal too
+/// large to hold as entries can be indexed, then read a slice of runs at a time ([`Index::entries`]).
+pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -> Result<Index, FileError> {
+    use std::io::BufRead;
+    let mut index = Index {
+        spans: Vec::new(),
+        bad: Vec::new(),
+    };
+    let file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(index),
+        Err(e) => return Err(unreadable(path, e)),
+    };
+    let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
+    let (mut line, mut offset) = (Vec::new(), 0u64);
+    for i in 0.. {
+        line.clear();
+        let n = reader.read_until(b'\n', &mut line).map_err(|e| unreadable(path, e))?;
+        let Some(body) = line.strip_suffix(b"\n") else { break };
+        match Entry::parse_line(body).and_then(|e| check(&e).map(|()| e)) {
+            Ok(e) => index.spans.push(Span {
+                run_id: e.run_id,
+                failed: e.status == Status::Failed,
+                offset,
+                len: n as u32,
+            }),
+            Err(why) => index.bad.push(BadLine { line: i + 1, why }),
+        }
+        offset += n as u64;
+    }
+    index.spans.sort_by_key(|s| s.run_id);
+    index.spans.dedup_by_key(|s| s.run_id);
+    Ok(index)
+}
+
+impl Index {
+    /// The entries of `spans` (a slice of [`Index::spans`]) read back from the journal at `path`, which
+    /// must be the file indexed and unchanged since.
+    pub fn entries(path: &Path, spans: &[Span]) -> Result<Vec<Entry>, FileError> {
+        use std::os::unix::fs::FileExt;
+        let file = std::fs::File::open(path).map_err(|e| unreadable(path, e))?;
+        let mut line = Vec::new();
+        spans
+            .iter()
+            .map(|s| {
+                line.resize(s.len as usize, 0);
+                file.read_exact_at(&mut line, s.offset)
+                    .map_err(|e| unreadable(path, e))?;
+                let body = line.strip_suffix(b"\n").unwrap_or(&line);
+                Entry::parse_line(body)
+                    .map_err(|why| FileError::unusable(path, format!("the journal changed while it was read ({why})")))
+            })
+            .collect()
+    }
+}
+
+fn unreadable(path: &Path, e: std::io::Error) -> FileError {
+    FileError::unusable(path, format!("cannot read the journal: {e}"))
+}
+
 /// Appends entries to a journal, one whole line per `write`.
 pub(crate) struct Appender {
     file: RecordAppender,

@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use super::error::SweepError;
-use super::files::{runs_rows, write_outputs, write_runs_csv};
+use super::files::{Entries, runs_rows, write_outputs, write_runs_csv};
 use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
@@ -234,22 +234,24 @@ impl Live<'_> {
             .sync()
             .map_err(FileError::write(&self.journal_path))?;
         let (spec, points, dir) = (self.spec, &self.points, &self.opts.out);
-        let all = journal::read(&self.journal_path, |e| {
+        // The journal is indexed, not read whole: the files are made from it a slice of runs at a time.
+        let all = journal::index(&self.journal_path, |e| {
             fits(spec, points, &self.sweep_id, self.opts.shard, e)
         })?;
         if let Some(bad) = all.bad.first() {
             // Only this process writes the journal (it holds the lock), so this is a bug or a failing disk.
             return Err(bad_journal(&self.journal_path, &all.bad, bad, "after this sweep wrote it").into());
         }
-        let mut entries = all.entries;
-        entries.sort_by_key(|e| e.run_id);
-        entries.dedup_by_key(|e| e.run_id);
-        let failed: Vec<&Entry> = entries.iter().filter(|e| e.status == Status::Failed).collect();
-        let first_failure = failed
-            .first()
-            .map(|e| format!("run {}: {}", e.run_id, e.error.clone().unwrap_or_default()));
+        let spans = all.spans;
+        let failed: Vec<&journal::Span> = spans.iter().filter(|s| s.failed).collect();
+        let first_failure = match failed.first() {
+            Some(span) => journal::Index::entries(&self.journal_path, std::slice::from_ref(span))?
+                .pop()
+                .map(|e| format!("run {}: {}", e.run_id, e.error.unwrap_or_default())),
+            None => None,
+        };
         let mut manifest = self.manifest.clone();
-        manifest.runs_done = entries.len() as u64;
+        manifest.runs_done = spans.len() as u64;
         manifest.runs_failed = failed.len() as u64;
         manifest.complete = manifest.runs_done == manifest.runs_in_shard;
         let cpu_seconds = self.busy_nanos.load(Ordering::Relaxed) as f64 / 1e9;
@@ -263,7 +265,11 @@ impl Live<'_> {
         );
         manifest.finished = Some(invocation.finished.clone());
         manifest.invocations.push(invocation);
-        write_outputs(dir, spec, points, &entries, &manifest)?;
+        let entries = Entries::Journal {
+            path: &self.journal_path,
+            spans: &spans,
+        };
+        write_outputs(dir, spec, points, entries, &manifest)?;
         Ok(SweepReport {
             runs_in_shard: manifest.runs_in_shard,
             done_before: self.done_before,

@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::error::SweepError;
-use super::files::write_outputs;
+use super::files::{Entries, write_outputs};
 use super::grow::committed_journal;
 use super::journal::{self, BadLine, Entry, Status, fits};
 use super::manifest::{self, Invocation, MERGED, Manifest};
@@ -155,7 +155,7 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     };
     let path = out.join(manifest::FILE);
     write_atomic(&path, provisional.encode()?.as_bytes()).map_err(FileError::write(&path))?;
-    write_outputs(out, &spec, &points, &entries, &manifest)?;
+    write_outputs(out, &spec, &points, Entries::InMemory(&entries), &manifest)?;
     drop(lock);
     report.written = true;
     Ok(report)
