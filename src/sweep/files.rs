@@ -138,18 +138,6 @@ fn by_point(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<us
     groups
 }
 
-/// The summary of one grid point, window by window: the mean score over the seeds that finished and its
-/// 95% interval by the sweep's `interval` method (Student's t unless the config says otherwise).
-fn point_summary(spec: &SweepSpec, point: &GridPoint, results: &[crate::run::RunResult]) -> Vec<SummaryRow> {
-    let params = spec.columns(point);
-    (0..point.config.n_windows())
-        .map(|k| {
-            let windows: Vec<&Window> = results.iter().map(|r| &r.windows[k]).collect();
-            window_summary(spec, point.index, k, &params, &windows)
-        })
-        .collect()
-}
-
 /// The summary of window `k` of grid point `point` over its seeds' windows: the mean score and its 95%
 /// interval by the sweep's `interval` method, from the point's and window's own random stream.
 pub(crate) fn window_summary(
@@ -182,32 +170,6 @@ pub(crate) fn window_summary(
     }
 }
 
-/// The episode-length rows of one grid point's finished runs: one per phase that had episodes.
-fn point_episodes(spec: &SweepSpec, point: &GridPoint, ok: &[&Entry]) -> Vec<EpisodesRow> {
-    let params = spec.columns(point);
-    let mut pre = crate::run::record::new_histogram();
-    let mut main = crate::run::record::new_histogram();
-    for e in ok {
-        let l = e.lengths();
-        pre.add(&l.pretrain).expect("auto-resizing histograms add");
-        main.add(&l.main).expect("auto-resizing histograms add");
-    }
-    [(Phase::Pretrain, &pre), (Phase::Main, &main)]
-        .into_iter()
-        .filter(|(_, h)| !h.is_empty())
-        .map(|(phase, h)| EpisodesRow {
-            params: params.clone(),
-            phase,
-            runs: ok.len() as u64,
-            episodes: h.len(),
-            p50: h.value_at_quantile(0.5),
-            p90: h.value_at_quantile(0.9),
-            p99: h.value_at_quantile(0.99),
-            max: h.max(),
-        })
-        .collect()
-}
-
 /// The output files of a sweep directory, in the order they are renamed into place.
 const OUTPUTS: [&str; 6] = [
     journal::FILE,
@@ -223,9 +185,9 @@ const OUTPUTS: [&str; 6] = [
 const RUNS_AT_ONCE: usize = 256;
 
 /// Writes every output file of a sweep directory from its journal entries (sorted by run id, one per
-/// run): each into a temporary file, a slice of grid points at a time (their rows made in parallel,
-/// then written in order), then each renamed into place, the manifest last. The rows of all the runs
-/// are never in memory at once.
+/// run): each into a temporary file, at most [`RUNS_AT_ONCE`] runs at a time (their rows made in
+/// parallel, then written in order), then each renamed into place, the manifest last. What stays in
+/// memory is a grid point's window scores, for its summary; the rows of all the runs never are.
 pub(crate) fn write_outputs(
     dir: &Path,
     spec: &SweepSpec,
@@ -247,35 +209,68 @@ pub(crate) fn write_outputs(
         csv_bytes::<EpisodesRow>(&[], map),
         csv_bytes::<MetricsRow>(&[], map),
     ];
-    for ((file, header), path) in files.iter_mut().zip(&headers).zip(&paths) {
-        file.write_all(header).map_err(FileError::write(path))?;
+    let mut write = |k: usize, bytes: &[u8]| files[k].write_all(bytes).map_err(FileError::write(&paths[k]));
+    for (k, header) in headers.iter().enumerate() {
+        write(k, header)?;
     }
     let near = near_pairs(spec, points);
-    let groups = by_point(spec, &entries.run_ids());
+    // Each grid point's runs in pieces of at most RUNS_AT_ONCE; a chunk is consecutive pieces of at most
+    // RUNS_AT_ONCE runs in all.
+    let pieces: Vec<(usize, std::ops::Range<usize>)> = by_point(spec, &entries.run_ids())
+        .into_iter()
+        .flat_map(|(p, range)| {
+            range
+                .clone()
+                .step_by(RUNS_AT_ONCE)
+                .map(move |a| (p, a..(a + RUNS_AT_ONCE).min(range.end)))
+        })
+        .collect();
+    let mut point: Option<PointSummary> = None;
     let mut start = 0;
-    while start < groups.len() {
-        // Whole grid points, at least one, up to about RUNS_AT_ONCE runs.
+    while start < pieces.len() {
         let mut end = start + 1;
-        let mut runs = groups[start].1.len();
-        while end < groups.len() && runs + groups[end].1.len() <= RUNS_AT_ONCE {
-            runs += groups[end].1.len();
+        let mut runs = pieces[start].1.len();
+        while end < pieces.len() && runs + pieces[end].1.len() <= RUNS_AT_ONCE {
+            runs += pieces[end].1.len();
             end += 1;
         }
-        let first = groups[start].1.start;
-        let loaded = entries.load(first..groups[end - 1].1.end)?;
-        let pieces: Vec<[Vec<u8>; 6]> = groups[start..end]
+        let first = pieces[start].1.start;
+        let loaded = entries.load(first..pieces[end - 1].1.end)?;
+        let made: Vec<Piece> = pieces[start..end]
             .par_iter()
             .map(|(p, range)| {
-                let group = &loaded[range.start - first..range.end - first];
-                point_files(spec, &points[*p], group, manifest, &near)
+                piece(
+                    spec,
+                    &points[*p],
+                    &loaded[range.start - first..range.end - first],
+                    manifest,
+                    &near,
+                )
             })
             .collect();
-        for piece in pieces {
-            for ((file, bytes), path) in files.iter_mut().zip(&piece).zip(&paths) {
-                file.write_all(bytes).map_err(FileError::write(path))?;
+        for ((p, _), made) in pieces[start..end].iter().zip(made) {
+            if point.as_ref().is_some_and(|s| s.point != *p) {
+                let (summary, episodes) = point.take().expect("a point in progress").rows(spec, points);
+                write(3, &summary)?;
+                write(4, &episodes)?;
             }
+            let summary = point.get_or_insert_with(|| PointSummary::new(*p));
+            for (k, bytes) in [
+                (0, &made.journal),
+                (1, &made.runs),
+                (2, &made.status),
+                (5, &made.metrics),
+            ] {
+                write(k, bytes)?;
+            }
+            summary.add(made);
         }
         start = end;
+    }
+    if let Some(last) = point {
+        let (summary, episodes) = last.rows(spec, points);
+        write(3, &summary)?;
+        write(4, &episodes)?;
     }
     for (file, path) in files.into_iter().zip(&paths) {
         file.commit().map_err(FileError::write(path))?;
@@ -284,14 +279,112 @@ pub(crate) fn write_outputs(
     write_atomic(&path, manifest.to_toml().as_bytes()).map_err(FileError::write(&path))
 }
 
-/// The bytes one grid point's runs add to each output file, in [`OUTPUTS`]' order.
-fn point_files(
+/// What a piece of one grid point's runs adds to the files: the bytes of its journal lines and of its
+/// `runs.csv`, `status.csv` and `metrics.csv` rows, and what the point's summary needs of it.
+struct Piece {
+    journal: Vec<u8>,
+    runs: Vec<u8>,
+    status: Vec<u8>,
+    metrics: Vec<u8>,
+    /// Each finished run's windows.
+    windows: Vec<Vec<Window>>,
+    /// The episode lengths of its finished runs, pre-training and main phase.
+    lengths: (hdrhistogram::Histogram<u64>, hdrhistogram::Histogram<u64>),
+}
+
+/// The runs of one grid point seen so far, for its `summary.csv` and `episodes.csv` rows: per window,
+/// every finished run's episodes (the first run's window for its step and length, and whether any run's
+/// was in the main phase), and the episode lengths.
+struct PointSummary {
+    point: usize,
+    windows: Vec<Window>,
+    episodes: Vec<Vec<u64>>,
+    runs: u64,
+    lengths: (hdrhistogram::Histogram<u64>, hdrhistogram::Histogram<u64>),
+}
+
+impl PointSummary {
+    fn new(point: usize) -> Self {
+        PointSummary {
+            point,
+            windows: Vec::new(),
+            episodes: Vec::new(),
+            runs: 0,
+            lengths: (crate::run::record::new_histogram(), crate::run::record::new_histogram()),
+        }
+    }
+
+    fn add(&mut self, piece: Piece) {
+        for run in piece.windows {
+            if self.windows.is_empty() {
+                self.windows = run.clone();
+                self.episodes = vec![Vec::new(); run.len()];
+            }
+            for ((k, w), mine) in run.iter().enumerate().zip(self.windows.iter_mut()) {
+                self.episodes[k].push(w.episodes);
+                if w.phase == Phase::Main {
+                    mine.phase = Phase::Main;
+                }
+            }
+            self.runs += 1;
+        }
+        self.lengths
+            .0
+            .add(&piece.lengths.0)
+            .expect("auto-resizing histograms add");
+        self.lengths
+            .1
+            .add(&piece.lengths.1)
+            .expect("auto-resizing histograms add");
+    }
+
+    /// The point's `summary.csv` and `episodes.csv` rows (none if no run finished): the mean score over
+    /// the seeds that finished and its 95% interval by the sweep's `interval` method, window by window
+    /// (in parallel), and the episode-length quantiles of each phase that had episodes.
+    fn rows(self, spec: &SweepSpec, points: &[GridPoint]) -> (Vec<u8>, Vec<u8>) {
+        if self.runs == 0 {
+            return (Vec::new(), Vec::new());
+        }
+        let point = &points[self.point];
+        let params = spec.columns(point);
+        let summary: Vec<SummaryRow> = (0..self.windows.len())
+            .into_par_iter()
+            .map(|k| {
+                let template = self.windows[k];
+                let windows: Vec<Window> = self.episodes[k]
+                    .iter()
+                    .map(|&episodes| Window { episodes, ..template })
+                    .collect();
+                let refs: Vec<&Window> = windows.iter().collect();
+                window_summary(spec, point.index, k, &params, &refs)
+            })
+            .collect();
+        let episodes: Vec<EpisodesRow> = [(Phase::Pretrain, &self.lengths.0), (Phase::Main, &self.lengths.1)]
+            .into_iter()
+            .filter(|(_, h)| !h.is_empty())
+            .map(|(phase, h)| EpisodesRow {
+                params: params.clone(),
+                phase,
+                runs: self.runs,
+                episodes: h.len(),
+                p50: h.value_at_quantile(0.5),
+                p90: h.value_at_quantile(0.9),
+                p99: h.value_at_quantile(0.99),
+                max: h.max(),
+            })
+            .collect();
+        (csv_bytes(&summary, None), csv_bytes(&episodes, None))
+    }
+}
+
+/// The bytes and the summary's share of one piece of a grid point's runs.
+fn piece(
     spec: &SweepSpec,
     point: &GridPoint,
     group: &[Entry],
     manifest: &Manifest,
     near: &HashMap<(usize, u64), Option<u64>>,
-) -> [Vec<u8>; 6] {
+) -> Piece {
     let journal: String = group.iter().map(Entry::line).collect();
     let ok: Vec<&Entry> = group.iter().filter(|e| e.status == Status::Ok).collect();
     let results: Vec<crate::run::RunResult> = ok.iter().map(|e| e.result(&point.config)).collect();
@@ -319,16 +412,18 @@ fn point_files(
             near_pairs,
         })
         .collect();
-    let (summary, episodes) = match ok.is_empty() {
-        true => (Vec::new(), Vec::new()),
-        false => (point_summary(spec, point, &results), point_episodes(spec, point, &ok)),
-    };
-    [
-        journal.into_bytes(),
-        runs.into_inner().expect("writing to memory cannot fail"),
-        csv_bytes(&status, None),
-        csv_bytes(&summary, None),
-        csv_bytes(&episodes, None),
-        csv_bytes(&metrics, None),
-    ]
+    let mut lengths = (crate::run::record::new_histogram(), crate::run::record::new_histogram());
+    for e in &ok {
+        let l = e.lengths();
+        lengths.0.add(&l.pretrain).expect("auto-resizing histograms add");
+        lengths.1.add(&l.main).expect("auto-resizing histograms add");
+    }
+    Piece {
+        journal: journal.into_bytes(),
+        runs: runs.into_inner().expect("writing to memory cannot fail"),
+        status: csv_bytes(&status, None),
+        metrics: csv_bytes(&metrics, None),
+        windows: results.into_iter().map(|r| r.windows).collect(),
+        lengths,
+    }
 }
