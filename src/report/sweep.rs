@@ -200,6 +200,14 @@ fn status(dir: &Path, m: &Manifest) -> Result<Vec<Block>, StudyError> {
         Inline::Warning(failures)
     });
     line.push(text(format!(", {missing} not run")));
+    if m.runs_in_shard < m.runs_total {
+        line.push(text(format!(
+            " (of the {} runs of shard {}; the sweep has {}: ",
+            m.runs_in_shard, m.shard, m.runs_total
+        )));
+        line.push(super::document::code("rgoal merge"));
+        line.push(text(" its shards for the whole sweep)"));
+    }
     if !m.complete {
         line.push(Inline::Warning(
             " (the sweep is not complete: run its command again to resume)".into(),

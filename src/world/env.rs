@@ -20,7 +20,7 @@ pub struct Env {
 }
 
 /// The landmark index of a cell that holds none, in [`Env::landmark_codes`].
-pub const NO_LANDMARK: u32 = u32::MAX;
+pub(crate) const NO_LANDMARK: u32 = u32::MAX;
 
 impl Env {
     pub fn new(maze: Maze) -> Env {

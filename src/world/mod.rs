@@ -13,7 +13,8 @@ mod parse;
 pub mod routes;
 pub mod source;
 
-pub use env::{Env, NO_LANDMARK};
+pub use env::Env;
+pub(crate) use env::NO_LANDMARK;
 pub use grid::{Cell, Landmark, Pos, Tile};
 pub use map_error::{MapError, MapErrorKind};
 pub use maze::{MAX_GRID_CELLS, Maze};

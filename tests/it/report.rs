@@ -268,6 +268,14 @@ fn the_report_lists_every_invocation_that_made_the_directory() {
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     crate::common::sweep(&config, &a, &["--quiet", "--shard", "0/2"]);
     crate::common::sweep(&config, &b, &["--quiet", "--shard", "1/2"]);
+    // A shard's page says it is one, and how to get the whole sweep.
+    let shard = report(&[&a], &dir.path().join("a.html"));
+    assert!(
+        shard.contains(
+            "9 done, 0 failed, 0 not run (of the 9 runs of shard 0/2; the sweep has 18: <code>rgoal merge</code>"
+        ),
+        "{shard}"
+    );
     let merged = dir.path().join("m");
     let run = crate::common::rgoal()
         .arg("merge")
