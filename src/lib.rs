@@ -17,7 +17,7 @@
 //! | [`sweep`](mod@sweep) | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
 //! | [`plot`] | PNG figures: learning curves, heat maps, the maze and a route |
 //! | [`study`] | the paper's experiments, a sweep's figure, comparisons and agreement, routes, landmark use, throughput |
-//! | [`report`] | one self-contained HTML page of sweep directories |
+//! | [`report`] | a report of sweep directories: one self-contained HTML page, or Markdown with its figures beside |
 //! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |
 //!
 //! Used as a library: load a map, pick the parameters, run, read the curve.
