@@ -157,6 +157,19 @@ fn runs(c: &mut Criterion) {
     g.bench_function("agent step: 100,000 steps, S = 4 (kernel)", |b| {
         b.iter(|| run(&env, &short, seed).unwrap())
     });
+    // A short run is mostly its set-up (the table's 73,000 initial values, one draw each): what a
+    // sweep of many short runs pays per run. Its steps/s against the 1M-step run's is the ratio of
+    // `throughput --agents 3000 --steps 2000` to `--agents 6 --steps 1000000`.
+    let tiny = RunConfig {
+        steps: 2_000,
+        bin: 1_000,
+        depth: 4,
+        ..RunConfig::default()
+    };
+    g.throughput(Throughput::Elements(tiny.steps));
+    g.bench_function("set-up and 2,000 steps, S = 4 (kernel)", |b| {
+        b.iter(|| run(&env, &tiny, seed).unwrap())
+    });
     let long = RunConfig {
         steps: 1_000_000,
         depth: 4,
