@@ -7,9 +7,10 @@ use std::time::Instant;
 use super::args::*;
 use super::error::Error;
 use super::output::{note, out, out_result};
+use super::sweep_dirs::{sweep_dir, sweep_inputs};
+use crate::base::ConfigError;
 use crate::base::fs::{check_output, write_file};
 use crate::base::os::available_memory_bytes;
-use crate::base::{ConfigError, FileError};
 use crate::export::run::{RunSummary, windows_csv};
 use crate::kernel::Kernel;
 use crate::plot::Format;
@@ -37,7 +38,7 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Merge(args) => cmd_merge(args),
         Command::Reproduce(args) => cmd_reproduce(args),
         Command::Plot(args) => cmd_plot(args),
-        Command::Report(args) => cmd_report(args),
+        Command::Report(args) => super::report::cmd_report(args),
         Command::Maze(args) => cmd_maze(args),
         Command::Route(args) => cmd_route(args),
         Command::Throughput(args) => cmd_throughput(args),
@@ -314,22 +315,6 @@ fn figure_format(path: &Path, flag: &str) -> Result<Format, ConfigError> {
     })
 }
 
-/// Refuses a path given as a sweep directory that is not a directory, before anything else is said of
-/// it (an output beside it, say).
-fn sweep_dir(dir: &Path) -> Result<(), FileError> {
-    match std::fs::metadata(dir) {
-        Ok(meta) if meta.is_dir() => Ok(()),
-        Ok(_) => Err(FileError::unusable(
-            dir,
-            "this is a file, not a sweep directory: give the directory that `rgoal sweep --out` wrote",
-        )),
-        Err(e) => Err(FileError::unusable(
-            dir,
-            format!("not a sweep directory ({e}): give the directory that `rgoal sweep --out` wrote"),
-        )),
-    }
-}
-
 /// Refuses a picture's path that does not end in `.png` before any work (the maze and route pictures
 /// are PNG only), rather than writing a PNG under another name.
 fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
@@ -346,9 +331,7 @@ fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
 }
 
 fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
-    for dir in &a.dirs {
-        sweep_dir(dir)?;
-    }
+    let inputs = sweep_inputs(&a.dirs)?;
     let png_path = match (&a.out, a.dirs.as_slice()) {
         (Some(out), _) => out.clone(),
         (None, [dir]) => dir.join("curves.png"),
@@ -362,7 +345,6 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     };
     let format = figure_format(&png_path, "--out")?;
     // The sweep directories' own files are this command's inputs and the record of the sweeps.
-    let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     check_output(&png_path, &inputs)?;
     let data_format = match &a.data {
@@ -405,85 +387,6 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         note(&format!("wrote {} ({} points)", path.display(), plotted.data.len()))?;
     }
     Ok(())
-}
-
-fn cmd_report(a: ReportArgs) -> Result<(), Error> {
-    for dir in &a.dirs {
-        sweep_dir(dir)?;
-    }
-    let html_path = match (&a.out, &a.markdown, a.dirs.as_slice()) {
-        (Some(out), _, _) => Some(out.clone()),
-        (None, Some(_), _) => None,
-        (None, None, [dir]) => Some(dir.join("report.html")),
-        (None, None, _) => {
-            return Err(ConfigError::new("--out", "a report of several directories needs --out FILE.html").into());
-        }
-    };
-    let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
-    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
-    if let Some(path) = &html_path {
-        check_extension("--out", path, &["html", "htm"])?;
-        check_output(path, &inputs)?;
-    }
-    let figures_dir = match &a.markdown {
-        Some(path) => {
-            check_extension("--markdown", path, &["md", "markdown"])?;
-            check_output(path, &inputs)?;
-            Some(markdown_figures_dir(path))
-        }
-        None => None,
-    };
-    // The whole report is made before anything is written: a refusal leaves no file behind.
-    let dirs: Vec<(PathBuf, crate::report::SectionOptions)> =
-        a.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
-    let doc = crate::report::report(&dirs, None, Vec::new())?;
-    if let Some(path) = &html_path {
-        write_file(path, crate::report::html(&doc).as_bytes())?;
-        note(&format!("wrote {}", path.display()))?;
-    }
-    if let (Some(path), Some(figures)) = (&a.markdown, figures_dir) {
-        let name = figures
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let md = crate::report::markdown(&doc, &name);
-        std::fs::create_dir_all(&figures).map_err(crate::base::FileError::write(&figures))?;
-        for (file, svg) in &md.figures {
-            write_file(&figures.join(file), svg)?;
-        }
-        write_file(path, md.text.as_bytes())?;
-        note(&format!(
-            "wrote {} and its {} figure(s) in {}",
-            path.display(),
-            md.figures.len(),
-            figures.display()
-        ))?;
-    }
-    Ok(())
-}
-
-/// Refuses an output file whose name does not end in one of `extensions` (the format is chosen by it).
-fn check_extension(flag: &str, path: &Path, extensions: &[&str]) -> Result<(), ConfigError> {
-    let ok = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| extensions.iter().any(|x| e.eq_ignore_ascii_case(x)));
-    match ok {
-        true => Ok(()),
-        false => Err(ConfigError::new(
-            flag,
-            format!("{} must end in .{}", path.display(), extensions[0]),
-        )),
-    }
-}
-
-/// Where the figures of a Markdown report go: `NAME-figures/` beside `NAME.md`.
-fn markdown_figures_dir(md: &Path) -> PathBuf {
-    let stem = md
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    md.with_file_name(format!("{stem}-figures"))
 }
 
 /// Whether `--data FILE` is JSON (else CSV), by its extension.
@@ -589,9 +492,7 @@ fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
 }
 
 fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
-    for dir in &a.dirs {
-        sweep_dir(dir)?;
-    }
+    let inputs = sweep_inputs(&a.dirs)?;
     let opts = CompareOptions {
         by: a.by.clone(),
         metric: a.metric,
@@ -619,7 +520,6 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         }
         Some(path) => {
             let format = figure_format(path, "--plot")?;
-            let inputs: Vec<PathBuf> = a.dirs.iter().flat_map(|d| sweep_files(d)).collect();
             check_output(path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
             Some((path, format))
         }
@@ -682,22 +582,4 @@ fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {
         a.replications,
         t0.elapsed().as_secs_f64()
     ))
-}
-
-/// The files of a sweep directory that rgoal reads or keeps there.
-fn sweep_files(dir: &Path) -> Vec<PathBuf> {
-    use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
-    [
-        crate::sweep::JOURNAL_FILE,
-        crate::sweep::manifest::FILE,
-        RUNS_FILE,
-        SUMMARY_FILE,
-        STATUS_FILE,
-        EPISODES_FILE,
-        METRICS_FILE,
-        crate::base::fs::LOCK_FILE,
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect()
 }

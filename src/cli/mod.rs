@@ -13,7 +13,9 @@ mod args;
 mod commands;
 pub mod error;
 mod output;
+mod report;
 mod run_flags;
+mod sweep_dirs;
 
 use std::process::ExitCode;
 
