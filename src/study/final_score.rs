@@ -91,21 +91,14 @@ pub(crate) fn final_figure(
             .collect()
     };
     let mut censored = 0;
+    // The legend template would name the x column's value: lines are labelled by the other axes.
+    let axes = label_keys(spec, runs, &blank);
     let mut lines: Vec<(ParamColumns, String, Vec<Point>)> = Vec::new();
     for r in runs {
         let (key, xv, v) = (line_of(r), number(r)?, value_of(metric, r, &mut censored)?);
         let at = match lines.iter().position(|(k, _, _)| *k == key) {
             Some(i) => i,
             None => {
-                // The legend template would name the x column's value: label by the other axes, and by
-                // the map generator's settings that vary (a landmark count is an axis of its own).
-                let mut axes: Vec<&str> = spec.axes().into_iter().filter(|a| !blank(a)).collect();
-                for k in CLASS_COLUMNS {
-                    let twin = axes.iter().any(|a| follows(runs, a, k) && follows(runs, k, a));
-                    if !blank(k) && !twin && distinct(runs.iter().map(|r| r.params.get(k).unwrap_or(""))).len() > 1 {
-                        axes.push(k);
-                    }
-                }
                 let label = if axes.is_empty() {
                     "mean over seeds".to_string()
                 } else {
@@ -427,4 +420,18 @@ pub(crate) fn heatmap_figure(
 /// The column names of `runs`' rows.
 fn r_keys(runs: &[&MetricsRow]) -> Vec<&'static str> {
     runs.first().map(|r| r.params.keys()).unwrap_or_default()
+}
+
+/// The columns a final-score figure labels its lines by: the config's axes that are not blanked, and the
+/// map generator's settings that vary (a landmark count is an axis of its own), one of any two that
+/// determine each other.
+fn label_keys<'a>(spec: &SweepSpec, runs: &[&MetricsRow], blank: &dyn Fn(&str) -> bool) -> Vec<&'a str> {
+    let mut axes: Vec<&str> = spec.axes().into_iter().filter(|a| !blank(a)).collect();
+    for k in CLASS_COLUMNS {
+        let twin = axes.iter().any(|a| follows(runs, a, k) && follows(runs, k, a));
+        if !blank(k) && !twin && distinct(runs.iter().map(|r| r.params.get(k).unwrap_or(""))).len() > 1 {
+            axes.push(k);
+        }
+    }
+    axes
 }
