@@ -7,7 +7,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::journal::{self, Entry, Index, Span, Status};
+use super::journal::{self, Entry, Span, Status};
 use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::FileError;
@@ -117,7 +117,7 @@ impl Entries<'_> {
     fn load(&self, range: std::ops::Range<usize>) -> Result<std::borrow::Cow<'_, [Entry]>, FileError> {
         match self {
             Entries::InMemory(entries) => Ok(std::borrow::Cow::Borrowed(&entries[range])),
-            Entries::Journal { path, spans } => Ok(std::borrow::Cow::Owned(Index::entries(path, &spans[range])?)),
+            Entries::Journal { path, spans } => Ok(std::borrow::Cow::Owned(journal::read_spans(path, &spans[range])?)),
         }
     }
 }

@@ -208,7 +208,7 @@ pub(crate) struct Index {
 }
 
 /// Reads a journal as [`read`] does, line by line, keeping only where each good entry is: a journal too
-/// large to hold as entries can be indexed, then read a slice of runs at a time ([`Index::entries`]).
+/// large to hold as entries can be indexed, then read a slice of runs at a time ([`read_spans`]).
 pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -> Result<Index, FileError> {
     use std::io::BufRead;
     let mut index = Index {
@@ -242,25 +242,23 @@ pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -
     Ok(index)
 }
 
-impl Index {
-    /// The entries of `spans` (a slice of [`Index::spans`]) read back from the journal at `path`, which
-    /// must be the file indexed and unchanged since.
-    pub fn entries(path: &Path, spans: &[Span]) -> Result<Vec<Entry>, FileError> {
-        use std::os::unix::fs::FileExt;
-        let file = std::fs::File::open(path).map_err(|e| unreadable(path, e))?;
-        let mut line = Vec::new();
-        spans
-            .iter()
-            .map(|s| {
-                line.resize(s.len as usize, 0);
-                file.read_exact_at(&mut line, s.offset)
-                    .map_err(|e| unreadable(path, e))?;
-                let body = line.strip_suffix(b"\n").unwrap_or(&line);
-                Entry::parse_line(body)
-                    .map_err(|why| FileError::unusable(path, format!("the journal changed while it was read ({why})")))
-            })
-            .collect()
-    }
+/// The entries of `spans` (a slice of [`Index::spans`]) read back from the journal at `path`, which
+/// must be the file indexed and unchanged since.
+pub(crate) fn read_spans(path: &Path, spans: &[Span]) -> Result<Vec<Entry>, FileError> {
+    use std::os::unix::fs::FileExt;
+    let file = std::fs::File::open(path).map_err(|e| unreadable(path, e))?;
+    let mut line = Vec::new();
+    spans
+        .iter()
+        .map(|s| {
+            line.resize(s.len as usize, 0);
+            file.read_exact_at(&mut line, s.offset)
+                .map_err(|e| unreadable(path, e))?;
+            let body = line.strip_suffix(b"\n").unwrap_or(&line);
+            Entry::parse_line(body)
+                .map_err(|why| FileError::unusable(path, format!("the journal changed while it was read ({why})")))
+        })
+        .collect()
 }
 
 fn unreadable(path: &Path, e: std::io::Error) -> FileError {

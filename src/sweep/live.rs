@@ -245,7 +245,7 @@ impl Live<'_> {
         let spans = all.spans;
         let failed: Vec<&journal::Span> = spans.iter().filter(|s| s.failed).collect();
         let first_failure = match failed.first() {
-            Some(span) => journal::Index::entries(&self.journal_path, std::slice::from_ref(span))?
+            Some(span) => journal::read_spans(&self.journal_path, std::slice::from_ref(span))?
                 .pop()
                 .map(|e| format!("run {}: {}", e.run_id, e.error.unwrap_or_default())),
             None => None,

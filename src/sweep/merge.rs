@@ -114,10 +114,8 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         return Ok(report);
     }
 
-    history.sort_by(|a, b| (&a.started, &a.shard, &a.finished).cmp(&(&b.started, &b.shard, &b.finished)));
-    history.dedup();
-    let wall = t0.elapsed().as_secs_f64();
-    history.push(Invocation::ended_now(&opts.command, MERGED, started, 0, 1, (wall, 0.0)));
+    let merge = Invocation::ended_now(&opts.command, MERGED, started, 0, 1, (t0.elapsed().as_secs_f64(), 0.0));
+    let history = joined_history(history, merge);
     let manifest = Manifest {
         command: opts.command.clone(),
         invocations: history,
@@ -259,4 +257,13 @@ fn check_merge_target(out: &Path, sweep: &Manifest) -> Result<MergeTarget, Sweep
         .same_runs(sweep, "this directory", "the shards")
         .map_err(|why| refuse(format!("this directory holds a merge of another sweep ({why})")))?;
     Ok(MergeTarget::EarlierMerge)
+}
+
+/// The history of a merged directory: its inputs' invocations (an earlier merge's among them) in the
+/// order they started, each once though it is in two inputs, then this merge.
+fn joined_history(mut history: Vec<Invocation>, merge: Invocation) -> Vec<Invocation> {
+    history.sort_by(|a, b| (&a.started, &a.shard, &a.finished).cmp(&(&b.started, &b.shard, &b.finished)));
+    history.dedup();
+    history.push(merge);
+    history
 }
