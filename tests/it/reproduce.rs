@@ -82,15 +82,8 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
 
     // The page of it all, beside the figures: a section per experiment, each with its notes.
     let page = std::fs::read_to_string(out.path().join("report.html")).unwrap();
-    for id in [
-        "fig5",
-        "fig6",
-        "fig7",
-        "stackless",
-        "think-no-pretrain",
-        "beta-annealing",
-        "variants-paper",
-    ] {
+    // Every learning-curve experiment of the registry, and the first variant sweep.
+    for id in rgoal::study::reproduce::experiments().chain(["variants-paper"]) {
         assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
     }
     assert!(
