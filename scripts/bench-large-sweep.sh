@@ -5,6 +5,7 @@
 # second, their ratio to throughput's, the sweep's peak memory, and the sizes of its files:
 #   scripts/bench-large-sweep.sh                 # 100,000 runs of 20,000 steps (about 4 minutes here)
 #   RUNS=10000 scripts/bench-large-sweep.sh      # a quicker look
+#   FORMAT=parquet scripts/bench-large-sweep.sh  # the rows in runs.parquet instead of runs.csv
 # Run it from the repository after `cargo build --release`; OUT (default a temporary directory) keeps the
 # sweep. Times are of this machine at this moment: run the two commands alternately to compare builds.
 set -euo pipefail
@@ -13,6 +14,7 @@ runs=${RUNS:-100000}
 steps=${STEPS:-20000}
 bin=${BIN:-1000}
 threads=${THREADS:-$(nproc)}
+format=${FORMAT:-csv}
 out=${OUT:-$(mktemp -d)/sweep}
 config=$(mktemp --suffix=.toml)
 trap 'rm -f "$config"' EXIT
@@ -22,6 +24,7 @@ steps = $steps
 bin = $bin
 depth = 4
 seeds = $runs
+format = "$format"
 EOF
 rm -rf "$out"
 # GNU time's %e is the wall time, %M the peak resident set in KiB.
@@ -36,7 +39,7 @@ import os, sys
 runs, steps, bin_, threads, total = map(int, sys.argv[1:6])
 sweep_s, sweep_kib, through_s, through_kib = float(sys.argv[6]), int(sys.argv[7]), float(sys.argv[8]), int(sys.argv[9])
 out = sys.argv[10]
-print(f"{runs:,} runs x {steps:,} real steps ({steps // bin_} windows each), {threads} threads")
+print(f"{runs:,} runs x {steps:,} real steps ({steps // bin_} windows each), {threads} threads, rows as {os.environ.get('FORMAT', 'csv')}")
 print(f"| what | wall | real steps/s | peak memory |")
 print(f"|---|---:|---:|---:|")
 print(f"| sweep | {sweep_s:.1f} s | {total / sweep_s / 1e6:.1f} M | {sweep_kib / 1024:.0f} MiB |")

@@ -32,11 +32,12 @@ pub(super) fn sweep_inputs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> 
 
 /// The files of a sweep directory that rgoal reads or keeps there.
 pub(super) fn sweep_files(dir: &Path) -> Vec<PathBuf> {
-    use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
+    use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
     [
         crate::sweep::JOURNAL_FILE,
         crate::sweep::manifest::FILE,
         RUNS_FILE,
+        RUNS_PARQUET_FILE,
         SUMMARY_FILE,
         STATUS_FILE,
         EPISODES_FILE,

@@ -2,7 +2,7 @@
 //! that gives a row type its header, its record and its reader.
 
 use crate::base::ConfigError;
-use crate::run::{PARAMS, RunConfig};
+use crate::run::{PARAMS, RunConfig, Value};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
@@ -117,6 +117,84 @@ pub trait CsvRow: Sized {
     fn from_columns(leading: &[&str], params: ParamColumns, trailing: &[&str]) -> Result<Self, String>;
 }
 
+/// What a column holds, for the typed (Parquet) form of a file: each column of a CSV is written as
+/// text, and these say what that text is.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A whole number (a count, a step, an id, a seed).
+    Integer,
+    /// A real number, as Rust prints it (its shortest exact form, so that it reads back the same).
+    Float,
+    Text,
+    /// `true` or `false`.
+    Boolean,
+}
+
+/// A [`CsvRow`] whose own columns have kinds: what a typed, columnar file of its rows needs beyond the
+/// names. The kinds are given in the order of `LEADING` and `TRAILING`.
+pub trait TypedRow: CsvRow {
+    const LEADING_KINDS: &'static [ColumnKind];
+    const TRAILING_KINDS: &'static [ColumnKind];
+}
+
+/// The kind of each column of a file of `R` whose rows have the map columns `map`, in the order of
+/// [`csv_header`], and whether it may be empty (a generated map's parameter, in the row of a map file).
+pub fn column_kinds<R: TypedRow>(map: MapColumns) -> Vec<(ColumnKind, bool)> {
+    let defaults = RunConfig::default();
+    let generator: &[&str] = match map {
+        MapColumns::Name => &[],
+        MapColumns::NameAndGenerator => &GENERATED_COLUMNS,
+    };
+    let required = |kinds: &'static [ColumnKind]| kinds.iter().map(|k| (*k, false));
+    required(R::LEADING_KINDS)
+        .chain(std::iter::once((ColumnKind::Text, false)))
+        .chain(generator.iter().map(|name| {
+            // The wall density is a fraction; the other parameters of a generated map are counts.
+            let kind = if *name == "map_wall_density" {
+                ColumnKind::Float
+            } else {
+                ColumnKind::Integer
+            };
+            (kind, true)
+        }))
+        .chain(PARAMS.iter().map(|p| {
+            let kind = match (p.get)(&defaults) {
+                Value::Int(_) => ColumnKind::Integer,
+                Value::Float(_) => ColumnKind::Float,
+                Value::Str(_) => ColumnKind::Text,
+                Value::Bool(_) => ColumnKind::Boolean,
+            };
+            (kind, false)
+        }))
+        .chain(required(R::TRAILING_KINDS))
+        .collect()
+}
+
+/// The row of one record of a file of `R` (its columns `LEADING`, parameters, `TRAILING`, as text,
+/// less the `missing` columns added since an older rgoal wrote it); `at` names the record in errors. The
+/// reader behind [`parse_rows`] and the Parquet reader.
+pub(crate) fn row_from_fields<R: CsvRow>(
+    mut fields: Vec<&str>,
+    map: MapColumns,
+    missing: usize,
+    at: &str,
+) -> Result<R, ConfigError> {
+    let (lead, np) = (R::LEADING.len(), ParamColumns::header(map).len());
+    fields.resize(fields.len() + missing.min(R::ADDED), "");
+    if fields.len() != lead + np + R::TRAILING.len() {
+        return Err(ConfigError::new(
+            at,
+            format!(
+                "{} columns where the header has {}",
+                fields.len(),
+                lead + np + R::TRAILING.len()
+            ),
+        ));
+    }
+    let params = ParamColumns(fields[lead..lead + np].iter().map(|s| s.to_string()).collect());
+    R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(at, m))
+}
+
 /// The header of the CSV of `R` whose rows have the map columns `map`.
 pub fn csv_header<R: CsvRow>(map: MapColumns) -> Vec<String> {
     R::LEADING
@@ -206,17 +284,11 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
             ),
         ));
     }
-    let (lead, np) = (R::LEADING.len(), ParamColumns::header(map).len());
     let mut rows = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let at = format!("{source}:{}", i + 2);
         let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
-        let mut fields: Vec<&str> = rec.iter().collect();
-        fields.resize(fields.len() + missing.min(R::ADDED), "");
-        let params = ParamColumns(fields[lead..lead + np].iter().map(|s| s.to_string()).collect());
-        let row =
-            R::from_columns(&fields[..lead], params, &fields[lead + np..]).map_err(|m| ConfigError::new(&at, m))?;
-        rows.push(row);
+        rows.push(row_from_fields(rec.iter().collect(), map, missing, &at)?);
     }
     Ok(rows)
 }

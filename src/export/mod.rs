@@ -4,7 +4,11 @@
 //! write the bytes to files.
 
 mod columns;
+#[cfg(feature = "parquet")]
+pub mod parquet;
 pub mod run;
 pub mod sweep;
 
-pub use columns::{CsvRow, CsvSink, MapColumns, ParamColumns, csv_bytes, csv_header, parse_rows};
+pub use columns::{
+    ColumnKind, CsvRow, CsvSink, MapColumns, ParamColumns, TypedRow, column_kinds, csv_bytes, csv_header, parse_rows,
+};

@@ -1,11 +1,13 @@
 //! The rows of a sweep directory's CSV files: `runs.csv`, `status.csv`, `summary.csv` and
 //! `episodes.csv`. Rows are in run order (grid point, then seed), so the bytes depend only on the config.
 
-use super::columns::{CsvRow, ParamColumns, field};
+use super::columns::{ColumnKind, CsvRow, ParamColumns, TypedRow, field};
 use crate::run::{Counters, Phase, RunMetrics, Window};
 
 /// The sweep's CSV files by name.
 pub const RUNS_FILE: &str = "runs.csv";
+/// `runs.csv`'s rows as Parquet, in a sweep of `format = "parquet"`.
+pub const RUNS_PARQUET_FILE: &str = "runs.parquet";
 pub const SUMMARY_FILE: &str = "summary.csv";
 pub const EPISODES_FILE: &str = "episodes.csv";
 pub const STATUS_FILE: &str = "status.csv";
@@ -64,6 +66,17 @@ impl CsvRow for RunsRow {
             },
         })
     }
+}
+
+impl TypedRow for RunsRow {
+    const LEADING_KINDS: &'static [ColumnKind] = &[ColumnKind::Integer];
+    const TRAILING_KINDS: &'static [ColumnKind] = &[
+        ColumnKind::Integer,
+        ColumnKind::Text,
+        ColumnKind::Integer,
+        ColumnKind::Integer,
+        ColumnKind::Float,
+    ];
 }
 
 /// `status.csv`: one row per finished run with its status, its totals and, for a failed run, the error.

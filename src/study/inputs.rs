@@ -11,7 +11,7 @@ use super::StudyError;
 use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
-use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
+use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RUNS_PARQUET_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
 use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
@@ -94,12 +94,21 @@ pub fn read_summary(dir: &Path, spec: Option<&SweepSpec>) -> Result<Vec<SummaryR
     Ok(rows)
 }
 
-/// The rows of a sweep directory's `runs.csv`, checked: every score finite and in range, and each
+/// The rows of a sweep directory's `runs.csv` (or `runs.parquet`, in a sweep of that format), checked: every score finite and in range, and each
 /// run's windows ending at increasing steps.
 pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
-    let path = dir.join(RUNS_FILE);
+    let parquet = dir.join(RUNS_PARQUET_FILE);
+    let path = match dir.join(RUNS_FILE) {
+        csv if !csv.exists() && parquet.exists() => parquet,
+        csv => csv,
+    };
     let source = path.display().to_string();
-    let rows: Vec<RunsRow> = parse_rows(&read_input(&path, MAX_CSV_BYTES, "runs.csv")?, &source)?;
+    let bytes = read_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
+    let rows: Vec<RunsRow> = if path.ends_with(RUNS_PARQUET_FILE) {
+        parquet_rows(bytes, &source)?
+    } else {
+        parse_rows(&bytes, &source)?
+    };
     let Some(first) = rows.first() else {
         return Ok(rows);
     };
@@ -124,6 +133,20 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
         last.insert(r.run_id, r.window.step);
     }
     Ok(rows)
+}
+
+#[cfg(feature = "parquet")]
+fn parquet_rows(bytes: Vec<u8>, source: &str) -> Result<Vec<RunsRow>, ConfigError> {
+    crate::export::parquet::parse_parquet_rows(bytes, source)
+}
+
+#[cfg(not(feature = "parquet"))]
+fn parquet_rows(_: Vec<u8>, source: &str) -> Result<Vec<RunsRow>, ConfigError> {
+    Err(ConfigError::new(
+        source,
+        "this sweep's rows are in Parquet, and this rgoal was built without the parquet feature \
+         (--no-default-features): build it with cargo build --release",
+    ))
 }
 
 /// Names a row's line and a column's number in a CSV of `R`.

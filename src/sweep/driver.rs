@@ -14,8 +14,8 @@ use crate::base::ConfigError;
 use crate::run::BATCH;
 
 /// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
-/// finished run journaled at once; then `runs.csv`, `summary.csv`, `status.csv`, `episodes.csv` and
-/// `manifest.toml` made from the journal. Running it again on the same directory resumes.
+/// finished run journaled at once; then `runs.csv` (or `runs.parquet`), `summary.csv`, `status.csv`,
+/// `episodes.csv`, `metrics.csv` and `manifest.toml` made from the journal. Running it again on the same directory resumes.
 ///
 /// ```
 /// use rgoal::sweep::{SweepOptions, SweepSpec, sweep};

@@ -9,13 +9,12 @@ use rayon::prelude::*;
 
 use super::journal::{self, Entry, Span, Status};
 use super::manifest::{self, Manifest};
-use super::spec::{GridPoint, SweepSpec};
+use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::{AtomicFile, write_atomic};
 use crate::base::rng::run_rng;
 use crate::export::sweep::{
-    EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RUNS_FILE, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow,
-    SummaryRow,
+    EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
 };
 use crate::export::{CsvSink, ParamColumns, csv_bytes};
 use crate::run::{Phase, Window};
@@ -170,24 +169,105 @@ pub(crate) fn window_summary(
     }
 }
 
-/// The output files of a sweep directory, in the order they are renamed into place.
-const OUTPUTS: [&str; 6] = [
-    journal::FILE,
-    RUNS_FILE,
-    STATUS_FILE,
-    SUMMARY_FILE,
-    EPISODES_FILE,
-    METRICS_FILE,
-];
+/// The output files of a sweep directory beside its per-window rows (whose file is the sweep format's),
+/// in the order they are renamed into place: the journal, then the rows, then these others.
+const OUTPUTS: [&str; 5] = [journal::FILE, STATUS_FILE, SUMMARY_FILE, EPISODES_FILE, METRICS_FILE];
+const JOURNAL: usize = 0;
+const STATUS: usize = 1;
+const SUMMARY: usize = 2;
+const EPISODES: usize = 3;
+const METRICS: usize = 4;
 
 /// How many runs' rows are made at once (in parallel) before they are written: what bounds the memory
 /// of writing the files, whatever the number of runs.
 const RUNS_AT_ONCE: usize = 256;
 
+/// Where the per-window rows go: CSV bytes into `runs.csv`, or rows into a Parquet file.
+enum RunsSink {
+    Csv(AtomicFile),
+    #[cfg(feature = "parquet")]
+    Parquet(Box<crate::export::parquet::ParquetSink<RunsRow, AtomicFile>>),
+}
+
+/// The per-window rows of a piece of runs, made for their sink.
+enum RunsPiece {
+    Csv(Vec<u8>),
+    #[cfg(feature = "parquet")]
+    Parquet(Vec<RunsRow>),
+}
+
+impl RunsSink {
+    /// The sink of `spec`'s format into `path`; a format this build cannot write is refused when the sweep
+    /// starts ([`super::spec::RunsFormat::check_built`]), so it is not met here.
+    fn create(path: &Path, spec: &SweepSpec) -> std::io::Result<RunsSink> {
+        let file = AtomicFile::create(path)?;
+        match spec.format {
+            RunsFormat::Csv => {
+                let mut file = file;
+                file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.map_columns())))?;
+                Ok(RunsSink::Csv(file))
+            }
+            #[cfg(feature = "parquet")]
+            RunsFormat::Parquet => Ok(RunsSink::Parquet(Box::new(crate::export::parquet::ParquetSink::new(
+                file,
+                spec.map_columns(),
+            )?))),
+            #[cfg(not(feature = "parquet"))]
+            RunsFormat::Parquet => Err(std::io::Error::other(
+                "this rgoal was built without the parquet feature",
+            )),
+        }
+    }
+
+    /// Makes the rows of `results` (the finished runs `ok` of one grid point) for this sink.
+    fn piece(
+        format: RunsFormat,
+        spec: &SweepSpec,
+        params: &ParamColumns,
+        ok: &[&Entry],
+        results: &[crate::run::RunResult],
+    ) -> RunsPiece {
+        let rows = ok
+            .iter()
+            .zip(results)
+            .flat_map(|(e, result)| window_rows(spec, params, e.run_id, result));
+        match format {
+            #[cfg(feature = "parquet")]
+            RunsFormat::Parquet => RunsPiece::Parquet(rows.collect()),
+            _ => {
+                let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
+                for row in rows {
+                    runs.push(&row).expect("writing to memory cannot fail");
+                }
+                RunsPiece::Csv(runs.into_inner().expect("writing to memory cannot fail"))
+            }
+        }
+    }
+
+    fn write(&mut self, piece: &RunsPiece) -> std::io::Result<()> {
+        match (self, piece) {
+            (RunsSink::Csv(file), RunsPiece::Csv(bytes)) => file.write_all(bytes),
+            #[cfg(feature = "parquet")]
+            (RunsSink::Parquet(sink), RunsPiece::Parquet(rows)) => rows.iter().try_for_each(|r| sink.push(r)),
+            #[cfg(feature = "parquet")]
+            _ => unreachable!("a piece is made for its sink's format"),
+        }
+    }
+
+    fn commit(self) -> std::io::Result<()> {
+        match self {
+            RunsSink::Csv(file) => file.commit(),
+            #[cfg(feature = "parquet")]
+            RunsSink::Parquet(sink) => sink.finish()?.commit(),
+        }
+    }
+}
+
 /// Writes every output file of a sweep directory from its journal entries (sorted by run id, one per
 /// run): each into a temporary file, at most [`RUNS_AT_ONCE`] runs at a time (their rows made in
 /// parallel, then written in order), then each renamed into place, the manifest last. What stays in
-/// memory is a grid point's window scores, for its summary; the rows of all the runs never are.
+/// memory is a grid point's window scores, for its summary; the rows of all the runs never are. The
+/// per-window rows of the other format, left by an earlier config, are removed: they would be stale.
 pub(crate) fn write_outputs(
     dir: &Path,
     spec: &SweepSpec,
@@ -200,10 +280,11 @@ pub(crate) fn write_outputs(
     for path in &paths {
         files.push(AtomicFile::create(path).map_err(FileError::write(path))?);
     }
+    let runs_path = dir.join(spec.format.file());
+    let mut runs = RunsSink::create(&runs_path, spec).map_err(FileError::write(&runs_path))?;
     let map = Some(spec.map_columns());
-    let headers: [Vec<u8>; 6] = [
+    let headers: [Vec<u8>; 5] = [
         Vec::new(),
-        csv_bytes::<RunsRow>(&[], map),
         csv_bytes::<StatusRow>(&[], map),
         csv_bytes::<SummaryRow>(&[], map),
         csv_bytes::<EpisodesRow>(&[], map),
@@ -229,9 +310,9 @@ pub(crate) fn write_outputs(
     let mut start = 0;
     while start < pieces.len() {
         let mut end = start + 1;
-        let mut runs = pieces[start].1.len();
-        while end < pieces.len() && runs + pieces[end].1.len() <= RUNS_AT_ONCE {
-            runs += pieces[end].1.len();
+        let mut runs_in_chunk = pieces[start].1.len();
+        while end < pieces.len() && runs_in_chunk + pieces[end].1.len() <= RUNS_AT_ONCE {
+            runs_in_chunk += pieces[end].1.len();
             end += 1;
         }
         let first = pieces[start].1.start;
@@ -251,39 +332,49 @@ pub(crate) fn write_outputs(
         for ((p, _), made) in pieces[start..end].iter().zip(made) {
             if point.as_ref().is_some_and(|s| s.point != *p) {
                 let (summary, episodes) = point.take().expect("a point in progress").rows(spec, points);
-                write(3, &summary)?;
-                write(4, &episodes)?;
+                write(SUMMARY, &summary)?;
+                write(EPISODES, &episodes)?;
             }
             let summary = point.get_or_insert_with(|| PointSummary::new(*p));
             for (k, bytes) in [
-                (0, &made.journal),
-                (1, &made.runs),
-                (2, &made.status),
-                (5, &made.metrics),
+                (JOURNAL, &made.journal),
+                (STATUS, &made.status),
+                (METRICS, &made.metrics),
             ] {
                 write(k, bytes)?;
             }
+            runs.write(&made.runs).map_err(FileError::write(&runs_path))?;
             summary.add(made);
         }
         start = end;
     }
     if let Some(last) = point {
         let (summary, episodes) = last.rows(spec, points);
-        write(3, &summary)?;
-        write(4, &episodes)?;
+        write(SUMMARY, &summary)?;
+        write(EPISODES, &episodes)?;
     }
-    for (file, path) in files.into_iter().zip(&paths) {
+    let mut files = files.into_iter();
+    let journal = files.next().expect("the journal comes first");
+    journal.commit().map_err(FileError::write(&paths[JOURNAL]))?;
+    runs.commit().map_err(FileError::write(&runs_path))?;
+    for (file, path) in files.zip(&paths[STATUS..]) {
         file.commit().map_err(FileError::write(path))?;
+    }
+    for other in RunsFormat::ALL.into_iter().filter(|f| *f != spec.format) {
+        let stale = dir.join(other.file());
+        if stale.exists() {
+            std::fs::remove_file(&stale).map_err(FileError::write(&stale))?;
+        }
     }
     let path = dir.join(manifest::FILE);
     write_atomic(&path, manifest.to_toml().as_bytes()).map_err(FileError::write(&path))
 }
 
-/// What a piece of one grid point's runs adds to the files: the bytes of its journal lines and of its
-/// `runs.csv`, `status.csv` and `metrics.csv` rows, and what the point's summary needs of it.
+/// What a piece of one grid point's runs adds to the files: the bytes of its journal lines, its
+/// per-window rows, the bytes of its `status.csv` and `metrics.csv` rows, and what the point's summary needs of it.
 struct Piece {
     journal: Vec<u8>,
-    runs: Vec<u8>,
+    runs: RunsPiece,
     status: Vec<u8>,
     metrics: Vec<u8>,
     /// Each finished run's windows.
@@ -389,12 +480,7 @@ fn piece(
     let ok: Vec<&Entry> = group.iter().filter(|e| e.status == Status::Ok).collect();
     let results: Vec<crate::run::RunResult> = ok.iter().map(|e| e.result(&point.config)).collect();
     let params = spec.columns(point);
-    let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
-    for (e, result) in ok.iter().zip(&results) {
-        for row in window_rows(spec, &params, e.run_id, result) {
-            runs.push(&row).expect("writing to memory cannot fail");
-        }
-    }
+    let runs = RunsSink::piece(spec.format, spec, &params, &ok, &results);
     let status: Vec<StatusRow> = group.iter().map(|e| status_row(spec, point, e)).collect();
     let best = manifest.best_possible.get(&spec.maps[point.map]).copied();
     let near_pairs = near
@@ -420,7 +506,7 @@ fn piece(
     }
     Piece {
         journal: journal.into_bytes(),
-        runs: runs.into_inner().expect("writing to memory cannot fail"),
+        runs,
         status: csv_bytes(&status, None),
         metrics: csv_bytes(&metrics, None),
         windows: results.into_iter().map(|r| r.windows).collect(),

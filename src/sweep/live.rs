@@ -13,12 +13,11 @@ use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
 use super::open::{already_complete, open_dir, unusable};
-use super::spec::{GridPoint, SweepSpec};
+use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
 use crate::base::fs::{DirLock, RecordAppender, write_atomic};
 use crate::export::csv_bytes;
-use crate::export::sweep::RUNS_FILE;
 use crate::run::{BATCH, RunError, RunSeed, check_memory};
 use crate::world::Env;
 
@@ -65,6 +64,7 @@ pub(crate) fn open_sweep<'a>(
     threads: usize,
     t0: Instant,
 ) -> Result<Stage<'a>, SweepError> {
+    spec.format.check_built()?;
     let points: Vec<GridPoint> = spec.points().collect();
     // At most a batch of runs per thread holds a Q table at once.
     let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
@@ -170,13 +170,21 @@ impl Live<'_> {
         if entry.status == Status::Failed && self.opts.fail_fast {
             self.stop.store(true, Ordering::Relaxed);
         }
-        let rows = csv_bytes(&runs_rows(self.spec, point, &entry), None);
+        // Rows are appended as they come to a CSV; a Parquet file is written whole from the journal when
+        // the sweep ends or stops.
+        let rows = match self.spec.format {
+            RunsFormat::Csv => csv_bytes(&runs_rows(self.spec, point, &entry), None),
+            RunsFormat::Parquet => Vec::new(),
+        };
         let mut guard = self.sinks.lock().expect("no writer panics while holding the lock");
-        let written = guard
-            .journal
+        let Sinks { journal, runs, .. } = &mut *guard;
+        let written = journal
             .append(&entry)
             .map_err(FileError::write(&self.journal_path))
-            .and_then(|()| guard.runs.append(&rows).map_err(FileError::write(&self.runs_path)));
+            .and_then(|()| match runs {
+                Some(runs) => runs.append(&rows).map_err(FileError::write(&self.runs_path)),
+                None => Ok(()),
+            });
         drop(guard);
         if let Err(e) = written {
             self.stop.store(true, Ordering::Relaxed);
@@ -306,11 +314,12 @@ fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<
     Ok(envs)
 }
 
-/// The journal and `runs.csv` open for appending, both cut back to whole records.
+/// The journal and, for a sweep of CSV rows, `runs.csv` open for appending, both cut back to whole
+/// records.
 struct Sinks {
     journal: journal::Appender,
     journal_path: PathBuf,
-    runs: RecordAppender,
+    runs: Option<RecordAppender>,
     runs_path: PathBuf,
 }
 
@@ -323,8 +332,8 @@ struct Resumed {
     repaired: Vec<(usize, String)>,
 }
 
-/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` from it so
-/// that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
+/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` (of a CSV
+/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
 /// A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
 /// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
 fn resume(
@@ -351,15 +360,20 @@ fn resume(
     let done_before = done.iter().filter(|&&d| d).count() as u64;
     let journal = journal::Appender::open(&journal_path, found.valid_len)
         .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
-    let runs_path = dir.join(RUNS_FILE);
-    let mut sorted = found.entries;
-    sorted.sort_by_key(|e| e.run_id);
-    write_runs_csv(&runs_path, spec, points, &sorted)?;
-    drop(sorted);
-    let runs_len = std::fs::metadata(&runs_path)
-        .map_err(|e| unusable(&runs_path, "cannot read", e))?
-        .len();
-    let runs = RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?;
+    let runs_path = dir.join(spec.format.file());
+    let runs = match spec.format {
+        RunsFormat::Csv => {
+            let mut sorted = found.entries;
+            sorted.sort_by_key(|e| e.run_id);
+            write_runs_csv(&runs_path, spec, points, &sorted)?;
+            drop(sorted);
+            let runs_len = std::fs::metadata(&runs_path)
+                .map_err(|e| unusable(&runs_path, "cannot read", e))?
+                .len();
+            Some(RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?)
+        }
+        RunsFormat::Parquet => None,
+    };
     let mut todo: Vec<u64> = (0..spec.n_runs())
         .filter(|&r| opts.shard.owns(r) && !done[r as usize])
         .collect();

@@ -128,8 +128,10 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         runs_failed,
         ..first.clone()
     };
-    // Checked before the first write: a manifest rgoal could not read back would strand the merge.
+    // Checked before the first write: a manifest rgoal could not read back would strand the merge, and
+    // a format this build cannot write would leave it half written.
     manifest.encode()?;
+    spec.format.check_built()?;
     if lock.is_none() {
         create_out_dir(out)?;
         lock = Some(DirLock::acquire(out)?);

@@ -3,7 +3,8 @@
 //! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`, and one rayon task:
 //! a task builds its agent, runs it to the end and drops it, so memory holds one Q table per thread,
 //! not one per run. A finished run is appended to the journal (`journal`) and its rows to `runs.csv`
-//! at once, under one lock, each as whole lines. The journal is the record of truth: a resume reads it
+//! at once, under one lock, each as whole lines (a sweep of `format = "parquet"` writes `runs.parquet`
+//! only at the end, from the journal). The journal is the record of truth: a resume reads it
 //! and skips what is there (a kill loses only the runs in flight), `merge` joins the journals of
 //! shards, and at the end every output file is made from it in run order and written atomically, so
 //! the files are byte-identical whatever the thread count, the shard split or the interruptions.
@@ -11,7 +12,7 @@
 //! The files: `spec.rs` reads a config into a grid (`maps.rs` its `map` key, generated maps included,
 //! `bounds.rs` its limits), `open.rs` opens and locks a directory, `grow.rs` grows a finished sweep,
 //! `driver.rs` runs one sweep or a queue of several on one pool, `journal.rs` and `manifest.rs` are the
-//! directory's record, `files.rs` makes the CSV files from the journal, `merge.rs` joins shards,
+//! directory's record, `files.rs` makes the output files from the journal, `merge.rs` joins shards,
 //! `shard.rs` says which runs a shard owns.
 
 mod bounds;

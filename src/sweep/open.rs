@@ -11,7 +11,7 @@ use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, OUTPUT_KEYS, SweepSpec};
 use crate::base::fs::{DirLock, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
-use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, STATUS_FILE, SUMMARY_FILE};
+use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
 use crate::world::Env;
 
 /// Creates the directory and takes its lock, and checks that the sweep it holds is this one, or one
@@ -133,7 +133,14 @@ fn refuse_foreign_files(dir: &Path) -> Result<(), FileError> {
 }
 
 /// The files a sweep writes beside its manifest and journal.
-const OUTPUT_FILES: [&str; 5] = [RUNS_FILE, SUMMARY_FILE, STATUS_FILE, METRICS_FILE, EPISODES_FILE];
+const OUTPUT_FILES: [&str; 6] = [
+    RUNS_FILE,
+    RUNS_PARQUET_FILE,
+    SUMMARY_FILE,
+    STATUS_FILE,
+    METRICS_FILE,
+    EPISODES_FILE,
+];
 
 /// A sweep directory opened by [`open_dir`].
 pub(crate) struct Opened {

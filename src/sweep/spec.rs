@@ -19,7 +19,7 @@ use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 7] = [
+const SWEEP_KEYS: [&str; 8] = [
     "map",
     "seeds",
     "base_seed",
@@ -27,11 +27,53 @@ const SWEEP_KEYS: [&str; 7] = [
     "interval",
     "plot",
     "main_steps",
+    "format",
 ];
 
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
-pub const OUTPUT_KEYS: [&str; 3] = ["bootstrap", "interval", "plot"];
+pub const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
+
+/// The format of a sweep's per-window rows (`format` in its config): `runs.csv`, or the same columns
+/// typed in `runs.parquet` (written and read by an rgoal built with the `parquet` feature, the default). The other files are CSV either way: they hold a row per run or per grid point.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum RunsFormat {
+    #[default]
+    Csv,
+    Parquet,
+}
+
+impl RunsFormat {
+    pub const ALL: [RunsFormat; 2] = [RunsFormat::Csv, RunsFormat::Parquet];
+
+    /// Its name in a config.
+    pub fn name(self) -> &'static str {
+        match self {
+            RunsFormat::Csv => "csv",
+            RunsFormat::Parquet => "parquet",
+        }
+    }
+
+    /// The file the rows go to.
+    pub fn file(self) -> &'static str {
+        match self {
+            RunsFormat::Csv => crate::export::sweep::RUNS_FILE,
+            RunsFormat::Parquet => crate::export::sweep::RUNS_PARQUET_FILE,
+        }
+    }
+
+    /// Refuses a format this build cannot write, before any run runs.
+    pub fn check_built(self) -> Result<(), ConfigError> {
+        if self == RunsFormat::Parquet && !cfg!(feature = "parquet") {
+            return Err(ConfigError::new(
+                "format",
+                "\"parquet\" needs an rgoal built with the parquet feature, which this one was built without \
+                 (--no-default-features): build it with cargo build --release, or write format = \"csv\"",
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;
@@ -87,6 +129,8 @@ pub struct SweepSpec {
     /// its pre-training budget (`pretrain` x 1000) plus this, so that runs of different P get equal main
     /// phases (`steps` is not given then).
     pub main_steps: Option<u64>,
+    /// The format of the per-window rows.
+    pub format: RunsFormat,
 }
 
 /// One point of the grid.
@@ -204,6 +248,19 @@ impl SweepSpec {
                     return Err(ConfigError::new(
                         "interval",
                         format!("expected the name of a method, got {other}"),
+                    ));
+                }
+            },
+            format: match table.get("format") {
+                None => RunsFormat::Csv,
+                Some(toml::Value::String(s)) => RunsFormat::ALL
+                    .into_iter()
+                    .find(|f| f.name() == s)
+                    .ok_or_else(|| ConfigError::new("format", format!("expected \"csv\" or \"parquet\", got {s:?}")))?,
+                Some(other) => {
+                    return Err(ConfigError::new(
+                        "format",
+                        format!("expected \"csv\" or \"parquet\", got {other}"),
                     ));
                 }
             },
@@ -350,6 +407,10 @@ impl SweepSpec {
         }
         if let Some(main) = self.main_steps {
             t.insert("main_steps".into(), toml::Value::Integer(main as i64));
+        }
+        // Only where it is not the default, so that the manifests of CSV sweeps stay as they were.
+        if self.format != RunsFormat::Csv {
+            t.insert("format".into(), toml::Value::String(self.format.name().into()));
         }
         if let Some(plot) = &self.plot {
             t.insert(

@@ -20,6 +20,7 @@ mod main_phase;
 mod maps;
 mod numerics;
 mod params;
+mod parquet;
 mod parsers;
 mod paths;
 mod plot;

@@ -1,0 +1,407 @@
+//! Parquet files of [`TypedRow`] rows: the same columns as their CSV, in the same order and under the
+//! same names, typed (whole numbers as INT64, real numbers as DOUBLE, booleans, text as UTF-8) and
+//! stored by column, dictionary-encoded and Snappy-compressed, which pandas, polars, DuckDB and Arrow
+//! read directly. A sweep's `runs.csv` is the file that grows with runs times windows; `format =
+//! "parquet"` writes it as `runs.parquet` instead (the `parquet` feature, on by default).
+//!
+//! The bytes depend only on the rows: row groups hold a fixed number of rows, and nothing else (no time,
+//! no path) is written, so a sweep's file is the same whatever its threads, shards or interruptions.
+//! Every value is made from the CSV's text of the column and read back to that text, so that the file
+//! and the CSV say the same thing and one reader ([`CsvRow::from_columns`](super::CsvRow::from_columns)) reads both.
+
+use std::io::Write;
+use std::marker::PhantomData;
+use std::sync::Arc;
+
+use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
+use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::file::properties::WriterProperties;
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::file::writer::SerializedFileWriter;
+use parquet::record::Field;
+use parquet::schema::types::Type;
+
+use super::columns::{ColumnKind, MapColumns, TypedRow, column_kinds, csv_header, row_from_fields};
+use crate::base::ConfigError;
+use crate::world::source::GENERATED_COLUMNS;
+
+/// The rows of a row group: a reader can skip or read one group at a time, and a writer holds one group
+/// (about 10 MB for a sweep's runs) before it writes it.
+pub const ROWS_PER_GROUP: usize = 65_536;
+
+/// Rows of `R` written one at a time to `W` as a Parquet file; [`ParquetSink::finish`] writes the last
+/// row group and the footer.
+pub struct ParquetSink<R, W: Write + Send> {
+    writer: SerializedFileWriter<W>,
+    columns: Vec<ColumnValues>,
+    rows: usize,
+    kinds: PhantomData<fn(&R)>,
+}
+
+/// The values of one column of the row group being filled, and their definition levels for a column
+/// that may be empty (1 for a value, 0 for none).
+enum ColumnValues {
+    Integer(Vec<i64>, Option<Vec<i16>>),
+    Float(Vec<f64>, Option<Vec<i16>>),
+    Text(Vec<ByteArray>, Option<Vec<i16>>),
+    Boolean(Vec<bool>, Option<Vec<i16>>),
+}
+
+impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
+    /// A sink into `w` of rows whose map columns are `map`.
+    pub fn new(w: W, map: MapColumns) -> std::io::Result<Self> {
+        let header = csv_header::<R>(map);
+        let kinds = column_kinds::<R>(map);
+        let fields = header
+            .iter()
+            .zip(&kinds)
+            .map(|(name, &(kind, optional))| {
+                let physical = match kind {
+                    ColumnKind::Integer => PhysicalType::INT64,
+                    ColumnKind::Float => PhysicalType::DOUBLE,
+                    ColumnKind::Text => PhysicalType::BYTE_ARRAY,
+                    ColumnKind::Boolean => PhysicalType::BOOLEAN,
+                };
+                let repetition = if optional {
+                    Repetition::OPTIONAL
+                } else {
+                    Repetition::REQUIRED
+                };
+                let logical = (kind == ColumnKind::Text).then_some(LogicalType::String);
+                Type::primitive_type_builder(name, physical)
+                    .with_repetition(repetition)
+                    .with_logical_type(logical)
+                    .build()
+                    .map(Arc::new)
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(io_error)?;
+        let schema = Type::group_type_builder("schema")
+            .with_fields(fields)
+            .build()
+            .map_err(io_error)?;
+        let properties = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
+        let writer = SerializedFileWriter::new(w, Arc::new(schema), Arc::new(properties)).map_err(io_error)?;
+        let columns = kinds
+            .iter()
+            .map(|&(kind, optional)| ColumnValues::new(kind, optional))
+            .collect();
+        Ok(ParquetSink {
+            writer,
+            columns,
+            rows: 0,
+            kinds: PhantomData,
+        })
+    }
+
+    /// Writes one row (its row group once it is full).
+    pub fn push(&mut self, r: &R) -> std::io::Result<()> {
+        let texts = r
+            .leading()
+            .into_iter()
+            .chain(r.params().0.iter().cloned())
+            .chain(r.trailing());
+        let mut n = 0;
+        for (column, text) in self.columns.iter_mut().zip(texts) {
+            column.push(&text)?;
+            n += 1;
+        }
+        if n != self.columns.len() {
+            return Err(io_error(format!(
+                "a row of {n} columns in a file of {}",
+                self.columns.len()
+            )));
+        }
+        self.rows += 1;
+        if self.rows == ROWS_PER_GROUP {
+            self.write_group()?;
+        }
+        Ok(())
+    }
+
+    /// Writes the rows not yet written and the file's footer, and gives the writer back.
+    pub fn finish(mut self) -> std::io::Result<W> {
+        if self.rows > 0 {
+            self.write_group()?;
+        }
+        self.writer.into_inner().map_err(io_error)
+    }
+
+    fn write_group(&mut self) -> std::io::Result<()> {
+        let mut group = self.writer.next_row_group().map_err(io_error)?;
+        for column in &mut self.columns {
+            let mut writer = group
+                .next_column()
+                .map_err(io_error)?
+                .ok_or_else(|| io_error("the schema has fewer columns than the rows"))?;
+            let written = match column {
+                ColumnValues::Integer(v, d) => writer.typed::<Int64Type>().write_batch(v, d.as_deref(), None),
+                ColumnValues::Float(v, d) => writer.typed::<DoubleType>().write_batch(v, d.as_deref(), None),
+                ColumnValues::Text(v, d) => writer.typed::<ByteArrayType>().write_batch(v, d.as_deref(), None),
+                ColumnValues::Boolean(v, d) => writer.typed::<BoolType>().write_batch(v, d.as_deref(), None),
+            };
+            written.map_err(io_error)?;
+            writer.close().map_err(io_error)?;
+            column.clear();
+        }
+        group.close().map_err(io_error)?;
+        self.rows = 0;
+        Ok(())
+    }
+}
+
+impl ColumnValues {
+    fn new(kind: ColumnKind, optional: bool) -> ColumnValues {
+        let levels = optional.then(Vec::new);
+        match kind {
+            ColumnKind::Integer => ColumnValues::Integer(Vec::new(), levels),
+            ColumnKind::Float => ColumnValues::Float(Vec::new(), levels),
+            ColumnKind::Text => ColumnValues::Text(Vec::new(), levels),
+            ColumnKind::Boolean => ColumnValues::Boolean(Vec::new(), levels),
+        }
+    }
+
+    /// Adds the value written `text` in the CSV (none, for an empty text in a column that may be empty).
+    fn push(&mut self, text: &str) -> std::io::Result<()> {
+        let bad = |kind: &str| io_error(format!("{text:?} is not {kind}"));
+        let levels = match self {
+            ColumnValues::Integer(_, d)
+            | ColumnValues::Float(_, d)
+            | ColumnValues::Text(_, d)
+            | ColumnValues::Boolean(_, d) => d,
+        };
+        if let Some(levels) = levels {
+            levels.push(i16::from(!text.is_empty()));
+            if text.is_empty() {
+                return Ok(());
+            }
+        }
+        match self {
+            ColumnValues::Integer(v, _) => v.push(text.parse().map_err(|_| bad("a whole number"))?),
+            ColumnValues::Float(v, _) => v.push(text.parse().map_err(|_| bad("a number"))?),
+            ColumnValues::Text(v, _) => v.push(ByteArray::from(text)),
+            ColumnValues::Boolean(v, _) => v.push(text.parse().map_err(|_| bad("true or false"))?),
+        }
+        Ok(())
+    }
+
+    fn clear(&mut self) {
+        match self {
+            ColumnValues::Integer(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
+            ColumnValues::Float(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
+            ColumnValues::Text(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
+            ColumnValues::Boolean(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
+        };
+    }
+}
+
+/// The Parquet bytes of `rows`, whose map columns are `map`.
+pub fn parquet_bytes<R: TypedRow>(rows: &[R], map: MapColumns) -> Vec<u8> {
+    let mut sink = ParquetSink::<R, _>::new(Vec::new(), map).expect("writing to memory cannot fail");
+    for r in rows {
+        sink.push(r).expect("rgoal's own rows are of their columns' kinds");
+    }
+    sink.finish().expect("writing to memory cannot fail")
+}
+
+/// Reads the rows of a Parquet file of `R`; `source` names the file in errors, which give the row. Its
+/// columns must be those [`ParquetSink`] writes, by name and in order.
+pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<Vec<R>, ConfigError> {
+    let not_parquet = |e: parquet::errors::ParquetError| {
+        ConfigError::new(
+            source,
+            format!("not a Parquet file rgoal can read ({e}); it may be damaged or cut short"),
+        )
+    };
+    let reader = SerializedFileReader::new(bytes::Bytes::from(bytes)).map_err(not_parquet)?;
+    let got: Vec<String> = reader
+        .metadata()
+        .file_metadata()
+        .schema_descr()
+        .columns()
+        .iter()
+        .map(|c| c.name().to_string())
+        .collect();
+    let map = if got.get(R::LEADING.len() + 1).map(String::as_str) == Some(GENERATED_COLUMNS[0]) {
+        MapColumns::NameAndGenerator
+    } else {
+        MapColumns::Name
+    };
+    let want = csv_header::<R>(map);
+    if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k)) {
+        return Err(ConfigError::new(
+            source,
+            format!(
+                "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
+                k + 1,
+                got.get(k).map_or("", String::as_str),
+                want.get(k).map_or("", String::as_str)
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    for (i, row) in reader.get_row_iter(None).map_err(not_parquet)?.enumerate() {
+        let at = format!("{source}: row {}", i + 1);
+        let row = row.map_err(|e| ConfigError::new(&at, e.to_string()))?;
+        let texts = row
+            .get_column_iter()
+            .map(|(name, field)| {
+                text_of(field).ok_or_else(|| {
+                    ConfigError::new(
+                        &at,
+                        format!("column {name} holds {field}, of a type rgoal never writes"),
+                    )
+                })
+            })
+            .collect::<Result<Vec<String>, ConfigError>>()?;
+        rows.push(row_from_fields(
+            texts.iter().map(String::as_str).collect(),
+            map,
+            0,
+            &at,
+        )?);
+    }
+    Ok(rows)
+}
+
+/// A value as its CSV column writes it: a real number in its shortest exact form, as Rust prints it
+/// (what the writer parsed it from), none as the empty text.
+fn text_of(field: &Field) -> Option<String> {
+    Some(match field {
+        Field::Null => String::new(),
+        Field::Bool(b) => b.to_string(),
+        Field::Long(i) => i.to_string(),
+        Field::Double(x) => x.to_string(),
+        Field::Str(s) => s.clone(),
+        _ => return None,
+    })
+}
+
+fn io_error(e: impl ToString) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidData, e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::ParamColumns;
+    use crate::export::sweep::RunsRow;
+    use crate::run::{Phase, RunConfig, Window};
+
+    fn row(run_id: u64, map: &str, generator: Option<[String; 6]>, config: &RunConfig, window: Window) -> RunsRow {
+        RunsRow {
+            run_id,
+            params: match generator {
+                Some(g) => ParamColumns::with_generator(map, g, config),
+                None => ParamColumns::of(map, config),
+            },
+            seed: run_id % 3,
+            window,
+        }
+    }
+
+    /// The rows as the CSV reader reads them back (a window without episodes has no length there).
+    fn through_csv(rows: &[RunsRow], map: MapColumns) -> Vec<RunsRow> {
+        crate::export::parse_rows(&crate::export::csv_bytes(rows, Some(map)), "runs.csv").unwrap()
+    }
+
+    fn window(step: u64, episodes: u64, phase: Phase) -> Window {
+        Window {
+            phase,
+            step,
+            len: 1000,
+            episodes,
+        }
+    }
+
+    /// Every kind of column, a fraction that is not exact in binary, an f32 parameter, and the empty
+    /// generator columns of a map file beside a generated map's: the rows read back equal, through the
+    /// same reader as the CSV's.
+    #[test]
+    fn rows_read_back_as_written() {
+        let config = RunConfig {
+            alpha: 0.3,
+            beta: 1.5,
+            near_distance: 2.0 / 3.0,
+            stack: false,
+            ..RunConfig::default()
+        };
+        let generated = ["24", "20", "12", "5", "0.35", "7"].map(String::from);
+        let rows = vec![
+            row(
+                0,
+                "maps/a.txt",
+                Some(Default::default()),
+                &config,
+                window(1000, 3, Phase::Pretrain),
+            ),
+            row(
+                1,
+                "maps/a.txt",
+                Some(Default::default()),
+                &config,
+                window(2000, 0, Phase::Main),
+            ),
+            row(
+                2,
+                "gen-24x20",
+                Some(generated),
+                &RunConfig::default(),
+                window(1000, 7, Phase::Main),
+            ),
+        ];
+        let bytes = parquet_bytes(&rows, MapColumns::NameAndGenerator);
+        assert_eq!(&bytes[..4], b"PAR1");
+        let back: Vec<RunsRow> = parse_parquet_rows(bytes, "runs.parquet").unwrap();
+        assert_eq!(back, through_csv(&rows, MapColumns::NameAndGenerator));
+
+        let plain = vec![row(
+            5,
+            "maps/paper-fig4.txt",
+            None,
+            &config,
+            window(3000, 56, Phase::Main),
+        )];
+        let back: Vec<RunsRow> = parse_parquet_rows(parquet_bytes(&plain, MapColumns::Name), "runs.parquet").unwrap();
+        assert_eq!(back, plain);
+    }
+
+    /// More rows than a row group: several groups, the same rows back, and the same bytes every time.
+    #[test]
+    fn rows_span_row_groups_and_bytes_repeat() {
+        let config = RunConfig::default();
+        let rows: Vec<RunsRow> = (0..ROWS_PER_GROUP as u64 + 10)
+            .map(|i| {
+                row(
+                    i / 4,
+                    "m.txt",
+                    None,
+                    &config,
+                    window(1000 * (i % 4 + 1), i % 17, Phase::Main),
+                )
+            })
+            .collect();
+        let bytes = parquet_bytes(&rows, MapColumns::Name);
+        assert_eq!(bytes, parquet_bytes(&rows, MapColumns::Name));
+        let reader = SerializedFileReader::new(bytes::Bytes::from(bytes.clone())).unwrap();
+        assert_eq!(reader.metadata().num_row_groups(), 2);
+        let back: Vec<RunsRow> = parse_parquet_rows(bytes, "runs.parquet").unwrap();
+        assert!(back == through_csv(&rows, MapColumns::Name), "the rows differ");
+    }
+
+    #[test]
+    fn a_damaged_file_is_refused_by_name() {
+        let rows = vec![row(
+            0,
+            "m.txt",
+            None,
+            &RunConfig::default(),
+            window(1000, 1, Phase::Main),
+        )];
+        let mut bytes = parquet_bytes(&rows, MapColumns::Name);
+        bytes.truncate(bytes.len() - 20);
+        let e = parse_parquet_rows::<RunsRow>(bytes, "d/runs.parquet").unwrap_err();
+        assert_eq!(e.key, "d/runs.parquet");
+        assert!(e.message.contains("not a Parquet file"), "{e}");
+    }
+}
