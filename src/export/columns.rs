@@ -217,38 +217,87 @@ pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<MapColumns>) -> Vec<u8> {
 }
 
 /// Rows of `R` written one at a time to `W` as CSV, byte for byte as [`csv_bytes`] writes them all at
-/// once: what writes a file too large to hold as rows.
+/// once: what writes a file too large to hold as rows. The encoding is the `csv` crate's default (a
+/// field quoted when it holds a comma, a quote, CR or LF; quotes doubled; LF after each record), written
+/// here by hand for the sweep's hot loop: a grid point's parameter columns, the same on every row of
+/// its runs, are encoded once and their bytes reused (a `runs.csv` row is mostly those columns).
+/// `tests::the_sink_writes_what_the_csv_crate_writes` holds it to the crate's bytes.
 pub struct CsvSink<R, W: std::io::Write> {
-    w: csv::Writer<W>,
+    w: W,
+    /// The parameter columns of the last row, and their encoded bytes.
+    params: Option<(ParamColumns, Vec<u8>)>,
+    line: Vec<u8>,
     rows: std::marker::PhantomData<fn(&R)>,
 }
 
 impl<R: CsvRow, W: std::io::Write> CsvSink<R, W> {
     /// A sink into `w`, which first gets the header of rows with the map columns `header`, if given.
-    pub fn new(w: W, header: Option<MapColumns>) -> std::io::Result<Self> {
-        let mut w = csv::Writer::from_writer(w);
+    pub fn new(mut w: W, header: Option<MapColumns>) -> std::io::Result<Self> {
         if let Some(map) = header {
-            w.write_record(csv_header::<R>(map))?;
+            let mut line = Vec::new();
+            encode_fields(&mut line, csv_header::<R>(map).iter().map(String::as_str));
+            line.push(b'\n');
+            w.write_all(&line)?;
         }
         Ok(CsvSink {
             w,
+            params: None,
+            line: Vec::new(),
             rows: std::marker::PhantomData,
         })
     }
 
     /// Writes one row.
     pub fn push(&mut self, r: &R) -> std::io::Result<()> {
-        let record = r
-            .leading()
-            .into_iter()
-            .chain(r.params().0.iter().cloned())
-            .chain(r.trailing());
-        Ok(self.w.write_record(record)?)
+        if self.params.as_ref().is_none_or(|(p, _)| p != r.params()) {
+            let mut bytes = Vec::new();
+            encode_fields(&mut bytes, r.params().0.iter().map(String::as_str));
+            self.params = Some((r.params().clone(), bytes));
+        }
+        let params = &self.params.as_ref().expect("just set").1;
+        let line = &mut self.line;
+        line.clear();
+        let leading = r.leading();
+        encode_fields(line, leading.iter().map(String::as_str));
+        if !leading.is_empty() {
+            line.push(b',');
+        }
+        line.extend_from_slice(params);
+        let trailing = r.trailing();
+        if !trailing.is_empty() {
+            line.push(b',');
+        }
+        encode_fields(line, trailing.iter().map(String::as_str));
+        line.push(b'\n');
+        self.w.write_all(line)
     }
 
-    /// The writer, every row flushed into it.
+    /// The writer, every row written into it.
     pub fn into_inner(self) -> std::io::Result<W> {
-        self.w.into_inner().map_err(|e| e.into_error())
+        Ok(self.w)
+    }
+}
+
+/// Appends `fields` to `out` as CSV fields separated by commas, each quoted where the `csv` crate's
+/// default writer quotes it.
+fn encode_fields<'a>(out: &mut Vec<u8>, fields: impl Iterator<Item = &'a str>) {
+    for (i, field) in fields.enumerate() {
+        if i > 0 {
+            out.push(b',');
+        }
+        let bytes = field.as_bytes();
+        if bytes.iter().any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n')) {
+            out.push(b'"');
+            for &b in bytes {
+                if b == b'"' {
+                    out.push(b'"');
+                }
+                out.push(b);
+            }
+            out.push(b'"');
+        } else {
+            out.extend_from_slice(bytes);
+        }
     }
 }
 
@@ -298,4 +347,50 @@ pub(crate) fn field<T: std::str::FromStr>(value: &str, name: &str) -> Result<T, 
     value
         .parse()
         .map_err(|_| format!("column {name} holds {value:?}, which is not a number"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::sweep::StatusRow;
+    use proptest::prelude::*;
+
+    /// The bytes the `csv` crate's default writer gives the same records.
+    fn by_the_csv_crate(rows: &[StatusRow], map: MapColumns) -> Vec<u8> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(csv_header::<StatusRow>(map)).unwrap();
+        for r in rows {
+            let record = r
+                .leading()
+                .into_iter()
+                .chain(r.params().0.iter().cloned())
+                .chain(r.trailing());
+            w.write_record(record).unwrap();
+        }
+        w.into_inner().unwrap()
+    }
+
+    proptest! {
+        /// Map names and error texts of any characters (commas, quotes, CR, LF, spaces, empty), rows
+        /// whose parameter columns repeat and change: the sink writes what the crate writes.
+        #[test]
+        fn the_sink_writes_what_the_csv_crate_writes(
+            maps in proptest::collection::vec("[a-z,\" \r\n\t;é]{0,6}", 1..4),
+            errors in proptest::collection::vec("[a-z,\" \r\n]{0,6}", 1..6),
+        ) {
+            let rows: Vec<StatusRow> = errors
+                .iter()
+                .enumerate()
+                .map(|(i, error)| StatusRow {
+                    run_id: i as u64,
+                    params: ParamColumns::of(&maps[i % maps.len()], &RunConfig::default()),
+                    seed: i as u64,
+                    ok: error.is_empty(),
+                    error: error.clone(),
+                    counters: Default::default(),
+                })
+                .collect();
+            prop_assert_eq!(csv_bytes(&rows, Some(MapColumns::Name)), by_the_csv_crate(&rows, MapColumns::Name));
+        }
+    }
 }

@@ -96,14 +96,11 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
 
     /// Writes one row (its row group once it is full).
     pub fn push(&mut self, r: &R) -> std::io::Result<()> {
-        let texts = r
-            .leading()
-            .into_iter()
-            .chain(r.params().0.iter().cloned())
-            .chain(r.trailing());
+        let (leading, trailing) = (r.leading(), r.trailing());
+        let texts = leading.iter().chain(&r.params().0).chain(&trailing).map(String::as_str);
         let mut n = 0;
         for (column, text) in self.columns.iter_mut().zip(texts) {
-            column.push(&text)?;
+            column.push(text)?;
             n += 1;
         }
         if n != self.columns.len() {
@@ -179,7 +176,12 @@ impl ColumnValues {
         match self {
             ColumnValues::Integer(v, _) => v.push(text.parse().map_err(|_| bad("a whole number"))?),
             ColumnValues::Float(v, _) => v.push(text.parse().map_err(|_| bad("a number"))?),
-            ColumnValues::Text(v, _) => v.push(ByteArray::from(text)),
+            // A text column repeats its values (a grid point's map and choices, the phase): a repeat
+            // shares the last value's bytes instead of allocating them again.
+            ColumnValues::Text(v, _) => match v.last() {
+                Some(last) if last.data() == text.as_bytes() => v.push(last.clone()),
+                _ => v.push(ByteArray::from(text)),
+            },
             ColumnValues::Boolean(v, _) => v.push(text.parse().map_err(|_| bad("true or false"))?),
         }
         Ok(())

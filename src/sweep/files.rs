@@ -27,28 +27,45 @@ fn point_of<'a>(spec: &SweepSpec, points: &'a [GridPoint], run_id: u64) -> &'a G
     &points[(run_id / spec.seeds) as usize]
 }
 
-/// The `runs.csv` rows of one finished run (none for a failed run).
-pub(crate) fn runs_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> Vec<RunsRow> {
-    if entry.status != Status::Ok {
-        return Vec::new();
+/// The `runs.csv` bytes of one finished run's rows, header left out (none for a failed run).
+pub(crate) fn runs_csv_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> Vec<u8> {
+    let mut sink = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
+    if entry.status == Status::Ok {
+        push_window_rows(
+            &mut sink,
+            spec,
+            &spec.columns(point),
+            entry.run_id,
+            &entry.result(&point.config),
+        )
+        .expect("writing to memory cannot fail");
     }
-    window_rows(spec, &spec.columns(point), entry.run_id, &entry.result(&point.config)).collect()
+    sink.into_inner().expect("writing to memory cannot fail")
 }
 
-/// The `runs.csv` row of each window of the finished run `run_id`.
-fn window_rows<'a>(
+/// Writes the `runs.csv` row of each window of the finished run `run_id`: one row takes each window's
+/// values in turn, so that the parameter columns are copied once per run, not once per row.
+fn push_window_rows<W: Write>(
+    sink: &mut CsvSink<RunsRow, W>,
     spec: &SweepSpec,
-    params: &'a ParamColumns,
+    params: &ParamColumns,
     run_id: u64,
-    result: &'a crate::run::RunResult,
-) -> impl Iterator<Item = RunsRow> + 'a {
-    let seed = run_id % spec.seeds;
-    result.windows.iter().map(move |window| RunsRow {
+    result: &crate::run::RunResult,
+) -> std::io::Result<()> {
+    let Some(&first) = result.windows.first() else {
+        return Ok(());
+    };
+    let mut row = RunsRow {
         run_id,
         params: params.clone(),
-        seed,
-        window: *window,
-    })
+        seed: run_id % spec.seeds,
+        window: first,
+    };
+    for window in &result.windows {
+        row.window = *window;
+        sink.push(&row)?;
+    }
+    Ok(())
 }
 
 /// Writes `runs.csv` (one row per run and window) atomically, a run at a time: the rows are never all
@@ -63,7 +80,7 @@ pub(crate) fn write_runs_csv(
     file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.map_columns())))
         .map_err(FileError::write(path))?;
     for e in entries {
-        let rows = csv_bytes(&runs_rows(spec, point_of(spec, points, e.run_id), e), None);
+        let rows = runs_csv_rows(spec, point_of(spec, points, e.run_id), e);
         file.write_all(&rows).map_err(FileError::write(path))?;
     }
     file.commit().map_err(FileError::write(path))
@@ -192,8 +209,10 @@ enum RunsSink {
 /// The per-window rows of a piece of runs, made for their sink.
 enum RunsPiece {
     Csv(Vec<u8>),
+    /// The grid point's parameter columns once, and each run's id, seed and windows: its rows are made
+    /// one at a time as they are written, so that a piece never holds a row's copy of the columns.
     #[cfg(feature = "parquet")]
-    Parquet(Vec<RunsRow>),
+    Parquet(ParamColumns, Vec<(u64, u64, Vec<Window>)>),
 }
 
 impl RunsSink {
@@ -227,17 +246,19 @@ impl RunsSink {
         ok: &[&Entry],
         results: &[crate::run::RunResult],
     ) -> RunsPiece {
-        let rows = ok
-            .iter()
-            .zip(results)
-            .flat_map(|(e, result)| window_rows(spec, params, e.run_id, result));
         match format {
             #[cfg(feature = "parquet")]
-            RunsFormat::Parquet => RunsPiece::Parquet(rows.collect()),
+            RunsFormat::Parquet => RunsPiece::Parquet(
+                params.clone(),
+                ok.iter()
+                    .zip(results)
+                    .map(|(e, r)| (e.run_id, e.run_id % spec.seeds, r.windows.clone()))
+                    .collect(),
+            ),
             _ => {
                 let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
-                for row in rows {
-                    runs.push(&row).expect("writing to memory cannot fail");
+                for (e, result) in ok.iter().zip(results) {
+                    push_window_rows(&mut runs, spec, params, e.run_id, result).expect("writing to memory cannot fail");
                 }
                 RunsPiece::Csv(runs.into_inner().expect("writing to memory cannot fail"))
             }
@@ -248,7 +269,23 @@ impl RunsSink {
         match (self, piece) {
             (RunsSink::Csv(file), RunsPiece::Csv(bytes)) => file.write_all(bytes),
             #[cfg(feature = "parquet")]
-            (RunsSink::Parquet(sink), RunsPiece::Parquet(rows)) => rows.iter().try_for_each(|r| sink.push(r)),
+            (RunsSink::Parquet(sink), RunsPiece::Parquet(params, runs)) => {
+                // One row, its parameter columns copied once, takes each window's values in turn.
+                let mut row: Option<RunsRow> = None;
+                for (run_id, seed, windows) in runs {
+                    for window in windows {
+                        let row = row.get_or_insert_with(|| RunsRow {
+                            run_id: *run_id,
+                            params: params.clone(),
+                            seed: *seed,
+                            window: *window,
+                        });
+                        (row.run_id, row.seed, row.window) = (*run_id, *seed, *window);
+                        sink.push(row)?;
+                    }
+                }
+                Ok(())
+            }
             #[cfg(feature = "parquet")]
             _ => unreachable!("a piece is made for its sink's format"),
         }
@@ -500,9 +537,7 @@ fn piece(
         .collect();
     let mut lengths = (crate::run::record::new_histogram(), crate::run::record::new_histogram());
     for e in &ok {
-        let l = e.lengths();
-        lengths.0.add(&l.pretrain).expect("auto-resizing histograms add");
-        lengths.1.add(&l.main).expect("auto-resizing histograms add");
+        e.add_lengths(&mut lengths.0, &mut lengths.1);
     }
     Piece {
         journal: journal.into_bytes(),

@@ -17,8 +17,9 @@ use super::shard::Shard;
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{RecordAppender, read_input_if_any};
 use crate::base::{ConfigError, FileError};
-use crate::run::record::{EpisodeLengths, RunRecord, new_histogram};
+use crate::run::record::RunRecord;
 use crate::run::{Counters, RunConfig, RunResult, windows_from};
+use hdrhistogram::Histogram;
 
 /// The journal's file name in a sweep directory.
 pub const FILE: &str = "journal.jsonl";
@@ -56,18 +57,10 @@ pub struct Entry {
     pub lengths_main: Vec<(u64, u64)>,
 }
 
-fn buckets(h: &hdrhistogram::Histogram<u64>) -> Vec<(u64, u64)> {
+fn buckets(h: &Histogram<u64>) -> Vec<(u64, u64)> {
     h.iter_recorded()
         .map(|v| (v.value_iterated_to(), v.count_at_value()))
         .collect()
-}
-
-fn histogram(buckets: &[(u64, u64)]) -> hdrhistogram::Histogram<u64> {
-    let mut h = new_histogram();
-    for &(v, n) in buckets {
-        h.record_n(v, n).expect("an auto-resizing histogram records any value");
-    }
-    h
 }
 
 impl Entry {
@@ -108,10 +101,15 @@ impl Entry {
         }
     }
 
-    pub fn lengths(&self) -> EpisodeLengths {
-        EpisodeLengths {
-            pretrain: histogram(&self.lengths_pretrain),
-            main: histogram(&self.lengths_main),
+    /// Adds the run's episode lengths to `pretrain` and `main`: each bucket recorded straight into them,
+    /// which counts as adding a histogram of the run's own would, without making one (its allocation and
+    /// zeroing were a tenth of the work of making a sweep's files).
+    pub fn add_lengths(&self, pretrain: &mut Histogram<u64>, main: &mut Histogram<u64>) {
+        for (buckets, into) in [(&self.lengths_pretrain, pretrain), (&self.lengths_main, main)] {
+            for &(v, n) in buckets {
+                into.record_n(v, n)
+                    .expect("an auto-resizing histogram records any value");
+            }
         }
     }
 
@@ -209,7 +207,8 @@ pub(crate) struct Index {
 
 /// Reads a journal as [`read`] does, line by line, keeping only where each good entry is: a journal too
 /// large to hold as entries can be indexed, then read a slice of runs at a time ([`read_spans`]).
-pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -> Result<Index, FileError> {
+pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String> + Sync) -> Result<Index, FileError> {
+    use rayon::prelude::*;
     use std::io::BufRead;
     let mut index = Index {
         spans: Vec::new(),
@@ -221,26 +220,48 @@ pub(crate) fn index(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) -
         Err(e) => return Err(unreadable(path, e)),
     };
     let mut reader = std::io::BufReader::with_capacity(1 << 16, file);
-    let (mut line, mut offset) = (Vec::new(), 0u64);
-    for i in 0.. {
-        line.clear();
-        let n = reader.read_until(b'\n', &mut line).map_err(|e| unreadable(path, e))?;
-        let Some(body) = line.strip_suffix(b"\n") else { break };
-        match Entry::parse_line(body).and_then(|e| check(&e).map(|()| e)) {
-            Ok(e) => index.spans.push(Span {
-                run_id: e.run_id,
-                failed: e.status == Status::Failed,
-                offset,
-                len: n as u32,
-            }),
-            Err(why) => index.bad.push(BadLine { line: i + 1, why }),
+    let (mut offset, mut number) = (0u64, 0usize);
+    // The lines are read LINES_AT_ONCE at a time and parsed in parallel: the parse is most of the work.
+    let mut lines: Vec<Vec<u8>> = Vec::new();
+    loop {
+        lines.clear();
+        while lines.len() < LINES_AT_ONCE {
+            let mut line = Vec::new();
+            reader.read_until(b'\n', &mut line).map_err(|e| unreadable(path, e))?;
+            // A last line without its newline is torn: it is not a record.
+            if !line.ends_with(b"\n") {
+                break;
+            }
+            lines.push(line);
         }
-        offset += n as u64;
+        let parsed: Vec<Result<Entry, String>> = lines
+            .par_iter()
+            .map(|line| Entry::parse_line(&line[..line.len() - 1]).and_then(|e| check(&e).map(|()| e)))
+            .collect();
+        for (line, parsed) in lines.iter().zip(parsed) {
+            number += 1;
+            match parsed {
+                Ok(e) => index.spans.push(Span {
+                    run_id: e.run_id,
+                    failed: e.status == Status::Failed,
+                    offset,
+                    len: line.len() as u32,
+                }),
+                Err(why) => index.bad.push(BadLine { line: number, why }),
+            }
+            offset += line.len() as u64;
+        }
+        if lines.len() < LINES_AT_ONCE {
+            break;
+        }
     }
     index.spans.sort_by_key(|s| s.run_id);
     index.spans.dedup_by_key(|s| s.run_id);
     Ok(index)
 }
+
+/// How many journal lines [`index`] parses at once (a few MB of them).
+const LINES_AT_ONCE: usize = 1024;
 
 /// The entries of `spans` (a slice of [`Index::spans`]) read back from the journal at `path`, which
 /// must be the file indexed and unchanged since.

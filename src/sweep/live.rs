@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use super::error::SweepError;
-use super::files::{Entries, runs_rows, write_outputs, write_runs_csv};
+use super::files::{Entries, runs_csv_rows, write_outputs, write_runs_csv};
 use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
@@ -17,7 +17,6 @@ use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
 use crate::base::fs::{DirLock, RecordAppender, write_atomic};
-use crate::export::csv_bytes;
 use crate::run::{BATCH, RunError, RunSeed, check_memory};
 use crate::world::Env;
 
@@ -173,7 +172,7 @@ impl Live<'_> {
         // Rows are appended as they come to a CSV; a Parquet file is written whole from the journal when
         // the sweep ends or stops.
         let rows = match self.spec.format {
-            RunsFormat::Csv => csv_bytes(&runs_rows(self.spec, point, &entry), None),
+            RunsFormat::Csv => runs_csv_rows(self.spec, point, &entry),
             RunsFormat::Parquet => Vec::new(),
         };
         let mut guard = self.sinks.lock().expect("no writer panics while holding the lock");
