@@ -10,15 +10,16 @@
 //! the files are byte-identical whatever the thread count, the shard split or the interruptions.
 //!
 //! The files: `spec.rs` reads a config into a grid (`maps.rs` its `map` key, generated maps included,
-//! `bounds.rs` its limits), `open.rs` opens and locks a directory, `grow.rs` grows a finished sweep,
-//! `driver.rs` runs one sweep or a queue of several on one pool, `journal.rs` and `manifest.rs` are the
-//! directory's record, `files.rs` makes the output files from the journal, `merge.rs` joins shards,
-//! `shard.rs` says which runs a shard owns.
+//! `bounds.rs` its limits, `format.rs` its `format` key), `open.rs` opens and locks a directory,
+//! `grow.rs` grows a finished sweep, `driver.rs` runs one sweep or a queue of several on one pool,
+//! `journal.rs` and `manifest.rs` are the directory's record, `files.rs` makes the output files from the
+//! journal, `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
 
 mod bounds;
 mod driver;
 mod error;
 pub(crate) mod files;
+mod format;
 mod grow;
 pub(crate) mod journal;
 mod live;
@@ -38,7 +39,7 @@ pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
 pub(crate) use open::create_out_dir;
 pub use shard::Shard;
-pub use spec::{GridPoint, PlotSpec, SweepSpec};
+pub use spec::{GridPoint, PlotSpec, RunsFormat, SweepSpec};
 
 /// How to run a sweep.
 #[derive(Clone, Debug)]

@@ -18,6 +18,8 @@ use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
 use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
+pub use super::format::RunsFormat;
+
 /// The keys that are not run parameters.
 const SWEEP_KEYS: [&str; 8] = [
     "map",
@@ -33,47 +35,6 @@ const SWEEP_KEYS: [&str; 8] = [
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
 pub const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
-
-/// The format of a sweep's per-window rows (`format` in its config): `runs.csv`, or the same columns
-/// typed in `runs.parquet` (written and read by an rgoal built with the `parquet` feature, the default). The other files are CSV either way: they hold a row per run or per grid point.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-pub enum RunsFormat {
-    #[default]
-    Csv,
-    Parquet,
-}
-
-impl RunsFormat {
-    pub const ALL: [RunsFormat; 2] = [RunsFormat::Csv, RunsFormat::Parquet];
-
-    /// Its name in a config.
-    pub fn name(self) -> &'static str {
-        match self {
-            RunsFormat::Csv => "csv",
-            RunsFormat::Parquet => "parquet",
-        }
-    }
-
-    /// The file the rows go to.
-    pub fn file(self) -> &'static str {
-        match self {
-            RunsFormat::Csv => crate::export::sweep::RUNS_FILE,
-            RunsFormat::Parquet => crate::export::sweep::RUNS_PARQUET_FILE,
-        }
-    }
-
-    /// Refuses a format this build cannot write, before any run runs.
-    pub fn check_built(self) -> Result<(), ConfigError> {
-        if self == RunsFormat::Parquet && !cfg!(feature = "parquet") {
-            return Err(ConfigError::new(
-                "format",
-                "\"parquet\" needs an rgoal built with the parquet feature, which this one was built without \
-                 (--no-default-features): build it with cargo build --release, or write format = \"csv\"",
-            ));
-        }
-        Ok(())
-    }
-}
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;

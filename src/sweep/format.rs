@@ -1,0 +1,45 @@
+//! The format of a sweep's per-window rows: the `format` key of its config.
+
+use crate::base::ConfigError;
+
+/// The format of a sweep's per-window rows (`format` in its config): `runs.csv`, or the same columns
+/// typed in `runs.parquet` (written and read by an rgoal built with the `parquet` feature, the
+/// default). The other files are CSV either way: they hold a row per run or per grid point.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum RunsFormat {
+    #[default]
+    Csv,
+    Parquet,
+}
+
+impl RunsFormat {
+    pub const ALL: [RunsFormat; 2] = [RunsFormat::Csv, RunsFormat::Parquet];
+
+    /// Its name in a config.
+    pub fn name(self) -> &'static str {
+        match self {
+            RunsFormat::Csv => "csv",
+            RunsFormat::Parquet => "parquet",
+        }
+    }
+
+    /// The file the rows go to.
+    pub fn file(self) -> &'static str {
+        match self {
+            RunsFormat::Csv => crate::export::sweep::RUNS_FILE,
+            RunsFormat::Parquet => crate::export::sweep::RUNS_PARQUET_FILE,
+        }
+    }
+
+    /// Refuses a format this build cannot write, before any run runs.
+    pub fn check_built(self) -> Result<(), ConfigError> {
+        if self == RunsFormat::Parquet && !cfg!(feature = "parquet") {
+            return Err(ConfigError::new(
+                "format",
+                "\"parquet\" needs an rgoal built with the parquet feature, which this one was built without \
+                 (--no-default-features): build it with cargo build --release, or write format = \"csv\"",
+            ));
+        }
+        Ok(())
+    }
+}
