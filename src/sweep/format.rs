@@ -23,6 +23,19 @@ impl RunsFormat {
         }
     }
 
+    /// The format a config's `format` key gives (CSV where there is none); the error names the key.
+    pub fn from_config(value: Option<&toml::Value>) -> Result<RunsFormat, ConfigError> {
+        let expected = "expected \"csv\" or \"parquet\"";
+        match value {
+            None => Ok(RunsFormat::Csv),
+            Some(toml::Value::String(s)) => RunsFormat::ALL
+                .into_iter()
+                .find(|f| f.name() == s)
+                .ok_or_else(|| ConfigError::new("format", format!("{expected}, got {s:?}"))),
+            Some(other) => Err(ConfigError::new("format", format!("{expected}, got {other}"))),
+        }
+    }
+
     /// The file the rows go to.
     pub fn file(self) -> &'static str {
         match self {

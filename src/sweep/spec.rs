@@ -212,19 +212,7 @@ impl SweepSpec {
                     ));
                 }
             },
-            format: match table.get("format") {
-                None => RunsFormat::Csv,
-                Some(toml::Value::String(s)) => RunsFormat::ALL
-                    .into_iter()
-                    .find(|f| f.name() == s)
-                    .ok_or_else(|| ConfigError::new("format", format!("expected \"csv\" or \"parquet\", got {s:?}")))?,
-                Some(other) => {
-                    return Err(ConfigError::new(
-                        "format",
-                        format!("expected \"csv\" or \"parquet\", got {other}"),
-                    ));
-                }
-            },
+            format: RunsFormat::from_config(table.get("format"))?,
             plot: match table.get("plot") {
                 None => None,
                 Some(v) => Some(
