@@ -34,6 +34,8 @@ pub const ROWS_PER_GROUP: usize = 65_536;
 pub struct ParquetSink<R, W: Write + Send> {
     writer: SerializedFileWriter<W>,
     columns: Vec<ColumnValues>,
+    /// Each column's text of its last value.
+    last: Vec<String>,
     rows: usize,
     kinds: PhantomData<fn(&R)>,
 }
@@ -82,13 +84,15 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
             .map_err(io_error)?;
         let properties = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
         let writer = SerializedFileWriter::new(w, Arc::new(schema), Arc::new(properties)).map_err(io_error)?;
-        let columns = kinds
+        let columns: Vec<ColumnValues> = kinds
             .iter()
             .map(|&(kind, optional)| ColumnValues::new(kind, optional))
             .collect();
+        let last = vec![String::new(); columns.len()];
         Ok(ParquetSink {
             writer,
             columns,
+            last,
             rows: 0,
             kinds: PhantomData,
         })
@@ -99,8 +103,8 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
         let (leading, trailing) = (r.leading(), r.trailing());
         let texts = leading.iter().chain(&r.params().0).chain(&trailing).map(String::as_str);
         let mut n = 0;
-        for (column, text) in self.columns.iter_mut().zip(texts) {
-            column.push(text)?;
+        for ((column, last), text) in self.columns.iter_mut().zip(&mut self.last).zip(texts) {
+            column.push(text, last)?;
             n += 1;
         }
         if n != self.columns.len() {
@@ -159,7 +163,10 @@ impl ColumnValues {
     }
 
     /// Adds the value written `text` in the CSV (none, for an empty text in a column that may be empty).
-    fn push(&mut self, text: &str) -> std::io::Result<()> {
+    /// `last` is the text of the value added before: a column repeats its values (a grid point's
+    /// parameters on every row of its runs, the phase), and a repeat copies the last value instead of
+    /// parsing the text again (or allocating a text's bytes again).
+    fn push(&mut self, text: &str, last: &mut String) -> std::io::Result<()> {
         let bad = |kind: &str| io_error(format!("{text:?} is not {kind}"));
         let levels = match self {
             ColumnValues::Integer(_, d)
@@ -173,16 +180,28 @@ impl ColumnValues {
                 return Ok(());
             }
         }
+        let repeat = text == last.as_str();
         match self {
-            ColumnValues::Integer(v, _) => v.push(text.parse().map_err(|_| bad("a whole number"))?),
-            ColumnValues::Float(v, _) => v.push(text.parse().map_err(|_| bad("a number"))?),
-            // A text column repeats its values (a grid point's map and choices, the phase): a repeat
-            // shares the last value's bytes instead of allocating them again.
+            ColumnValues::Integer(v, _) => match v.last() {
+                Some(&x) if repeat => v.push(x),
+                _ => v.push(text.parse().map_err(|_| bad("a whole number"))?),
+            },
+            ColumnValues::Float(v, _) => match v.last() {
+                Some(&x) if repeat => v.push(x),
+                _ => v.push(text.parse().map_err(|_| bad("a number"))?),
+            },
             ColumnValues::Text(v, _) => match v.last() {
-                Some(last) if last.data() == text.as_bytes() => v.push(last.clone()),
+                Some(x) if repeat => v.push(x.clone()),
                 _ => v.push(ByteArray::from(text)),
             },
-            ColumnValues::Boolean(v, _) => v.push(text.parse().map_err(|_| bad("true or false"))?),
+            ColumnValues::Boolean(v, _) => match v.last() {
+                Some(&x) if repeat => v.push(x),
+                _ => v.push(text.parse().map_err(|_| bad("true or false"))?),
+            },
+        }
+        if !repeat {
+            last.clear();
+            last.push_str(text);
         }
         Ok(())
     }
