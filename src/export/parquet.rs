@@ -33,20 +33,24 @@ pub const ROWS_PER_GROUP: usize = 65_536;
 /// row group and the footer.
 pub struct ParquetSink<R, W: Write + Send> {
     writer: SerializedFileWriter<W>,
-    columns: Vec<ColumnValues>,
-    /// Each column's text of its last value.
-    last: Vec<String>,
+    columns: Vec<Column>,
     rows: usize,
     kinds: PhantomData<fn(&R)>,
 }
 
-/// The values of one column of the row group being filled, and their definition levels for a column
-/// that may be empty (1 for a value, 0 for none).
-enum ColumnValues {
-    Integer(Vec<i64>, Option<Vec<i16>>),
-    Float(Vec<f64>, Option<Vec<i16>>),
-    Text(Vec<ByteArray>, Option<Vec<i16>>),
-    Boolean(Vec<bool>, Option<Vec<i16>>),
+/// One column of the row group being filled: its values, their definition levels for a column that
+/// may be empty (1 for a value, 0 for none), and the text of the last value added.
+struct Column {
+    values: Values,
+    levels: Option<Vec<i16>>,
+    last: String,
+}
+
+enum Values {
+    Integer(Vec<i64>),
+    Float(Vec<f64>),
+    Text(Vec<ByteArray>),
+    Boolean(Vec<bool>),
 }
 
 impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
@@ -84,15 +88,13 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
             .map_err(io_error)?;
         let properties = WriterProperties::builder().set_compression(Compression::SNAPPY).build();
         let writer = SerializedFileWriter::new(w, Arc::new(schema), Arc::new(properties)).map_err(io_error)?;
-        let columns: Vec<ColumnValues> = kinds
+        let columns = kinds
             .iter()
-            .map(|&(kind, optional)| ColumnValues::new(kind, optional))
+            .map(|&(kind, optional)| Column::new(kind, optional))
             .collect();
-        let last = vec![String::new(); columns.len()];
         Ok(ParquetSink {
             writer,
             columns,
-            last,
             rows: 0,
             kinds: PhantomData,
         })
@@ -103,8 +105,8 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
         let (leading, trailing) = (r.leading(), r.trailing());
         let texts = leading.iter().chain(&r.params().0).chain(&trailing).map(String::as_str);
         let mut n = 0;
-        for ((column, last), text) in self.columns.iter_mut().zip(&mut self.last).zip(texts) {
-            column.push(text, last)?;
+        for (column, text) in self.columns.iter_mut().zip(texts) {
+            column.push(text)?;
             n += 1;
         }
         if n != self.columns.len() {
@@ -135,11 +137,12 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
                 .next_column()
                 .map_err(io_error)?
                 .ok_or_else(|| io_error("the schema has fewer columns than the rows"))?;
-            let written = match column {
-                ColumnValues::Integer(v, d) => writer.typed::<Int64Type>().write_batch(v, d.as_deref(), None),
-                ColumnValues::Float(v, d) => writer.typed::<DoubleType>().write_batch(v, d.as_deref(), None),
-                ColumnValues::Text(v, d) => writer.typed::<ByteArrayType>().write_batch(v, d.as_deref(), None),
-                ColumnValues::Boolean(v, d) => writer.typed::<BoolType>().write_batch(v, d.as_deref(), None),
+            let levels = column.levels.as_deref();
+            let written = match &column.values {
+                Values::Integer(v) => writer.typed::<Int64Type>().write_batch(v, levels, None),
+                Values::Float(v) => writer.typed::<DoubleType>().write_batch(v, levels, None),
+                Values::Text(v) => writer.typed::<ByteArrayType>().write_batch(v, levels, None),
+                Values::Boolean(v) => writer.typed::<BoolType>().write_batch(v, levels, None),
             };
             written.map_err(io_error)?;
             writer.close().map_err(io_error)?;
@@ -151,68 +154,69 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
     }
 }
 
-impl ColumnValues {
-    fn new(kind: ColumnKind, optional: bool) -> ColumnValues {
-        let levels = optional.then(Vec::new);
-        match kind {
-            ColumnKind::Integer => ColumnValues::Integer(Vec::new(), levels),
-            ColumnKind::Float => ColumnValues::Float(Vec::new(), levels),
-            ColumnKind::Text => ColumnValues::Text(Vec::new(), levels),
-            ColumnKind::Boolean => ColumnValues::Boolean(Vec::new(), levels),
+impl Column {
+    fn new(kind: ColumnKind, optional: bool) -> Column {
+        let values = match kind {
+            ColumnKind::Integer => Values::Integer(Vec::new()),
+            ColumnKind::Float => Values::Float(Vec::new()),
+            ColumnKind::Text => Values::Text(Vec::new()),
+            ColumnKind::Boolean => Values::Boolean(Vec::new()),
+        };
+        Column {
+            values,
+            levels: optional.then(Vec::new),
+            last: String::new(),
         }
     }
 
     /// Adds the value written `text` in the CSV (none, for an empty text in a column that may be empty).
-    /// `last` is the text of the value added before: a column repeats its values (a grid point's
-    /// parameters on every row of its runs, the phase), and a repeat copies the last value instead of
-    /// parsing the text again (or allocating a text's bytes again).
-    fn push(&mut self, text: &str, last: &mut String) -> std::io::Result<()> {
-        let bad = |kind: &str| io_error(format!("{text:?} is not {kind}"));
-        let levels = match self {
-            ColumnValues::Integer(_, d)
-            | ColumnValues::Float(_, d)
-            | ColumnValues::Text(_, d)
-            | ColumnValues::Boolean(_, d) => d,
-        };
-        if let Some(levels) = levels {
+    /// A column repeats its values (a grid point's parameters on every row of its runs, the phase): a
+    /// repeat of the last value's text copies that value instead of parsing the text again (or
+    /// allocating a text's bytes again).
+    fn push(&mut self, text: &str) -> std::io::Result<()> {
+        if let Some(levels) = &mut self.levels {
             levels.push(i16::from(!text.is_empty()));
             if text.is_empty() {
                 return Ok(());
             }
         }
-        let repeat = text == last.as_str();
-        match self {
-            ColumnValues::Integer(v, _) => match v.last() {
+        let bad = |kind: &str| io_error(format!("{text:?} is not {kind}"));
+        let repeat = text == self.last;
+        match &mut self.values {
+            Values::Integer(v) => match v.last() {
                 Some(&x) if repeat => v.push(x),
                 _ => v.push(text.parse().map_err(|_| bad("a whole number"))?),
             },
-            ColumnValues::Float(v, _) => match v.last() {
+            Values::Float(v) => match v.last() {
                 Some(&x) if repeat => v.push(x),
                 _ => v.push(text.parse().map_err(|_| bad("a number"))?),
             },
-            ColumnValues::Text(v, _) => match v.last() {
+            Values::Text(v) => match v.last() {
                 Some(x) if repeat => v.push(x.clone()),
                 _ => v.push(ByteArray::from(text)),
             },
-            ColumnValues::Boolean(v, _) => match v.last() {
+            Values::Boolean(v) => match v.last() {
                 Some(&x) if repeat => v.push(x),
                 _ => v.push(text.parse().map_err(|_| bad("true or false"))?),
             },
         }
         if !repeat {
-            last.clear();
-            last.push_str(text);
+            self.last.clear();
+            self.last.push_str(text);
         }
         Ok(())
     }
 
     fn clear(&mut self) {
-        match self {
-            ColumnValues::Integer(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
-            ColumnValues::Float(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
-            ColumnValues::Text(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
-            ColumnValues::Boolean(v, d) => (v.clear(), d.as_mut().map(Vec::clear)),
-        };
+        match &mut self.values {
+            Values::Integer(v) => v.clear(),
+            Values::Float(v) => v.clear(),
+            Values::Text(v) => v.clear(),
+            Values::Boolean(v) => v.clear(),
+        }
+        if let Some(levels) = &mut self.levels {
+            levels.clear();
+        }
     }
 }
 

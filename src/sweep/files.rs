@@ -31,28 +31,24 @@ fn point_of<'a>(spec: &SweepSpec, points: &'a [GridPoint], run_id: u64) -> &'a G
 pub(crate) fn runs_csv_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> Vec<u8> {
     let mut sink = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
     if entry.status == Status::Ok {
-        push_window_rows(
-            &mut sink,
-            spec,
-            &spec.columns(point),
-            entry.run_id,
-            &entry.result(&point.config),
-        )
-        .expect("writing to memory cannot fail");
+        let windows = entry.result(&point.config).windows;
+        push_window_rows(spec, &spec.columns(point), entry.run_id, &windows, |r| sink.push(r))
+            .expect("writing to memory cannot fail");
     }
     sink.into_inner().expect("writing to memory cannot fail")
 }
 
-/// Writes the `runs.csv` row of each window of the finished run `run_id`: one row takes each window's
-/// values in turn, so that the parameter columns are copied once per run, not once per row.
-fn push_window_rows<W: Write>(
-    sink: &mut CsvSink<RunsRow, W>,
+/// Gives `push` the per-window row of each of `windows`, the windows of the finished run `run_id`: one
+/// row takes each window's values in turn, so that the parameter columns are copied once per run, not
+/// once per row.
+fn push_window_rows(
     spec: &SweepSpec,
     params: &ParamColumns,
     run_id: u64,
-    result: &crate::run::RunResult,
+    windows: &[Window],
+    mut push: impl FnMut(&RunsRow) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
-    let Some(&first) = result.windows.first() else {
+    let Some(&first) = windows.first() else {
         return Ok(());
     };
     let mut row = RunsRow {
@@ -61,9 +57,9 @@ fn push_window_rows<W: Write>(
         seed: run_id % spec.seeds,
         window: first,
     };
-    for window in &result.windows {
+    for window in windows {
         row.window = *window;
-        sink.push(&row)?;
+        push(&row)?;
     }
     Ok(())
 }
@@ -209,10 +205,11 @@ enum RunsSink {
 /// The per-window rows of a piece of runs, made for their sink.
 enum RunsPiece {
     Csv(Vec<u8>),
-    /// The grid point's parameter columns once, and each run's id, seed and windows: its rows are made
-    /// one at a time as they are written, so that a piece never holds a row's copy of the columns.
+    /// The grid point's parameter columns once, and the ids of its finished runs (their windows are the
+    /// piece's): the rows are made one at a time as they are written, so that a piece never holds a
+    /// row's copy of the columns.
     #[cfg(feature = "parquet")]
-    Parquet(ParamColumns, Vec<(u64, u64, Vec<Window>)>),
+    Parquet(ParamColumns, Vec<u64>),
 }
 
 impl RunsSink {
@@ -248,44 +245,29 @@ impl RunsSink {
     ) -> RunsPiece {
         match format {
             #[cfg(feature = "parquet")]
-            RunsFormat::Parquet => RunsPiece::Parquet(
-                params.clone(),
-                ok.iter()
-                    .zip(results)
-                    .map(|(e, r)| (e.run_id, e.run_id % spec.seeds, r.windows.clone()))
-                    .collect(),
-            ),
+            RunsFormat::Parquet => RunsPiece::Parquet(params.clone(), ok.iter().map(|e| e.run_id).collect()),
             _ => {
                 let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
                 for (e, result) in ok.iter().zip(results) {
-                    push_window_rows(&mut runs, spec, params, e.run_id, result).expect("writing to memory cannot fail");
+                    push_window_rows(spec, params, e.run_id, &result.windows, |r| runs.push(r))
+                        .expect("writing to memory cannot fail");
                 }
                 RunsPiece::Csv(runs.into_inner().expect("writing to memory cannot fail"))
             }
         }
     }
 
-    fn write(&mut self, piece: &RunsPiece) -> std::io::Result<()> {
+    /// Writes a piece's rows; `windows` are the windows of its finished runs, in order (what a Parquet
+    /// piece's rows are made from).
+    #[cfg_attr(not(feature = "parquet"), allow(unused_variables))]
+    fn write(&mut self, spec: &SweepSpec, piece: &RunsPiece, windows: &[Vec<Window>]) -> std::io::Result<()> {
         match (self, piece) {
             (RunsSink::Csv(file), RunsPiece::Csv(bytes)) => file.write_all(bytes),
             #[cfg(feature = "parquet")]
-            (RunsSink::Parquet(sink), RunsPiece::Parquet(params, runs)) => {
-                // One row, its parameter columns copied once, takes each window's values in turn.
-                let mut row: Option<RunsRow> = None;
-                for (run_id, seed, windows) in runs {
-                    for window in windows {
-                        let row = row.get_or_insert_with(|| RunsRow {
-                            run_id: *run_id,
-                            params: params.clone(),
-                            seed: *seed,
-                            window: *window,
-                        });
-                        (row.run_id, row.seed, row.window) = (*run_id, *seed, *window);
-                        sink.push(row)?;
-                    }
-                }
-                Ok(())
-            }
+            (RunsSink::Parquet(sink), RunsPiece::Parquet(params, run_ids)) => run_ids
+                .iter()
+                .zip(windows)
+                .try_for_each(|(&run_id, windows)| push_window_rows(spec, params, run_id, windows, |r| sink.push(r))),
             #[cfg(feature = "parquet")]
             _ => unreachable!("a piece is made for its sink's format"),
         }
@@ -380,7 +362,8 @@ pub(crate) fn write_outputs(
             ] {
                 write(k, bytes)?;
             }
-            runs.write(&made.runs).map_err(FileError::write(&runs_path))?;
+            runs.write(spec, &made.runs, &made.windows)
+                .map_err(FileError::write(&runs_path))?;
             summary.add(made);
         }
         start = end;

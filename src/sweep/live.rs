@@ -332,8 +332,8 @@ struct Resumed {
 }
 
 /// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` (of a CSV
-/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard still to run.
-/// A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
+/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard
+/// still to run. A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
 /// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
 fn resume(
     dir: &Path,
