@@ -6,7 +6,8 @@ use std::process::{Command as StdCommand, Stdio};
 use std::time::Duration;
 
 use crate::common::{
-    assert_same_files, curve_rows, journaled, kill_config, map, rgoal, run_curve, small_config, spawn_sweep, sweep,
+    assert_same_files, curve_rows, journaled, kill_config, map, rgoal, run_curve, shards_merged, small_config,
+    spawn_sweep, sweep,
 };
 
 #[test]
@@ -121,19 +122,9 @@ fn two_shards_merged_equal_the_unsharded_sweep() {
     let config = small_config(dir.path());
     let whole = dir.path().join("whole");
     sweep(&config, &whole, &["--quiet"]);
-    let (s0, s1, merged) = (dir.path().join("s0"), dir.path().join("s1"), dir.path().join("merged"));
-    sweep(&config, &s0, &["--shard", "0/2", "--quiet"]);
-    sweep(&config, &s1, &["--shard", "1/2", "--quiet"]);
-    let s0_runs = std::fs::read_to_string(s0.join("status.csv")).unwrap();
+    let (shards, merged) = shards_merged(&config, dir.path(), 2);
+    let s0_runs = std::fs::read_to_string(shards[0].join("status.csv")).unwrap();
     assert_eq!(s0_runs.lines().count(), 1 + 9);
-    rgoal()
-        .arg("merge")
-        .arg(&s0)
-        .arg(&s1)
-        .arg("--out")
-        .arg(&merged)
-        .assert()
-        .success();
     assert_same_files(&whole, &merged);
 }
 

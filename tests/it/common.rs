@@ -98,12 +98,34 @@ pub fn map(name: &str) -> String {
 /// A config file in `dir`: 6 grid points x 3 seeds of short runs on the four-rooms map.
 pub fn small_config(dir: &Path) -> PathBuf {
     let path = dir.join("sweep.toml");
-    let text = format!(
+    std::fs::write(&path, small_config_text()).unwrap();
+    path
+}
+
+/// The text of [`small_config`].
+pub fn small_config_text() -> String {
+    format!(
         "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n",
         map("four-rooms.txt")
-    );
-    std::fs::write(&path, text).unwrap();
-    path
+    )
+}
+
+/// Sweeps `config` as `n` shards into `dir/s0`, `dir/s1`, ... and merges them into `dir/merged`;
+/// returns the shards' directories and the merge's.
+pub fn shards_merged(config: &Path, dir: &Path, n: u64) -> (Vec<PathBuf>, PathBuf) {
+    let shards: Vec<PathBuf> = (0..n).map(|k| dir.join(format!("s{k}"))).collect();
+    for (k, shard) in shards.iter().enumerate() {
+        sweep(config, shard, &["--shard", &format!("{k}/{n}"), "--quiet"]);
+    }
+    let merged = dir.join("merged");
+    rgoal()
+        .arg("merge")
+        .args(&shards)
+        .arg("--out")
+        .arg(&merged)
+        .assert()
+        .success();
+    (shards, merged)
 }
 
 pub fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {

@@ -7,15 +7,10 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::common::map;
-
 /// The small sweep of `common::small_config` (6 points x 3 seeds), in `format`.
 fn config(dir: &Path, name: &str, format: &str) -> PathBuf {
     let path = dir.join(name);
-    let text = format!(
-        "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\nformat = \"{format}\"\n",
-        map("four-rooms.txt")
-    );
+    let text = format!("{}format = \"{format}\"\n", crate::common::small_config_text());
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -137,17 +132,7 @@ mod with_the_feature {
         sweep(&config, &resumed, &["--quiet", "--threads", "2"]);
         same_outputs(&whole, &resumed);
 
-        let (s0, s1, merged) = (dir.path().join("s0"), dir.path().join("s1"), dir.path().join("merged"));
-        sweep(&config, &s0, &["--shard", "0/2", "--quiet"]);
-        sweep(&config, &s1, &["--shard", "1/2", "--quiet"]);
-        rgoal()
-            .arg("merge")
-            .arg(&s0)
-            .arg(&s1)
-            .arg("--out")
-            .arg(&merged)
-            .assert()
-            .success();
+        let (_, merged) = crate::common::shards_merged(&config, dir.path(), 2);
         same_outputs(&whole, &merged);
     }
 
