@@ -150,6 +150,38 @@ fn by_point(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<us
     groups
 }
 
+/// Each grid point's entries (by their positions in run order) in pieces of at most [`RUNS_AT_ONCE`]
+/// runs, in point order.
+fn pieces(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<usize>)> {
+    by_point(spec, run_ids)
+        .into_iter()
+        .flat_map(|(p, range)| {
+            range
+                .clone()
+                .step_by(RUNS_AT_ONCE)
+                .map(move |a| (p, a..(a + RUNS_AT_ONCE).min(range.end)))
+        })
+        .collect()
+}
+
+/// The chunks of `pieces` made at once: runs of consecutive pieces of at most [`RUNS_AT_ONCE`] runs in
+/// all (a piece is never larger), as ranges of piece indices.
+fn chunks(pieces: &[(usize, std::ops::Range<usize>)]) -> Vec<std::ops::Range<usize>> {
+    let mut chunks = Vec::new();
+    let mut start = 0;
+    while start < pieces.len() {
+        let mut end = start + 1;
+        let mut runs = pieces[start].1.len();
+        while end < pieces.len() && runs + pieces[end].1.len() <= RUNS_AT_ONCE {
+            runs += pieces[end].1.len();
+            end += 1;
+        }
+        chunks.push(start..end);
+        start = end;
+    }
+    chunks
+}
+
 /// The summary of window `k` of grid point `point` over its seeds' windows: the mean score and its 95%
 /// interval by the sweep's `interval` method, from the point's and window's own random stream.
 pub(crate) fn window_summary(
@@ -314,26 +346,9 @@ pub(crate) fn write_outputs(
         write(k, header)?;
     }
     let near = near_pairs(spec, points);
-    // Each grid point's runs in pieces of at most RUNS_AT_ONCE; a chunk is consecutive pieces of at most
-    // RUNS_AT_ONCE runs in all.
-    let pieces: Vec<(usize, std::ops::Range<usize>)> = by_point(spec, &entries.run_ids())
-        .into_iter()
-        .flat_map(|(p, range)| {
-            range
-                .clone()
-                .step_by(RUNS_AT_ONCE)
-                .map(move |a| (p, a..(a + RUNS_AT_ONCE).min(range.end)))
-        })
-        .collect();
+    let pieces = pieces(spec, &entries.run_ids());
     let mut point: Option<PointSummary> = None;
-    let mut start = 0;
-    while start < pieces.len() {
-        let mut end = start + 1;
-        let mut runs_in_chunk = pieces[start].1.len();
-        while end < pieces.len() && runs_in_chunk + pieces[end].1.len() <= RUNS_AT_ONCE {
-            runs_in_chunk += pieces[end].1.len();
-            end += 1;
-        }
+    for std::ops::Range { start, end } in chunks(&pieces) {
         let first = pieces[start].1.start;
         let loaded = entries.load(first..pieces[end - 1].1.end)?;
         let made: Vec<Piece> = pieces[start..end]
@@ -366,7 +381,6 @@ pub(crate) fn write_outputs(
                 .map_err(FileError::write(&runs_path))?;
             summary.add(made);
         }
-        start = end;
     }
     if let Some(last) = point {
         let (summary, episodes) = last.rows(spec, points);
