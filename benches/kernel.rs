@@ -157,8 +157,9 @@ fn runs(c: &mut Criterion) {
     g.bench_function("agent step: 100,000 steps, S = 4 (kernel)", |b| {
         b.iter(|| run(&env, &short, seed).unwrap())
     });
-    // A short run is mostly its set-up (the table's 73,000 initial values, one draw each): what a
-    // sweep of many short runs pays per run. Its steps/s against the 1M-step run's is the ratio of
+    // A short run pays its set-up (the table's 73,000 initial values, filled in bulk) and its first
+    // visits (each landmark row's weights built when first read): what a sweep of many short runs pays
+    // per run. Its steps/s against the 1M-step run's is the ratio of
     // `throughput --agents 3000 --steps 2000` to `--agents 6 --steps 1000000`.
     let tiny = RunConfig {
         steps: 2_000,

@@ -9,7 +9,7 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::base::rng::uniform_f32;
+use crate::base::counter::CounterStream;
 use crate::world::{Cell, Env, Landmark, Maze, Move, N_MOVES};
 
 /// An augmented action: a primitive move, a call of the subroutine of a landmark, or the implicit return.
@@ -42,6 +42,10 @@ impl Action {
 }
 
 /// How the table is initialised: Q(s, g, a) = `value` - `noise` * U[0, 1) wherever s != g, 0 where s == g.
+///
+/// The U of each entry is the number at the entry's position ([`EntryNumbers`]) in a counter-based stream
+/// whose key is one draw from the run's stream ([`CounterStream`]), so that the reference table and the
+/// kernel's, laid out differently, hold the same values, and the kernel fills its arrays in bulk.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct QInit {
     /// The paper's -50.
@@ -51,21 +55,48 @@ pub struct QInit {
 }
 
 impl QInit {
-    /// The initial values of one row, in the order the table's rows are initialised (cell, then
-    /// subgoal): 0 if the row's cell is its subgoal's, else the value less the noise, one draw from `rng`
-    /// per entry (none if `noise` is 0). The reference table and the kernel both call it, row by row in
-    /// that order, so that their tables hold the same values from the same draws.
+    /// The initial values of the entries at positions `first..first + out.len()` of the stream `noise`,
+    /// none of which is on a row where s == g (those are 0: the caller writes them).
     #[inline]
-    pub fn fill_row(&self, at_subgoal: bool, row: &mut [f32], rng: &mut Xoshiro256PlusPlus) {
-        if at_subgoal {
-            row.fill(0.0);
-        } else if self.noise == 0.0 {
-            row.fill(self.value);
+    pub fn fill(&self, noise: CounterStream, first: u64, out: &mut [f32]) {
+        if self.noise == 0.0 {
+            out.fill(self.value);
         } else {
-            for v in row {
-                *v = self.value - self.noise * uniform_f32(rng);
-            }
+            noise.fill_below(first, self.value, self.noise, out);
         }
+    }
+}
+
+/// The position of each table entry in the stream of initial noise: the moves of every (s, g) first,
+/// `(s * L + g) * 8 + move`, then the calls of every landmark cell's rows, `cells * L * 8 + (landmark(s)
+/// * L + g) * L + m`. It is the order of the kernel's two arrays, so the kernel fills each in one pass;
+/// the reference table, whose rows hold a cell's moves and calls together, fills each row in two pieces.
+#[derive(Copy, Clone, Debug)]
+pub struct EntryNumbers {
+    cells: u64,
+    landmarks: u64,
+}
+
+impl EntryNumbers {
+    /// The numbering of the tables of `maze`.
+    pub fn of(maze: &Maze) -> EntryNumbers {
+        EntryNumbers {
+            cells: maze.n_cells() as u64,
+            landmarks: maze.n_landmarks() as u64,
+        }
+    }
+
+    /// The position of Q(s, g, move 0); move m is m further.
+    #[inline]
+    pub fn moves(self, s: Cell, g: Landmark) -> u64 {
+        (u64::from(s.0) * self.landmarks + u64::from(g.0)) * N_MOVES as u64
+    }
+
+    /// The position of Q(s, g, C_0) where s is the cell of `landmark`; C_m is m further.
+    #[inline]
+    pub fn calls(self, landmark: Landmark, g: Landmark) -> u64 {
+        self.cells * self.landmarks * N_MOVES as u64
+            + (u64::from(landmark.0) * self.landmarks + u64::from(g.0)) * self.landmarks
     }
 }
 
@@ -102,8 +133,7 @@ impl QTable {
         Self::entries_for(maze) * std::mem::size_of::<f32>() as u64
     }
 
-    /// A freshly initialised table. The noise is drawn from `rng` in memory order (cell, subgoal, column),
-    /// one draw per entry that gets noise, and none if `init.noise` is 0.
+    /// A freshly initialised table ([`QInit`]). It takes one draw from `rng`, the key of its noise.
     pub fn new(env: &Env, init: QInit, rng: &mut Xoshiro256PlusPlus) -> QTable {
         let maze = env.maze();
         let l = maze.n_landmarks();
@@ -121,11 +151,19 @@ impl QTable {
             offset += w * l;
         }
         let mut values = vec![0.0f32; offset];
+        let (noise, numbers) = (CounterStream::draw(rng), EntryNumbers::of(maze));
         for cell in maze.cells() {
             let w = width[cell.index()] as usize;
             for g in maze.landmarks() {
+                if maze.landmark_cell(g) == cell {
+                    continue;
+                }
                 let at = start[cell.index()] + g.index() * w;
-                init.fill_row(maze.landmark_cell(g) == cell, &mut values[at..at + w], rng);
+                let (moves, calls) = values[at..at + w].split_at_mut(N_MOVES);
+                init.fill(noise, numbers.moves(cell, g), moves);
+                if let Some(lm) = maze.landmark_at(cell) {
+                    init.fill(noise, numbers.calls(lm, g), calls);
+                }
             }
         }
         debug_assert_eq!(values.len() as u64, Self::entries_for(maze));

@@ -2,6 +2,7 @@
 //! streams and stable hashes (so that a result is a pure function of its inputs), files written safely,
 //! what the operating system reports, the Ctrl-C flag, and the error of a bad named value.
 
+pub mod counter;
 mod error;
 pub(crate) mod fs;
 pub(crate) mod hash;

@@ -22,10 +22,11 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::agent::{AgentParams, QInit, QTable};
+use crate::agent::{AgentParams, EntryNumbers, QInit, QTable};
+use crate::base::counter::CounterStream;
 use crate::policy::weights::{RowWeights, Stored};
 use crate::policy::{LANES, Lanes};
-use crate::world::{Env, Landmark, Maze, N_MOVES};
+use crate::world::{Cell, Env, Landmark, Maze, N_MOVES};
 
 mod episode;
 mod rules;
@@ -34,6 +35,14 @@ mod rules;
 #[derive(Copy, Clone, Debug, PartialEq)]
 #[repr(C, align(32))]
 struct Block(Lanes);
+
+/// The values of `blocks` as one slice, in order: what the initial values are written through.
+fn flat_mut(blocks: &mut [Block]) -> &mut [f32] {
+    const { assert!(std::mem::size_of::<Block>() == LANES * std::mem::size_of::<f32>()) };
+    // SAFETY: a `Block` is `repr(C)` around `[f32; LANES]` and, by the assertion above, has no padding, so
+    // `blocks` is `blocks.len() * LANES` initialised `f32`s in a row, borrowed mutably for the result's life.
+    unsafe { std::slice::from_raw_parts_mut(blocks.as_mut_ptr().cast::<f32>(), blocks.len() * LANES) }
+}
 
 /// An action encoded as a small integer: 0..8 the moves, 8 + m the call of landmark m, RET.
 type Code = u32;
@@ -73,30 +82,26 @@ pub struct Kernel<'e> {
 }
 
 impl<'e> Kernel<'e> {
-    /// A new agent whose table is initialised exactly as the reference's, from the same draws.
+    /// A new agent whose table is initialised exactly as the reference's, from the same draw.
     ///
-    /// The table is built in the kernel's layout straight away, row by row in the reference's order
-    /// ([`QInit::fill_row`]); the landmark rows' weights are built on first use (a row is read to choose
-    /// an action before it is first updated, so they are those of its initial values, as if built here).
+    /// The table is built in the kernel's layout straight away: each of its two arrays is one run of the
+    /// initial values' numbering ([`EntryNumbers`]), filled in one pass, and then the rows where s == g
+    /// are zeroed. The landmark rows' weights are built on first use (a row is read to choose an action
+    /// before it is first updated, so they are those of its initial values, as if built here).
     pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
-        let mut moves = Vec::with_capacity(maze.n_cells() * l);
-        let mut calls = Vec::with_capacity(l * l * l + LANES);
-        let mut row = vec![0.0f32; N_MOVES + l];
-        for s in maze.cells() {
-            let width = if maze.landmark_at(s).is_some() {
-                N_MOVES + l
-            } else {
-                N_MOVES
-            };
-            for g in maze.landmarks() {
-                init.fill_row(maze.landmark_cell(g) == s, &mut row[..width], rng);
-                moves.push(Block(row[..N_MOVES].try_into().expect("a row starts with the 8 moves")));
-                calls.extend_from_slice(&row[N_MOVES..width]);
-            }
+        let (noise, numbers) = (CounterStream::draw(rng), EntryNumbers::of(maze));
+        let mut moves = vec![Block([0.0; LANES]); maze.n_cells() * l];
+        init.fill(noise, numbers.moves(Cell(0), Landmark(0)), flat_mut(&mut moves));
+        let mut calls = vec![0.0f32; l * l * l + LANES];
+        init.fill(noise, numbers.calls(Landmark(0), Landmark(0)), &mut calls[..l * l * l]);
+        for g in maze.landmarks() {
+            let s = maze.landmark_cell(g);
+            moves[s.index() * l + g.index()] = Block([0.0; LANES]);
+            let o = (g.index() * l + g.index()) * l;
+            calls[o..o + l].fill(0.0);
         }
-        calls.extend([0.0; LANES]);
         Kernel::with_values(env, params, moves, calls)
     }
 
