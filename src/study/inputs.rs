@@ -94,8 +94,11 @@ pub fn read_summary(dir: &Path, spec: Option<&SweepSpec>) -> Result<Vec<SummaryR
     Ok(rows)
 }
 
-/// The rows of a sweep directory's `runs.csv` (or `runs.parquet`, in a sweep of that format), checked: every score finite and in range, and each
-/// run's windows ending at increasing steps.
+/// The rows of a sweep directory's `runs.csv` (or `runs.parquet`, in a sweep of that format), checked:
+/// each run's windows ending at increasing steps, and every score finite, in range, and the window's
+/// episodes over its length. A window's length is not a column: it is the steps since the run's window
+/// before (the windows tile a run from step 0), which also holds for a window in which no episode ended,
+/// whose score tells nothing of its length.
 pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
     let parquet = dir.join(RUNS_PARQUET_FILE);
     let path = match dir.join(RUNS_FILE) {
@@ -104,7 +107,7 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
     };
     let source = path.display().to_string();
     let bytes = read_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
-    let rows: Vec<RunsRow> = if path.ends_with(RUNS_PARQUET_FILE) {
+    let mut rows: Vec<RunsRow> = if path.ends_with(RUNS_PARQUET_FILE) {
         parquet_rows(bytes, &source)?
     } else {
         parse_rows(&bytes, &source)?
@@ -114,14 +117,9 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
     };
     let at = Locator::new::<RunsRow>(&first.params, &source);
     let mut last: HashMap<u64, u64> = HashMap::new();
-    for (i, r) in rows.iter().enumerate() {
-        let score = r.window.episodes_per_step();
-        if !(score.is_finite() && (0.0..=MAX_SCORE).contains(&score)) {
-            return Err(at
-                .cell(i, "episodes_per_step", out_of_range("episodes_per_step", score))
-                .into());
-        }
-        if let Some(&before) = last.get(&r.run_id)
+    for (i, r) in rows.iter_mut().enumerate() {
+        let before = last.get(&r.run_id).copied();
+        if let Some(before) = before
             && r.window.step <= before
         {
             let m = format!(
@@ -129,6 +127,27 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
                 r.run_id, r.window.step
             );
             return Err(at.cell(i, "step", m).into());
+        }
+        let written = r.window.episodes_per_step();
+        r.window.len = r.window.step - before.unwrap_or(0);
+        let score = r.window.episodes_per_step();
+        if !(score.is_finite() && (0.0..=MAX_SCORE).contains(&score)) {
+            return Err(at
+                .cell(i, "episodes_per_step", out_of_range("episodes_per_step", score))
+                .into());
+        }
+        // The written score is episodes / len to the last bit (both formats keep an f64 exactly); a
+        // zero-episode window reads back as 0 / 0 before its length is known.
+        if written.to_bits() != score.to_bits() && r.window.episodes > 0 {
+            let m = format!(
+                "episodes_per_step is {}, but {} episodes in the {} steps since the run's window before make {}: \
+                 the file was changed or damaged; rebuild it from the journal with rgoal merge",
+                number(written),
+                r.window.episodes,
+                r.window.len,
+                number(score)
+            );
+            return Err(at.cell(i, "episodes_per_step", m).into());
         }
         last.insert(r.run_id, r.window.step);
     }
