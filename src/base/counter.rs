@@ -193,4 +193,24 @@ mod tests {
         // The lag-1 correlation of independent uniforms is 0 +- 3 / sqrt(n) = 0.0095.
         assert!(lag1.abs() < 0.0095, "{lag1}");
     }
+
+    proptest::proptest! {
+        /// Every SIMD version the processor has writes the portable loop's bits, for any key, start,
+        /// length, value and width.
+        #[test]
+        fn every_simd_fill_equals_the_portable_loop(
+            key: u32,
+            low: u32,
+            len in 0usize..300,
+            value in -1e6f32..1e6,
+            width in 0f32..100.0,
+        ) {
+            let len = len.min((u32::MAX - low) as usize + 1);
+            let mut want = vec![0.0f32; len];
+            fill_lanes(key, low, value, width, &mut want);
+            let mut got = vec![0.0f32; len];
+            fill_piece(key, low, value, width, &mut got);
+            proptest::prop_assert!(want.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
 }
