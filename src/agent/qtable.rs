@@ -68,9 +68,10 @@ impl QInit {
 }
 
 /// The position of each table entry in the stream of initial noise: the moves of every (s, g) first,
-/// `(s * L + g) * 8 + move`, then the calls of every landmark cell's rows, `cells * L * 8 + (landmark(s)
-/// * L + g) * L + m`. It is the order of the kernel's two arrays, so the kernel fills each in one pass;
-/// the reference table, whose rows hold a cell's moves and calls together, fills each row in two pieces.
+/// `(s * L + g) * 8 + move`, then the calls of every landmark cell's rows,
+/// `cells * L * 8 + (landmark(s) * L + g) * L + m`. It is the order of the kernel's two arrays, so the
+/// kernel fills each in one pass; the reference table, whose rows hold a cell's moves and calls together,
+/// fills each row in two pieces.
 #[derive(Copy, Clone, Debug)]
 pub struct EntryNumbers {
     cells: u64,

@@ -30,6 +30,7 @@ use crate::world::{Cell, Env, Landmark, Maze, N_MOVES};
 
 mod episode;
 mod rules;
+mod spare;
 
 /// The 8 move values of one (s, g), aligned so that they are one SIMD load.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -92,30 +93,31 @@ impl<'e> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
         let (noise, numbers) = (CounterStream::draw(rng), EntryNumbers::of(maze));
-        let mut moves = vec![Block([0.0; LANES]); maze.n_cells() * l];
+        // The tables of this thread's last finished agent, if any (see `spare`): every value is written
+        // below, so what they held does not matter.
+        let (mut moves, mut calls, weights) = match spare::take() {
+            Some(t) => (t.moves, t.calls, t.weights.reset(l, params.beta)),
+            None => (Vec::new(), Vec::new(), RowWeights::new(l, params.beta)),
+        };
+        moves.resize(maze.n_cells() * l, Block([0.0; LANES]));
         init.fill(noise, numbers.moves(Cell(0), Landmark(0)), flat_mut(&mut moves));
-        let mut calls = vec![0.0f32; l * l * l + LANES];
-        init.fill(noise, numbers.calls(Landmark(0), Landmark(0)), &mut calls[..l * l * l]);
+        calls.resize(l * l * l + LANES, 0.0);
+        let (values, padding) = calls.split_at_mut(l * l * l);
+        init.fill(noise, numbers.calls(Landmark(0), Landmark(0)), values);
+        padding.fill(0.0);
         for g in maze.landmarks() {
             let s = maze.landmark_cell(g);
             moves[s.index() * l + g.index()] = Block([0.0; LANES]);
             let o = (g.index() * l + g.index()) * l;
             calls[o..o + l].fill(0.0);
         }
-        Kernel::with_values(env, params, moves, calls)
-    }
-
-    /// An agent with these move and call values (in the kernel's layout), its landmark rows' weights
-    /// built as each is first read.
-    fn with_values(env: &'e Env, params: AgentParams, moves: Vec<Block>, calls: Vec<f32>) -> Kernel<'e> {
-        let l = env.n_landmarks();
         Kernel {
             env,
             params,
             n_landmarks: l,
             moves,
             calls,
-            weights: RowWeights::new(l, params.beta),
+            weights,
             landmark_of: env.landmark_codes(),
             cell_of: env.landmark_cells(),
             step: env.step_table(),
@@ -265,5 +267,16 @@ impl<'e> Kernel<'e> {
     pub fn bytes_for(maze: &Maze) -> u64 {
         let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
         (n * l * LANES as u64 + l * l * l + LANES as u64) * std::mem::size_of::<f32>() as u64 + RowWeights::bytes_for(l)
+    }
+}
+
+/// A finished agent leaves its tables to the next agent built on its thread (see `spare`).
+impl Drop for Kernel<'_> {
+    fn drop(&mut self) {
+        spare::give(spare::Tables {
+            moves: std::mem::take(&mut self.moves),
+            calls: std::mem::take(&mut self.calls),
+            weights: std::mem::replace(&mut self.weights, RowWeights::new(0, 1.0)),
+        });
     }
 }

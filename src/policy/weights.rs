@@ -88,6 +88,26 @@ impl RowWeights {
         }
     }
 
+    /// [`RowWeights::new`] in the memory of `self`: the same weights as `new(n_landmarks, beta)`, without
+    /// allocating where `self` has room (an agent's weights reused for the next agent of a thread).
+    pub fn reset(mut self, n_landmarks: usize, beta: f32) -> RowWeights {
+        let chunks = (N_MOVES + n_landmarks).div_ceil(LANES);
+        let rows = n_landmarks * n_landmarks;
+        self.built.clear();
+        self.built.resize(rows, NEVER_BUILT);
+        self.offsets.clear();
+        self.offsets.resize(rows, 0.0);
+        self.weights.clear();
+        self.weights.resize(rows * chunks, Chunk([0.0; LANES]));
+        RowWeights {
+            n_landmarks,
+            chunks,
+            beta,
+            generation: 0,
+            ..self
+        }
+    }
+
     /// The bytes the weights of a map with `n_landmarks` landmarks take, without building them.
     pub fn bytes_for(n_landmarks: u64) -> u64 {
         let chunks = (N_MOVES as u64 + n_landmarks).div_ceil(LANES as u64);
@@ -315,6 +335,17 @@ mod tests {
         assert_eq!(set(&mut w, &mut q, 1, -95.0), Stored::RebuildRow);
         assert_eq!(w.offset(M, G), -80.0);
         assert_eq!(w.row(M, G)[0].0[2], 1.0);
+    }
+
+    #[test]
+    fn a_reset_table_equals_a_new_one() {
+        let q: Vec<f32> = (0..28).map(|i| -50.0 + i as f32 * 0.25).collect();
+        let mut used = RowWeights::new(20, 1.0);
+        used.rebuild(Landmark(3), Landmark(4), &q);
+        used.set_beta(2.0);
+        assert_eq!(used.clone().reset(20, 0.5), RowWeights::new(20, 0.5));
+        assert_eq!(used.clone().reset(7, 1.0), RowWeights::new(7, 1.0));
+        assert_eq!(RowWeights::new(3, 1.0).reset(30, 1.0), RowWeights::new(30, 1.0));
     }
 
     #[test]

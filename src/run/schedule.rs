@@ -195,7 +195,12 @@ impl<'a> Schedule<'a> {
         Schedule {
             env,
             config,
-            near: env.maze().near_pairs(config.near_distance),
+            // Only pre-training draws near pairs; a run without it does not look for them.
+            near: if pretrain_budget > 0 {
+                env.maze().near_pairs(config.near_distance)
+            } else {
+                Vec::new()
+            },
             pretrain_budget,
             counters: Counters::default(),
             window_episodes: vec![0u64; config.n_windows()],
