@@ -84,3 +84,28 @@ fn the_layer_reader_sees_paths_and_use_lists() {
     let used = layers_used("use crate::{base::rng, world::Maze};\nlet x = crate::run::run(1);\n/// [`crate::cli`]");
     assert_eq!(used.into_iter().collect::<Vec<_>>(), ["base", "run", "world"]);
 }
+
+/// proptest replays the saved failing cases of `tests/it/NAME.rs` from
+/// `tests/proptest-regressions/NAME.txt` (the test crate's root is `tests/it/`). Cases saved beside the
+/// files of an older layout (`tests/NAME.proptest-regressions`) were no longer replayed; none may be left
+/// there, and every saved file must name a test module that exists.
+#[test]
+fn proptest_saved_cases_live_where_proptest_reads_them() {
+    let tests = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    for entry in std::fs::read_dir(&tests).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        assert!(
+            !name.ends_with(".proptest-regressions"),
+            "tests/{name}: move it to tests/proptest-regressions/"
+        );
+    }
+    for entry in std::fs::read_dir(tests.join("proptest-regressions")).unwrap() {
+        let path = entry.unwrap().path();
+        let module = path.file_stem().unwrap().to_str().unwrap().to_string();
+        assert!(
+            tests.join("it").join(format!("{module}.rs")).exists(),
+            "{}: no tests/it/{module}.rs",
+            path.display()
+        );
+    }
+}
