@@ -15,7 +15,7 @@
 //! | [`stats`] | statistics over seeds |
 //! | [`export`] | every CSV as typed rows, and one run's reports |
 //! | [`sweep`](mod@sweep) | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
-//! | [`plot`] | PNG figures: learning curves, heat maps, the maze and a route |
+//! | [`plot`] | PNG and SVG figures: learning curves, final scores, effects, heat maps, the maze and a route |
 //! | [`study`] | the paper's experiments, a sweep's figure, comparisons and agreement, routes, landmark use, throughput |
 //! | [`report`] | a report of sweep directories: one self-contained HTML page, or Markdown with its figures beside |
 //! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |

@@ -1,11 +1,11 @@
 //! The variants of RGoal: the switches of the authors' code that the paper mentions only in passing
 //! (spec, "Variants"), and a beta schedule beyond it. The defaults are the paper's RGoal.
 //!
-//! Each is a run parameter (a flag of `rgoal run`, a key of a sweep config, so a grid axis). The fast
-//! kernel runs the softmax-Sarsa agent with the expectation V, with a stack or stackless, any start rule
-//! and any beta schedule; the stackless test sits off its fast path (moves between cells that are not
-//! landmarks), where no call or return can happen. The other agent variants (epsilon-greedy, Q-learning
-//! targets, the max V) run on the plain reference agent, so the kernel holds no branch for them.
+//! Each is a run parameter (a flag of `rgoal run`, a key of a sweep config, so a grid axis). Both agents
+//! run every variant, bit for bit alike (`tests/it/kernel.rs`): the reference in its Fig. 3 loop, the fast
+//! kernel in `kernel/rules.rs`, one match per rule (choice, target, V term) whose first arm is the
+//! paper's. The kernel's fast path (moves between cells that are not landmarks, where no call or return
+//! can happen) tests the paper's choice and target once when it is entered.
 
 use std::fmt;
 use std::str::FromStr;

@@ -302,44 +302,86 @@ fn encode_fields<'a>(out: &mut Vec<u8>, fields: impl Iterator<Item = &'a str>) {
 }
 
 /// Reads the rows of a CSV of `R`; `source` names the file in errors, which give the line. The header
-/// must be the one [`csv_header`] writes: a file of another version or another kind is refused by the
-/// name of the first column that differs. The header says whether the rows have a generated map's
-/// columns.
+/// must be the one [`csv_header`] writes, with two allowances for files of an older rgoal: a run
+/// parameter's column may be missing (a parameter added since), and is then read as the parameter's
+/// default, which is what every run of that older rgoal had; and the last `R::ADDED` columns may be
+/// missing, read as empty. Any other difference (a file of another kind or version) is refused by the
+/// first column that differs. The header says whether the rows have a generated map's columns.
 pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, ConfigError> {
     let mut r = csv::Reader::from_reader(bytes);
     let got = r
         .headers()
         .map_err(|e| ConfigError::new(format!("{source}:1"), e.to_string()))?
         .clone();
-    let map = if got.get(R::LEADING.len() + 1) == Some(GENERATED_COLUMNS[0]) {
+    let map = if got.iter().any(|h| h == GENERATED_COLUMNS[0]) {
         MapColumns::NameAndGenerator
     } else {
         MapColumns::Name
     };
-    let mut want = csv_header::<R>(map);
-    // A file of an older rgoal, without the columns added since: the same header, shorter.
-    let missing = want.len().saturating_sub(got.len());
-    if missing > 0 && missing <= R::ADDED {
-        want.truncate(got.len());
-    }
-    if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k).map(String::as_str)) {
-        return Err(ConfigError::new(
-            format!("{source}:1"),
-            format!(
-                "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
-                k + 1,
-                got.get(k).unwrap_or(""),
-                want.get(k).map_or("", String::as_str)
-            ),
-        ));
-    }
+    let plan = column_plan::<R>(&got.iter().collect::<Vec<_>>(), map)
+        .map_err(|m| ConfigError::new(format!("{source}:1"), m))?;
     let mut rows = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let at = format!("{source}:{}", i + 2);
         let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
-        rows.push(row_from_fields(rec.iter().collect(), map, missing, &at)?);
+        if rec.len() != got.len() {
+            let m = format!("{} columns where the header has {}", rec.len(), got.len());
+            return Err(ConfigError::new(&at, m));
+        }
+        let fields: Vec<&str> = plan
+            .iter()
+            .map(|take| match take {
+                Take::Column(c) => &rec[*c],
+                Take::Default(text) => text.as_str(),
+                Take::Empty => "",
+            })
+            .collect();
+        rows.push(row_from_fields(fields, map, 0, &at)?);
     }
     Ok(rows)
+}
+
+/// Where each column of the header [`csv_header`] writes comes from in a file.
+enum Take {
+    /// The file's column of that number.
+    Column(usize),
+    /// A parameter's column the file has not got: its default, as a column holds it.
+    Default(String),
+    /// A trailing column added since the file was written.
+    Empty,
+}
+
+/// Matches a file's header `got` to the one of `R` with the map columns `map` (see [`parse_rows`]).
+fn column_plan<R: CsvRow>(got: &[&str], map: MapColumns) -> Result<Vec<Take>, String> {
+    let want = csv_header::<R>(map);
+    let defaults = RunConfig::default();
+    let default_of = |name: &str| PARAMS.iter().find(|p| p.name == name).map(|p| (p.show)(&defaults));
+    let differs = |k: usize, got: Option<&&str>, want: Option<&String>| {
+        format!(
+            "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
+            k + 1,
+            got.copied().unwrap_or(""),
+            want.map_or("", String::as_str)
+        )
+    };
+    let mut plan = Vec::with_capacity(want.len());
+    let mut c = 0;
+    for (k, name) in want.iter().enumerate() {
+        if got.get(c) == Some(&name.as_str()) {
+            plan.push(Take::Column(c));
+            c += 1;
+        } else if let Some(text) = default_of(name).filter(|_| !got.contains(&name.as_str())) {
+            plan.push(Take::Default(text));
+        } else if c == got.len() && k >= want.len() - R::ADDED {
+            plan.push(Take::Empty);
+        } else {
+            return Err(differs(c, got.get(c), Some(name)));
+        }
+    }
+    if c < got.len() {
+        return Err(differs(c, got.get(c), None));
+    }
+    Ok(plan)
 }
 
 /// Parses column `name` of a row as a `T`, or says which column holds what.
@@ -368,6 +410,60 @@ mod tests {
             w.write_record(record).unwrap();
         }
         w.into_inner().unwrap()
+    }
+
+    /// A status file without one parameter's column, the file an rgoal before that parameter wrote.
+    fn without_column(bytes: &[u8], name: &str) -> Vec<u8> {
+        let text = String::from_utf8(bytes.to_vec()).unwrap();
+        let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+        let k = header.iter().position(|h| *h == name).unwrap();
+        text.lines()
+            .map(|l| {
+                let mut cells: Vec<&str> = l.split(',').collect();
+                cells.remove(k);
+                cells.join(",") + "\n"
+            })
+            .collect::<String>()
+            .into_bytes()
+    }
+
+    /// Adding a run parameter once made every committed CSV unreadable (a strict header): a file without
+    /// a parameter's column is read with the parameter's default, which every run of its rgoal had.
+    #[test]
+    fn a_file_without_a_parameter_column_reads_it_as_its_default() {
+        let config = RunConfig {
+            alpha: 0.2,
+            ..RunConfig::default()
+        };
+        let row = StatusRow {
+            run_id: 3,
+            params: ParamColumns::of("m.txt", &config),
+            seed: 1,
+            ok: true,
+            error: String::new(),
+            counters: Default::default(),
+        };
+        let bytes = csv_bytes(std::slice::from_ref(&row), Some(MapColumns::Name));
+        for name in ["beta_end", "near_distance", "alpha"] {
+            let back = parse_rows::<StatusRow>(&without_column(&bytes, name), "s.csv").unwrap();
+            let mut want = row.clone();
+            let p = PARAMS.iter().position(|p| p.name == name).unwrap();
+            want.params.0[1 + p] = (PARAMS[p].show)(&RunConfig::default());
+            assert_eq!(back, vec![want], "{name}");
+        }
+        // A column that is not a parameter's is still required, and an unknown one refused.
+        let e = parse_rows::<StatusRow>(&without_column(&bytes, "seed"), "s.csv").unwrap_err();
+        assert!(e.message.contains("should be \"seed\""), "{}", e.message);
+        let mut extra = String::from_utf8(bytes.clone())
+            .unwrap()
+            .replacen("run_id,", "run_id,colour,", 1);
+        extra = extra.replacen("\n3,", "\n3,red,", 1);
+        let e = parse_rows::<StatusRow>(extra.as_bytes(), "s.csv").unwrap_err();
+        assert!(
+            e.message.contains("column 2 is \"colour\" but should be \"map\""),
+            "{}",
+            e.message
+        );
     }
 
     proptest! {

@@ -1,5 +1,6 @@
-//! The rows of a sweep directory's CSV files: `runs.csv`, `status.csv`, `summary.csv` and
-//! `episodes.csv`. Rows are in run order (grid point, then seed), so the bytes depend only on the config.
+//! The rows of a sweep directory's five CSV files: `runs.csv` (or `runs.parquet`), `status.csv`,
+//! `metrics.csv`, `summary.csv` and `episodes.csv`. Rows are in run order (grid point, then seed), so the
+//! bytes depend only on the config.
 
 use super::columns::{ColumnKind, CsvRow, ParamColumns, TypedRow, field};
 use crate::run::{Counters, Phase, RunMetrics, Window};

@@ -1,7 +1,7 @@
-//! Figures as PNG bytes: learning curves with their confidence bands, heat maps of landmark use, the
-//! maze, and a route on it.
+//! Figures as PNG or SVG bytes ([`Format`]): learning curves with their confidence bands, final scores
+//! and effects against an axis, heat maps, the maze, and a route on it.
 //!
-//! Every renderer is a pure function from data to PNG bytes; only the command layer writes files. Text is
+//! Every renderer is a pure function from data to bytes; only the command layer writes files. Text is
 //! drawn with an embedded DejaVu Sans (see `fonts/LICENSE-DejaVu.txt`) through plotters' ab_glyph
 //! backend, so the figures render on a machine with no fonts and no fontconfig. Colours are the
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.

@@ -3,8 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use super::BATCH;
-use crate::agent::QTable;
 use crate::kernel::Kernel;
 use crate::world::Maze;
 
@@ -12,7 +10,7 @@ use crate::world::Maze;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error(
     "{}: the agents' tables would need {} ({cells} free cells x {landmarks} landmarks, {agents} agent(s) at once: \
-     {} per agent for its Q table, weights and step table, plus the table each is built from and the map's own), but \
+     {} per agent for its Q table and weights, plus the map's own tables), but \
      this machine has {} available; use a map with fewer free cells or landmarks, or fewer --threads",
     file.display(), bytes(*need), bytes(*per_agent), bytes(*available)
 )]
@@ -40,25 +38,17 @@ fn bytes(n: u64) -> String {
 /// maze itself (already in memory when this is asked), counted table by table, because a check that
 /// counted only the Q values let a 5000 x 5000 map through at 1.1 GiB that then took 5.4 GB:
 ///
-/// - per agent, the kernel's tables: its Q values and weights (`Kernel::bytes_for`), its step table
-///   (8 moves x a cell and an f32 per cell) and its landmark index (4 bytes per cell);
-/// - per agent being built, the table in the reference layout that the kernel is copied from (its
-///   values and its 12-byte per-cell index), freed once it is copied: one at a time per thread, and a
-///   thread builds a batch of [`BATCH`] agents;
-/// - once, the environment's transition and reward tables (8 moves x a cell and an f32 per cell).
+/// - per agent, the kernel's tables: its Q values and weights (`Kernel::bytes_for`). An agent builds
+///   them in place, and a thread keeps a finished batch's tables for its next batch (`kernel/spare.rs`)
+///   instead of holding both at once;
+/// - once, the environment's tables, shared by every agent on the map: the transitions and rewards
+///   (8 moves x a cell and an f32 per cell), the kernel's step table (the same again) and the landmark of
+///   each cell (4 bytes per cell).
 pub fn memory_need(maze: &Maze, agents: u64) -> u64 {
     let cells = maze.n_cells() as u64;
     let agents = agents.max(1);
-    let per_agent = Kernel::bytes_for(maze)
-        .saturating_add(cells.saturating_mul(8 * 8))
-        .saturating_add(cells.saturating_mul(4));
-    let building = QTable::bytes_for(maze).saturating_add(cells.saturating_mul(12));
-    let builders = agents.div_ceil(BATCH as u64);
-    let env_bytes = cells.saturating_mul(8 * 8);
-    per_agent
-        .saturating_mul(agents)
-        .saturating_add(building.saturating_mul(builders))
-        .saturating_add(env_bytes)
+    let env_bytes = cells.saturating_mul(2 * 8 * 8 + 4);
+    Kernel::bytes_for(maze).saturating_mul(agents).saturating_add(env_bytes)
 }
 
 /// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` agents of it, with
@@ -75,7 +65,7 @@ pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64
         file: file.to_path_buf(),
         cells: maze.n_cells(),
         landmarks: maze.n_landmarks(),
-        per_agent: Kernel::bytes_for(maze).saturating_add(maze.n_cells() as u64 * 68),
+        per_agent: Kernel::bytes_for(maze),
         need,
         agents: agents.max(1),
         available: limit,

@@ -2,9 +2,9 @@
 //!
 //! A run is a [`RunConfig`] (every parameter, declared once in `params.rs`), a map and a [`RunSeed`];
 //! [`run`] gives its [`RunResult`]. The schedule (`schedule.rs`) is carried out by one driver for any
-//! implementation of the agent: the fast kernel by default, the reference agent of Fig. 3 for the
-//! variants the kernel does not run and for [`run_reference`], and several kernel runs interleaved on a
-//! thread by [`run_batch`]. [`record`] adds the episode-length histograms that sweeps report.
+//! implementation of the agent: the fast kernel, which runs every variant, for [`run`] and, several runs
+//! interleaved on a thread, for [`run_batch`]; the reference agent of Fig. 3 for [`run_reference`] (the
+//! same results, slower). [`record`] adds the episode-length histograms that sweeps report.
 
 mod batch;
 mod config;
@@ -31,7 +31,7 @@ pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};
 
-/// Runs one agent with the fast kernel (or, for the variants it does not run, the reference agent).
+/// Runs one agent with the fast kernel.
 /// The config must be valid for the map (see [`RunConfig::validate_for`]).
 pub fn run(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunResult, RunError> {
     run_observed(env, config, seed, &mut ())

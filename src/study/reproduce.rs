@@ -1,5 +1,5 @@
 //! The paper's experiments end to end: their sweeps (configs in `scripts/sweeps/`), their figures, the
-//! maze and a route. Also the figure of any sweep directory, for `rgoal plot`.
+//! maze and a route. (The figure of any sweep directory, for `rgoal plot`, is `figure.rs`'s.)
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

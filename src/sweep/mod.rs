@@ -1,8 +1,8 @@
 //! Sweeps: thousands of seeded, independent agents over a hyperparameter grid, in parallel.
 //!
-//! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`, and one rayon task:
-//! a task builds its agent, runs it to the end and drops it, so memory holds one Q table per thread,
-//! not one per run. A finished run is appended to the journal (`journal`) and its rows to `runs.csv`
+//! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`. A rayon task takes a
+//! batch of runs (`run::BATCH`, 3), builds their agents, interleaves their steps to the end and drops
+//! them, so memory holds a batch of Q tables per thread, not one per run. A finished run is appended to the journal (`journal`) and its rows to `runs.csv`
 //! at once, under one lock, each as whole lines (a sweep of `format = "parquet"` writes `runs.parquet`
 //! only at the end, from the journal). The journal is the record of truth: a resume reads it
 //! and skips what is there (a kill loses only the runs in flight), `merge` joins the journals of

@@ -135,7 +135,7 @@ fn a_map_too_large_for_memory_is_refused_before_allocating() {
         err.contains("2560000 free cells x 625 landmarks, 1 agent(s) at once"),
         "{err}"
     );
-    assert!(err.contains("49.7 GiB per agent"), "{err}");
+    assert!(err.contains("49.5 GiB per agent"), "{err}");
     assert!(err.contains("available"), "{err}");
     let config = s.file("huge.toml", format!("map = {file:?}\nseeds = 10\n"));
     let out = s.path("huge.out");

@@ -672,9 +672,13 @@ fn the_memory_check_counts_every_table_a_run_allocates() {
         peak <= need + slack,
         "peak {peak} bytes, but the check counted {need} (+ {slack} for the maze)"
     );
-    // The check of before (the Q table and the environment) counted about half the peak.
-    let old = rgoal::QTable::bytes_for(&maze) + 64 * maze.n_cells() as u64;
-    assert!(need > old + old / 2, "need {need}, old count {old}");
+    // And it is not a loose bound: the count is within a third of what the run really took (a count of
+    // the Q table and the environment alone once took half the peak; one that still counted the
+    // reference-layout table the kernel no longer builds took twice the kernel's tables).
+    assert!(
+        need <= peak + peak / 3,
+        "peak {peak} bytes, but the check counted {need}"
+    );
 }
 
 // ---- Every input of the analysis commands validated ----
