@@ -114,7 +114,7 @@ pub(crate) struct MergeArgs {
 /// train an agent.
 #[derive(Args)]
 pub(crate) struct ParamArgs {
-    /// The map file (see the README for the format).
+    /// The map file (its format: docs/architecture.md, "Maps").
     #[arg(long)]
     pub map: PathBuf,
     /// The seed index: run K of a sweep with the same parameters and base seed.

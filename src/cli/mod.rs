@@ -11,6 +11,8 @@
 
 mod args;
 mod commands;
+#[cfg(test)]
+mod doc_commands;
 pub mod error;
 mod output;
 mod report;

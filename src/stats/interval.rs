@@ -1,6 +1,6 @@
 //! 95% intervals for the mean over seeds, four ways. Which one rgoal reports was chosen by measuring
 //! their coverage (`tests/it/coverage.rs` on simulated seeds, `scripts/measure-coverage.sh` on real
-//! runs; the table is in the README): see [`MeanInterval::CHOSEN`].
+//! runs; the table is in `docs/statistics.md`): see [`MeanInterval::CHOSEN`].
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -30,7 +30,7 @@ impl MeanInterval {
     ];
 
     /// The method rgoal reports (in `summary.csv` and on every figure): the one whose coverage held
-    /// best at the seed counts people use. See the README's statistics section for the measurement.
+    /// best at the seed counts people use. See `docs/statistics.md` for the measurement.
     pub const CHOSEN: MeanInterval = MeanInterval::StudentT;
 
     pub fn name(self) -> &'static str {
@@ -45,7 +45,7 @@ impl MeanInterval {
     /// The fewest seeds at which this interval was measured to hold its 95% (within 2.5 points) on the
     /// normal, heavy-tailed and bimodal populations of `stats::coverage`: below it, rgoal's figures call
     /// their bands indicative. None holds on the skewed population below 30 seeds, nor any at n = 3 on
-    /// the bimodal one (the README's coverage table).
+    /// the bimodal one (the coverage table of `docs/statistics.md`).
     pub fn holds_from(self) -> usize {
         match self {
             MeanInterval::StudentT => 10,

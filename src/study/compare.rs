@@ -3,7 +3,7 @@
 //! the mean, the interquartile mean with a 95% stratified-bootstrap interval, and the probability of
 //! improvement over a baseline value with its interval. The strata are the combinations of the sweep's
 //! other axes (maps included): a resample draws runs within each, so that every setting keeps its mix.
-//! Measured coverage of these intervals: the README's statistics section (they hold from 10 seeds).
+//! Measured coverage of these intervals: `docs/statistics.md` (they hold from 10 seeds).
 //! The figure and the table of a comparison are drawn in `compare_view.rs`.
 
 use std::path::{Path, PathBuf};

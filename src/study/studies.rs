@@ -1,6 +1,6 @@
 //! The studies beyond the paper that `rgoal reproduce --all` (or `--only NAME`) runs, each a sweep of
-//! `scripts/sweeps/NAME.toml` and one figure drawn from it as `rgoal plot` would draw it. The README
-//! reads each.
+//! `scripts/sweeps/NAME.toml` and one figure drawn from it as `rgoal plot` would draw it. `docs/studies.md`
+//! reads each (from `scripts/sweeps/NAME.md`, the notes the report opens with).
 
 use super::figure::{Kind, PlotOptions};
 use super::metric::Metric;
