@@ -22,19 +22,19 @@ pub const EXIT_INTERRUPTED: u8 = 130;
 /// Everything that can stop a command.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{0}")]
+    #[error(transparent)]
     Map(#[from] MapError),
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
-    #[error("{0}")]
+    #[error(transparent)]
     Memory(#[from] MemoryError),
-    #[error("{0}")]
+    #[error(transparent)]
     File(#[from] FileError),
     /// A run that could not finish (its learning diverged).
-    #[error("{0}")]
+    #[error(transparent)]
     Run(RunError),
     /// A figure could not be drawn.
-    #[error("{0}")]
+    #[error(transparent)]
     Plot(#[from] PlotError),
     /// Ctrl-C stopped the command; the message says what was kept and how to go on.
     #[error("interrupted: {0}")]
@@ -117,6 +117,30 @@ impl From<StudyError> for Error {
                     crate::study::figure::MAX_SERIES
                 ),
             )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The messages of an error and of its causes, outermost first.
+    fn chain(e: &dyn std::error::Error) -> Vec<String> {
+        std::iter::successors(Some(e), |e| e.source())
+            .map(|e| e.to_string())
+            .collect()
+    }
+
+    /// A wrapper that printed "{0}" and also gave the wrapped error as its source made every cause
+    /// chain say the same message twice; a wrapper is transparent now, at every layer.
+    #[test]
+    fn a_wrapped_error_says_its_message_once_in_its_cause_chain() {
+        let config = || ConfigError::new("sweep.toml: alpha[1]", "must be in (0, 1], got 1.5");
+        let study = crate::study::StudyError::from(crate::sweep::SweepError::from(config()));
+        for e in [Error::from(config()), Error::from(study)] {
+            let messages = chain(&e);
+            assert_eq!(messages, ["sweep.toml: alpha[1]: must be in (0, 1], got 1.5"], "{e:?}");
         }
     }
 }

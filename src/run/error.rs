@@ -7,7 +7,7 @@ use crate::world::Env;
 /// Why a run could not finish.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
     #[error(
         "Q({cell}, subgoal {subgoal}, {action}) became {value} after {step} real steps ({episodes} episodes); \

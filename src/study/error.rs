@@ -8,19 +8,19 @@ use crate::world::MapError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
-    #[error("{0}")]
+    #[error(transparent)]
     Map(#[from] MapError),
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
-    #[error("{0}")]
+    #[error(transparent)]
     Memory(#[from] MemoryError),
-    #[error("{0}")]
+    #[error(transparent)]
     File(#[from] FileError),
     /// A run that could not finish (its learning diverged).
-    #[error("{0}")]
+    #[error(transparent)]
     Run(RunError),
     /// A figure could not be drawn.
-    #[error("{0}")]
+    #[error(transparent)]
     Plot(#[from] PlotError),
     /// A figure would draw more series than there are distinct styles ([`super::figure::MAX_SERIES`]).
     #[error(

@@ -7,12 +7,12 @@ use crate::world::MapError;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    #[error("{0}")]
+    #[error(transparent)]
     Map(#[from] MapError),
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
-    #[error("{0}")]
+    #[error(transparent)]
     Memory(#[from] MemoryError),
-    #[error("{0}")]
+    #[error(transparent)]
     File(#[from] FileError),
 }
