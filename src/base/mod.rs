@@ -8,6 +8,7 @@ pub(crate) mod fs;
 pub(crate) mod hash;
 pub mod interrupt;
 pub(crate) mod os;
+pub(crate) mod pool;
 pub mod rng;
 
 pub use error::ConfigError;

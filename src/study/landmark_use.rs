@@ -7,7 +7,6 @@ use rayon::prelude::*;
 use super::StudyError;
 use super::figure::point_label;
 use crate::agent::{Action, EpisodeStart, Mode, Observer, Transition};
-use crate::base::ConfigError;
 use crate::plot::{HeatPanel, HeatmapFigure, render_heatmap};
 use crate::run::{RunConfig, RunError, RunSeed, run_observed};
 use crate::sweep::SweepSpec;
@@ -133,10 +132,7 @@ pub fn landmark_use_csv(uses: &[LandmarkUse]) -> Vec<u8> {
 /// the mean calls and the PNG.
 pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(Vec<u8>, Vec<u8>), StudyError> {
     let env = Env::new(spec.map_sources[0].load()?);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| ConfigError::new("--threads", e.to_string()))?;
+    let pool = crate::base::pool::thread_pool(threads)?;
     let uses = pool.install(|| {
         spec.points()
             .map(|p| landmark_use(&env, &p.config, spec.seeds, spec.base_seed))

@@ -53,10 +53,7 @@ pub fn throughput(
     base_seed: u64,
 ) -> Result<ThroughputReport, RunError> {
     config.validate_for(env.maze())?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .expect("a thread pool of a valid size builds");
+    let pool = crate::base::pool::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     let t0 = std::time::Instant::now();
     let totals = pool.install(|| {

@@ -10,7 +10,6 @@ use super::error::SweepError;
 use super::live::{Live, Stage, open_sweep};
 use super::spec::SweepSpec;
 use super::{SweepOptions, SweepReport};
-use crate::base::ConfigError;
 use crate::run::BATCH;
 
 /// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
@@ -72,10 +71,7 @@ pub fn sweep_queue(
     done: impl Fn(usize, &SweepReport) + Sync,
 ) -> Result<QueueReport, SweepError> {
     let t0 = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.unwrap_or(0))
-        .build()
-        .map_err(|e| ConfigError::new("--threads", e.to_string()))?;
+    let pool = crate::base::pool::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     // Open every sweep before the first run: a bad directory or map stops the queue before any work.
     let mut stages = Vec::with_capacity(sweeps.len());
