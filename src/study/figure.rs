@@ -24,7 +24,7 @@ use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
 
 /// The figure `opts` asks for of the sweep directory `dir`, as the bytes of a PNG or an SVG file.
-pub fn render_sweep_dir_with(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
+pub fn render_sweep_dir(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
     Ok(plot_sweep_dir(dir, opts)?.figure.render(format)?)
 }
 

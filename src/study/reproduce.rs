@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::StudyError;
-use super::figure::{PlotOptions, render_sweep_dir_with};
+use super::figure::{PlotOptions, render_sweep_dir};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
 use super::studies::STUDIES;
@@ -162,7 +162,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
         }
         let (name, _, figure) = &items[i];
         let figures = match figure {
-            Figure::Sweep(plot) => render_sweep_dir_with(&sweep_opts[i].out, Format::Png, plot)
+            Figure::Sweep(plot) => render_sweep_dir(&sweep_opts[i].out, Format::Png, plot)
                 .map(|png| vec![(PathBuf::from(format!("{name}.png")), png)]),
             Figure::Variants if variants_left.fetch_sub(1, Ordering::AcqRel) == 1 => {
                 variants::figures(&opts.out.join(VARIANTS), &variant_sweeps)

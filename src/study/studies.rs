@@ -78,8 +78,3 @@ pub const STUDIES: [Study; 5] = [
         plot: PlotOptions::default,
     },
 ];
-
-/// The study named `name`.
-pub fn study(name: &str) -> Option<Study> {
-    STUDIES.into_iter().find(|s| s.name == name)
-}
