@@ -4,12 +4,12 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::{Code, Kernel, NONE, RET};
+use super::{Code, Kernel, RET};
 use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
 use crate::agent::{Policy, Target};
 use crate::base::rng::uniform_f32;
 use crate::policy::split::sample8;
-use crate::world::{Cell, Landmark, N_MOVES};
+use crate::world::{Cell, Landmark, N_MOVES, NO_LANDMARK};
 
 /// The fewest transitions a thought episode takes per `proceed` call, also when runs are interleaved a
 /// step at a time: interleaving hides the latency of the fast path's moves, but thought-mode is bound by
@@ -109,7 +109,7 @@ impl Learner for Kernel<'_> {
         // leaves it with the move taken, for the general body to finish.
         let mut landed = None;
         // (From a landmark the general body takes the move: its update changes the row's weights.)
-        if !O::TRANSITIONS && !think && (a as usize) < N_MOVES && self.landmark_of[s as usize] == NONE {
+        if !O::TRANSITIONS && !think && (a as usize) < N_MOVES && self.landmark_of[s as usize] == NO_LANDMARK {
             let mut fast = 0u64;
             // The paper's choice and target, tested once here so that the loop is specialised to them
             // (a loop-invariant condition, which the compiler hoists out of the loop).
@@ -122,7 +122,7 @@ impl Learner for Kernel<'_> {
                 // SAFETY: s is a cell of the map and a < 8, so i < cells * 8 = step.len().
                 let (s2, r) = unsafe { *self.step.get_unchecked(i) };
                 out.steps += 1;
-                if self.landmark_of[s2 as usize] != NONE {
+                if self.landmark_of[s2 as usize] != NO_LANDMARK {
                     landed = Some((s2, r));
                     break;
                 }
@@ -225,11 +225,11 @@ impl Learner for Kernel<'_> {
                 let td = r + q_next - q_sa + v;
                 let q = q_sa + alpha * td;
                 let m = self.landmark_of[s as usize];
-                if m != NONE {
+                if m != NO_LANDMARK {
                     self.build_untouched_row(m, g);
                 }
                 *self.value_mut(s, g, a) = q;
-                if m != NONE {
+                if m != NO_LANDMARK {
                     self.record_weight(m, g, a, q);
                 }
                 if !q.is_finite() {

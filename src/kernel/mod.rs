@@ -49,9 +49,6 @@ fn flat_mut(blocks: &mut [Block]) -> &mut [f32] {
 type Code = u32;
 const RET: Code = u32::MAX;
 
-/// No landmark on this cell.
-const NONE: u32 = crate::world::NO_LANDMARK;
-
 /// One agent of the fast kernel.
 #[derive(Clone, Debug)]
 pub struct Kernel<'e> {
@@ -65,7 +62,7 @@ pub struct Kernel<'e> {
     calls: Vec<f32>,
     /// The softmax weights of the landmark rows (landmark, g), kept as the values change.
     weights: RowWeights,
-    /// Per cell: its landmark, or NONE (the map's, shared by every agent on it: [`Env`]).
+    /// Per cell: its landmark, or [`crate::world::NO_LANDMARK`] (the map's, shared by every agent on it: [`Env`]).
     landmark_of: &'e [u32],
     /// Per landmark: its cell.
     cell_of: &'e [u32],

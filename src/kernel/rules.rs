@@ -5,13 +5,13 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::{Code, Kernel, NONE, RET};
+use super::{Code, Kernel, RET};
 use crate::agent::{Policy, Target, Value};
 use crate::base::rng::uniform_f32;
 use crate::policy::lanes::larger;
 use crate::policy::split::{expectation_weights, sample_weights, sample8};
 use crate::policy::{self, Lanes};
-use crate::world::Landmark;
+use crate::world::{Landmark, NO_LANDMARK};
 
 impl Kernel<'_> {
     /// Whether calls are available in s: a landmark, fewer than S open calls (the stack's, or the
@@ -23,7 +23,7 @@ impl Kernel<'_> {
         } else {
             u64::from(self.open_calls)
         };
-        calls_enabled && self.landmark_of[s as usize] != NONE && open < u64::from(self.params.depth)
+        calls_enabled && self.landmark_of[s as usize] != NO_LANDMARK && open < u64::from(self.params.depth)
     }
 
     /// The reference's `choose`: the policy over the available actions of (s, g).
@@ -63,7 +63,7 @@ impl Kernel<'_> {
     fn row_max(&self, s: u32, g: u32, with_calls: bool) -> f32 {
         let moves = policy::row_max(&self.move_row(s, g).0);
         let m = self.landmark_of[s as usize];
-        if !with_calls || m == NONE {
+        if !with_calls || m == NO_LANDMARK {
             return moves;
         }
         self.call_row(m, g)
