@@ -68,8 +68,9 @@ impl Comparison {
         fig
     }
 
-    /// A table for a person at a terminal.
-    pub fn to_human(&self) -> String {
+    /// The first line of [`Self::to_human`]: the metric and axis, the direction, the strata and filters,
+    /// the interval method and the main phase the metric was taken over.
+    fn heading(&self) -> String {
         let list = |v: &[String]| if v.is_empty() { "none".to_string() } else { v.join(", ") };
         let direction = if self.lower_is_better {
             "lower is better"
@@ -99,13 +100,18 @@ impl Comparison {
             ),
             None => String::new(),
         };
-        let mut s = format!(
+        format!(
             "{} by {} ({direction}; strata: {}; filters: {}; {method}{phase})\n",
             self.metric,
             self.by,
             list(&self.strata_axes),
             list(&self.filters)
-        );
+        )
+    }
+
+    /// A table for a person at a terminal.
+    pub fn to_human(&self) -> String {
+        let mut s = self.heading();
         let censored = self.values.iter().any(|v| v.censored > 0);
         let w = if self.maps_resampled { 19 } else { 5 };
         let mean = if censored { "restr. mean" } else { "mean" };
