@@ -48,30 +48,8 @@ pub struct MergeReport {
 /// merge of this sweep whatever else it holds.
 pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, SweepError> {
     let (t0, started) = (std::time::Instant::now(), manifest::now());
-    let mut manifests = Vec::new();
-    for d in dirs {
-        match Manifest::read(d)? {
-            Some(m) => manifests.push(m),
-            None => {
-                let message = format!("no {} here: not a sweep directory", manifest::FILE);
-                return Err(FileError::unusable(d, message).into());
-            }
-        }
-    }
-    let first = manifests
-        .first()
-        .ok_or_else(|| ConfigError::new("merge", "give at least one directory"))?;
-    let first_name = dirs[0].display().to_string();
-    for (m, d) in manifests.iter().zip(dirs).skip(1) {
-        first
-            .same_runs(m, &first_name, &d.display().to_string())
-            .map_err(|why| {
-                ConfigError::new(
-                    d.display().to_string(),
-                    format!("is a shard of another sweep than {first_name}: {why}"),
-                )
-            })?;
-    }
+    let manifests = input_manifests(dirs)?;
+    let first = &manifests[0];
     let spec = first.spec(&dirs[0])?;
     let points: Vec<GridPoint> = spec.points().collect();
     let sweep_id = first.fingerprint();
@@ -159,6 +137,36 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     drop(lock);
     report.written = true;
     Ok(report)
+}
+
+/// The manifests of the directories to merge, checked to be shards of one sweep (the first's): at least
+/// one, each a sweep directory.
+fn input_manifests(dirs: &[PathBuf]) -> Result<Vec<Manifest>, SweepError> {
+    let mut manifests = Vec::new();
+    for d in dirs {
+        match Manifest::read(d)? {
+            Some(m) => manifests.push(m),
+            None => {
+                let message = format!("no {} here: not a sweep directory", manifest::FILE);
+                return Err(FileError::unusable(d, message).into());
+            }
+        }
+    }
+    let first = manifests
+        .first()
+        .ok_or_else(|| ConfigError::new("merge", "give at least one directory"))?;
+    let first_name = dirs[0].display().to_string();
+    for (m, d) in manifests.iter().zip(dirs).skip(1) {
+        first
+            .same_runs(m, &first_name, &d.display().to_string())
+            .map_err(|why| {
+                ConfigError::new(
+                    d.display().to_string(),
+                    format!("is a shard of another sweep than {first_name}: {why}"),
+                )
+            })?;
+    }
+    Ok(manifests)
 }
 
 /// The runs of every input journal (directory, journal path, the directory's shard), one entry per run in

@@ -118,19 +118,7 @@ impl SweepSpec {
         let table: toml::Table = text
             .parse()
             .map_err(|e: toml::de::Error| ConfigError::new("toml", e.to_string().trim_end().to_string()))?;
-        for key in table.keys() {
-            if !SWEEP_KEYS.contains(&key.as_str()) && !PARAMS.iter().any(|p| p.name == key) {
-                let known: Vec<&str> = SWEEP_KEYS
-                    .iter()
-                    .copied()
-                    .chain(PARAMS.iter().map(|p| p.name))
-                    .collect();
-                return Err(ConfigError::new(
-                    key,
-                    format!("unknown key; the known keys are {}", known.join(", ")),
-                ));
-            }
-        }
+        check_keys(&table)?;
 
         let super::maps::ParsedMaps {
             maps,
@@ -171,23 +159,7 @@ impl SweepSpec {
                 )),
             }
         };
-        let main_steps = match table.get("main_steps") {
-            None => None,
-            Some(_) if table.contains_key("steps") => {
-                return Err(ConfigError::new(
-                    "main_steps",
-                    "give steps (the total, pre-training included) or main_steps (the main phase's length, the \
-                     same at every point), not both",
-                ));
-            }
-            Some(toml::Value::Integer(i)) if *i >= 1 => Some(*i as u64),
-            Some(other) => {
-                return Err(ConfigError::new(
-                    "main_steps",
-                    format!("expected a single integer of at least 1 (real steps), got {other}"),
-                ));
-            }
-        };
+        let main_steps = main_steps_of(&table)?;
         let spec = SweepSpec {
             main_steps,
             maps,
@@ -197,21 +169,7 @@ impl SweepSpec {
             seeds: scalar("seeds", 10, 1)?,
             base_seed: scalar("base_seed", DEFAULT_BASE_SEED, 0)?,
             bootstrap: scalar("bootstrap", DEFAULT_BOOTSTRAP, 1)?,
-            interval: match table.get("interval") {
-                None => MeanInterval::CHOSEN,
-                Some(toml::Value::String(s)) => {
-                    MeanInterval::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
-                        let names: Vec<&str> = MeanInterval::ALL.iter().map(|m| m.name()).collect();
-                        ConfigError::new("interval", format!("expected one of {}, got {s:?}", names.join(", ")))
-                    })?
-                }
-                Some(other) => {
-                    return Err(ConfigError::new(
-                        "interval",
-                        format!("expected the name of a method, got {other}"),
-                    ));
-                }
-            },
+            interval: interval_of(&table)?,
             format: RunsFormat::from_config(table.get("format"))?,
             plot: match table.get("plot") {
                 None => None,
@@ -442,6 +400,62 @@ fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<Value>, bool), ConfigErr
 
 fn index_key(key: &str, axis: bool, i: usize) -> String {
     if axis { format!("{key}[{i}]") } else { key.to_string() }
+}
+
+/// Refuses a config key that is neither a sweep key nor a run parameter, listing the known ones.
+fn check_keys(table: &toml::Table) -> Result<(), ConfigError> {
+    for key in table.keys() {
+        if !SWEEP_KEYS.contains(&key.as_str()) && !PARAMS.iter().any(|p| p.name == key) {
+            let known: Vec<&str> = SWEEP_KEYS
+                .iter()
+                .copied()
+                .chain(PARAMS.iter().map(|p| p.name))
+                .collect();
+            return Err(ConfigError::new(
+                key,
+                format!("unknown key; the known keys are {}", known.join(", ")),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `main_steps`, if given: the main phase's length at every grid point, instead of `steps`.
+fn main_steps_of(table: &toml::Table) -> Result<Option<u64>, ConfigError> {
+    Ok(match table.get("main_steps") {
+        None => None,
+        Some(_) if table.contains_key("steps") => {
+            return Err(ConfigError::new(
+                "main_steps",
+                "give steps (the total, pre-training included) or main_steps (the main phase's length, the \
+                 same at every point), not both",
+            ));
+        }
+        Some(toml::Value::Integer(i)) if *i >= 1 => Some(*i as u64),
+        Some(other) => {
+            return Err(ConfigError::new(
+                "main_steps",
+                format!("expected a single integer of at least 1 (real steps), got {other}"),
+            ));
+        }
+    })
+}
+
+/// `interval`: the method of the 95% interval of the mean, by its name (the chosen one if not given).
+fn interval_of(table: &toml::Table) -> Result<MeanInterval, ConfigError> {
+    Ok(match table.get("interval") {
+        None => MeanInterval::CHOSEN,
+        Some(toml::Value::String(s)) => MeanInterval::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = MeanInterval::ALL.iter().map(|m| m.name()).collect();
+            ConfigError::new("interval", format!("expected one of {}, got {s:?}", names.join(", ")))
+        })?,
+        Some(other) => {
+            return Err(ConfigError::new(
+                "interval",
+                format!("expected the name of a method, got {other}"),
+            ));
+        }
+    })
 }
 
 #[cfg(test)]
