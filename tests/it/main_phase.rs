@@ -162,21 +162,28 @@ fn curves_on_the_main_phase_clock_start_where_pre_training_ends() {
     );
 }
 
+/// Rewrites the last two cells (episodes, episodes_per_step) of line `line` (0 is the header) of the
+/// sweep's `runs.csv`; returns the number of columns.
+fn set_episodes(sweep: &Path, line: usize, episodes: &str, per_step: &str) -> usize {
+    let path = sweep.join("runs.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<&str> = lines[line].split(',').collect();
+    let n = cells.len();
+    (cells[n - 2], cells[n - 1]) = (episodes, per_step);
+    lines[line] = cells.join(",");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    n
+}
+
 /// A window in which no episode ended was read back with a length of 0 (its score, 0, tells nothing of
 /// it), so its score was 0 / 0 and every reader of `runs.csv` refused the file. The length is the steps
 /// since the run's window before, whatever the score.
 #[test]
 fn a_window_in_which_no_episode_ended_is_read_with_its_length() {
     let (_dir, sweep) = pretrain_sweep();
-    let path = sweep.join("runs.csv");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
     // The second window of the first run, emptied: 0 episodes, score 0.
-    let mut cells: Vec<&str> = lines[2].split(',').collect();
-    let n = cells.len();
-    (cells[n - 2], cells[n - 1]) = ("0", "0");
-    lines[2] = cells.join(",");
-    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    set_episodes(&sweep, 2, "0", "0");
     let rows = read_runs(&sweep).unwrap();
     assert_eq!((rows[1].window.episodes, rows[1].window.len), (0, 2_000));
     assert_eq!(rows[1].window.episodes_per_step(), 0.0);
@@ -187,15 +194,7 @@ fn a_window_in_which_no_episode_ended_is_read_with_its_length() {
 #[test]
 fn a_score_that_does_not_match_its_window_is_refused_by_cell() {
     let (_dir, sweep) = pretrain_sweep();
-    let path = sweep.join("runs.csv");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let mut cells: Vec<String> = lines[3].split(',').map(str::to_string).collect();
-    let n = cells.len();
-    cells[n - 2] = "7".into();
-    cells[n - 1] = "0.5".into();
-    lines[3] = cells.join(",");
-    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let n = set_episodes(&sweep, 3, "7", "0.5");
     let err = read_runs(&sweep).unwrap_err().to_string();
     assert!(
         err.contains(&format!(
