@@ -6,6 +6,7 @@
 pub mod agree;
 mod best;
 pub mod compare;
+mod compare_stats;
 mod compare_view;
 pub mod coverage;
 pub mod drawn;

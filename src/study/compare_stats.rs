@@ -1,0 +1,253 @@
+//! The statistics of `compare` for one value of the axis: its runs described (mean, IQM and its
+//! interval) and, against the baseline, the probability of improvement, the difference and the ratio,
+//! each with its interval, all resampled by one design (maps, then the runs of each cell).
+
+use serde::Serialize;
+
+use super::select::distinct;
+use crate::stats::robust::Cluster;
+use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
+
+/// An estimate with its 95% stratified-bootstrap interval.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+pub struct Estimate {
+    pub estimate: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// One value of the axis.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Compared {
+    pub value: String,
+    /// Whether this is the baseline value (which has no improvement, difference or ratio).
+    pub is_baseline: bool,
+    pub n: usize,
+    /// The distinct seeds among its runs.
+    pub seeds: usize,
+    /// The maps its runs pool, where maps are replicates (else 1 per map the strata name, counted 1).
+    pub maps: usize,
+    /// Runs whose metric is censored: for `steps_to_half`, runs that never reached half the best score
+    /// within their steps (counted as taking longer than every run that did).
+    pub censored: usize,
+    /// The mean; for a censored metric the restricted mean, each censored run counted at its step budget
+    /// (survival analysis's restricted mean).
+    pub mean: f64,
+    /// The interquartile mean, `None` when censored runs reach into the middle half (more than a quarter
+    /// censored): it is then only known to be above the budget.
+    pub iqm: Option<f64>,
+    pub iqm_low: Option<f64>,
+    pub iqm_high: Option<f64>,
+    /// P(a run of this value is better than a run of the baseline), averaged over the strata both have;
+    /// "better" is higher, or lower for a lower-is-better metric. `None` for the baseline.
+    pub p_improvement: Option<f64>,
+    pub p_low: Option<f64>,
+    pub p_high: Option<f64>,
+    /// This value's mean minus the baseline's, and their ratio (`None` for the baseline).
+    pub difference: Option<Estimate>,
+    pub ratio: Option<Estimate>,
+    /// The scores of the value's runs, by stratum (for its performance profile).
+    #[serde(skip)]
+    pub strata: Vec<Stratum>,
+}
+
+/// One stratum of a value: the other axes' values, and its runs' scores.
+pub type Stratum = (Vec<String>, Vec<f64>);
+
+/// The runs of one value of the axis in one cell: a stratum of the other axes within a map. `class` and
+/// `cluster` are the map's generator setting and its name when maps are replicates; else both are empty
+/// and the map, if it varies, is part of the stratum.
+#[derive(Clone, Debug)]
+pub(super) struct Cell {
+    pub(super) key: CellKey,
+    pub(super) ranked: Vec<f64>,
+    pub(super) means: Vec<f64>,
+}
+
+/// (class, cluster, stratum).
+pub(super) type CellKey = (Vec<String>, String, Vec<String>);
+
+/// Cells of two samples each: a value's and the baseline's.
+type Paired<T> = Vec<(CellKey, (T, T))>;
+
+/// A class of clusters being grouped: its key, and each cluster's name and cells.
+type Grouping<'a> = (&'a Vec<String>, Vec<(&'a String, Cluster<'a>)>);
+
+/// The resampling design of some cells: grouped by class, then by cluster, in order of first appearance,
+/// each cell with the samples `samples` gives it.
+fn design<'a, T>(cells: &'a [(CellKey, T)], samples: impl Fn(&'a T) -> Vec<&'a [f64]>) -> Vec<Vec<Cluster<'a>>> {
+    let mut classes: Vec<Grouping<'a>> = Vec::new();
+    for ((class, cluster, _), t) in cells {
+        let at = match classes.iter().position(|(c, _)| *c == class) {
+            Some(i) => i,
+            None => {
+                classes.push((class, Vec::new()));
+                classes.len() - 1
+            }
+        };
+        let clusters = &mut classes[at].1;
+        // Where maps are fixed, every cell is a cluster of its own (the stratified bootstrap).
+        match clusters.iter().position(|(c, _)| *c == cluster && !cluster.is_empty()) {
+            Some(i) => clusters[i].1.push(samples(t)),
+            None => clusters.push((cluster, vec![samples(t)])),
+        }
+    }
+    classes
+        .into_iter()
+        .flat_map(|(class, clusters)| {
+            let clusters: Vec<Cluster<'a>> = clusters.into_iter().map(|(_, c)| c).collect();
+            // Fixed maps: each cell its own class, so that no cell is drawn in another's place.
+            if class.is_empty() && cells.iter().all(|((_, c, _), _)| c.is_empty()) {
+                clusters.into_iter().map(|c| vec![c]).collect::<Vec<_>>()
+            } else {
+                vec![clusters]
+            }
+        })
+        .collect()
+}
+
+/// A value's runs described: its count, censored runs, mean and IQM with its interval.
+pub(super) fn describe(
+    value: &str,
+    cells: &[Cell],
+    resamples: usize,
+    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
+) -> Compared {
+    let pooled: Vec<f64> = cells.iter().flat_map(|c| c.ranked.iter().copied()).collect();
+    let pooled_means: Vec<f64> = cells.iter().flat_map(|c| c.means.iter().copied()).collect();
+    let keyed: Vec<(CellKey, &Cell)> = cells.iter().map(|c| (c.key.clone(), c)).collect();
+    let classes = design(&keyed, |c| vec![c.ranked.as_slice()]);
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let (iqm_low, iqm_high) = nested_bootstrap(
+        &classes,
+        |s| iqm(&s.iter().flat_map(|c| c[0].iter().copied()).collect::<Vec<_>>()),
+        resamples,
+        rng,
+    );
+    Compared {
+        value: value.to_string(),
+        is_baseline: false,
+        n: pooled.len(),
+        seeds: 0,
+        maps: distinct(cells.iter().map(|c| c.key.1.as_str())).len(),
+        censored: pooled.iter().filter(|x| x.is_infinite()).count(),
+        mean: mean(&pooled_means),
+        iqm: finite(iqm(&pooled)),
+        iqm_low: finite(iqm_low),
+        iqm_high: finite(iqm_high),
+        p_improvement: None,
+        p_low: None,
+        p_high: None,
+        difference: None,
+        ratio: None,
+        strata: cells
+            .iter()
+            .map(|c| {
+                let mut k = c.key.2.clone();
+                if !c.key.1.is_empty() {
+                    k.insert(0, c.key.1.clone());
+                }
+                (k, c.ranked.clone())
+            })
+            .collect(),
+    }
+}
+
+/// The probability of improvement of `c` over the baseline, in the cells both have, with its interval.
+/// For a lower-is-better metric the scores are negated, so that "improvement" is "lower" (a censored
+/// run, infinite, ties with another censored run).
+pub(super) fn improvement(
+    c: &mut Compared,
+    cells: &[Cell],
+    base: &[Cell],
+    lower_is_better: bool,
+    resamples: usize,
+    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
+) {
+    let sign = if lower_is_better { -1.0 } else { 1.0 };
+    let oriented = |s: &[f64]| -> Vec<f64> { s.iter().map(|x| sign * x).collect() };
+    let paired: Paired<Vec<f64>> = cells
+        .iter()
+        .filter_map(|x| {
+            base.iter()
+                .find(|y| y.key == x.key)
+                .map(|y| (x.key.clone(), (oriented(&x.ranked), oriented(&y.ranked))))
+        })
+        .collect();
+    if paired.is_empty() {
+        return;
+    }
+    let p_of = |cells: &[Vec<Vec<f64>>]| {
+        cells
+            .iter()
+            .map(|c| probability_of_improvement(&c[0], &c[1]))
+            .sum::<f64>()
+            / cells.len() as f64
+    };
+    let whole: Vec<Vec<Vec<f64>>> = paired.iter().map(|(_, (x, y))| vec![x.clone(), y.clone()]).collect();
+    let classes = design(&paired, |(x, y)| vec![x.as_slice(), y.as_slice()]);
+    let (p_low, p_high) = nested_bootstrap(&classes, p_of, resamples, rng);
+    (c.p_improvement, c.p_low, c.p_high) = (Some(p_of(&whole)), Some(p_low), Some(p_high));
+}
+
+/// This value's mean minus the baseline's, and their ratio, each with a 95% interval: a resample draws
+/// the maps where they are replicates (the same maps for both), then the runs of each cell of either,
+/// with replacement, independently.
+pub(super) fn difference_and_ratio(
+    cells: &[Cell],
+    base: &[Cell],
+    resamples: usize,
+    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
+) -> (Estimate, Estimate) {
+    let empty: Vec<f64> = Vec::new();
+    let mut keys: Vec<CellKey> = cells.iter().map(|c| c.key.clone()).collect();
+    keys.extend(
+        base.iter()
+            .map(|c| c.key.clone())
+            .filter(|k| !cells.iter().any(|c| c.key == *k)),
+    );
+    fn find<'a>(side: &'a [Cell], k: &CellKey, empty: &'a Vec<f64>) -> &'a Vec<f64> {
+        side.iter().find(|c| c.key == *k).map_or(empty, |c| &c.means)
+    }
+    let both: Paired<&Vec<f64>> = keys
+        .into_iter()
+        .map(|k| (k.clone(), (find(cells, &k, &empty), find(base, &k, &empty))))
+        .collect();
+    let means_of = |s: &[Vec<Vec<f64>>]| {
+        let m = |side: usize| mean(&s.iter().flat_map(|c| c[side].iter().copied()).collect::<Vec<_>>());
+        (m(0), m(1))
+    };
+    let whole: Vec<Vec<Vec<f64>>> = both.iter().map(|(_, (x, y))| vec![x.to_vec(), y.to_vec()]).collect();
+    let (x, y) = means_of(&whole);
+    let classes = design(&both, |(x, y)| vec![x.as_slice(), y.as_slice()]);
+    let (d_low, d_high) = nested_bootstrap(
+        &classes,
+        |s| {
+            let (a, b) = means_of(s);
+            a - b
+        },
+        resamples,
+        rng,
+    );
+    let (r_low, r_high) = nested_bootstrap(
+        &classes,
+        |s| {
+            let (a, b) = means_of(s);
+            a / b
+        },
+        resamples,
+        rng,
+    );
+    (
+        Estimate {
+            estimate: x - y,
+            low: d_low,
+            high: d_high,
+        },
+        Estimate {
+            estimate: x / y,
+            low: r_low,
+            high: r_high,
+        },
+    )
+}
