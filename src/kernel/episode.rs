@@ -38,6 +38,233 @@ impl Kernel<'_> {
     }
 }
 
+/// Where Fig. 3's loop stands inside a `proceed` call: the state (s, g) and the action chosen for it.
+#[derive(Clone, Copy)]
+struct Position {
+    s: u32,
+    g: u32,
+    a: Code,
+}
+
+/// What does not change during an episode: its goal's cell, its mode and its limits.
+struct Course {
+    goal_cell: u32,
+    mode: Mode,
+    limits: EpisodeLimits,
+}
+
+/// How the fast path stopped.
+enum FastExit {
+    /// The move at the position leads onto a landmark, at `s2` with reward `r`: the general body finishes
+    /// that transition.
+    Landed { s2: u32, r: f32 },
+    /// `fast_steps` moves were taken; the episode goes on at the next `proceed`.
+    Paused,
+    /// The episode ended (budget, step cap or a non-finite value), its outcome written.
+    Ended,
+}
+
+impl Kernel<'_> {
+    /// The fast path: real moves between cells that are not landmarks, from `at` (a move off a landmark).
+    /// There g, the stack and the available actions cannot change, no virtual transition happens, and only
+    /// the budget and the step cap can end the episode, so this loop does just that. A move onto a
+    /// landmark leaves it with the move taken, for the general body to finish.
+    #[inline(always)]
+    fn fast_moves(
+        &mut self,
+        at: &mut Position,
+        out: &mut EpisodeOutcome,
+        limits: EpisodeLimits,
+        fast_steps: u64,
+        rng: &mut Xoshiro256PlusPlus,
+    ) -> FastExit {
+        let alpha = self.params.alpha;
+        let (mut s, g, mut a) = (at.s, at.g, at.a);
+        // The paper's choice and target, tested once here so that the loop is specialised to them
+        // (a loop-invariant condition, which the compiler hoists out of the loop).
+        let v = self.params.variant;
+        let paper = v.policy == Policy::Softmax && v.target == Target::Sarsa;
+        let beta = self.params.beta;
+        let mut fast = 0u64;
+        loop {
+            let i = s as usize * N_MOVES + a as usize;
+            debug_assert!(i < self.step.len());
+            // SAFETY: s is a cell of the map and a < 8, so i < cells * 8 = step.len().
+            let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+            out.steps += 1;
+            if self.landmark_of[s2 as usize] != NO_LANDMARK {
+                (at.s, at.a) = (s, a);
+                return FastExit::Landed { s2, r };
+            }
+            // The choice sees the values before this step's update (Fig. 3), also after a wall hit.
+            let a2 = if paper {
+                sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code
+            } else {
+                self.choose_move(s2, g, rng)
+            };
+            // Eq. (9) exactly as the general body computes it (V = 0 for a move).
+            let q_next = if paper {
+                self.move_row(s2, g).0[a2 as usize]
+            } else {
+                self.move_target(s2, g, a2)
+            };
+            let q_sa = self.move_row(s, g).0[a as usize];
+            let q = q_sa + alpha * (r + q_next - q_sa + 0.0);
+            self.move_row_mut(s, g).0[a as usize] = q;
+            if !q.is_finite() {
+                out.end = EpisodeEnd::NonFinite;
+                out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                return FastExit::Ended;
+            }
+            (s, a) = (s2, a2);
+            if out.steps >= limits.budget {
+                out.end = EpisodeEnd::Budget;
+                return FastExit::Ended;
+            }
+            if out.steps >= limits.max_steps {
+                out.end = EpisodeEnd::StepCap;
+                return FastExit::Ended;
+            }
+            fast += 1;
+            if fast >= fast_steps {
+                (at.s, at.a) = (s, a);
+                return FastExit::Paused;
+            }
+        }
+    }
+
+    /// Fig. 3's "take action" for the action at `at`: the next state (s', g') and the reward. A move the
+    /// fast path took (`landed`) is finished; RET pops the stack (or, stackless, resets the subgoal to the
+    /// episode's goal); a call pushes it; in thought-mode a move jumps to the subgoal's cell.
+    #[inline(always)]
+    fn take_action(
+        &mut self,
+        at: Position,
+        landed: Option<(u32, f32)>,
+        think: bool,
+        out: &mut EpisodeOutcome,
+    ) -> (u32, u32, f32) {
+        let Position { s, g, a } = at;
+        if let Some((s2, r)) = landed {
+            (s2, g, r)
+        } else if a == RET {
+            out.virtual_transitions += 1;
+            if self.params.variant.stack {
+                (
+                    s,
+                    self.stack.pop().expect("RET is chosen only inside a subroutine"),
+                    0.0,
+                )
+            } else {
+                // The stackless RGoal: the subgoal resets to the episode's goal.
+                self.open_calls = 0;
+                (s, self.goal, 0.0)
+            }
+        } else if (a as usize) >= N_MOVES {
+            out.virtual_transitions += 1;
+            out.calls += 1;
+            if self.params.variant.stack {
+                self.stack.push(g);
+            } else {
+                self.open_calls += 1;
+            }
+            (s, a - N_MOVES as u32, self.params.call_cost)
+        } else {
+            out.steps += 1;
+            if think {
+                out.virtual_transitions += 1;
+                (self.cell_of[g as usize], g, 0.0)
+            } else {
+                let i = s as usize * N_MOVES + a as usize;
+                debug_assert!(i < self.step.len());
+                // SAFETY: s is a cell of the map and a < 8 here, so i < cells * 8 = step.len().
+                let (s2, r) = unsafe { *self.step.get_unchecked(i) };
+                (s2, g, r)
+            }
+        }
+    }
+
+    /// One transition of Fig. 3's loop, in its three parts (take the action, choose the next, update),
+    /// from `at`, which it moves on; `landed` is a move the fast path took and this transition finishes.
+    /// Whether the episode ended, its outcome written.
+    #[inline(always)]
+    fn transition<O: Observer>(
+        &mut self,
+        at: &mut Position,
+        landed: Option<(u32, f32)>,
+        course: &Course,
+        out: &mut EpisodeOutcome,
+        rng: &mut Xoshiro256PlusPlus,
+        observer: &mut O,
+    ) -> bool {
+        let Position { s, g, a } = *at;
+        let (mode, limits) = (course.mode, course.limits);
+        let think = mode == Mode::Thought;
+        // # Take action.
+        let (s2, g2, r) = self.take_action(*at, landed, think, out);
+        // # Choose action.
+        let a2 = if s2 == self.cell_of[g2 as usize] {
+            RET
+        } else {
+            self.choose(s2, g2, limits.calls, rng)
+        };
+        // # Update.
+        let is_call = a != RET && (a as usize) >= N_MOVES;
+        let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
+        if updated {
+            let q_next = self.target(s2, g2, a2, limits.calls);
+            let v = self.v_term(g, g2);
+            let q_sa = self.value(s, g, a);
+            let td = r + q_next - q_sa + v;
+            let q = q_sa + self.params.alpha * td;
+            let m = self.landmark_of[s as usize];
+            if m != NO_LANDMARK {
+                self.build_untouched_row(m, g);
+            }
+            *self.value_mut(s, g, a) = q;
+            if m != NO_LANDMARK {
+                self.record_weight(m, g, a, q);
+            }
+            if !q.is_finite() {
+                out.end = EpisodeEnd::NonFinite;
+                out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                return true;
+            }
+        }
+        if O::TRANSITIONS {
+            observer.transition(&Transition {
+                mode,
+                s: Cell(s),
+                g: Landmark(g),
+                a: Self::decode(a),
+                r,
+                s2: Cell(s2),
+                g2: Landmark(g2),
+                a2: Self::decode(a2),
+                depth: self.stack.len(),
+                updated,
+            });
+        }
+        *at = Position { s: s2, g: g2, a: a2 };
+        let Position { s, .. } = *at;
+        let end = if s == course.goal_cell {
+            Some(EpisodeEnd::Goal)
+        } else if !think && out.steps >= limits.budget {
+            Some(EpisodeEnd::Budget)
+        } else if out.steps >= limits.max_steps {
+            Some(EpisodeEnd::StepCap)
+        } else if out.virtual_transitions >= limits.max_virtual {
+            Some(EpisodeEnd::VirtualCap)
+        } else {
+            None
+        };
+        if let Some(end) = end {
+            out.end = end;
+        }
+        end.is_some()
+    }
+}
+
 impl Learner for Kernel<'_> {
     type Episode = Ongoing;
 
@@ -90,76 +317,34 @@ impl Learner for Kernel<'_> {
         observer: &mut O,
     ) -> Option<EpisodeOutcome> {
         let Ongoing {
-            s: ep_s,
-            g: ep_g,
-            a: ep_a,
+            s,
+            g,
+            a,
             goal_cell,
             mode,
             limits,
             out,
         } = ep;
-        let (goal_cell, mode, limits) = (*goal_cell, *mode, *limits);
-        let think = mode == Mode::Thought;
-        let (alpha, call_cost) = (self.params.alpha, self.params.call_cost);
-        // The outcome is updated in place; the state is kept in locals and saved on the way out.
-        let (mut s, mut g, mut a) = (*ep_s, *ep_g, *ep_a);
-        // The common case first: real moves between cells that are not landmarks. There g, the stack
-        // and the available actions cannot change, no virtual transition happens, and only the budget
-        // and the step cap can end the episode, so this loop does just that. A move onto a landmark
-        // leaves it with the move taken, for the general body to finish.
-        let mut landed = None;
+        let course = Course {
+            goal_cell: *goal_cell,
+            mode: *mode,
+            limits: *limits,
+        };
+        let think = course.mode == Mode::Thought;
+        // The outcome is updated in place; the state is kept in a local and saved on the way out.
+        let mut at = Position { s: *s, g: *g, a: *a };
+        let save = |at: Position, s: &mut u32, g: &mut u32, a: &mut Code| (*s, *g, *a) = (at.s, at.g, at.a);
+        // The common case first: real moves between cells that are not landmarks (see `fast_moves`).
         // (From a landmark the general body takes the move: its update changes the row's weights.)
-        if !O::TRANSITIONS && !think && (a as usize) < N_MOVES && self.landmark_of[s as usize] == NO_LANDMARK {
-            let mut fast = 0u64;
-            // The paper's choice and target, tested once here so that the loop is specialised to them
-            // (a loop-invariant condition, which the compiler hoists out of the loop).
-            let v = self.params.variant;
-            let paper = v.policy == Policy::Softmax && v.target == Target::Sarsa;
-            let beta = self.params.beta;
-            loop {
-                let i = s as usize * N_MOVES + a as usize;
-                debug_assert!(i < self.step.len());
-                // SAFETY: s is a cell of the map and a < 8, so i < cells * 8 = step.len().
-                let (s2, r) = unsafe { *self.step.get_unchecked(i) };
-                out.steps += 1;
-                if self.landmark_of[s2 as usize] != NO_LANDMARK {
-                    landed = Some((s2, r));
-                    break;
-                }
-                // The choice sees the values before this step's update (Fig. 3), also after a wall hit.
-                let a2 = if paper {
-                    sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code
-                } else {
-                    self.choose_move(s2, g, rng)
-                };
-                // Eq. (9) exactly as the general body computes it (V = 0 for a move).
-                let q_next = if paper {
-                    self.move_row(s2, g).0[a2 as usize]
-                } else {
-                    self.move_target(s2, g, a2)
-                };
-                let q_sa = self.move_row(s, g).0[a as usize];
-                let q = q_sa + alpha * (r + q_next - q_sa + 0.0);
-                self.move_row_mut(s, g).0[a as usize] = q;
-                if !q.is_finite() {
-                    out.end = EpisodeEnd::NonFinite;
-                    out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
-                    return Some(*out);
-                }
-                (s, a) = (s2, a2);
-                if out.steps >= limits.budget {
-                    out.end = EpisodeEnd::Budget;
-                    return Some(*out);
-                }
-                if out.steps >= limits.max_steps {
-                    out.end = EpisodeEnd::StepCap;
-                    return Some(*out);
-                }
-                fast += 1;
-                if fast >= fast_steps {
-                    (*ep_s, *ep_a) = (s, a);
+        let mut landed = None;
+        if !O::TRANSITIONS && !think && (at.a as usize) < N_MOVES && self.landmark_of[at.s as usize] == NO_LANDMARK {
+            match self.fast_moves(&mut at, out, course.limits, fast_steps, rng) {
+                FastExit::Landed { s2, r } => landed = Some((s2, r)),
+                FastExit::Paused => {
+                    save(at, s, g, a);
                     return None;
                 }
+                FastExit::Ended => return Some(*out),
             }
         }
         // Thought episodes go on here for up to `fast_steps` transitions, and at least THOUGHT_QUANTUM
@@ -171,108 +356,12 @@ impl Learner for Kernel<'_> {
             fast_steps
         };
         loop {
-            // # Take action.
-            let (s2, g2, r) = if let Some((s2, r)) = landed.take() {
-                (s2, g, r)
-            } else if a == RET {
-                out.virtual_transitions += 1;
-                if self.params.variant.stack {
-                    (
-                        s,
-                        self.stack.pop().expect("RET is chosen only inside a subroutine"),
-                        0.0,
-                    )
-                } else {
-                    // The stackless RGoal: the subgoal resets to the episode's goal.
-                    self.open_calls = 0;
-                    (s, self.goal, 0.0)
-                }
-            } else if (a as usize) >= N_MOVES {
-                out.virtual_transitions += 1;
-                out.calls += 1;
-                if self.params.variant.stack {
-                    self.stack.push(g);
-                } else {
-                    self.open_calls += 1;
-                }
-                (s, a - N_MOVES as u32, call_cost)
-            } else {
-                out.steps += 1;
-                if think {
-                    out.virtual_transitions += 1;
-                    (self.cell_of[g as usize], g, 0.0)
-                } else {
-                    let i = s as usize * N_MOVES + a as usize;
-                    debug_assert!(i < self.step.len());
-                    // SAFETY: s is a cell of the map and a < 8 here, so i < cells * 8 = step.len().
-                    let (s2, r) = unsafe { *self.step.get_unchecked(i) };
-                    (s2, g, r)
-                }
-            };
-            // # Choose action.
-            let a2 = if s2 == self.cell_of[g2 as usize] {
-                RET
-            } else {
-                self.choose(s2, g2, limits.calls, rng)
-            };
-            // # Update.
-            let is_call = a != RET && (a as usize) >= N_MOVES;
-            let updated = !(s == self.cell_of[g as usize] || (think && !is_call));
-            if updated {
-                let q_next = self.target(s2, g2, a2, limits.calls);
-                let v = self.v_term(g, g2);
-                let q_sa = self.value(s, g, a);
-                let td = r + q_next - q_sa + v;
-                let q = q_sa + alpha * td;
-                let m = self.landmark_of[s as usize];
-                if m != NO_LANDMARK {
-                    self.build_untouched_row(m, g);
-                }
-                *self.value_mut(s, g, a) = q;
-                if m != NO_LANDMARK {
-                    self.record_weight(m, g, a, q);
-                }
-                if !q.is_finite() {
-                    out.end = EpisodeEnd::NonFinite;
-                    out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
-                    return Some(*out);
-                }
-            }
-            if O::TRANSITIONS {
-                observer.transition(&Transition {
-                    mode,
-                    s: Cell(s),
-                    g: Landmark(g),
-                    a: Self::decode(a),
-                    r,
-                    s2: Cell(s2),
-                    g2: Landmark(g2),
-                    a2: Self::decode(a2),
-                    depth: self.stack.len(),
-                    updated,
-                });
-            }
-            (s, g, a) = (s2, g2, a2);
-
-            if s == goal_cell {
-                out.end = EpisodeEnd::Goal;
-                return Some(*out);
-            }
-            if !think && out.steps >= limits.budget {
-                out.end = EpisodeEnd::Budget;
-                return Some(*out);
-            }
-            if out.steps >= limits.max_steps {
-                out.end = EpisodeEnd::StepCap;
-                return Some(*out);
-            }
-            if out.virtual_transitions >= limits.max_virtual {
-                out.end = EpisodeEnd::VirtualCap;
+            if self.transition(&mut at, landed.take(), &course, out, rng, observer) {
                 return Some(*out);
             }
             left = left.saturating_sub(1);
             if !think || left == 0 {
-                (*ep_s, *ep_g, *ep_a) = (s, g, a);
+                save(at, s, g, a);
                 return None;
             }
         }
