@@ -15,6 +15,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
+use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 use super::StudyError;
@@ -114,14 +115,7 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
 
     // Pair the runs by their settings and seed, not their ids: a grown sweep renumbers its old runs,
     // and a run's random stream is a function of its settings and seed alone.
-    let by_run: HashMap<(&ParamColumns, u64), &MetricsRow> =
-        old_runs.iter().map(|r| ((&r.params, r.seed), r)).collect();
-    let mut pairs: Vec<(&MetricsRow, &MetricsRow)> = Vec::new();
-    for n in &new_runs {
-        if let Some(o) = by_run.get(&(&n.params, n.seed)) {
-            pairs.push((o, n));
-        }
-    }
+    let pairs = pair_runs(&old_runs, &new_runs);
     let (unpaired_old, unpaired_new) = (old_runs.len() - pairs.len(), new_runs.len() - pairs.len());
     if pairs.is_empty() {
         return Err(ConfigError::new(
@@ -163,28 +157,7 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
     let points: Vec<PointAgreement> = groups
         .iter()
         .map(|(params, runs)| {
-            let metrics = AGREE_METRICS
-                .iter()
-                .map(|&m| {
-                    let o: Vec<f64> = runs.iter().filter_map(|(o, _)| m.of(o)).collect();
-                    let n: Vec<f64> = runs.iter().filter_map(|(_, n)| m.of(n)).collect();
-                    let d: Vec<f64> = runs.iter().filter_map(|(o, n)| Some(m.of(n)? - m.of(o)?)).collect();
-                    let (low, high) = if d.len() >= 2 {
-                        let (l, h) = MeanInterval::StudentT.interval(&d, 0, &mut rng);
-                        (Some(l), Some(h))
-                    } else {
-                        (None, None)
-                    };
-                    Paired {
-                        metric: m,
-                        old: mean(&o),
-                        new: mean(&n),
-                        difference: mean(&d),
-                        low,
-                        high,
-                    }
-                })
-                .collect();
+            let metrics = AGREE_METRICS.iter().map(|&m| Paired::of(m, runs, &mut rng)).collect();
             let key = params.0.join(",");
             let windows: Vec<[Interval; 2]> = old_curve
                 .range((key.clone(), 0)..=(key, u64::MAX))
@@ -202,17 +175,7 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
     let verdicts: Vec<Verdict> = AGREE_METRICS
         .iter()
         .enumerate()
-        .map(|(i, &metric)| {
-            let tested = points.iter().filter(|p| p.metrics[i].low.is_some()).count();
-            let differing = points.iter().filter(|p| p.metrics[i].excludes_zero()).count();
-            Verdict {
-                metric,
-                tested,
-                differing,
-                expected: 0.05 * tested as f64,
-                p_value: binomial_upper_tail(tested as u64, differing as u64, 0.05),
-            }
-        })
+        .map(|(i, &metric)| Verdict::of(metric, i, &points))
         .collect();
     let agree = verdicts.iter().all(|v| v.p_value >= DISAGREE_BELOW);
     Ok(Agreement {
@@ -223,6 +186,56 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
         verdicts,
         agree,
     })
+}
+
+/// The runs of `new` paired with those of `old` by their settings and seed, not their ids: a grown sweep
+/// renumbers its old runs, and a run's random stream is a function of its settings and seed alone.
+fn pair_runs<'a>(old_runs: &'a [MetricsRow], new_runs: &'a [MetricsRow]) -> Vec<(&'a MetricsRow, &'a MetricsRow)> {
+    let by_run: HashMap<(&ParamColumns, u64), &MetricsRow> =
+        old_runs.iter().map(|r| ((&r.params, r.seed), r)).collect();
+    new_runs
+        .iter()
+        .filter_map(|n| by_run.get(&(&n.params, n.seed)).map(|o| (*o, n)))
+        .collect()
+}
+
+impl Paired {
+    /// `metric` over a grid point's paired runs (old, new).
+    fn of(metric: Metric, runs: &[(&MetricsRow, &MetricsRow)], rng: &mut Xoshiro256PlusPlus) -> Paired {
+        let m = metric;
+        let o: Vec<f64> = runs.iter().filter_map(|(o, _)| m.of(o)).collect();
+        let n: Vec<f64> = runs.iter().filter_map(|(_, n)| m.of(n)).collect();
+        let d: Vec<f64> = runs.iter().filter_map(|(o, n)| Some(m.of(n)? - m.of(o)?)).collect();
+        let (low, high) = if d.len() >= 2 {
+            let (l, h) = MeanInterval::StudentT.interval(&d, 0, rng);
+            (Some(l), Some(h))
+        } else {
+            (None, None)
+        };
+        Paired {
+            metric: m,
+            old: mean(&o),
+            new: mean(&n),
+            difference: mean(&d),
+            low,
+            high,
+        }
+    }
+}
+
+impl Verdict {
+    /// The verdict for `metric`, the `i`th of [`AGREE_METRICS`], over the grid points.
+    fn of(metric: Metric, i: usize, points: &[PointAgreement]) -> Verdict {
+        let tested = points.iter().filter(|p| p.metrics[i].low.is_some()).count();
+        let differing = points.iter().filter(|p| p.metrics[i].excludes_zero()).count();
+        Verdict {
+            metric,
+            tested,
+            differing,
+            expected: 0.05 * tested as f64,
+            p_value: binomial_upper_tail(tested as u64, differing as u64, 0.05),
+        }
+    }
 }
 
 impl Agreement {

@@ -23,6 +23,7 @@ use crate::base::rng::run_rng;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
 use crate::world::source::GENERATED_COLUMNS;
+use std::collections::BTreeSet;
 
 /// Bootstrap resamples per interval unless told otherwise (`compare --resamples`; the effect figure's).
 pub const RESAMPLES: usize = 2000;
@@ -289,27 +290,7 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
     };
     // value -> cells, values in numeric order where they are numbers.
     let order = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(&opts.by))));
-    let mut groups: Vec<(String, Vec<Cell>)> = order.iter().map(|v| (v.clone(), Vec::new())).collect();
-    let mut seeds: Vec<std::collections::BTreeSet<u64>> = vec![Default::default(); order.len()];
-    for r in rows {
-        let (rank, mean_score) = scores(opts.metric, r)?;
-        let value = r.params.get(&opts.by).unwrap_or("");
-        let g = order.iter().position(|v| v == value).expect("a value of the rows");
-        seeds[g].insert(r.seed);
-        let key = key_of(r);
-        let cells = &mut groups[g].1;
-        match cells.iter().position(|c| c.key == key) {
-            Some(i) => {
-                cells[i].ranked.push(rank);
-                cells[i].means.push(mean_score);
-            }
-            None => cells.push(Cell {
-                key,
-                ranked: vec![rank],
-                means: vec![mean_score],
-            }),
-        }
-    }
+    let (groups, seeds) = cells_by_value(rows, opts, &order, &key_of)?;
     let baseline = opts.baseline.clone().unwrap_or_else(|| groups[0].0.clone());
     let Some(b) = groups.iter().position(|(v, _)| *v == baseline) else {
         return Err(ConfigError::new(
@@ -327,21 +308,9 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .iter()
         .enumerate()
         .map(|(i, (value, cells))| {
-            // Each value's stream is named by the value, so that the same runs give the same intervals
-            // whichever other values are compared beside them (an effect figure's point is the compare
-            // of two values).
-            let mut name = Fnv1a::new();
-            name.write(value.as_bytes());
-            let mut rng = run_rng(0xC0_4BA2E, name.finish(), 0);
-            let mut c = describe(value, cells, opts.resamples, &mut rng);
+            let base = (i != b).then(|| groups[b].1.as_slice());
+            let mut c = compared(value, cells, base, lower, opts.resamples);
             c.seeds = seeds[i].len();
-            c.is_baseline = i == b;
-            if i != b {
-                let base = &groups[b].1;
-                improvement(&mut c, cells, base, lower, opts.resamples, &mut rng);
-                let (d, r) = difference_and_ratio(cells, base, opts.resamples, &mut rng);
-                (c.difference, c.ratio) = (Some(d), Some(r));
-            }
             c
         })
         .collect();
@@ -366,4 +335,57 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
             .unwrap_or(0),
         values,
     })
+}
+
+/// A value of the compared axis and its cells.
+type ValueCells = (String, Vec<Cell>);
+
+/// The runs' cells per value of `opts.by`, in the order of `order`, and the seeds of each value: a cell
+/// holds the runs of one value with one key (`key_of`), their ranked and mean scores.
+fn cells_by_value(
+    rows: &[&MetricsRow],
+    opts: &CompareOptions,
+    order: &[String],
+    key_of: &dyn Fn(&MetricsRow) -> CellKey,
+) -> Result<(Vec<ValueCells>, Vec<BTreeSet<u64>>), StudyError> {
+    let mut groups: Vec<ValueCells> = order.iter().map(|v| (v.clone(), Vec::new())).collect();
+    let mut seeds: Vec<BTreeSet<u64>> = vec![Default::default(); order.len()];
+    for r in rows {
+        let (rank, mean_score) = scores(opts.metric, r)?;
+        let value = r.params.get(&opts.by).unwrap_or("");
+        let g = order.iter().position(|v| v == value).expect("a value of the rows");
+        seeds[g].insert(r.seed);
+        let key = key_of(r);
+        let cells = &mut groups[g].1;
+        match cells.iter().position(|c| c.key == key) {
+            Some(i) => {
+                cells[i].ranked.push(rank);
+                cells[i].means.push(mean_score);
+            }
+            None => cells.push(Cell {
+                key,
+                ranked: vec![rank],
+                means: vec![mean_score],
+            }),
+        }
+    }
+    Ok((groups, seeds))
+}
+
+/// One value's statistics from its cells, and, unless it is the baseline (`base` is `None`), its
+/// improvement on the baseline's cells, difference and ratio.
+fn compared(value: &str, cells: &[Cell], base: Option<&[Cell]>, lower: bool, resamples: usize) -> Compared {
+    // Each value's stream is named by the value, so that the same runs give the same intervals whichever
+    // other values are compared beside them (an effect figure's point is the compare of two values).
+    let mut name = Fnv1a::new();
+    name.write(value.as_bytes());
+    let mut rng = run_rng(0xC0_4BA2E, name.finish(), 0);
+    let mut c = describe(value, cells, resamples, &mut rng);
+    c.is_baseline = base.is_none();
+    if let Some(base) = base {
+        improvement(&mut c, cells, base, lower, resamples, &mut rng);
+        let (d, r) = difference_and_ratio(cells, base, resamples, &mut rng);
+        (c.difference, c.ratio) = (Some(d), Some(r));
+    }
+    c
 }

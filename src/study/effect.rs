@@ -5,7 +5,7 @@
 //! picture; every point is the `compare` of its runs, so the figure and `compare --filter` agree.
 
 use super::StudyError;
-use super::compare::{CompareOptions, Compared, MapsAs, compare_rows};
+use super::compare::{CompareOptions, Compared, Estimate, MapsAs, compare_rows};
 use super::drawn::Drawn;
 use super::metric::Metric;
 use super::select::{distinct, follows, numeric_order, steps_follow_pretrain};
@@ -64,20 +64,7 @@ pub(crate) fn effect_panel(
     let xs = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.x))));
     let numeric: Option<Vec<f64>> = xs.iter().map(|v| v.parse::<f64>().ok()).collect();
     let position = |i: usize| numeric.as_ref().map_or(i as f64, |n| n[i]);
-    // Lines: the remaining axes, but not the layout of a generated map when maps are replicates (the
-    // points pool the layouts, and their intervals resample them).
-    let generated = runs
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
-    let pooled_maps = o.maps.pools(generated) || ParamColumns::is_map_key(o.x);
-    let derived = steps_follow_pretrain(runs);
-    let line_axes: Vec<&str> = ParamColumns::varying(runs.iter().map(|r| &r.params))
-        .into_iter()
-        .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
-        .filter(|a| !(derived && *a == "steps"))
-        // A map's column that follows from x (its height, when x is its width) is no line of its own.
-        .filter(|a| !(ParamColumns::is_map_key(a) && follows(runs, o.x, a)))
-        .collect();
+    let line_axes = line_axes(runs, o);
     let line_of = |r: &MetricsRow| -> Vec<String> {
         line_axes
             .iter()
@@ -94,8 +81,12 @@ pub(crate) fn effect_panel(
     lines.sort_by(|a, b| compare_values(a, b));
     let mut series = Vec::new();
     let mut drawn = Vec::new();
-    let (mut seeds, mut maps, mut censored) = (0, 0, 0);
-    let mut resampled = false;
+    let mut counts = Counts {
+        seeds: 0,
+        maps: 0,
+        censored: 0,
+        resampled: false,
+    };
     for line in &lines {
         for value in &others {
             let label = label(o, &line_axes, line, value, &baseline, others.len());
@@ -111,27 +102,7 @@ pub(crate) fn effect_panel(
                 if !has(value) || !has(&baseline) {
                     continue;
                 }
-                let opts = CompareOptions {
-                    by: o.by.to_string(),
-                    metric: o.metric,
-                    baseline: Some(baseline.clone()),
-                    resamples: o.resamples,
-                    filters: Vec::new(),
-                    within: None,
-                    maps: o.maps,
-                };
-                let c = compare_rows(&cell, &opts)?;
-                resampled |= c.maps_resampled;
-                let find = |v: &str| c.values.iter().find(|x| x.value == v).expect("a value of the cell");
-                let (mine, base): (&Compared, &Compared) = (find(value), find(&baseline));
-                let e = match o.effect {
-                    Effect::Ratio => mine.ratio,
-                    Effect::Difference => mine.difference,
-                }
-                .expect("a value other than the baseline has an effect");
-                seeds = seeds.max(mine.seeds).max(base.seeds);
-                maps = maps.max(mine.maps).max(base.maps);
-                censored += mine.censored + base.censored;
+                let (e, n) = cell_effect(&cell, o, value, &baseline, &mut counts)?;
                 points.push((position(i), e.estimate, e.low, e.high));
                 drawn.push(Drawn {
                     panel: panel.to_string(),
@@ -140,7 +111,7 @@ pub(crate) fn effect_panel(
                     estimate: e.estimate,
                     low: Some(e.low),
                     high: Some(e.high),
-                    n: mine.n + base.n,
+                    n,
                 });
             }
             series.push(Series {
@@ -152,22 +123,62 @@ pub(crate) fn effect_panel(
         }
     }
     let mut fig = CurveFigure::new(String::new(), series);
-    annotate(
-        &mut fig,
-        o,
-        panel,
-        &baseline,
-        Counts {
-            seeds,
-            maps,
-            censored,
-            resampled,
-        },
-    );
+    annotate(&mut fig, o, panel, &baseline, counts);
     if xs.len() <= 12 {
         fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
     }
     Ok((fig, drawn))
+}
+
+/// The axes an effect figure draws a line per value of: the varying ones but x and `by`, and not the
+/// layout of a generated map when maps are replicates (the points pool the layouts, and their intervals
+/// resample them).
+fn line_axes<'a>(runs: &[&'a MetricsRow], o: &EffectOptions) -> Vec<&'a str> {
+    let generated = runs
+        .first()
+        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let pooled_maps = o.maps.pools(generated) || ParamColumns::is_map_key(o.x);
+    let derived = steps_follow_pretrain(runs);
+    ParamColumns::varying(runs.iter().map(|r| &r.params))
+        .into_iter()
+        .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
+        .filter(|a| !(derived && *a == "steps"))
+        // A map's column that follows from x (its height, when x is its width) is no line of its own.
+        .filter(|a| !(ParamColumns::is_map_key(a) && follows(runs, o.x, a)))
+        .collect()
+}
+
+/// The effect of `value` against the baseline at one point, from the point's runs of either (`cell`),
+/// and how many runs it rests on; `counts` takes in what the point rests on.
+fn cell_effect(
+    cell: &[&MetricsRow],
+    o: &EffectOptions,
+    value: &str,
+    baseline: &str,
+    counts: &mut Counts,
+) -> Result<(Estimate, usize), StudyError> {
+    let opts = CompareOptions {
+        by: o.by.to_string(),
+        metric: o.metric,
+        baseline: Some(baseline.to_string()),
+        resamples: o.resamples,
+        filters: Vec::new(),
+        within: None,
+        maps: o.maps,
+    };
+    let c = compare_rows(cell, &opts)?;
+    counts.resampled |= c.maps_resampled;
+    let find = |v: &str| c.values.iter().find(|x| x.value == v).expect("a value of the cell");
+    let (mine, base): (&Compared, &Compared) = (find(value), find(baseline));
+    let e = match o.effect {
+        Effect::Ratio => mine.ratio,
+        Effect::Difference => mine.difference,
+    }
+    .expect("a value other than the baseline has an effect");
+    counts.seeds = counts.seeds.max(mine.seeds).max(base.seeds);
+    counts.maps = counts.maps.max(mine.maps).max(base.maps);
+    counts.censored += mine.censored + base.censored;
+    Ok((e, mine.n + base.n))
 }
 
 /// The values of `o.by` among `runs` in numeric order, and the baseline among them (by default the

@@ -46,6 +46,70 @@ pub(crate) fn final_figure(
     maps: MapsAs,
     panel: &str,
 ) -> Result<(CurveFigure, Vec<Drawn>), ConfigError> {
+    let generated = runs
+        .first()
+        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let pooled = maps.pools(generated);
+    let mut censored = 0;
+    let lines = lines_of(spec, runs, x, metric, pooled, &mut censored)?;
+    let Summary {
+        series,
+        drawn,
+        mut xs,
+        per,
+        resampled,
+    } = summarise(spec, lines, pooled, panel);
+    let method = if resampled {
+        "95% two-level bootstrap intervals: maps, then seeds"
+    } else {
+        spec.interval.label()
+    };
+    let mut fig = CurveFigure::new(format!("The {} against {x}", metric.short()), series);
+    if !panel.is_empty() {
+        fig.title = panel.to_string();
+    }
+    fig.note = Some(final_note(
+        spec,
+        metric,
+        &format!("{per}; {method}"),
+        censored,
+        runs.len(),
+    ));
+    fig.x_is_steps = false;
+    fig.markers = true;
+    fig.x_label = x.to_string();
+    fig.y_label = metric.label();
+    xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if xs.len() <= 12 {
+        fig.x_ticks = Some(xs);
+    }
+    if let (Metric::Final, Some(b)) = (metric, best_of(spec)) {
+        fig.references.push((
+            b.main,
+            format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
+        ));
+    }
+    Ok((fig, drawn))
+}
+
+/// A line of a final-score figure: the runs' parameters with the columns that are not lines emptied, its
+/// label, and its points in the order first met.
+struct Line {
+    key: ParamColumns,
+    label: String,
+    points: Vec<Point>,
+}
+
+/// The runs grouped into lines (a value of the other axes each) and, within a line, into points (a
+/// value of `x` each), with each run's value of `metric`; `censored` counts the runs with no value.
+fn lines_of(
+    spec: &SweepSpec,
+    runs: &[&MetricsRow],
+    x: &str,
+    metric: Metric,
+    pooled: bool,
+    censored: &mut usize,
+) -> Result<Vec<Line>, ConfigError> {
     let number = |r: &MetricsRow| -> Result<f64, ConfigError> {
         let v = r.params.get(x).unwrap_or("");
         v.parse().map_err(|_| {
@@ -57,10 +121,6 @@ pub(crate) fn final_figure(
             )
         })
     };
-    let generated = runs
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
-    let pooled = maps.pools(generated);
     let derived = steps_follow_pretrain(runs);
     // A map's columns that follow from x (its height, when x is its width) are no lines of their own.
     let following: Vec<&str> = r_keys(runs)
@@ -90,13 +150,12 @@ pub(crate) fn final_figure(
             .map(|a| r.params.get(a).unwrap_or("").to_string())
             .collect()
     };
-    let mut censored = 0;
     // The legend template would name the x column's value: lines are labelled by the other axes.
     let axes = label_keys(spec, runs, &blank);
-    let mut lines: Vec<(ParamColumns, String, Vec<Point>)> = Vec::new();
+    let mut lines: Vec<Line> = Vec::new();
     for r in runs {
-        let (key, xv, v) = (line_of(r), number(r)?, value_of(metric, r, &mut censored)?);
-        let at = match lines.iter().position(|(k, _, _)| *k == key) {
+        let (key, xv, v) = (line_of(r), number(r)?, value_of(metric, r, censored)?);
+        let at = match lines.iter().position(|l| l.key == key) {
             Some(i) => i,
             None => {
                 let label = if axes.is_empty() {
@@ -107,11 +166,15 @@ pub(crate) fn final_figure(
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
-                lines.push((key, label, Vec::new()));
+                lines.push(Line {
+                    key,
+                    label,
+                    points: Vec::new(),
+                });
                 lines.len() - 1
             }
         };
-        let points = &mut lines[at].2;
+        let points = &mut lines[at].points;
         let map = r.params.get("map").unwrap_or("").to_string();
         let entry = (map, class_of(r), v);
         match points.iter_mut().find(|(p, _, _)| *p == xv) {
@@ -119,13 +182,28 @@ pub(crate) fn final_figure(
             None => points.push((xv, r.params.get(x).unwrap_or("").to_string(), vec![entry])),
         }
     }
+    Ok(lines)
+}
+
+/// The lines as drawn: a series per line (its points in order of x, each the mean and its interval),
+/// the numbers drawn, the values of x with their text, what a point rests on, and whether any point
+/// resampled maps.
+struct Summary {
+    series: Vec<Series>,
+    drawn: Vec<Drawn>,
+    xs: Vec<(f64, String)>,
+    per: String,
+    resampled: bool,
+}
+
+fn summarise(spec: &SweepSpec, lines: Vec<Line>, pooled: bool, panel: &str) -> Summary {
     let (mut per_point, mut seeds, mut most_maps) = (0, 0, 0);
     let mut resampled = false;
     let mut drawn = Vec::new();
     let mut xs: Vec<(f64, String)> = Vec::new();
     let series: Vec<Series> = lines
         .into_iter()
-        .map(|(_, label, mut points)| {
+        .map(|Line { label, mut points, .. }| {
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let points = points
                 .into_iter()
@@ -163,37 +241,13 @@ pub(crate) fn final_figure(
     } else {
         format!("{per_point} runs per point")
     };
-    let method = if resampled {
-        "95% two-level bootstrap intervals: maps, then seeds"
-    } else {
-        spec.interval.label()
-    };
-    let mut fig = CurveFigure::new(format!("The {} against {x}", metric.short()), series);
-    if !panel.is_empty() {
-        fig.title = panel.to_string();
+    Summary {
+        series,
+        drawn,
+        xs,
+        per,
+        resampled,
     }
-    fig.note = Some(final_note(
-        spec,
-        metric,
-        &format!("{per}; {method}"),
-        censored,
-        runs.len(),
-    ));
-    fig.x_is_steps = false;
-    fig.markers = true;
-    fig.x_label = x.to_string();
-    fig.y_label = metric.label();
-    xs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if xs.len() <= 12 {
-        fig.x_ticks = Some(xs);
-    }
-    if let (Metric::Final, Some(b)) = (metric, best_of(spec)) {
-        fig.references.push((
-            b.main,
-            format!("best possible: {:.4} (optimal routes, all pairs)", b.main),
-        ));
-    }
-    Ok((fig, drawn))
 }
 
 /// A final-score figure's note: the config's title, what each point rests on, and what to know of
@@ -298,19 +352,7 @@ pub(crate) fn heatmap_figure(
         .into_iter()
         .filter(|a| *a != x && *a != y && Some(*a) != facet && !(pooled && ParamColumns::is_map_key(a)))
         .collect();
-    for a in &others {
-        let values = distinct(runs.iter().filter_map(|r| r.params.get(a)));
-        if values.len() > 1 {
-            return Err(ConfigError::new(
-                "--filter",
-                format!(
-                    "the axis {a} has {} values here ({}): a cell would average them; choose one with --filter {a}=VALUE (or --facet {a})",
-                    values.len(),
-                    values.join(", ")
-                ),
-            ));
-        }
-    }
+    one_value_each(runs, &others)?;
     let ordered = |key: &str| numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(key))));
     let (xs, ys) = (ordered(x), ordered(y));
     let facets: Vec<Option<String>> = match facet {
@@ -323,52 +365,16 @@ pub(crate) fn heatmap_figure(
     let mut panels = Vec::new();
     let mut drawn = Vec::new();
     for value in &facets {
-        let mut sums = vec![(0.0f64, 0usize); xs.len() * ys.len()];
-        let mut maps: Vec<Vec<&str>> = vec![Vec::new(); xs.len() * ys.len()];
-        for r in runs
-            .iter()
-            .filter(|r| value.is_none() || r.params.get(facet.unwrap_or("")) == value.as_deref())
-        {
-            let i = xs
-                .iter()
-                .position(|v| Some(v.as_str()) == r.params.get(x))
-                .expect("a value of x");
-            let j = ys
-                .iter()
-                .position(|v| Some(v.as_str()) == r.params.get(y))
-                .expect("a value of y");
-            let cell = &mut sums[j * xs.len() + i];
-            cell.0 += value_of(metric, r, &mut censored)?;
-            cell.1 += 1;
-            let map = r.params.get("map").unwrap_or("");
-            if !maps[j * xs.len() + i].contains(&map) {
-                maps[j * xs.len() + i].push(map);
-            }
-        }
-        for (c, (_, n)) in sums.iter().enumerate() {
-            let m = maps[c].len().max(1);
-            most_maps = most_maps.max(m);
-            seeds = seeds.max(*n / m);
-        }
-        let title = match (facet, value) {
-            (Some(f), Some(v)) => format!("{f} = {v}"),
-            _ => String::new(),
+        let place = HeatPlace {
+            keys: (x, y),
+            values: (&xs, &ys),
+            facet: (facet, value.as_deref()),
         };
-        for (c, &(s, n)) in sums.iter().enumerate().filter(|(_, (_, n))| *n > 0) {
-            drawn.push(Drawn {
-                panel: title.clone(),
-                series: format!("{y} = {}", ys[c / xs.len()]),
-                x: xs[c % xs.len()].clone(),
-                estimate: s / n as f64,
-                low: None,
-                high: None,
-                n,
-            });
-        }
-        panels.push(GridPanel {
-            title,
-            cells: sums.into_iter().map(|(s, n)| (n > 0).then(|| s / n as f64)).collect(),
-        });
+        let one = heat_panel(runs, &place, metric, &mut censored)?;
+        seeds = seeds.max(one.seeds);
+        most_maps = most_maps.max(one.most_maps);
+        drawn.extend(one.drawn);
+        panels.push(one.panel);
     }
     let fixed: Vec<String> = others
         .iter()
@@ -415,6 +421,105 @@ pub(crate) fn heatmap_figure(
         panels,
     };
     Ok((fig, drawn))
+}
+
+/// Refuses `runs` when an axis of `others` takes more than one value among them: a heat map's cell would
+/// average them.
+fn one_value_each(runs: &[MetricsRow], others: &[&str]) -> Result<(), ConfigError> {
+    for a in others {
+        let values = distinct(runs.iter().filter_map(|r| r.params.get(a)));
+        if values.len() > 1 {
+            return Err(ConfigError::new(
+                "--filter",
+                format!(
+                    "the axis {a} has {} values here ({}): a cell would average them; choose one with --filter {a}=VALUE (or --facet {a})",
+                    values.len(),
+                    values.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Where a heat map's panel stands: the two keys drawn and their values in order, and the facet key
+/// with this panel's value of it.
+struct HeatPlace<'a> {
+    keys: (&'a str, &'a str),
+    values: (&'a [String], &'a [String]),
+    facet: (Option<&'a str>, Option<&'a str>),
+}
+
+/// A heat map's panel, the numbers it draws, and the most seeds per map and maps in one of its cells.
+struct HeatPanel {
+    panel: GridPanel,
+    drawn: Vec<Drawn>,
+    seeds: usize,
+    most_maps: usize,
+}
+
+/// One panel of a heat map: the mean of `metric` per cell over the runs with the panel's facet value.
+fn heat_panel(
+    runs: &[MetricsRow],
+    place: &HeatPlace,
+    metric: Metric,
+    censored: &mut usize,
+) -> Result<HeatPanel, ConfigError> {
+    let ((x, y), (xs, ys), (facet, value)) = (place.keys, place.values, place.facet);
+    let mut sums = vec![(0.0f64, 0usize); xs.len() * ys.len()];
+    let mut maps: Vec<Vec<&str>> = vec![Vec::new(); xs.len() * ys.len()];
+    for r in runs
+        .iter()
+        .filter(|r| value.is_none() || r.params.get(facet.unwrap_or("")) == value)
+    {
+        let i = xs
+            .iter()
+            .position(|v| Some(v.as_str()) == r.params.get(x))
+            .expect("a value of x");
+        let j = ys
+            .iter()
+            .position(|v| Some(v.as_str()) == r.params.get(y))
+            .expect("a value of y");
+        let cell = &mut sums[j * xs.len() + i];
+        cell.0 += value_of(metric, r, censored)?;
+        cell.1 += 1;
+        let map = r.params.get("map").unwrap_or("");
+        if !maps[j * xs.len() + i].contains(&map) {
+            maps[j * xs.len() + i].push(map);
+        }
+    }
+    let (mut seeds, mut most_maps) = (0, 0);
+    for (c, (_, n)) in sums.iter().enumerate() {
+        let m = maps[c].len().max(1);
+        most_maps = most_maps.max(m);
+        seeds = seeds.max(*n / m);
+    }
+    let title = match (facet, value) {
+        (Some(f), Some(v)) => format!("{f} = {v}"),
+        _ => String::new(),
+    };
+    let mut drawn = Vec::new();
+    for (c, &(s, n)) in sums.iter().enumerate().filter(|(_, (_, n))| *n > 0) {
+        drawn.push(Drawn {
+            panel: title.clone(),
+            series: format!("{y} = {}", ys[c / xs.len()]),
+            x: xs[c % xs.len()].clone(),
+            estimate: s / n as f64,
+            low: None,
+            high: None,
+            n,
+        });
+    }
+    let panel = GridPanel {
+        title,
+        cells: sums.into_iter().map(|(s, n)| (n > 0).then(|| s / n as f64)).collect(),
+    };
+    Ok(HeatPanel {
+        panel,
+        drawn,
+        seeds,
+        most_maps,
+    })
 }
 
 /// The column names of `runs`' rows.

@@ -9,12 +9,12 @@ use super::StudyError;
 use super::figure::{PlotOptions, render_sweep_dir};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
-use super::studies::STUDIES;
+use super::studies::{STUDIES, Study};
 use super::variants;
 use crate::base::fs::{DirLock, remove_stale_temps, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::{Format, render_maze};
-use crate::sweep::{Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
+use crate::sweep::{QueueReport, Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
 use crate::world::{Env, Maze};
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
@@ -72,78 +72,162 @@ pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
     })
 }
 
+/// Every experiment `reproduce --only` knows, in the order it runs them: the learning-curve experiments,
+/// the landmark-use heat map, the variants and the studies.
+pub fn known_experiments() -> Vec<&'static str> {
+    experiments()
+        .chain([LANDMARK_USE, VARIANTS])
+        .chain(STUDIES.iter().map(|s| s.name))
+        .collect()
+}
+
 /// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
 /// `out/maze.png` and `out/route.png`.
 pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError> {
-    let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
-    let study_wanted = |name: &str| match &opts.only {
-        Some(o) => o.iter().any(|n| n == name),
-        None => opts.all,
-    };
-    if let Some(only) = &opts.only {
-        let known: Vec<&str> = experiments()
-            .chain([LANDMARK_USE, VARIANTS])
-            .chain(STUDIES.iter().map(|s| s.name))
-            .collect();
-        if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
-            return Err(ConfigError::new(
-                "--only",
-                format!("no experiment {bad:?}; the experiments are {}", known.join(", ")),
-            )
-            .into());
-        }
-    }
-    // An experiment's config file, which must be there.
-    let config = |name: &str| {
-        let path = config_path(&opts.configs, name, opts.quick);
-        if !path.exists() {
-            let message = "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
-            return Err(StudyError::from(FileError::unusable(&path, message)));
-        }
-        Ok(path)
-    };
-    let load = |name: &str| Ok::<_, StudyError>(SweepSpec::load(&config(name)?)?);
-    // Every config is read and checked before the first run starts.
-    let specs = experiments()
-        .filter(|n| wanted(n))
-        .map(|name| Ok((name, load(name)?)))
-        .collect::<Result<Vec<_>, StudyError>>()?;
-    let landmark_spec = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
-    let studies = STUDIES
-        .iter()
-        .filter(|s| study_wanted(s.name))
-        .map(|s| Ok((*s, load(s.name)?)))
-        .collect::<Result<Vec<_>, StudyError>>()?;
-    let variant_sweeps = if wanted(VARIANTS) {
-        variants::load(&config(VARIANTS)?)?
-    } else {
-        Vec::new()
-    };
-    let env = load_drawn_maps(landmark_spec.as_ref())?;
+    let plan = Plan::load(opts)?;
+    let env = load_drawn_maps(plan.landmark_use.as_ref())?;
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
     create_out_dir(&opts.out)?;
     let _lock = DirLock::acquire(&opts.out)?;
     remove_stale_temps(&opts.out);
-    // Every run of every sweep in one work queue, the longest first; each figure is drawn as soon as its
-    // sweep is over (the variants' figures when the last variant sweep is).
-    let mut items: Vec<(String, &SweepSpec, Figure)> = Vec::new();
-    for (name, spec) in &specs {
-        items.push((name.to_string(), spec, Figure::Sweep(Box::default())));
+    let items = plan.queue_items();
+    let ran = run_queue(opts, &plan, &items)?;
+    if ran.reports.iter().any(|r| r.interrupted) {
+        let done: u64 = ran.reports.iter().map(|r| r.done_before + r.ran).sum();
+        let total: u64 = ran.reports.iter().map(|r| r.runs_in_shard).sum();
+        return Err(StudyError::Interrupted(format!(
+            "{done} of {total} runs are complete in {}; run the same command again to resume",
+            opts.out.display()
+        )));
     }
-    for (name, spec) in &variant_sweeps {
-        items.push((format!("{VARIANTS}/{name}"), spec, Figure::Variants));
+    let experiments = items
+        .iter()
+        .zip(&ran.reports)
+        .map(|(item, report)| ExperimentReport {
+            name: item.name.clone(),
+            sweep: report.clone(),
+            figure: match item.figure {
+                Figure::Variants => opts.out.join(format!("{VARIANTS}-s*.png")),
+                _ => opts.out.join(format!("{}.png", item.name)),
+            },
+        })
+        .collect();
+    draw_the_rest(opts, plan.landmark_use.as_ref(), &env)?;
+    Ok(ReproduceReport {
+        experiments,
+        threads: ran.threads,
+        wall_seconds: ran.wall_seconds,
+        efficiency: ran.efficiency(),
+    })
+}
+
+/// The sweeps a reproduce runs, each config read and checked before the first run starts.
+struct Plan {
+    /// The learning-curve experiments.
+    curves: Vec<(&'static str, SweepSpec)>,
+    /// The landmark-use heat map's sweep.
+    landmark_use: Option<SweepSpec>,
+    /// The studies beyond the paper.
+    studies: Vec<(Study, SweepSpec)>,
+    /// The sweeps of the variants' comparison, by name.
+    variants: Vec<(String, SweepSpec)>,
+}
+
+impl Plan {
+    /// Reads the configs of the experiments `opts` asks for, after checking that `--only` names known ones.
+    fn load(opts: &ReproduceOptions) -> Result<Plan, StudyError> {
+        let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
+        let study_wanted = |name: &str| match &opts.only {
+            Some(o) => o.iter().any(|n| n == name),
+            None => opts.all,
+        };
+        if let Some(only) = &opts.only {
+            let known = known_experiments();
+            if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
+                return Err(ConfigError::new(
+                    "--only",
+                    format!("no experiment {bad:?}; the experiments are {}", known.join(", ")),
+                )
+                .into());
+            }
+        }
+        // An experiment's config file, which must be there.
+        let config = |name: &str| {
+            let path = config_path(&opts.configs, name, opts.quick);
+            if !path.exists() {
+                let message =
+                    "no such sweep config: run rgoal reproduce in the rgoal repository, or give --configs DIR";
+                return Err(StudyError::from(FileError::unusable(&path, message)));
+            }
+            Ok(path)
+        };
+        let load = |name: &str| Ok::<_, StudyError>(SweepSpec::load(&config(name)?)?);
+        let curves = experiments()
+            .filter(|n| wanted(n))
+            .map(|name| Ok((name, load(name)?)))
+            .collect::<Result<Vec<_>, StudyError>>()?;
+        let landmark_use = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
+        let studies = STUDIES
+            .iter()
+            .filter(|s| study_wanted(s.name))
+            .map(|s| Ok((*s, load(s.name)?)))
+            .collect::<Result<Vec<_>, StudyError>>()?;
+        let variants = if wanted(VARIANTS) {
+            variants::load(&config(VARIANTS)?)?
+        } else {
+            Vec::new()
+        };
+        Ok(Plan {
+            curves,
+            landmark_use,
+            studies,
+            variants,
+        })
     }
-    for (study, spec) in &studies {
-        items.push((
-            study.name.to_string(),
-            spec,
-            Figure::Sweep(Box::new(study.plot_options())),
-        ));
+
+    /// Every sweep in one work queue's order, with where it goes and what it draws.
+    fn queue_items(&self) -> Vec<QueueItem<'_>> {
+        let mut items = Vec::new();
+        for (name, spec) in &self.curves {
+            items.push(QueueItem {
+                name: name.to_string(),
+                spec,
+                figure: Figure::Sweep(Box::default()),
+            });
+        }
+        for (name, spec) in &self.variants {
+            items.push(QueueItem {
+                name: format!("{VARIANTS}/{name}"),
+                spec,
+                figure: Figure::Variants,
+            });
+        }
+        for (study, spec) in &self.studies {
+            items.push(QueueItem {
+                name: study.name.to_string(),
+                spec,
+                figure: Figure::Sweep(Box::new(study.plot_options())),
+            });
+        }
+        items
     }
+}
+
+/// A sweep of the work queue: its directory's name under `--out`, its config and its figure.
+struct QueueItem<'a> {
+    name: String,
+    spec: &'a SweepSpec,
+    figure: Figure,
+}
+
+/// Runs every run of every sweep in one work queue, the longest first; each figure is drawn as soon as
+/// its sweep is over (the variants' figures when the last variant sweep is). A figure that fails stops
+/// nothing but is the error returned.
+fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Result<QueueReport, StudyError> {
     let sweep_opts: Vec<SweepOptions> = items
         .iter()
-        .map(|(name, _, _)| SweepOptions {
-            out: opts.out.join(name),
+        .map(|item| SweepOptions {
+            out: opts.out.join(&item.name),
             threads: opts.threads,
             shard: Shard::ALL,
             quiet: opts.quiet,
@@ -153,19 +237,20 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
             command: opts.command.clone(),
         })
         .collect();
-    let queue: Vec<(&SweepSpec, &SweepOptions)> = items.iter().zip(&sweep_opts).map(|((_, s, _), o)| (*s, o)).collect();
-    let variants_left = AtomicUsize::new(variant_sweeps.len());
+    let queue: Vec<(&SweepSpec, &SweepOptions)> =
+        items.iter().zip(&sweep_opts).map(|(item, o)| (item.spec, o)).collect();
+    let variants_left = AtomicUsize::new(plan.variants.len());
     let draw_failure: Mutex<Option<StudyError>> = Mutex::new(None);
     let draw = |i: usize, report: &SweepReport| {
         if report.interrupted {
             return;
         }
-        let (name, _, figure) = &items[i];
-        let figures = match figure {
+        let item = &items[i];
+        let figures = match &item.figure {
             Figure::Sweep(plot) => render_sweep_dir(&sweep_opts[i].out, Format::Png, plot)
-                .map(|png| vec![(PathBuf::from(format!("{name}.png")), png)]),
+                .map(|png| vec![(PathBuf::from(format!("{}.png", item.name)), png)]),
             Figure::Variants if variants_left.fetch_sub(1, Ordering::AcqRel) == 1 => {
-                variants::figures(&opts.out.join(VARIANTS), &variant_sweeps)
+                variants::figures(&opts.out.join(VARIANTS), &plan.variants)
             }
             Figure::Variants => Ok(Vec::new()),
         };
@@ -182,28 +267,13 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     if let Some(e) = draw_failure.into_inner().expect("not poisoned") {
         return Err(e);
     }
-    if ran.reports.iter().any(|r| r.interrupted) {
-        let done: u64 = ran.reports.iter().map(|r| r.done_before + r.ran).sum();
-        let total: u64 = ran.reports.iter().map(|r| r.runs_in_shard).sum();
-        return Err(StudyError::Interrupted(format!(
-            "{done} of {total} runs are complete in {}; run the same command again to resume",
-            opts.out.display()
-        )));
-    }
-    let experiments = items
-        .iter()
-        .zip(&ran.reports)
-        .map(|((name, _, figure), report)| ExperimentReport {
-            name: name.clone(),
-            sweep: report.clone(),
-            figure: match figure {
-                Figure::Variants => opts.out.join(format!("{VARIANTS}-s*.png")),
-                _ => opts.out.join(format!("{name}.png")),
-            },
-        })
-        .collect();
-    if let Some(spec) = landmark_spec {
-        let (csv, png) = landmark_use_figure(&spec, opts.threads)?;
+    Ok(ran)
+}
+
+/// The figures drawn after the sweeps: the landmark-use heat map (and its CSV), the maze and a route.
+fn draw_the_rest(opts: &ReproduceOptions, landmark_use: Option<&SweepSpec>, env: &Env) -> Result<(), StudyError> {
+    if let Some(spec) = landmark_use {
+        let (csv, png) = landmark_use_figure(spec, opts.threads)?;
         write_file(&opts.out.join(format!("{LANDMARK_USE}.csv")), &csv)?;
         write_file(&opts.out.join(format!("{LANDMARK_USE}.png")), &png)?;
     }
@@ -212,16 +282,10 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
         &render_maze(env.maze(), "The maze of the paper's Fig. 4: 20 landmarks", None)?,
     )?;
     // Training one agent takes about a second, so the quick version draws the same route.
-    write_file(&opts.out.join("route.png"), &route_figure(&env, 3_000_000)?)?;
-    Ok(ReproduceReport {
-        experiments,
-        threads: ran.threads,
-        wall_seconds: ran.wall_seconds,
-        efficiency: ran.efficiency(),
-    })
+    write_file(&opts.out.join("route.png"), &route_figure(env, 3_000_000)?)?;
+    Ok(())
 }
 
-/// What each sweep of a reproduce draws, once it is over.
 /// Reads the maps that `reproduce` draws after its sweeps (the paper's maze, and the landmark-use
 /// study's), so that a missing one stops it before any run, not after all of them.
 fn load_drawn_maps(landmark_spec: Option<&SweepSpec>) -> Result<Env, StudyError> {
@@ -237,6 +301,7 @@ fn load_drawn_maps(landmark_spec: Option<&SweepSpec>) -> Result<Env, StudyError>
     Ok(env)
 }
 
+/// What each sweep of a reproduce draws, once it is over.
 enum Figure {
     /// Its figure as `rgoal plot` draws it with these options (the learning curves by default).
     Sweep(Box<PlotOptions>),
