@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
@@ -11,6 +12,7 @@ use crate::stats::MeanInterval;
 use crate::study::compare::{MapsAs, Metric, RESAMPLES};
 use crate::study::effect::Effect;
 use crate::study::figure::Kind;
+use crate::study::reproduce::known_experiments;
 
 #[derive(Parser)]
 #[command(
@@ -288,12 +290,10 @@ pub(crate) struct ReproduceArgs {
     /// No progress bars and no summaries on stderr.
     #[arg(long)]
     pub quiet: bool,
-    /// Run only these experiments, comma-separated (fig5, fig6, fig7, stackless, think-no-pretrain,
-    /// beta-annealing, landmark-use, variants, and the studies sensitivity, maze-size, fig5-30m).
-    #[arg(long, value_delimiter = ',')]
+    /// Run only these experiments, comma-separated.
+    #[arg(long, value_delimiter = ',', value_parser = PossibleValuesParser::new(known_experiments()))]
     pub only: Option<Vec<String>>,
-    /// Also run the studies beyond the paper (sensitivity, maze-size, fig5-30m: about 1.5 more minutes
-    /// on 2 cores).
+    /// Also run the studies beyond the paper (about 1.5 more minutes on 2 cores).
     #[arg(long, conflicts_with = "only")]
     pub all: bool,
 }
