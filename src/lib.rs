@@ -18,7 +18,9 @@
 //! | [`plot`] | PNG and SVG figures: learning curves, final scores, effects, heat maps, the maze and a route |
 //! | [`study`] | the paper's experiments, a sweep's figure, comparisons and agreement, routes, landmark use, throughput |
 //! | [`report`] | a report of sweep directories: one self-contained HTML page, or Markdown with its figures beside |
-//! | [`cli`] | the `rgoal` command line: arguments, commands, exit codes |
+//!
+//! The `rgoal` command line is the binary's (`src/cli/`), a client of these layers like any other. What
+//! the layers make public is deliberate (`unreachable_pub` is refused; see `docs/architecture.md`).
 //!
 //! Used as a library: load a map, pick the parameters, run, read the curve.
 //!
@@ -39,7 +41,6 @@
 
 pub mod agent;
 pub mod base;
-pub mod cli;
 pub mod export;
 pub(crate) mod kernel;
 pub mod plot;
@@ -53,7 +54,7 @@ pub mod world;
 
 pub use agent::{Agent, Observer, QTable};
 pub use run::{RunConfig, RunError, RunResult, RunSeed, run};
-pub use sweep::{SweepOptions, SweepReport, SweepSpec, sweep};
+pub use sweep::{SweepError, SweepOptions, SweepReport, SweepSpec, sweep};
 pub use world::{Env, MapError, Maze};
 
 /// What the benchmarks time that is not public API: the kernel's lane-level draws. Not for other use;

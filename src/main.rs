@@ -1,5 +1,7 @@
-//! The `rgoal` binary: everything is in the library's command layer, [`rgoal::cli`].
+//! The `rgoal` binary: the command line ([`cli`]) over the library, which holds the logic.
+
+mod cli;
 
 fn main() -> std::process::ExitCode {
-    rgoal::cli::main()
+    cli::main()
 }

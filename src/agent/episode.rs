@@ -46,6 +46,7 @@ pub enum EpisodeEnd {
 }
 
 /// What one episode did.
+#[non_exhaustive]
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct EpisodeOutcome {
     pub end: EpisodeEnd,

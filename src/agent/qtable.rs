@@ -44,7 +44,7 @@ impl Action {
 /// How the table is initialised: Q(s, g, a) = `value` - `noise` * U[0, 1) wherever s != g, 0 where s == g.
 ///
 /// The U of each entry is the number at the entry's position ([`EntryNumbers`]) in a counter-based stream
-/// whose key is one draw from the run's stream ([`CounterStream`]), so that the reference table and the
+/// whose key is one draw from the run's stream (`CounterStream`), so that the reference table and the
 /// kernel's, laid out differently, hold the same values, and the kernel fills its arrays in bulk.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct QInit {

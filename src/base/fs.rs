@@ -92,7 +92,7 @@ pub(crate) fn write_target(path: &Path) -> PathBuf {
     target
 }
 
-/// Checks, before any work starts, that `path` can be written as [`write_atomic`] will write it: it is
+/// Checks, before any work starts, that `path` can be written as `write_atomic` will write it: it is
 /// not a directory, a device, a FIFO or a socket, it is none of `inputs` (the files the command reads),
 /// and a file can be created beside it. An existing file keeps its contents until its replacement is
 /// complete.
@@ -147,7 +147,7 @@ pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
 /// reader never sees a half-written file. A symlink at `path` is written through: its target is
 /// replaced. A path that is not a regular file is refused, never replaced. If anything fails (a full
 /// disk), the temporary file is removed and `path` keeps its old contents.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut file = AtomicFile::create(path)?;
     file.write_all(bytes).map_err(explain_full_disk)?;
     file.commit()
@@ -157,7 +157,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// file beside `path` (buffered), and [`AtomicFile::commit`] renames it over `path`. Dropped without a
 /// commit, it removes the temporary file and `path` keeps its old contents. What a sweep writes from a
 /// journal too large to hold as bytes goes through one.
-pub struct AtomicFile {
+pub(crate) struct AtomicFile {
     target: PathBuf,
     tmp: PathBuf,
     file: Option<std::io::BufWriter<std::fs::File>>,
@@ -166,7 +166,7 @@ pub struct AtomicFile {
 impl AtomicFile {
     /// Opens the temporary file of `path`, refusing a path that is not a regular file or names an open
     /// descriptor (see [`write_atomic`]).
-    pub fn create(path: &Path) -> std::io::Result<AtomicFile> {
+    pub(crate) fn create(path: &Path) -> std::io::Result<AtomicFile> {
         let target = write_target(path);
         if let Ok(meta) = std::fs::metadata(&target)
             && let Some(what) = not_a_file(&meta)
@@ -197,7 +197,7 @@ impl AtomicFile {
 
     /// Flushes and syncs the file and renames it over its path; the rename is made durable by syncing
     /// the directory (as sqlite syncs a journal's directory).
-    pub fn commit(mut self) -> std::io::Result<()> {
+    pub(crate) fn commit(mut self) -> std::io::Result<()> {
         let written = (|| {
             let f = self.file.take().expect("a file is committed once");
             let f = f.into_inner().map_err(|e| e.into_error())?;
@@ -300,7 +300,7 @@ pub(crate) fn check_plain_name(name: &str) -> Result<(), String> {
     ))
 }
 
-/// [`write_atomic`], with a failure that names the file.
+/// `write_atomic`, with a failure that names the file.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
     write_atomic(path, bytes).map_err(FileError::write(path))
 }
@@ -371,7 +371,7 @@ fn temp_owner(name: &str) -> Option<u32> {
 /// Reads an input file of at most `limit` bytes. A directory, a FIFO, a device or a socket is refused
 /// before it is opened, so that reading can neither block nor grow without end; `what` names the
 /// input in the message ("the sweep config").
-pub fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileError> {
+pub(crate) fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileError> {
     let refuse = |m: String| FileError::unusable(path, m);
     let meta = std::fs::metadata(path).map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
     if let Some(kind) = not_a_file(&meta) {
@@ -398,7 +398,7 @@ pub fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileEr
 }
 
 /// [`read_input`] of a file that may be absent: `None` when there is none.
-pub fn read_input_if_any(path: &Path, limit: u64, what: &str) -> Result<Option<Vec<u8>>, FileError> {
+pub(crate) fn read_input_if_any(path: &Path, limit: u64, what: &str) -> Result<Option<Vec<u8>>, FileError> {
     match std::fs::symlink_metadata(path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         _ => read_input(path, limit, what).map(Some),
@@ -426,7 +426,7 @@ pub(crate) struct RecordAppender {
 
 impl RecordAppender {
     /// Opens `path` for appending after cutting it to `valid_len` bytes (dropping a torn last record).
-    pub fn open(path: &Path, valid_len: u64) -> std::io::Result<RecordAppender> {
+    pub(crate) fn open(path: &Path, valid_len: u64) -> std::io::Result<RecordAppender> {
         let file = std::fs::OpenOptions::new().create(true).append(true).open(path)?;
         if file.metadata()?.len() != valid_len {
             file.set_len(valid_len)?;
@@ -434,7 +434,7 @@ impl RecordAppender {
         Ok(RecordAppender { file, len: valid_len })
     }
 
-    pub fn append(&mut self, record: &[u8]) -> std::io::Result<()> {
+    pub(crate) fn append(&mut self, record: &[u8]) -> std::io::Result<()> {
         match self.file.write_all(record) {
             Ok(()) => {
                 self.len += record.len() as u64;
@@ -447,7 +447,7 @@ impl RecordAppender {
         }
     }
 
-    pub fn sync(&self) -> std::io::Result<()> {
+    pub(crate) fn sync(&self) -> std::io::Result<()> {
         self.file.sync_data()
     }
 }
@@ -456,7 +456,7 @@ impl RecordAppender {
 /// `flock` on `DIR/.lock`, so the kernel releases it when the process dies, however it dies; the file
 /// holds the holder's process id, for the message a second writer gets.
 #[derive(Debug)]
-pub struct DirLock {
+pub(crate) struct DirLock {
     _file: std::fs::File,
 }
 
@@ -465,7 +465,7 @@ pub const LOCK_FILE: &str = ".lock";
 
 impl DirLock {
     /// Takes the lock of `dir` (which must exist), or says who holds it.
-    pub fn acquire(dir: &Path) -> Result<DirLock, FileError> {
+    pub(crate) fn acquire(dir: &Path) -> Result<DirLock, FileError> {
         let path = dir.join(LOCK_FILE);
         let mut file = std::fs::OpenOptions::new()
             .read(true)

@@ -1,7 +1,7 @@
 //! Stopping on a signal: Ctrl-C (SIGINT), SIGTERM (Slurm's `scancel` and time limit, `kill`) and SIGHUP
 //! (a closed terminal) all ask the same thing. The command layer installs a handler thread.
 //!
-//! While runs are in flight (a [`RunsInFlight`] guard is alive), the first signal sets one process-wide
+//! While runs are in flight (a `RunsInFlight` guard is alive), the first signal sets one process-wide
 //! flag; the run driver looks at it before every episode and the sweep driver between runs, so that a
 //! sweep stops within milliseconds, keeps every run that finished (the journal is whole lines), rebuilds
 //! its files and can be resumed. With no run in flight (an analysis command, map generation, a figure,
@@ -20,10 +20,10 @@ static IN_FLIGHT: AtomicUsize = AtomicUsize::new(0);
 /// Says, while it lives, that runs are in flight: a first signal then asks them to stop (and their
 /// driver to keep what finished) instead of ending the process. Guards nest.
 #[must_use = "the guard says runs are in flight only while it lives"]
-pub struct RunsInFlight(());
+pub(crate) struct RunsInFlight(());
 
 impl RunsInFlight {
-    pub fn enter() -> RunsInFlight {
+    pub(crate) fn enter() -> RunsInFlight {
         IN_FLIGHT.fetch_add(1, Ordering::SeqCst);
         RunsInFlight(())
     }
@@ -36,7 +36,7 @@ impl Drop for RunsInFlight {
 }
 
 /// Whether any runs are in flight (a [`RunsInFlight`] guard is alive).
-pub fn runs_in_flight() -> bool {
+pub(crate) fn runs_in_flight() -> bool {
     IN_FLIGHT.load(Ordering::SeqCst) > 0
 }
 
@@ -45,7 +45,7 @@ pub const SIGINT: i32 = signal_hook::consts::SIGINT;
 
 /// Whether a stop was asked for (a signal, or [`request`]).
 #[inline]
-pub fn requested() -> bool {
+pub(crate) fn requested() -> bool {
     SIGNAL.load(Ordering::Relaxed) != 0
 }
 
@@ -56,7 +56,7 @@ pub fn signal() -> i32 {
 }
 
 /// The signal's name, for messages.
-pub fn signal_name(signal: i32) -> &'static str {
+pub(crate) fn signal_name(signal: i32) -> &'static str {
     match signal {
         signal_hook::consts::SIGTERM => "SIGTERM",
         signal_hook::consts::SIGHUP => "SIGHUP",

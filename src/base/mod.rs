@@ -2,7 +2,7 @@
 //! streams and stable hashes (so that a result is a pure function of its inputs), files written safely,
 //! what the operating system reports, the Ctrl-C flag, and the error of a bad named value.
 
-pub mod counter;
+pub(crate) mod counter;
 mod error;
 pub(crate) mod fs;
 pub(crate) mod hash;
@@ -12,4 +12,5 @@ pub(crate) mod pool;
 pub mod rng;
 
 pub use error::ConfigError;
-pub use fs::FileError;
+pub use fs::{FileError, LOCK_FILE, check_output, write_file};
+pub use os::available_memory_bytes;

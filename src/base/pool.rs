@@ -5,7 +5,7 @@ use super::ConfigError;
 
 /// A rayon pool of `threads` threads (all the machine's logical CPUs for `None` or 0). It fails only when
 /// the system cannot start the threads, and then says so under the key `threads`.
-pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ConfigError> {
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, ConfigError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()

@@ -7,12 +7,12 @@ use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
 
 use super::run_flags::RunFlags;
-use crate::run::{BATCH, DEFAULT_BASE_SEED};
-use crate::stats::MeanInterval;
-use crate::study::compare::{MapsAs, Metric, RESAMPLES};
-use crate::study::effect::Effect;
-use crate::study::figure::Kind;
-use crate::study::reproduce::known_experiments;
+use rgoal::run::{BATCH, DEFAULT_BASE_SEED};
+use rgoal::stats::MeanInterval;
+use rgoal::study::compare::{MapsAs, Metric, RESAMPLES};
+use rgoal::study::effect::Effect;
+use rgoal::study::figure::Kind;
+use rgoal::study::reproduce::known_experiments;
 
 #[derive(Parser)]
 #[command(
@@ -412,14 +412,14 @@ fn replication_count(text: &str) -> Result<usize, String> {
 
 /// A bootstrap's resamples: at least 1 and at most a sweep's `bootstrap` limit.
 fn resample_count(text: &str) -> Result<usize, String> {
-    at_most(at_least_one(text)?, crate::sweep::MAX_BOOTSTRAP as usize)
+    at_most(at_least_one(text)?, rgoal::sweep::MAX_BOOTSTRAP as usize)
 }
 
 /// Agents of `throughput`: at least 1 and at most a sweep's run limit.
 fn agent_count(text: &str) -> Result<u64, String> {
     let n: u64 = at_least_one(text)?;
-    if n > crate::sweep::MAX_RUNS {
-        return Err(format!("must be at most {}, got {n}", crate::sweep::MAX_RUNS));
+    if n > rgoal::sweep::MAX_RUNS {
+        return Err(format!("must be at most {}, got {n}", rgoal::sweep::MAX_RUNS));
     }
     Ok(n)
 }
@@ -464,8 +464,8 @@ fn at_most(n: usize, max: usize) -> Result<usize, String> {
 /// Refuses an environment that would make rgoal misbehave before any work: a `RAYON_NUM_THREADS` above
 /// the cap of `--threads` (rayon would spawn that many threads for the pools that take its default),
 /// or one rayon cannot read (it would silently use every core instead).
-pub(crate) fn check_environment() -> Result<(), crate::base::ConfigError> {
-    let bad = |m: String| crate::base::ConfigError::new("RAYON_NUM_THREADS", m);
+pub(crate) fn check_environment() -> Result<(), rgoal::base::ConfigError> {
+    let bad = |m: String| rgoal::base::ConfigError::new("RAYON_NUM_THREADS", m);
     let Some(value) = std::env::var_os("RAYON_NUM_THREADS") else {
         return Ok(());
     };

@@ -8,27 +8,26 @@ use super::args::*;
 use super::error::Error;
 use super::output::{note, out, out_result};
 use super::sweep_dirs::{sweep_dir, sweep_inputs};
-use crate::base::ConfigError;
-use crate::base::fs::{check_output, write_file};
-use crate::base::os::available_memory_bytes;
-use crate::export::run::{RunSummary, windows_csv};
-use crate::kernel::Kernel;
-use crate::plot::Format;
-use crate::plot::render_curves_as;
-use crate::plot::render_maze;
-use crate::run::record::run_record;
-use crate::run::{RunConfig, RunSeed, check_memory};
-use crate::study::agree::agree;
-use crate::study::compare::{CompareOptions, compare_dirs, compare_within};
-use crate::study::coverage::{self, CoverageOptions};
-use crate::study::drawn;
-use crate::study::figure::{PlotOptions, plot_sweep_dirs};
-use crate::study::reproduce::{ReproduceOptions, reproduce};
-use crate::study::route::{greedy_route, train};
-use crate::study::throughput::{Engine, throughput};
-use crate::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
-use crate::world::mapgen::{MapSpec, generate};
-use crate::world::{Env, Landmark, Maze};
+use rgoal::base::ConfigError;
+use rgoal::base::available_memory_bytes;
+use rgoal::base::{check_output, write_file};
+use rgoal::export::run::{RunSummary, windows_csv};
+use rgoal::plot::Format;
+use rgoal::plot::render_curves_as;
+use rgoal::plot::render_maze;
+use rgoal::run::record::run_record;
+use rgoal::run::{RunConfig, RunSeed, agent_bytes, check_memory};
+use rgoal::study::agree::agree;
+use rgoal::study::compare::{CompareOptions, compare_dirs, compare_within};
+use rgoal::study::coverage::{self, CoverageOptions};
+use rgoal::study::drawn;
+use rgoal::study::figure::{PlotOptions, plot_sweep_dirs};
+use rgoal::study::reproduce::{ReproduceOptions, reproduce};
+use rgoal::study::route::{greedy_route, train};
+use rgoal::study::throughput::{Engine, throughput};
+use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
+use rgoal::world::mapgen::{MapSpec, generate};
+use rgoal::world::{Env, Landmark, Maze};
 
 /// Runs one command.
 pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
@@ -75,7 +74,7 @@ fn cmd_run(a: RunArgs) -> Result<(), Error> {
         check_output(out, &[&a.params.map])?;
     }
 
-    let q_bytes = Kernel::bytes_for(&maze) as usize;
+    let q_bytes = agent_bytes(&maze) as usize;
     let env = Env::new(maze);
     let seed = a.params.seed();
     let t0 = Instant::now();
@@ -129,7 +128,13 @@ fn command_line() -> String {
 }
 
 fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
-    let shard = a.shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::ALL);
+    let shard = a
+        .shard
+        .as_deref()
+        .map(str::parse::<Shard>)
+        .transpose()
+        .map_err(ConfigError::as_flag)?
+        .unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(&a.config)?;
     if !a.quiet {
         note(&format!(
@@ -137,7 +142,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             spec.n_runs(),
             spec.n_points(),
             spec.seeds,
-            shard.name()
+            shard
         ))?;
     }
     let opts = SweepOptions {
@@ -157,7 +162,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
                 "sweep: all {} runs of shard {} are already complete in {}; nothing to run, no file written \
                  (give another --out to run them again)",
                 report.runs_in_shard,
-                shard.name(),
+                shard,
                 a.out.display()
             ))?;
         }
@@ -190,7 +195,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             report.done_before,
             report.done_before + report.ran,
             report.runs_in_shard,
-            shard.name(),
+            shard,
             report.failed,
             report.wall_seconds
         ))?;
@@ -218,7 +223,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
 
 /// The notes of a sweep whose journal `--repair` mended, or whose files were made again for a changed
 /// summary.
-fn note_repair_and_resummary(report: &crate::sweep::SweepReport, quiet: bool, out_dir: &Path) -> Result<(), Error> {
+fn note_repair_and_resummary(report: &rgoal::sweep::SweepReport, quiet: bool, out_dir: &Path) -> Result<(), Error> {
     if let Some((line, why)) = report.repaired.first() {
         let more = match report.repaired.len() {
             1 => String::new(),
@@ -290,7 +295,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
     let page = opts.out.join("report.html");
     write_file(
         &page,
-        crate::report::html(&crate::report::reproduction(&opts.out, &opts.configs)?).as_bytes(),
+        rgoal::report::html(&rgoal::report::reproduction(&opts.out, &opts.configs)?).as_bytes(),
     )?;
     if !a.quiet {
         for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {

@@ -1,27 +1,27 @@
 //! The command line's error and its exit status: the one place an error becomes a number.
 
-use crate::base::{ConfigError, FileError};
-use crate::plot::PlotError;
-use crate::run::{MemoryError, RunError};
-use crate::study::StudyError;
-use crate::sweep::SweepError;
-use crate::world::MapError;
+use rgoal::base::{ConfigError, FileError};
+use rgoal::plot::PlotError;
+use rgoal::run::{MemoryError, RunError};
+use rgoal::study::StudyError;
+use rgoal::sweep::SweepError;
+use rgoal::world::MapError;
 
 /// The exit status of a command that did what was asked.
-pub const EXIT_OK: u8 = 0;
+pub(super) const EXIT_OK: u8 = 0;
 /// The exit status of a failure after work started: a run diverged, a figure or a file could not be
 /// written, `--fail-fast` stopped a sweep.
-pub const EXIT_FAILURE: u8 = 1;
+pub(super) const EXIT_FAILURE: u8 = 1;
 /// The exit status of bad input: a flag, a map, a config value, a path, a map too large for memory.
 /// clap uses it too for the flags it refuses itself.
-pub const EXIT_BAD_INPUT: u8 = 2;
+pub(super) const EXIT_BAD_INPUT: u8 = 2;
 /// The exit status after Ctrl-C: 128 + SIGINT, as a shell reports a process that Ctrl-C ended. After
 /// SIGTERM it is 143 and after SIGHUP 129, by the same rule.
-pub const EXIT_INTERRUPTED: u8 = 130;
+pub(super) const EXIT_INTERRUPTED: u8 = 130;
 
 /// Everything that can stop a command.
 #[derive(Debug, thiserror::Error)]
-pub enum Error {
+pub(super) enum Error {
     #[error(transparent)]
     Map(#[from] MapError),
     #[error(transparent)]
@@ -56,7 +56,7 @@ pub enum Error {
 
 impl Error {
     /// The process exit status for this error.
-    pub fn exit_code(&self) -> u8 {
+    pub(super) fn exit_code(&self) -> u8 {
         match self {
             Error::Map(_) | Error::Config(_) | Error::Memory(_) | Error::File(FileError::Unusable { .. }) => {
                 EXIT_BAD_INPUT
@@ -69,7 +69,7 @@ impl Error {
             | Error::FailFast(_)
             | Error::Disagree(_) => EXIT_FAILURE,
             // 128 + the signal, as a shell reports a process the signal ended.
-            Error::Interrupted(_) => match crate::base::interrupt::signal() {
+            Error::Interrupted(_) => match rgoal::base::interrupt::signal() {
                 0 => EXIT_INTERRUPTED,
                 signal => (128 + signal) as u8,
             },
@@ -114,7 +114,7 @@ impl From<StudyError> for Error {
                 format!(
                     "the figure would draw {n} series, more than the {} that stay distinct; draw fewer with \
                      --filter KEY=VALUE, or spread them over panels with --facet KEY",
-                    crate::study::figure::MAX_SERIES
+                    rgoal::study::figure::MAX_SERIES
                 ),
             )),
         }
@@ -137,7 +137,7 @@ mod tests {
     #[test]
     fn a_wrapped_error_says_its_message_once_in_its_cause_chain() {
         let config = || ConfigError::new("sweep.toml: alpha[1]", "must be in (0, 1], got 1.5");
-        let study = crate::study::StudyError::from(crate::sweep::SweepError::from(config()));
+        let study = rgoal::study::StudyError::from(rgoal::sweep::SweepError::from(config()));
         for e in [Error::from(config()), Error::from(study)] {
             let messages = chain(&e);
             assert_eq!(messages, ["sweep.toml: alpha[1]: must be in (0, 1], got 1.5"], "{e:?}");

@@ -1,8 +1,9 @@
 //! The `rgoal` command line.
 //!
-//! Design: the binary (`src/main.rs`) only calls [`main`]. This module turns arguments into the
-//! library's config structs, calls the library, and writes what it returns; the logic lives in the
-//! layers below. The flags of the run parameters are not written here: `run_flags` makes one per
+//! Design: these are the binary's modules, not the library's: `src/main.rs` only calls [`main`], and
+//! everything here reaches the library through its public API, as any user of it would. This module
+//! turns arguments into the library's config structs, calls the library, and writes what it returns;
+//! the logic lives in the library's layers. The flags of the run parameters are not written here: `run_flags` makes one per
 //! entry of the parameters' declaration (`run/params.rs`), under the parameter's name with dashes
 //! (`--call-cost` is `call_cost`) and with its default, so a parameter is declared in one place.
 //! Errors go to stderr as one line that names the culprit (file:line:column, flag, key or path) and
@@ -13,7 +14,7 @@ mod args;
 mod commands;
 #[cfg(test)]
 mod doc_commands;
-pub mod error;
+mod error;
 mod output;
 mod report;
 mod run_flags;
@@ -23,12 +24,12 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-pub use error::{EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, Error};
+use error::{EXIT_OK, Error};
 
 /// Parses the command line, runs the command, reports an error on stderr, and returns the exit status.
-pub fn main() -> ExitCode {
+pub(crate) fn main() -> ExitCode {
     let cli = args::Cli::parse();
-    crate::base::interrupt::install_handler();
+    rgoal::base::interrupt::install_handler();
     let done = args::check_environment()
         .map_err(Error::from)
         .and_then(|()| commands::dispatch(cli.command));

@@ -7,8 +7,8 @@ use super::args::ReportArgs;
 use super::error::Error;
 use super::output::note;
 use super::sweep_dirs::sweep_inputs;
-use crate::base::ConfigError;
-use crate::base::fs::{check_output, write_file};
+use rgoal::base::ConfigError;
+use rgoal::base::{check_output, write_file};
 
 pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
     let inputs = sweep_inputs(&a.dirs)?;
@@ -34,11 +34,11 @@ pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
         None => None,
     };
     // The whole report is made before anything is written: a refusal leaves no file behind.
-    let dirs: Vec<(PathBuf, crate::report::SectionOptions)> =
+    let dirs: Vec<(PathBuf, rgoal::report::SectionOptions)> =
         a.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
-    let doc = crate::report::report(&dirs, None, Vec::new())?;
+    let doc = rgoal::report::report(&dirs, None, Vec::new())?;
     if let Some(path) = &html_path {
-        write_file(path, crate::report::html(&doc).as_bytes())?;
+        write_file(path, rgoal::report::html(&doc).as_bytes())?;
         note(&format!("wrote {}", path.display()))?;
     }
     if let (Some(path), Some(figures)) = (&a.markdown, figures_dir) {
@@ -46,8 +46,8 @@ pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let md = crate::report::markdown(&doc, &name);
-        std::fs::create_dir_all(&figures).map_err(crate::base::FileError::write(&figures))?;
+        let md = rgoal::report::markdown(&doc, &name);
+        std::fs::create_dir_all(&figures).map_err(rgoal::base::FileError::write(&figures))?;
         for (file, svg) in &md.figures {
             write_file(&figures.join(file), svg)?;
         }

@@ -5,11 +5,11 @@
 
 use clap::{Arg, ArgMatches, Command, FromArgMatches};
 
-use crate::run::{PARAMS, Param, RunConfig, Value};
+use rgoal::run::{PARAMS, Param, RunConfig, Value};
 
 /// A [`RunConfig`] as the flags of `rgoal run` set it (not yet validated).
 #[derive(Clone, Debug)]
-pub struct RunFlags(pub RunConfig);
+pub(super) struct RunFlags(pub RunConfig);
 
 /// A string made once per process and kept for its life (clap's builder takes `'static` text).
 fn leak(s: String) -> &'static str {

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::base::FileError;
+use rgoal::base::FileError;
 
 /// Refuses a path given as a sweep directory that is not a directory, before anything else is said of
 /// it (an output beside it, say).
@@ -32,17 +32,17 @@ pub(super) fn sweep_inputs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> 
 
 /// The files of a sweep directory that rgoal reads or keeps there.
 pub(super) fn sweep_files(dir: &Path) -> Vec<PathBuf> {
-    use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
+    use rgoal::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
     [
-        crate::sweep::JOURNAL_FILE,
-        crate::sweep::manifest::FILE,
+        rgoal::sweep::JOURNAL_FILE,
+        rgoal::sweep::manifest::FILE,
         RUNS_FILE,
         RUNS_PARQUET_FILE,
         SUMMARY_FILE,
         STATUS_FILE,
         EPISODES_FILE,
         METRICS_FILE,
-        crate::base::fs::LOCK_FILE,
+        rgoal::base::LOCK_FILE,
     ]
     .iter()
     .map(|f| dir.join(f))

@@ -6,7 +6,7 @@ use crate::run::{PARAMS, RunConfig, Value};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
-/// a sweep with a generated map that map's parameters ([`GENERATED_COLUMNS`], empty for a map file),
+/// a sweep with a generated map that map's parameters (`GENERATED_COLUMNS`, empty for a map file),
 /// then every parameter of [`PARAMS`] as shown in CSV, in that order.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ParamColumns(pub Vec<String>);
@@ -31,7 +31,7 @@ impl ParamColumns {
     }
 
     /// The columns of a run of `config` on the map `map` in a sweep with a generated map: `generator`
-    /// holds the values of [`GENERATED_COLUMNS`].
+    /// holds the values of `GENERATED_COLUMNS`.
     pub fn with_generator(map: &str, generator: [String; 6], config: &RunConfig) -> ParamColumns {
         ParamColumns(
             std::iter::once(map.to_string())

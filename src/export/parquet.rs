@@ -27,11 +27,11 @@ use crate::world::source::GENERATED_COLUMNS;
 
 /// The rows of a row group: a reader can skip or read one group at a time, and a writer holds one group
 /// (about 10 MB for a sweep's runs) before it writes it.
-pub const ROWS_PER_GROUP: usize = 65_536;
+pub(crate) const ROWS_PER_GROUP: usize = 65_536;
 
 /// Rows of `R` written one at a time to `W` as a Parquet file; [`ParquetSink::finish`] writes the last
 /// row group and the footer.
-pub struct ParquetSink<R, W: Write + Send> {
+pub(crate) struct ParquetSink<R, W: Write + Send> {
     writer: SerializedFileWriter<W>,
     columns: Vec<Column>,
     rows: usize,
@@ -55,7 +55,7 @@ enum Values {
 
 impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
     /// A sink into `w` of rows whose map columns are `map`.
-    pub fn new(w: W, map: MapColumns) -> std::io::Result<Self> {
+    pub(crate) fn new(w: W, map: MapColumns) -> std::io::Result<Self> {
         let header = csv_header::<R>(map);
         let kinds = column_kinds::<R>(map);
         let fields = header
@@ -101,7 +101,7 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
     }
 
     /// Writes one row (its row group once it is full).
-    pub fn push(&mut self, r: &R) -> std::io::Result<()> {
+    pub(crate) fn push(&mut self, r: &R) -> std::io::Result<()> {
         let (leading, trailing) = (r.leading(), r.trailing());
         let texts = leading.iter().chain(&r.params().0).chain(&trailing).map(String::as_str);
         let mut n = 0;
@@ -123,7 +123,7 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
     }
 
     /// Writes the rows not yet written and the file's footer, and gives the writer back.
-    pub fn finish(mut self) -> std::io::Result<W> {
+    pub(crate) fn finish(mut self) -> std::io::Result<W> {
         if self.rows > 0 {
             self.write_group()?;
         }
@@ -220,8 +220,9 @@ impl Column {
     }
 }
 
-/// The Parquet bytes of `rows`, whose map columns are `map`.
-pub fn parquet_bytes<R: TypedRow>(rows: &[R], map: MapColumns) -> Vec<u8> {
+/// The Parquet bytes of `rows`, whose map columns are `map` (the tests' way to write a file in memory).
+#[cfg(test)]
+pub(crate) fn parquet_bytes<R: TypedRow>(rows: &[R], map: MapColumns) -> Vec<u8> {
     let mut sink = ParquetSink::<R, _>::new(Vec::new(), map).expect("writing to memory cannot fail");
     for r in rows {
         sink.push(r).expect("rgoal's own rows are of their columns' kinds");
@@ -230,7 +231,7 @@ pub fn parquet_bytes<R: TypedRow>(rows: &[R], map: MapColumns) -> Vec<u8> {
 }
 
 /// Reads the rows of a Parquet file of `R`; `source` names the file in errors, which give the row. Its
-/// columns must be those [`ParquetSink`] writes, by name and in order.
+/// columns must be those `ParquetSink` writes, by name and in order.
 pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<Vec<R>, ConfigError> {
     let not_parquet = |e: parquet::errors::ParquetError| {
         ConfigError::new(

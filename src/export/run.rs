@@ -5,10 +5,10 @@ use serde::Serialize;
 use crate::run::{Counters, RunConfig, RunResult, RunSeed, Window};
 
 /// The columns of a score window, in a run's window CSV and at the end of `runs.csv`.
-pub const WINDOWS_HEADER: [&str; 4] = ["phase", "step", "episodes", "episodes_per_step"];
+pub(crate) const WINDOWS_HEADER: [&str; 4] = ["phase", "step", "episodes", "episodes_per_step"];
 
 /// The values of the [`WINDOWS_HEADER`] columns of a window.
-pub fn window_fields(w: &Window) -> [String; 4] {
+pub(crate) fn window_fields(w: &Window) -> [String; 4] {
     [
         w.phase.name().to_string(),
         w.step.to_string(),

@@ -83,7 +83,7 @@ impl TypedRow for RunsRow {
 /// `status.csv`: one row per finished run with its status, its totals and, for a failed run, the error.
 /// Truncated episodes are counted here, never silent.
 #[derive(Clone, Debug, PartialEq)]
-pub struct StatusRow {
+pub(crate) struct StatusRow {
     pub run_id: u64,
     pub params: ParamColumns,
     pub seed: u64,
@@ -302,7 +302,7 @@ impl CsvRow for SummaryRow {
 /// seeds (an HdrHistogram with 3 significant digits). Episodes cut by the end of the run are not in it;
 /// truncated ones are, at the cap.
 #[derive(Clone, Debug, PartialEq)]
-pub struct EpisodesRow {
+pub(crate) struct EpisodesRow {
     pub params: ParamColumns,
     pub phase: Phase,
     /// Runs whose episodes are counted.

@@ -18,7 +18,7 @@ const THOUGHT_QUANTUM: u64 = 64;
 
 /// An episode in progress: where Fig. 3's loop stands (see [`Kernel::begin`] and [`Kernel::proceed`]).
 #[derive(Clone, Debug)]
-pub struct Ongoing {
+pub(crate) struct Ongoing {
     s: u32,
     g: u32,
     a: Code,

@@ -51,7 +51,7 @@ const RET: Code = u32::MAX;
 
 /// One agent of the fast kernel.
 #[derive(Clone, Debug)]
-pub struct Kernel<'e> {
+pub(crate) struct Kernel<'e> {
     env: &'e Env,
     params: AgentParams,
     n_landmarks: usize,
@@ -86,7 +86,7 @@ impl<'e> Kernel<'e> {
     /// initial values' numbering ([`EntryNumbers`]), filled in one pass, and then the rows where s == g
     /// are zeroed. The landmark rows' weights are built on first use (a row is read to choose an action
     /// before it is first updated, so they are those of its initial values, as if built here).
-    pub fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
+    pub(crate) fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
         let maze = env.maze();
         let l = maze.n_landmarks();
         let (noise, numbers) = (CounterStream::draw(rng), EntryNumbers::of(maze));
@@ -160,7 +160,7 @@ impl<'e> Kernel<'e> {
     }
 
     /// The values in the reference layout.
-    pub fn to_table(&self) -> QTable {
+    pub(crate) fn to_table(&self) -> QTable {
         let maze = self.env.maze();
         let mut q = QTable::new(
             self.env,
@@ -261,7 +261,7 @@ impl<'e> Kernel<'e> {
     /// The bytes of Q values and cached weights a kernel agent holds on `maze`, without building one: 8
     /// moves per (cell, landmark), L calls per (landmark, landmark) and 8 zeros after them, and the
     /// weights of the landmark rows.
-    pub fn bytes_for(maze: &Maze) -> u64 {
+    pub(crate) fn bytes_for(maze: &Maze) -> u64 {
         let (n, l) = (maze.n_cells() as u64, maze.n_landmarks() as u64);
         (n * l * LANES as u64 + l * l * l + LANES as u64) * std::mem::size_of::<f32>() as u64 + RowWeights::bytes_for(l)
     }

@@ -7,13 +7,13 @@
 //! Okabe-Ito palette, which stays distinguishable under the common colour-vision deficiencies.
 
 mod chart;
-pub mod curves;
+pub(crate) mod curves;
 mod format;
-pub mod grid;
-pub mod heatmap;
+pub(crate) mod grid;
+pub(crate) mod heatmap;
 mod legend;
-pub mod maze;
-pub mod panels;
+pub(crate) mod maze;
+pub(crate) mod panels;
 mod style;
 
 use plotters::style::FontStyle;
@@ -28,12 +28,12 @@ pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
 pub use panels::{PanelFigure, render_panels, render_panels_as};
 
 /// The font family name the figures use.
-pub const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 static DEJAVU_SANS: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 
 /// Registers the embedded font with plotters, once per process.
-pub fn register_fonts() {
+pub(crate) fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         for style in [FontStyle::Normal, FontStyle::Bold] {
@@ -72,7 +72,7 @@ impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErro
 }
 
 /// Encodes an RGB buffer as PNG.
-pub fn encode_png(rgb: &[u8], width: u32, height: u32) -> Vec<u8> {
+pub(crate) fn encode_png(rgb: &[u8], width: u32, height: u32) -> Vec<u8> {
     use image::ImageEncoder;
     let mut out = Vec::new();
     image::codecs::png::PngEncoder::new(&mut out)

@@ -27,7 +27,7 @@ pub(crate) const C5: f32 = 0.001_326_446_9;
 // On x86-64 only the lane-by-lane definition calls it (the SIMD version runs instead).
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
-pub fn exp(x: f32) -> f32 {
+pub(crate) fn exp(x: f32) -> f32 {
     // Not f32::min/max, which would turn NaN into a number.
     let x = if x > EXP_CEIL { EXP_CEIL } else { x };
     let y = x * std::f32::consts::LOG2_E;

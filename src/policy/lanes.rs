@@ -9,7 +9,7 @@ use super::{LANES, Lanes};
 // The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
-pub fn exp8_lanes(x: Lanes) -> Lanes {
+pub(crate) fn exp8_lanes(x: Lanes) -> Lanes {
     let mut out = [0.0; LANES];
     for i in 0..LANES {
         out[i] = exp(x[i]);
@@ -20,7 +20,7 @@ pub fn exp8_lanes(x: Lanes) -> Lanes {
 /// [`exp`] on every lane, with SIMD where there is an implementation (bit-identical to
 /// [`exp8_lanes`]).
 #[inline(always)]
-pub fn exp8(x: Lanes) -> Lanes {
+pub(crate) fn exp8(x: Lanes) -> Lanes {
     #[cfg(target_arch = "x86_64")]
     {
         super::sse2::exp8(x)
@@ -39,7 +39,7 @@ pub(crate) fn larger(a: f32, b: f32) -> f32 {
 
 /// The largest of 8 lanes, by a tree: the definition.
 #[inline(always)]
-pub fn max8_lanes(x: Lanes) -> f32 {
+pub(crate) fn max8_lanes(x: Lanes) -> f32 {
     let m4 = [
         larger(x[0], x[4]),
         larger(x[1], x[5]),
@@ -54,7 +54,7 @@ pub fn max8_lanes(x: Lanes) -> f32 {
 // The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
-pub fn max8(x: Lanes) -> f32 {
+pub(crate) fn max8(x: Lanes) -> f32 {
     #[cfg(target_arch = "x86_64")]
     {
         super::sse2::max8(x)
@@ -68,7 +68,7 @@ pub fn max8(x: Lanes) -> f32 {
 /// The running sums of 8 lanes by the doubling scan: after the steps of 1, 2 and 4 lanes, lane i holds
 /// the sum of lanes 0..=i, and lane 7 equals [`sum8`]. The definition.
 #[inline(always)]
-pub fn scan8_lanes(x: Lanes) -> Lanes {
+pub(crate) fn scan8_lanes(x: Lanes) -> Lanes {
     let mut p = x;
     for shift in [1, 2, 4] {
         let prev = p;
@@ -82,7 +82,7 @@ pub fn scan8_lanes(x: Lanes) -> Lanes {
 /// [`scan8_lanes`], with SIMD where there is an implementation (bit-identical for lanes >= 0, which
 /// weights are: the SIMD version adds +0 where the definition adds nothing).
 #[inline(always)]
-pub fn scan8(x: Lanes) -> Lanes {
+pub(crate) fn scan8(x: Lanes) -> Lanes {
     #[cfg(target_arch = "x86_64")]
     {
         super::sse2::scan8(x)
@@ -95,14 +95,14 @@ pub fn scan8(x: Lanes) -> Lanes {
 
 /// The sum of 8 lanes: `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))`, the last lane of [`scan8`].
 #[inline(always)]
-pub fn sum8(x: Lanes) -> f32 {
+pub(crate) fn sum8(x: Lanes) -> f32 {
     ((x[7] + x[6]) + (x[5] + x[4])) + ((x[3] + x[2]) + (x[1] + x[0]))
 }
 
 /// The softmax weights of one chunk: exp(beta (q - max)), 0 for -inf entries and for the lanes past
 /// `len` (a short last chunk).
 #[inline(always)]
-pub fn weights8(q: Lanes, len: usize, max: f32, beta: f32) -> Lanes {
+pub(crate) fn weights8(q: Lanes, len: usize, max: f32, beta: f32) -> Lanes {
     let mut x = [0.0; LANES];
     for i in 0..LANES {
         x[i] = beta * (q[i] - max);

@@ -9,7 +9,7 @@
 //!
 //! Floating-point sums depend on their order, and a sampled action depends on the sums, so this module
 //! fixes the order of every operation, and both the plain reference agent and the fast kernel
-//! (`crate::kernel`, with the draws of `split`) compute with these same functions. A row is cut into chunks of [`LANES`] = 8
+//! (`crate::kernel`, with the draws of `split`) compute with these same functions. A row is cut into chunks of `LANES` = 8
 //! entries (the last one padded with weight 0):
 //!
 //! - `exp` uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
@@ -39,10 +39,10 @@ pub(crate) mod sse2;
 pub mod weights;
 
 /// The width of a chunk: the moves of a row are exactly one chunk.
-pub const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
 
 /// Eight lanes.
-pub type Lanes = [f32; LANES];
+pub(crate) type Lanes = [f32; LANES];
 
 pub use row::{
     argmax, draw, epsilon_greedy_expectation, epsilon_greedy_sample, expect, expectation, mean_finite, probabilities,

@@ -91,13 +91,14 @@ pub fn sample_weights(w: &[Chunk], u: f32) -> usize {
         let (lo, hi) = simd::load(&c.0);
         total += simd::sum8v(lo, hi);
     }
-    // SAFETY (all intrinsics below): SSE2 is always available on x86_64.
+    // SAFETY: SSE2 is always available on x86_64 (also for the block in the loop below).
     let (zero, target) = unsafe { (_mm_setzero_ps(), _mm_set1_ps(u * total)) };
     let mut carry = 0.0f32;
     let mut last_live = 0;
     for (k, c) in w.iter().enumerate() {
         let (wl, wh) = simd::load(&c.0);
         let (pl, ph) = simd::scan8v(wl, wh);
+        // SAFETY: SSE2 is always available on x86_64.
         unsafe {
             let cv = _mm_set1_ps(carry);
             let live_l = _mm_cmpgt_ps(wl, zero);

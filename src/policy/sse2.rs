@@ -10,13 +10,13 @@ use core::arch::x86_64::*;
 const ROUND: f32 = 12_582_912.0;
 
 #[inline(always)]
-pub fn load(x: &Lanes) -> (__m128, __m128) {
+pub(crate) fn load(x: &Lanes) -> (__m128, __m128) {
     // SAFETY: SSE2 is always available on x86_64; the loads read 8 in-bounds floats.
     unsafe { (_mm_loadu_ps(x.as_ptr()), _mm_loadu_ps(x.as_ptr().add(4))) }
 }
 
 #[inline(always)]
-pub fn store(lo: __m128, hi: __m128) -> Lanes {
+pub(crate) fn store(lo: __m128, hi: __m128) -> Lanes {
     let mut out = [0.0; LANES];
     // SAFETY: SSE2 is always available on x86_64; the stores write 8 in-bounds floats.
     unsafe {
@@ -28,7 +28,7 @@ pub fn store(lo: __m128, hi: __m128) -> Lanes {
 
 /// [`super::exp::exp`] on 4 lanes.
 #[inline(always)]
-pub fn exp4(x: __m128) -> __m128 {
+pub(crate) fn exp4(x: __m128) -> __m128 {
     // SAFETY: SSE2 is always available on x86_64.
     unsafe {
         // minps(a, b) is `if a < b { a } else { b }`: the ceiling where x is above it, x itself where x
@@ -50,14 +50,14 @@ pub fn exp4(x: __m128) -> __m128 {
 }
 
 #[inline(always)]
-pub fn exp8(x: Lanes) -> Lanes {
+pub(crate) fn exp8(x: Lanes) -> Lanes {
     let (lo, hi) = load(&x);
     store(exp4(lo), exp4(hi))
 }
 
 /// The tree maximum of 8 lanes; maxps(a, b) is `if a > b { a } else { b }`, as the definition.
 #[inline(always)]
-pub fn max8v(lo: __m128, hi: __m128) -> __m128 {
+pub(crate) fn max8v(lo: __m128, hi: __m128) -> __m128 {
     // SAFETY: SSE2 is always available on x86_64.
     unsafe {
         let m4 = _mm_max_ps(lo, hi);
@@ -67,7 +67,7 @@ pub fn max8v(lo: __m128, hi: __m128) -> __m128 {
 }
 
 #[inline(always)]
-pub fn max8(x: Lanes) -> f32 {
+pub(crate) fn max8(x: Lanes) -> f32 {
     let (lo, hi) = load(&x);
     // SAFETY: SSE2 is always available on x86_64.
     unsafe { _mm_cvtss_f32(max8v(lo, hi)) }
@@ -75,7 +75,7 @@ pub fn max8(x: Lanes) -> f32 {
 
 /// The doubling scan of 8 lanes held as (lanes 0-3, lanes 4-7).
 #[inline(always)]
-pub fn scan8v(lo: __m128, hi: __m128) -> (__m128, __m128) {
+pub(crate) fn scan8v(lo: __m128, hi: __m128) -> (__m128, __m128) {
     // SAFETY: SSE2 is always available on x86_64.
     unsafe {
         let bits = |v: __m128| _mm_castps_si128(v);
@@ -106,7 +106,7 @@ pub fn scan8v(lo: __m128, hi: __m128) -> (__m128, __m128) {
 /// [`super::lanes::sum8`] of 8 lanes held as (lanes 0-3, lanes 4-7): the same tree, pair by pair (an IEEE
 /// sum does not depend on the order of its two terms).
 #[inline(always)]
-pub fn sum8v(lo: __m128, hi: __m128) -> f32 {
+pub(crate) fn sum8v(lo: __m128, hi: __m128) -> f32 {
     // SAFETY: SSE2 is always available on x86_64.
     unsafe {
         // Lanes 0 and 2 hold x0+x1 and x2+x3 (and x4+x5, x6+x7 for the high half).
@@ -120,7 +120,7 @@ pub fn sum8v(lo: __m128, hi: __m128) -> f32 {
 }
 
 #[inline(always)]
-pub fn scan8(x: Lanes) -> Lanes {
+pub(crate) fn scan8(x: Lanes) -> Lanes {
     let (lo, hi) = load(&x);
     let (a, b) = scan8v(lo, hi);
     store(a, b)

@@ -15,7 +15,7 @@
 //!   draws from.
 //! - **Update** of one value: `x = beta (Q_new - c)`. If `x` is above `EXP_CEIL` (40: the
 //!   weight would pass e^40; or `x` is NaN), the row is rebuilt. Otherwise the one weight becomes
-//!   `exp(x)`; and if that weight is below [`WEIGHT_FLOOR`] (2^-40) and so is the row's largest weight,
+//!   `exp(x)`; and if that weight is below `WEIGHT_FLOOR` (2^-40) and so is the row's largest weight,
 //!   the row is rebuilt too (its weights were drifting towards underflow). So the largest weight of a
 //!   row always lies in [2^-40, e^40], and the total of a row of n weights in [2^-40, n e^40].
 //! - **Draw** ([`sample`]) and **expectation** ([`expectation`]) are the chunked definitions of
@@ -35,7 +35,7 @@ use super::{LANES, Lanes, row_max};
 use crate::world::{Landmark, N_MOVES};
 
 /// Below this, a row's largest weight asks for a rebuild (2^-40, about 9.1e-13).
-pub const WEIGHT_FLOOR: f32 = 1.0 / 1_099_511_627_776.0;
+pub(crate) const WEIGHT_FLOOR: f32 = 1.0 / 1_099_511_627_776.0;
 
 /// Eight weights, aligned so that a chunk is one SIMD load that never straddles a cache line.
 #[derive(Copy, Clone, Debug, PartialEq)]

@@ -54,27 +54,27 @@ pub enum Inline {
 }
 
 /// Plain text.
-pub fn text(s: impl Into<String>) -> Inline {
+pub(super) fn text(s: impl Into<String>) -> Inline {
     Inline::Text(s.into())
 }
 
 /// Monospace text.
-pub fn code(s: impl Into<String>) -> Inline {
+pub(super) fn code(s: impl Into<String>) -> Inline {
     Inline::Code(s.into())
 }
 
 /// A paragraph of one run of plain text.
-pub fn paragraph(s: impl Into<String>) -> Block {
+pub(super) fn paragraph(s: impl Into<String>) -> Block {
     Block::Paragraph(vec![text(s)])
 }
 
 /// A level-3 heading.
-pub fn heading(s: impl Into<String>) -> Block {
+pub(super) fn heading(s: impl Into<String>) -> Block {
     Block::Heading(3, s.into())
 }
 
 /// A table from borrowed headers.
-pub fn table(headers: &[&str], rows: Vec<Vec<String>>) -> Block {
+pub(super) fn table(headers: &[&str], rows: Vec<Vec<String>>) -> Block {
     Block::Table {
         headers: headers.iter().map(|h| h.to_string()).collect(),
         rows,

@@ -33,7 +33,7 @@ pub struct SectionOptions {
 }
 
 /// The section of the sweep directory `dir`, anchored at `id`.
-pub fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Section, StudyError> {
+pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Section, StudyError> {
     let manifest =
         Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let spec = manifest.spec(dir)?;

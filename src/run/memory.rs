@@ -14,6 +14,7 @@ use crate::world::Maze;
      this machine has {} available; use a map with fewer free cells or landmarks, or fewer --threads",
     file.display(), bytes(*need), bytes(*per_agent), bytes(*available)
 )]
+#[non_exhaustive]
 pub struct MemoryError {
     pub file: PathBuf,
     pub cells: usize,
@@ -32,6 +33,11 @@ fn bytes(n: u64) -> String {
     } else {
         format!("{:.1} MiB", n as f64 / (1u64 << 20) as f64)
     }
+}
+
+/// The bytes one kernel agent's tables on `maze` take: its Q values and the landmark rows' weights.
+pub fn agent_bytes(maze: &Maze) -> u64 {
+    Kernel::bytes_for(maze)
 }
 
 /// The bytes that `agents` kernel agents on `maze` take at once, as they are built and run, besides the

@@ -92,7 +92,7 @@ impl Param {
 }
 
 /// A type a run parameter can have.
-pub trait ParamValue: Sized {
+pub(crate) trait ParamValue: Sized {
     const VALUE_NAME: &'static str;
     fn from_value(v: &Value) -> Result<Self, String>;
     fn to_value(&self) -> Value;

@@ -25,7 +25,7 @@ impl Default for EpisodeLengths {
 }
 
 /// An empty auto-resizing histogram with 3 significant digits.
-pub fn new_histogram() -> Histogram<u64> {
+pub(crate) fn new_histogram() -> Histogram<u64> {
     Histogram::new(3).expect("3 significant digits is a valid precision")
 }
 
@@ -44,6 +44,7 @@ impl Observer for EpisodeLengths {
 }
 
 /// A finished run and its episode lengths.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunRecord {
     pub result: RunResult,
@@ -59,7 +60,7 @@ pub fn run_record(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunRec
 
 /// Runs several agents interleaved on this thread ([`super::run_batch`]) and hands each one's record
 /// to `done` with its index as soon as it is over. `rgoal run`, sweeps and `reproduce` all come here.
-pub fn run_records<'a>(
+pub(crate) fn run_records<'a>(
     jobs: Vec<(&'a Env, &'a RunConfig, RunSeed)>,
     mut done: impl FnMut(usize, Result<RunRecord, RunError>),
 ) {

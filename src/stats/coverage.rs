@@ -2,7 +2,7 @@
 //! known, and its coverage is the share of intervals that hold the truth. The samples come from known
 //! populations ([`Population`]: normal, skewed, heavy-tailed, and a bimodal one like a learning curve's
 //! transition window, where some seeds have converged and some have not), or from a large pool of real
-//! runs whose mean stands for the truth ([`coverage_from_pool`]).
+//! runs whose mean stands for the truth (`coverage_from_pool`).
 
 use rand::Rng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -127,7 +127,7 @@ fn subset(pool: &[f64], n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
 
 /// The coverage of `method` on real runs: `pool` holds one score per seed of a large sweep, its mean
 /// stands for the truth, and `replications` subsets of `n` seeds (without replacement) are drawn.
-pub fn coverage_from_pool(
+pub(crate) fn coverage_from_pool(
     method: MeanInterval,
     pool: &[f64],
     n: usize,
@@ -194,7 +194,7 @@ pub fn improvement_coverage(
 /// 0.01^2), and its own effect of the setting compared, N(0.01, 0.005^2) (the benefit of calls differs
 /// from maze to maze); a seed scores its layout's level (plus its effect, for the setting) plus
 /// N(0, 0.01^2). The truth is the mean effect over layouts, 0.01.
-pub const LAYOUT_EFFECT: f64 = 0.01;
+pub(crate) const LAYOUT_EFFECT: f64 = 0.01;
 
 /// The coverage of the interval of a difference of means (a setting against a baseline, `n` seeds of
 /// each on each of `maps` layouts) that `compare` gives: with the maps as replicates (`nested`: the

@@ -3,7 +3,7 @@
 //! an interval over a handful of seeds can use.
 
 /// The standard normal CDF, Phi(x).
-pub fn normal_cdf(x: f64) -> f64 {
+pub(crate) fn normal_cdf(x: f64) -> f64 {
     0.5 * erfc(-x / std::f64::consts::SQRT_2)
 }
 
@@ -50,7 +50,7 @@ fn erfc(x: f64) -> f64 {
 /// by one step of Halley's method.
 // The coefficients are Acklam's, as published.
 #[allow(clippy::excessive_precision)]
-pub fn normal_quantile(p: f64) -> f64 {
+pub(crate) fn normal_quantile(p: f64) -> f64 {
     if p <= 0.0 {
         return f64::NEG_INFINITY;
     }
@@ -173,13 +173,13 @@ fn incomplete_beta(x: f64, a: f64, b: f64) -> f64 {
 }
 
 /// Student's t CDF with `df` degrees of freedom.
-pub fn student_t_cdf(t: f64, df: f64) -> f64 {
+pub(crate) fn student_t_cdf(t: f64, df: f64) -> f64 {
     let tail = 0.5 * incomplete_beta(df / (df + t * t), df / 2.0, 0.5);
     if t > 0.0 { 1.0 - tail } else { tail }
 }
 
 /// Student's t quantile with `df` degrees of freedom, for p in (0, 1), by bisection on the CDF.
-pub fn student_t_quantile(p: f64, df: f64) -> f64 {
+pub(crate) fn student_t_quantile(p: f64, df: f64) -> f64 {
     if p == 0.5 {
         return 0.0;
     }
@@ -206,7 +206,7 @@ pub fn student_t_quantile(p: f64, df: f64) -> f64 {
 
 /// P(X >= k) for X ~ Binomial(n, p): one minus the lower tail, summed in log space so that large n
 /// neither underflows nor overflows.
-pub fn binomial_upper_tail(n: u64, k: u64, p: f64) -> f64 {
+pub(crate) fn binomial_upper_tail(n: u64, k: u64, p: f64) -> f64 {
     if k == 0 {
         return 1.0;
     }

@@ -1,11 +1,11 @@
-//! Statistics over seeds: the mean with its 95% intervals ([`interval`]), the robust statistics of
-//! rliable ([`robust`]), and the distribution functions they need ([`dist`]). Pure functions of their
+//! Statistics over seeds: the mean with its 95% intervals (`interval`), the robust statistics of
+//! rliable (`robust`), and the distribution functions they need (`dist`). Pure functions of their
 //! inputs and a seeded stream, so that every interval is reproducible.
 
 pub mod coverage;
-pub mod dist;
-pub mod interval;
-pub mod robust;
+pub(crate) mod dist;
+pub(crate) mod interval;
+pub(crate) mod robust;
 
 pub use interval::{MeanInterval, percentile_bootstrap, std_dev};
 pub use robust::{iqm, nested_bootstrap, probability_of_improvement, stratified_bootstrap};
@@ -16,7 +16,7 @@ pub fn mean(values: &[f64]) -> f64 {
 }
 
 /// The `q` quantile of sorted `xs` by linear interpolation (Hyndman and Fan's type 7, as R and numpy).
-pub fn quantile(xs: &[f64], q: f64) -> f64 {
+pub(crate) fn quantile(xs: &[f64], q: f64) -> f64 {
     let h = (xs.len() - 1) as f64 * q;
     let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
     // Equal neighbours are the quantile (also infinite ones, where interpolating would give NaN).

@@ -62,7 +62,7 @@ pub fn stratified_bootstrap(
 
 /// A cluster of a [`nested_bootstrap`]: its cells, each cell its samples (say a map's strata, each with
 /// the runs of two settings).
-pub type Cluster<'a> = Vec<Vec<&'a [f64]>>;
+pub(crate) type Cluster<'a> = Vec<Vec<&'a [f64]>>;
 
 /// The 95% percentile interval of `stat` by a two-level (nested) bootstrap, for data whose units of
 /// replication are clusters (generated maps, which are draws of a layout generator) of cells of runs:

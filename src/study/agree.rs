@@ -33,13 +33,14 @@ use crate::sweep::manifest::Manifest;
 type Interval = (f64, f64);
 
 /// The metrics compared run by run.
-pub const AGREE_METRICS: [Metric; 2] = [Metric::Final, Metric::Auc];
+pub(crate) const AGREE_METRICS: [Metric; 2] = [Metric::Final, Metric::Auc];
 
 /// Below this probability of the count of differing grid points (under "nothing moved"), the sweeps
 /// disagree.
-pub const DISAGREE_BELOW: f64 = 0.01;
+pub(crate) const DISAGREE_BELOW: f64 = 0.01;
 
 /// The comparison of two sweep directories.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Agreement {
     /// The keys that take more than one value: they name the grid points.
@@ -54,13 +55,14 @@ pub struct Agreement {
 }
 
 /// One grid point.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PointAgreement {
     /// `key=value` of each axis (or "the one grid point").
     pub point: String,
     /// Runs finished in both.
     pub runs: usize,
-    /// Per metric of [`AGREE_METRICS`], in that order.
+    /// Per metric of `AGREE_METRICS`, in that order.
     pub metrics: Vec<Paired>,
     /// Windows of the curve in both, and those whose two 95% intervals overlap.
     pub windows: usize,
@@ -69,6 +71,7 @@ pub struct PointAgreement {
 
 /// A metric at one grid point: its means, and the paired differences' mean with their 95% t-interval
 /// (none below 2 runs).
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Paired {
     pub metric: Metric,
@@ -87,6 +90,7 @@ impl Paired {
 }
 
 /// The verdict for one metric over all grid points.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Verdict {
     pub metric: Metric,

@@ -16,7 +16,7 @@ pub struct Best {
 
 /// The best scores possible on a sweep's map, for every near distance of its grid; `None` for a sweep
 /// over several maps, or whose map is gone (it is then drawn without).
-pub fn best_of(spec: &SweepSpec) -> Option<Best> {
+pub(super) fn best_of(spec: &SweepSpec) -> Option<Best> {
     let mut nears: Vec<f64> = spec.points().map(|p| p.config.near_distance).collect();
     nears.sort_by(f64::total_cmp);
     nears.dedup();

@@ -45,6 +45,7 @@ pub struct CompareOptions {
 }
 
 /// The comparison.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Comparison {
     pub by: String,

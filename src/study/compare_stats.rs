@@ -9,6 +9,7 @@ use crate::stats::robust::Cluster;
 use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
 
 /// An estimate with its 95% stratified-bootstrap interval.
+#[non_exhaustive]
 #[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct Estimate {
     pub estimate: f64,
@@ -17,6 +18,7 @@ pub struct Estimate {
 }
 
 /// One value of the axis.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Compared {
     pub value: String,

@@ -22,7 +22,7 @@ pub struct Drawn {
 }
 
 /// The columns of the CSV file, in order.
-pub const COLUMNS: [&str; 7] = ["panel", "series", "x", "estimate", "low", "high", "n"];
+pub(crate) const COLUMNS: [&str; 7] = ["panel", "series", "x", "estimate", "low", "high", "n"];
 
 /// The points as CSV, a header first; an interval a point lacks is an empty field.
 pub fn to_csv(points: &[Drawn]) -> Vec<u8> {

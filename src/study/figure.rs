@@ -24,17 +24,17 @@ use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
 
 /// The figure `opts` asks for of the sweep directory `dir`, as the bytes of a PNG or an SVG file.
-pub fn render_sweep_dir(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
+pub(crate) fn render_sweep_dir(dir: &Path, format: Format, opts: &PlotOptions) -> Result<Vec<u8>, StudyError> {
     Ok(plot_sweep_dir(dir, opts)?.figure.render(format)?)
 }
 
 /// The figure `opts` asks for of the sweep directory `dir` (its manifest and `summary.csv`, or
 /// `metrics.csv` for a figure of a per-run metric), and the numbers it draws.
-pub fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
+pub(crate) fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, StudyError> {
     plot_sweep_dirs(&[dir.to_path_buf()], opts)
 }
 
-/// [`plot_sweep_dir`] of several directories of one study, drawn as one: their grids joined (their
+/// `plot_sweep_dir` of several directories of one study, drawn as one: their grids joined (their
 /// columns the same and no run in two, as `compare` joins them); the first directory's manifest gives
 /// the figure's settings, and every column that varies across them is an axis of the figure.
 pub fn plot_sweep_dirs(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {

@@ -40,7 +40,7 @@ pub fn read_metrics(dir: &Path) -> Result<Vec<MetricsRow>, StudyError> {
 /// `mean:A-B`, the run's episodes per step over the whole main-phase windows of `runs.csv` that lie in
 /// main-phase steps [A, B) (the main phase's clock starts at its first step; the first main window,
 /// which may begin in pre-training, counts from 0).
-pub fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
+pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<MetricsRow>, StudyError> {
     let mut rows = read_metrics(dir)?;
     let Metric::Mean { from, to } = metric else {
         return Ok(rows);

@@ -14,7 +14,7 @@ use crate::world::Env;
 
 /// Counts one run's calls per (window, landmark).
 #[derive(Clone, Debug)]
-pub struct CallCounts {
+pub(crate) struct CallCounts {
     bin: u64,
     n_landmarks: usize,
     /// Real steps taken before the transition being seen.
@@ -24,7 +24,7 @@ pub struct CallCounts {
 }
 
 impl CallCounts {
-    pub fn new(config: &RunConfig, n_landmarks: usize) -> CallCounts {
+    pub(crate) fn new(config: &RunConfig, n_landmarks: usize) -> CallCounts {
         CallCounts {
             bin: config.bin,
             n_landmarks,
@@ -57,7 +57,7 @@ impl Observer for CallCounts {
 
 /// Calls per window and landmark, the mean over seeds, of one setting.
 #[derive(Clone, Debug, PartialEq)]
-pub struct LandmarkUse {
+pub(crate) struct LandmarkUse {
     pub config: RunConfig,
     pub seeds: u64,
     pub n_landmarks: usize,
@@ -66,17 +66,17 @@ pub struct LandmarkUse {
 }
 
 impl LandmarkUse {
-    pub fn n_windows(&self) -> usize {
+    pub(crate) fn n_windows(&self) -> usize {
         self.mean.len() / self.n_landmarks
     }
 
     /// The mean calls of landmark `m` in window `w`.
-    pub fn at(&self, w: usize, m: usize) -> f64 {
+    pub(crate) fn at(&self, w: usize, m: usize) -> f64 {
         self.mean[w * self.n_landmarks + m]
     }
 
     /// Each landmark's share of all calls over the run, in percent.
-    pub fn shares(&self) -> Vec<f64> {
+    pub(crate) fn shares(&self) -> Vec<f64> {
         let total: f64 = self.mean.iter().sum();
         (0..self.n_landmarks)
             .map(|m| {
@@ -89,7 +89,7 @@ impl LandmarkUse {
 
 /// Runs `seeds` seeds of `config` (seed indices 0..seeds under `base_seed`, the streams of a sweep's
 /// runs) in parallel on the current rayon pool and averages their call counts.
-pub fn landmark_use(env: &Env, config: &RunConfig, seeds: u64, base_seed: u64) -> Result<LandmarkUse, RunError> {
+pub(crate) fn landmark_use(env: &Env, config: &RunConfig, seeds: u64, base_seed: u64) -> Result<LandmarkUse, RunError> {
     let l = env.n_landmarks();
     let runs: Vec<CallCounts> = (0..seeds)
         .into_par_iter()
@@ -115,7 +115,7 @@ pub fn landmark_use(env: &Env, config: &RunConfig, seeds: u64, base_seed: u64) -
 
 /// The CSV of several settings' landmark use: `depth,step,landmark,mean_calls`, one row per setting,
 /// window and landmark (`step` is the window's last real step).
-pub fn landmark_use_csv(uses: &[LandmarkUse]) -> Vec<u8> {
+pub(crate) fn landmark_use_csv(uses: &[LandmarkUse]) -> Vec<u8> {
     let mut out = String::from("depth,step,landmark,mean_calls\n");
     for u in uses {
         for w in 0..u.n_windows() {
@@ -130,7 +130,7 @@ pub fn landmark_use_csv(uses: &[LandmarkUse]) -> Vec<u8> {
 
 /// The landmark-use heat map of a config's grid points (one panel each, on its first map): the CSV of
 /// the mean calls and the PNG.
-pub fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(Vec<u8>, Vec<u8>), StudyError> {
+pub(crate) fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> Result<(Vec<u8>, Vec<u8>), StudyError> {
     let env = Env::new(spec.map_sources[0].load()?);
     let pool = crate::base::pool::thread_pool(threads)?;
     let uses = pool.install(|| {

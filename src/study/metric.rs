@@ -27,7 +27,7 @@ pub enum Metric {
 }
 
 /// The names `--metric` takes, for its help and its errors.
-pub const METRIC_NAMES: &str = "final, auc, steps_to_half, steps_to_half_main, normalized_final or mean:A-B";
+pub(crate) const METRIC_NAMES: &str = "final, auc, steps_to_half, steps_to_half_main, normalized_final or mean:A-B";
 
 impl std::str::FromStr for Metric {
     type Err = String;
@@ -148,7 +148,7 @@ impl Metric {
         self.lower_is_better()
     }
 
-    /// The metric of a run, if it has one (a span's mean once [`super::inputs::read_metrics_for`] has read it).
+    /// The metric of a run, if it has one (a span's mean once `read_metrics_for` has read it).
     pub fn of(self, r: &MetricsRow) -> Option<f64> {
         match self {
             Metric::Final => Some(r.metrics.final_),

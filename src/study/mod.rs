@@ -1,6 +1,6 @@
 //! Studies built on runs and sweeps: the paper's experiments end to end ([`reproduce`]), the
 //! learning-curve figure of any sweep directory ([`figure`]), a trained agent's greedy route
-//! ([`route`]), which landmarks an agent calls ([`landmark_use`]), the speed of many agents
+//! ([`route`]), which landmarks an agent calls (`landmark_use`), the speed of many agents
 //! ([`throughput`]), and whether two runs of one sweep agree ([`agree`]).
 
 pub mod agree;
@@ -15,15 +15,15 @@ mod error;
 pub mod figure;
 mod final_score;
 pub mod inputs;
-pub mod landmark_use;
-pub mod metric;
-pub mod plotted;
+pub(crate) mod landmark_use;
+pub(crate) mod metric;
+pub(crate) mod plotted;
 pub mod reproduce;
 pub mod route;
 pub(crate) mod select;
-pub mod studies;
+pub(crate) mod studies;
 mod sweep_curves;
 pub mod throughput;
-pub mod variants;
+pub(crate) mod variants;
 
 pub use error::StudyError;

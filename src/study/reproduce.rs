@@ -18,16 +18,16 @@ use crate::sweep::{QueueReport, Shard, SweepOptions, SweepReport, SweepSpec, cre
 use crate::world::{Env, Maze};
 
 /// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
-pub const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
+pub(crate) const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
 
 /// The comparisons of the variants (see [`crate::agent::variant`]), drawn beside the paper's.
-pub const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
+pub(crate) const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
 
 /// The comparison of every switch of the authors' code with the paper's agent (see [`variants`]).
-pub const VARIANTS: &str = "variants";
+pub(crate) const VARIANTS: &str = "variants";
 
 /// The heat map of landmark use: its config in `scripts/sweeps/` and its outputs' stem.
-pub const LANDMARK_USE: &str = "landmark-use";
+pub(crate) const LANDMARK_USE: &str = "landmark-use";
 
 /// Every learning-curve experiment `reproduce` runs, in order.
 pub fn experiments() -> impl Iterator<Item = &'static str> {
@@ -35,7 +35,7 @@ pub fn experiments() -> impl Iterator<Item = &'static str> {
 }
 
 /// The map of the paper's experiments.
-pub const PAPER_MAP: &str = "maps/paper-fig4.txt";
+pub(crate) const PAPER_MAP: &str = "maps/paper-fig4.txt";
 
 /// How to reproduce.
 #[derive(Clone, Debug)]
@@ -48,14 +48,15 @@ pub struct ReproduceOptions {
     pub configs: PathBuf,
     pub quiet: bool,
     pub command: String,
-    /// Run only these experiments (names of [`experiments`], [`LANDMARK_USE`], [`VARIANTS`] and the
-    /// [`STUDIES`]); `None` for all of the paper's and the variants' (and the studies' with `all`).
+    /// Run only these experiments (names of [`experiments`], `LANDMARK_USE`, `VARIANTS` and the
+    /// `STUDIES`); `None` for all of the paper's and the variants' (and the studies' with `all`).
     pub only: Option<Vec<String>>,
-    /// Also run the studies beyond the paper ([`STUDIES`]).
+    /// Also run the studies beyond the paper (`STUDIES`).
     pub all: bool,
 }
 
 /// What one experiment did.
+#[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct ExperimentReport {
     pub name: String,
@@ -64,7 +65,7 @@ pub struct ExperimentReport {
 }
 
 /// The config file of an experiment.
-pub fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
+pub(crate) fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
     configs.join(if quick {
         format!("{name}-quick.toml")
     } else {
@@ -311,6 +312,7 @@ enum Figure {
 
 /// What `reproduce` did: each sweep's report, and the work queue's threads, wall time and parallel
 /// efficiency (the CPU time of the runs over the wall time times the threads).
+#[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct ReproduceReport {
     pub experiments: Vec<ExperimentReport>,

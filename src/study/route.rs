@@ -120,7 +120,7 @@ pub fn greedy_route(
 
 /// The route picture of `reproduce`: an agent trained with S = 4 for `steps` real steps, seed 0, and its
 /// greedy route between the two landmarks whose optimal route is longest.
-pub fn route_figure(env: &Env, steps: u64) -> Result<Vec<u8>, StudyError> {
+pub(crate) fn route_figure(env: &Env, steps: u64) -> Result<Vec<u8>, StudyError> {
     let config = RunConfig {
         steps,
         depth: 4,

@@ -7,7 +7,7 @@ use super::metric::Metric;
 
 /// A study: the stem of its config and outputs, and how its figure is drawn.
 #[derive(Copy, Clone, Debug)]
-pub struct Study {
+pub(crate) struct Study {
     pub name: &'static str,
     /// What it asks, for the progress notes.
     pub question: &'static str,
@@ -16,13 +16,13 @@ pub struct Study {
 
 impl Study {
     /// The `rgoal plot` options of the study's figure.
-    pub fn plot_options(&self) -> PlotOptions {
+    pub(crate) fn plot_options(&self) -> PlotOptions {
         (self.plot)()
     }
 }
 
 /// The studies, in the order they run: the cheapest first, so that the first figures come soon.
-pub const STUDIES: [Study; 5] = [
+pub(crate) const STUDIES: [Study; 5] = [
     Study {
         name: "sensitivity",
         question: "how sensitive is RGoal to alpha and beta?",

@@ -21,6 +21,7 @@ pub enum Engine {
 }
 
 /// What a throughput measurement found.
+#[non_exhaustive]
 #[derive(Clone, Debug, Serialize)]
 pub struct ThroughputReport {
     pub engine: Engine,

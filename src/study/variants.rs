@@ -15,10 +15,10 @@ use crate::plot::{CurveFigure, PanelFigure, RGBColor, Series, render_panels};
 use crate::sweep::SweepSpec;
 
 /// The name of the switch that is the paper's agent, drawn in every panel.
-pub const PAPER: &str = "paper";
+pub(crate) const PAPER: &str = "paper";
 
 /// The sweeps of a variants config: the paper's agent first, then each switch, by name.
-pub fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
+pub(crate) fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
     let bad = |key: &str, m: String| ConfigError::new(format!("{}: {key}", path.display()), m);
     let bytes = read_input(path, 1 << 20, "the variants config")?;
     let mut table: toml::Table = String::from_utf8_lossy(&bytes)
@@ -61,7 +61,7 @@ pub fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
 
 /// One panel figure per stack depth of the sweeps, from their directories under `dir`: each switch's
 /// curve beside the paper agent's, with the best score possible. Returns (file name, PNG bytes).
-pub fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<(PathBuf, Vec<u8>)>, StudyError> {
+pub(crate) fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<(PathBuf, Vec<u8>)>, StudyError> {
     let summaries: Vec<Vec<SummaryRow>> = sweeps
         .iter()
         .map(|(name, spec)| read_summary(&dir.join(name), Some(spec)))

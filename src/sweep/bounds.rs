@@ -18,7 +18,7 @@ pub const MAX_TOTAL_WINDOWS: u64 = 200_000_000;
 /// manifest it would then refuse to read (and strand the runs it describes). A manifest holds the
 /// resolved config, whose generated maps each become a table of their own, so it may be many times
 /// its config's size (a config is at most 1 MiB).
-pub const MAX_MANIFEST_BYTES: u64 = 16 << 20;
+pub(super) const MAX_MANIFEST_BYTES: u64 = 16 << 20;
 /// What a manifest may grow by after its first write: a later invocation writes other counts, times
 /// and command line.
 pub(crate) const MANIFEST_ROOM: u64 = 64 << 10;

@@ -40,6 +40,7 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
 }
 
 /// What [`sweep_queue`] did: each sweep's report, in the order given, and how busy the threads were.
+#[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct QueueReport {
     pub reports: Vec<SweepReport>,

@@ -21,7 +21,7 @@ use crate::world::mapgen::{MapSpec, generate};
 use crate::world::source::{DEFAULT_ROOM, DEFAULT_WALL_DENSITY, label};
 
 /// The most maps one `generate` table may make.
-pub const MAX_GENERATED_MAPS: u64 = 10_000;
+pub(super) const MAX_GENERATED_MAPS: u64 = 10_000;
 
 /// The keys of a `generate` table.
 const GENERATE_KEYS: [&str; 7] = ["size", "width", "height", "landmarks", "room", "wall_density", "seed"];

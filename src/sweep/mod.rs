@@ -28,7 +28,7 @@ mod maps;
 mod merge;
 mod open;
 mod shard;
-pub mod spec;
+pub(crate) mod spec;
 
 use std::path::PathBuf;
 
@@ -77,6 +77,7 @@ impl SweepOptions {
 }
 
 /// What a sweep invocation did.
+#[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct SweepReport {
     pub runs_in_shard: u64,

@@ -34,13 +34,13 @@ const SWEEP_KEYS: [&str; 8] = [
 
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
-pub const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
+pub(crate) const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;
 
 /// The default number of bootstrap resamples behind each confidence interval.
-pub const DEFAULT_BOOTSTRAP: u64 = 1000;
+pub(crate) const DEFAULT_BOOTSTRAP: u64 = 1000;
 
 /// The `[plot]` table of a sweep config: how `rgoal plot` and `rgoal reproduce` draw its curves. It does
 /// not change any run, so a resume ignores it.

@@ -11,7 +11,7 @@ mod maze;
 mod moves;
 mod parse;
 pub mod routes;
-pub mod source;
+pub(crate) mod source;
 
 pub use env::Env;
 pub(crate) use env::NO_LANDMARK;

@@ -52,7 +52,7 @@ impl PartialOrd for Route {
 }
 
 /// The optimal route from `from` to every cell (`None` where unreachable).
-pub fn routes_from(env: &Env, from: Cell) -> Vec<Option<Route>> {
+pub(crate) fn routes_from(env: &Env, from: Cell) -> Vec<Option<Route>> {
     let mut best: Vec<Option<Route>> = vec![None; env.n_cells()];
     let mut heap = BinaryHeap::new();
     best[from.index()] = Some(Route {
@@ -118,7 +118,7 @@ pub fn best_episodes_per_step(env: &Env) -> f64 {
 }
 
 /// The best score possible in pre-training: the same over the near pairs, both directions.
-pub fn best_pretrain_episodes_per_step(env: &Env, near: &[(Landmark, Landmark)]) -> f64 {
+pub(crate) fn best_pretrain_episodes_per_step(env: &Env, near: &[(Landmark, Landmark)]) -> f64 {
     let routes = landmark_routes(env);
     let mean = near
         .iter()

@@ -9,11 +9,11 @@ use super::mapgen::{MapSpec, generate};
 use super::maze::Maze;
 
 /// The room side and wall density the generator uses unless told otherwise (those of `rgoal genmap`).
-pub const DEFAULT_ROOM: u32 = 10;
-pub const DEFAULT_WALL_DENSITY: f64 = 0.1;
+pub(crate) const DEFAULT_ROOM: u32 = 10;
+pub(crate) const DEFAULT_WALL_DENSITY: f64 = 0.1;
 
 /// The names of a generated map's parameters, in the order of [`MapSource::columns`].
-pub const GENERATED_COLUMNS: [&str; 6] = [
+pub(crate) const GENERATED_COLUMNS: [&str; 6] = [
     "map_width",
     "map_height",
     "map_landmarks",
@@ -49,7 +49,7 @@ impl MapSource {
         }
     }
 
-    /// The values of [`GENERATED_COLUMNS`] for this map: a generated map's parameters, or empty values
+    /// The values of `GENERATED_COLUMNS` for this map: a generated map's parameters, or empty values
     /// for a map file.
     pub fn columns(&self) -> [String; 6] {
         match self {
@@ -69,7 +69,7 @@ impl MapSource {
 /// The short name of a generated map: `gen-s24-l12-r1` for a square map of side 24 with 12 landmarks
 /// and seed 1, `gen-w30-h20-l12-r1` for a rectangle; a room side or wall density other than the
 /// defaults is added as `-k8` or `-d0.2` before the seed.
-pub fn label(spec: &MapSpec) -> String {
+pub(crate) fn label(spec: &MapSpec) -> String {
     let mut s = if spec.width == spec.height {
         format!("gen-s{}", spec.width)
     } else {
@@ -86,7 +86,7 @@ pub fn label(spec: &MapSpec) -> String {
 }
 
 /// The short name of a map for a legend: a file's stem (`paper-fig4`), or the generated map's label.
-pub fn short_name(written: &str) -> &str {
+pub(crate) fn short_name(written: &str) -> &str {
     if written.starts_with("gen-") {
         return written;
     }

@@ -14,35 +14,35 @@ use rgoal::base::rng::run_rng;
 use rgoal::world::Env;
 use rgoal::world::{Landmark, Maze};
 
-pub const L0: Landmark = Landmark(0);
-pub const L1: Landmark = Landmark(1);
-pub const L2: Landmark = Landmark(2);
-pub const L3: Landmark = Landmark(3);
+pub(crate) const L0: Landmark = Landmark(0);
+pub(crate) const L1: Landmark = Landmark(1);
+pub(crate) const L2: Landmark = Landmark(2);
+pub(crate) const L3: Landmark = Landmark(3);
 
 /// `#m..m#`: c0 (L0), c1, c2, c3 (L1).
-pub const CORRIDOR: &str = "######\n#m..m#\n######\n";
+pub(crate) const CORRIDOR: &str = "######\n#m..m#\n######\n";
 /// `#m.m.m#`: c0 (L0), c1, c2 (L1), c3, c4 (L2).
-pub const THREE: &str = "#######\n#m.m.m#\n#######\n";
+pub(crate) const THREE: &str = "#######\n#m.m.m#\n#######\n";
 /// `#m.m.m.m#`: c0 (L0), c1, c2 (L1), c3, c4 (L2), c5, c6 (L3).
-pub const FOUR: &str = "#########\n#m.m.m.m#\n#########\n";
+pub(crate) const FOUR: &str = "#########\n#m.m.m.m#\n#########\n";
 
 /// Row (c0, L1) of the corridor: E = -2, the other 7 moves -4, C_0 = -3, C_1 = -4.
-pub const HAND_ROW: [f32; 10] = [-2.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -3.0, -4.0];
+pub(crate) const HAND_ROW: [f32; 10] = [-2.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -4.0, -3.0, -4.0];
 
 /// Limits that no hand-worked episode reaches.
-pub const LIMITS: EpisodeLimits = EpisodeLimits {
+pub(crate) const LIMITS: EpisodeLimits = EpisodeLimits {
     calls: true,
     budget: u64::MAX,
     max_steps: 1000,
     max_virtual: 1000,
 };
 
-pub fn env(text: &str) -> Env {
+pub(crate) fn env(text: &str) -> Env {
     Env::new(Maze::parse(text, Path::new("corridor.txt")).unwrap())
 }
 
 /// A table of -50 everywhere (no noise), 0 on the rows where s == g.
-pub fn flat_table(env: &Env) -> QTable {
+pub(crate) fn flat_table(env: &Env) -> QTable {
     QTable::new(
         env,
         QInit {
@@ -53,13 +53,13 @@ pub fn flat_table(env: &Env) -> QTable {
     )
 }
 
-pub fn close(got: f32, want: f64) {
+pub(crate) fn close(got: f32, want: f64) {
     assert!((f64::from(got) - want).abs() < 1e-5, "got {got}, want {want}");
 }
 
 /// Runs rgoal with `args` and checks the refusal: status 2, `culprit` in the message, no panic and no
 /// backtrace, nothing on stdout. Returns stderr.
-pub fn refused(args: &[&str], culprit: &str) -> String {
+pub(crate) fn refused(args: &[&str], culprit: &str) -> String {
     let out = assert_cmd::Command::cargo_bin("rgoal")
         .unwrap()
         .args(args)
@@ -78,7 +78,7 @@ pub fn refused(args: &[&str], culprit: &str) -> String {
 
 /// The files that must be byte-identical between sweeps of the same config (the manifest holds times
 /// and the command line, so it is compared by its `config` table instead).
-pub const FILES: [&str; 6] = [
+pub(crate) const FILES: [&str; 6] = [
     "journal.jsonl",
     "runs.csv",
     "summary.csv",
@@ -87,23 +87,23 @@ pub const FILES: [&str; 6] = [
     "metrics.csv",
 ];
 
-pub fn rgoal() -> Command {
+pub(crate) fn rgoal() -> Command {
     Command::cargo_bin("rgoal").unwrap()
 }
 
-pub fn map(name: &str) -> String {
+pub(crate) fn map(name: &str) -> String {
     format!("{}/maps/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A config file in `dir`: 6 grid points x 3 seeds of short runs on the four-rooms map.
-pub fn small_config(dir: &Path) -> PathBuf {
+pub(crate) fn small_config(dir: &Path) -> PathBuf {
     let path = dir.join("sweep.toml");
     std::fs::write(&path, small_config_text()).unwrap();
     path
 }
 
 /// The text of [`small_config`].
-pub fn small_config_text() -> String {
+pub(crate) fn small_config_text() -> String {
     format!(
         "map = {:?}\nsteps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 2, 100]\nthink = [0, 2]\n",
         map("four-rooms.txt")
@@ -112,7 +112,7 @@ pub fn small_config_text() -> String {
 
 /// Sweeps `config` as `n` shards into `dir/s0`, `dir/s1`, ... and merges them into `dir/merged`;
 /// returns the shards' directories and the merge's.
-pub fn shards_merged(config: &Path, dir: &Path, n: u64) -> (Vec<PathBuf>, PathBuf) {
+pub(crate) fn shards_merged(config: &Path, dir: &Path, n: u64) -> (Vec<PathBuf>, PathBuf) {
     let shards: Vec<PathBuf> = (0..n).map(|k| dir.join(format!("s{k}"))).collect();
     for (k, shard) in shards.iter().enumerate() {
         sweep(config, shard, &["--shard", &format!("{k}/{n}"), "--quiet"]);
@@ -128,7 +128,7 @@ pub fn shards_merged(config: &Path, dir: &Path, n: u64) -> (Vec<PathBuf>, PathBu
     (shards, merged)
 }
 
-pub fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+pub(crate) fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let out = rgoal()
         .arg("sweep")
         .arg("--config")
@@ -142,7 +142,7 @@ pub fn sweep(config: &Path, out: &Path, extra: &[&str]) -> std::process::Output 
     out
 }
 
-pub fn assert_same_files(a: &Path, b: &Path) {
+pub(crate) fn assert_same_files(a: &Path, b: &Path) {
     for f in FILES {
         let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}: {e}", a.join(f).display()));
         let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}: {e}", b.join(f).display()));
@@ -159,7 +159,7 @@ pub fn assert_same_files(a: &Path, b: &Path) {
 }
 
 /// The rows of a `rgoal run --out` curve, header dropped.
-pub fn curve_rows(curve: &Path) -> Vec<String> {
+pub(crate) fn curve_rows(curve: &Path) -> Vec<String> {
     std::fs::read_to_string(curve)
         .unwrap()
         .lines()
@@ -169,7 +169,7 @@ pub fn curve_rows(curve: &Path) -> Vec<String> {
 }
 
 /// Run `run_id`'s rows of a sweep's runs.csv, cut to the curve's columns (from `phase` on).
-pub fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
+pub(crate) fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
     let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     let phase = runs
         .lines()
@@ -187,12 +187,12 @@ pub fn run_curve(dir: &Path, run_id: u64) -> Vec<String> {
 }
 
 /// The number of runs a sweep directory's journal holds (0 before it exists).
-pub fn journaled(dir: &Path) -> usize {
+pub(crate) fn journaled(dir: &Path) -> usize {
     std::fs::read_to_string(dir.join("journal.jsonl")).map_or(0, |j| j.lines().count())
 }
 
 /// Starts `rgoal sweep --config CONFIG --out OUT --quiet EXTRA...` without waiting for it.
-pub fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
+pub(crate) fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> std::process::Child {
     StdCommand::new(assert_cmd::cargo::cargo_bin("rgoal"))
         .arg("sweep")
         .arg("--config")
@@ -208,7 +208,7 @@ pub fn spawn_sweep(config: &Path, out: &Path, extra: &[&str], stderr: Stdio) -> 
 }
 
 /// A 40-run config on which a sweep takes about a second (runs 20 times longer in a release build).
-pub fn kill_config(dir: &Path) -> PathBuf {
+pub(crate) fn kill_config(dir: &Path) -> PathBuf {
     let path = dir.join("kill.toml");
     let steps = if cfg!(debug_assertions) { 60_000 } else { 1_200_000 };
     let text = format!(
@@ -221,7 +221,7 @@ pub fn kill_config(dir: &Path) -> PathBuf {
 
 /// A small sweep of `small_config` (depth in {0, 2, 100} x think in {0, 2}, 3 seeds), in a fresh
 /// directory: the directory and the sweep's output.
-pub fn small_sweep() -> (tempfile::TempDir, PathBuf) {
+pub(crate) fn small_sweep() -> (tempfile::TempDir, PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let config = small_config(dir.path());
     let out = dir.path().join("sweep");
