@@ -13,6 +13,7 @@ pub enum Phase {
 }
 
 impl Phase {
+    /// Its name in `runs.csv`'s `phase` column.
     pub fn name(self) -> &'static str {
         match self {
             Phase::Pretrain => "pretrain",
@@ -21,7 +22,15 @@ impl Phase {
     }
 }
 
+/// Its name, as [`Phase::name`] gives it.
+impl std::fmt::Display for Phase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// One score window.
+#[non_exhaustive]
 #[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct Window {
     /// `main` if any of the window's steps was taken in the main phase, else `pretrain`.
@@ -41,6 +50,7 @@ impl Window {
 }
 
 /// Totals over a run. Truncations are counted, never silent.
+#[non_exhaustive]
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Counters {
     /// Real steps taken (moves and wall hits).
@@ -64,6 +74,7 @@ pub struct Counters {
 }
 
 /// The outcome of a run.
+#[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
     pub windows: Vec<Window>,

@@ -33,6 +33,7 @@ impl MeanInterval {
     /// best at the seed counts people use. See `docs/statistics.md` for the measurement.
     pub const CHOSEN: MeanInterval = MeanInterval::StudentT;
 
+    /// Its name in a config's `interval` key and in the files.
     pub fn name(self) -> &'static str {
         match self {
             MeanInterval::StudentT => "student-t",
@@ -77,6 +78,13 @@ impl MeanInterval {
             MeanInterval::Bca => bca(values, resamples, rng),
             MeanInterval::StudentizedBootstrap => studentized(values, resamples, rng),
         }
+    }
+}
+
+/// Its name, as [`MeanInterval::name`] gives it.
+impl std::fmt::Display for MeanInterval {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -56,3 +56,10 @@ impl RunsFormat {
         Ok(())
     }
 }
+
+/// Its name, as [`RunsFormat::name`] gives it.
+impl std::fmt::Display for RunsFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

@@ -23,7 +23,7 @@ use crate::base::FileError;
 use crate::base::fs::write_atomic;
 
 /// The journal of a growing sweep, before it replaces the old one.
-pub const GROWN_FILE: &str = "journal.jsonl.grown";
+pub(super) const GROWN_FILE: &str = "journal.jsonl.grown";
 
 /// Whether the sweep of `new` grows the sweep of `old` (whose runs differ: see
 /// [`Manifest::same_runs`]). The error says what else differs, naming the directory's value as the
@@ -65,7 +65,7 @@ pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
             ));
         }
     }
-    if !old.resumable_as(super::Shard::ALL.name().as_str()) || new.shard != super::Shard::ALL.name() {
+    if !old.resumable_as(super::Shard::ALL.to_string().as_str()) || new.shard != super::Shard::ALL.to_string() {
         return Err(format!(
             "only a whole sweep grows (the directory is shard {}, this is shard {}): merge the shards, then \
              grow the merged directory",

@@ -27,7 +27,7 @@ pub const FILE: &str = "journal.jsonl";
 /// Whether a run finished.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Status {
+pub(crate) enum Status {
     Ok,
     Failed,
 }
@@ -35,7 +35,7 @@ pub enum Status {
 /// One finished run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Entry {
+pub(crate) struct Entry {
     /// The fingerprint of the sweep the run belongs to (see `Manifest::fingerprint`).
     pub sweep: String,
     pub run_id: u64,
@@ -64,7 +64,7 @@ fn buckets(h: &Histogram<u64>) -> Vec<(u64, u64)> {
 }
 
 impl Entry {
-    pub fn ok(sweep: &str, run_id: u64, record: &RunRecord) -> Entry {
+    pub(crate) fn ok(sweep: &str, run_id: u64, record: &RunRecord) -> Entry {
         Entry {
             sweep: sweep.to_string(),
             run_id,
@@ -78,7 +78,7 @@ impl Entry {
         }
     }
 
-    pub fn failed(sweep: &str, run_id: u64, error: String) -> Entry {
+    pub(crate) fn failed(sweep: &str, run_id: u64, error: String) -> Entry {
         Entry {
             sweep: sweep.to_string(),
             run_id,
@@ -93,7 +93,7 @@ impl Entry {
     }
 
     /// The run's result as `run` returned it.
-    pub fn result(&self, config: &RunConfig) -> RunResult {
+    pub(crate) fn result(&self, config: &RunConfig) -> RunResult {
         RunResult {
             windows: windows_from(config, &self.episodes, self.main_start),
             counters: self.counters,
@@ -104,7 +104,7 @@ impl Entry {
     /// Adds the run's episode lengths to `pretrain` and `main`: each bucket recorded straight into them,
     /// which counts as adding a histogram of the run's own would, without making one (its allocation and
     /// zeroing were a tenth of the work of making a sweep's files).
-    pub fn add_lengths(&self, pretrain: &mut Histogram<u64>, main: &mut Histogram<u64>) {
+    pub(crate) fn add_lengths(&self, pretrain: &mut Histogram<u64>, main: &mut Histogram<u64>) {
         for (buckets, into) in [(&self.lengths_pretrain, pretrain), (&self.lengths_main, main)] {
             for &(v, n) in buckets {
                 into.record_n(v, n)
@@ -114,14 +114,14 @@ impl Entry {
     }
 
     /// The entry as one journal line, its checksum last, newline included.
-    pub fn line(&self) -> String {
+    pub(crate) fn line(&self) -> String {
         let body = serde_json::to_string(self).expect("an entry always serialises");
         let open = &body[..body.len() - 1];
         format!("{open}{CHECK}{:016x}\"}}\n", checksum(&body))
     }
 
     /// The entry of one journal line (without its newline), if its checksum holds.
-    pub fn parse_line(line: &[u8]) -> Result<Entry, String> {
+    pub(crate) fn parse_line(line: &[u8]) -> Result<Entry, String> {
         let line = std::str::from_utf8(line).map_err(|_| "not UTF-8 text".to_string())?;
         let (open, check) = line
             .rsplit_once(CHECK)
@@ -293,18 +293,18 @@ pub(crate) struct Appender {
 
 impl Appender {
     /// Opens `path` for appending after cutting it to `valid_len` bytes (dropping a torn last line).
-    pub fn open(path: &Path, valid_len: u64) -> std::io::Result<Appender> {
+    pub(crate) fn open(path: &Path, valid_len: u64) -> std::io::Result<Appender> {
         Ok(Appender {
             file: RecordAppender::open(path, valid_len)?,
         })
     }
 
     /// Appends one line; a line that could not be written whole is cut off again.
-    pub fn append(&mut self, entry: &Entry) -> std::io::Result<()> {
+    pub(crate) fn append(&mut self, entry: &Entry) -> std::io::Result<()> {
         self.file.append(entry.line().as_bytes())
     }
 
-    pub fn sync(&self) -> std::io::Result<()> {
+    pub(crate) fn sync(&self) -> std::io::Result<()> {
         self.file.sync()
     }
 }
@@ -337,7 +337,7 @@ pub(crate) fn fits(
             "run {} is not a run of this directory's shard {} (its runs have run_id % {} == {}): the line \
              is another shard's",
             e.run_id,
-            shard.name(),
+            shard,
             shard.n,
             shard.k
         ));

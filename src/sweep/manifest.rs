@@ -16,10 +16,10 @@ use crate::base::fs::read_input_if_any;
 pub const FILE: &str = "manifest.toml";
 
 /// The largest manifest read back: 16 MiB. Writers check it before the first run ([`Manifest::encode`]).
-pub const MAX_BYTES: u64 = MAX_MANIFEST_BYTES;
+pub(crate) const MAX_BYTES: u64 = MAX_MANIFEST_BYTES;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Manifest {
+pub(crate) struct Manifest {
     pub rgoal_version: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub git_commit: Option<String>,
@@ -55,7 +55,7 @@ pub struct Manifest {
 /// One invocation of rgoal on a sweep directory: the command, the build that ran it, the machine, and
 /// what it cost. Nothing here enters a result file: it is the directory's history, for its report.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Invocation {
+pub(crate) struct Invocation {
     pub command: String,
     pub rgoal_version: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -81,7 +81,7 @@ pub struct Invocation {
 
 /// The machine an invocation ran on, as the system describes it (empty where it does not say).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Machine {
+pub(crate) struct Machine {
     pub host: String,
     pub cpu: String,
     /// The logical CPUs this process may use.
@@ -92,7 +92,7 @@ pub struct Machine {
 
 impl Machine {
     /// This machine.
-    pub fn this() -> Machine {
+    pub(crate) fn this() -> Machine {
         Machine {
             host: crate::base::os::host_name().unwrap_or_default(),
             cpu: crate::base::os::cpu_model().unwrap_or_default(),
@@ -104,7 +104,7 @@ impl Machine {
 
 impl Invocation {
     /// An invocation of this build on this machine, from its start to now.
-    pub fn ended_now(
+    pub(crate) fn ended_now(
         command: &str,
         shard: &str,
         started: String,
@@ -131,14 +131,14 @@ impl Invocation {
 }
 
 /// The commit rgoal was built from, when the build could ask git.
-pub fn git_commit() -> Option<String> {
+pub(crate) fn git_commit() -> Option<String> {
     option_env!("RGOAL_GIT_COMMIT")
         .map(str::to_string)
         .filter(|s| !s.is_empty())
 }
 
 /// Whether rgoal was built from sources that differ from its commit, when the build could ask git.
-pub fn git_dirty() -> Option<bool> {
+pub(crate) fn git_dirty() -> Option<bool> {
     match option_env!("RGOAL_GIT_DIRTY") {
         Some("true") => Some(true),
         Some("false") => Some(false),
@@ -151,13 +151,13 @@ pub fn now() -> String {
 }
 
 impl Manifest {
-    pub fn to_toml(&self) -> String {
+    pub(crate) fn to_toml(&self) -> String {
         toml::to_string(self).expect("a manifest always serialises")
     }
 
     /// The manifest as written, if rgoal can read it back: at most [`MAX_BYTES`], with room to spare
     /// for the counts and times a later invocation writes. Check it before the first run.
-    pub fn encode(&self) -> Result<String, ConfigError> {
+    pub(crate) fn encode(&self) -> Result<String, ConfigError> {
         let text = self.to_toml();
         let room = MANIFEST_ROOM;
         if text.len() as u64 + room > MAX_BYTES {
@@ -175,18 +175,18 @@ impl Manifest {
     }
 
     /// The sweep this manifest's config describes (map paths as written in it).
-    pub fn spec(&self, dir: &Path) -> Result<SweepSpec, ConfigError> {
+    pub(crate) fn spec(&self, dir: &Path) -> Result<SweepSpec, ConfigError> {
         let text = toml::to_string(&self.config).expect("a table serialises");
         SweepSpec::parse(&text, Path::new(""))
             .map_err(|e| ConfigError::new(format!("{}: {}", dir.join(FILE).display(), e.key), e.message))
     }
 
     /// The runs this directory's journal may hold: its shard's, or every run for a merge.
-    pub fn shard_runs(&self, dir: &Path) -> Result<Shard, ConfigError> {
+    pub(crate) fn shard_runs(&self, dir: &Path) -> Result<Shard, ConfigError> {
         if self.shard == MERGED {
             return Ok(Shard::ALL);
         }
-        Shard::parse(&self.shard).map_err(|e| {
+        self.shard.parse::<Shard>().map_err(|e| {
             ConfigError::new(
                 format!("{}: shard", dir.join(FILE).display()),
                 format!("{:?} is not a shard name ({})", self.shard, e.message),
@@ -195,7 +195,7 @@ impl Manifest {
     }
 
     /// Reads a manifest, or `None` if the directory has none.
-    pub fn read(dir: &Path) -> Result<Option<Manifest>, ConfigError> {
+    pub(crate) fn read(dir: &Path) -> Result<Option<Manifest>, ConfigError> {
         let path = dir.join(FILE);
         let bad = |m: String| ConfigError::new(path.display().to_string(), m);
         let Some(bytes) = read_input_if_any(&path, MAX_BYTES, "a manifest").map_err(|e| bad(e.reason()))? else {
@@ -216,7 +216,7 @@ impl Manifest {
     /// Checks that `other` describes the same runs: the same resolved config (the output keys aside:
     /// `bootstrap`, `interval` and `[plot]` change no run) and maps. Names the first difference, calling this manifest's side `mine`
     /// and the other's `theirs` ("the directory", "this config").
-    pub fn same_runs(&self, other: &Manifest, mine: &str, theirs: &str) -> Result<(), String> {
+    pub(crate) fn same_runs(&self, other: &Manifest, mine: &str, theirs: &str) -> Result<(), String> {
         let runs_key = |k: &str| !OUTPUT_KEYS.contains(&k);
         for (key, here) in self.config.iter().filter(|(k, _)| runs_key(k)) {
             match other.config.get(key) {
@@ -244,7 +244,7 @@ impl Manifest {
     /// The fingerprint of the runs this manifest describes: its resolved config (the output keys aside)
     /// and its maps' fingerprints. Every journal line carries it, so that a line of another sweep
     /// is known for one.
-    pub fn fingerprint(&self) -> String {
+    pub(crate) fn fingerprint(&self) -> String {
         let mut config = self.config.clone();
         for key in OUTPUT_KEYS {
             config.remove(key);
@@ -260,13 +260,13 @@ impl Manifest {
 
     /// Whether this directory's runs can be resumed as `shard`: the same shard, or a merge of all the
     /// shards resumed as the whole sweep.
-    pub fn resumable_as(&self, shard: &str) -> bool {
-        self.shard == shard || (self.shard == MERGED && shard == super::Shard::ALL.name())
+    pub(crate) fn resumable_as(&self, shard: &str) -> bool {
+        self.shard == shard || (self.shard == MERGED && shard == super::Shard::ALL.to_string())
     }
 }
 
 /// The shard name of the output of `rgoal merge`.
-pub const MERGED: &str = "merged";
+pub(crate) const MERGED: &str = "merged";
 
 #[cfg(test)]
 mod tests {

@@ -26,7 +26,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         started: manifest::now(),
         finished: None,
         complete: false,
-        shard: opts.shard.name(),
+        shard: opts.shard.to_string(),
         runs_total: spec.n_runs(),
         runs_in_shard: (0..spec.n_runs()).filter(|&r| opts.shard.owns(r)).count() as u64,
         runs_done: 0,

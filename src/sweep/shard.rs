@@ -1,5 +1,8 @@
 //! Which share of a sweep's runs an invocation owns, as a Slurm array task owns its share.
 
+use std::fmt;
+use std::str::FromStr;
+
 use crate::base::ConfigError;
 
 /// The runs with `run_id % n == k`.
@@ -10,11 +13,21 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// Every run: the one shard of one.
     pub const ALL: Shard = Shard { k: 0, n: 1 };
 
-    /// Parses `K/N`, as a Slurm array task id K of an array of N tasks.
-    pub fn parse(s: &str) -> Result<Shard, ConfigError> {
-        let bad = |m: String| ConfigError::new("--shard", m);
+    /// Whether the run `run_id` is this shard's.
+    pub fn owns(&self, run_id: u64) -> bool {
+        run_id % self.n == self.k
+    }
+}
+
+/// `K/N`, as a Slurm array task id K of an array of N tasks; the error names the key `shard`.
+impl FromStr for Shard {
+    type Err = ConfigError;
+
+    fn from_str(s: &str) -> Result<Shard, ConfigError> {
+        let bad = |m: String| ConfigError::new("shard", m);
         let (k, n) = s
             .split_once('/')
             .ok_or_else(|| bad(format!("expected K/N such as 0/4, got {s:?}")))?;
@@ -37,12 +50,11 @@ impl Shard {
         }
         Ok(Shard { k, n })
     }
+}
 
-    pub fn owns(&self, run_id: u64) -> bool {
-        run_id % self.n == self.k
-    }
-
-    pub fn name(&self) -> String {
-        format!("{}/{}", self.k, self.n)
+/// `K/N`, as it is parsed.
+impl fmt::Display for Shard {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.k, self.n)
     }
 }
