@@ -9,9 +9,9 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-use rgoal::__bench::{expectation_weights, sample_weights, sample8, sample8_lanes};
+use rgoal::__bench::{expectation_weights, sample_weights, sample8, sample8_scalar};
 use rgoal::agent::{Action, Agent, AgentParams, Policy, QInit, QTable};
-use rgoal::base::rng::{run_rng, uniform_f32};
+use rgoal::base::rng::{seeded_stream, uniform_f32};
 use rgoal::policy;
 use rgoal::policy::weights::RowWeights;
 use rgoal::run::{RunConfig, RunSeed, run, run_reference};
@@ -23,7 +23,7 @@ fn paper() -> Env {
 
 /// Rows like a learning agent's: values around -20 with a spread of a few units.
 fn rows(n: usize, width: usize) -> Vec<Vec<f32>> {
-    let mut rng = run_rng(1, 2, 3);
+    let mut rng = seeded_stream(1, 2, 3);
     (0..n)
         .map(|_| (0..width).map(|_| -20.0 - 5.0 * uniform_f32(&mut rng)).collect())
         .collect()
@@ -45,7 +45,7 @@ fn softmax(c: &mut Criterion) {
     g.bench_function("draw, 8 live actions (definition, lane loops)", |b| {
         b.iter(|| {
             i = (i + 1) & 255;
-            sample8_lanes(black_box(eight[i]), 1.0, 0.37)
+            sample8_scalar(black_box(eight[i]), 1.0, 0.37)
         })
     });
     g.bench_function("draw, 28 live actions (landmark row)", |b| {
@@ -119,7 +119,7 @@ fn update_and_stack(c: &mut Criterion) {
     let env = paper();
     let mut g = c.benchmark_group("update");
     g.throughput(Throughput::Elements(1));
-    let q = QTable::new(&env, QInit::default(), &mut run_rng(1, 1, 1));
+    let q = QTable::new(&env, QInit::default(), &mut seeded_stream(1, 1, 1));
     let mut agent = Agent::with_table(&env, AgentParams::default(), q);
     let (s, s2, g0) = (Cell(30), Cell(31), Landmark(7));
     let e = Action::Move(Move::E);

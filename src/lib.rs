@@ -61,5 +61,5 @@ pub use world::{Env, MapError, Maze};
 /// it may change without notice.
 #[doc(hidden)]
 pub mod __bench {
-    pub use crate::policy::split::{expectation_weights, sample_weights, sample8, sample8_lanes};
+    pub use crate::policy::simd_draws::{expectation_weights, sample_weights, sample8, sample8_scalar};
 }

@@ -16,7 +16,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::episode::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, Transition};
 use super::qtable::{Action, QInit, QTable};
-use super::variant::{Policy, Target, Value, Variant};
+use super::variant::{Policy, Target, ValueTerm, Variant};
 use crate::base::rng::uniform_f32;
 use crate::policy;
 use crate::policy::weights::{RowWeights, Stored};
@@ -308,18 +308,18 @@ impl<'e> Agent<'e> {
     }
 
     /// The value of the row of (the cell of landmark x, subgoal g): its expectation under the policy
-    /// (Eq. 6; for the softmax, under the row's cached weights), or its max under [`Value::Max`]. Every
+    /// (Eq. 6; for the softmax, under the row's cached weights), or its max under [`ValueTerm::Max`]. Every
     /// entry of the row takes part, calls included, whatever the stack depth.
     pub fn row_value(&mut self, x: Landmark, g: Landmark) -> f32 {
         let v = self.params.variant;
-        if (v.value, v.policy) == (Value::Expectation, Policy::Softmax) {
+        if (v.value, v.policy) == (ValueTerm::Expectation, Policy::Softmax) {
             self.current_weights(x, g);
         }
         let row = self.q.row(self.env.landmark_cell(x), g);
         match (v.value, v.policy) {
-            (Value::Max, _) => policy::row_max(row),
-            (Value::Expectation, Policy::Softmax) => policy::weights::expectation(self.weights.row(x, g), row),
-            (Value::Expectation, Policy::EpsilonGreedy) => policy::epsilon_greedy_expectation(row, v.epsilon),
+            (ValueTerm::Max, _) => policy::row_max(row),
+            (ValueTerm::Expectation, Policy::Softmax) => policy::weights::expectation(self.weights.row(x, g), row),
+            (ValueTerm::Expectation, Policy::EpsilonGreedy) => policy::epsilon_greedy_expectation(row, v.epsilon),
         }
     }
 

@@ -82,7 +82,7 @@ choice! {
 
 choice! {
     /// How V_g(g') of the update is computed from the row (g', g).
-    Value {
+    ValueTerm {
         /// The row's expectation under the policy (the paper's Eq. 6).
         #[default]
         Expectation = "expectation",
@@ -140,7 +140,7 @@ pub struct Variant {
     /// The exploration rate of [`Policy::EpsilonGreedy`].
     pub epsilon: f32,
     pub target: Target,
-    pub value: Value,
+    pub value: ValueTerm,
 }
 
 impl Default for Variant {
@@ -150,7 +150,7 @@ impl Default for Variant {
             policy: Policy::Softmax,
             epsilon: 0.1,
             target: Target::Sarsa,
-            value: Value::Expectation,
+            value: ValueTerm::Expectation,
         }
     }
 }
@@ -158,7 +158,10 @@ impl Default for Variant {
 impl Variant {
     /// Whether this is the paper's agent.
     pub fn is_paper(&self) -> bool {
-        self.stack && self.policy == Policy::Softmax && self.target == Target::Sarsa && self.value == Value::Expectation
+        self.stack
+            && self.policy == Policy::Softmax
+            && self.target == Target::Sarsa
+            && self.value == ValueTerm::Expectation
     }
 }
 
@@ -199,7 +202,7 @@ mod tests {
         );
         assert!(
             !Variant {
-                value: Value::Max,
+                value: ValueTerm::Max,
                 ..Variant::default()
             }
             .is_paper()

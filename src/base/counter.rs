@@ -94,26 +94,26 @@ fn fill_piece(key: u32, low: u32, value: f32, width: f32, out: &mut [f32]) {
             return unsafe { fill_avx2(key, low, value, width, out) };
         }
     }
-    fill_lanes(key, low, value, width, out);
+    fill_scalar(key, low, value, width, out);
 }
 
-/// [`fill_lanes`] compiled for AVX-512F: 16 lanes per instruction.
+/// [`fill_scalar`] compiled for AVX-512F: 16 lanes per instruction.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn fill_avx512(key: u32, low: u32, value: f32, width: f32, out: &mut [f32]) {
-    fill_lanes(key, low, value, width, out);
+    fill_scalar(key, low, value, width, out);
 }
 
-/// [`fill_lanes`] compiled for AVX2: 8 lanes of 32-bit multiplies per instruction.
+/// [`fill_scalar`] compiled for AVX2: 8 lanes of 32-bit multiplies per instruction.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn fill_avx2(key: u32, low: u32, value: f32, width: f32, out: &mut [f32]) {
-    fill_lanes(key, low, value, width, out);
+    fill_scalar(key, low, value, width, out);
 }
 
 /// The portable loop, written so that the compiler vectorises it.
 #[inline(always)]
-fn fill_lanes(key: u32, low: u32, value: f32, width: f32, out: &mut [f32]) {
+fn fill_scalar(key: u32, low: u32, value: f32, width: f32, out: &mut [f32]) {
     for (i, v) in out.iter_mut().enumerate() {
         *v = value - width * to_unit(lowbias32(low.wrapping_add(i as u32) ^ key));
     }
@@ -146,7 +146,7 @@ mod tests {
     fn the_portable_loop_equals_the_simd_ones() {
         let mut a = vec![0.0f32; 1003];
         let mut b = a.clone();
-        fill_lanes(0xdead_beef, 17, -50.0, 0.01, &mut a);
+        fill_scalar(0xdead_beef, 17, -50.0, 0.01, &mut a);
         fill_piece(0xdead_beef, 17, -50.0, 0.01, &mut b);
         assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
         #[cfg(target_arch = "x86_64")]
@@ -207,7 +207,7 @@ mod tests {
         ) {
             let len = len.min((u32::MAX - low) as usize + 1);
             let mut want = vec![0.0f32; len];
-            fill_lanes(key, low, value, width, &mut want);
+            fill_scalar(key, low, value, width, &mut want);
             let mut got = vec![0.0f32; len];
             fill_piece(key, low, value, width, &mut got);
             proptest::prop_assert!(want.iter().zip(&got).all(|(a, b)| a.to_bits() == b.to_bits()));

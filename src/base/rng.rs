@@ -19,11 +19,13 @@ pub(crate) fn splitmix64(state: &mut u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The random stream of one run.
-pub fn run_rng(base_seed: u64, params_fingerprint: u64, seed_index: u64) -> Xoshiro256PlusPlus {
-    let mut state = base_seed;
-    let mut mixed = splitmix64(&mut state) ^ params_fingerprint;
-    mixed = splitmix64(&mut mixed) ^ seed_index;
+/// The random stream named by three numbers, a pure function of them. A run's is named by its base seed,
+/// its parameters' fingerprint and its seed index; the other streams (a generated map's, a bootstrap's)
+/// by numbers of their own.
+pub fn seeded_stream(base: u64, name: u64, index: u64) -> Xoshiro256PlusPlus {
+    let mut state = base;
+    let mut mixed = splitmix64(&mut state) ^ name;
+    mixed = splitmix64(&mut mixed) ^ index;
     let mut sm = splitmix64(&mut mixed);
     let mut seed = [0u8; 32];
     for chunk in seed.chunks_exact_mut(8) {
@@ -51,7 +53,7 @@ mod tests {
 
     #[test]
     fn uniform_f32_is_in_unit_interval() {
-        let mut rng = run_rng(1, 2, 3);
+        let mut rng = seeded_stream(1, 2, 3);
         for _ in 0..10_000 {
             let u = uniform_f32(&mut rng);
             assert!((0.0..1.0).contains(&u));
@@ -60,7 +62,7 @@ mod tests {
 
     #[test]
     fn uniform_below_covers_range() {
-        let mut rng = run_rng(1, 2, 3);
+        let mut rng = seeded_stream(1, 2, 3);
         let mut seen = [0u32; 7];
         for _ in 0..7_000 {
             seen[uniform_below(&mut rng, 7) as usize] += 1;
@@ -70,7 +72,7 @@ mod tests {
 
     #[test]
     fn streams_differ_by_each_input() {
-        let first = |b, f, i| run_rng(b, f, i).next_u64();
+        let first = |b, f, i| seeded_stream(b, f, i).next_u64();
         let base = first(1, 2, 3);
         assert_eq!(base, first(1, 2, 3));
         assert_ne!(base, first(9, 2, 3));

@@ -68,42 +68,49 @@ impl ParamArgs {
     }
 }
 
-fn cmd_run(a: RunArgs) -> Result<(), Error> {
-    let (config, maze) = a.params.load(1)?;
-    if let Some(out) = &a.out {
-        check_output(out, &[&a.params.map])?;
+fn cmd_run(args: RunArgs) -> Result<(), Error> {
+    let (config, maze) = args.params.load(1)?;
+    if let Some(out) = &args.out {
+        check_output(out, &[&args.params.map])?;
     }
 
     let q_bytes = agent_bytes(&maze) as usize;
     let env = Env::new(maze);
-    let seed = a.params.seed();
+    let seed = args.params.seed();
     let t0 = Instant::now();
     let record = run_record(&env, &config, seed)?;
     let wall = t0.elapsed().as_secs_f64();
     let result = record.result;
 
-    if let Some(out) = &a.out {
+    if let Some(out) = &args.out {
         write_file(out, &windows_csv(&result))?;
     }
-    let summary = RunSummary::new(a.params.map.display().to_string(), config, seed, &result, q_bytes, wall);
-    if a.json {
+    let summary = RunSummary::new(
+        args.params.map.display().to_string(),
+        config,
+        seed,
+        &result,
+        q_bytes,
+        wall,
+    );
+    if args.json {
         out(&format!("{}\n", summary.to_json()))
     } else {
         out(&summary.to_human())
     }
 }
 
-fn cmd_genmap(a: GenmapArgs) -> Result<(), Error> {
+fn cmd_genmap(args: GenmapArgs) -> Result<(), Error> {
     let spec = MapSpec {
-        width: a.width,
-        height: a.height,
-        landmarks: a.landmarks,
-        room: a.room,
-        wall_density: a.wall_density,
-        seed: a.seed,
+        width: args.width,
+        height: args.height,
+        landmarks: args.landmarks,
+        room: args.room,
+        wall_density: args.wall_density,
+        seed: args.seed,
     };
     let text = generate(&spec).map_err(ConfigError::as_flag)?;
-    match a.out {
+    match args.out {
         Some(path) => {
             check_output(&path, &[])?;
             write_file(&path, text.as_bytes())?;
@@ -127,16 +134,16 @@ fn command_line() -> String {
         .join(" ")
 }
 
-fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
-    let shard = a
+fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
+    let shard = args
         .shard
         .as_deref()
         .map(str::parse::<Shard>)
         .transpose()
         .map_err(ConfigError::as_flag)?
         .unwrap_or(Shard::ALL);
-    let spec = SweepSpec::load(&a.config)?;
-    if !a.quiet {
+    let spec = SweepSpec::load(&args.config)?;
+    if !args.quiet {
         note(&format!(
             "sweep: {} runs ({} grid points x {} seeds), shard {}",
             spec.n_runs(),
@@ -146,46 +153,46 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
         ))?;
     }
     let opts = SweepOptions {
-        out: a.out.clone(),
-        threads: a.threads,
+        out: args.out.clone(),
+        threads: args.threads,
         shard,
-        quiet: a.quiet,
-        fail_fast: a.fail_fast,
-        limit: a.limit,
-        repair: a.repair,
+        quiet: args.quiet,
+        fail_fast: args.fail_fast,
+        limit: args.limit,
+        repair: args.repair,
         command: command_line(),
     };
     let report = sweep(&spec, &opts)?;
     if report.already_complete {
-        if !a.quiet {
+        if !args.quiet {
             note(&format!(
                 "sweep: all {} runs of shard {} are already complete in {}; nothing to run, no file written \
                  (give another --out to run them again)",
                 report.runs_in_shard,
                 shard,
-                a.out.display()
+                args.out.display()
             ))?;
         }
         return Ok(());
     }
-    if let (Some(kept), false) = (report.grown, a.quiet) {
+    if let (Some(kept), false) = (report.grown, args.quiet) {
         note(&format!(
             "grew the sweep in {}: kept its {kept} finished runs (renumbered for the new grid) and ran only the new ones",
-            a.out.display()
+            args.out.display()
         ))?;
     }
-    note_repair_and_resummary(&report, a.quiet, &a.out)?;
+    note_repair_and_resummary(&report, args.quiet, &args.out)?;
     if report.interrupted {
         return Err(Error::Interrupted(format!(
             "{} of {} runs are complete in {} ({} failed); resume with: {}",
             report.done_before + report.ran,
             report.runs_in_shard,
-            a.out.display(),
+            args.out.display(),
             report.failed,
             opts.command
         )));
     }
-    if !a.quiet {
+    if !args.quiet {
         let rss = report
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
@@ -203,7 +210,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             "  {:.2} M real steps/s on {} threads, peak memory {rss}; files in {}",
             report.steps as f64 / report.wall_seconds.max(1e-9) / 1e6,
             report.threads,
-            a.out.display()
+            args.out.display()
         ))?;
         if !report.complete {
             note("  incomplete: run the same command again to resume")?;
@@ -214,7 +221,7 @@ fn cmd_sweep(a: SweepArgs) -> Result<(), Error> {
             "warning: {} run(s) failed; the first: {failure}",
             report.failed
         ))?;
-        if a.fail_fast {
+        if args.fail_fast {
             return Err(Error::FailFast(failure.clone()));
         }
     }
@@ -247,13 +254,13 @@ fn note_repair_and_resummary(report: &rgoal::sweep::SweepReport, quiet: bool, ou
     Ok(())
 }
 
-fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
+fn cmd_merge(args: MergeArgs) -> Result<(), Error> {
     let opts = MergeOptions {
-        out: a.out.clone(),
-        allow_partial: a.allow_partial,
+        out: args.out.clone(),
+        allow_partial: args.allow_partial,
         command: command_line(),
     };
-    let report = merge(&a.dirs, &opts)?;
+    let report = merge(&args.dirs, &opts)?;
     if !report.written {
         return Err(Error::Incomplete(format!(
             "{} of {} runs are in no directory (among them {:?}); nothing was written: merge again when the \
@@ -266,7 +273,7 @@ fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
         report.runs_done,
         report.runs_total,
         report.runs_failed,
-        a.out.display()
+        args.out.display()
     ))?;
     if report.missing > 0 {
         note(&format!(
@@ -278,16 +285,16 @@ fn cmd_merge(a: MergeArgs) -> Result<(), Error> {
     Ok(())
 }
 
-fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
+fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
     let opts = ReproduceOptions {
-        out: a.out.clone(),
-        quick: a.quick,
-        threads: a.threads,
-        configs: a.configs,
-        quiet: a.quiet,
+        out: args.out.clone(),
+        quick: args.quick,
+        threads: args.threads,
+        configs: args.configs,
+        quiet: args.quiet,
         command: command_line(),
-        only: a.only,
-        all: a.all,
+        only: args.only,
+        all: args.all,
     };
     let t0 = Instant::now();
     let report = reproduce(&opts)?;
@@ -297,7 +304,7 @@ fn cmd_reproduce(a: ReproduceArgs) -> Result<(), Error> {
         &page,
         rgoal::report::html(&rgoal::report::reproduction(&opts.out, &opts.configs)?).as_bytes(),
     )?;
-    if !a.quiet {
+    if !args.quiet {
         for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {
             note(&line)?;
         }
@@ -335,9 +342,9 @@ fn png_path(path: &Path, flag: &str) -> Result<(), ConfigError> {
     }
 }
 
-fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
-    let inputs = sweep_inputs(&a.dirs)?;
-    let png_path = match (&a.out, a.dirs.as_slice()) {
+fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
+    let inputs = sweep_inputs(&args.dirs)?;
+    let png_path = match (&args.out, args.dirs.as_slice()) {
         (Some(out), _) => out.clone(),
         (None, [dir]) => dir.join("curves.png"),
         (None, _) => {
@@ -352,7 +359,7 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
     // The sweep directories' own files are this command's inputs and the record of the sweeps.
     let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     check_output(&png_path, &inputs)?;
-    let data_format = match &a.data {
+    let data_format = match &args.data {
         Some(path) => {
             let mut taken = inputs.clone();
             taken.push(&png_path);
@@ -362,27 +369,27 @@ fn cmd_plot(a: PlotArgs) -> Result<(), Error> {
         None => None,
     };
     let opts = PlotOptions {
-        filters: a.filter.clone(),
-        facet: a.facet.clone(),
-        kind: a.kind,
-        x: a.x.clone(),
-        y: a.y.clone(),
-        metric: a.metric,
-        title: a.title.clone(),
-        legend: a.legend.clone(),
-        by: a.by.clone(),
-        baseline: a.baseline.clone(),
-        effect: a.effect,
-        maps: a.maps,
-        log_x: a.log_x,
-        log_y: a.log_y,
-        interval: a.interval,
+        filters: args.filter.clone(),
+        facet: args.facet.clone(),
+        kind: args.kind,
+        x: args.x.clone(),
+        y: args.y.clone(),
+        metric: args.metric,
+        title: args.title.clone(),
+        legend: args.legend.clone(),
+        by: args.by.clone(),
+        baseline: args.baseline.clone(),
+        effect: args.effect,
+        maps: args.maps,
+        log_x: args.log_x,
+        log_y: args.log_y,
+        interval: args.interval,
     };
-    let plotted = plot_sweep_dirs(&a.dirs, &opts)?;
+    let plotted = plot_sweep_dirs(&args.dirs, &opts)?;
     let bytes = plotted.figure.render(format)?;
     write_file(&png_path, &bytes)?;
     note(&format!("wrote {}", png_path.display()))?;
-    if let (Some(path), Some(json)) = (&a.data, data_format) {
+    if let (Some(path), Some(json)) = (&args.data, data_format) {
         let bytes = if json {
             drawn::to_json(&plotted.data)
         } else {
@@ -414,25 +421,25 @@ fn data_format(path: &Path) -> Result<bool, ConfigError> {
     }
 }
 
-fn cmd_maze(a: MazeArgs) -> Result<(), Error> {
-    let maze = Maze::load(&a.map)?;
-    check_output(&a.out, &[&a.map])?;
-    png_path(&a.out, "--out")?;
+fn cmd_maze(args: MazeArgs) -> Result<(), Error> {
+    let maze = Maze::load(&args.map)?;
+    check_output(&args.out, &[&args.map])?;
+    png_path(&args.out, "--out")?;
     let title = format!(
         "{}: {} x {}, {} landmarks",
-        a.map.display(),
+        args.map.display(),
         maze.width(),
         maze.height(),
         maze.n_landmarks()
     );
-    write_file(&a.out, &render_maze(&maze, &title, None)?)?;
-    note(&format!("wrote {}", a.out.display()))?;
+    write_file(&args.out, &render_maze(&maze, &title, None)?)?;
+    note(&format!("wrote {}", args.out.display()))?;
     Ok(())
 }
 
-fn cmd_route(a: RouteArgs) -> Result<(), Error> {
-    let (config, maze) = a.params.load(1)?;
-    for (flag, l) in [("--from", a.from), ("--to", a.to)] {
+fn cmd_route(args: RouteArgs) -> Result<(), Error> {
+    let (config, maze) = args.params.load(1)?;
+    for (flag, l) in [("--from", args.from), ("--to", args.to)] {
         if l as usize >= maze.n_landmarks() {
             return Err(Error::Config(ConfigError::new(
                 flag,
@@ -440,18 +447,18 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
             )));
         }
     }
-    check_output(&a.out, &[&a.params.map])?;
-    png_path(&a.out, "--out")?;
+    check_output(&args.out, &[&args.params.map])?;
+    png_path(&args.out, "--out")?;
     let env = Env::new(maze);
-    let q = train(&env, &config, a.params.seed())?;
+    let q = train(&env, &config, args.params.seed())?;
     let trace = greedy_route(
         &env,
         q,
         config.depth,
         config.stack,
-        Landmark(a.from),
-        Landmark(a.to),
-        a.max_route_steps,
+        Landmark(args.from),
+        Landmark(args.to),
+        args.max_route_steps,
     );
     let variant = config.describe_variant().map_or(String::new(), |v| format!(", {v}"));
     let title = format!(
@@ -460,10 +467,10 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         config.depth,
         config.think,
         config.pretrain,
-        a.from,
-        a.to
+        args.from,
+        args.to
     );
-    write_file(&a.out, &render_maze(env.maze(), &title, Some(&trace))?)?;
+    write_file(&args.out, &render_maze(env.maze(), &title, Some(&trace))?)?;
     note(&format!(
         "route: {} in {} real steps with {} calls; wrote {}",
         if trace.reached {
@@ -473,49 +480,53 @@ fn cmd_route(a: RouteArgs) -> Result<(), Error> {
         },
         trace.steps,
         trace.calls.len(),
-        a.out.display()
+        args.out.display()
     ))?;
     Ok(())
 }
 
-fn cmd_throughput(a: ThroughputArgs) -> Result<(), Error> {
-    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
-    let agents = a.agents.unwrap_or((2 * threads * a.batch) as u64);
-    let (config, maze) = a.params.load(agents.min((threads * a.batch) as u64))?;
+fn cmd_throughput(args: ThroughputArgs) -> Result<(), Error> {
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
+    let agents = args.agents.unwrap_or((2 * threads * args.batch) as u64);
+    let (config, maze) = args.params.load(agents.min((threads * args.batch) as u64))?;
     let env = Env::new(maze);
-    let engine = if a.reference { Engine::Reference } else { Engine::Kernel };
+    let engine = if args.reference {
+        Engine::Reference
+    } else {
+        Engine::Kernel
+    };
     let report = throughput(
         &env,
         &config,
         agents,
         Some(threads),
         engine,
-        a.batch,
-        a.params.base_seed,
+        args.batch,
+        args.params.base_seed,
     )?;
-    out_result(a.json, &report, || report.to_human())
+    out_result(args.json, &report, || report.to_human())
 }
 
-fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
-    let inputs = sweep_inputs(&a.dirs)?;
+fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
+    let inputs = sweep_inputs(&args.dirs)?;
     let opts = CompareOptions {
-        by: a.by.clone(),
-        metric: a.metric,
-        baseline: a.baseline.clone(),
-        resamples: a.resamples,
-        filters: a.filter.clone(),
-        within: a.within.clone(),
-        maps: a.maps,
+        by: args.by.clone(),
+        metric: args.metric,
+        baseline: args.baseline.clone(),
+        resamples: args.resamples,
+        filters: args.filter.clone(),
+        within: args.within.clone(),
+        maps: args.maps,
     };
-    let plot = match &a.plot {
-        Some(_) if a.within.is_some() => {
+    let plot = match &args.plot {
+        Some(_) if args.within.is_some() => {
             return Err(ConfigError::new(
                 "--plot",
                 "draws the profiles of one comparison: give --filter KEY=VALUE instead of --within",
             )
             .into());
         }
-        Some(_) if a.metric.lower_is_better() => {
+        Some(_) if args.metric.lower_is_better() => {
             return Err(ConfigError::new(
                 "--plot",
                 "a performance profile is the fraction of runs above each score, for a higher-is-better metric: \
@@ -530,10 +541,10 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
         }
         None => None,
     };
-    if let Some(within) = &a.within {
-        let groups = compare_within(&a.dirs, &opts)?;
+    if let Some(within) = &args.within {
+        let groups = compare_within(&args.dirs, &opts)?;
         let json = serde_json::json!({ "within": within, "groups": groups });
-        return out_result(a.json, &json, || {
+        return out_result(args.json, &json, || {
             groups
                 .iter()
                 .map(|g| format!("{within} = {}:\n{}", g.value, g.comparison.to_human()))
@@ -541,50 +552,50 @@ fn cmd_compare(a: CompareArgs) -> Result<(), Error> {
                 .join("\n")
         });
     }
-    let c = compare_dirs(&a.dirs, &opts)?;
+    let c = compare_dirs(&args.dirs, &opts)?;
     if let Some((path, format)) = plot {
-        write_file(path, &render_curves_as(&c.profile_figure(a.resamples), format)?)?;
+        write_file(path, &render_curves_as(&c.profile_figure(args.resamples), format)?)?;
         note(&format!("wrote {}", path.display()))?;
     }
-    out_result(a.json, &c, || c.to_human())
+    out_result(args.json, &c, || c.to_human())
 }
 
-fn cmd_agree(a: AgreeArgs) -> Result<(), Error> {
-    sweep_dir(&a.old)?;
-    sweep_dir(&a.new)?;
-    let agreement = agree(&a.old, &a.new)?;
-    out_result(a.json, &agreement, || agreement.text(&a.old, &a.new))?;
+fn cmd_agree(args: AgreeArgs) -> Result<(), Error> {
+    sweep_dir(&args.old)?;
+    sweep_dir(&args.new)?;
+    let agreement = agree(&args.old, &args.new)?;
+    out_result(args.json, &agreement, || agreement.text(&args.old, &args.new))?;
     if agreement.agree {
         Ok(())
     } else {
         Err(Error::Disagree(format!(
             "{} and {} disagree beyond chance (see the table)",
-            a.old.display(),
-            a.new.display()
+            args.old.display(),
+            args.new.display()
         )))
     }
 }
 
-fn cmd_coverage(a: CoverageArgs) -> Result<(), Error> {
+fn cmd_coverage(args: CoverageArgs) -> Result<(), Error> {
     let opts = CoverageOptions {
-        sizes: a.sizes.clone(),
-        replications: a.replications,
-        resamples: a.resamples,
+        sizes: args.sizes.clone(),
+        replications: args.replications,
+        resamples: args.resamples,
         ..CoverageOptions::default()
     };
     let t0 = Instant::now();
-    let cells = match &a.dir {
+    let cells = match &args.dir {
         Some(dir) => {
             sweep_dir(dir)?;
-            coverage::real(dir, &a.steps, &opts)?
+            coverage::real(dir, &args.steps, &opts)?
         }
         None => coverage::simulated(&opts),
     };
-    out(&coverage::markdown(&cells, &a.sizes))?;
+    out(&coverage::markdown(&cells, &args.sizes))?;
     note(&format!(
         "coverage: {} cells of {} replications in {:.1} s",
         cells.len(),
-        a.replications,
+        args.replications,
         t0.elapsed().as_secs_f64()
     ))
 }

@@ -10,9 +10,9 @@ use super::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, write_file};
 
-pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
-    let inputs = sweep_inputs(&a.dirs)?;
-    let html_path = match (&a.out, &a.markdown, a.dirs.as_slice()) {
+pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
+    let inputs = sweep_inputs(&args.dirs)?;
+    let html_path = match (&args.out, &args.markdown, args.dirs.as_slice()) {
         (Some(out), _, _) => Some(out.clone()),
         (None, Some(_), _) => None,
         (None, None, [dir]) => Some(dir.join("report.html")),
@@ -25,7 +25,7 @@ pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
         check_extension("--out", path, &["html", "htm"])?;
         check_output(path, &inputs)?;
     }
-    let figures_dir = match &a.markdown {
+    let figures_dir = match &args.markdown {
         Some(path) => {
             check_extension("--markdown", path, &["md", "markdown"])?;
             check_output(path, &inputs)?;
@@ -35,13 +35,13 @@ pub(super) fn cmd_report(a: ReportArgs) -> Result<(), Error> {
     };
     // The whole report is made before anything is written: a refusal leaves no file behind.
     let dirs: Vec<(PathBuf, rgoal::report::SectionOptions)> =
-        a.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
+        args.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
     let doc = rgoal::report::report(&dirs, None, Vec::new())?;
     if let Some(path) = &html_path {
         write_file(path, rgoal::report::html(&doc).as_bytes())?;
         note(&format!("wrote {}", path.display()))?;
     }
-    if let (Some(path), Some(figures)) = (&a.markdown, figures_dir) {
+    if let (Some(path), Some(figures)) = (&args.markdown, figures_dir) {
         let name = figures
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())

@@ -5,7 +5,7 @@
 
 use clap::{Arg, ArgMatches, Command, FromArgMatches};
 
-use rgoal::run::{PARAMS, Param, RunConfig, Value};
+use rgoal::run::{PARAMS, Param, RawValue, RunConfig};
 
 /// A [`RunConfig`] as the flags of `rgoal run` set it (not yet validated).
 #[derive(Clone, Debug)]
@@ -27,7 +27,7 @@ fn arg(p: &'static Param) -> Arg {
         .allow_negative_numbers(true)
         // Read the text as the config value would be, and check that the parameter takes it (an
         // integer of the right size, a known choice), so that clap refuses a bad one by its flag.
-        .value_parser(move |text: &str| -> Result<Value, String> {
+        .value_parser(move |text: &str| -> Result<RawValue, String> {
             let v = (p.parse)(text)?;
             (p.set)(&mut RunConfig::default(), &v)?;
             Ok(v)
@@ -43,7 +43,7 @@ impl FromArgMatches for RunFlags {
 
     fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
         for p in PARAMS {
-            if let Some(v) = m.get_one::<Value>(p.name) {
+            if let Some(v) = m.get_one::<RawValue>(p.name) {
                 (p.set)(&mut self.0, v).expect("the value parser checked the value");
             }
         }

@@ -2,7 +2,7 @@
 //! that gives a row type its header, its record and its reader.
 
 use crate::base::ConfigError;
-use crate::run::{PARAMS, RunConfig, Value};
+use crate::run::{PARAMS, RawValue, RunConfig};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
@@ -159,10 +159,10 @@ pub fn column_kinds<R: TypedRow>(map: MapColumns) -> Vec<(ColumnKind, bool)> {
         }))
         .chain(PARAMS.iter().map(|p| {
             let kind = match (p.get)(&defaults) {
-                Value::Int(_) => ColumnKind::Integer,
-                Value::Float(_) => ColumnKind::Float,
-                Value::Str(_) => ColumnKind::Text,
-                Value::Bool(_) => ColumnKind::Boolean,
+                RawValue::Int(_) => ColumnKind::Integer,
+                RawValue::Float(_) => ColumnKind::Float,
+                RawValue::Str(_) => ColumnKind::Text,
+                RawValue::Bool(_) => ColumnKind::Boolean,
             };
             (kind, false)
         }))

@@ -8,7 +8,7 @@ use super::{Code, Kernel, RET};
 use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
 use crate::agent::{Policy, Target};
 use crate::base::rng::uniform_f32;
-use crate::policy::split::sample8;
+use crate::policy::simd_draws::sample8;
 use crate::world::{Cell, Landmark, N_MOVES, NO_LANDMARK};
 
 /// The fewest transitions a thought episode takes per `proceed` call, also when runs are interleaved a

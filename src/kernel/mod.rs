@@ -9,12 +9,12 @@
 //!   (landmark, g, m). Together they are the reference table's entries (242,592 bytes on the paper maze,
 //!   with 32 bytes of zeros at the end), and the weights of the landmark rows add 56,000.
 //! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
-//!   one 8-lane block: [`crate::policy::split::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
+//!   one 8-lane block: [`crate::policy::simd_draws::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
 //!   lanes, built from the same [`crate::policy`] lane functions, so the same bits come out.
 //! - **The landmark rows** keep their softmax weights beside them, by the one definition of
 //!   [`crate::policy::weights`] (the reference keeps the same ones): a choice with calls available and the
 //!   V term of a call are a scan of stored weights and a dot product of them with the row
-//!   ([`crate::policy::split::sample_weights`], [`crate::policy::split::expectation_weights`]), and an
+//!   ([`crate::policy::simd_draws::sample_weights`], [`crate::policy::simd_draws::expectation_weights`]), and an
 //!   update on a landmark cell recomputes one weight.
 //!
 //! This file holds the tables and their layout; `episode.rs` holds Fig. 3's loop over them, and
@@ -165,7 +165,7 @@ impl<'e> Kernel<'e> {
         let mut q = QTable::new(
             self.env,
             QInit { value: 0.0, noise: 0.0 },
-            &mut crate::base::rng::run_rng(0, 0, 0),
+            &mut crate::base::rng::seeded_stream(0, 0, 0),
         );
         for s in maze.cells() {
             for g in maze.landmarks() {

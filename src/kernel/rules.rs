@@ -6,10 +6,10 @@
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Code, Kernel, RET};
-use crate::agent::{Policy, Target, Value};
+use crate::agent::{Policy, Target, ValueTerm};
 use crate::base::rng::uniform_f32;
 use crate::policy::lanes::larger;
-use crate::policy::split::{expectation_weights, sample_weights, sample8};
+use crate::policy::simd_draws::{expectation_weights, sample_weights, sample8};
 use crate::policy::{self, Lanes};
 use crate::world::{Landmark, NO_LANDMARK};
 
@@ -104,8 +104,8 @@ impl Kernel<'_> {
         let cell = self.cell_of[x as usize];
         let v = self.params.variant;
         match (v.value, v.policy) {
-            (Value::Max, _) => self.row_max(cell, g, true),
-            (Value::Expectation, Policy::Softmax) => {
+            (ValueTerm::Max, _) => self.row_max(cell, g, true),
+            (ValueTerm::Expectation, Policy::Softmax) => {
                 self.current_weights(x, g);
                 expectation_weights(
                     self.weights.row(Landmark(x), Landmark(g)),
@@ -113,7 +113,7 @@ impl Kernel<'_> {
                     self.call_chunks(x, g),
                 )
             }
-            (Value::Expectation, Policy::EpsilonGreedy) => {
+            (ValueTerm::Expectation, Policy::EpsilonGreedy) => {
                 self.fill_scratch(cell, g);
                 policy::epsilon_greedy_expectation(&self.scratch, v.epsilon)
             }

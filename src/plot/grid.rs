@@ -11,23 +11,23 @@ use super::{FONT, PlotError};
 
 /// Panels of cells over x values (columns) and y values (rows), in rows of three.
 #[derive(Clone, Debug, PartialEq)]
-pub struct GridFigure {
+pub struct ScoreGridFigure {
     pub title: String,
     pub note: Option<String>,
     pub x_label: String,
     pub y_label: String,
     pub x_values: Vec<String>,
     pub y_values: Vec<String>,
-    pub panels: Vec<GridPanel>,
+    pub panels: Vec<ScoreGridPanel>,
     /// A colour bar at the right, with this label (the metric and its direction).
     pub scale_label: Option<String>,
     pub width: u32,
     pub height: u32,
 }
 
-/// One panel of a [`GridFigure`].
+/// One panel of a [`ScoreGridFigure`].
 #[derive(Clone, Debug, PartialEq)]
-pub struct GridPanel {
+pub struct ScoreGridPanel {
     /// Its caption (none if empty).
     pub title: String,
     /// `cells[y * x_values.len() + x]`; `None` where no run has the pair.
@@ -35,11 +35,11 @@ pub struct GridPanel {
 }
 
 /// Draws the grid as the bytes of a PNG or an SVG file.
-pub fn render_grid(fig: &GridFigure, format: Format) -> Result<Vec<u8>, PlotError> {
+pub fn render_grid(fig: &ScoreGridFigure, format: Format) -> Result<Vec<u8>, PlotError> {
     render(fig, format)
 }
 
-impl Draw for GridFigure {
+impl Draw for ScoreGridFigure {
     fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }
@@ -54,7 +54,7 @@ impl Draw for GridFigure {
 
 fn draw_grid<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
-    fig: &GridFigure,
+    fig: &ScoreGridFigure,
 ) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
@@ -139,8 +139,8 @@ fn cell_text(v: f64) -> String {
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
-    fig: &GridFigure,
-    panel: &GridPanel,
+    fig: &ScoreGridFigure,
+    panel: &ScoreGridPanel,
     (lo, hi): (f64, f64),
 ) -> Result<(), PlotError>
 where

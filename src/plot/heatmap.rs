@@ -7,7 +7,7 @@ use super::{FONT, PlotError, encode_png, register_fonts};
 
 /// One panel: `values[window * rows + row]`, window `w` ending at real step `(w + 1) * bin`.
 #[derive(Clone, Debug, PartialEq)]
-pub struct HeatPanel {
+pub struct LandmarkUsePanel {
     pub label: String,
     pub rows: usize,
     pub bin: u64,
@@ -16,11 +16,11 @@ pub struct HeatPanel {
 
 /// A heat-map figure.
 #[derive(Clone, Debug, PartialEq)]
-pub struct HeatmapFigure {
+pub struct LandmarkUseFigure {
     pub title: String,
     pub row_label: String,
     pub value_label: String,
-    pub panels: Vec<HeatPanel>,
+    pub panels: Vec<LandmarkUsePanel>,
     pub width: u32,
     pub height: u32,
 }
@@ -50,7 +50,7 @@ fn scale(v: f64) -> f64 {
 }
 
 /// Draws a heat-map figure as PNG bytes.
-pub fn render_heatmap(fig: &HeatmapFigure) -> Result<Vec<u8>, PlotError> {
+pub fn render_heatmap(fig: &LandmarkUseFigure) -> Result<Vec<u8>, PlotError> {
     register_fonts();
     let (w, h) = (fig.width, fig.height);
     let mut buf = vec![255u8; (w * h * 3) as usize];
@@ -166,13 +166,13 @@ mod tests {
 
     #[test]
     fn a_heat_map_renders_both_panels_and_its_colours() {
-        let panel = |label: &str, k: f64| HeatPanel {
+        let panel = |label: &str, k: f64| LandmarkUsePanel {
             label: label.into(),
             rows: 3,
             bin: 10_000,
             values: (0..30).map(|i| k * i as f64).collect(),
         };
-        let fig = HeatmapFigure {
+        let fig = LandmarkUseFigure {
             title: "t".into(),
             row_label: "landmark".into(),
             value_label: "calls per window".into(),

@@ -22,8 +22,8 @@ pub use plotters::style::RGBColor;
 pub use chart::{render_curves, render_curves_as};
 pub use curves::{CurveFigure, Series};
 pub use format::{Draw, Format, human, render};
-pub use grid::{GridFigure, GridPanel, render_grid};
-pub use heatmap::{HeatPanel, HeatmapFigure, render_heatmap};
+pub use grid::{ScoreGridFigure, ScoreGridPanel, render_grid};
+pub use heatmap::{LandmarkUseFigure, LandmarkUsePanel, render_heatmap};
 pub use maze::{CallMark, RouteTrace, Stretch, render_maze};
 pub use panels::{PanelFigure, render_panels, render_panels_as};
 

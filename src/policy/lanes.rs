@@ -1,5 +1,5 @@
 //! The definitions on one chunk of [`LANES`] entries: the exp, the maximum, the tree sum, the doubling
-//! scan and the softmax weights. Each `_lanes` function is the definition written lane by lane; its
+//! scan and the softmax weights. Each `_scalar` function is the definition written lane by lane; its
 //! namesake without the suffix is the same in SIMD registers where there is an implementation.
 
 use super::exp::exp;
@@ -9,7 +9,7 @@ use super::{LANES, Lanes};
 // The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
-pub(crate) fn exp8_lanes(x: Lanes) -> Lanes {
+pub(crate) fn exp8_scalar(x: Lanes) -> Lanes {
     let mut out = [0.0; LANES];
     for i in 0..LANES {
         out[i] = exp(x[i]);
@@ -18,7 +18,7 @@ pub(crate) fn exp8_lanes(x: Lanes) -> Lanes {
 }
 
 /// [`exp`] on every lane, with SIMD where there is an implementation (bit-identical to
-/// [`exp8_lanes`]).
+/// [`exp8_scalar`]).
 #[inline(always)]
 pub(crate) fn exp8(x: Lanes) -> Lanes {
     #[cfg(target_arch = "x86_64")]
@@ -27,7 +27,7 @@ pub(crate) fn exp8(x: Lanes) -> Lanes {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        exp8_lanes(x)
+        exp8_scalar(x)
     }
 }
 
@@ -39,7 +39,7 @@ pub(crate) fn larger(a: f32, b: f32) -> f32 {
 
 /// The largest of 8 lanes, by a tree: the definition.
 #[inline(always)]
-pub(crate) fn max8_lanes(x: Lanes) -> f32 {
+pub(crate) fn max8_scalar(x: Lanes) -> f32 {
     let m4 = [
         larger(x[0], x[4]),
         larger(x[1], x[5]),
@@ -50,7 +50,7 @@ pub(crate) fn max8_lanes(x: Lanes) -> f32 {
     larger(m2[0], m2[1])
 }
 
-/// [`max8_lanes`], with SIMD where there is an implementation.
+/// [`max8_scalar`], with SIMD where there is an implementation.
 // The definition: on x86-64 only the tests call it, beside the SIMD version they compare it with.
 #[cfg_attr(target_arch = "x86_64", allow(dead_code))]
 #[inline(always)]
@@ -61,14 +61,14 @@ pub(crate) fn max8(x: Lanes) -> f32 {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        max8_lanes(x)
+        max8_scalar(x)
     }
 }
 
 /// The running sums of 8 lanes by the doubling scan: after the steps of 1, 2 and 4 lanes, lane i holds
 /// the sum of lanes 0..=i, and lane 7 equals [`sum8`]. The definition.
 #[inline(always)]
-pub(crate) fn scan8_lanes(x: Lanes) -> Lanes {
+pub(crate) fn scan8_scalar(x: Lanes) -> Lanes {
     let mut p = x;
     for shift in [1, 2, 4] {
         let prev = p;
@@ -79,7 +79,7 @@ pub(crate) fn scan8_lanes(x: Lanes) -> Lanes {
     p
 }
 
-/// [`scan8_lanes`], with SIMD where there is an implementation (bit-identical for lanes >= 0, which
+/// [`scan8_scalar`], with SIMD where there is an implementation (bit-identical for lanes >= 0, which
 /// weights are: the SIMD version adds +0 where the definition adds nothing).
 #[inline(always)]
 pub(crate) fn scan8(x: Lanes) -> Lanes {
@@ -89,7 +89,7 @@ pub(crate) fn scan8(x: Lanes) -> Lanes {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        scan8_lanes(x)
+        scan8_scalar(x)
     }
 }
 
@@ -122,7 +122,7 @@ pub(crate) fn weights8(q: Lanes, len: usize, max: f32, beta: f32) -> Lanes {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::rng::{run_rng, uniform_f32};
+    use crate::base::rng::{seeded_stream, uniform_f32};
     use crate::policy::exp::exp;
     use crate::policy::sse2 as simd;
 
@@ -169,7 +169,7 @@ mod tests {
 
     #[test]
     fn simd_lane_functions_equal_their_definitions_bit_for_bit() {
-        let mut rng = run_rng(4, 5, 6);
+        let mut rng = seeded_stream(4, 5, 6);
         let special = [
             0.0,
             -0.0,
@@ -197,10 +197,10 @@ mod tests {
                 };
             }
             let bits = |l: Lanes| l.map(f32::to_bits);
-            assert_eq!(bits(exp8(x)), bits(exp8_lanes(x)), "exp8 {x:?}");
-            assert_eq!(max8(x).to_bits(), max8_lanes(x).to_bits(), "max8 {x:?}");
-            let w = exp8_lanes(x);
-            assert_eq!(bits(scan8(w)), bits(scan8_lanes(w)), "scan8 {w:?}");
+            assert_eq!(bits(exp8(x)), bits(exp8_scalar(x)), "exp8 {x:?}");
+            assert_eq!(max8(x).to_bits(), max8_scalar(x).to_bits(), "max8 {x:?}");
+            let w = exp8_scalar(x);
+            assert_eq!(bits(scan8(w)), bits(scan8_scalar(w)), "scan8 {w:?}");
             assert_eq!(scan8(w)[LANES - 1].to_bits(), sum8(w).to_bits());
             let (lo, hi) = simd::load(&w);
             assert_eq!(simd::sum8v(lo, hi).to_bits(), sum8(w).to_bits(), "sum8 {w:?}");

@@ -9,7 +9,7 @@
 //!
 //! Floating-point sums depend on their order, and a sampled action depends on the sums, so this module
 //! fixes the order of every operation, and both the plain reference agent and the fast kernel
-//! (`crate::kernel`, with the draws of `split`) compute with these same functions. A row is cut into chunks of `LANES` = 8
+//! (`crate::kernel`, with the draws of `simd_draws`) compute with these same functions. A row is cut into chunks of `LANES` = 8
 //! entries (the last one padded with weight 0):
 //!
 //! - `exp` uses only IEEE-754 additions, multiplications and bit operations (no fused multiply-add, no
@@ -17,7 +17,7 @@
 //! - within a chunk, sums are the tree `((x7+x6)+(x5+x4)) + ((x3+x2)+(x1+x0))` (`sum8`) and running sums
 //!   are the doubling scan `scan8`, whose last lane is that same tree;
 //! - chunk results are added in chunk order;
-//! - a draw is [`draw`] and an expectation [`expect`] over a row's weights, whether the weights
+//! - a draw is [`draw_chunked`] and an expectation [`expectation_chunked`] over a row's weights, whether the weights
 //!   are computed afresh (`row`) or kept beside a landmark row (`weights`).
 //!
 //! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
@@ -28,13 +28,13 @@
 //! scan, the weights),
 //! `row` the functions on a whole row that the reference agent calls, `weights` the cached weights of
 //! the landmark rows (their rules of offset, rebuild, underflow and overflow, and the draw and
-//! expectation over them), `sse2` the same lane operations in SIMD registers, and `split`
+//! expectation over them), `sse2` the same lane operations in SIMD registers, and `simd_draws`
 //! the kernel's draws: over 8 moves, and over a landmark row's stored weights.
 
 pub(crate) mod exp;
 pub(crate) mod lanes;
 mod row;
-pub(crate) mod split;
+pub(crate) mod simd_draws;
 pub(crate) mod sse2;
 pub mod weights;
 
@@ -45,6 +45,6 @@ pub(crate) const LANES: usize = 8;
 pub(crate) type Lanes = [f32; LANES];
 
 pub use row::{
-    argmax, draw, epsilon_greedy_expectation, epsilon_greedy_sample, expect, expectation, mean_finite, probabilities,
-    row_max, sample, sample_with,
+    argmax, draw_chunked, epsilon_greedy_expectation, epsilon_greedy_sample, expectation, expectation_chunked,
+    mean_finite, probabilities, row_max, sample, sample_with,
 };

@@ -27,10 +27,10 @@ pub fn row_max(row: &[f32]) -> f32 {
 }
 
 /// Draws a column of `row` from the softmax policy by inverse CDF with one uniform `u` in [0, 1), with
-/// the weights exp(beta (Q - max)) computed afresh: [`draw`] over them.
+/// the weights exp(beta (Q - max)) computed afresh: [`draw_chunked`] over them.
 pub fn sample_with(row: &[f32], beta: f32, u: f32) -> usize {
     let max = row_max(row);
-    draw(
+    draw_chunked(
         row.len().div_ceil(LANES),
         |k| {
             let (q, len) = chunk(row, k);
@@ -47,7 +47,7 @@ pub fn sample_with(row: &[f32], beta: f32, u: f32) -> usize {
 /// threshold, the last live column is drawn. Columns of weight 0 (masked, or underflowed) are never
 /// drawn. The one definition of a draw, for fresh and for cached weights.
 #[inline(always)]
-pub fn draw(chunks: usize, weights: impl Fn(usize) -> Lanes, u: f32) -> usize {
+pub fn draw_chunked(chunks: usize, weights: impl Fn(usize) -> Lanes, u: f32) -> usize {
     let mut total = 0.0f32;
     for k in 0..chunks {
         total += sum8(weights(k));
@@ -94,11 +94,11 @@ pub fn probabilities(row: &[f32], beta: f32) -> Vec<f32> {
 }
 
 /// The expectation of the row under its own softmax policy: sum_a pi(a) Q_a over the finite entries,
-/// with the weights computed afresh: [`expect`] over them. This is V_g(g') of the update rule when `row`
+/// with the weights computed afresh: [`expectation_chunked`] over them. This is V_g(g') of the update rule when `row`
 /// is the row (g', g).
 pub fn expectation(row: &[f32], beta: f32) -> f32 {
     let max = row_max(row);
-    expect(row.len().div_ceil(LANES), |k| {
+    expectation_chunked(row.len().div_ceil(LANES), |k| {
         let (q, len) = chunk(row, k);
         (weights8(q, len, max, beta), q)
     })
@@ -108,7 +108,7 @@ pub fn expectation(row: &[f32], beta: f32) -> f32 {
 /// (weights, values) of chunk k): (sum of w Q) / (sum of w), both sums in the chunked order. The one
 /// definition of the V term's arithmetic, for fresh and for cached weights.
 #[inline(always)]
-pub fn expect(chunks: usize, chunk: impl Fn(usize) -> (Lanes, Lanes)) -> f32 {
+pub fn expectation_chunked(chunks: usize, chunk: impl Fn(usize) -> (Lanes, Lanes)) -> f32 {
     let mut total = 0.0f32;
     let mut weighted = 0.0f32;
     for k in 0..chunks {

@@ -19,7 +19,7 @@
 //!   the row is rebuilt too (its weights were drifting towards underflow). So the largest weight of a
 //!   row always lies in [2^-40, e^40], and the total of a row of n weights in [2^-40, n e^40].
 //! - **Draw** ([`sample`]) and **expectation** ([`expectation`]) are the chunked definitions of
-//!   [`super::draw`] and [`super::expect`] applied to the stored weights: no exp at all.
+//!   [`super::draw_chunked`] and [`super::expectation_chunked`] applied to the stored weights: no exp at all.
 //!
 //! What the offset costs in accuracy: a weight is exp of an argument at most 40 above 0 or 127 below
 //! the row's largest, with the exp's relative error of 4e-7 + 7e-8 |x| (at most 3.2e-6 at the ceiling,
@@ -209,15 +209,15 @@ fn largest(row: &[Chunk]) -> f32 {
     row.iter().flat_map(|c| c.0).fold(0.0, larger)
 }
 
-/// Draws a column from a row's stored weights with one uniform `u` in [0, 1): [`super::draw`] over them.
+/// Draws a column from a row's stored weights with one uniform `u` in [0, 1): [`super::draw_chunked`] over them.
 pub fn sample(w: &[Chunk], u: f32) -> usize {
-    super::draw(w.len(), |k| w[k].0, u)
+    super::draw_chunked(w.len(), |k| w[k].0, u)
 }
 
 /// The expectation of the row `q` (its values, `width` of them) under its stored weights `w`:
-/// [`super::expect`] over them.
+/// [`super::expectation_chunked`] over them.
 pub fn expectation(w: &[Chunk], q: &[f32]) -> f32 {
-    super::expect(w.len(), |k| (w[k].0, chunk(q, k).0))
+    super::expectation_chunked(w.len(), |k| (w[k].0, chunk(q, k).0))
 }
 
 #[cfg(test)]
@@ -269,7 +269,7 @@ mod tests {
     fn updates_keep_the_policy_of_the_values() {
         // A long random walk of values: after every update the cached probabilities equal the fresh ones
         // to the exp's accuracy, and the expectation likewise.
-        let mut rng = crate::base::rng::run_rng(3, 1, 4);
+        let mut rng = crate::base::rng::seeded_stream(3, 1, 4);
         for beta in [0.001, 0.1, 1.0, 10.0, 100.0] {
             let mut q = vec![-50.0f32; 20];
             let mut w = cache(&q, beta);

@@ -6,7 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use super::document::{Block, Inline, code, heading, table, text};
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{Population, coverage};
 use crate::study::StudyError;
@@ -112,7 +112,7 @@ pub(crate) fn interval_coverage(method: MeanInterval, seeds: usize) -> Vec<Block
         .into_par_iter()
         .enumerate()
         .map(|(k, population)| {
-            let mut rng = run_rng(16, 0xC0FE_0001, k as u64);
+            let mut rng = seeded_stream(16, 0xC0FE_0001, k as u64);
             (
                 population,
                 coverage(method, population, n, COVERAGE_SAMPLES, RESAMPLES / 2, &mut rng),

@@ -2,7 +2,7 @@
 //! an episode, and the fingerprint that seeds its random stream. Each of these reads the declaration in
 //! [`super::params`], so a new parameter needs nothing here.
 
-use super::param::{Fingerprint, Value};
+use super::param::{Fingerprint, RawValue};
 use super::params::{PARAMS, RunConfig};
 use crate::agent::{AgentParams, BetaSchedule, Policy, QInit, Start, Target, Variant};
 use crate::base::ConfigError;
@@ -95,7 +95,7 @@ impl RunConfig {
                 .filter(|p| matches!(p.fingerprint, Fingerprint::Variant(acts) if acts(self)))
         };
         let differs = |p: &&super::param::Param| -> bool {
-            let (mine, paper): (Value, Value) = ((p.get)(self), (p.get)(&defaults));
+            let (mine, paper): (RawValue, RawValue) = ((p.get)(self), (p.get)(&defaults));
             mine != paper
         };
         if variants().any(|p| differs(&p)) {
@@ -126,7 +126,7 @@ impl RunConfig {
             Target::QLearning => parts.push("Q-learning target (the authors': max over the whole row)".into()),
             Target::QLearningAvailable => parts.push("Q-learning target over the available actions".into()),
         }
-        if self.value == crate::agent::Value::Max {
+        if self.value == crate::agent::ValueTerm::Max {
             parts.push("V by the row's max".into());
         }
         if self.start == Start::Anywhere {
@@ -145,7 +145,17 @@ impl RunConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::run::param::Value;
+    use crate::run::param::RawValue;
+
+    /// The agent layer cannot read the run parameters' declaration (it lies below), so its own
+    /// defaults are written a second time; this holds the two to each other.
+    #[test]
+    fn the_agent_defaults_are_the_run_parameters_defaults() {
+        assert_eq!(
+            RunConfig::default().agent_params(),
+            crate::agent::AgentParams::default()
+        );
+    }
 
     #[test]
     fn every_field_round_trips_through_its_param() {
@@ -175,20 +185,20 @@ mod tests {
         let find = |name: &str| PARAMS.iter().find(|p| p.name == name).unwrap();
         let mut c = RunConfig::default();
         assert_eq!(
-            (find("depth").set)(&mut c, &Value::Float(1.5)),
+            (find("depth").set)(&mut c, &RawValue::Float(1.5)),
             Err("expected a non-negative integer, got the number 1.5".into())
         );
         assert!(
-            (find("steps").set)(&mut c, &Value::Int(-3))
+            (find("steps").set)(&mut c, &RawValue::Int(-3))
                 .unwrap_err()
                 .contains("non-negative")
         );
         assert!(
-            (find("alpha").set)(&mut c, &Value::Str("x".into()))
+            (find("alpha").set)(&mut c, &RawValue::Str("x".into()))
                 .unwrap_err()
                 .contains("a number")
         );
-        (find("beta").set)(&mut c, &Value::Int(2)).unwrap();
+        (find("beta").set)(&mut c, &RawValue::Int(2)).unwrap();
         assert_eq!(c.beta, 2.0);
     }
 
@@ -263,7 +273,7 @@ mod tests {
                 ..d.clone()
             },
             RunConfig {
-                value: crate::agent::Value::Max,
+                value: crate::agent::ValueTerm::Max,
                 ..d.clone()
             },
             RunConfig {

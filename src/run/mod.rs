@@ -26,7 +26,7 @@ use crate::world::Env;
 pub use batch::{BATCH, run_batch};
 pub use error::RunError;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
-pub use param::{Fingerprint, Param, Value};
+pub use param::{Fingerprint, Param, RawValue};
 pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};

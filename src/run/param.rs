@@ -2,47 +2,47 @@
 //! flag's text, shown in a CSV column, and hashed into a run's fingerprint, for each type a parameter can
 //! have; and the [`Param`] entry that the declaration makes of each parameter.
 
-use crate::agent::{BetaSchedule, Policy, Start, Target, Value as VTerm};
+use crate::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
 use crate::base::hash::Fnv1a;
 
 use super::RunConfig;
 
 /// A parameter value as a config file or a flag gives it.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Value {
+pub enum RawValue {
     Int(i64),
     Float(f64),
     Str(String),
     Bool(bool),
 }
 
-impl Value {
+impl RawValue {
     /// Converts a TOML value; arrays and tables are not parameter values.
-    pub fn from_toml(v: &toml::Value) -> Option<Value> {
+    pub fn from_toml(v: &toml::Value) -> Option<RawValue> {
         match v {
-            toml::Value::Integer(i) => Some(Value::Int(*i)),
-            toml::Value::Float(f) => Some(Value::Float(*f)),
-            toml::Value::String(s) => Some(Value::Str(s.clone())),
-            toml::Value::Boolean(b) => Some(Value::Bool(*b)),
+            toml::Value::Integer(i) => Some(RawValue::Int(*i)),
+            toml::Value::Float(f) => Some(RawValue::Float(*f)),
+            toml::Value::String(s) => Some(RawValue::Str(s.clone())),
+            toml::Value::Boolean(b) => Some(RawValue::Bool(*b)),
             _ => None,
         }
     }
 
     pub fn to_toml(&self) -> toml::Value {
         match self {
-            Value::Int(i) => toml::Value::Integer(*i),
-            Value::Float(f) => toml::Value::Float(*f),
-            Value::Str(s) => toml::Value::String(s.clone()),
-            Value::Bool(b) => toml::Value::Boolean(*b),
+            RawValue::Int(i) => toml::Value::Integer(*i),
+            RawValue::Float(f) => toml::Value::Float(*f),
+            RawValue::Str(s) => toml::Value::String(s.clone()),
+            RawValue::Bool(b) => toml::Value::Boolean(*b),
         }
     }
 
     fn describe(&self) -> String {
         match self {
-            Value::Int(i) => format!("the integer {i}"),
-            Value::Float(f) => format!("the number {f}"),
-            Value::Str(s) => format!("the string {s:?}"),
-            Value::Bool(b) => format!("the boolean {b}"),
+            RawValue::Int(i) => format!("the integer {i}"),
+            RawValue::Float(f) => format!("the number {f}"),
+            RawValue::Str(s) => format!("the string {s:?}"),
+            RawValue::Bool(b) => format!("the boolean {b}"),
         }
     }
 }
@@ -72,13 +72,13 @@ pub struct Param {
     pub value_name: &'static str,
     pub fingerprint: Fingerprint,
     /// Sets the parameter from a config value; the error says what was expected.
-    pub set: fn(&mut RunConfig, &Value) -> Result<(), String>,
+    pub set: fn(&mut RunConfig, &RawValue) -> Result<(), String>,
     /// The parameter's value as a config value, for manifests.
-    pub get: fn(&RunConfig) -> Value,
+    pub get: fn(&RunConfig) -> RawValue,
     /// The parameter's value as written in CSV columns.
     pub show: fn(&RunConfig) -> String,
     /// Reads a flag's text as a config value.
-    pub parse: fn(&str) -> Result<Value, String>,
+    pub parse: fn(&str) -> Result<RawValue, String>,
     /// Whether the value can be used: its range, and its agreement with the parameters before it.
     pub check: fn(&RunConfig) -> Result<(), String>,
     pub(crate) hash: fn(&RunConfig, &mut Fnv1a),
@@ -94,34 +94,34 @@ impl Param {
 /// A type a run parameter can have.
 pub(crate) trait ParamValue: Sized {
     const VALUE_NAME: &'static str;
-    fn from_value(v: &Value) -> Result<Self, String>;
-    fn to_value(&self) -> Value;
+    fn from_value(v: &RawValue) -> Result<Self, String>;
+    fn to_value(&self) -> RawValue;
     fn show(&self) -> String;
     fn hash(&self, h: &mut Fnv1a);
-    fn parse(text: &str) -> Result<Value, String>;
+    fn parse(text: &str) -> Result<RawValue, String>;
 }
 
-fn as_unsigned(v: &Value, max: u64) -> Result<u64, String> {
+fn as_unsigned(v: &RawValue, max: u64) -> Result<u64, String> {
     match v {
-        Value::Int(i) if *i >= 0 && (*i as u64) <= max => Ok(*i as u64),
-        Value::Int(i) if *i < 0 => Err(format!("expected a non-negative integer, got {i}")),
-        Value::Int(i) => Err(format!("expected an integer of at most {max}, got {i}")),
+        RawValue::Int(i) if *i >= 0 && (*i as u64) <= max => Ok(*i as u64),
+        RawValue::Int(i) if *i < 0 => Err(format!("expected a non-negative integer, got {i}")),
+        RawValue::Int(i) => Err(format!("expected an integer of at most {max}, got {i}")),
         other => Err(format!("expected a non-negative integer, got {}", other.describe())),
     }
 }
 
-fn as_float(v: &Value) -> Result<f64, String> {
+fn as_float(v: &RawValue) -> Result<f64, String> {
     match v {
-        Value::Int(i) => Ok(*i as f64),
-        Value::Float(f) => Ok(*f),
+        RawValue::Int(i) => Ok(*i as f64),
+        RawValue::Float(f) => Ok(*f),
         other => Err(format!("expected a number, got {}", other.describe())),
     }
 }
 
-fn parse_int(text: &str) -> Result<Value, String> {
+fn parse_int(text: &str) -> Result<RawValue, String> {
     let text = text.trim();
     text.parse::<i64>()
-        .map(Value::Int)
+        .map(RawValue::Int)
         .map_err(|_| match text.parse::<i128>() {
             // A whole number, only too large: say so, rather than that it is not one.
             Ok(_) => format!("must be at most {}, got {text}", i64::MAX),
@@ -131,11 +131,11 @@ fn parse_int(text: &str) -> Result<Value, String> {
 
 impl ParamValue for u64 {
     const VALUE_NAME: &'static str = "N";
-    fn from_value(v: &Value) -> Result<u64, String> {
+    fn from_value(v: &RawValue) -> Result<u64, String> {
         as_unsigned(v, i64::MAX as u64)
     }
-    fn to_value(&self) -> Value {
-        Value::Int(*self as i64)
+    fn to_value(&self) -> RawValue {
+        RawValue::Int(*self as i64)
     }
     fn show(&self) -> String {
         self.to_string()
@@ -143,18 +143,18 @@ impl ParamValue for u64 {
     fn hash(&self, h: &mut Fnv1a) {
         h.write_u64(*self);
     }
-    fn parse(text: &str) -> Result<Value, String> {
+    fn parse(text: &str) -> Result<RawValue, String> {
         parse_int(text)
     }
 }
 
 impl ParamValue for u32 {
     const VALUE_NAME: &'static str = "N";
-    fn from_value(v: &Value) -> Result<u32, String> {
+    fn from_value(v: &RawValue) -> Result<u32, String> {
         as_unsigned(v, u64::from(u32::MAX)).map(|n| n as u32)
     }
-    fn to_value(&self) -> Value {
-        Value::Int(i64::from(*self))
+    fn to_value(&self) -> RawValue {
+        RawValue::Int(i64::from(*self))
     }
     fn show(&self) -> String {
         self.to_string()
@@ -162,14 +162,14 @@ impl ParamValue for u32 {
     fn hash(&self, h: &mut Fnv1a) {
         h.write_u64(u64::from(*self));
     }
-    fn parse(text: &str) -> Result<Value, String> {
+    fn parse(text: &str) -> Result<RawValue, String> {
         parse_int(text)
     }
 }
 
 impl ParamValue for f32 {
     const VALUE_NAME: &'static str = "X";
-    fn from_value(v: &Value) -> Result<f32, String> {
+    fn from_value(v: &RawValue) -> Result<f32, String> {
         as_float(v).and_then(|x| {
             let y = x as f32;
             // A finite number past f32's range would become an infinity: say what was written.
@@ -181,9 +181,9 @@ impl ParamValue for f32 {
             Ok(y)
         })
     }
-    fn to_value(&self) -> Value {
+    fn to_value(&self) -> RawValue {
         // Through the shortest decimal form, so that 0.1f32 is 0.1 and not 0.10000000149011612.
-        Value::Float(self.to_string().parse().expect("an f32 prints as a number"))
+        RawValue::Float(self.to_string().parse().expect("an f32 prints as a number"))
     }
     fn show(&self) -> String {
         self.to_string()
@@ -191,7 +191,7 @@ impl ParamValue for f32 {
     fn hash(&self, h: &mut Fnv1a) {
         h.write_u64(u64::from(self.to_bits()));
     }
-    fn parse(text: &str) -> Result<Value, String> {
+    fn parse(text: &str) -> Result<RawValue, String> {
         // Read as an f32 first, so that a flag gives the same f32 as a parser of f32 would.
         let x = text
             .trim()
@@ -204,17 +204,17 @@ impl ParamValue for f32 {
                 text.trim()
             ));
         }
-        Ok(Value::Float(f64::from(x)))
+        Ok(RawValue::Float(f64::from(x)))
     }
 }
 
 impl ParamValue for f64 {
     const VALUE_NAME: &'static str = "X";
-    fn from_value(v: &Value) -> Result<f64, String> {
+    fn from_value(v: &RawValue) -> Result<f64, String> {
         as_float(v)
     }
-    fn to_value(&self) -> Value {
-        Value::Float(*self)
+    fn to_value(&self) -> RawValue {
+        RawValue::Float(*self)
     }
     fn show(&self) -> String {
         self.to_string()
@@ -222,24 +222,24 @@ impl ParamValue for f64 {
     fn hash(&self, h: &mut Fnv1a) {
         h.write_u64(self.to_bits());
     }
-    fn parse(text: &str) -> Result<Value, String> {
+    fn parse(text: &str) -> Result<RawValue, String> {
         text.trim()
             .parse::<f64>()
-            .map(Value::Float)
+            .map(RawValue::Float)
             .map_err(|_| format!("expected a number, got {text:?}"))
     }
 }
 
 impl ParamValue for bool {
     const VALUE_NAME: &'static str = "true|false";
-    fn from_value(v: &Value) -> Result<bool, String> {
+    fn from_value(v: &RawValue) -> Result<bool, String> {
         match v {
-            Value::Bool(b) => Ok(*b),
+            RawValue::Bool(b) => Ok(*b),
             other => Err(format!("expected true or false, got {}", other.describe())),
         }
     }
-    fn to_value(&self) -> Value {
-        Value::Bool(*self)
+    fn to_value(&self) -> RawValue {
+        RawValue::Bool(*self)
     }
     fn show(&self) -> String {
         self.to_string()
@@ -247,10 +247,10 @@ impl ParamValue for bool {
     fn hash(&self, h: &mut Fnv1a) {
         h.write_u64(u64::from(*self));
     }
-    fn parse(text: &str) -> Result<Value, String> {
+    fn parse(text: &str) -> Result<RawValue, String> {
         match text {
-            "true" => Ok(Value::Bool(true)),
-            "false" => Ok(Value::Bool(false)),
+            "true" => Ok(RawValue::Bool(true)),
+            "false" => Ok(RawValue::Bool(false)),
             other => Err(format!("expected true or false, got {other:?}")),
         }
     }
@@ -261,9 +261,9 @@ macro_rules! choice_value {
     ($($ty:ty => $names:literal),+ $(,)?) => {$(
         impl ParamValue for $ty {
             const VALUE_NAME: &'static str = $names;
-            fn from_value(v: &Value) -> Result<$ty, String> {
+            fn from_value(v: &RawValue) -> Result<$ty, String> {
                 match v {
-                    Value::Str(s) => s.parse::<$ty>(),
+                    RawValue::Str(s) => s.parse::<$ty>(),
                     other => Err(format!(
                         "expected one of {}, got {}",
                         <$ty>::CHOICES.iter().map(|c| format!("{c:?}")).collect::<Vec<_>>().join(", "),
@@ -271,8 +271,8 @@ macro_rules! choice_value {
                     )),
                 }
             }
-            fn to_value(&self) -> Value {
-                Value::Str(self.to_string())
+            fn to_value(&self) -> RawValue {
+                RawValue::Str(self.to_string())
             }
             fn show(&self) -> String {
                 self.to_string()
@@ -280,8 +280,8 @@ macro_rules! choice_value {
             fn hash(&self, h: &mut Fnv1a) {
                 h.write(self.name().as_bytes());
             }
-            fn parse(text: &str) -> Result<Value, String> {
-                text.parse::<$ty>().map(|c| Value::Str(c.name().to_string()))
+            fn parse(text: &str) -> Result<RawValue, String> {
+                text.parse::<$ty>().map(|c| RawValue::Str(c.name().to_string()))
             }
         }
     )+};
@@ -290,7 +290,7 @@ macro_rules! choice_value {
 choice_value! {
     Policy => "softmax|epsilon-greedy",
     Target => "sarsa|q-learning|q-learning-available",
-    VTerm => "expectation|max",
+    ValueTerm => "expectation|max",
     Start => "landmark|anywhere",
     BetaSchedule => "constant|linear|geometric",
 }

@@ -7,7 +7,7 @@
 //! A check sees the whole config, so it may compare the parameter with the others.
 
 use super::param::{Fingerprint, run_params};
-use crate::agent::{BetaSchedule, Policy, Start, Target, Value};
+use crate::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
 
 /// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
 pub const MAX_DEPTH: u32 = 100_000;
@@ -141,7 +141,7 @@ run_params! {
         fingerprint: Fingerprint::Variant(|_| true),
         check: |_| Ok(());
     /// The V term: the row's expectation under the policy, or its max.
-    value: Value = Value::Expectation,
+    value: ValueTerm = ValueTerm::Expectation,
         fingerprint: Fingerprint::Variant(|_| true),
         check: |_| Ok(());
     /// Where main-phase episodes start: on a landmark, or anywhere on the floor.

@@ -17,7 +17,7 @@ use super::params::RunConfig;
 use super::result::{Counters, Phase, RunResult, windows_from};
 use super::seed::RunSeed;
 use crate::agent::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer, Start};
-use crate::base::rng::{run_rng, uniform_below};
+use crate::base::rng::{seeded_stream, uniform_below};
 use crate::world::{Cell, Env, Landmark};
 
 /// One run under its schedule, driven a step of progress at a time: the agent, its random stream, the
@@ -54,7 +54,7 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
     ) -> Result<Self, RunError> {
         let maze = env.maze();
         config.validate_for(maze)?;
-        let mut rng = run_rng(seed.base, config.fingerprint(maze), seed.index);
+        let mut rng = seeded_stream(seed.base, config.fingerprint(maze), seed.index);
         let learner = make(&mut rng);
         if observer.wants_tables() {
             observer.run_start(&learner.table());

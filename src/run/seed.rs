@@ -1,5 +1,5 @@
 //! Which random stream a run uses. The stream itself is a pure function of (base seed, the run's
-//! fingerprint, its seed index): see [`crate::base::rng::run_rng`].
+//! fingerprint, its seed index): see [`crate::base::rng::seeded_stream`].
 
 use serde::{Deserialize, Serialize};
 

@@ -172,12 +172,12 @@ fn studentized(values: &[f64], resamples: usize, rng: &mut Xoshiro256PlusPlus) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::rng::{run_rng, uniform_f32};
+    use crate::base::rng::{seeded_stream, uniform_f32};
 
     #[test]
     fn the_t_interval_by_hand() {
         // n = 4, mean 2.5, s = sqrt(5/3), t(0.975, 3) = 3.182446305.
-        let (lo, hi) = MeanInterval::StudentT.interval(&[1.0, 2.0, 3.0, 4.0], 0, &mut run_rng(0, 0, 0));
+        let (lo, hi) = MeanInterval::StudentT.interval(&[1.0, 2.0, 3.0, 4.0], 0, &mut seeded_stream(0, 0, 0));
         let half = 3.182446305 * (5.0f64 / 3.0).sqrt() / 2.0;
         assert!(
             (lo - (2.5 - half)).abs() < 1e-8 && (hi - (2.5 + half)).abs() < 1e-8,
@@ -187,18 +187,18 @@ mod tests {
 
     #[test]
     fn every_method_brackets_the_mean_of_ordinary_data_and_is_reproducible() {
-        let mut rng = run_rng(3, 4, 5);
+        let mut rng = seeded_stream(3, 4, 5);
         let xs: Vec<f64> = (0..10).map(|_| f64::from(uniform_f32(&mut rng))).collect();
         let m = mean(&xs);
         for method in MeanInterval::ALL {
-            let a = method.interval(&xs, 2000, &mut run_rng(1, 2, 3));
-            assert_eq!(a, method.interval(&xs, 2000, &mut run_rng(1, 2, 3)), "{method:?}");
+            let a = method.interval(&xs, 2000, &mut seeded_stream(1, 2, 3));
+            assert_eq!(a, method.interval(&xs, 2000, &mut seeded_stream(1, 2, 3)), "{method:?}");
             assert!(a.0 < m && m < a.1, "{method:?}: {a:?} around {m}");
         }
         // Constant data: a zero-width interval, never NaN.
         for method in MeanInterval::ALL {
             assert_eq!(
-                method.interval(&[0.5; 6], 500, &mut run_rng(0, 0, 0)),
+                method.interval(&[0.5; 6], 500, &mut seeded_stream(0, 0, 0)),
                 (0.5, 0.5),
                 "{method:?}"
             );
@@ -208,9 +208,9 @@ mod tests {
     #[test]
     fn the_percentile_bootstrap_is_rgoal_0_1s_interval_bit_for_bit() {
         let xs = [0.01, 0.02, 0.015, 0.03, 0.011];
-        let (lo, hi) = percentile_bootstrap(&xs, 1000, &mut run_rng(7, 7, 7));
+        let (lo, hi) = percentile_bootstrap(&xs, 1000, &mut seeded_stream(7, 7, 7));
         assert_eq!((lo.to_bits(), hi.to_bits()), {
-            let mut rng = run_rng(7, 7, 7);
+            let mut rng = seeded_stream(7, 7, 7);
             let mut means: Vec<f64> = (0..1000).map(|_| resample_mean(&xs, &mut rng)).collect();
             means.sort_by(f64::total_cmp);
             (quantile(&means, 0.025).to_bits(), quantile(&means, 0.975).to_bits())

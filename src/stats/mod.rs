@@ -29,11 +29,11 @@ pub(crate) fn quantile(xs: &[f64], q: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::rng::{run_rng, uniform_f32};
+    use crate::base::rng::{seeded_stream, uniform_f32};
     use crate::stats::interval::percentile_bootstrap;
 
     fn sample(n: usize, seed: u64) -> Vec<f64> {
-        let mut rng = run_rng(seed, 0, 0);
+        let mut rng = seeded_stream(seed, 0, 0);
         (0..n).map(|_| f64::from(uniform_f32(&mut rng))).collect()
     }
 
@@ -41,7 +41,7 @@ mod tests {
     fn interval_contains_the_mean() {
         for n in [2, 5, 10, 50] {
             let xs = sample(n, n as u64);
-            let (lo, hi) = percentile_bootstrap(&xs, 1000, &mut run_rng(1, 2, 3));
+            let (lo, hi) = percentile_bootstrap(&xs, 1000, &mut seeded_stream(1, 2, 3));
             let m = mean(&xs);
             assert!(lo <= m && m <= hi, "n {n}: {lo} <= {m} <= {hi}");
         }
@@ -50,7 +50,7 @@ mod tests {
     #[test]
     fn interval_narrows_with_n() {
         let width = |n| {
-            let (lo, hi) = percentile_bootstrap(&sample(n, 9), 2000, &mut run_rng(1, 2, 3));
+            let (lo, hi) = percentile_bootstrap(&sample(n, 9), 2000, &mut seeded_stream(1, 2, 3));
             hi - lo
         };
         let (w10, w100, w1000) = (width(10), width(100), width(1000));
@@ -62,8 +62,8 @@ mod tests {
     #[test]
     fn fixed_seed_gives_a_fixed_result() {
         let xs = [0.01, 0.02, 0.015, 0.03, 0.011];
-        let a = percentile_bootstrap(&xs, 1000, &mut run_rng(7, 7, 7));
-        let b = percentile_bootstrap(&xs, 1000, &mut run_rng(7, 7, 7));
+        let a = percentile_bootstrap(&xs, 1000, &mut seeded_stream(7, 7, 7));
+        let b = percentile_bootstrap(&xs, 1000, &mut seeded_stream(7, 7, 7));
         assert_eq!(a, b);
         let (lo, hi) = a;
         assert!(lo >= 0.01 && hi <= 0.03 && lo < hi);
@@ -71,8 +71,14 @@ mod tests {
 
     #[test]
     fn constant_data_and_single_values() {
-        assert_eq!(percentile_bootstrap(&[0.5; 8], 100, &mut run_rng(0, 0, 0)), (0.5, 0.5));
-        assert_eq!(percentile_bootstrap(&[0.25], 100, &mut run_rng(0, 0, 0)), (0.25, 0.25));
+        assert_eq!(
+            percentile_bootstrap(&[0.5; 8], 100, &mut seeded_stream(0, 0, 0)),
+            (0.5, 0.5)
+        );
+        assert_eq!(
+            percentile_bootstrap(&[0.25], 100, &mut seeded_stream(0, 0, 0)),
+            (0.25, 0.25)
+        );
         assert_eq!(quantile(&[0.0, 1.0, 2.0, 3.0], 0.5), 1.5);
         let inf = f64::INFINITY;
         assert_eq!(quantile(&[-inf, -inf, 0.0, inf, inf], 0.1), -inf);

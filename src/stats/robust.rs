@@ -111,7 +111,7 @@ pub fn nested_bootstrap(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::base::rng::run_rng;
+    use crate::base::rng::seeded_stream;
 
     /// The definition, pair by pair.
     fn pairwise(x: &[f64], y: &[f64]) -> f64 {
@@ -134,7 +134,7 @@ mod tests {
     /// grid, as episode counts are), signed zeros among them, and on continuous data.
     #[test]
     fn probability_of_improvement_by_ranks_equals_the_pairwise_count() {
-        let mut rng = run_rng(7, 7, 7);
+        let mut rng = seeded_stream(7, 7, 7);
         for trial in 0..300u64 {
             let (n, m) = (
                 1 + uniform_below(&mut rng, 60) as usize,
@@ -172,15 +172,15 @@ mod tests {
         // Two strata of constants: every resample keeps each stratum's value, so the pooled mean is fixed.
         let (a, b) = ([1.0; 3], [3.0; 5]);
         let pooled = |s: &[Vec<f64>]| s.iter().flatten().sum::<f64>() / 8.0;
-        let (lo, hi) = stratified_bootstrap(&[&a, &b], pooled, 500, &mut run_rng(1, 1, 1));
+        let (lo, hi) = stratified_bootstrap(&[&a, &b], pooled, 500, &mut seeded_stream(1, 1, 1));
         assert_eq!((lo, hi), (18.0 / 8.0, 18.0 / 8.0));
         let x = [0.1, 0.4, 0.2, 0.3, 0.5];
-        let (lo, hi) = stratified_bootstrap(&[&x], |s| iqm(&s[0]), 2000, &mut run_rng(2, 2, 2));
+        let (lo, hi) = stratified_bootstrap(&[&x], |s| iqm(&s[0]), 2000, &mut seeded_stream(2, 2, 2));
         assert!(lo < iqm(&x) && iqm(&x) < hi, "{lo} {hi}");
     }
     #[test]
     fn nested_bootstrap_of_single_clusters_is_the_stratified_bootstrap() {
-        let mut rng = run_rng(5, 0, 0);
+        let mut rng = seeded_stream(5, 0, 0);
         let strata: Vec<Vec<f64>> = (0..4)
             .map(|k| {
                 (0..7 + k)
@@ -191,12 +191,12 @@ mod tests {
         let slices: Vec<&[f64]> = strata.iter().map(|s| s.as_slice()).collect();
         let classes: Vec<Vec<Cluster>> = slices.iter().map(|s| vec![vec![vec![*s]]]).collect();
         let flat = |cells: &[Vec<f64>]| iqm(&cells.iter().flatten().copied().collect::<Vec<_>>());
-        let a = stratified_bootstrap(&slices, flat, 500, &mut run_rng(1, 1, 1));
+        let a = stratified_bootstrap(&slices, flat, 500, &mut seeded_stream(1, 1, 1));
         let b = nested_bootstrap(
             &classes,
             |c| flat(&c.iter().map(|cell| cell[0].clone()).collect::<Vec<_>>()),
             500,
-            &mut run_rng(1, 1, 1),
+            &mut seeded_stream(1, 1, 1),
         );
         assert_eq!(a, b);
     }
@@ -213,10 +213,10 @@ mod tests {
             all.iter().sum::<f64>() / all.len() as f64
         };
         assert_eq!(
-            nested_bootstrap(&within, mean_of, 400, &mut run_rng(2, 0, 0)),
+            nested_bootstrap(&within, mean_of, 400, &mut seeded_stream(2, 0, 0)),
             (2.0, 2.0)
         );
-        let (lo, hi) = nested_bootstrap(&across, mean_of, 400, &mut run_rng(2, 0, 0));
+        let (lo, hi) = nested_bootstrap(&across, mean_of, 400, &mut seeded_stream(2, 0, 0));
         assert!(lo < 1.7 && hi > 2.3, "{lo} {hi}");
     }
 }

@@ -22,7 +22,7 @@ use super::StudyError;
 use super::inputs::{read_metrics, read_summary};
 use super::metric::Metric;
 use crate::base::ConfigError;
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::export::ParamColumns;
 use crate::export::sweep::{MetricsRow, SUMMARY_FILE, SummaryRow};
 use crate::stats::dist::binomial_upper_tail;
@@ -157,7 +157,7 @@ pub fn agree(old: &Path, new: &Path) -> Result<Agreement, StudyError> {
             .collect()
     };
     let (old_curve, new_curve) = (curve(&old_curves), curve(&new_curves));
-    let mut rng = run_rng(0, 0, 0);
+    let mut rng = seeded_stream(0, 0, 0);
     let points: Vec<PointAgreement> = groups
         .iter()
         .map(|(params, runs)| {

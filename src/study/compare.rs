@@ -19,7 +19,7 @@ use super::metric::{missing_column, no_value};
 use super::select::{CLASS_COLUMNS, distinct, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
 use crate::base::hash::Fnv1a;
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
 use crate::world::source::GENERATED_COLUMNS;
@@ -380,7 +380,7 @@ fn compared(value: &str, cells: &[Cell], base: Option<&[Cell]>, lower: bool, res
     // other values are compared beside them (an effect figure's point is the compare of two values).
     let mut name = Fnv1a::new();
     name.write(value.as_bytes());
-    let mut rng = run_rng(0xC0_4BA2E, name.finish(), 0);
+    let mut rng = seeded_stream(0xC0_4BA2E, name.finish(), 0);
     let mut c = describe(value, cells, resamples, &mut rng);
     c.is_baseline = base.is_none();
     if let Some(base) = base {

@@ -2,7 +2,7 @@
 //! person at a terminal. The numbers are [`super::compare`]'s; this file only draws and prints them.
 
 use super::compare::{Comparison, Estimate};
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::plot::{CurveFigure, Series, human};
 use crate::stats::stratified_bootstrap;
 
@@ -38,7 +38,7 @@ impl Comparison {
                 let points = taus
                     .iter()
                     .map(|&tau| {
-                        let mut rng = run_rng(0x9E4F_0F11E, i as u64, 0);
+                        let mut rng = seeded_stream(0x9E4F_0F11E, i as u64, 0);
                         let (lo, hi) = stratified_bootstrap(
                             &slices,
                             |s| above(&s.iter().flatten().copied().collect::<Vec<_>>(), tau),

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use super::StudyError;
 use super::inputs::read_runs;
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::export::ParamColumns;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{
@@ -81,7 +81,7 @@ pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
     jobs.into_par_iter()
         .enumerate()
         .map(|(i, (statistic, method, population, n))| {
-            let mut rng = run_rng(opts.seed, 0xC0FE, i as u64);
+            let mut rng = seeded_stream(opts.seed, 0xC0FE, i as u64);
             let (r, b) = (opts.replications, opts.resamples);
             if i >= layouts {
                 let nested = statistic == "nested";
@@ -182,7 +182,7 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
         .into_par_iter()
         .enumerate()
         .map(|(i, (p, n, method))| {
-            let mut rng = run_rng(opts.seed, 0xBEEF, i as u64);
+            let mut rng = seeded_stream(opts.seed, 0xBEEF, i as u64);
             Cell {
                 statistic: "mean",
                 method: method.name(),

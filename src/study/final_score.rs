@@ -10,7 +10,7 @@ use super::select::{CLASS_COLUMNS, distinct, follows, numeric_order, steps_follo
 use crate::base::ConfigError;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
-use crate::plot::{CurveFigure, GridFigure, GridPanel, Series};
+use crate::plot::{CurveFigure, ScoreGridFigure, ScoreGridPanel, Series};
 use crate::stats::nested_bootstrap;
 use crate::stats::robust::Cluster;
 use crate::sweep::SweepSpec;
@@ -276,7 +276,7 @@ fn point_interval(
     let vs: Vec<f64> = entries.iter().map(|e| e.2).collect();
     let names = distinct(entries.iter().map(|e| e.0.as_str()));
     let m = vs.iter().sum::<f64>() / vs.len() as f64;
-    let mut rng = crate::base::rng::run_rng(0xF1A1, 0, 0);
+    let mut rng = crate::base::rng::seeded_stream(0xF1A1, 0, 0);
     let interval = if pooled && names.len() > 1 {
         maps_then_seeds(entries, &names, spec.bootstrap as usize, &mut rng)
     } else {
@@ -341,7 +341,7 @@ pub(crate) fn heatmap_figure(
     (x, y): (&str, &str),
     metric: Metric,
     facet: Option<&str>,
-) -> Result<(GridFigure, Vec<Drawn>), ConfigError> {
+) -> Result<(ScoreGridFigure, Vec<Drawn>), ConfigError> {
     // When a drawn key is a column of the map, a cell pools the maps that share its value.
     let pooled = [Some(x), Some(y), facet]
         .into_iter()
@@ -365,7 +365,7 @@ pub(crate) fn heatmap_figure(
     let mut panels = Vec::new();
     let mut drawn = Vec::new();
     for value in &facets {
-        let place = HeatPlace {
+        let place = PanelPlace {
             keys: (x, y),
             values: (&xs, &ys),
             facet: (facet, value.as_deref()),
@@ -396,7 +396,7 @@ pub(crate) fn heatmap_figure(
     } else {
         format!("{seeds} seeds")
     };
-    let fig = GridFigure {
+    let fig = ScoreGridFigure {
         title: format!("The {name} over {x} and {y} (mean over {over})"),
         scale_label: Some(format!(
             "{} ({})",
@@ -444,15 +444,15 @@ fn one_value_each(runs: &[MetricsRow], others: &[&str]) -> Result<(), ConfigErro
 
 /// Where a heat map's panel stands: the two keys drawn and their values in order, and the facet key
 /// with this panel's value of it.
-struct HeatPlace<'a> {
+struct PanelPlace<'a> {
     keys: (&'a str, &'a str),
     values: (&'a [String], &'a [String]),
     facet: (Option<&'a str>, Option<&'a str>),
 }
 
 /// A heat map's panel, the numbers it draws, and the most seeds per map and maps in one of its cells.
-struct HeatPanel {
-    panel: GridPanel,
+struct DrawnPanel {
+    panel: ScoreGridPanel,
     drawn: Vec<Drawn>,
     seeds: usize,
     most_maps: usize,
@@ -461,10 +461,10 @@ struct HeatPanel {
 /// One panel of a heat map: the mean of `metric` per cell over the runs with the panel's facet value.
 fn heat_panel(
     runs: &[MetricsRow],
-    place: &HeatPlace,
+    place: &PanelPlace,
     metric: Metric,
     censored: &mut usize,
-) -> Result<HeatPanel, ConfigError> {
+) -> Result<DrawnPanel, ConfigError> {
     let ((x, y), (xs, ys), (facet, value)) = (place.keys, place.values, place.facet);
     let mut sums = vec![(0.0f64, 0usize); xs.len() * ys.len()];
     let mut maps: Vec<Vec<&str>> = vec![Vec::new(); xs.len() * ys.len()];
@@ -510,11 +510,11 @@ fn heat_panel(
             n,
         });
     }
-    let panel = GridPanel {
+    let panel = ScoreGridPanel {
         title,
         cells: sums.into_iter().map(|(s, n)| (n > 0).then(|| s / n as f64)).collect(),
     };
-    Ok(HeatPanel {
+    Ok(DrawnPanel {
         panel,
         drawn,
         seeds,

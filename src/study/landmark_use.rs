@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::StudyError;
 use super::figure::point_label;
 use crate::agent::{Action, EpisodeStart, Mode, Observer, Transition};
-use crate::plot::{HeatPanel, HeatmapFigure, render_heatmap};
+use crate::plot::{LandmarkUseFigure, LandmarkUsePanel, render_heatmap};
 use crate::run::{RunConfig, RunError, RunSeed, run_observed};
 use crate::sweep::SweepSpec;
 use crate::world::Env;
@@ -156,7 +156,7 @@ pub(crate) fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> R
                 .take(3)
                 .map(|&m| format!("{m} ({:.0}%)", shares[m]))
                 .collect();
-            HeatPanel {
+            LandmarkUsePanel {
                 label: format!(
                     "{}: {:.0} calls per run; most called landmarks {}",
                     point_label(spec, &point),
@@ -174,7 +174,7 @@ pub(crate) fn landmark_use_figure(spec: &SweepSpec, threads: Option<usize>) -> R
         .as_ref()
         .and_then(|p| p.title.clone())
         .unwrap_or("Landmark use".into());
-    let fig = HeatmapFigure {
+    let fig = LandmarkUseFigure {
         title: format!("{title} ({} seeds)", spec.seeds),
         row_label: "landmark called".into(),
         value_label: "calls per window (mean over seeds)".into(),

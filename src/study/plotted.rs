@@ -8,7 +8,7 @@ use super::effect::Effect;
 use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::plot::{
-    CurveFigure, Format, GridFigure, PanelFigure, PlotError, render_curves_as, render_grid, render_panels_as,
+    CurveFigure, Format, PanelFigure, PlotError, ScoreGridFigure, render_curves_as, render_grid, render_panels_as,
 };
 use crate::stats::MeanInterval;
 
@@ -75,7 +75,7 @@ pub struct Plotted {
 pub enum Figure {
     Curves(CurveFigure),
     Panels(PanelFigure),
-    Grid(GridFigure),
+    Grid(ScoreGridFigure),
 }
 
 impl Figure {

@@ -5,7 +5,7 @@ use super::StudyError;
 use crate::agent::{
     Action, Agent, AgentParams, EpisodeEnd, EpisodeLimits, Mode, Observer, QTable, Transition, Variant,
 };
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::plot::{CallMark, RouteTrace, Stretch, render_maze};
 use crate::run::{DEFAULT_BASE_SEED, RunConfig, RunError, RunSeed, run_observed};
 use crate::world::routes::landmark_routes;
@@ -106,7 +106,7 @@ pub fn greedy_route(
         max_steps,
         max_virtual: 10_000,
     };
-    let out = agent.episode(start, to, Mode::Real, limits, &mut run_rng(0, 0, 0), &mut tracer);
+    let out = agent.episode(start, to, Mode::Real, limits, &mut seeded_stream(0, 0, 0), &mut tracer);
     tracer.stretches.retain(|s| s.cells.len() > 1 || s.depth == 0);
     RouteTrace {
         start: from,

@@ -3,7 +3,7 @@
 //! legend template.
 
 use crate::base::ConfigError;
-use crate::run::{MAX_WINDOWS, PARAMS, Value};
+use crate::run::{MAX_WINDOWS, PARAMS, RawValue};
 
 /// The most bootstrap resamples per interval (the default is 1,000).
 pub const MAX_BOOTSTRAP: u64 = 100_000;
@@ -52,7 +52,7 @@ pub(crate) fn check_manifest_size<'a>(
 /// the names of its axes, its seeds and its bootstrap resamples.
 pub(crate) struct Sizes<'a> {
     pub maps: usize,
-    pub values: &'a [(Vec<Value>, bool)],
+    pub values: &'a [(Vec<RawValue>, bool)],
     pub axes: Vec<&'static str>,
     pub seeds: u64,
     pub bootstrap: u64,
@@ -99,7 +99,7 @@ impl Sizes<'_> {
         let ints = |key: &str| -> Vec<u64> {
             let i = PARAMS.iter().position(|p| p.name == key).expect("a parameter");
             let ints = self.values[i].0.iter().filter_map(|v| match v {
-                Value::Int(n) => Some((*n).max(1) as u64),
+                RawValue::Int(n) => Some((*n).max(1) as u64),
                 _ => None,
             });
             ints.collect()

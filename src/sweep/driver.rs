@@ -105,7 +105,7 @@ pub fn sweep_queue(
     let finished: Vec<Mutex<Option<Result<SweepReport, SweepError>>>> = live.iter().map(|_| Mutex::new(None)).collect();
     let end = |k: usize| {
         let (i, l) = &live[k];
-        let report = l.finalize(threads, t0);
+        let report = l.write_outputs(threads, t0);
         if let Ok(r) = &report {
             done(*i, r);
         }

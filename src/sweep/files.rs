@@ -12,7 +12,7 @@ use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::{AtomicFile, write_atomic};
-use crate::base::rng::run_rng;
+use crate::base::rng::seeded_stream;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
 };
@@ -198,7 +198,7 @@ pub(crate) fn window_summary(
     let len = windows[0].len;
     let mean = episodes as f64 / (len as f64 * scores.len() as f64);
     let main = windows.iter().any(|w| w.phase == Phase::Main);
-    let mut rng = run_rng(BOOTSTRAP_SEED, point as u64, k as u64);
+    let mut rng = seeded_stream(BOOTSTRAP_SEED, point as u64, k as u64);
     let (ci_low, ci_high) = spec.interval.interval(&scores, spec.bootstrap as usize, &mut rng);
     // A score is never negative, so an interval cut at 0 holds the truth exactly when the uncut one
     // does: the cut changes no coverage, and no band dips below the axis.

@@ -165,6 +165,15 @@ pub(crate) struct Contents {
     pub valid_len: u64,
 }
 
+/// Which of a sweep's `n_runs` runs `entries` hold, indexed by run id.
+pub(crate) fn done_runs(n_runs: u64, entries: &[Entry]) -> Vec<bool> {
+    let mut done = vec![false; n_runs as usize];
+    for e in entries {
+        done[e.run_id as usize] = true;
+    }
+    done
+}
+
 /// Reads a journal: every whole line is checked (it parses, its checksum holds, and `check` accepts the
 /// entry: it belongs to this sweep, its run exists, it has every window), and goes to
 /// [`Contents::entries`] or [`Contents::bad`]. A last line without its newline is a write that a kill
@@ -336,10 +345,7 @@ pub(crate) fn fits(
         return Err(format!(
             "run {} is not a run of this directory's shard {} (its runs have run_id % {} == {}): the line \
              is another shard's",
-            e.run_id,
-            shard,
-            shard.n,
-            shard.k
+            e.run_id, shard, shard.n, shard.k
         ));
     }
     let want = points[(e.run_id / spec.seeds) as usize].config.n_windows();

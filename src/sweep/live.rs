@@ -152,7 +152,7 @@ impl Live<'_> {
     }
 
     /// Writes the journal line and the rows of a run that is over, at once, as whole lines.
-    fn finish(
+    fn record_run(
         &self,
         run_id: u64,
         outcome: Result<crate::run::record::RunRecord, String>,
@@ -217,20 +217,20 @@ impl Live<'_> {
                 reported[i] = true;
                 // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
                 if !matches!(r, Err(RunError::Interrupted { .. })) {
-                    self.finish(chunk[i], r.map_err(|e| e.to_string()), bar);
+                    self.record_run(chunk[i], r.map_err(|e| e.to_string()), bar);
                 }
             })
         }));
         if let Err(panic) = outcome {
             let why = format!("internal error (a bug in rgoal): {}", panic_text(&panic));
             for (&run_id, _) in chunk.iter().zip(&reported).filter(|(_, r)| !**r) {
-                self.finish(run_id, Err(why.clone()), bar);
+                self.record_run(run_id, Err(why.clone()), bar);
             }
         }
     }
 
     /// Ends the sweep: every output file from the journal, in run order, and its report.
-    pub(crate) fn finalize(&self, threads: usize, t0: Instant) -> Result<SweepReport, SweepError> {
+    pub(crate) fn write_outputs(&self, threads: usize, t0: Instant) -> Result<SweepReport, SweepError> {
         if let Some(e) = self.write_failure.lock().expect("not poisoned").take() {
             return Err(e.into());
         }
@@ -352,10 +352,7 @@ fn resume(
         write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
         found.valid_len = good.len() as u64;
     }
-    let mut done = vec![false; spec.n_runs() as usize];
-    for e in &found.entries {
-        done[e.run_id as usize] = true;
-    }
+    let done = journal::done_runs(spec.n_runs(), &found.entries);
     let done_before = done.iter().filter(|&&d| d).count() as u64;
     let journal = journal::Appender::open(&journal_path, found.valid_len)
         .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;

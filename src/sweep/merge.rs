@@ -75,10 +75,7 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
 
     let entries = read_inputs(&inputs, out, &spec, &points, &sweep_id)?;
     let runs_failed = entries.iter().filter(|e| e.status == Status::Failed).count() as u64;
-    let mut have = vec![false; spec.n_runs() as usize];
-    for e in &entries {
-        have[e.run_id as usize] = true;
-    }
+    let have = journal::done_runs(spec.n_runs(), &entries);
     let missing_all: Vec<u64> = (0..spec.n_runs()).filter(|&r| !have[r as usize]).collect();
     let mut report = MergeReport {
         runs_total: spec.n_runs(),

@@ -172,10 +172,7 @@ pub(crate) fn already_complete(
     if !found.bad.is_empty() {
         return Ok(None);
     }
-    let mut done = vec![false; spec.n_runs() as usize];
-    for e in &found.entries {
-        done[e.run_id as usize] = true;
-    }
+    let done = journal::done_runs(spec.n_runs(), &found.entries);
     let owned = (0..spec.n_runs()).filter(|&r| opts.shard.owns(r));
     let all = owned.clone().all(|r| done[r as usize]);
     Ok(all.then(|| owned.count() as u64))

@@ -14,7 +14,7 @@ use serde::Deserialize;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::export::{MapColumns, ParamColumns};
-use crate::run::{DEFAULT_BASE_SEED, PARAMS, RunConfig, Value};
+use crate::run::{DEFAULT_BASE_SEED, PARAMS, RawValue, RunConfig};
 use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
@@ -77,7 +77,7 @@ pub struct SweepSpec {
     pub map_is_axis: bool,
     /// Per parameter of [`PARAMS`], in that order: its values (one for a scalar or an absent key) and
     /// whether it was written as a list.
-    pub values: Vec<(Vec<Value>, bool)>,
+    pub values: Vec<(Vec<RawValue>, bool)>,
     pub seeds: u64,
     pub base_seed: u64,
     /// Bootstrap resamples per confidence interval (for the bootstrap intervals).
@@ -309,7 +309,7 @@ impl SweepSpec {
             }
             t.insert(
                 p.name.into(),
-                list_or_scalar(vals.iter().map(Value::to_toml).collect(), *axis),
+                list_or_scalar(vals.iter().map(RawValue::to_toml).collect(), *axis),
             );
         }
         if let Some(main) = self.main_steps {
@@ -344,15 +344,15 @@ impl SweepSpec {
 /// list, and that no value comes twice: two grid points of one value would run the same seeds twice, and
 /// every CSV would hold each of their rows twice. Values are compared as the run takes them (`1` and
 /// `1.0` are one alpha, `0.0` and `-0.0` one beta).
-fn check_values(p: &crate::run::Param, vals: &[Value], axis: bool) -> Result<(), ConfigError> {
+fn check_values(p: &crate::run::Param, vals: &[RawValue], axis: bool) -> Result<(), ConfigError> {
     // A hashable form of a value as the run takes it: -0.0 is 0.0 (NaN was refused by `set`). A map of
     // them keeps the check linear (an axis may have a million values).
-    let key = |v: &Value| -> (u8, u64, String) {
+    let key = |v: &RawValue| -> (u8, u64, String) {
         match v {
-            Value::Int(i) => (0, *i as u64, String::new()),
-            Value::Float(f) => (1, (f + 0.0).to_bits(), String::new()),
-            Value::Str(s) => (2, 0, s.clone()),
-            Value::Bool(b) => (3, u64::from(*b), String::new()),
+            RawValue::Int(i) => (0, *i as u64, String::new()),
+            RawValue::Float(f) => (1, (f + 0.0).to_bits(), String::new()),
+            RawValue::Str(s) => (2, 0, s.clone()),
+            RawValue::Bool(b) => (3, u64::from(*b), String::new()),
         }
     };
     let mut taken: std::collections::HashMap<(u8, u64, String), usize> =
@@ -375,7 +375,7 @@ fn check_values(p: &crate::run::Param, vals: &[Value], axis: bool) -> Result<(),
 }
 
 /// The values of a key: a list (an axis) or a scalar.
-fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<Value>, bool), ConfigError> {
+fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<RawValue>, bool), ConfigError> {
     match v {
         toml::Value::Array(items) => {
             if items.is_empty() {
@@ -385,14 +385,14 @@ fn values_of(key: &str, v: &toml::Value) -> Result<(Vec<Value>, bool), ConfigErr
                 .iter()
                 .enumerate()
                 .map(|(i, item)| {
-                    Value::from_toml(item).ok_or_else(|| {
+                    RawValue::from_toml(item).ok_or_else(|| {
                         ConfigError::new(format!("{key}[{i}]"), format!("expected a single value, got {item}"))
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             Ok((vals, true))
         }
-        other => Value::from_toml(other)
+        other => RawValue::from_toml(other)
             .map(|v| (vec![v], false))
             .ok_or_else(|| ConfigError::new(key, format!("expected a value or a list of values, got {other}"))),
     }

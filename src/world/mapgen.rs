@@ -12,7 +12,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use super::maze::MAX_GRID_CELLS;
 use super::moves::Move;
 use crate::base::ConfigError;
-use crate::base::rng::{run_rng, uniform_below, uniform_f32};
+use crate::base::rng::{seeded_stream, uniform_below, uniform_f32};
 
 /// What to generate.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -36,7 +36,7 @@ const EXTRA_DOORS: f32 = 0.3;
 /// that order, so the same spec gives the same map.
 pub fn generate(spec: &MapSpec) -> Result<String, ConfigError> {
     check(spec)?;
-    let mut rng = run_rng(spec.seed, 0x6d61_7067_656e, 0);
+    let mut rng = seeded_stream(spec.seed, 0x6d61_7067_656e, 0);
     let mut grid = Grid::rooms(spec);
     grid.open_doors(&mut rng);
     grid.add_stubs(spec.wall_density, &mut rng);

@@ -10,7 +10,7 @@ use assert_cmd::Command;
 
 use rgoal::agent::EpisodeLimits;
 use rgoal::agent::{QInit, QTable};
-use rgoal::base::rng::run_rng;
+use rgoal::base::rng::seeded_stream;
 use rgoal::world::Env;
 use rgoal::world::{Landmark, Maze};
 
@@ -49,7 +49,7 @@ pub(crate) fn flat_table(env: &Env) -> QTable {
             value: -50.0,
             noise: 0.0,
         },
-        &mut run_rng(0, 0, 0),
+        &mut seeded_stream(0, 0, 0),
     )
 }
 

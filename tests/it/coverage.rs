@@ -5,7 +5,7 @@
 //! About 15 s in release; in a debug build it is skipped. Run it with:
 //!     cargo test --release --test it coverage::
 
-use rgoal::base::rng::run_rng;
+use rgoal::base::rng::seeded_stream;
 use rgoal::stats::MeanInterval;
 use rgoal::stats::coverage::{Population, coverage, improvement_coverage, iqm_coverage};
 
@@ -13,7 +13,7 @@ const REPLICATIONS: usize = 1500;
 const RESAMPLES: usize = 500;
 
 fn mean_cov(method: MeanInterval, population: Population, n: usize) -> f64 {
-    let mut rng = run_rng(16, n as u64, population as u64 * 8 + method as u64);
+    let mut rng = seeded_stream(16, n as u64, population as u64 * 8 + method as u64);
     coverage(method, population, n, REPLICATIONS, RESAMPLES, &mut rng)
 }
 
@@ -76,7 +76,7 @@ fn the_percentile_bootstrap_is_too_narrow_at_small_n_as_rgoal_0_1_reported_it() 
 #[cfg_attr(debug_assertions, ignore = "release only: cargo test --release --test it coverage::")]
 fn iqm_and_probability_of_improvement_hold_from_ten_seeds_and_not_at_three() {
     for p in [Population::Normal, Population::HeavyTailed, Population::Skewed] {
-        let seed = |n: usize| run_rng(17, n as u64, p as u64);
+        let seed = |n: usize| seeded_stream(17, n as u64, p as u64);
         for n in [10, 30] {
             let c = iqm_coverage(p, n, REPLICATIONS, RESAMPLES, &mut seed(n));
             assert!((0.915..=0.975).contains(&c), "IQM, {}, n = {n}: {c}", p.name());
@@ -106,7 +106,7 @@ fn maps_as_replicates_cover_the_mean_effect_over_layouts_and_fixed_maps_do_not()
             nested,
             REPLICATIONS,
             RESAMPLES,
-            &mut rgoal::base::rng::run_rng(16, n as u64, 9),
+            &mut rgoal::base::rng::seeded_stream(16, n as u64, 9),
         )
     };
     for n in [3, 10] {

@@ -6,7 +6,7 @@ use proptest::prelude::*;
 
 use rgoal::agent::{Action, QTable};
 use rgoal::agent::{Agent, EpisodeLimits, EpisodeOutcome, EpisodeStart, Mode, Observer, Transition};
-use rgoal::base::rng::run_rng;
+use rgoal::base::rng::seeded_stream;
 use rgoal::run::{RunConfig, RunSeed, run_observed};
 use rgoal::world::mapgen::{MapSpec, generate};
 use rgoal::world::{Env, N_MOVES};
@@ -171,7 +171,7 @@ proptest! {
         episodes in 1usize..20,
     ) {
         let env = Env::new(small_maze(map_seed, side, landmarks, 5));
-        let mut rng = run_rng(3, 4, seed);
+        let mut rng = seeded_stream(3, 4, seed);
         let config = RunConfig { depth, ..RunConfig::default() };
         let mut agent = Agent::new(&env, config.agent_params(), config.q_init(), &mut rng);
         let limits = EpisodeLimits { calls: true, budget: u64::MAX, max_steps: 1000, max_virtual: 10_000 };

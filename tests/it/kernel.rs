@@ -204,21 +204,26 @@ fn start_anywhere_and_beta_schedules_on_the_kernel() {
 /// and tables on the kernel too.
 #[test]
 fn every_agent_variant_on_the_kernel_equals_the_reference() {
-    use rgoal::agent::{Policy, Target, Value};
+    use rgoal::agent::{Policy, Target, ValueTerm};
     let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
     let variants = [
-        (Policy::EpsilonGreedy, Target::Sarsa, Value::Expectation, true),
-        (Policy::EpsilonGreedy, Target::Sarsa, Value::Expectation, false),
-        (Policy::Softmax, Target::QLearning, Value::Expectation, true),
-        (Policy::Softmax, Target::QLearning, Value::Expectation, false),
-        (Policy::Softmax, Target::QLearningAvailable, Value::Expectation, true),
-        (Policy::Softmax, Target::Sarsa, Value::Max, true),
-        (Policy::Softmax, Target::Sarsa, Value::Max, false),
-        (Policy::EpsilonGreedy, Target::QLearning, Value::Max, true),
+        (Policy::EpsilonGreedy, Target::Sarsa, ValueTerm::Expectation, true),
+        (Policy::EpsilonGreedy, Target::Sarsa, ValueTerm::Expectation, false),
+        (Policy::Softmax, Target::QLearning, ValueTerm::Expectation, true),
+        (Policy::Softmax, Target::QLearning, ValueTerm::Expectation, false),
+        (
+            Policy::Softmax,
+            Target::QLearningAvailable,
+            ValueTerm::Expectation,
+            true,
+        ),
+        (Policy::Softmax, Target::Sarsa, ValueTerm::Max, true),
+        (Policy::Softmax, Target::Sarsa, ValueTerm::Max, false),
+        (Policy::EpsilonGreedy, Target::QLearning, ValueTerm::Max, true),
         (
             Policy::EpsilonGreedy,
             Target::QLearningAvailable,
-            Value::Expectation,
+            ValueTerm::Expectation,
             false,
         ),
     ];

@@ -4,7 +4,7 @@
 //! without a change to this file, except to give it a value other than its default in `probe()`.
 
 use assert_cmd::Command;
-use rgoal::agent::{BetaSchedule, Policy, Start, Target, Value};
+use rgoal::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
 use rgoal::export::sweep::RunsRow;
 use rgoal::export::{ParamColumns, parse_rows};
 use rgoal::run::{PARAMS, RunConfig};
@@ -33,7 +33,7 @@ fn probe() -> RunConfig {
         policy: Policy::EpsilonGreedy,
         epsilon: 0.2,
         target: Target::QLearning,
-        value: Value::Max,
+        value: ValueTerm::Max,
         start: Start::Anywhere,
         beta_schedule: BetaSchedule::Linear,
         beta_end: 3.0,

@@ -4,7 +4,7 @@
 use crate::common::{CORRIDOR, HAND_ROW, L0, L1, L2, LIMITS, THREE, close, env, flat_table};
 use rgoal::agent::Action;
 use rgoal::agent::{Agent, AgentParams, EpisodeEnd, Mode, Observer, Transition};
-use rgoal::base::rng::run_rng;
+use rgoal::base::rng::seeded_stream;
 use rgoal::world::Move;
 use rgoal::world::{Cell, Landmark};
 
@@ -118,7 +118,7 @@ fn episode_with_a_call_and_a_return() {
     let mut agent = Agent::with_table(&env, params(1), flat_table(&env));
     certain_corridor(&mut agent);
     let mut log = Log::default();
-    let out = agent.episode(Cell(0), L2, Mode::Real, LIMITS, &mut run_rng(1, 2, 3), &mut log);
+    let out = agent.episode(Cell(0), L2, Mode::Real, LIMITS, &mut seeded_stream(1, 2, 3), &mut log);
     assert_eq!(out.end, EpisodeEnd::Goal);
     assert_eq!((out.steps, out.calls, out.virtual_transitions), (4, 1, 2));
 
@@ -162,7 +162,14 @@ fn thought_episode_teleports_and_updates_only_the_call() {
     certain_corridor(&mut agent);
     let before = agent.q().clone();
     let mut log = Log::default();
-    let out = agent.episode(Cell(0), L2, Mode::Thought, LIMITS, &mut run_rng(1, 2, 3), &mut log);
+    let out = agent.episode(
+        Cell(0),
+        L2,
+        Mode::Thought,
+        LIMITS,
+        &mut seeded_stream(1, 2, 3),
+        &mut log,
+    );
     assert_eq!(out.end, EpisodeEnd::Goal);
     // Call, teleport to L1, return, teleport to L2: 2 teleports count as the episode's steps.
     assert_eq!((out.steps, out.calls, out.virtual_transitions), (2, 1, 4));
@@ -194,7 +201,7 @@ fn start_on_the_goal_is_an_episode_of_zero_steps() {
     let env = env(CORRIDOR);
     let mut agent = Agent::with_table(&env, params(100), flat_table(&env));
     let mut log = Log::default();
-    let out = agent.episode(Cell(3), L1, Mode::Real, LIMITS, &mut run_rng(1, 2, 3), &mut log);
+    let out = agent.episode(Cell(3), L1, Mode::Real, LIMITS, &mut seeded_stream(1, 2, 3), &mut log);
     assert_eq!((out.end, out.steps, out.virtual_transitions), (EpisodeEnd::Goal, 0, 0));
     assert!(log.0.is_empty());
 }

@@ -7,8 +7,8 @@ use std::path::Path;
 use crate::common::{CORRIDOR, FOUR, HAND_ROW, L0, L1, L2, L3, LIMITS, THREE, close, env, flat_table};
 use rgoal::agent::{Action, QInit, QTable};
 use rgoal::agent::{Agent, AgentParams, EpisodeLimits, EpisodeStart, Mode, Observer, Transition};
-use rgoal::agent::{BetaSchedule, Policy, Start, Target, Value, Variant};
-use rgoal::base::rng::{run_rng, uniform_below};
+use rgoal::agent::{BetaSchedule, Policy, Start, Target, ValueTerm, Variant};
+use rgoal::base::rng::{seeded_stream, uniform_below};
 use rgoal::policy;
 use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
 use rgoal::world::{Cell, Landmark, Maze};
@@ -100,7 +100,7 @@ fn stackless_episode_with_nested_calls_resets_to_the_goal_by_hand() {
     set(&mut a, 4, L3, E, -1.8);
     set(&mut a, 5, L3, E, -0.6);
     let mut log = Log::default();
-    let out = a.episode(Cell(0), L3, Mode::Real, LIMITS, &mut run_rng(1, 2, 3), &mut log);
+    let out = a.episode(Cell(0), L3, Mode::Real, LIMITS, &mut seeded_stream(1, 2, 3), &mut log);
     assert_eq!((out.steps, out.calls, out.virtual_transitions), (6, 2, 3));
     let seen: Vec<_> = log
         .transitions
@@ -165,7 +165,7 @@ fn stackless_never_pushes_and_resets_to_the_goal_at_every_subgoal() {
 fn same_stream(env: &Env, a: &mut Agent, b: &mut Agent, episodes: usize) -> (Vec<Transition>, Vec<Transition>) {
     let env_landmarks = env.n_landmarks() as u32;
     let (mut la, mut lb) = (Log::default(), Log::default());
-    let (mut ra, mut rb) = (run_rng(5, 6, 7), run_rng(5, 6, 7));
+    let (mut ra, mut rb) = (seeded_stream(5, 6, 7), seeded_stream(5, 6, 7));
     for _ in 0..episodes {
         let (s, g) = (
             uniform_below(&mut ra, env_landmarks),
@@ -192,7 +192,7 @@ fn stackless_with_one_level_is_the_stack_with_one_level() {
     // With S = 1 a call is made only from the goal G, so a stack would pop G: the two agents coincide,
     // V terms included (V_G(m) - V_G(G) = V_G(m)).
     let env = Env::new(Maze::load(Path::new("maps/four-rooms.txt")).unwrap());
-    let mut rng = run_rng(1, 1, 1);
+    let mut rng = seeded_stream(1, 1, 1);
     let q = QTable::new(
         &env,
         QInit {
@@ -266,7 +266,7 @@ impl Sarsa<'_> {
 #[test]
 fn depth_zero_is_plain_sarsa_step_for_step() {
     let env = Env::new(Maze::load(Path::new("maps/paper-fig4.txt")).unwrap());
-    let mut rng = run_rng(9, 9, 9);
+    let mut rng = seeded_stream(9, 9, 9);
     let params = AgentParams {
         depth: 0,
         ..AgentParams::default()
@@ -343,7 +343,7 @@ fn epsilon_greedy_v_term_and_choice_by_hand() {
         },
     );
     greedy.q_mut().row_mut(Cell(0), L1).copy_from_slice(&HAND_ROW);
-    let mut rng = run_rng(1, 2, 3);
+    let mut rng = seeded_stream(1, 2, 3);
     assert!((0..200).all(|_| greedy.choose(Cell(0), L1, true, &mut rng) == E));
     let mut uniform = agent(
         &env,
@@ -465,7 +465,7 @@ fn max_v_term_by_hand() {
         &env,
         100,
         Variant {
-            value: Value::Max,
+            value: ValueTerm::Max,
             ..Variant::default()
         },
     );
@@ -478,7 +478,7 @@ fn max_v_term_by_hand() {
         &env,
         100,
         Variant {
-            value: Value::Max,
+            value: ValueTerm::Max,
             policy: Policy::EpsilonGreedy,
             ..Variant::default()
         },
@@ -517,7 +517,7 @@ fn a_start_anywhere_episode_by_hand_and_in_a_run() {
         row[0] = -1.0;
     }
     let mut log = Log::default();
-    let out = a.episode(Cell(1), L1, Mode::Real, LIMITS, &mut run_rng(1, 1, 1), &mut log);
+    let out = a.episode(Cell(1), L1, Mode::Real, LIMITS, &mut seeded_stream(1, 1, 1), &mut log);
     assert_eq!(out.steps, 2);
     close(a.q().get(Cell(1), L1, E), -1.1);
 
@@ -576,7 +576,7 @@ fn variant_runs_are_deterministic_and_differ_from_the_paper_agent() {
             ..base.clone()
         },
         RunConfig {
-            value: Value::Max,
+            value: ValueTerm::Max,
             ..base.clone()
         },
         RunConfig {

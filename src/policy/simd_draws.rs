@@ -3,7 +3,7 @@
 //! ([`sample_weights`], [`expectation_weights`]), lane by lane the operations of the definitions in
 //! [`super::weights`].
 
-use super::lanes::{max8_lanes, scan8_lanes, weights8};
+use super::lanes::{max8_scalar, scan8_scalar, weights8};
 use super::weights::Chunk;
 use super::{LANES, Lanes};
 
@@ -11,10 +11,10 @@ use super::{LANES, Lanes};
 /// entries, bit for bit (the total is the scan's last lane, the same tree as `sum8`, and 0 + x = x).
 /// This is the definition; [`sample8`] is the same in SIMD registers.
 #[inline(always)]
-pub fn sample8_lanes(q: Lanes, beta: f32, u: f32) -> usize {
-    let max = max8_lanes(q);
+pub fn sample8_scalar(q: Lanes, beta: f32, u: f32) -> usize {
+    let max = max8_scalar(q);
     let w = weights8(q, LANES, max, beta);
-    let p = scan8_lanes(w);
+    let p = scan8_scalar(w);
     let target = u * p[LANES - 1];
     let mut above = 0u32;
     let mut live = 0u32;
@@ -29,7 +29,7 @@ pub fn sample8_lanes(q: Lanes, beta: f32, u: f32) -> usize {
     }
 }
 
-/// [`sample8_lanes`] kept in SIMD registers from the load to the choice.
+/// [`sample8_scalar`] kept in SIMD registers from the load to the choice.
 #[inline(always)]
 pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
     #[cfg(target_arch = "x86_64")]
@@ -62,7 +62,7 @@ pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        sample8_lanes(*q, beta, u)
+        sample8_scalar(*q, beta, u)
     }
 }
 
@@ -159,7 +159,7 @@ pub fn expectation_weights(w: &[Chunk], moves: &Lanes, calls: &[f32]) -> f32 {
 #[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
-    use crate::base::rng::{run_rng, uniform_f32};
+    use crate::base::rng::{seeded_stream, uniform_f32};
     use crate::policy::weights::{self, RowWeights};
     use crate::world::Landmark;
     use rand::RngExt;
@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn the_simd_draws_over_stored_weights_equal_their_definitions_bit_for_bit() {
-        let mut rng = run_rng(7, 7, 7);
+        let mut rng = seeded_stream(7, 7, 7);
         for i in 0..3000 {
             // Rows of 8 moves and 2 to 50 calls with wide ranges and ties, as updated values leave them
             // (offsets above and below the row's maximum), under betas across 0-100.
