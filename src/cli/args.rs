@@ -6,12 +6,11 @@ use std::path::PathBuf;
 use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
 
+use super::choices::{EffectFlag, KindFlag, MapsFlag};
 use super::run_flags::RunFlags;
 use rgoal::run::{BATCH, DEFAULT_BASE_SEED};
 use rgoal::stats::MeanInterval;
-use rgoal::study::compare::{MapsAs, Metric, RESAMPLES};
-use rgoal::study::effect::Effect;
-use rgoal::study::figure::Kind;
+use rgoal::study::compare::{Metric, RESAMPLES};
 use rgoal::study::reproduce::known_experiments;
 
 #[derive(Parser)]
@@ -206,8 +205,8 @@ pub(crate) struct PlotArgs {
     pub facet: Option<String>,
     /// What to draw: learning curves, each run's final score against --x, a heat map over --x and --y,
     /// or the effect of --by against --x.
-    #[arg(long, value_enum, default_value_t = Kind::Curves)]
-    pub kind: Kind,
+    #[arg(long, value_enum, default_value_t = KindFlag::Curves)]
+    pub kind: KindFlag,
     /// The parameter along the x axis of --kind final, heatmap and effect.
     #[arg(long, value_name = "KEY")]
     pub x: Option<String>,
@@ -233,12 +232,12 @@ pub(crate) struct PlotArgs {
     #[arg(long)]
     pub baseline: Option<String>,
     /// The effect --kind effect draws: the ratio of the means or their difference.
-    #[arg(long, value_enum, default_value_t = Effect::Ratio)]
-    pub effect: Effect,
+    #[arg(long, value_enum, default_value_t = EffectFlag::Ratio)]
+    pub effect: EffectFlag,
     /// What intervals over several maps resample: auto (generated maps are replicates, map files
     /// fixed), fixed or replicates.
-    #[arg(long, value_enum, default_value_t = MapsAs::Auto)]
-    pub maps: MapsAs,
+    #[arg(long, value_enum, default_value_t = MapsFlag::Auto)]
+    pub maps: MapsFlag,
     /// A logarithmic x axis (--kind final and effect).
     #[arg(long)]
     pub log_x: bool,
@@ -354,8 +353,8 @@ pub(crate) struct CompareArgs {
     pub within: Option<String>,
     /// What the intervals resample where runs pool several maps: auto (generated maps are replicates,
     /// map files fixed), fixed (runs within each map) or replicates (maps, then runs within them).
-    #[arg(long, value_enum, default_value_t = MapsAs::Auto)]
-    pub maps: MapsAs,
+    #[arg(long, value_enum, default_value_t = MapsFlag::Auto)]
+    pub maps: MapsFlag,
     /// Bootstrap resamples per interval (at most 100,000).
     #[arg(long, default_value_t = RESAMPLES, value_parser = resample_count)]
     pub resamples: usize,

@@ -371,7 +371,7 @@ fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
     let opts = PlotOptions {
         filters: args.filter.clone(),
         facet: args.facet.clone(),
-        kind: args.kind,
+        kind: args.kind.into(),
         x: args.x.clone(),
         y: args.y.clone(),
         metric: args.metric,
@@ -379,8 +379,8 @@ fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
         legend: args.legend.clone(),
         by: args.by.clone(),
         baseline: args.baseline.clone(),
-        effect: args.effect,
-        maps: args.maps,
+        effect: args.effect.into(),
+        maps: args.maps.into(),
         log_x: args.log_x,
         log_y: args.log_y,
         interval: args.interval,
@@ -516,7 +516,7 @@ fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
         resamples: args.resamples,
         filters: args.filter.clone(),
         within: args.within.clone(),
-        maps: args.maps,
+        maps: args.maps.into(),
     };
     let plot = match &args.plot {
         Some(_) if args.within.is_some() => {

@@ -11,6 +11,7 @@
 //! failure, 130 after Ctrl-C. clap prints help and its own refusals, also with status 2.
 
 mod args;
+mod choices;
 mod commands;
 #[cfg(test)]
 mod doc_commands;

@@ -224,7 +224,7 @@ fn scores(metric: Metric, r: &MetricsRow) -> Result<(f64, f64), ConfigError> {
 }
 
 /// Where a comparison's maps come from, which decides what its intervals resample.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum MapsAs {
     /// Generated maps are replicates (draws of a generator, whose layouts vary), map files are fixed.

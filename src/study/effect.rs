@@ -15,10 +15,12 @@ use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, Series};
 
 /// What an effect is: the value's mean over the baseline's, or minus it.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Effect {
+    /// The value's mean over the baseline's (no effect: 1).
     #[default]
     Ratio,
+    /// The value's mean minus the baseline's (no effect: 0).
     Difference,
 }
 
@@ -31,11 +33,19 @@ impl Effect {
         }
     }
 
-    fn name(self) -> &'static str {
+    /// Its name, as figures and the command line write it.
+    pub fn name(self) -> &'static str {
         match self {
             Effect::Ratio => "ratio",
             Effect::Difference => "difference",
         }
+    }
+}
+
+/// Its name, as [`Effect::name`] gives it.
+impl std::fmt::Display for Effect {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -45,21 +45,20 @@ pub struct PlotOptions {
     pub interval: Option<MeanInterval>,
 }
 
-/// What `rgoal plot` draws.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+/// What a sweep's figure draws (`rgoal plot --kind`).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum Kind {
     /// Learning curves: episodes per step against real steps (`summary.csv`).
     #[default]
     Curves,
-    /// Each run's metric (`metrics.csv`; the final score unless `--metric` says otherwise) against the
-    /// parameter `--x`: the mean over seeds and its interval per value, a line per value of the other
-    /// axes.
+    /// Each run's metric (`metrics.csv`) against the parameter `x` of the options: the mean over seeds
+    /// and its interval per value, a line per value of the other axes.
     Final,
-    /// The mean metric over seeds in a cell per pair of values of `--x` and `--y`, annotated; a panel
-    /// per value of `--facet`.
+    /// The mean metric over seeds in a cell per pair of values of `x` and `y`, annotated; a panel per
+    /// value of `facet`.
     Heatmap,
-    /// The effect of `--by` (each value against `--baseline`: a ratio or a difference of means) on the
-    /// metric against `--x`, a line per value of the other axes, with 95% intervals and a line at no
+    /// The effect of the axis `by` (each value against `baseline`: a ratio or a difference of means) on
+    /// the metric against `x`, a line per value of the other axes, with 95% intervals and a line at no
     /// effect.
     Effect,
 }
