@@ -10,8 +10,8 @@ use super::document::{Block, Document, code, from_markdown, text};
 use super::sweep::SectionOptions;
 use crate::base::fs::read_input_if_any;
 use crate::study::StudyError;
+use crate::study::experiments::{LANDMARK_USE, VARIANTS, experiments};
 use crate::study::figure::PlotOptions;
-use crate::study::reproduce::{LANDMARK_USE, VARIANTS, experiments};
 use crate::study::studies::STUDIES;
 use crate::sweep::manifest;
 

@@ -12,6 +12,7 @@ pub mod coverage;
 pub mod drawn;
 pub mod effect;
 mod error;
+pub(crate) mod experiments;
 pub mod figure;
 mod final_score;
 pub mod inputs;

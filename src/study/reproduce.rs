@@ -1,11 +1,15 @@
-//! The paper's experiments end to end: their sweeps (configs in `scripts/sweeps/`), their figures, the
-//! maze and a route. (The figure of any sweep directory, for `rgoal plot`, is `figure.rs`'s.)
+//! The paper's experiments end to end: their sweeps (configs in `scripts/sweeps/`) in one work queue,
+//! their figures as each sweep ends, then the landmark-use heat map, the maze and a route. (Which
+//! experiments there are is `experiments.rs`; the figure of any sweep directory, for `rgoal plot`, is
+//! `figure.rs`'s.)
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::StudyError;
+use super::experiments::{LANDMARK_USE, PAPER_MAP, VARIANTS, config_path};
+pub use super::experiments::{experiments, known_experiments};
 use super::figure::{PlotOptions, render_sweep_dir};
 use super::landmark_use::landmark_use_figure;
 use super::route::route_figure;
@@ -16,26 +20,6 @@ use crate::base::{ConfigError, FileError};
 use crate::plot::{Format, render_maze};
 use crate::sweep::{QueueReport, Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
 use crate::world::{Env, Maze};
-
-/// The paper's experiments, by the stem of their config in `scripts/sweeps/` and of their outputs.
-pub(crate) const PAPER_EXPERIMENTS: [&str; 3] = ["fig5", "fig6", "fig7"];
-
-/// The comparisons of the variants (see [`crate::agent::variant`]), drawn beside the paper's.
-pub(crate) const VARIANT_EXPERIMENTS: [&str; 3] = ["stackless", "think-no-pretrain", "beta-annealing"];
-
-/// The comparison of every switch of the authors' code with the paper's agent (see [`variants`]).
-pub(crate) const VARIANTS: &str = "variants";
-
-/// The heat map of landmark use: its config in `scripts/sweeps/` and its outputs' stem.
-pub(crate) const LANDMARK_USE: &str = "landmark-use";
-
-/// Every learning-curve experiment `reproduce` runs, in order.
-pub fn experiments() -> impl Iterator<Item = &'static str> {
-    PAPER_EXPERIMENTS.into_iter().chain(VARIANT_EXPERIMENTS)
-}
-
-/// The map of the paper's experiments.
-pub(crate) const PAPER_MAP: &str = "maps/paper-fig4.txt";
 
 /// How to reproduce.
 #[derive(Clone, Debug)]
@@ -62,24 +46,6 @@ pub struct ExperimentReport {
     pub name: String,
     pub sweep: SweepReport,
     pub figure: PathBuf,
-}
-
-/// The config file of an experiment.
-pub(crate) fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
-    configs.join(if quick {
-        format!("{name}-quick.toml")
-    } else {
-        format!("{name}.toml")
-    })
-}
-
-/// Every experiment `reproduce --only` knows, in the order it runs them: the learning-curve experiments,
-/// the landmark-use heat map, the variants and the studies.
-pub fn known_experiments() -> Vec<&'static str> {
-    experiments()
-        .chain([LANDMARK_USE, VARIANTS])
-        .chain(STUDIES.iter().map(|s| s.name))
-        .collect()
 }
 
 /// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then

@@ -111,7 +111,7 @@ fn near_pairs(spec: &SweepSpec, points: &[GridPoint]) -> HashMap<(usize, u64), O
 }
 
 /// The entries a sweep's files are made from, sorted by run id, one per run: in memory, or in a journal
-/// by its [`Index`] (read back a slice of runs at a time, so that they are never all in memory).
+/// by its [`Index`](super::journal::Index) (read back a slice of runs at a time, so that they are never all in memory).
 pub(crate) enum Entries<'a> {
     InMemory(&'a [Entry]),
     Journal { path: &'a Path, spans: &'a [Span] },

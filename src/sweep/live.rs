@@ -56,7 +56,7 @@ pub(crate) struct Live<'a> {
     pub(crate) batches_left: AtomicU64,
 }
 
-/// Opens a sweep's directory, and reads what its journal holds: see [`sweep`].
+/// Opens a sweep's directory, and reads what its journal holds: see [`sweep`](super::sweep).
 pub(crate) fn open_sweep<'a>(
     spec: &'a SweepSpec,
     opts: &'a SweepOptions,

@@ -70,7 +70,8 @@ pub(crate) struct ParsedMaps {
     pub unchecked: Vec<Unchecked>,
 }
 
-/// [`maps_of`] without making the generated maps: they are returned to be checked.
+/// The maps of the `map` value `v` (as the tests' `maps_of` gives them) without making the generated
+/// maps: they are returned to be checked.
 pub(crate) fn parse_maps(v: &toml::Value, base: &Path) -> Result<ParsedMaps, ConfigError> {
     let mut unchecked = Vec::new();
     let (maps, axis) = match v {

@@ -4,7 +4,7 @@
 //! `m` landmark. Landmarks are numbered 0, 1, 2, ... in reading order. All rows have the same length;
 //! a trailing `\r` and empty trailing lines are accepted. Anything outside the grid counts as wall.
 //!
-//! Parsing never panics: every way a map can be wrong is a [`MapError`] that names the file, the line
+//! Parsing never panics: every way a map can be wrong is a [`MapError`](super::MapError) that names the file, the line
 //! and the column, and says what would be right.
 
 use std::collections::VecDeque;
