@@ -7,7 +7,8 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use super::error::SweepError;
-use super::live::{Live, Stage, open_sweep};
+use super::live::Live;
+use super::open::{Stage, open_sweep};
 use super::spec::SweepSpec;
 use super::{SweepOptions, SweepReport};
 use crate::run::BATCH;

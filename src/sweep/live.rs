@@ -1,141 +1,51 @@
-//! One sweep in a work queue, from its opened directory to its files: the runs left to do (read from
-//! the journal on resume), each run's journal line and rows as soon as it is over, and the files made
-//! from the journal at the end.
+//! One sweep in a work queue, once it is open (`open.rs`): its runs left to do, each run's journal line
+//! and rows as soon as it is over, and the files made from the journal at the end.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use super::error::SweepError;
-use super::files::{Entries, runs_csv_rows, write_outputs, write_runs_csv};
+use super::files::{Entries, runs_csv_rows, write_outputs};
 use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
-use super::open::{already_complete, open_dir, unusable};
 use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
-use crate::base::fs::{DirLock, RecordAppender, write_atomic};
-use crate::run::{BATCH, RunError, RunSeed, check_memory};
+use crate::base::fs::{DirLock, RecordAppender};
+use crate::run::{RunError, RunSeed};
 use crate::world::Env;
-
-/// A sweep once its directory is open: complete already, or with runs to do.
-pub(crate) enum Stage<'a> {
-    Complete(SweepReport),
-    Live(Box<Live<'a>>),
-}
 
 /// A sweep with runs to do: its grid, maps, directory (locked), open files and the runs left.
 pub(crate) struct Live<'a> {
-    spec: &'a SweepSpec,
-    opts: &'a SweepOptions,
-    points: Vec<GridPoint>,
-    envs: Vec<Env>,
-    _lock: DirLock,
-    manifest: Manifest,
-    sweep_id: String,
-    sinks: Mutex<Sinks>,
-    journal_path: PathBuf,
-    runs_path: PathBuf,
-    done_before: u64,
-    pub(crate) todo: Vec<u64>,
-    repaired: Vec<(usize, String)>,
-    grown: Option<u64>,
+    pub(super) spec: &'a SweepSpec,
+    pub(super) opts: &'a SweepOptions,
+    pub(super) points: Vec<GridPoint>,
+    pub(super) envs: Vec<Env>,
+    pub(super) _lock: DirLock,
+    pub(super) manifest: Manifest,
+    pub(super) sweep_id: String,
+    pub(super) sinks: Mutex<Sinks>,
+    pub(super) journal_path: PathBuf,
+    pub(super) runs_path: PathBuf,
+    pub(super) done_before: u64,
+    pub(super) todo: Vec<u64>,
+    pub(super) repaired: Vec<(usize, String)>,
+    pub(super) grown: Option<u64>,
     /// Every run was done and only the summary's settings changed.
-    resummarise: bool,
+    pub(super) resummarise: bool,
     /// Set by a failed write, or by a failed run with `fail_fast`: the sweep's other batches are skipped.
-    stop: AtomicBool,
-    write_failure: Mutex<Option<FileError>>,
-    pub(crate) steps: AtomicU64,
+    pub(super) stop: AtomicBool,
+    pub(super) write_failure: Mutex<Option<FileError>>,
+    pub(super) steps: AtomicU64,
     /// The CPU time this invocation's threads spent in this sweep's runs, all threads together.
-    pub(crate) busy_nanos: AtomicU64,
+    pub(super) busy_nanos: AtomicU64,
     /// When this invocation opened the sweep, for its entry in the manifest's history.
-    started: String,
-    ran: AtomicU64,
-    pub(crate) batches_left: AtomicU64,
-}
-
-/// Opens a sweep's directory, and reads what its journal holds: see [`sweep`](super::sweep).
-pub(crate) fn open_sweep<'a>(
-    spec: &'a SweepSpec,
-    opts: &'a SweepOptions,
-    threads: usize,
-    t0: Instant,
-) -> Result<Stage<'a>, SweepError> {
-    spec.format.check_built()?;
-    let points: Vec<GridPoint> = spec.points().collect();
-    // At most a batch of runs per thread holds a Q table at once.
-    let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
-    let envs = load_maps(spec, &points, in_flight)?;
-    let dir = &opts.out;
-    let super::open::Opened {
-        lock,
-        manifest,
-        was_complete,
-        outputs_changed,
-        grown,
-    } = open_dir(dir, spec, opts, &envs)?;
-    let sweep_id = manifest.fingerprint();
-    // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
-    // manifest keeps the command and commit that made its runs). Unless the config summarises or draws
-    // them otherwise: then the files are made again from the journal, with no run.
-    let complete = match was_complete {
-        true => already_complete(dir, spec, &points, opts, &sweep_id)?,
-        false => None,
-    };
-    if let (Some(done), false) = (complete, outputs_changed) {
-        return Ok(Stage::Complete(SweepReport {
-            runs_in_shard: manifest.runs_in_shard,
-            done_before: done,
-            ran: 0,
-            failed: 0,
-            first_failure: None,
-            repaired: Vec::new(),
-            resummarised: false,
-            complete: true,
-            already_complete: true,
-            grown,
-            interrupted: false,
-            threads,
-            steps: 0,
-            wall_seconds: t0.elapsed().as_secs_f64(),
-            peak_rss_bytes: crate::base::os::peak_rss_bytes(),
-        }));
-    }
-    let manifest_path = dir.join(manifest::FILE);
-    write_atomic(&manifest_path, manifest.encode()?.as_bytes())
-        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
-    let Resumed {
-        sinks,
-        done_before,
-        todo,
-        repaired,
-    } = resume(dir, spec, &points, opts, &sweep_id)?;
-    Ok(Stage::Live(Box::new(Live {
-        spec,
-        opts,
-        points,
-        envs,
-        _lock: lock,
-        manifest,
-        sweep_id,
-        journal_path: sinks.journal_path.clone(),
-        runs_path: sinks.runs_path.clone(),
-        sinks: Mutex::new(sinks),
-        done_before,
-        todo,
-        repaired,
-        grown,
-        resummarise: complete.is_some() && outputs_changed,
-        stop: AtomicBool::new(false),
-        write_failure: Mutex::new(None),
-        steps: AtomicU64::new(0),
-        busy_nanos: AtomicU64::new(0),
-        started: manifest::now(),
-        ran: AtomicU64::new(0),
-        batches_left: AtomicU64::new(0),
-    })))
+    pub(super) started: String,
+    pub(super) ran: AtomicU64,
+    pub(super) batches_left: AtomicU64,
 }
 
 impl Live<'_> {
@@ -297,98 +207,13 @@ impl Live<'_> {
     }
 }
 
-/// Loads the maps of a sweep and checks every grid point against its map, and that `agents` Q tables of
-/// each map fit in memory, before any is allocated.
-fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
-    let available = crate::base::os::available_memory_bytes();
-    let mut envs = Vec::with_capacity(spec.map_sources.len());
-    for (source, name) in spec.map_sources.iter().zip(&spec.maps) {
-        let maze = source.load()?;
-        check_memory(&maze, Path::new(name), agents, available)?;
-        envs.push(Env::new(maze));
-    }
-    for point in points {
-        point.config.validate_for(envs[point.map].maze())?;
-    }
-    Ok(envs)
-}
-
 /// The journal and, for a sweep of CSV rows, `runs.csv` open for appending, both cut back to whole
 /// records.
-struct Sinks {
-    journal: journal::Appender,
-    journal_path: PathBuf,
-    runs: Option<RecordAppender>,
-    runs_path: PathBuf,
-}
-
-/// Where a sweep resumes: its open files, the runs done before, the runs to do, and the bad journal
-/// lines that `--repair` dropped.
-struct Resumed {
-    sinks: Sinks,
-    done_before: u64,
-    pub(crate) todo: Vec<u64>,
-    repaired: Vec<(usize, String)>,
-}
-
-/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` (of a CSV
-/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard
-/// still to run. A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
-/// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
-fn resume(
-    dir: &Path,
-    spec: &SweepSpec,
-    points: &[GridPoint],
-    opts: &SweepOptions,
-    sweep_id: &str,
-) -> Result<Resumed, SweepError> {
-    let journal_path = dir.join(journal::FILE);
-    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, opts.shard, e))?;
-    if let Some(first) = found.bad.first() {
-        if !opts.repair {
-            return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());
-        }
-        let good: String = found.entries.iter().map(Entry::line).collect();
-        write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
-        found.valid_len = good.len() as u64;
-    }
-    let done = journal::done_runs(spec.n_runs(), &found.entries);
-    let done_before = done.iter().filter(|&&d| d).count() as u64;
-    let journal = journal::Appender::open(&journal_path, found.valid_len)
-        .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
-    let runs_path = dir.join(spec.format.file());
-    let runs = match spec.format {
-        RunsFormat::Csv => {
-            let mut sorted = found.entries;
-            sorted.sort_by_key(|e| e.run_id);
-            write_runs_csv(&runs_path, spec, points, &sorted)?;
-            drop(sorted);
-            let runs_len = std::fs::metadata(&runs_path)
-                .map_err(|e| unusable(&runs_path, "cannot read", e))?
-                .len();
-            Some(RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?)
-        }
-        RunsFormat::Parquet => None,
-    };
-    let mut todo: Vec<u64> = (0..spec.n_runs())
-        .filter(|&r| opts.shard.owns(r) && !done[r as usize])
-        .collect();
-    if let Some(limit) = opts.limit {
-        todo.truncate(limit as usize);
-    }
-    let sinks = Sinks {
-        journal,
-        journal_path,
-        runs,
-        runs_path,
-    };
-    let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
-    Ok(Resumed {
-        sinks,
-        done_before,
-        todo,
-        repaired,
-    })
+pub(super) struct Sinks {
+    pub(super) journal: journal::Appender,
+    pub(super) journal_path: PathBuf,
+    pub(super) runs: Option<RecordAppender>,
+    pub(super) runs_path: PathBuf,
 }
 
 fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {

@@ -10,8 +10,10 @@
 //! the files are byte-identical whatever the thread count, the shard split or the interruptions.
 //!
 //! The files: `spec.rs` reads a config into a grid (`maps.rs` its `map` key, generated maps included,
-//! `bounds.rs` its limits, `format.rs` its `format` key), `open.rs` opens and locks a directory,
-//! `grow.rs` grows a finished sweep, `driver.rs` runs one sweep or a queue of several on one pool,
+//! `bounds.rs` its limits, `format.rs` its `format` key), `open.rs` opens a sweep (its maps, its locked
+//! directory, growth by `grow.rs`, the resume from its journal), `live.rs` is an open sweep with runs to
+//! do (each run's lines as it ends, the files at the end), `driver.rs` runs one sweep or a queue of
+//! several on one pool,
 //! `journal.rs` and `manifest.rs` are the directory's record, `files.rs` makes the output files from the
 //! journal, `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
 

@@ -1,18 +1,199 @@
-//! Opening a sweep directory: create it, take its lock, and check that the sweep it holds is this one
-//! (or one this one grows, see [`super::grow`]).
+//! Opening a sweep, all of it in one place: load and check its maps, create its directory and take its
+//! lock, check that the sweep it holds is this one (or one this one grows, see [`super::grow`]), and
+//! resume from its journal (repairing it if asked), so that what [`open_sweep`] returns is either a
+//! sweep already complete or a [`Live`] one with its files open and its runs to do.
 
 use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64};
+use std::time::Instant;
 
-use super::SweepOptions;
 use super::error::SweepError;
+use super::files::write_runs_csv;
 use super::grow::{grows, write_grown_journal};
-use super::journal::{self, fits};
+use super::journal::{self, Entry, bad_journal, fits};
+use super::live::{Live, Sinks};
 use super::manifest::{self, Manifest};
-use super::spec::{GridPoint, OUTPUT_KEYS, SweepSpec};
-use crate::base::fs::{DirLock, remove_stale_temps, write_atomic};
+use super::spec::{GridPoint, OUTPUT_KEYS, RunsFormat, SweepSpec};
+use super::{SweepOptions, SweepReport};
+use crate::base::fs::{DirLock, RecordAppender, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
+use crate::run::{BATCH, check_memory};
 use crate::world::Env;
+
+/// A sweep once its directory is open: complete already, or with runs to do.
+pub(crate) enum Stage<'a> {
+    Complete(SweepReport),
+    Live(Box<Live<'a>>),
+}
+
+/// Opens a sweep's directory, and reads what its journal holds: see [`sweep`](super::sweep).
+pub(crate) fn open_sweep<'a>(
+    spec: &'a SweepSpec,
+    opts: &'a SweepOptions,
+    threads: usize,
+    t0: Instant,
+) -> Result<Stage<'a>, SweepError> {
+    spec.format.check_built()?;
+    let points: Vec<GridPoint> = spec.points().collect();
+    // At most a batch of runs per thread holds a Q table at once.
+    let in_flight = ((threads * BATCH) as u64).min(spec.n_runs());
+    let envs = load_maps(spec, &points, in_flight)?;
+    let dir = &opts.out;
+    let Opened {
+        lock,
+        manifest,
+        was_complete,
+        outputs_changed,
+        grown,
+    } = open_dir(dir, spec, opts, &envs)?;
+    let sweep_id = manifest.fingerprint();
+    // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
+    // manifest keeps the command and commit that made its runs). Unless the config summarises or draws
+    // them otherwise: then the files are made again from the journal, with no run.
+    let complete = match was_complete {
+        true => already_complete(dir, spec, &points, opts, &sweep_id)?,
+        false => None,
+    };
+    if let (Some(done), false) = (complete, outputs_changed) {
+        return Ok(Stage::Complete(SweepReport {
+            runs_in_shard: manifest.runs_in_shard,
+            done_before: done,
+            ran: 0,
+            failed: 0,
+            first_failure: None,
+            repaired: Vec::new(),
+            resummarised: false,
+            complete: true,
+            already_complete: true,
+            grown,
+            interrupted: false,
+            threads,
+            steps: 0,
+            wall_seconds: t0.elapsed().as_secs_f64(),
+            peak_rss_bytes: crate::base::os::peak_rss_bytes(),
+        }));
+    }
+    let manifest_path = dir.join(manifest::FILE);
+    write_atomic(&manifest_path, manifest.encode()?.as_bytes())
+        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
+    let Resumed {
+        sinks,
+        done_before,
+        todo,
+        repaired,
+    } = resume(dir, spec, &points, opts, &sweep_id)?;
+    Ok(Stage::Live(Box::new(Live {
+        spec,
+        opts,
+        points,
+        envs,
+        _lock: lock,
+        manifest,
+        sweep_id,
+        journal_path: sinks.journal_path.clone(),
+        runs_path: sinks.runs_path.clone(),
+        sinks: Mutex::new(sinks),
+        done_before,
+        todo,
+        repaired,
+        grown,
+        resummarise: complete.is_some() && outputs_changed,
+        stop: AtomicBool::new(false),
+        write_failure: Mutex::new(None),
+        steps: AtomicU64::new(0),
+        busy_nanos: AtomicU64::new(0),
+        started: manifest::now(),
+        ran: AtomicU64::new(0),
+        batches_left: AtomicU64::new(0),
+    })))
+}
+
+/// Loads the maps of a sweep and checks every grid point against its map, and that `agents` Q tables of
+/// each map fit in memory, before any is allocated.
+fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
+    let available = crate::base::os::available_memory_bytes();
+    let mut envs = Vec::with_capacity(spec.map_sources.len());
+    for (source, name) in spec.map_sources.iter().zip(&spec.maps) {
+        let maze = source.load()?;
+        check_memory(&maze, Path::new(name), agents, available)?;
+        envs.push(Env::new(maze));
+    }
+    for point in points {
+        point.config.validate_for(envs[point.map].maze())?;
+    }
+    Ok(envs)
+}
+
+/// Where a sweep resumes: its open files, the runs done before, the runs to do, and the bad journal
+/// lines that `--repair` dropped.
+struct Resumed {
+    sinks: Sinks,
+    done_before: u64,
+    todo: Vec<u64>,
+    repaired: Vec<(usize, String)>,
+}
+
+/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` (of a CSV
+/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard
+/// still to run. A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
+/// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
+fn resume(
+    dir: &Path,
+    spec: &SweepSpec,
+    points: &[GridPoint],
+    opts: &SweepOptions,
+    sweep_id: &str,
+) -> Result<Resumed, SweepError> {
+    let journal_path = dir.join(journal::FILE);
+    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, opts.shard, e))?;
+    if let Some(first) = found.bad.first() {
+        if !opts.repair {
+            return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());
+        }
+        let good: String = found.entries.iter().map(Entry::line).collect();
+        write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
+        found.valid_len = good.len() as u64;
+    }
+    let done = journal::done_runs(spec.n_runs(), &found.entries);
+    let done_before = done.iter().filter(|&&d| d).count() as u64;
+    let journal = journal::Appender::open(&journal_path, found.valid_len)
+        .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
+    let runs_path = dir.join(spec.format.file());
+    let runs = match spec.format {
+        RunsFormat::Csv => {
+            let mut sorted = found.entries;
+            sorted.sort_by_key(|e| e.run_id);
+            write_runs_csv(&runs_path, spec, points, &sorted)?;
+            drop(sorted);
+            let runs_len = std::fs::metadata(&runs_path)
+                .map_err(|e| unusable(&runs_path, "cannot read", e))?
+                .len();
+            Some(RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?)
+        }
+        RunsFormat::Parquet => None,
+    };
+    let mut todo: Vec<u64> = (0..spec.n_runs())
+        .filter(|&r| opts.shard.owns(r) && !done[r as usize])
+        .collect();
+    if let Some(limit) = opts.limit {
+        todo.truncate(limit as usize);
+    }
+    let sinks = Sinks {
+        journal,
+        journal_path,
+        runs,
+        runs_path,
+    };
+    let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
+    Ok(Resumed {
+        sinks,
+        done_before,
+        todo,
+        repaired,
+    })
+}
 
 /// Creates the directory and takes its lock, and checks that the sweep it holds is this one, or one
 /// this config grows (which it then grows: see [`super::grow`]).
