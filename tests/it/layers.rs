@@ -109,3 +109,40 @@ fn proptest_saved_cases_live_where_proptest_reads_them() {
         );
     }
 }
+
+/// The layer tables of `docs/architecture.md` and `src/lib.rs` are the layers of [`LAYERS`], in its
+/// order (lowest first), each once; and every file the guide's table names is a file of its folder, so
+/// that renaming or moving a file without its description fails here.
+#[test]
+fn the_layer_tables_list_the_layers_in_order_and_name_only_files_that_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let guide = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
+    let rows: Vec<(&str, &str)> = guide
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split_once("/` | "))
+        .collect();
+    let folders: Vec<&str> = rows.iter().map(|(f, _)| *f).collect();
+    assert_eq!(folders, LAYERS, "docs/architecture.md's layer table");
+    for (folder, text) in &rows {
+        for (i, _) in text.match_indices(".rs`") {
+            let name = &text[text[..i].rfind('`').unwrap() + 1..i + 3];
+            // A name with a folder in it is of another layer's folder.
+            let path = match name.contains('/') {
+                true => root.join("src").join(name),
+                false => root.join("src").join(folder).join(name),
+            };
+            assert!(path.is_file(), "docs/architecture.md's {folder}/ row names {name}, which does not exist");
+        }
+    }
+    // src/lib.rs lists the library's layers: every layer but the command line, which is the binary's.
+    let lib = std::fs::read_to_string(root.join("src/lib.rs")).unwrap();
+    let listed: Vec<&str> = lib
+        .lines()
+        .filter_map(|l| l.strip_prefix("//! | "))
+        .filter(|l| l.starts_with('[') || l.starts_with('`'))
+        .map(|l| l.trim_start_matches(['[', '`']))
+        .map(|l| &l[..l.find('`').unwrap()])
+        .collect();
+    assert_eq!(listed, LAYERS[..LAYERS.len() - 1], "src/lib.rs's layer table");
+}
