@@ -3,7 +3,8 @@
 
 use plotters::prelude::*;
 
-use super::{FONT, PlotError, encode_png, register_fonts};
+use super::format::{Draw, Format, render};
+use super::{FONT, PlotError};
 
 /// One panel: `values[window * rows + row]`, window `w` ending at real step `(w + 1) * bin`.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,17 +52,26 @@ fn scale(v: f64) -> f64 {
 
 /// Draws a heat-map figure as PNG bytes.
 pub fn render_heatmap(fig: &LandmarkUseFigure) -> Result<Vec<u8>, PlotError> {
-    register_fonts();
-    let (w, h) = (fig.width, fig.height);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    let top = fig
-        .panels
-        .iter()
-        .flat_map(|p| p.values.iter())
-        .fold(0.0f64, |m, &v| m.max(v));
-    let top_scaled = scale(top).max(1e-9);
+    render(fig, Format::Png)
+}
+
+impl Draw for LandmarkUseFigure {
+    fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let fig = self;
+        let w = fig.width;
+        let top = fig
+            .panels
+            .iter()
+            .flat_map(|p| p.values.iter())
+            .fold(0.0f64, |m, &v| m.max(v));
+        let top_scaled = scale(top).max(1e-9);
         root.fill(&WHITE)?;
         let root = root.titled(&fig.title, (FONT, 34).into_font())?;
         let (plots, bar) = root.split_horizontally(w - 200);
@@ -146,9 +156,8 @@ pub fn render_heatmap(fig: &LandmarkUseFigure) -> Result<Vec<u8>, PlotError> {
                 + PathElement::new(vec![(0, 0), (8, 0)], BLACK)
                 + Text::new(format!("{t}"), (14, -9), (FONT, 18).into_font())
         }))?;
-        root.present()?;
+        Ok(())
     }
-    Ok(encode_png(&buf, w, h))
 }
 
 #[cfg(test)]

@@ -2,7 +2,8 @@
 
 use plotters::prelude::*;
 
-use super::{FONT, PlotError, colour, encode_png, register_fonts};
+use super::format::{Draw, Format, render};
+use super::{FONT, PlotError, colour};
 use crate::world::{Cell, Landmark, Maze, Tile};
 
 /// One stretch of a route under one subgoal.
@@ -44,14 +45,39 @@ const LANDMARK: RGBColor = RGBColor(255, 236, 179);
 /// route, its stretches coloured by subroutine, its calls ringed and labelled with the callee and the
 /// stack depth, and a legend.
 pub fn render_maze(maze: &Maze, title: &str, route: Option<&RouteTrace>) -> Result<Vec<u8>, PlotError> {
-    register_fonts();
-    let cell = (1400 / maze.width().max(maze.height())).clamp(4, 56) as i32;
-    let (gw, gh) = (maze.width() as i32 * cell, maze.height() as i32 * cell);
-    let legend_w = if route.is_some() { 460 } else { 0 };
-    let (w, h) = ((gw + 60 + legend_w) as u32, (gh + 130) as u32);
-    let mut buf = vec![255u8; (w * h * 3) as usize];
+    render(&MazeFigure { maze, title, route }, Format::Png)
+}
+
+/// The maze, titled, and a route on it if there is one, as a figure.
+struct MazeFigure<'a> {
+    maze: &'a Maze,
+    title: &'a str,
+    route: Option<&'a RouteTrace>,
+}
+
+impl MazeFigure<'_> {
+    /// The side of a cell in pixels: the maze fits in 1400 pixels, a cell between 4 and 56.
+    fn cell(&self) -> i32 {
+        (1400 / self.maze.width().max(self.maze.height())).clamp(4, 56) as i32
+    }
+}
+
+impl Draw for MazeFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        let cell = self.cell();
+        let (gw, gh) = (self.maze.width() as i32 * cell, self.maze.height() as i32 * cell);
+        let legend_w = if self.route.is_some() { 460 } else { 0 };
+        ((gw + 60 + legend_w) as u32, (gh + 130) as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
+    where
+        DB::ErrorType: 'static,
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        let (maze, title, route) = (self.maze, self.title, self.route);
+        let cell = self.cell();
+        let gw = maze.width() as i32 * cell;
+        let h = self.size().1;
         root.fill(&WHITE)?;
         root.draw(&Text::new(title.to_string(), (30, 25), (FONT, 36).into_font()))?;
         let (ox, oy) = (30, 90);
@@ -74,7 +100,7 @@ pub fn render_maze(maze: &Maze, title: &str, route: Option<&RouteTrace>) -> Resu
             }
         }
         if let Some(r) = route {
-            draw_route(&root, maze, r, cell, &centre)?;
+            draw_route(root, maze, r, cell, &centre)?;
         }
         // Landmarks on top, numbered.
         let font_px = (cell as f64 * 0.45).max(9.0);
@@ -134,12 +160,11 @@ pub fn render_maze(maze: &Maze, title: &str, route: Option<&RouteTrace>) -> Resu
                     y1: y + cell,
                 });
             }
-            draw_call_labels(&root, r, cell, &centre, bounds, avoid)?;
-            draw_legend(&root, r, (ox + gw + 30, oy))?;
+            draw_call_labels(root, r, cell, &centre, bounds, avoid)?;
+            draw_legend(root, r, (ox + gw + 30, oy))?;
         }
-        root.present()?;
+        Ok(())
     }
-    Ok(encode_png(&buf, w, h))
 }
 
 /// The colour of a stretch: black at the top level, else one colour per subroutine (its landmark).
@@ -359,7 +384,7 @@ mod tests {
     /// right edge of the maze was clipped by the legend's side.
     #[test]
     fn call_labels_never_overlap_and_stay_inside() {
-        super::register_fonts();
+        crate::plot::register_fonts();
         let maze = Maze::load(std::path::Path::new("maps/paper-fig4.txt")).unwrap();
         let l = |i: u32| Landmark(i);
         let at = |i: u32| maze.landmark_cell(l(i));
