@@ -103,14 +103,19 @@ pub trait Observer {
     fn wants_tables(&self) -> bool {
         false
     }
+    /// Called after every transition of Fig. 3's loop, real or virtual.
     #[inline]
     fn transition(&mut self, _t: &Transition) {}
+    /// Called when an episode starts.
     #[inline]
     fn episode_start(&mut self, _e: &EpisodeStart) {}
+    /// Called when an episode ends, with how it ended.
     #[inline]
     fn episode_end(&mut self, _e: &EpisodeStart, _outcome: &EpisodeOutcome) {}
+    /// Called before the first step, with the initial table (if [`Observer::wants_tables`]).
     #[inline]
     fn run_start(&mut self, _q: &QTable) {}
+    /// Called after the last step, with the final table (if [`Observer::wants_tables`]).
     #[inline]
     fn run_end(&mut self, _q: &QTable) {}
 }

@@ -110,6 +110,8 @@ impl Default for QInit {
     }
 }
 
+/// The reference agent's Q table: one flat, contiguous array indexed by (s, g, action), a row per pair
+/// (s, g) of its 8 moves and, where s is a landmark, a call per landmark.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QTable {
     n_landmarks: usize,
@@ -176,6 +178,7 @@ impl QTable {
         }
     }
 
+    /// How many landmarks (so subgoals) the table has rows for.
     pub fn n_landmarks(&self) -> usize {
         self.n_landmarks
     }
@@ -193,6 +196,7 @@ impl QTable {
         &self.values[o..o + w]
     }
 
+    /// The row (s, g) to write: its 8 moves, then (where s is a landmark) a call per landmark.
     #[inline]
     pub fn row_mut(&mut self, s: Cell, g: Landmark) -> &mut [f32] {
         let (o, w) = self.offset(s, g);

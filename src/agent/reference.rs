@@ -114,6 +114,7 @@ impl<'e> Agent<'e> {
         self.weights.set_beta(beta);
     }
 
+    /// The agent's Q table.
     pub fn q(&self) -> &QTable {
         &self.q
     }
@@ -124,6 +125,7 @@ impl<'e> Agent<'e> {
         QEdit(self)
     }
 
+    /// The agent's learning parameters.
     pub fn params(&self) -> &AgentParams {
         &self.params
     }

@@ -25,6 +25,7 @@ macro_rules! choice {
             /// Every choice, as written.
             pub const CHOICES: &'static [&'static str] = &[$($text),+];
 
+            /// Its spelling in configs, flags and CSV columns.
             pub fn name(self) -> &'static str {
                 match self {
                     $($name::$variant => $text),+

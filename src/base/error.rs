@@ -10,6 +10,7 @@ pub struct ConfigError {
 }
 
 impl ConfigError {
+    /// The error of the value under `key`, with `message` saying what would be right.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
         ConfigError {
             key: key.into(),

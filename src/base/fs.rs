@@ -32,6 +32,7 @@ pub enum FileError {
 }
 
 impl FileError {
+    /// A path that cannot be used as it is, with `message` saying why and how to fix it.
     pub fn unusable(path: &Path, message: impl Into<String>) -> FileError {
         FileError::Unusable {
             path: path.to_path_buf(),

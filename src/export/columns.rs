@@ -101,12 +101,15 @@ impl ParamColumns {
 /// and some after. The column names are written once, in `LEADING` and `TRAILING`, beside the functions
 /// that give and read their values in the same order.
 pub trait CsvRow: Sized {
+    /// The names of the row's own columns before the parameter columns.
     const LEADING: &'static [&'static str];
+    /// The names of the row's own columns after the parameter columns.
     const TRAILING: &'static [&'static str];
     /// How many of the last `TRAILING` columns a file of an older rgoal may lack: they were added
     /// later, and read as empty where missing.
     const ADDED: usize = 0;
 
+    /// The row's parameter columns.
     fn params(&self) -> &ParamColumns;
     /// The values of the `LEADING` columns, in order.
     fn leading(&self) -> Vec<String>;
@@ -133,7 +136,9 @@ pub enum ColumnKind {
 /// A [`CsvRow`] whose own columns have kinds: what a typed, columnar file of its rows needs beyond the
 /// names. The kinds are given in the order of `LEADING` and `TRAILING`.
 pub trait TypedRow: CsvRow {
+    /// The kinds of the `LEADING` columns, in order.
     const LEADING_KINDS: &'static [ColumnKind];
+    /// The kinds of the `TRAILING` columns, in order.
     const TRAILING_KINDS: &'static [ColumnKind];
 }
 

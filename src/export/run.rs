@@ -49,6 +49,7 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
+    /// The summary of `result`, a run of `config` with `seed` on the map named `map`.
     pub fn new(
         map: String,
         config: RunConfig,

@@ -9,9 +9,13 @@ use crate::run::{Counters, Phase, RunMetrics, Window};
 pub const RUNS_FILE: &str = "runs.csv";
 /// `runs.csv`'s rows as Parquet, in a sweep of `format = "parquet"`.
 pub const RUNS_PARQUET_FILE: &str = "runs.parquet";
+/// The learning curves of a sweep: per grid point and window, the mean over seeds and its interval.
 pub const SUMMARY_FILE: &str = "summary.csv";
+/// The episode lengths of a sweep: per grid point and phase, their distribution over all its seeds.
 pub const EPISODES_FILE: &str = "episodes.csv";
+/// How each run of a sweep ended: done or failed, with the failure.
 pub const STATUS_FILE: &str = "status.csv";
+/// The per-run metrics of a sweep: final score, area under the curve, steps to half the best.
 pub const METRICS_FILE: &str = "metrics.csv";
 
 fn phase(text: &str) -> Result<Phase, String> {

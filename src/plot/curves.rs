@@ -62,6 +62,7 @@ pub struct CurveFigure {
 }
 
 impl CurveFigure {
+    /// A figure of `series` titled `title`, at the default size and with default axes.
     pub fn new(title: impl Into<String>, series: Vec<Series>) -> CurveFigure {
         CurveFigure {
             title: title.into(),

@@ -26,7 +26,9 @@ impl Format {
 
 /// A figure that can draw itself on any plotters backend, at its own size.
 pub trait Draw {
+    /// The figure's width and height in pixels.
     fn size(&self) -> (u32, u32);
+    /// Draws the figure on `root`, an area of [`Draw::size`].
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>) -> Result<(), PlotError>
     where
         DB::ErrorType: 'static;

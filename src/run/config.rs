@@ -67,6 +67,7 @@ impl RunConfig {
         (self.beta_schedule != BetaSchedule::Constant).then(|| self.beta_at(step))
     }
 
+    /// The initial values of the run's Q table: `init_value` and `init_noise`.
     pub fn q_init(&self) -> QInit {
         QInit {
             value: self.init_value,

@@ -28,6 +28,7 @@ impl RawValue {
         }
     }
 
+    /// The value as TOML, as a config file writes it.
     pub fn to_toml(&self) -> toml::Value {
         match self {
             RawValue::Int(i) => toml::Value::Integer(*i),

@@ -44,6 +44,7 @@ pub struct Window {
 }
 
 impl Window {
+    /// The window's score: episodes completed per real step.
     pub fn episodes_per_step(&self) -> f64 {
         self.episodes as f64 / self.len as f64
     }

@@ -26,6 +26,7 @@ pub enum Population {
 }
 
 impl Population {
+    /// Every population the coverage harness draws from.
     pub const ALL: [Population; 4] = [
         Population::Normal,
         Population::Skewed,
@@ -33,6 +34,7 @@ impl Population {
         Population::Bimodal,
     ];
 
+    /// Its name in the coverage tables.
     pub fn name(self) -> &'static str {
         match self {
             Population::Normal => "normal",

@@ -22,6 +22,7 @@ pub enum MeanInterval {
 }
 
 impl MeanInterval {
+    /// Every interval method, in the order they are reported.
     pub const ALL: [MeanInterval; 4] = [
         MeanInterval::StudentT,
         MeanInterval::PercentileBootstrap,

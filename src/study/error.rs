@@ -6,6 +6,8 @@ use crate::run::{MemoryError, RunError};
 use crate::sweep::SweepError;
 use crate::world::MapError;
 
+/// What stopped a study; every variant but `Interrupted` and `TooManySeries` wraps a lower layer's error, whose
+/// message it says once.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
     #[error(transparent)]

@@ -63,6 +63,7 @@ pub enum Kind {
     Effect,
 }
 
+/// A drawn figure and every number it draws (for `--data`).
 #[derive(Clone, Debug)]
 pub struct Plotted {
     pub figure: Figure,

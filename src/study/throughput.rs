@@ -117,6 +117,7 @@ pub fn throughput(
 }
 
 impl ThroughputReport {
+    /// The report as the lines `rgoal throughput` prints.
     pub fn to_human(&self) -> String {
         let rss = self
             .peak_rss_bytes

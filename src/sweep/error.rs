@@ -5,6 +5,7 @@ use crate::base::{ConfigError, FileError};
 use crate::run::MemoryError;
 use crate::world::MapError;
 
+/// What stopped a sweep or a merge; each variant wraps a lower layer's error, whose message it says once.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
     #[error(transparent)]

@@ -13,6 +13,7 @@ pub enum RunsFormat {
 }
 
 impl RunsFormat {
+    /// Every format, as a config may name it.
     pub const ALL: [RunsFormat; 2] = [RunsFormat::Csv, RunsFormat::Parquet];
 
     /// Its name in a config.

@@ -146,6 +146,7 @@ pub(crate) fn git_dirty() -> Option<bool> {
     }
 }
 
+/// The time now, in RFC 3339 to the second, as the manifest's history writes it.
 pub fn now() -> String {
     humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
 }

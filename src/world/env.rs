@@ -23,6 +23,7 @@ pub struct Env {
 pub(crate) const NO_LANDMARK: u32 = u32::MAX;
 
 impl Env {
+    /// The environment of `maze`: its transition and reward tables, built once and shared by every agent.
     pub fn new(maze: Maze) -> Env {
         let mut steps = Vec::with_capacity(maze.n_cells() * N_MOVES);
         for cell in maze.cells() {
@@ -64,14 +65,17 @@ impl Env {
         &self.cell_of
     }
 
+    /// The maze this environment is of.
     pub fn maze(&self) -> &Maze {
         &self.maze
     }
 
+    /// How many free cells (states) the maze has.
     pub fn n_cells(&self) -> usize {
         self.maze.n_cells()
     }
 
+    /// How many landmarks (subgoals) the maze has.
     pub fn n_landmarks(&self) -> usize {
         self.maze.n_landmarks()
     }
@@ -83,11 +87,13 @@ impl Env {
         (Cell(next), reward)
     }
 
+    /// The cell of landmark `l`.
     #[inline]
     pub fn landmark_cell(&self, l: Landmark) -> Cell {
         self.maze.landmark_cell(l)
     }
 
+    /// The landmark on cell `c`, if there is one.
     #[inline]
     pub fn landmark_at(&self, c: Cell) -> Option<Landmark> {
         self.maze.landmark_at(c)

@@ -33,6 +33,7 @@ impl fmt::Display for Pos {
 pub struct Cell(pub u32);
 
 impl Cell {
+    /// The cell's number, as an index into per-cell tables.
     pub fn index(self) -> usize {
         self.0 as usize
     }
@@ -43,6 +44,7 @@ impl Cell {
 pub struct Landmark(pub u32);
 
 impl Landmark {
+    /// The landmark's number, as an index into per-landmark tables.
     pub fn index(self) -> usize {
         self.0 as usize
     }

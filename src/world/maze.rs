@@ -32,10 +32,12 @@ pub struct Maze {
 pub const MAX_GRID_CELLS: u64 = 1 << 26;
 
 impl Maze {
+    /// The map's width in tiles.
     pub fn width(&self) -> u32 {
         self.width
     }
 
+    /// The map's height in tiles.
     pub fn height(&self) -> u32 {
         self.height
     }
@@ -61,26 +63,32 @@ impl Maze {
         self.cell_pos.len()
     }
 
+    /// How many landmarks the map has.
     pub fn n_landmarks(&self) -> usize {
         self.landmark_cells.len()
     }
 
+    /// Every free cell, in cell order.
     pub fn cells(&self) -> impl Iterator<Item = Cell> + use<> {
         (0..self.n_cells() as u32).map(Cell)
     }
 
+    /// Every landmark, in the order the map numbers them.
     pub fn landmarks(&self) -> impl Iterator<Item = Landmark> + use<> {
         (0..self.n_landmarks() as u32).map(Landmark)
     }
 
+    /// The row and column of `cell`.
     pub fn pos(&self, cell: Cell) -> Pos {
         self.cell_pos[cell.index()]
     }
 
+    /// The cell of `landmark`.
     pub fn landmark_cell(&self, landmark: Landmark) -> Cell {
         self.landmark_cells[landmark.index()]
     }
 
+    /// The landmark on `cell`, if there is one.
     pub fn landmark_at(&self, cell: Cell) -> Option<Landmark> {
         self.landmark_at[cell.index()]
     }

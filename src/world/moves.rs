@@ -23,6 +23,7 @@ pub const DIAGONAL_REWARD: f32 = -std::f32::consts::SQRT_2;
 pub const STRAIGHT_REWARD: f32 = -1.0;
 
 impl Move {
+    /// The 8 moves, in the order of the Q table's move columns.
     pub const ALL: [Move; N_MOVES] = [
         Move::E,
         Move::S,
@@ -39,6 +40,7 @@ impl Move {
         Move::ALL[i]
     }
 
+    /// The move's column in a Q table row.
     pub fn index(self) -> usize {
         self as usize
     }
@@ -57,6 +59,7 @@ impl Move {
         }
     }
 
+    /// Whether the move is diagonal.
     pub fn is_diagonal(self) -> bool {
         let (dr, dc) = self.delta();
         dr != 0 && dc != 0

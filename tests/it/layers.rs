@@ -132,7 +132,10 @@ fn the_layer_tables_list_the_layers_in_order_and_name_only_files_that_exist() {
                 true => root.join("src").join(name),
                 false => root.join("src").join(folder).join(name),
             };
-            assert!(path.is_file(), "docs/architecture.md's {folder}/ row names {name}, which does not exist");
+            assert!(
+                path.is_file(),
+                "docs/architecture.md's {folder}/ row names {name}, which does not exist"
+            );
         }
     }
     // src/lib.rs lists the library's layers: every layer but the command line, which is the binary's.
