@@ -24,8 +24,9 @@ pub(super) const EXIT_INTERRUPTED: u8 = 130;
 pub(super) enum Error {
     #[error(transparent)]
     Map(#[from] MapError),
+    /// A bad value, named by its flag where it is an option of the command (see `From<ConfigError>`).
     #[error(transparent)]
-    Config(#[from] ConfigError),
+    Config(ConfigError),
     #[error(transparent)]
     Memory(#[from] MemoryError),
     #[error(transparent)]
@@ -77,6 +78,13 @@ impl Error {
     }
 }
 
+impl From<ConfigError> for Error {
+    /// The library names an option of a call by its name (`x`); the user typed its flag (`--x`).
+    fn from(e: ConfigError) -> Error {
+        Error::Config(e.options_as_flags())
+    }
+}
+
 impl From<RunError> for Error {
     /// A run's bad value is named by the flag the user typed.
     fn from(e: RunError) -> Error {
@@ -92,7 +100,7 @@ impl From<SweepError> for Error {
     fn from(e: SweepError) -> Error {
         match e {
             SweepError::Map(e) => Error::Map(e),
-            SweepError::Config(e) => Error::Config(e),
+            SweepError::Config(e) => Error::from(e),
             SweepError::Memory(e) => Error::Memory(e),
             SweepError::File(e) => Error::File(e),
         }
@@ -103,7 +111,7 @@ impl From<StudyError> for Error {
     fn from(e: StudyError) -> Error {
         match e {
             StudyError::Map(e) => Error::Map(e),
-            StudyError::Config(e) => Error::Config(e),
+            StudyError::Config(e) => Error::from(e),
             StudyError::Memory(e) => Error::Memory(e),
             StudyError::File(e) => Error::File(e),
             StudyError::Run(e) => Error::Run(e),

@@ -89,7 +89,7 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
 pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let rows = read_joined(dirs, opts.metric)?;
     let keys = keys_of(&rows);
-    known(&keys, "--by", &opts.by)?;
+    known(&keys, "by", &opts.by)?;
     let rows = filtered(&rows, &keys, &opts.filters)?;
     compare_rows(&rows, opts)
 }
@@ -99,16 +99,16 @@ pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Compariso
 pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Group>, StudyError> {
     let rows = read_joined(dirs, opts.metric)?;
     let keys = keys_of(&rows);
-    known(&keys, "--by", &opts.by)?;
+    known(&keys, "by", &opts.by)?;
     let Some(within) = opts.within.as_deref() else {
         return Ok(vec![Group {
             value: String::new(),
             comparison: compare_rows(&filtered(&rows, &keys, &opts.filters)?, opts)?,
         }]);
     };
-    known(&keys, "--within", within)?;
+    known(&keys, "within", within)?;
     if within == opts.by {
-        return Err(ConfigError::new("--within", "is the key compared (--by): give another key").into());
+        return Err(ConfigError::option("within", "is the key compared (by): give another key").into());
     }
     let rows = filtered(&rows, &keys, &opts.filters)?;
     let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(within))));
@@ -179,12 +179,12 @@ fn keys_of(rows: &[MetricsRow]) -> Vec<&'static str> {
     )
 }
 
-fn known(keys: &[&str], flag: &str, key: &str) -> Result<(), ConfigError> {
+fn known(keys: &[&str], option: &str, key: &str) -> Result<(), ConfigError> {
     if keys.contains(&key) {
         return Ok(());
     }
-    Err(ConfigError::new(
-        flag,
+    Err(ConfigError::option(
+        option,
         format!("unknown key {key:?}; the keys are {}", keys.join(", ")),
     ))
 }
@@ -197,12 +197,12 @@ fn filtered<'a>(
 ) -> Result<Vec<&'a MetricsRow>, ConfigError> {
     let mut kept: Vec<&MetricsRow> = rows.iter().collect();
     for (key, value) in filters {
-        known(keys, "--filter", key)?;
+        known(keys, "filter", key)?;
         let values = distinct(kept.iter().filter_map(|r| r.params.get(key)));
         kept.retain(|r| r.params.get(key) == Some(value.as_str()));
         if kept.is_empty() {
-            return Err(ConfigError::new(
-                "--filter",
+            return Err(ConfigError::option(
+                "filter",
                 format!("no run has {key} = {value}; its values are {}", values.join(", ")),
             ));
         }
@@ -252,8 +252,8 @@ impl MapsAs {
 pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
     if !axes.contains(&opts.by.as_str()) {
-        return Err(ConfigError::new(
-            "--by",
+        return Err(ConfigError::option(
+            "by",
             format!("{} takes one value in these runs: nothing to compare", opts.by),
         )
         .into());
@@ -294,8 +294,8 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
     let (groups, seeds) = cells_by_value(rows, opts, &order, &key_of)?;
     let baseline = opts.baseline.clone().unwrap_or_else(|| groups[0].0.clone());
     let Some(b) = groups.iter().position(|(v, _)| *v == baseline) else {
-        return Err(ConfigError::new(
-            "--baseline",
+        return Err(ConfigError::option(
+            "baseline",
             format!(
                 "{} has no value {baseline:?}; its values are {}",
                 opts.by,

@@ -150,8 +150,8 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
                 format!("real runs of {}", values.join(", "))
             };
             if pool.len() < need {
-                return Err(crate::base::ConfigError::new(
-                    "--steps",
+                return Err(crate::base::ConfigError::option(
+                    "steps",
                     format!(
                         "{name}: the window ending at step {step} has {} seeds in {}, too few to draw subsets of \
                          {} from (at least {need})",

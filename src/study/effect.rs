@@ -195,20 +195,20 @@ fn cell_effect(
 /// first); refused where there is no effect to draw.
 fn values_and_baseline(runs: &[&MetricsRow], o: &EffectOptions) -> Result<(Vec<String>, String), StudyError> {
     if o.x == o.by {
-        return Err(ConfigError::new("--x", "is the key whose effect is drawn (--by): give another key").into());
+        return Err(ConfigError::option("x", "is the key whose effect is drawn (by): give another key").into());
     }
     let by_values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(o.by))));
     if by_values.len() < 2 {
-        return Err(ConfigError::new(
-            "--by",
+        return Err(ConfigError::option(
+            "by",
             format!("{} takes one value in these runs: there is no effect to draw", o.by),
         )
         .into());
     }
     let baseline = o.baseline.clone().unwrap_or_else(|| by_values[0].clone());
     if !by_values.contains(&baseline) {
-        return Err(ConfigError::new(
-            "--baseline",
+        return Err(ConfigError::option(
+            "baseline",
             format!(
                 "{} has no value {baseline:?}; its values are {}",
                 o.by,

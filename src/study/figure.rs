@@ -60,11 +60,11 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
         }
         return with_logs(curves(&spec, &rows, opts), opts);
     }
-    let needs = |flag: &str, what: &str| ConfigError::new(flag, what.to_string());
+    let needs = |option: &str, what: &str| ConfigError::option(option, what.to_string());
     let x = opts.x.as_deref().ok_or_else(|| {
         needs(
-            "--x",
-            "--kind final, heatmap and effect need the parameter to draw along, e.g. --x depth",
+            "x",
+            "kind final, heatmap and effect need the parameter to draw along, e.g. x = depth",
         )
     })?;
     let mut runs = read_joined(dirs, opts.metric)?;
@@ -76,7 +76,7 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
             let y = opts
                 .y
                 .as_deref()
-                .ok_or_else(|| needs("--y", "--kind heatmap needs two parameters, e.g. --x alpha --y beta"))?;
+                .ok_or_else(|| needs("y", "kind heatmap needs two parameters, e.g. x = alpha and y = beta"))?;
             let owned: Vec<MetricsRow> = runs.iter().map(|r| (*r).clone()).collect();
             let (fig, data) = heatmap_figure(&spec, &owned, (x, y), opts.metric, opts.facet.as_deref())?;
             Ok(Plotted {
@@ -87,8 +87,8 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
         Kind::Effect => {
             let by = opts.by.as_deref().ok_or_else(|| {
                 needs(
-                    "--by",
-                    "--kind effect needs the axis whose effect it draws, e.g. --by depth",
+                    "by",
+                    "kind effect needs the axis whose effect it draws, e.g. by = depth",
                 )
             })?;
             let e = EffectOptions {
@@ -102,13 +102,13 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
                 legend: spec.plot.as_ref().and_then(|p| p.legend.clone()),
             };
             if opts.facet.as_deref().is_some_and(|f| f == x || f == by) {
-                return Err(needs("--facet", "is --x or --by: give another key").into());
+                return Err(needs("facet", "is the key of x or by: give another key").into());
             }
             faceted(&runs, opts, |these, panel| effect_panel(these, &e, panel))
         }
         _ => {
             if opts.facet.as_deref() == Some(x) {
-                return Err(needs("--facet", "is --x: give another key").into());
+                return Err(needs("facet", "is the key of x: give another key").into());
             }
             faceted(&runs, opts, |these, panel| {
                 Ok(final_figure(&spec, these, x, opts.metric, opts.maps, panel)?)
@@ -127,47 +127,47 @@ fn apply_options(spec: &mut SweepSpec, opts: &PlotOptions) -> Result<bool, Confi
         plot.title = opts.title.clone().or(plot.title);
         plot.legend = opts.legend.clone().or(plot.legend);
         plot.check()
-            .map_err(|e| ConfigError::new(format!("--{}", e.key.trim_start_matches("plot.")), e.message))?;
+            .map_err(|e| ConfigError::option(e.key.trim_start_matches("plot."), e.message))?;
         spec.plot = Some(plot);
     }
     let keys = ParamColumns::header(spec.map_columns());
-    let known = |flag: &str, key: Option<&str>| -> Result<(), ConfigError> {
+    let known = |option: &str, key: Option<&str>| -> Result<(), ConfigError> {
         match key {
-            Some(key) if !keys.contains(&key) => Err(ConfigError::new(
-                flag,
+            Some(key) if !keys.contains(&key) => Err(ConfigError::option(
+                option,
                 format!("unknown key {key:?}; the keys are {}", keys.join(", ")),
             )),
             _ => Ok(()),
         }
     };
     for (key, _) in &opts.filters {
-        known("--filter", Some(key))?;
+        known("filter", Some(key))?;
     }
-    known("--facet", opts.facet.as_deref())?;
+    known("facet", opts.facet.as_deref())?;
     let main_clock = opts.kind == Kind::Curves && opts.x.as_deref() == Some("main");
     if opts.kind == Kind::Curves && opts.x.is_some() && !main_clock {
-        return Err(ConfigError::new(
-            "--x",
-            "learning curves are drawn against real steps, or with --x main against steps since pre-training \
-             ended; another --x is for --kind final, heatmap or effect",
+        return Err(ConfigError::option(
+            "x",
+            "learning curves are drawn against real steps, or with x = main against steps since pre-training \
+             ended; another x is for kind final, heatmap or effect",
         ));
     }
     if !main_clock {
-        known("--x", opts.x.as_deref())?;
+        known("x", opts.x.as_deref())?;
     }
-    known("--y", opts.y.as_deref())?;
-    known("--by", opts.by.as_deref())?;
+    known("y", opts.y.as_deref())?;
+    known("by", opts.by.as_deref())?;
     if opts.kind == Kind::Heatmap && (opts.log_x || opts.log_y) {
-        return Err(ConfigError::new(
-            if opts.log_x { "--log-x" } else { "--log-y" },
+        return Err(ConfigError::option(
+            if opts.log_x { "log_x" } else { "log_y" },
             "a heat map's axes are its values, one cell each: there is no scale to take the log of",
         ));
     }
     if let Some(method) = opts.interval {
         if matches!(opts.kind, Kind::Effect | Kind::Heatmap) {
-            return Err(ConfigError::new(
-                "--interval",
-                "is for --kind curves and final: an effect's intervals are the bootstrap's of compare, and a \
+            return Err(ConfigError::option(
+                "interval",
+                "is for kind curves and final: an effect's intervals are the bootstrap's of compare, and a \
                  heat map draws none",
             ));
         }
@@ -244,8 +244,8 @@ fn keep_filtered<T>(
         let values: Vec<String> = distinct(rows.iter().filter_map(|r| params(r).get(key)));
         rows.retain(|r| params(r).get(key) == Some(value.as_str()));
         if rows.is_empty() {
-            return Err(ConfigError::new(
-                "--filter",
+            return Err(ConfigError::option(
+                "filter",
                 format!("no row has {key} = {value}; its values are {}", values.join(", ")),
             ));
         }

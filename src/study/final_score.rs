@@ -113,10 +113,10 @@ fn lines_of(
     let number = |r: &MetricsRow| -> Result<f64, ConfigError> {
         let v = r.params.get(x).unwrap_or("");
         v.parse().map_err(|_| {
-            ConfigError::new(
-                "--x",
+            ConfigError::option(
+                "x",
                 format!(
-                    "column {x} holds {v:?}, not a number: --kind final needs a numeric column such as depth or alpha"
+                    "column {x} holds {v:?}, not a number: kind final needs a numeric column such as depth or alpha"
                 ),
             )
         })
@@ -429,10 +429,10 @@ fn one_value_each(runs: &[MetricsRow], others: &[&str]) -> Result<(), ConfigErro
     for a in others {
         let values = distinct(runs.iter().filter_map(|r| r.params.get(a)));
         if values.len() > 1 {
-            return Err(ConfigError::new(
-                "--filter",
+            return Err(ConfigError::option(
+                "filter",
                 format!(
-                    "the axis {a} has {} values here ({}): a cell would average them; choose one with --filter {a}=VALUE (or --facet {a})",
+                    "the axis {a} has {} values here ({}): a cell would average them; choose one with a filter {a} = VALUE (or a facet of {a})",
                     values.len(),
                     values.join(", ")
                 ),

@@ -54,8 +54,8 @@ pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<Metrics
         })
         .collect();
     if main_start.values().any(Option::is_none) {
-        return Err(ConfigError::new(
-            "--metric",
+        return Err(ConfigError::option(
+            "metric",
             format!(
                 "{metric}: {} was written by an older rgoal and lacks main_steps; run the sweep's command again \
                  to write it anew (no run runs)",

@@ -179,8 +179,8 @@ impl Metric {
 /// Refuses a metric a file of an older rgoal lacks (its runs would all look censored).
 pub(crate) fn missing_column(metric: Metric, r: &MetricsRow) -> Result<(), ConfigError> {
     if metric == Metric::StepsToHalfMain && r.metrics.main_steps.is_none() {
-        return Err(ConfigError::new(
-            "--metric",
+        return Err(ConfigError::option(
+            "metric",
             "steps_to_half_main: this metrics.csv was written by an older rgoal and lacks it; run the sweep's \
              command again to write it anew (no run runs), or use steps_to_half",
         ));
@@ -194,7 +194,7 @@ pub(crate) fn no_value(metric: Metric, r: &MetricsRow) -> ConfigError {
         Metric::Mean { .. } => "its runs.csv holds no main-phase window inside the span",
         _ => "its map's best possible score is unknown",
     };
-    ConfigError::new("--metric", format!("run {} has no {metric}: {why}", r.run_id))
+    ConfigError::option("metric", format!("run {} has no {metric}: {why}", r.run_id))
 }
 
 #[cfg(test)]

@@ -108,16 +108,16 @@ pub(crate) fn with_logs(mut plotted: Plotted, opts: &PlotOptions) -> Result<Plot
 pub(crate) fn check_log(fig: &CurveFigure, opts: &PlotOptions) -> Result<(), ConfigError> {
     let points = || fig.series.iter().flat_map(|s| s.points.iter());
     if opts.log_x && points().any(|p| p.0 <= 0.0) {
-        return Err(ConfigError::new(
-            "--log-x",
+        return Err(ConfigError::option(
+            "log_x",
             "the x axis has a value at or below 0, which a log axis cannot show",
         ));
     }
     if opts.log_y && (points().any(|p| p.1 <= 0.0 || p.2 <= 0.0) || fig.references.iter().any(|r| r.0 <= 0.0)) {
-        return Err(ConfigError::new(
-            "--log-y",
+        return Err(ConfigError::option(
+            "log_y",
             "a value or an interval's end drawn on the y axis is at or below 0, which a log axis cannot show \
-             (a difference can be: draw --effect ratio)",
+             (a difference can be: draw the effect as a ratio)",
         ));
     }
     Ok(())

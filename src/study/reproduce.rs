@@ -111,8 +111,8 @@ impl Plan {
         if let Some(only) = &opts.only {
             let known = known_experiments();
             if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
-                return Err(ConfigError::new(
-                    "--only",
+                return Err(ConfigError::option(
+                    "only",
                     format!("no experiment {bad:?}; the experiments are {}", known.join(", ")),
                 )
                 .into());

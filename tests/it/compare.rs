@@ -116,6 +116,25 @@ fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
     );
 }
 
+/// The library names a bad option by its name, not by the flag the command line gives it: the flag is
+/// the command line's business (it prints `--by: unknown key`, above).
+#[test]
+fn a_study_names_a_bad_option_by_its_name_and_the_cli_by_its_flag() {
+    use rgoal::study::StudyError;
+    use rgoal::study::compare::{CompareOptions, compare};
+    let dir = metrics_dir();
+    let opts = CompareOptions {
+        by: "seedz".into(),
+        ..CompareOptions::default()
+    };
+    let Err(StudyError::Config(e)) = compare(dir.path(), &opts) else {
+        panic!("an unknown key is refused")
+    };
+    assert_eq!((e.key.as_str(), e.option), ("by", true), "{e}");
+    assert!(e.message.starts_with("unknown key \"seedz\""), "{e}");
+    assert_eq!(e.options_as_flags().to_string().split(':').next(), Some("--by"));
+}
+
 #[test]
 fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
     use rgoal::study::compare::{CompareOptions, Metric, compare};

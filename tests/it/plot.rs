@@ -213,12 +213,12 @@ fn plot_draws_the_final_score_against_a_parameter_and_refuses_what_it_cannot_dra
     let refused = crate::common::refused;
     refused(
         &["plot", o, "--kind", "final"],
-        "--x: --kind final, heatmap and effect need the parameter",
+        "--x: kind final, heatmap and effect need the parameter",
     );
     refused(&["plot", o, "--kind", "final", "--x", "map"], "--x: column map holds");
     refused(
         &["plot", o, "--kind", "final", "--x", "depth", "--facet", "depth"],
-        "--facet: is --x",
+        "--facet: is the key of x",
     );
     refused(&["plot", o, "--kind", "histogram"], "--kind");
     // Faceted by think: a panel per value, each with its one line of 3 depths, titled by its value.

@@ -172,7 +172,7 @@ fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
     let refused = crate::common::refused;
     refused(
         &["plot", s, "--kind", "effect", "--x", "think"],
-        "--by: --kind effect needs",
+        "--by: kind effect needs",
     );
     refused(
         &["plot", s, "--kind", "effect", "--x", "think", "--by", "think"],
