@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::args::*;
 use super::error::Error;
-use super::output::{note, out, out_result};
+use super::output::{print_note, print_result, print_stdout};
 use super::sweep_dirs::{sweep_dir, sweep_inputs};
 use rgoal::base::ConfigError;
 use rgoal::base::available_memory_bytes;
@@ -94,9 +94,9 @@ fn cmd_run(args: RunArgs) -> Result<(), Error> {
         wall,
     );
     if args.json {
-        out(&format!("{}\n", summary.to_json()))
+        print_stdout(&format!("{}\n", summary.to_json()))
     } else {
-        out(&summary.to_human())
+        print_stdout(&summary.to_human())
     }
 }
 
@@ -116,7 +116,7 @@ fn cmd_genmap(args: GenmapArgs) -> Result<(), Error> {
             write_file(&path, text.as_bytes())?;
             Ok(())
         }
-        None => out(&text),
+        None => print_stdout(&text),
     }
 }
 
@@ -144,7 +144,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
         .unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(&args.config)?;
     if !args.quiet {
-        note(&format!(
+        print_note(&format!(
             "sweep: {} runs ({} grid points x {} seeds), shard {}",
             spec.n_runs(),
             spec.n_points(),
@@ -165,7 +165,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
     let report = sweep(&spec, &opts)?;
     if report.already_complete {
         if !args.quiet {
-            note(&format!(
+            print_note(&format!(
                 "sweep: all {} runs of shard {} are already complete in {}; nothing to run, no file written \
                  (give another --out to run them again)",
                 report.runs_in_shard,
@@ -176,7 +176,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
         return Ok(());
     }
     if let (Some(kept), false) = (report.grown, args.quiet) {
-        note(&format!(
+        print_note(&format!(
             "grew the sweep in {}: kept its {kept} finished runs (renumbered for the new grid) and ran only the new ones",
             args.out.display()
         ))?;
@@ -196,7 +196,7 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
         let rss = report
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
-        note(&format!(
+        print_note(&format!(
             "sweep: {} runs in this invocation ({} already done, {} of {} in shard {} now done, {} failed) in {:.2} s",
             report.ran,
             report.done_before,
@@ -206,18 +206,18 @@ fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
             report.failed,
             report.wall_seconds
         ))?;
-        note(&format!(
+        print_note(&format!(
             "  {:.2} M real steps/s on {} threads, peak memory {rss}; files in {}",
             report.steps as f64 / report.wall_seconds.max(1e-9) / 1e6,
             report.threads,
             args.out.display()
         ))?;
         if !report.complete {
-            note("  incomplete: run the same command again to resume")?;
+            print_note("  incomplete: run the same command again to resume")?;
         }
     }
     if let Some(failure) = &report.first_failure {
-        note(&format!(
+        print_note(&format!(
             "warning: {} run(s) failed; the first: {failure}",
             report.failed
         ))?;
@@ -236,7 +236,7 @@ fn note_repair_and_resummary(report: &rgoal::sweep::SweepReport, quiet: bool, ou
             1 => String::new(),
             n => format!(" and {} more", n - 1),
         };
-        note(&format!(
+        print_note(&format!(
             "repaired the journal: dropped {} bad line(s) (line {line}: {why}{more}); a run they held is run \
              again like any run not done, and this invocation ran {} run(s)",
             report.repaired.len(),
@@ -244,7 +244,7 @@ fn note_repair_and_resummary(report: &rgoal::sweep::SweepReport, quiet: bool, ou
         ))?;
     }
     if report.resummarised && !quiet {
-        note(&format!(
+        print_note(&format!(
             "sweep: all {} runs were already complete in {}; the config summarises or draws them otherwise \
              (interval, bootstrap or [plot]), so its files were made again from the journal (no run ran)",
             report.runs_in_shard,
@@ -268,7 +268,7 @@ fn cmd_merge(args: MergeArgs) -> Result<(), Error> {
             report.missing, report.runs_total, report.missing_ids
         )));
     }
-    note(&format!(
+    print_note(&format!(
         "merge: {} of {} runs ({} failed) into {}",
         report.runs_done,
         report.runs_total,
@@ -276,7 +276,7 @@ fn cmd_merge(args: MergeArgs) -> Result<(), Error> {
         args.out.display()
     ))?;
     if report.missing > 0 {
-        note(&format!(
+        print_note(&format!(
             "warning: a partial merge: {} runs are in no directory, among them {:?}; merge this directory \
              again with the missing shards to complete it",
             report.missing, report.missing_ids
@@ -306,9 +306,9 @@ fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
     )?;
     if !args.quiet {
         for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {
-            note(&line)?;
+            print_note(&line)?;
         }
-        note(&format!("report: {}", page.display()))?;
+        print_note(&format!("report: {}", page.display()))?;
     }
     Ok(())
 }
@@ -388,7 +388,7 @@ fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
     let plotted = plot_sweep_dirs(&args.dirs, &opts)?;
     let bytes = plotted.figure.render(format)?;
     write_file(&png_path, &bytes)?;
-    note(&format!("wrote {}", png_path.display()))?;
+    print_note(&format!("wrote {}", png_path.display()))?;
     if let (Some(path), Some(json)) = (&args.data, data_format) {
         let bytes = if json {
             drawn::to_json(&plotted.data)
@@ -396,7 +396,7 @@ fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
             drawn::to_csv(&plotted.data)
         };
         write_file(path, &bytes)?;
-        note(&format!("wrote {} ({} points)", path.display(), plotted.data.len()))?;
+        print_note(&format!("wrote {} ({} points)", path.display(), plotted.data.len()))?;
     }
     Ok(())
 }
@@ -433,7 +433,7 @@ fn cmd_maze(args: MazeArgs) -> Result<(), Error> {
         maze.n_landmarks()
     );
     write_file(&args.out, &render_maze(&maze, &title, None)?)?;
-    note(&format!("wrote {}", args.out.display()))?;
+    print_note(&format!("wrote {}", args.out.display()))?;
     Ok(())
 }
 
@@ -471,7 +471,7 @@ fn cmd_route(args: RouteArgs) -> Result<(), Error> {
         args.to
     );
     write_file(&args.out, &render_maze(env.maze(), &title, Some(&trace))?)?;
-    note(&format!(
+    print_note(&format!(
         "route: {} in {} real steps with {} calls; wrote {}",
         if trace.reached {
             "reached the goal"
@@ -504,7 +504,7 @@ fn cmd_throughput(args: ThroughputArgs) -> Result<(), Error> {
         args.batch,
         args.params.base_seed,
     )?;
-    out_result(args.json, &report, || report.to_human())
+    print_result(args.json, &report, || report.to_human())
 }
 
 fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
@@ -544,7 +544,7 @@ fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
     if let Some(within) = &args.within {
         let groups = compare_within(&args.dirs, &opts)?;
         let json = serde_json::json!({ "within": within, "groups": groups });
-        return out_result(args.json, &json, || {
+        return print_result(args.json, &json, || {
             groups
                 .iter()
                 .map(|g| format!("{within} = {}:\n{}", g.value, g.comparison.to_human()))
@@ -555,16 +555,16 @@ fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
     let c = compare_dirs(&args.dirs, &opts)?;
     if let Some((path, format)) = plot {
         write_file(path, &render_curves_as(&c.profile_figure(args.resamples), format)?)?;
-        note(&format!("wrote {}", path.display()))?;
+        print_note(&format!("wrote {}", path.display()))?;
     }
-    out_result(args.json, &c, || c.to_human())
+    print_result(args.json, &c, || c.to_human())
 }
 
 fn cmd_agree(args: AgreeArgs) -> Result<(), Error> {
     sweep_dir(&args.old)?;
     sweep_dir(&args.new)?;
     let agreement = agree(&args.old, &args.new)?;
-    out_result(args.json, &agreement, || agreement.text(&args.old, &args.new))?;
+    print_result(args.json, &agreement, || agreement.text(&args.old, &args.new))?;
     if agreement.agree {
         Ok(())
     } else {
@@ -591,8 +591,8 @@ fn cmd_coverage(args: CoverageArgs) -> Result<(), Error> {
         }
         None => coverage::simulated(&opts),
     };
-    out(&coverage::markdown(&cells, &args.sizes))?;
-    note(&format!(
+    print_stdout(&coverage::markdown(&cells, &args.sizes))?;
+    print_note(&format!(
         "coverage: {} cells of {} replications in {:.1} s",
         cells.len(),
         args.replications,

@@ -38,7 +38,7 @@ pub(crate) fn main() -> ExitCode {
         Ok(()) => ExitCode::from(EXIT_OK),
         Err(e) => {
             // If stderr is gone too, the exit status is all that is left to tell.
-            let _ = output::note(&format!("error: {e}"));
+            let _ = output::print_note(&format!("error: {e}"));
             ExitCode::from(e.exit_code())
         }
     }

@@ -10,30 +10,30 @@ use std::io::Write;
 use super::error::Error;
 
 /// Writes `text` to stdout.
-pub(crate) fn out(text: &str) -> Result<(), Error> {
+pub(crate) fn print_stdout(text: &str) -> Result<(), Error> {
     let mut stdout = std::io::stdout().lock();
     ignore_broken_pipe(stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()))
 }
 
 /// Writes a command's result to stdout: under `--json` exactly one JSON object and a newline, else the
 /// text for people that `human` gives.
-pub(crate) fn out_result(
+pub(crate) fn print_result(
     json: bool,
     result: &impl serde::Serialize,
     human: impl FnOnce() -> String,
 ) -> Result<(), Error> {
     if json {
-        out(&format!(
+        print_stdout(&format!(
             "{}\n",
             serde_json::to_string(result).expect("a command's result serialises")
         ))
     } else {
-        out(&human())
+        print_stdout(&human())
     }
 }
 
 /// Writes `text` and a newline to stderr.
-pub(crate) fn note(text: &str) -> Result<(), Error> {
+pub(crate) fn print_note(text: &str) -> Result<(), Error> {
     let mut stderr = std::io::stderr().lock();
     ignore_broken_pipe(writeln!(stderr, "{text}"))
 }

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::args::ReportArgs;
 use super::error::Error;
-use super::output::note;
+use super::output::print_note;
 use super::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, write_file};
@@ -39,7 +39,7 @@ pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
     let doc = rgoal::report::report(&dirs, None, Vec::new())?;
     if let Some(path) = &html_path {
         write_file(path, rgoal::report::html(&doc).as_bytes())?;
-        note(&format!("wrote {}", path.display()))?;
+        print_note(&format!("wrote {}", path.display()))?;
     }
     if let (Some(path), Some(figures)) = (&args.markdown, figures_dir) {
         let name = figures
@@ -52,7 +52,7 @@ pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
             write_file(&figures.join(file), svg)?;
         }
         write_file(path, md.text.as_bytes())?;
-        note(&format!(
+        print_note(&format!(
             "wrote {} and its {} figure(s) in {}",
             path.display(),
             md.figures.len(),
