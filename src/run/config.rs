@@ -149,13 +149,14 @@ mod tests {
     use crate::run::param::RawValue;
 
     /// The agent layer cannot read the run parameters' declaration (it lies below), so its own
-    /// defaults are written a second time; this holds the two to each other.
+    /// defaults (the learning parameters, the variant, the initial values) are written a second time;
+    /// this holds the two to each other.
     #[test]
     fn the_agent_defaults_are_the_run_parameters_defaults() {
-        assert_eq!(
-            RunConfig::default().agent_params(),
-            crate::agent::AgentParams::default()
-        );
+        let run = RunConfig::default();
+        assert_eq!(run.agent_params(), crate::agent::AgentParams::default());
+        assert_eq!(run.variant(), crate::agent::Variant::default());
+        assert_eq!(run.q_init(), crate::agent::QInit::default());
     }
 
     #[test]
