@@ -12,6 +12,13 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
+/// Its literals joined by `|`, as one literal: `"a|b|c"`.
+macro_rules! bar_joined {
+    ($first:literal $(, $rest:literal)*) => {
+        concat!($first $(, "|", $rest)*)
+    };
+}
+
 /// Declares a choice enum with its spelling in configs, flags and CSV columns.
 macro_rules! choice {
     ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal),+ $(,)? }) => {
@@ -24,6 +31,8 @@ macro_rules! choice {
         impl $name {
             /// Every choice, as written.
             pub const CHOICES: &'static [&'static str] = &[$($text),+];
+            /// Every choice, as written, joined by `|` (a flag's value name in `--help`).
+            pub const NAMES: &'static str = bar_joined!($($text),+);
 
             /// Its spelling in configs, flags and CSV columns.
             pub fn name(self) -> &'static str {

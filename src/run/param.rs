@@ -259,9 +259,9 @@ impl ParamValue for bool {
 
 /// The choice enums of [`crate::agent::variant`] as parameters: written by name.
 macro_rules! choice_value {
-    ($($ty:ty => $names:literal),+ $(,)?) => {$(
+    ($($ty:ty),+ $(,)?) => {$(
         impl ParamValue for $ty {
-            const VALUE_NAME: &'static str = $names;
+            const VALUE_NAME: &'static str = <$ty>::NAMES;
             fn from_value(v: &RawValue) -> Result<$ty, String> {
                 match v {
                     RawValue::Str(s) => s.parse::<$ty>(),
@@ -288,13 +288,7 @@ macro_rules! choice_value {
     )+};
 }
 
-choice_value! {
-    Policy => "softmax|epsilon-greedy",
-    Target => "sarsa|q-learning|q-learning-available",
-    ValueTerm => "expectation|max",
-    Start => "landmark|anywhere",
-    BetaSchedule => "constant|linear|geometric",
-}
+choice_value! { Policy, Target, ValueTerm, Start, BetaSchedule }
 
 /// Declares the run parameters: the [`RunConfig`] struct with its documentation and `Default`, and
 /// [`PARAMS`](super::PARAMS), one [`Param`] per field in declaration order. Used once, in
