@@ -49,6 +49,7 @@ pub enum EpisodeEnd {
 #[non_exhaustive]
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct EpisodeOutcome {
+    /// How the episode ended.
     pub end: EpisodeEnd,
     /// Real steps (moves and wall hits); in thought-mode, teleports.
     pub steps: u64,
@@ -63,13 +64,21 @@ pub struct EpisodeOutcome {
 /// One transition (s, g, a) -> (s', g', a') with its reward, as Fig. 3 takes it.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Transition {
+    /// Real or thought.
     pub mode: Mode,
+    /// s, the cell before the transition.
     pub s: Cell,
+    /// g, the subgoal before the transition.
     pub g: Landmark,
+    /// a, the action taken.
     pub a: Action,
+    /// r, the reward.
     pub r: f32,
+    /// s', the cell after the transition.
     pub s2: Cell,
+    /// g', the subgoal after the transition.
     pub g2: Landmark,
+    /// a', the action chosen next.
     pub a2: Action,
     /// The stack depth after the transition.
     pub depth: usize,
@@ -80,11 +89,13 @@ pub struct Transition {
 /// Where an episode begins, as the run's schedule drew it.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct EpisodeStart {
+    /// Real or thought.
     pub mode: Mode,
     /// True in the pre-training phase.
     pub pretrain: bool,
     /// The start cell: a landmark's, unless main-phase episodes start anywhere.
     pub start: Cell,
+    /// The episode's goal landmark.
     pub goal: Landmark,
     /// Real steps taken in the run before this episode.
     pub step: u64,

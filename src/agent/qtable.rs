@@ -15,7 +15,9 @@ use crate::world::{Cell, Env, Landmark, Maze, Move, N_MOVES};
 /// An augmented action: a primitive move, a call of the subroutine of a landmark, or the implicit return.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Action {
+    /// One of the 8 moves.
     Move(Move),
+    /// A call of the subroutine that reaches this landmark.
     Call(Landmark),
     /// Taken when s == g: pop the stack. Its Q value is 0 by definition and it is never updated.
     Ret,

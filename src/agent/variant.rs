@@ -146,10 +146,13 @@ pub struct Variant {
     /// The paper's stack of subgoals (true), or the stackless ("old") RGoal of its Sec. 2.1: reaching a
     /// subgoal resets the subgoal to the episode's goal G, and the V term is V_G(g') - V_G(g).
     pub stack: bool,
+    /// How an action is drawn from a row.
     pub policy: Policy,
     /// The exploration rate of [`Policy::EpsilonGreedy`].
     pub epsilon: f32,
+    /// The value of the next state in the update's target.
     pub target: Target,
+    /// How V_g(g') of the update is computed.
     pub value: ValueTerm,
 }
 

@@ -21,11 +21,18 @@ use std::path::{Path, PathBuf};
 pub enum FileError {
     /// An input or output path that is unusable before any work starts: bad input.
     #[error("{}: {message}", path.display())]
-    Unusable { path: PathBuf, message: String },
+    Unusable {
+        /// The path.
+        path: PathBuf,
+        /// What is wrong with it and how to fix it.
+        message: String,
+    },
     /// Writing results failed after work was done.
     #[error("writing {}: {source}", path.display())]
     Write {
+        /// The file that could not be written.
         path: PathBuf,
+        /// Why.
         #[source]
         source: std::io::Error,
     },

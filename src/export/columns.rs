@@ -15,8 +15,10 @@ pub struct ParamColumns(pub Vec<String>);
 /// CSVs of a sweep with a generated map).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub enum MapColumns {
+    /// A map file: the `map` column alone.
     #[default]
     Name,
+    /// A generated map: `map` and the generator's settings.
     NameAndGenerator,
 }
 
@@ -128,6 +130,7 @@ pub enum ColumnKind {
     Integer,
     /// A real number, as Rust prints it (its shortest exact form, so that it reads back the same).
     Float,
+    /// Text, written as it is.
     Text,
     /// `true` or `false`.
     Boolean,

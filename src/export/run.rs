@@ -31,20 +31,30 @@ pub fn windows_csv(result: &RunResult) -> Vec<u8> {
 /// What `rgoal run` reports about one run, as JSON (`--json`) or as a short human summary.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunSummary {
+    /// The map's name.
     pub map: String,
+    /// The base seed.
     pub base_seed: u64,
+    /// The seed index.
     pub seed: u64,
+    /// The run's parameters.
     pub config: RunConfig,
+    /// The run's totals.
     #[serde(flatten)]
     pub counters: Counters,
     /// The real step count at which the main phase began, if it did.
     pub main_start: Option<u64>,
+    /// The score of the last window.
     pub final_episodes_per_step: f64,
     /// The mean score of the last 10% of windows (at least one).
     pub final_mean_episodes_per_step: f64,
+    /// The bytes of one agent's Q table.
     pub q_table_bytes: usize,
+    /// The run's wall time.
     pub wall_seconds: f64,
+    /// Real steps per second of wall time.
     pub steps_per_second: f64,
+    /// Virtual transitions (calls, returns, thought) per second of wall time.
     pub virtual_transitions_per_second: f64,
 }
 

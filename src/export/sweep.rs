@@ -29,9 +29,13 @@ fn phase(text: &str) -> Result<Phase, String> {
 /// `runs.csv`: one row per finished run and score window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunsRow {
+    /// The run's id: `point * seeds + seed`.
     pub run_id: u64,
+    /// The run's parameters, a column each.
     pub params: ParamColumns,
+    /// The seed index.
     pub seed: u64,
+    /// The window: its end step, phase and counts.
     pub window: Window,
 }
 
@@ -177,9 +181,13 @@ impl CsvRow for StatusRow {
 /// has no value (and the last three in a file of an older rgoal, which is read all the same).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsRow {
+    /// The run's id: `point * seeds + seed`.
     pub run_id: u64,
+    /// The run's parameters, a column each.
     pub params: ParamColumns,
+    /// The seed index.
     pub seed: u64,
+    /// The run's metrics.
     pub metrics: RunMetrics,
     /// The ordered landmark pairs within the run's near distance on its map: pre-training's tasks
     /// (`None` in a file of an older rgoal).
@@ -258,14 +266,19 @@ impl CsvRow for MetricsRow {
 /// coverage). A window is `main` if it is main for any seed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SummaryRow {
+    /// The grid point's parameters, a column each.
     pub params: ParamColumns,
+    /// The window's phase.
     pub phase: Phase,
     /// The real step count at the window's end.
     pub step: u64,
     /// Seeds that finished.
     pub n: u64,
+    /// The mean over seeds of the window's score (episodes per real step).
     pub mean: f64,
+    /// The low end of the mean's 95% interval.
     pub ci_low: f64,
+    /// The high end of the mean's 95% interval.
     pub ci_high: f64,
 }
 

@@ -7,7 +7,9 @@ use plotters::prelude::*;
 /// One setting's curve: (step, mean, ci_low, ci_high) per window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
+    /// The legend label.
     pub label: String,
+    /// (x, mean, interval low, interval high), in order of x.
     pub points: Vec<(f64, f64, f64, f64)>,
     /// Its colour, when it must be the same in every panel of a figure; else its place in the palette.
     pub colour: Option<RGBColor>,
@@ -30,9 +32,13 @@ impl Series {
 /// A learning-curve figure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CurveFigure {
+    /// The figure's title.
     pub title: String,
+    /// The x axis's label.
     pub x_label: String,
+    /// The y axis's label.
     pub y_label: String,
+    /// The lines.
     pub series: Vec<Series>,
     /// Dashed horizontal reference lines and their legend labels (the best scores possible).
     pub references: Vec<(f64, String)>,
@@ -53,11 +59,14 @@ pub struct CurveFigure {
     pub x_ticks: Option<Vec<(f64, String)>>,
     /// Logarithmic axes (every value drawn on them must be positive).
     pub log_x: bool,
+    /// A logarithmic y axis.
     pub log_y: bool,
     /// Whether the chart draws its own legend; a panel of a grid does not (the grid draws one for all,
     /// and each reference line is labelled where it is drawn).
     pub legend: bool,
+    /// The width in pixels.
     pub width: u32,
+    /// The height in pixels.
     pub height: u32,
 }
 

@@ -8,6 +8,7 @@ use super::{FONT, PlotError, encode_png, register_fonts};
 /// The file formats of a figure, by the output's extension.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// A PNG image.
     Png,
     /// Vector output, with the text as text (no font file is needed to view it).
     Svg,

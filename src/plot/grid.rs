@@ -12,16 +12,25 @@ use super::{FONT, PlotError};
 /// Panels of cells over x values (columns) and y values (rows), in rows of three.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScoreGridFigure {
+    /// The figure's title.
     pub title: String,
+    /// A line of notes under the title.
     pub note: Option<String>,
+    /// The x axis's label (its key).
     pub x_label: String,
+    /// The y axis's label (its key).
     pub y_label: String,
+    /// The x axis's values, in order.
     pub x_values: Vec<String>,
+    /// The y axis's values, in order.
     pub y_values: Vec<String>,
+    /// The panels, a facet's value each.
     pub panels: Vec<ScoreGridPanel>,
     /// A colour bar at the right, with this label (the metric and its direction).
     pub scale_label: Option<String>,
+    /// The width in pixels.
     pub width: u32,
+    /// The height in pixels.
     pub height: u32,
 }
 

@@ -9,20 +9,30 @@ use super::{FONT, PlotError};
 /// One panel: `values[window * rows + row]`, window `w` ending at real step `(w + 1) * bin`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LandmarkUsePanel {
+    /// The panel's title.
     pub label: String,
+    /// How many rows (landmarks) it has.
     pub rows: usize,
+    /// The window's length in real steps.
     pub bin: u64,
+    /// The values, window by window: `values[window * rows + row]`.
     pub values: Vec<f64>,
 }
 
 /// A heat-map figure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LandmarkUseFigure {
+    /// The figure's title.
     pub title: String,
+    /// The y axis's label.
     pub row_label: String,
+    /// What the colour means, for the colour bar.
     pub value_label: String,
+    /// The panels, a setting each.
     pub panels: Vec<LandmarkUsePanel>,
+    /// The width in pixels.
     pub width: u32,
+    /// The height in pixels.
     pub height: u32,
 }
 

@@ -20,19 +20,28 @@ pub struct Stretch {
 /// A call on a route: where it was made, which subroutine, and the depth after it.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct CallMark {
+    /// Where the call was made.
     pub cell: Cell,
+    /// The landmark called.
     pub callee: Landmark,
+    /// The stack depth after the call.
     pub depth: usize,
 }
 
 /// A route to draw: its stretches in order, its calls, and whether it reached the goal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RouteTrace {
+    /// The episode's start landmark.
     pub start: Landmark,
+    /// The episode's goal landmark.
     pub goal: Landmark,
+    /// The route's stretches, each under one subgoal.
     pub stretches: Vec<Stretch>,
+    /// The calls made on the way.
     pub calls: Vec<CallMark>,
+    /// Whether the route reached the goal.
     pub reached: bool,
+    /// Real steps taken.
     pub steps: u64,
 }
 

@@ -12,12 +12,17 @@ use super::{FONT, PlotError};
 /// Panels in rows of `columns`, under one title (and an optional note).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PanelFigure {
+    /// The figure's title.
     pub title: String,
+    /// A line of notes under the title.
     pub note: Option<String>,
     /// Each panel's curves and reference lines; its `title` is the panel's caption.
     pub panels: Vec<CurveFigure>,
+    /// Panels per row.
     pub columns: usize,
+    /// The width in pixels.
     pub width: u32,
+    /// The height in pixels.
     pub height: u32,
 }
 

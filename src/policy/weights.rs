@@ -66,8 +66,11 @@ const NEVER_BUILT: u64 = u64::MAX;
 #[must_use]
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Stored {
+    /// The one weight was stored.
     Weight,
+    /// The row is stale: it is rebuilt when next read.
     Stale,
+    /// The row must be rebuilt from its values now.
     RebuildRow,
 }
 

@@ -5,16 +5,22 @@
 /// A whole report: its title, what precedes the sections, and the sections.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Document {
+    /// The page's title.
     pub title: String,
+    /// What comes before the first section.
     pub intro: Vec<Block>,
+    /// The sections, in order.
     pub sections: Vec<Section>,
 }
 
 /// A section of a report: an anchor (unique in the document), a title and its blocks.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Section {
+    /// The section's anchor, unique in the document.
     pub id: String,
+    /// The section's heading.
     pub title: String,
+    /// What the section says, in order.
     pub blocks: Vec<Block>,
 }
 
@@ -31,12 +37,21 @@ pub enum Block {
     List(Vec<Vec<Inline>>),
     /// A table: the header row and the rows, every cell plain text.
     Table {
+        /// The header row.
         headers: Vec<String>,
+        /// The rows, a cell per header.
         rows: Vec<Vec<String>>,
     },
     /// A figure: its file stem (unique in the section, for Markdown's files), the SVG document, and
     /// its description (the image's alternative text).
-    Figure { name: String, svg: String, alt: String },
+    Figure {
+        /// The file stem.
+        name: String,
+        /// The SVG document.
+        svg: String,
+        /// The image's alternative text.
+        alt: String,
+    },
     /// Text shown as written, in a monospace block (a config).
     Preformatted(String),
 }
@@ -44,6 +59,7 @@ pub enum Block {
 /// A run of text in a paragraph.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Inline {
+    /// Plain text.
     Text(String),
     /// A command, a file name, a key: shown in monospace.
     Code(String),

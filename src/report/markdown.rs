@@ -6,7 +6,9 @@ use super::document::{Block, Document, Inline};
 /// A report in Markdown: the text, and each figure as (file name in the figures' directory, SVG bytes).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Markdown {
+    /// The Markdown document.
     pub text: String,
+    /// Its figures: file name and bytes.
     pub figures: Vec<(String, Vec<u8>)>,
 }
 

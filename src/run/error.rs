@@ -7,24 +7,34 @@ use crate::world::Env;
 /// Why a run could not finish.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunError {
+    /// A parameter value that cannot be used.
     #[error(transparent)]
     Config(#[from] ConfigError),
     #[error(
         "Q({cell}, subgoal {subgoal}, {action}) became {value} after {step} real steps ({episodes} episodes); \
          the learning diverged: use a smaller |init_value|, |call_cost| or alpha"
     )]
+    /// The learning diverged: an updated value was not finite.
     NonFinite {
         /// The cell as `line:column` of the map.
         cell: String,
+        /// The subgoal of the value's row.
         subgoal: u32,
+        /// The action of the value's column.
         action: String,
+        /// The value it became.
         value: f32,
+        /// Real steps taken when it did.
         step: u64,
+        /// Episodes finished when it did.
         episodes: u64,
     },
     /// Ctrl-C stopped the run before its end; nothing of it is kept.
     #[error("interrupted (Ctrl-C) after {step} real steps")]
-    Interrupted { step: u64 },
+    Interrupted {
+        /// Real steps taken when it stopped.
+        step: u64,
+    },
 }
 
 impl RunError {

@@ -16,13 +16,19 @@ use crate::world::Maze;
 )]
 #[non_exhaustive]
 pub struct MemoryError {
+    /// The map's file.
     pub file: PathBuf,
+    /// The map's free cells.
     pub cells: usize,
+    /// The map's landmarks.
     pub landmarks: usize,
+    /// The bytes one agent's tables take.
     pub per_agent: u64,
     /// Every table of the agents and the map together.
     pub need: u64,
+    /// The agents that would hold tables at once.
     pub agents: u64,
+    /// The bytes the system has available.
     pub available: u64,
 }
 

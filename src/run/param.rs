@@ -10,9 +10,13 @@ use super::RunConfig;
 /// A parameter value as a config file or a flag gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RawValue {
+    /// A whole number.
     Int(i64),
+    /// A number.
     Float(f64),
+    /// A string.
     Str(String),
+    /// A boolean.
     Bool(bool),
 }
 
@@ -71,6 +75,7 @@ pub struct Param {
     pub doc: &'static str,
     /// What a flag takes, for help: `N`, `X`, `true|false` or the choices.
     pub value_name: &'static str,
+    /// How the parameter enters a run's fingerprint.
     pub fingerprint: Fingerprint,
     /// Sets the parameter from a config value; the error says what was expected.
     pub set: fn(&mut RunConfig, &RawValue) -> Result<(), String>,

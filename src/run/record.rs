@@ -11,7 +11,9 @@ use crate::world::Env;
 /// Real steps per episode, one histogram per phase (3 significant digits).
 #[derive(Clone, Debug, PartialEq)]
 pub struct EpisodeLengths {
+    /// The lengths of the pre-training episodes, in real steps.
     pub pretrain: Histogram<u64>,
+    /// The lengths of the main phase's episodes, in real steps.
     pub main: Histogram<u64>,
 }
 
@@ -47,7 +49,9 @@ impl Observer for EpisodeLengths {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunRecord {
+    /// The run's result.
     pub result: RunResult,
+    /// Its episodes' lengths.
     pub lengths: EpisodeLengths,
 }
 

@@ -8,7 +8,9 @@ use super::params::RunConfig;
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {
+    /// Pre-training: episodes without calls, between near landmarks.
     Pretrain,
+    /// The main phase.
     Main,
 }
 
@@ -78,7 +80,9 @@ pub struct Counters {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
+    /// The score windows, in order.
     pub windows: Vec<Window>,
+    /// The run's totals.
     pub counters: Counters,
     /// The real step count at which the main phase began, if it did.
     pub main_start: Option<u64>,

@@ -48,9 +48,13 @@ pub struct Agreement {
     /// Runs of each with no run of the same settings and seed in the other (a grown sweep's new runs,
     /// say): they are not compared.
     pub unpaired_old: usize,
+    /// Runs of new with no run of the same settings and seed in old.
     pub unpaired_new: usize,
+    /// Per grid point, in the sweep's order.
     pub points: Vec<PointAgreement>,
+    /// Per metric of `AGREE_METRICS`, in that order.
     pub verdicts: Vec<Verdict>,
+    /// Whether no metric differs beyond chance.
     pub agree: bool,
 }
 
@@ -66,6 +70,7 @@ pub struct PointAgreement {
     pub metrics: Vec<Paired>,
     /// Windows of the curve in both, and those whose two 95% intervals overlap.
     pub windows: usize,
+    /// Windows whose two 95% intervals overlap.
     pub overlapping: usize,
 }
 
@@ -74,11 +79,17 @@ pub struct PointAgreement {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Paired {
+    /// The metric.
     pub metric: Metric,
+    /// Its mean in old.
     pub old: f64,
+    /// Its mean in new.
     pub new: f64,
+    /// The mean of the paired differences, new - old.
     pub difference: f64,
+    /// The low end of the difference's 95% t-interval.
     pub low: Option<f64>,
+    /// The high end of the difference's 95% t-interval.
     pub high: Option<f64>,
 }
 
@@ -93,6 +104,7 @@ impl Paired {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Verdict {
+    /// The metric.
     pub metric: Metric,
     /// Grid points with an interval (2 runs or more).
     pub tested: usize,

@@ -31,10 +31,13 @@ pub const RESAMPLES: usize = 2000;
 /// How to compare.
 #[derive(Clone, Debug, Default)]
 pub struct CompareOptions {
+    /// The axis whose values are compared.
     pub by: String,
+    /// The per-run metric compared.
     pub metric: Metric,
     /// The value the others are compared with (by default the first in the sweep's order).
     pub baseline: Option<String>,
+    /// Bootstrap resamples per interval.
     pub resamples: usize,
     /// Only the runs whose column KEY holds VALUE (as written in the CSV), for every (KEY, VALUE).
     pub filters: Vec<(String, String)>,
@@ -48,10 +51,13 @@ pub struct CompareOptions {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Comparison {
+    /// The axis compared.
     pub by: String,
+    /// The metric compared.
     pub metric: Metric,
     /// Whether a lower value of the metric is better.
     pub lower_is_better: bool,
+    /// The baseline value.
     pub baseline: String,
     /// The other axes, whose combinations are the strata.
     pub strata_axes: Vec<String>,
@@ -68,13 +74,16 @@ pub struct Comparison {
     /// The longest window among the runs (`bin`): main phases that differ by less are one design (a
     /// main phase begins at the end of the episode that crosses pre-training's budget).
     pub bin: u64,
+    /// Per value of the axis, in numeric order where the values are numbers.
     pub values: Vec<Compared>,
 }
 
 /// One comparison of [`compare_within`]: the value of the `within` key, and the comparison of its runs.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Group {
+    /// The value of the `within` axis (empty when there is none).
     pub value: String,
+    /// The comparison among its runs.
     pub comparison: Comparison,
 }
 

@@ -12,8 +12,11 @@ use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
 #[non_exhaustive]
 #[derive(Copy, Clone, Debug, PartialEq, Serialize)]
 pub struct Estimate {
+    /// The estimate.
     pub estimate: f64,
+    /// The low end of its 95% interval.
     pub low: f64,
+    /// The high end of its 95% interval.
     pub high: f64,
 }
 
@@ -21,9 +24,11 @@ pub struct Estimate {
 #[non_exhaustive]
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Compared {
+    /// The value of the axis.
     pub value: String,
     /// Whether this is the baseline value (which has no improvement, difference or ratio).
     pub is_baseline: bool,
+    /// Its runs.
     pub n: usize,
     /// The distinct seeds among its runs.
     pub seeds: usize,
@@ -38,15 +43,20 @@ pub struct Compared {
     /// The interquartile mean, `None` when censored runs reach into the middle half (more than a quarter
     /// censored): it is then only known to be above the budget.
     pub iqm: Option<f64>,
+    /// The low end of the IQM's 95% interval.
     pub iqm_low: Option<f64>,
+    /// The high end of the IQM's 95% interval.
     pub iqm_high: Option<f64>,
     /// P(a run of this value is better than a run of the baseline), averaged over the strata both have;
     /// "better" is higher, or lower for a lower-is-better metric. `None` for the baseline.
     pub p_improvement: Option<f64>,
+    /// The low end of the probability of improvement's 95% interval.
     pub p_low: Option<f64>,
+    /// The high end of the probability of improvement's 95% interval.
     pub p_high: Option<f64>,
     /// This value's mean minus the baseline's, and their ratio (`None` for the baseline).
     pub difference: Option<Estimate>,
+    /// This value's mean over the baseline's (`None` for the baseline).
     pub ratio: Option<Estimate>,
     /// The scores of the value's runs, by stratum (for its performance profile).
     #[serde(skip)]

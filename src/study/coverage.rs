@@ -52,7 +52,9 @@ pub struct Cell {
     pub method: &'static str,
     /// The population, or the window of a real sweep.
     pub data: String,
+    /// Seeds per subset.
     pub n: usize,
+    /// The fraction of intervals that held the truth.
     pub coverage: f64,
 }
 

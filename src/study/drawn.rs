@@ -13,9 +13,11 @@ pub struct Drawn {
     pub series: String,
     /// The point's x: a real step count, or a parameter's value as written in the CSV.
     pub x: String,
+    /// The value drawn.
     pub estimate: f64,
     /// The interval drawn around the estimate (none for a heat-map cell).
     pub low: Option<f64>,
+    /// The high end of the interval drawn.
     pub high: Option<f64>,
     /// The runs behind the point.
     pub n: usize,

@@ -10,12 +10,16 @@ use crate::world::MapError;
 /// message it says once.
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {
+    /// A map that cannot be used.
     #[error(transparent)]
     Map(#[from] MapError),
+    /// A value that cannot be used.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// A map too large for memory.
     #[error(transparent)]
     Memory(#[from] MemoryError),
+    /// A file that cannot be read or written.
     #[error(transparent)]
     File(#[from] FileError),
     /// A run that could not finish (its learning diverged).

@@ -23,7 +23,12 @@ pub enum Metric {
     NormalizedFinal,
     /// Episodes per step over main-phase steps [from, to), counted from the main phase's start: whole
     /// windows of `runs.csv`.
-    Mean { from: u64, to: u64 },
+    Mean {
+        /// The first main-phase step of the span.
+        from: u64,
+        /// The main-phase step the span ends before.
+        to: u64,
+    },
 }
 
 /// The names `--metric` takes, for its help and its errors.

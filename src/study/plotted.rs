@@ -19,6 +19,7 @@ use crate::stats::MeanInterval;
 pub struct PlotOptions {
     /// (key, value as written in the CSV columns).
     pub filters: Vec<(String, String)>,
+    /// A panel per value of this key, on shared axes.
     pub facet: Option<String>,
     /// What is drawn.
     pub kind: Kind,
@@ -34,12 +35,15 @@ pub struct PlotOptions {
     pub legend: Option<String>,
     /// The axis whose effect [`Kind::Effect`] draws, its baseline value, and the effect's form.
     pub by: Option<String>,
+    /// The value of `by` the others are compared with (default: the first in numeric order).
     pub baseline: Option<String>,
+    /// The effect's form: a ratio or a difference.
     pub effect: Effect,
     /// Whether generated maps are replicates (what the intervals of pooled maps resample).
     pub maps: MapsAs,
     /// Logarithmic axes.
     pub log_x: bool,
+    /// A logarithmic y axis (a logarithmic x axis is `log_x`).
     pub log_y: bool,
     /// The interval of the mean to draw instead of the sweep's (curves are recomputed from `runs.csv`).
     pub interval: Option<MeanInterval>,
@@ -66,15 +70,20 @@ pub enum Kind {
 /// A drawn figure and every number it draws (for `--data`).
 #[derive(Clone, Debug)]
 pub struct Plotted {
+    /// The figure.
     pub figure: Figure,
+    /// Every number it draws.
     pub data: Vec<Drawn>,
 }
 
 /// The figures `rgoal plot` draws.
 #[derive(Clone, Debug)]
 pub enum Figure {
+    /// Learning curves, or any one-panel figure.
     Curves(CurveFigure),
+    /// A figure of several panels.
     Panels(PanelFigure),
+    /// A grid of values (a heat map).
     Grid(ScoreGridFigure),
 }
 

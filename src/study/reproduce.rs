@@ -24,13 +24,17 @@ use crate::world::{Env, Maze};
 /// How to reproduce.
 #[derive(Clone, Debug)]
 pub struct ReproduceOptions {
+    /// The output directory: a sweep directory per experiment, and the figures.
     pub out: PathBuf,
     /// Use the `-quick` configs: fewer steps and seeds.
     pub quick: bool,
+    /// Worker threads; `None` for rayon's default.
     pub threads: Option<usize>,
     /// Where the sweep configs are.
     pub configs: PathBuf,
+    /// No progress bars.
     pub quiet: bool,
+    /// The command line, for the manifests.
     pub command: String,
     /// Run only these experiments (names of [`experiments`], `LANDMARK_USE`, `VARIANTS` and the
     /// `STUDIES`); `None` for all of the paper's and the variants' (and the studies' with `all`).
@@ -43,8 +47,11 @@ pub struct ReproduceOptions {
 #[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct ExperimentReport {
+    /// The experiment's name.
     pub name: String,
+    /// What its sweep did.
     pub sweep: SweepReport,
+    /// Its figure.
     pub figure: PathBuf,
 }
 
@@ -281,9 +288,13 @@ enum Figure {
 #[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct ReproduceReport {
+    /// What each experiment did, in the queue's order.
     pub experiments: Vec<ExperimentReport>,
+    /// The work queue's threads.
     pub threads: usize,
+    /// The queue's wall time.
     pub wall_seconds: f64,
+    /// The CPU time of the runs over the wall time times the threads.
     pub efficiency: f64,
 }
 

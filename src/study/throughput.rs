@@ -24,20 +24,33 @@ pub enum Engine {
 #[non_exhaustive]
 #[derive(Clone, Debug, Serialize)]
 pub struct ThroughputReport {
+    /// The agent that ran: the kernel or the reference.
     pub engine: Engine,
+    /// Agents run.
     pub agents: u64,
+    /// Worker threads.
     pub threads: usize,
     /// Agents interleaved per thread (the kernel only).
     pub batch: usize,
+    /// Real steps each agent took.
     pub steps_per_agent: u64,
+    /// Real steps in all.
     pub steps: u64,
+    /// Virtual transitions in all.
     pub virtual_transitions: u64,
+    /// Episodes in all.
     pub episodes: u64,
+    /// The wall time.
     pub wall_seconds: f64,
+    /// Real steps per second of wall time.
     pub steps_per_second: f64,
+    /// Real steps per second per thread.
     pub steps_per_second_per_thread: f64,
+    /// Virtual transitions per second of wall time.
     pub virtual_transitions_per_second: f64,
+    /// The bytes of one agent's tables.
     pub q_table_bytes_per_agent: u64,
+    /// The process's peak resident memory, where the system reports it.
     pub peak_rss_bytes: Option<u64>,
 }
 

@@ -44,8 +44,11 @@ pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, Sweep
 #[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct QueueReport {
+    /// Each sweep's report, in the order given.
     pub reports: Vec<SweepReport>,
+    /// The pool's threads.
     pub threads: usize,
+    /// The queue's wall time.
     pub wall_seconds: f64,
     /// The CPU seconds the threads spent running runs, all threads together.
     pub busy_seconds: f64,

@@ -7,8 +7,10 @@ use crate::base::ConfigError;
 /// default). The other files are CSV either way: they hold a row per run or per grid point.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
 pub enum RunsFormat {
+    /// `runs.csv`.
     #[default]
     Csv,
+    /// `runs.parquet`.
     Parquet,
 }
 

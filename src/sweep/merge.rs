@@ -28,11 +28,15 @@ pub struct MergeOptions {
 /// What `merge` did.
 #[derive(Clone, Debug)]
 pub struct MergeReport {
+    /// The runs of the sweep.
     pub runs_total: u64,
+    /// The runs the inputs hold.
     pub runs_done: u64,
+    /// Of those, the ones that failed.
     pub runs_failed: u64,
     /// How many runs no directory had, and up to 20 of their ids.
     pub missing: u64,
+    /// Up to 20 of the missing runs' ids.
     pub missing_ids: Vec<u64>,
     /// Whether the merged directory was written (not when runs are missing, unless `allow_partial`).
     pub written: bool,

@@ -46,9 +46,11 @@ pub use spec::{GridPoint, PlotSpec, RunsFormat, SweepSpec};
 /// How to run a sweep.
 #[derive(Clone, Debug)]
 pub struct SweepOptions {
+    /// The sweep's directory.
     pub out: PathBuf,
     /// Worker threads; `None` for rayon's default (`RAYON_NUM_THREADS`, else every core).
     pub threads: Option<usize>,
+    /// The share of the runs to run (every run by default).
     pub shard: Shard,
     /// Show no progress bar.
     pub quiet: bool,
@@ -82,6 +84,7 @@ impl SweepOptions {
 #[non_exhaustive]
 #[derive(Clone, Debug)]
 pub struct SweepReport {
+    /// The runs this shard owns.
     pub runs_in_shard: u64,
     /// Runs found finished in the journal when this invocation started.
     pub done_before: u64,
@@ -97,6 +100,7 @@ pub struct SweepReport {
     /// Every run was already done, but the config changes how they are summarised (`interval`,
     /// `bootstrap`, `[plot]`): the files were made again from the journal, and no run ran.
     pub resummarised: bool,
+    /// Every run of the shard is done.
     pub complete: bool,
     /// Every run was already done: nothing ran and no file was written.
     pub already_complete: bool,
@@ -105,9 +109,12 @@ pub struct SweepReport {
     pub grown: Option<u64>,
     /// Ctrl-C stopped this invocation; what finished is kept, and running it again resumes.
     pub interrupted: bool,
+    /// Worker threads.
     pub threads: usize,
     /// Real steps this invocation took.
     pub steps: u64,
+    /// The invocation's wall time.
     pub wall_seconds: f64,
+    /// The process's peak resident memory, where the system reports it.
     pub peak_rss_bytes: Option<u64>,
 }

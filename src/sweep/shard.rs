@@ -8,7 +8,9 @@ use crate::base::ConfigError;
 /// The runs with `run_id % n == k`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct Shard {
+    /// K: this shard's number, below N.
     pub k: u64,
+    /// N: how many shards.
     pub n: u64,
 }
 

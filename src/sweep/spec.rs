@@ -78,7 +78,9 @@ pub struct SweepSpec {
     /// Per parameter of [`PARAMS`], in that order: its values (one for a scalar or an absent key) and
     /// whether it was written as a list.
     pub values: Vec<(Vec<RawValue>, bool)>,
+    /// Seeds per grid point.
     pub seeds: u64,
+    /// The base seed of every run.
     pub base_seed: u64,
     /// Bootstrap resamples per confidence interval (for the bootstrap intervals).
     pub bootstrap: u64,
@@ -97,9 +99,11 @@ pub struct SweepSpec {
 /// One point of the grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GridPoint {
+    /// The point's number, in the grid's order.
     pub index: usize,
     /// Which of [`SweepSpec::maps`].
     pub map: usize,
+    /// The run parameters at the point.
     pub config: RunConfig,
 }
 

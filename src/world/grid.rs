@@ -6,7 +6,9 @@ use std::fmt;
 /// A position on the grid, zero-based. Rows grow downwards, columns to the right.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Pos {
+    /// 0-based row.
     pub row: u32,
+    /// 0-based column.
     pub col: u32,
 }
 
@@ -53,7 +55,10 @@ impl Landmark {
 /// One tile of the grid as written in the map file.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Tile {
+    /// `#`: no state.
     Wall,
+    /// `.`: a free cell.
     Floor,
+    /// `m`: a free cell that is a landmark.
     Landmark,
 }

@@ -17,13 +17,17 @@ use crate::base::rng::{seeded_stream, uniform_below, uniform_f32};
 /// What to generate.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct MapSpec {
+    /// The map's width in cells, walls included.
     pub width: u32,
+    /// The map's height in cells, walls included.
     pub height: u32,
+    /// How many landmarks to place.
     pub landmarks: u32,
     /// The side of a room in cells, walls included (at least 4).
     pub room: u32,
     /// The fraction of the room interiors turned into short wall stubs.
     pub wall_density: f64,
+    /// The seed of the generator's stream.
     pub seed: u64,
 }
 

@@ -4,13 +4,21 @@
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
 #[repr(u8)]
 pub enum Move {
+    /// East.
     E = 0,
+    /// South.
     S = 1,
+    /// West.
     W = 2,
+    /// North.
     N = 3,
+    /// South-east.
     SE = 4,
+    /// South-west.
     SW = 5,
+    /// North-west.
     NW = 6,
+    /// North-east.
     NE = 7,
 }
 

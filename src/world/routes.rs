@@ -15,7 +15,9 @@ use super::moves::Move;
 /// The optimal route between two cells: its numbers of straight and diagonal moves.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub struct Route {
+    /// Straight moves.
     pub straight: u32,
+    /// Diagonal moves.
     pub diagonal: u32,
 }
 
