@@ -246,22 +246,18 @@ impl Kernel<'_> {
             });
         }
         *at = Position { s: s2, g: g2, a: a2 };
-        let Position { s, .. } = *at;
-        let end = if s == course.goal_cell {
-            Some(EpisodeEnd::Goal)
+        out.end = if s2 == course.goal_cell {
+            EpisodeEnd::Goal
         } else if !think && out.steps >= limits.budget {
-            Some(EpisodeEnd::Budget)
+            EpisodeEnd::Budget
         } else if out.steps >= limits.max_steps {
-            Some(EpisodeEnd::StepCap)
+            EpisodeEnd::StepCap
         } else if out.virtual_transitions >= limits.max_virtual {
-            Some(EpisodeEnd::VirtualCap)
+            EpisodeEnd::VirtualCap
         } else {
-            None
+            return false;
         };
-        if let Some(end) = end {
-            out.end = end;
-        }
-        end.is_some()
+        true
     }
 }
 
