@@ -7,7 +7,6 @@
 //! paper's. The kernel's fast path (moves between cells that are not landmarks, where no call or return
 //! can happen) tests the paper's choice and target once when it is entered.
 
-use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
@@ -42,11 +41,7 @@ macro_rules! choice {
             }
         }
 
-        impl fmt::Display for $name {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                f.write_str(self.name())
-            }
-        }
+        crate::base::display_by_name!($name);
 
         impl FromStr for $name {
             type Err = String;

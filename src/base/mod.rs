@@ -12,5 +12,18 @@ pub(crate) mod pool;
 pub mod rng;
 
 pub use error::ConfigError;
+
+/// Implements `Display` for each type by its `name()`, so that a value prints as configs, flags and
+/// files spell it.
+macro_rules! display_by_name {
+    ($($ty:ty),+ $(,)?) => {$(
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+    )+};
+}
+pub(crate) use display_by_name;
 pub use fs::{FileError, LOCK_FILE, check_output, write_file};
 pub use os::available_memory_bytes;

@@ -24,12 +24,7 @@ impl Phase {
     }
 }
 
-/// Its name, as [`Phase::name`] gives it.
-impl std::fmt::Display for Phase {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::base::display_by_name!(Phase);
 
 /// One score window.
 #[non_exhaustive]

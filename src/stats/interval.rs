@@ -82,12 +82,7 @@ impl MeanInterval {
     }
 }
 
-/// Its name, as [`MeanInterval::name`] gives it.
-impl std::fmt::Display for MeanInterval {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::base::display_by_name!(MeanInterval);
 
 /// The sample standard deviation (n - 1 in the denominator).
 pub fn std_dev(values: &[f64]) -> f64 {

@@ -42,12 +42,7 @@ impl Effect {
     }
 }
 
-/// Its name, as [`Effect::name`] gives it.
-impl std::fmt::Display for Effect {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::base::display_by_name!(Effect);
 
 /// How an effect figure is made.
 #[derive(Clone, Debug)]

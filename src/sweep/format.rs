@@ -60,9 +60,4 @@ impl RunsFormat {
     }
 }
 
-/// Its name, as [`RunsFormat::name`] gives it.
-impl std::fmt::Display for RunsFormat {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+crate::base::display_by_name!(RunsFormat);
