@@ -43,6 +43,22 @@ pub struct ReproduceOptions {
     pub all: bool,
 }
 
+impl ReproduceOptions {
+    /// Whether the experiment `name` (of the paper's, the variants' or the landmark-use heat map) is
+    /// run: every one, unless `only` names others.
+    fn runs(&self, name: &str) -> bool {
+        self.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name))
+    }
+
+    /// Whether the study `name` is run: when `only` names it, or with `all`.
+    fn runs_study(&self, name: &str) -> bool {
+        match &self.only {
+            Some(o) => o.iter().any(|n| n == name),
+            None => self.all,
+        }
+    }
+}
+
 /// What one experiment did.
 #[non_exhaustive]
 #[derive(Clone, Debug)]
@@ -110,11 +126,6 @@ struct Plan {
 impl Plan {
     /// Reads the configs of the experiments `opts` asks for, after checking that `--only` names known ones.
     fn load(opts: &ReproduceOptions) -> Result<Plan, StudyError> {
-        let wanted = |name: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == name));
-        let study_wanted = |name: &str| match &opts.only {
-            Some(o) => o.iter().any(|n| n == name),
-            None => opts.all,
-        };
         if let Some(only) = &opts.only {
             let known = known_experiments();
             if let Some(bad) = only.iter().find(|n| !known.contains(&n.as_str())) {
@@ -137,16 +148,16 @@ impl Plan {
         };
         let load = |name: &str| Ok::<_, StudyError>(SweepSpec::load(&config(name)?)?);
         let curves = experiments()
-            .filter(|n| wanted(n))
+            .filter(|n| opts.runs(n))
             .map(|name| Ok((name, load(name)?)))
             .collect::<Result<Vec<_>, StudyError>>()?;
-        let landmark_use = wanted(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
+        let landmark_use = opts.runs(LANDMARK_USE).then(|| load(LANDMARK_USE)).transpose()?;
         let studies = STUDIES
             .iter()
-            .filter(|s| study_wanted(s.name))
+            .filter(|s| opts.runs_study(s.name))
             .map(|s| Ok((*s, load(s.name)?)))
             .collect::<Result<Vec<_>, StudyError>>()?;
-        let variants = if wanted(VARIANTS) {
+        let variants = if opts.runs(VARIANTS) {
             variants::load(&config(VARIANTS)?)?
         } else {
             Vec::new()
@@ -336,7 +347,7 @@ impl ReproduceReport {
                 100.0 * self.efficiency
             ));
         }
-        let heat_map = if opts.only.as_ref().is_none_or(|o| o.iter().any(|n| n == LANDMARK_USE)) {
+        let heat_map = if opts.runs(LANDMARK_USE) {
             format!("{}, ", opts.out.join(format!("{LANDMARK_USE}.png")).display())
         } else {
             String::new()
