@@ -5,7 +5,8 @@
 #  2. submit it again with the same arguments: every shard resumes, and the merge job follows;
 #  3. check that the merged files equal an unsharded sweep of the same config byte for byte.
 # About 4 minutes on 2 cores. It needs root (to install and start munge and Slurm); where the packages
-# cannot be installed it says SKIPPED and why, and exits 0. Any other failure exits 1.
+# cannot be installed it says SKIPPED and why, and exits 0 (with RGOAL_REQUIRE_ALL=1, as .ci/run sets it,
+# a skip is a failure: exit 1). Any other failure exits 1.
 #
 # The set-up, as a new user would do it: apt-get install slurm-wlm munge; a munge key; munged started by
 # hand (no systemd); a slurm.conf for one node with every CPU, select/cons_tres, proctrack/linuxproc,
@@ -13,7 +14,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 say() { echo "test-slurm: $*"; }
-skip() { say "SKIPPED: $*"; exit 0; }
+skip() {
+    if [ "${RGOAL_REQUIRE_ALL:-}" = 1 ]; then
+        say "SKIPPED is a failure with RGOAL_REQUIRE_ALL=1: $*"
+        exit 1
+    fi
+    say "SKIPPED: $*"
+    exit 0
+}
 
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null || skip "slurm-wlm and munge are not installed and this is not root with apt-get"

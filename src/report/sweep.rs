@@ -11,12 +11,11 @@ use super::document::{Block, Inline, Section, heading, paragraph, table, text};
 use super::figures::figure;
 use super::history::provenance;
 use crate::base::FileError;
-use crate::base::fs::read_input_if_any;
 use crate::export::parse_rows;
 use crate::export::sweep::{MetricsRow, STATUS_FILE, StatusRow};
 use crate::study::StudyError;
 use crate::study::figure::{Kind, PlotOptions};
-use crate::study::inputs::read_metrics;
+use crate::study::inputs::{open_input, read_file, read_metrics};
 use crate::study::select::{distinct, follows, steps_follow_pretrain};
 use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
@@ -35,7 +34,7 @@ pub struct SectionOptions {
 /// The section of the sweep directory `dir`, anchored at `id`.
 pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Section, StudyError> {
     let manifest =
-        Manifest::read(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
+        open_input(dir)?.ok_or_else(|| FileError::unusable(dir, "no manifest.toml here: not a sweep directory"))?;
     let spec = manifest.spec(dir)?;
     let title = opts
         .title
@@ -185,10 +184,8 @@ fn grid(spec: &SweepSpec, m: &Manifest) -> Vec<Block> {
 /// The runs' status: done, failed (each with its error), missing.
 fn status(dir: &Path, m: &Manifest) -> Result<Vec<Block>, StudyError> {
     let path = dir.join(STATUS_FILE);
-    let rows: Vec<StatusRow> = match read_input_if_any(&path, crate::study::inputs::MAX_CSV_BYTES, "status.csv")? {
-        Some(bytes) => parse_rows(&bytes, &path.display().to_string())?,
-        None => Vec::new(),
-    };
+    let bytes = read_file(dir, Some(m), STATUS_FILE, "the runs' status")?;
+    let rows: Vec<StatusRow> = parse_rows(&bytes, &path.display().to_string())?;
     let failed: Vec<&StatusRow> = rows.iter().filter(|r| !r.ok).collect();
     let done = rows.len() - failed.len();
     let missing = m.runs_in_shard.saturating_sub(rows.len() as u64);

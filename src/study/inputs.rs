@@ -2,19 +2,23 @@
 //! `runs.csv`), each read as a bounded regular file and checked before any number is used: a damaged,
 //! hand-edited or foreign file is refused by its line and column rather than drawn or compared wrong
 //! (a `final` of 1e200 once sent plotters' tick code spinning for minutes; a duplicated row counted a
-//! run twice). Where the directory has a manifest, every row must also be a run of its grid.
+//! run twice). Where the directory has a manifest, it is a sweep rgoal made: it is read only when no
+//! writer holds it and its files are whole, and each file only if it is the one the manifest lists, by
+//! its checksum (`sweep::verify`), so that no number comes from a file that disagrees with the journal;
+//! every row must also be a run of its grid.
 
 use std::collections::HashMap;
 use std::path::Path;
 
 use super::StudyError;
 use super::metric::Metric;
-use crate::base::ConfigError;
 use crate::base::fs::read_input;
+use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RUNS_PARQUET_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
 use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
+use crate::sweep::verify::{check_readable, read_made};
 
 /// The largest `metrics.csv`, `summary.csv` or `runs.csv` read (a sweep of a thousand points of 300
 /// windows has a summary of 100 MB).
@@ -25,12 +29,37 @@ pub(crate) const MAX_CSV_BYTES: u64 = 1 << 30;
 /// cuts takes none; no run comes near a thousand episodes per step.
 pub(crate) const MAX_SCORE: f64 = 1000.0;
 
+/// The manifest of a sweep directory to read, if it has one, once the directory is known to be
+/// readable: no writer holds it and its files are whole ([`check_readable`]).
+pub(crate) fn open_input(dir: &Path) -> Result<Option<Manifest>, StudyError> {
+    let manifest = Manifest::read(dir)?;
+    if let Some(m) = &manifest {
+        check_readable(dir, m)?;
+    }
+    Ok(manifest)
+}
+
+/// The bytes of the file `name` of a directory opened by [`open_input`]: in a sweep rgoal made, only the
+/// file its manifest lists, checked by its checksum ([`read_made`]); else any bounded regular file.
+pub(crate) fn read_file(
+    dir: &Path,
+    manifest: Option<&Manifest>,
+    name: &str,
+    what: &str,
+) -> Result<Vec<u8>, StudyError> {
+    Ok(match manifest {
+        Some(m) => read_made(dir, m, name, MAX_CSV_BYTES, what)?,
+        None => read_input(&dir.join(name), MAX_CSV_BYTES, what)?,
+    })
+}
+
 /// The runs of a sweep directory's `metrics.csv`, checked (see the module's doc).
 pub fn read_metrics(dir: &Path) -> Result<Vec<MetricsRow>, StudyError> {
     let path = dir.join(METRICS_FILE);
     let source = path.display().to_string();
-    let rows: Vec<MetricsRow> = parse_rows(&read_input(&path, MAX_CSV_BYTES, "the metrics")?, &source)?;
-    let manifest = Manifest::read(dir)?;
+    let manifest = open_input(dir)?;
+    let bytes = read_file(dir, manifest.as_ref(), METRICS_FILE, "the metrics")?;
+    let rows: Vec<MetricsRow> = parse_rows(&bytes, &source)?;
     let spec = manifest.as_ref().map(|m| m.spec(dir)).transpose()?;
     check_metrics(&rows, manifest.as_ref().zip(spec.as_ref()), &source)?;
     Ok(rows)
@@ -89,7 +118,9 @@ pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<Metrics
 pub fn read_summary(dir: &Path, spec: Option<&SweepSpec>) -> Result<Vec<SummaryRow>, StudyError> {
     let path = dir.join(SUMMARY_FILE);
     let source = path.display().to_string();
-    let rows: Vec<SummaryRow> = parse_rows(&read_input(&path, MAX_CSV_BYTES, "the summary")?, &source)?;
+    let manifest = open_input(dir)?;
+    let bytes = read_file(dir, manifest.as_ref(), SUMMARY_FILE, "the summary")?;
+    let rows: Vec<SummaryRow> = parse_rows(&bytes, &source)?;
     check_summary(spec, &rows, &source)?;
     Ok(rows)
 }
@@ -98,23 +129,38 @@ pub fn read_summary(dir: &Path, spec: Option<&SweepSpec>) -> Result<Vec<SummaryR
 /// each run's windows ending at increasing steps, and every score finite, in range, and the window's
 /// episodes over its length. A window's length is not a column: it is the steps since the run's window
 /// before (the windows tile a run from step 0), which also holds for a window in which no episode ended,
-/// whose score tells nothing of its length.
+/// whose score tells nothing of its length. In a sweep rgoal made, the file is the one its manifest
+/// names (of the sweep's format), each run of it is a run of the grid with every window of its
+/// parameters, and the other format's file, if one is beside it, must hold the same rows.
 pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
-    let parquet = dir.join(RUNS_PARQUET_FILE);
-    let path = match dir.join(RUNS_FILE) {
-        csv if !csv.exists() && parquet.exists() => parquet,
-        csv => csv,
+    let manifest = open_input(dir)?;
+    let spec = manifest.as_ref().map(|m| m.spec(dir)).transpose()?;
+    let name = match &spec {
+        Some(spec) => spec.format.file(),
+        None if !dir.join(RUNS_FILE).exists() && dir.join(RUNS_PARQUET_FILE).exists() => RUNS_PARQUET_FILE,
+        None => RUNS_FILE,
     };
-    let source = path.display().to_string();
-    let bytes = read_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
-    let mut rows: Vec<RunsRow> = if path.ends_with(RUNS_PARQUET_FILE) {
-        parquet_rows(bytes, &source)?
-    } else {
-        parse_rows(&bytes, &source)?
-    };
+    let mut rows = runs_rows(
+        dir,
+        name,
+        read_file(dir, manifest.as_ref(), name, "the per-window rows")?,
+    )?;
+    if let Some(spec) = &spec {
+        let other = [RUNS_FILE, RUNS_PARQUET_FILE]
+            .into_iter()
+            .find(|f| *f != name)
+            .expect("two formats");
+        if dir.join(other).exists() {
+            same_rows_beside(dir, name, &rows, other)?;
+        }
+        if let Some(m) = &manifest {
+            check_runs(spec, m, &rows, &dir.join(name).display().to_string())?;
+        }
+    }
     let Some(first) = rows.first() else {
         return Ok(rows);
     };
+    let source = dir.join(name).display().to_string();
     let at = Locator::new::<RunsRow>(&first.params, &source);
     let mut last: HashMap<u64, u64> = HashMap::new();
     for (i, r) in rows.iter_mut().enumerate() {
@@ -152,6 +198,98 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
         last.insert(r.run_id, r.window.step);
     }
     Ok(rows)
+}
+
+/// The rows of the per-window file `name` (CSV or Parquet, by its name), as written.
+fn runs_rows(dir: &Path, name: &str, bytes: Vec<u8>) -> Result<Vec<RunsRow>, StudyError> {
+    let source = dir.join(name).display().to_string();
+    Ok(match name {
+        RUNS_PARQUET_FILE => parquet_rows(bytes, &source)?,
+        _ => parse_rows(&bytes, &source)?,
+    })
+}
+
+/// Refuses the other format's per-window file beside the one a sweep's manifest names unless it holds
+/// the same rows: a stale or foreign file there would be read by whoever reads that format.
+fn same_rows_beside(dir: &Path, name: &str, rows: &[RunsRow], other: &str) -> Result<(), StudyError> {
+    let path = dir.join(other);
+    let key = |r: &RunsRow| (r.run_id, r.seed, r.window.phase, r.window.step, r.window.episodes);
+    let theirs = read_input(&path, MAX_CSV_BYTES, "the per-window rows")
+        .map_err(StudyError::from)
+        .and_then(|b| runs_rows(dir, other, b));
+    let differs = match &theirs {
+        Err(_) => Some("it cannot be read as rows of this sweep".to_string()),
+        Ok(t) if t.len() != rows.len() => Some(format!("it holds {} rows, {name} {}", t.len(), rows.len())),
+        Ok(t) => t
+            .iter()
+            .zip(rows)
+            .position(|(a, b)| key(a) != key(b) || a.params != b.params)
+            .map(|i| format!("its row {} is not {name}'s", i + 1)),
+    };
+    match differs {
+        None => Ok(()),
+        Some(why) => Err(FileError::unusable(
+            &path,
+            format!(
+                "beside {name}, the per-window rows this sweep's manifest names, and not the same rows ({why}): \
+                 it is stale or another sweep's; move it out of the directory"
+            ),
+        )
+        .into()),
+    }
+}
+
+/// Checks the rows of a sweep's per-window file against its manifest: every run of it a run of the
+/// grid, with the parameters and seed of its id and as many windows as its steps make; and as many
+/// runs as the manifest says finished.
+fn check_runs(spec: &SweepSpec, manifest: &Manifest, rows: &[RunsRow], source: &str) -> Result<(), ConfigError> {
+    let points: Vec<_> = spec.points().collect();
+    let mut columns: HashMap<usize, ParamColumns> = HashMap::new();
+    let mut windows: HashMap<u64, (usize, u64)> = HashMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        let at = || Locator::new::<RunsRow>(&r.params, source);
+        if r.run_id >= spec.n_runs() {
+            let m = format!(
+                "run {} does not exist: the sweep of the manifest has {} runs",
+                r.run_id,
+                spec.n_runs()
+            );
+            return Err(at().cell(i, "run_id", m));
+        }
+        let p = (r.run_id / spec.seeds) as usize;
+        let entry = windows.entry(r.run_id).or_insert((i, 0));
+        if entry.1 == 0 {
+            let want = columns.entry(p).or_insert_with(|| spec.columns(&points[p]));
+            if r.params != *want || r.seed != r.run_id % spec.seeds {
+                let m = format!(
+                    "the parameters or the seed of this row are not those of run {} in the sweep's manifest",
+                    r.run_id
+                );
+                return Err(at().row(i, m));
+            }
+        }
+        entry.1 += 1;
+    }
+    for (run, (line, n)) in &windows {
+        let want = points[(*run / spec.seeds) as usize].config.n_windows() as u64;
+        if *n != want {
+            return Err(ConfigError::new(
+                format!("{source}:{}", line + 2),
+                format!("run {run} has {n} windows, but its steps and bin make {want}: the file was cut or changed"),
+            ));
+        }
+    }
+    let finished = manifest.runs_done.saturating_sub(manifest.runs_failed);
+    if windows.len() as u64 != finished {
+        return Err(ConfigError::new(
+            source.to_string(),
+            format!(
+                "holds {} runs, but the manifest says {finished} finished: the file was cut or changed",
+                windows.len()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(feature = "parquet")]

@@ -1,7 +1,7 @@
 //! A sweep directory's output files, made from its journal entries (sorted by run id) as typed rows of
 //! [`crate::export`], and written each atomically.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::io::Write;
 use std::path::Path;
 
@@ -12,6 +12,7 @@ use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use crate::base::FileError;
 use crate::base::fs::{AtomicFile, write_atomic};
+use crate::base::hash::FileSum;
 use crate::base::rng::seeded_stream;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
@@ -79,7 +80,7 @@ pub(crate) fn write_runs_csv(
         let rows = runs_csv_rows(spec, point_of(spec, points, e.run_id), e);
         file.write_all(&rows).map_err(FileError::write(path))?;
     }
-    file.commit().map_err(FileError::write(path))
+    file.commit().map(drop).map_err(FileError::write(path))
 }
 
 fn status_row(spec: &SweepSpec, point: &GridPoint, e: &Entry) -> StatusRow {
@@ -305,7 +306,7 @@ impl RunsSink {
         }
     }
 
-    fn commit(self) -> std::io::Result<()> {
+    fn commit(self) -> std::io::Result<FileSum> {
         match self {
             RunsSink::Csv(file) => file.commit(),
             #[cfg(feature = "parquet")]
@@ -316,9 +317,10 @@ impl RunsSink {
 
 /// Writes every output file of a sweep directory from its journal entries (sorted by run id, one per
 /// run): each into a temporary file, at most [`RUNS_AT_ONCE`] runs at a time (their rows made in
-/// parallel, then written in order), then each renamed into place, the manifest last. What stays in
-/// memory is a grid point's window scores, for its summary; the rows of all the runs never are. The
-/// per-window rows of the other format, left by an earlier config, are removed: they would be stale.
+/// parallel, then written in order), then each renamed into place, the manifest last, with every file's
+/// checksum and `files_made = true`: the commit of the files. What stays in memory is a grid point's
+/// window scores, for its summary; the rows of all the runs never are. The per-window rows of the other
+/// format, left by an earlier config, are removed: they would be stale.
 pub(crate) fn write_outputs(
     dir: &Path,
     spec: &SweepSpec,
@@ -387,12 +389,16 @@ pub(crate) fn write_outputs(
         write(SUMMARY, &summary)?;
         write(EPISODES, &episodes)?;
     }
+    let mut sums: BTreeMap<String, FileSum> = BTreeMap::new();
     let mut files = files.into_iter();
     let journal = files.next().expect("the journal comes first");
-    journal.commit().map_err(FileError::write(&paths[JOURNAL]))?;
-    runs.commit().map_err(FileError::write(&runs_path))?;
-    for (file, path) in files.zip(&paths[STATUS..]) {
-        file.commit().map_err(FileError::write(path))?;
+    let sum = journal.commit().map_err(FileError::write(&paths[JOURNAL]))?;
+    sums.insert(OUTPUTS[JOURNAL].to_string(), sum);
+    let sum = runs.commit().map_err(FileError::write(&runs_path))?;
+    sums.insert(spec.format.file().to_string(), sum);
+    for ((file, path), name) in files.zip(&paths[STATUS..]).zip(&OUTPUTS[STATUS..]) {
+        let sum = file.commit().map_err(FileError::write(path))?;
+        sums.insert(name.to_string(), sum);
     }
     for other in RunsFormat::ALL.into_iter().filter(|f| *f != spec.format) {
         let stale = dir.join(other.file());
@@ -400,8 +406,13 @@ pub(crate) fn write_outputs(
             std::fs::remove_file(&stale).map_err(FileError::write(&stale))?;
         }
     }
+    let made = Manifest {
+        files_made: Some(true),
+        files: sums,
+        ..manifest.clone()
+    };
     let path = dir.join(manifest::FILE);
-    write_atomic(&path, manifest.to_toml().as_bytes()).map_err(FileError::write(&path))
+    write_atomic(&path, made.to_toml().as_bytes()).map_err(FileError::write(&path))
 }
 
 /// What a piece of one grid point's runs adds to the files: the bytes of its journal lines, its

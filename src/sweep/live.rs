@@ -34,8 +34,8 @@ pub(crate) struct Live<'a> {
     pub(super) todo: Vec<u64>,
     pub(super) repaired: Vec<(usize, String)>,
     pub(super) grown: Option<u64>,
-    /// Every run was done and only the summary's settings changed.
-    pub(super) resummarise: bool,
+    /// Every run was done, and the files are made again for this reason (see [`SweepReport::remade`]).
+    pub(super) remake: Option<String>,
     /// Set by a failed write, or by a failed run with `fail_fast`: the sweep's other batches are skipped.
     pub(super) stop: AtomicBool,
     pub(super) write_failure: Mutex<Option<FileError>>,
@@ -194,7 +194,7 @@ impl Live<'_> {
             failed: manifest.runs_failed,
             first_failure,
             repaired: self.repaired.clone(),
-            resummarised: self.resummarise,
+            remade: self.remake.clone(),
             grown: self.grown,
             complete: manifest.complete,
             already_complete: false,

@@ -11,6 +11,7 @@ use super::shard::Shard;
 use super::spec::{OUTPUT_KEYS, SweepSpec};
 use crate::base::ConfigError;
 use crate::base::fs::read_input_if_any;
+use crate::base::hash::FileSum;
 
 /// The manifest's file name in a sweep directory.
 pub const FILE: &str = "manifest.toml";
@@ -39,11 +40,22 @@ pub(crate) struct Manifest {
     pub runs_done: u64,
     pub runs_failed: u64,
     pub base_seed: u64,
+    /// Whether the files made from the journal are whole and listed, with their checksums, in
+    /// [`Manifest::files`]: `false` from an invocation's first change to them (its first write to the
+    /// directory) until it has written them all, and absent (`None`) in a manifest of an rgoal older
+    /// than the checksums, whose files can be checked only by making them again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub files_made: Option<bool>,
     /// Each map as written in the config, and its grid's fingerprint.
     pub maps: BTreeMap<String, String>,
     /// Each map's best score possible in the main phase (optimal routes), for `metrics.csv`.
     #[serde(default)]
     pub best_possible: BTreeMap<String, f64>,
+    /// Each file made from the journal (the journal itself, as it was rewritten in run order, included),
+    /// with its length and checksum, as the invocation that made them wrote them: a reader refuses a file
+    /// that is not this one, and `sweep` makes it again.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub files: BTreeMap<String, FileSum>,
     /// Every invocation that ran runs into this directory, made its files or merged it, oldest first
     /// (empty in a manifest written before rgoal kept them: its `command` is then the only record).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -289,8 +301,10 @@ mod tests {
             runs_done: 0,
             runs_failed: 0,
             base_seed: 0,
+            files_made: Some(false),
             maps: BTreeMap::from([("m.txt".to_string(), "00ff".to_string())]),
             best_possible: BTreeMap::new(),
+            files: BTreeMap::new(),
             invocations: Vec::new(),
             config,
         }

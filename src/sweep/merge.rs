@@ -105,6 +105,8 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         runs_in_shard: spec.n_runs(),
         runs_done: entries.len() as u64,
         runs_failed,
+        files_made: Some(false),
+        files: Default::default(),
         ..first.clone()
     };
     // Checked before the first write: a manifest rgoal could not read back would strand the merge, and

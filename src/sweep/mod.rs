@@ -15,7 +15,8 @@
 //! do (each run's lines as it ends, the files at the end), `driver.rs` runs one sweep or a queue of
 //! several on one pool,
 //! `journal.rs` and `manifest.rs` are the directory's record, `files.rs` makes the output files from the
-//! journal, `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
+//! journal, `verify.rs` says whether they are still what it made (for a reader, and for `sweep` opening a
+//! complete directory), `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
 
 mod bounds;
 mod driver;
@@ -31,6 +32,7 @@ mod merge;
 mod open;
 mod shard;
 pub(crate) mod spec;
+pub(crate) mod verify;
 
 use std::path::PathBuf;
 
@@ -97,9 +99,11 @@ pub struct SweepReport {
     /// The bad journal lines that `repair` dropped (their runs, where the line named one of this shard,
     /// became runs to do): line number and why.
     pub repaired: Vec<(usize, String)>,
-    /// Every run was already done, but the config changes how they are summarised (`interval`,
-    /// `bootstrap`, `[plot]`): the files were made again from the journal, and no run ran.
-    pub resummarised: bool,
+    /// Every run was already done, but the files were made again from the journal (no run ran), and
+    /// why: the config summarises or draws the runs otherwise (`interval`, `bootstrap`, `[plot]`), or a
+    /// file was missing or not the one the manifest lists (changed, cut, replaced), or an older rgoal
+    /// made them without checksums.
+    pub remade: Option<String>,
     /// Every run of the shard is done.
     pub complete: bool,
     /// Every run was already done: nothing ran and no file was written.

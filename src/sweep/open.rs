@@ -15,6 +15,7 @@ use super::journal::{self, Entry, bad_journal, fits};
 use super::live::{Live, Sinks};
 use super::manifest::{self, Manifest};
 use super::spec::{GridPoint, OUTPUT_KEYS, RunsFormat, SweepSpec};
+use super::verify::stale_files;
 use super::{SweepOptions, SweepReport};
 use crate::base::fs::{DirLock, RecordAppender, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
@@ -45,18 +46,19 @@ pub(crate) fn open_sweep<'a>(
         lock,
         manifest,
         was_complete,
-        outputs_changed,
+        remake,
         grown,
     } = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
     // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
     // manifest keeps the command and commit that made its runs). Unless the config summarises or draws
-    // them otherwise: then the files are made again from the journal, with no run.
+    // them otherwise, or a file is not the one the journal made: then the files are made again from the
+    // journal, with no run.
     let complete = match was_complete {
         true => already_complete(dir, spec, &points, opts, &sweep_id)?,
         false => None,
     };
-    if let (Some(done), false) = (complete, outputs_changed) {
+    if let (Some(done), None) = (complete, &remake) {
         return Ok(Stage::Complete(SweepReport {
             runs_in_shard: manifest.runs_in_shard,
             done_before: done,
@@ -64,7 +66,7 @@ pub(crate) fn open_sweep<'a>(
             failed: 0,
             first_failure: None,
             repaired: Vec::new(),
-            resummarised: false,
+            remade: None,
             complete: true,
             already_complete: true,
             grown,
@@ -99,7 +101,7 @@ pub(crate) fn open_sweep<'a>(
         todo,
         repaired,
         grown,
-        resummarise: complete.is_some() && outputs_changed,
+        remake: complete.and(remake),
         stop: AtomicBool::new(false),
         write_failure: Mutex::new(None),
         steps: AtomicU64::new(0),
@@ -213,6 +215,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         runs_done: 0,
         runs_failed: 0,
         base_seed: spec.base_seed,
+        files_made: Some(false),
         maps: spec
             .maps
             .iter()
@@ -225,6 +228,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
             .zip(envs)
             .map(|(m, e)| (m.clone(), crate::world::routes::best_episodes_per_step(e)))
             .collect(),
+        files: Default::default(),
         invocations: Vec::new(),
         config: spec.resolved(),
     };
@@ -237,7 +241,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
     // Whatever a killed rgoal left half-written here is its own, and nobody else's: the lock is held.
     remove_stale_temps(dir);
     let mut was_complete = false;
-    let mut outputs_changed = false;
+    let mut remake = None;
     let mut grown = None;
     let on_disk = Manifest::read(dir)?;
     super::grow::recover(dir, on_disk.as_ref())?;
@@ -258,7 +262,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                     lock,
                     manifest,
                     was_complete,
-                    outputs_changed,
+                    remake,
                     grown,
                 });
             }
@@ -266,9 +270,14 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 let (there, here) = (&old.shard, &manifest.shard);
                 return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
             }
-            outputs_changed = OUTPUT_KEYS
+            let outputs_changed = OUTPUT_KEYS
                 .iter()
                 .any(|k| old.config.get(*k) != manifest.config.get(*k));
+            remake = match outputs_changed {
+                true => Some("the config summarises or draws them otherwise (interval, bootstrap or [plot])".into()),
+                false if old.complete => stale_files(dir, &old, spec.format.file()),
+                false => None,
+            };
             manifest.started = old.started;
             manifest.invocations = old.invocations;
             was_complete = old.complete;
@@ -293,7 +302,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         lock,
         manifest,
         was_complete,
-        outputs_changed,
+        remake,
         grown,
     })
 }
@@ -331,9 +340,10 @@ pub(crate) struct Opened {
     pub manifest: Manifest,
     /// Whether the directory's manifest said the sweep was complete.
     pub was_complete: bool,
-    /// Whether this config summarises or draws the runs otherwise than the directory's manifest says
-    /// (`interval`, `bootstrap`, `[plot]`): the files must be made again even if no run is left.
-    pub outputs_changed: bool,
+    /// Why the files must be made again even if no run is left, if they must: this config summarises or
+    /// draws the runs otherwise than the directory's manifest says (`interval`, `bootstrap`, `[plot]`), or
+    /// a file of a complete directory is not the one its journal made ([`stale_files`]).
+    pub remake: Option<String>,
     /// When this config grew the directory's sweep: how many of its runs were kept.
     pub grown: Option<u64>,
 }

@@ -37,6 +37,17 @@ pub(crate) const LIMITS: EpisodeLimits = EpisodeLimits {
     max_virtual: 1000,
 };
 
+/// A test that cannot run here (a tool or a feature of the system is missing) says so, as
+/// `SKIPPED: why`, and passes; unless `RGOAL_REQUIRE_ALL=1` is set (as `.ci/run` sets it, where every
+/// tool is installed), when it fails naming what is missing: a green run then proves that every test ran.
+/// Call it as `return skip("...")`.
+pub(crate) fn skip(why: &str) {
+    if std::env::var_os("RGOAL_REQUIRE_ALL").is_some_and(|v| v == "1") {
+        panic!("SKIPPED is a failure with RGOAL_REQUIRE_ALL=1: {why}");
+    }
+    eprintln!("SKIPPED: {why}");
+}
+
 pub(crate) fn env(text: &str) -> Env {
     Env::new(Maze::parse(text, Path::new("corridor.txt")).unwrap())
 }
@@ -156,6 +167,28 @@ pub(crate) fn assert_same_files(a: &Path, b: &Path) {
         m["config"].clone()
     };
     assert_eq!(config(a), config(b));
+}
+
+/// Writes the checksums of `dir`'s files, as they are now, into its manifest, as if rgoal had made them:
+/// a forgery, so that a test of a hand-edited file reaches the checks of what a file holds that stand
+/// behind the checksum (which refuses any edit first). Files the manifest does not list are left out.
+pub(crate) fn forge_checksums(dir: &Path) {
+    use std::hash::Hasher;
+    let path = dir.join("manifest.toml");
+    let mut m: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+    let files = m
+        .get_mut("files")
+        .and_then(toml::Value::as_table_mut)
+        .expect("a manifest with checksums");
+    for (name, sum) in files.iter_mut() {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        let mut h = twox_hash::XxHash3_64::default();
+        h.write(&bytes);
+        let sum = sum.as_table_mut().unwrap();
+        sum.insert("bytes".into(), toml::Value::Integer(bytes.len() as i64));
+        sum.insert("xxh3".into(), toml::Value::String(format!("{:016x}", h.finish())));
+    }
+    std::fs::write(&path, toml::to_string(&m).unwrap()).unwrap();
 }
 
 /// The rows of a `rgoal run --out` curve, header dropped.

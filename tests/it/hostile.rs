@@ -172,8 +172,7 @@ fn a_merge_on_a_full_tmpfs_is_finished_once_there_is_space() {
     let dir = tempfile::tempdir().unwrap();
     let (_, parts, whole) = shards(dir.path());
     let Some(disk) = Tmpfs::mount(&dir.path().join("disk"), "48k") else {
-        eprintln!("SKIPPED: cannot mount a tmpfs here (needs root)");
-        return;
+        return crate::common::skip("cannot mount a tmpfs here (needs root)");
     };
     let out = disk.0.join("merged");
     let full = merge(&[&parts[0], &parts[1], &parts[2]], &out, &[]);
@@ -204,8 +203,7 @@ fn a_merge_killed_at_any_rename_is_finished_by_the_same_command() {
         .status()
         .is_ok_and(|s| s.success());
     if !has_strace {
-        eprintln!("SKIPPED: strace is not installed (.ci/run installs it)");
-        return;
+        return crate::common::skip("strace is not installed (.ci/run installs it)");
     }
     let dir = tempfile::tempdir().unwrap();
     let (_, parts, whole) = shards(dir.path());
@@ -626,8 +624,7 @@ fn rayon_num_threads_has_the_cap_of_threads() {
 #[test]
 fn the_memory_check_counts_every_table_a_run_allocates() {
     if !Path::new("/proc/self/status").exists() {
-        eprintln!("SKIPPED: no /proc to read peak memory from");
-        return;
+        return crate::common::skip("no /proc to read peak memory from");
     }
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("big.txt");
@@ -683,7 +680,9 @@ fn the_memory_check_counts_every_table_a_run_allocates() {
 
 // ---- Every input of the analysis commands validated ----
 
-/// Replaces field `column` (by name) of data line `line` (1 = the first row after the header) of a CSV.
+/// Replaces field `column` (by name) of data line `line` (1 = the first row after the header) of a CSV,
+/// and, in a sweep directory, forges the manifest's checksum of it (`common::forge_checksums`): the
+/// checksum refuses any edit first (`journal_truth.rs`); these tests pin the checks behind it.
 fn edit_csv(path: &Path, line: usize, column: &str, value: &str) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
@@ -692,6 +691,10 @@ fn edit_csv(path: &Path, line: usize, column: &str, value: &str) {
     fields[k] = value.to_string();
     lines[line] = fields.join(",");
     std::fs::write(path, lines.join("\n") + "\n").unwrap();
+    let dir = path.parent().unwrap();
+    if dir.join("manifest.toml").exists() {
+        crate::common::forge_checksums(dir);
+    }
 }
 
 /// The 1-based column of `name` in a CSV's header.

@@ -13,6 +13,7 @@ mod generated;
 mod grow;
 mod hostile;
 mod invariants;
+mod journal_truth;
 mod kernel;
 mod layers;
 mod learning;

@@ -163,7 +163,8 @@ fn curves_on_the_main_phase_clock_start_where_pre_training_ends() {
 }
 
 /// Rewrites the last two cells (episodes, episodes_per_step) of line `line` (0 is the header) of the
-/// sweep's `runs.csv`; returns the number of columns.
+/// sweep's `runs.csv`, forging its checksum in the manifest (which would refuse the edit first: see
+/// `common::forge_checksums`); returns the number of columns.
 fn set_episodes(sweep: &Path, line: usize, episodes: &str, per_step: &str) -> usize {
     let path = sweep.join("runs.csv");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -173,6 +174,7 @@ fn set_episodes(sweep: &Path, line: usize, episodes: &str, per_step: &str) -> us
     (cells[n - 2], cells[n - 1]) = (episodes, per_step);
     lines[line] = cells.join(",");
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    crate::common::forge_checksums(sweep);
     n
 }
 

@@ -176,8 +176,7 @@ print(n, total)
             .args(["-c", "import pyarrow, polars, duckdb"])
             .output();
         if !python.is_ok_and(|o| o.status.success()) {
-            eprintln!("SKIPPED: python3 with pyarrow, polars and duckdb is not installed");
-            return;
+            return crate::common::skip("python3 with pyarrow, polars and duckdb is not installed");
         }
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("p");

@@ -43,8 +43,9 @@ fn outputs_that_are_not_regular_files_are_refused_before_any_work_and_left_alone
     let has_fifo = mkfifo(&fifo);
     let four = map("four-rooms.txt");
     let mut targets: Vec<(PathBuf, &str)> = vec![(sub.clone(), "a directory"), ("/dev/full".into(), "a device")];
-    if has_fifo {
-        targets.push((fifo.clone(), "a FIFO"));
+    match has_fifo {
+        true => targets.push((fifo.clone(), "a FIFO")),
+        false => crate::common::skip("mkfifo could not make a FIFO: the FIFO case is left out"),
     }
     for (target, what) in &targets {
         let t = target.to_str().unwrap();
@@ -385,8 +386,9 @@ fn inputs_that_are_devices_fifos_or_too_large_are_refused_at_once() {
     let dir = tempfile::tempdir().unwrap();
     let fifo = dir.path().join("fifo");
     let mut inputs: Vec<(String, &str)> = vec![("/dev/zero".into(), "a device")];
-    if mkfifo(&fifo) {
-        inputs.push((fifo.to_str().unwrap().into(), "a FIFO"));
+    match mkfifo(&fifo) {
+        true => inputs.push((fifo.to_str().unwrap().into(), "a FIFO")),
+        false => crate::common::skip("mkfifo could not make a FIFO: the FIFO case is left out"),
     }
     for (input, what) in &inputs {
         let run = run_within(&["run", "--map", input], 10);
@@ -497,6 +499,8 @@ fn plot_refuses_a_summary_it_cannot_trust_by_line_and_column() {
     let png = dir.path().join("fig.png");
     for (text, culprit) in cases {
         std::fs::write(out.join("summary.csv"), &text).unwrap();
+        // The checksum would refuse the edit first; the checks behind it are what this test pins.
+        crate::common::forge_checksums(&out);
         let got = run_within(&["plot", o, "--out", png.to_str().unwrap()], 20);
         let err = String::from_utf8_lossy(&got.stderr);
         assert_eq!(got.status.code(), Some(2), "{culprit}: {err}");

@@ -143,8 +143,7 @@ fn the_report_opens_in_a_real_browser_with_no_console_error() {
             .output()
             .is_ok_and(|o| o.status.success())
     }) else {
-        eprintln!("SKIPPED: no chromium on this machine (.ci/run installs it)");
-        return;
+        return crate::common::skip("no chromium on this machine (.ci/run installs it)");
     };
     let (dir, sweep) = crate::common::small_sweep();
     let out = dir.path().join("r.html");

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::links::{descriptor_hop, write_target};
 use super::{FileError, NAME_MAX, explain_full_disk, not_a_file};
+use crate::base::hash::{FileSum, Summer};
 
 /// Writes `bytes` to `path` by writing a temporary file beside it and renaming it over `path`, so that a
 /// reader never sees a half-written file. A symlink at `path` is written through: its target is
@@ -15,17 +16,19 @@ use super::{FileError, NAME_MAX, explain_full_disk, not_a_file};
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let mut file = AtomicFile::create(path)?;
     file.write_all(bytes).map_err(explain_full_disk)?;
-    file.commit()
+    file.commit().map(drop)
 }
 
 /// A file written as [`write_atomic`] writes one, but a piece at a time: its bytes go to a temporary
 /// file beside `path` (buffered), and [`AtomicFile::commit`] renames it over `path`. Dropped without a
 /// commit, it removes the temporary file and `path` keeps its old contents. What a sweep writes from a
-/// journal too large to hold as bytes goes through one.
+/// journal too large to hold as bytes goes through one. It sums what it writes as it writes it, so that
+/// the checksum of a file it made costs no second read ([`AtomicFile::commit`] returns it).
 pub(crate) struct AtomicFile {
     target: PathBuf,
     tmp: PathBuf,
     file: Option<std::io::BufWriter<std::fs::File>>,
+    sum: Summer,
 }
 
 impl AtomicFile {
@@ -53,6 +56,7 @@ impl AtomicFile {
             target,
             tmp,
             file: Some(std::io::BufWriter::with_capacity(1 << 16, f)),
+            sum: Summer::new(),
         };
         if let (Some(old), Some(f)) = (&old, &file.file) {
             keep_mode_and_owner(f.get_ref(), old)?;
@@ -61,8 +65,8 @@ impl AtomicFile {
     }
 
     /// Flushes and syncs the file and renames it over its path; the rename is made durable by syncing
-    /// the directory (as sqlite syncs a journal's directory).
-    pub(crate) fn commit(mut self) -> std::io::Result<()> {
+    /// the directory (as sqlite syncs a journal's directory). Returns the checksum of what was written.
+    pub(crate) fn commit(mut self) -> std::io::Result<FileSum> {
         let written = (|| {
             let f = self.file.take().expect("a file is committed once");
             let f = f.into_inner().map_err(|e| e.into_error())?;
@@ -78,13 +82,15 @@ impl AtomicFile {
         if written.is_err() {
             let _ = std::fs::remove_file(&self.tmp);
         }
-        written.map_err(explain_full_disk)
+        written.map(|()| self.sum.finish()).map_err(explain_full_disk)
     }
 }
 
 impl Write for AtomicFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.file.as_mut().expect("not committed").write(buf)
+        let n = self.file.as_mut().expect("not committed").write(buf)?;
+        self.sum.update(&buf[..n]);
+        Ok(n)
     }
 
     fn flush(&mut self) -> std::io::Result<()> {

@@ -28,7 +28,19 @@ impl DirLock {
             .truncate(false)
             .open(&path)
             .map_err(|e| FileError::unusable(dir, format!("cannot create the lock file {LOCK_FILE}: {e}")))?;
-        match file.try_lock() {
+        // A reader's probe ([`writer_of`]) holds a shared lock for an instant: try again for a moment
+        // before calling the lock another writer's.
+        let mut tries = 0;
+        let locked = loop {
+            match file.try_lock() {
+                Err(std::fs::TryLockError::WouldBlock) if tries < 20 => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(5));
+                }
+                other => break other,
+            }
+        };
+        match locked {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 let mut holder = String::new();
@@ -58,6 +70,29 @@ impl DirLock {
     }
 }
 
+/// The process id of the rgoal that holds `dir`'s lock (a sweep, a merge or a reproduce writing it), if
+/// one does: what a reader asks before it reads the directory's files. It creates nothing: a directory
+/// without a lock file has no writer. The probe takes a shared lock for an instant, and a writer starting
+/// in that instant waits it out ([`DirLock::acquire`]).
+pub(crate) fn writer_of(dir: &Path) -> Option<String> {
+    let mut file = std::fs::File::open(dir.join(LOCK_FILE)).ok()?;
+    match file.try_lock_shared() {
+        Ok(()) => None,
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let mut holder = String::new();
+            let _ = file.read_to_string(&mut holder);
+            let holder = holder.trim();
+            Some(if holder.is_empty() {
+                "unknown".to_string()
+            } else {
+                holder.to_string()
+            })
+        }
+        // A lock that cannot even be asked about (a file system without locks) is no writer's.
+        Err(std::fs::TryLockError::Error(_)) => None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,7 +100,9 @@ mod tests {
     #[test]
     fn a_directory_has_one_writer() {
         let dir = tempfile::tempdir().unwrap();
+        assert_eq!(writer_of(dir.path()), None);
         let first = DirLock::acquire(dir.path()).unwrap();
+        assert_eq!(writer_of(dir.path()), Some(std::process::id().to_string()));
         let e = DirLock::acquire(dir.path()).unwrap_err().to_string();
         assert!(e.contains(&format!("rgoal process {}", std::process::id())), "{e}");
         drop(first);

@@ -30,8 +30,8 @@ pub(crate) use append::RecordAppender;
 pub use atomic::write_file;
 pub(crate) use atomic::{AtomicFile, is_stale_temp, remove_stale_temps, write_atomic};
 pub(crate) use input::{read_input, read_input_if_any};
-pub(crate) use lock::DirLock;
 pub use lock::LOCK_FILE;
+pub(crate) use lock::{DirLock, writer_of};
 pub use output::check_output;
 pub(crate) use output::check_plain_name;
 

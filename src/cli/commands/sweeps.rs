@@ -121,10 +121,10 @@ fn note_repair_and_resummary(report: &rgoal::sweep::SweepReport, quiet: bool, ou
             report.ran
         ))?;
     }
-    if report.resummarised && !quiet {
+    if let (Some(why), false) = (&report.remade, quiet) {
         print_note(&format!(
-            "sweep: all {} runs were already complete in {}; the config summarises or draws them otherwise \
-             (interval, bootstrap or [plot]), so its files were made again from the journal (no run ran)",
+            "sweep: all {} runs were already complete in {}; {why}, so its files were made again from the \
+             journal (no run ran)",
             report.runs_in_shard,
             out_dir.display()
         ))?;
