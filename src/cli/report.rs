@@ -1,5 +1,7 @@
 //! `rgoal report`: the report of sweep directories as an HTML page, Markdown with its figures beside, or
-//! both. The whole report is made before anything is written, so a refusal leaves no file behind.
+//! both. Every output is checked, and the whole report made, before anything is written, so a refusal
+//! leaves no file behind; the Markdown's figures go into a folder of rgoal's own (`base::fs::OwnedDir`),
+//! which never follows a link and never replaces a file rgoal did not write.
 
 use std::path::{Path, PathBuf};
 
@@ -8,7 +10,7 @@ use super::error::Error;
 use super::output::print_note;
 use super::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
-use rgoal::base::{check_output, write_file};
+use rgoal::base::{OwnedDir, check_output, write_file};
 
 pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
     let inputs = sweep_inputs(&args.dirs)?;
@@ -25,41 +27,71 @@ pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
         check_extension("--out", path, &["html", "htm"])?;
         check_output(path, &inputs)?;
     }
-    let figures_dir = match &args.markdown {
+    // Every output is checked before the report is made (which takes a while on a large sweep), and
+    // again with the figures' names once it is: a refusal leaves no file behind.
+    let markdown = match &args.markdown {
         Some(path) => {
             check_extension("--markdown", path, &["md", "markdown"])?;
             check_output(path, &inputs)?;
-            Some(markdown_figures_dir(path))
+            let figures = markdown_figures_dir(path);
+            let what = format!("the figures folder of {}", path.display());
+            OwnedDir::check(&figures, &what, &[], &inputs)?;
+            if let Some(html) = &html_path
+                && html.parent().is_some_and(|p| p == figures || same_dir(p, &figures))
+            {
+                return Err(ConfigError::new(
+                    "--out",
+                    format!(
+                        "{} is in {what}, which holds the figures alone: write the page elsewhere",
+                        html.display()
+                    ),
+                )
+                .into());
+            }
+            Some((path, figures, what))
         }
         None => None,
     };
-    // The whole report is made before anything is written: a refusal leaves no file behind.
     let dirs: Vec<(PathBuf, rgoal::report::SectionOptions)> =
         args.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
     let doc = rgoal::report::report(&dirs, None, Vec::new())?;
-    if let Some(path) = &html_path {
-        write_file(path, rgoal::report::html(&doc).as_bytes())?;
-        print_note(&format!("wrote {}", path.display()))?;
-    }
-    if let (Some(path), Some(figures)) = (&args.markdown, figures_dir) {
-        let name = figures
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let md = rgoal::report::markdown(&doc, &name);
-        std::fs::create_dir_all(&figures).map_err(rgoal::base::FileError::write(&figures))?;
-        for (file, svg) in &md.figures {
-            write_file(&figures.join(file), svg)?;
+    let markdown = match markdown {
+        Some((path, figures, what)) => {
+            let name = figures
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let md = rgoal::report::markdown(&doc, &name);
+            let names: Vec<&str> = md.figures.iter().map(|(n, _)| n.as_str()).collect();
+            let owned = OwnedDir::check(&figures, &what, &names, &inputs)?;
+            Some((path, md, owned))
         }
+        None => None,
+    };
+    if let Some((path, md, owned)) = markdown {
+        let heading = format!("rgoal report: the figures of {}", path.display());
+        owned.write(&heading, &md.figures)?;
         write_file(path, md.text.as_bytes())?;
         print_note(&format!(
             "wrote {} and its {} figure(s) in {}",
             path.display(),
             md.figures.len(),
-            figures.display()
+            owned.path().display()
         ))?;
     }
+    if let Some(path) = &html_path {
+        write_file(path, rgoal::report::html(&doc).as_bytes())?;
+        print_note(&format!("wrote {}", path.display()))?;
+    }
     Ok(())
+}
+
+/// Whether two paths are the same existing directory.
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
 }
 
 /// Refuses an output file whose name does not end in one of `extensions` (the format is chosen by it).

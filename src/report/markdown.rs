@@ -21,10 +21,10 @@ pub fn render(doc: &Document, figures_dir: &str) -> Markdown {
     };
     blocks(&mut md, "intro", &doc.intro, figures_dir);
     if doc.sections.len() > 1 {
+        let anchors = section_anchors(doc);
         md.text.push_str("## Contents\n\n");
-        for (k, s) in doc.sections.iter().enumerate() {
-            md.text
-                .push_str(&format!("{}. [{}](#{})\n", k + 1, escape(&s.title), anchor(&s.title)));
+        for (k, (s, a)) in doc.sections.iter().zip(&anchors).enumerate() {
+            md.text.push_str(&format!("{}. [{}](#{a})\n", k + 1, escape(&s.title)));
         }
         md.text.push('\n');
     }
@@ -58,10 +58,12 @@ fn blocks(md: &mut Markdown, section: &str, blocks: &[Block], figures_dir: &str)
             }
             Block::Figure { name, svg, alt } => {
                 let file = format!("{}-{}.svg", file_safe(section), file_safe(name));
+                // In angle brackets, a destination may hold spaces and parentheses; only `<`, `>` and a
+                // line break would end it.
                 out.push_str(&format!(
-                    "![{}]({}/{file})\n\n",
+                    "![{}](<{}>)\n\n",
                     escape(&alt.replace(['[', ']'], "")),
-                    figures_dir
+                    link_destination(&format!("{figures_dir}/{file}"))
                 ));
                 md.figures.push((file, svg.clone().into_bytes()));
             }
@@ -83,6 +85,9 @@ fn inline(runs: &[Inline]) -> String {
         .map(|r| match r {
             Inline::Text(t) => escape(t),
             Inline::Code(t) => {
+                // A code span cannot hold a line break: a blank line would end the paragraph, and what
+                // follows (`<img onerror=...>` in a directory's name) would be raw HTML.
+                let t = &one_line(t);
                 let fence = "`".repeat(longest_run(t, '`') + 1);
                 let pad = if t.starts_with('`') || t.ends_with('`') {
                     " "
@@ -114,6 +119,63 @@ fn escape(text: &str) -> String {
         }
     }
     out
+}
+
+/// Text on one line, for a code span: each line break and other control character a space.
+fn one_line(text: &str) -> String {
+    text.chars().map(|c| if c.is_control() { ' ' } else { c }).collect()
+}
+
+/// A link's destination for inside `<...>`: `<` and `>` escaped, a line break a space.
+fn link_destination(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    for c in path.chars() {
+        match c {
+            '<' | '>' | '\\' => {
+                out.push('\\');
+                out.push(c);
+            }
+            c if c.is_control() => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The anchor GitHub gives each section's heading. GitHub names every heading of the page in order, and
+/// a name already taken gets `-1`, `-2`, ... after it; so two sections of one title (or a section named
+/// as a heading before it) link to their own headings only if every heading is counted.
+fn section_anchors(doc: &Document) -> Vec<String> {
+    let mut taken: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    let mut unique = |title: &str| -> String {
+        let slug = anchor(title);
+        let n = taken.entry(slug.clone()).or_insert(0);
+        let name = if *n == 0 { slug.clone() } else { format!("{slug}-{n}") };
+        *n += 1;
+        name
+    };
+    unique(&doc.title);
+    let headings = |blocks: &[Block]| -> Vec<String> {
+        blocks
+            .iter()
+            .filter_map(|b| match b {
+                Block::Heading(_, t) => Some(t.clone()),
+                _ => None,
+            })
+            .collect()
+    };
+    for h in headings(&doc.intro) {
+        unique(&h);
+    }
+    unique("Contents");
+    let mut anchors = Vec::with_capacity(doc.sections.len());
+    for s in &doc.sections {
+        anchors.push(unique(&s.title));
+        for h in headings(&s.blocks) {
+            unique(&h);
+        }
+    }
+    anchors
 }
 
 /// GitHub's anchor of a heading: lower case, spaces to hyphens, punctuation dropped.
@@ -188,8 +250,71 @@ mod tests {
             md.text,
             "# Calls &lt;b&gt;\n\n## Contents\n\n1. [Depth &amp; think](#depth--think)\n2. [Two](#two)\n\n\
              ## Depth &amp; think\n\nsee ``a`b`` \\*now\\*\n\n| map | final |\n|---|---|\n| a\\|b.txt | 0.5 |\n\n\
-             ![Learning curves](r-figures/sweep-1-curves.svg)\n\n````toml\nx = \"```\"\n````\n\n## Two\n\n"
+             ![Learning curves](<r-figures/sweep-1-curves.svg>)\n\n````toml\nx = \"```\"\n````\n\n## Two\n\n"
         );
         assert_eq!(md.figures, vec![("sweep-1-curves.svg".to_string(), b"<svg/>".to_vec())]);
+    }
+
+    /// A directory named with a blank line and HTML left its code span: the HTML became a raw block.
+    #[test]
+    fn a_name_with_a_blank_line_stays_in_its_code_span() {
+        let doc = Document {
+            title: "t".into(),
+            intro: vec![Block::Note(vec![
+                text("made in "),
+                code("x\n\n<img src=x onerror=alert(1)>"),
+            ])],
+            sections: Vec::new(),
+        };
+        let md = render(&doc, "r figures (2)");
+        assert!(md.text.contains("`x  <img src=x onerror=alert(1)>`"), "{}", md.text);
+        assert!(!md.text.contains("\n<img"), "{}", md.text);
+    }
+
+    /// Two sections of one title linked to one anchor; GitHub numbers the second's heading `-1`.
+    #[test]
+    fn two_sections_of_one_title_link_to_their_own_headings() {
+        let section = |id: &str| Section {
+            id: id.into(),
+            title: "Depth".into(),
+            blocks: vec![Block::Heading(3, "Learning curves".into())],
+        };
+        let doc = Document {
+            title: "Report".into(),
+            intro: Vec::new(),
+            sections: vec![section("sweep-1"), section("sweep-2")],
+        };
+        let md = render(&doc, "r");
+        assert!(
+            md.text.contains("1. [Depth](#depth)\n2. [Depth](#depth-1)\n"),
+            "{}",
+            md.text
+        );
+        assert_eq!(section_anchors(&doc), ["depth", "depth-1"]);
+    }
+
+    /// A figures folder with a space and parentheses broke the image link: the destination is in `<...>`.
+    #[test]
+    fn an_image_link_to_a_path_with_spaces_and_parentheses_is_whole() {
+        let doc = Document {
+            title: "t".into(),
+            intro: Vec::new(),
+            sections: vec![Section {
+                id: "s".into(),
+                title: "S".into(),
+                blocks: vec![Block::Figure {
+                    name: "f".into(),
+                    svg: "<svg/>".into(),
+                    alt: "a".into(),
+                }],
+            }],
+        };
+        let md = render(&doc, "my report (v2)-figures");
+        assert!(
+            md.text.contains("![a](<my report (v2)-figures/s-f.svg>)"),
+            "{}",
+            md.text
+        );
+        assert_eq!(link_destination("a<b>\\c\nd"), "a\\<b\\>\\\\c d");
     }
 }

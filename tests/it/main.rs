@@ -29,6 +29,7 @@ mod plot_data;
 mod queue;
 mod reliability;
 mod report;
+mod report_outputs;
 mod reproduce;
 mod schedule;
 mod scripts;

@@ -23,6 +23,7 @@ mod input;
 mod links;
 mod lock;
 mod output;
+mod owned;
 
 use std::path::{Path, PathBuf};
 
@@ -34,6 +35,7 @@ pub use lock::LOCK_FILE;
 pub(crate) use lock::{DirLock, writer_of};
 pub use output::check_output;
 pub(crate) use output::check_plain_name;
+pub use owned::{OWNED_MARKER, OwnedDir};
 
 /// A file or directory that could not be used.
 #[derive(Debug, thiserror::Error)]
