@@ -25,5 +25,5 @@ macro_rules! display_by_name {
     )+};
 }
 pub(crate) use display_by_name;
-pub use fs::{FileError, LOCK_FILE, OWNED_MARKER, OwnedDir, check_output, write_file};
+pub use fs::{FileError, LOCK_FILE, OWNED_MARKER, OwnedDir, check_output, same_output, write_file};
 pub use os::available_memory_bytes;

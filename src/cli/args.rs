@@ -375,8 +375,13 @@ pub(crate) struct CoverageArgs {
     /// Measure on simulated seeds from known populations instead.
     #[arg(long)]
     pub simulated: bool,
-    /// The windows of the sweep to measure at, by the real step count at their end.
-    #[arg(long, value_delimiter = ',', default_value = "300000,2500000,3000000")]
+    /// The windows of the sweep to measure at, by the real step count at their end (not with --simulated).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "300000,2500000,3000000",
+        conflicts_with = "simulated"
+    )]
     pub steps: Vec<u64>,
     /// The seed counts to measure at (each 2 to 100,000).
     #[arg(long, value_delimiter = ',', default_value = "3,5,10,30", value_parser = seed_count)]

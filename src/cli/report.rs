@@ -10,7 +10,7 @@ use super::error::Error;
 use super::output::print_note;
 use super::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
-use rgoal::base::{OwnedDir, check_output, write_file};
+use rgoal::base::{OwnedDir, check_output, same_output, write_file};
 
 pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
     let inputs = sweep_inputs(&args.dirs)?;
@@ -33,6 +33,17 @@ pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
         Some(path) => {
             check_extension("--markdown", path, &["md", "markdown"])?;
             check_output(path, &inputs)?;
+            if let Some(html) = html_path.as_deref().filter(|h| same_output(h, path)) {
+                return Err(ConfigError::new(
+                    "--markdown",
+                    format!(
+                        "{} is also the page's file (--out {}): give each its own file",
+                        path.display(),
+                        html.display()
+                    ),
+                )
+                .into());
+            }
             let figures = markdown_figures_dir(path);
             let what = format!("the figures folder of {}", path.display());
             OwnedDir::check(&figures, &what, &[], &inputs)?;

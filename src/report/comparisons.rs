@@ -6,6 +6,7 @@ use std::path::Path;
 use rayon::prelude::*;
 
 use super::document::{Block, Inline, code, heading, table, text};
+use super::sweep::{SHOWN, highest_and_lowest};
 use crate::base::rng::seeded_stream;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{Population, coverage};
@@ -57,6 +58,14 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
                 ]
             })
             .collect();
+        // The baseline first, then the other values; past the page's size, the extremes by mean.
+        let (baseline, others): (Vec<_>, Vec<_>) = rows.into_iter().zip(&c.values).partition(|(_, v)| v.is_baseline);
+        let (baseline, others): (Vec<Vec<String>>, Vec<Vec<String>>) = (
+            baseline.into_iter().map(|(r, _)| r).collect(),
+            others.into_iter().map(|(r, _)| r).collect(),
+        );
+        let (others, left_out) = highest_and_lowest(others, |r| r[2].parse().unwrap_or(f64::NAN));
+        let rows: Vec<Vec<String>> = baseline.into_iter().chain(others).collect();
         let how = if c.maps_resampled {
             format!("maps as replicates: a two-level bootstrap over {} maps", c.maps)
         } else {
@@ -68,13 +77,23 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
             c.strata_axes.join(", ")
         };
         blocks.push(Block::Heading(4, format!("final by {axis}")));
-        blocks.push(Block::Note(vec![
+        let mut note = vec![
             text(format!(
                 "Strata: {strata}; 95% intervals by {how}, {RESAMPLES} resamples; "
             )),
             code(format!("rgoal compare DIR --by {axis}")),
             text("."),
-        ]));
+        ];
+        if left_out > 0 {
+            note.push(text(format!(
+                " Of its {} values, the baseline and the {SHOWN} with the highest mean and the {SHOWN} with the \
+                 lowest; the command above gives every value (with ",
+                c.values.len()
+            )));
+            note.push(code("--json"));
+            note.push(text(", as data)."));
+        }
+        blocks.push(Block::Note(note));
         let better = format!("P(better than {})", c.baseline);
         blocks.push(table(
             &[

@@ -24,6 +24,7 @@ pub(crate) fn figure(
         facets
             .iter()
             .filter(|f| opts.facet.is_none() && ![&opts.x, &opts.y, &opts.by].contains(&&Some(f.to_string())))
+            .filter(|f| facet_values(dir, f) <= MAX_PANELS)
             .map(|f| Some(f.to_string())),
     );
     for facet in tries {
@@ -53,11 +54,28 @@ pub(crate) fn figure(
         }
     }
     blocks.push(Block::Paragraph(vec![
-        Inline::Warning("Too many series to draw, even a panel per axis: ".into()),
+        Inline::Warning("Too many series to draw, even a panel per axis (at most ".into()),
+        Inline::Warning(format!(
+            "{MAX_PANELS} panels of {} series): ",
+            crate::study::figure::MAX_SERIES
+        )),
         text("draw some with "),
         code(format!("{} --filter KEY=VALUE", command(opts))),
     ]));
     Ok(blocks)
+}
+
+/// The most panels a figure of the report is spread over: past a dozen a page no longer shows a figure but
+/// a wall of them (a facet by a 1,000-value axis once made a 17 MB page).
+pub(crate) const MAX_PANELS: usize = 12;
+
+/// How many values the column `key` takes among the runs of `dir` (0 when they cannot be read: the
+/// figure itself will say why).
+fn facet_values(dir: &Path, key: &str) -> usize {
+    crate::study::inputs::read_metrics(dir).map_or(0, |runs| {
+        let values: std::collections::HashSet<&str> = runs.iter().filter_map(|r| r.params.get(key)).collect();
+        values.len()
+    })
 }
 
 /// The `rgoal plot` command line that draws `opts`.

@@ -226,11 +226,17 @@ fn status(dir: &Path, m: &Manifest) -> Result<Vec<Block>, StudyError> {
 /// the runs that reached it, with the count of those that did not).
 fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
     let axes = crate::export::ParamColumns::varying(runs.iter().map(|r| &r.params));
+    // Grouped through an index, in order of first appearance: linear in the runs (a search of the points
+    // for each run took seconds at 3,000 points).
     let mut points: Vec<(&crate::export::ParamColumns, Vec<&MetricsRow>)> = Vec::new();
+    let mut at: std::collections::HashMap<&crate::export::ParamColumns, usize> = std::collections::HashMap::new();
     for r in runs {
-        match points.iter_mut().find(|(p, _)| **p == r.params) {
-            Some((_, rs)) => rs.push(r),
-            None => points.push((&r.params, vec![r])),
+        match at.get(&r.params) {
+            Some(&i) => points[i].1.push(r),
+            None => {
+                at.insert(&r.params, points.len());
+                points.push((&r.params, vec![r]));
+            }
         }
     }
     let mean = |xs: &[f64]| match xs {
@@ -268,15 +274,59 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
         "steps to half (reached)",
         "never reached half",
     ]);
+    let final_column = axes.len() + 1;
+    let (rows, left_out) = highest_and_lowest(rows, |r| r[final_column].parse().unwrap_or(f64::NAN));
+    let mut note = vec![
+        text("Means over each point's runs, from "),
+        super::document::code("metrics.csv"),
+        text("."),
+    ];
+    if left_out > 0 {
+        note.push(text(format!(
+            " Of its {} grid points, the {SHOWN} with the highest mean final score and the {SHOWN} with the lowest; \
+             every point is in ",
+            left_out + 2 * SHOWN
+        )));
+        note.push(super::document::code("metrics.csv"));
+        note.push(text(", and "));
+        note.push(super::document::code("rgoal compare DIR --by KEY"));
+        note.push(text(" compares them along each axis."));
+    }
     vec![
         heading("Metrics by grid point"),
-        Block::Note(vec![
-            text("Means over each point's runs, from "),
-            super::document::code("metrics.csv"),
-            text("."),
-        ]),
+        Block::Note(note),
         table(&headers, rows),
     ]
+}
+
+/// The rows a table of the report shows at most before it is cut to its extremes: past it a page is
+/// read by nobody (3,000 grid points once made a 29 MB page).
+pub(super) const MAX_ROWS: usize = 2 * SHOWN;
+
+/// How many rows of each end a cut table shows.
+pub(super) const SHOWN: usize = 20;
+
+/// `rows` as they are if they are at most [`MAX_ROWS`]; else the [`SHOWN`] with the highest `score` and
+/// the [`SHOWN`] with the lowest, highest first, with a row between them that says how many were left out.
+/// Returns the rows and the count left out.
+pub(super) fn highest_and_lowest(
+    mut rows: Vec<Vec<String>>,
+    score: impl Fn(&[String]) -> f64,
+) -> (Vec<Vec<String>>, usize) {
+    if rows.len() <= MAX_ROWS {
+        return (rows, 0);
+    }
+    let width = rows[0].len();
+    // Highest first; a row without a score last.
+    rows.sort_by(|a, b| score(b).total_cmp(&score(a)));
+    let left_out = rows.len() - 2 * SHOWN;
+    let low = rows.split_off(rows.len() - SHOWN);
+    rows.truncate(SHOWN);
+    let mut gap = vec![String::new(); width];
+    gap[0] = format!("... {left_out} left out ...");
+    rows.push(gap);
+    rows.extend(low);
+    (rows, left_out)
 }
 
 /// The best score possible on each map (optimal routes), from the manifest.

@@ -58,8 +58,20 @@ run_params! {
     pretrain: u64 = 0,
         fingerprint: Fingerprint::Core,
         check: |c| {
-            if c.pretrain.checked_mul(1000).is_none() {
-                return Err(format!("{} thousand steps is too many", c.pretrain));
+            let Some(steps) = c.pretrain.checked_mul(1000) else {
+                return Err(format!(
+                    "{} thousand steps is too many: P is at most {} (P x 1000 real steps must fit in 64 bits)",
+                    c.pretrain,
+                    u64::MAX / 1000
+                ));
+            };
+            // A run that pre-trains to its end has no main phase: no score of the question asked.
+            if c.pretrain > 0 && steps >= c.steps {
+                return Err(format!(
+                    "{} real steps of pre-training (P = {} x 1000) leave no main phase in a run of {} steps: give \
+                     more steps than that (or, in a sweep, main_steps: the main phase's length after any P)",
+                    steps, c.pretrain, c.steps
+                ));
             }
             Ok(())
         };

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::StudyError;
-use super::compare_stats::{Cell, CellKey, describe, difference_and_ratio, improvement};
+use super::compare_stats::{Cell, CellKey, describe, difference_and_ratio, improvement, unpaired};
 pub use super::compare_stats::{Compared, Estimate, Stratum};
 use super::inputs::read_metrics_for;
 pub use super::metric::Metric;
@@ -320,6 +320,10 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .map(|(i, (value, cells))| {
             let base = (i != b).then(|| groups[b].1.as_slice());
             let mut c = compared(value, cells, base, lower, opts.resamples);
+            if let Some(base) = base {
+                c.paired_strata = Some(cells.iter().filter(|x| base.iter().any(|y| y.key == x.key)).count());
+                c.unpaired = unpaired(cells, base, &strata_axes);
+            }
             c.seeds = seeds[i].len();
             c
         })
@@ -360,23 +364,30 @@ fn cells_by_value(
 ) -> Result<(Vec<ValueCells>, Vec<BTreeSet<u64>>), StudyError> {
     let mut groups: Vec<ValueCells> = order.iter().map(|v| (v.clone(), Vec::new())).collect();
     let mut seeds: Vec<BTreeSet<u64>> = vec![Default::default(); order.len()];
+    // Values and cells found through indexes, in order of first appearance: linear in the runs.
+    let value_at: std::collections::HashMap<&str, usize> =
+        order.iter().enumerate().map(|(i, v)| (v.as_str(), i)).collect();
+    let mut cell_at: std::collections::HashMap<(usize, CellKey), usize> = std::collections::HashMap::new();
     for r in rows {
         let (rank, mean_score) = scores(opts.metric, r)?;
         let value = r.params.get(&opts.by).unwrap_or("");
-        let g = order.iter().position(|v| v == value).expect("a value of the rows");
+        let g = *value_at.get(value).expect("a value of the rows");
         seeds[g].insert(r.seed);
         let key = key_of(r);
         let cells = &mut groups[g].1;
-        match cells.iter().position(|c| c.key == key) {
-            Some(i) => {
+        match cell_at.get(&(g, key.clone())) {
+            Some(&i) => {
                 cells[i].ranked.push(rank);
                 cells[i].means.push(mean_score);
             }
-            None => cells.push(Cell {
-                key,
-                ranked: vec![rank],
-                means: vec![mean_score],
-            }),
+            None => {
+                cell_at.insert((g, key.clone()), cells.len());
+                cells.push(Cell {
+                    key,
+                    ranked: vec![rank],
+                    means: vec![mean_score],
+                });
+            }
         }
     }
     Ok((groups, seeds))
@@ -394,8 +405,11 @@ fn compared(value: &str, cells: &[Cell], base: Option<&[Cell]>, lower: bool, res
     c.is_baseline = base.is_none();
     if let Some(base) = base {
         improvement(&mut c, cells, base, lower, resamples, &mut rng);
-        let (d, r) = difference_and_ratio(cells, base, resamples, &mut rng);
-        (c.difference, c.ratio) = (Some(d), Some(r));
+        // With no stratum in common there is nothing to compare: no number rather than a pooled one.
+        if cells.iter().any(|x| base.iter().any(|y| y.key == x.key)) {
+            let (d, r) = difference_and_ratio(cells, base, resamples, &mut rng);
+            (c.difference, c.ratio) = (Some(d), Some(r));
+        }
     }
     c
 }

@@ -54,7 +54,14 @@ pub struct Compared {
     pub p_low: Option<f64>,
     /// The high end of the probability of improvement's 95% interval.
     pub p_high: Option<f64>,
-    /// This value's mean minus the baseline's, and their ratio (`None` for the baseline).
+    /// The strata (cells) of this value that the baseline has too: its probability of improvement,
+    /// difference and ratio are computed on these alone, so that every number of its row compares like
+    /// with like (`None` for the baseline).
+    pub paired_strata: Option<usize>,
+    /// The strata left out of this value's comparison with the baseline, each as `key=value, ...`: the
+    /// value's strata without a baseline run, then the baseline's without a run of this value.
+    pub unpaired: Vec<String>,
+    /// This value's mean minus the baseline's, over the strata both have (`None` for the baseline).
     pub difference: Option<Estimate>,
     /// This value's mean over the baseline's (`None` for the baseline).
     pub ratio: Option<Estimate>,
@@ -150,6 +157,8 @@ pub(super) fn describe(
         p_improvement: None,
         p_low: None,
         p_high: None,
+        paired_strata: None,
+        unpaired: Vec::new(),
         difference: None,
         ratio: None,
         strata: cells
@@ -163,6 +172,28 @@ pub(super) fn describe(
             })
             .collect(),
     }
+}
+
+/// The strata of `cells` and `base` that the other lacks, as `key=value, ...` (the stratum axes named by
+/// `axes`, a map's name first where maps are replicates): the value's, then the baseline's.
+pub(super) fn unpaired(cells: &[Cell], base: &[Cell], axes: &[String]) -> Vec<String> {
+    let name = |c: &Cell| -> String {
+        let mut parts: Vec<String> = Vec::new();
+        if !c.key.1.is_empty() {
+            parts.push(format!("map={}", c.key.1));
+        }
+        parts.extend(axes.iter().zip(&c.key.2).map(|(a, v)| format!("{a}={v}")));
+        parts.join(", ")
+    };
+    let lacking = |of: &[Cell], other: &[Cell]| -> Vec<String> {
+        of.iter()
+            .filter(|x| !other.iter().any(|y| y.key == x.key))
+            .map(name)
+            .collect()
+    };
+    let mut out = lacking(cells, base);
+    out.extend(lacking(base, cells));
+    out
 }
 
 /// The probability of improvement of `c` over the baseline, in the cells both have, with its interval.
@@ -202,28 +233,24 @@ pub(super) fn improvement(
     (c.p_improvement, c.p_low, c.p_high) = (Some(p_of(&whole)), Some(p_low), Some(p_high));
 }
 
-/// This value's mean minus the baseline's, and their ratio, each with a 95% interval: a resample draws
-/// the maps where they are replicates (the same maps for both), then the runs of each cell of either,
-/// with replacement, independently.
+/// This value's mean minus the baseline's, and their ratio, each with a 95% interval, over the cells both
+/// have (a cell of one alone has nothing to be compared with, and pooling it would compare unlike runs: a
+/// 100k-step run of the baseline against the value's 300k-step ones): a resample draws the maps where
+/// they are replicates (the same maps for both), then the runs of each cell of either, with
+/// replacement, independently.
 pub(super) fn difference_and_ratio(
     cells: &[Cell],
     base: &[Cell],
     resamples: usize,
     rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
 ) -> (Estimate, Estimate) {
-    let empty: Vec<f64> = Vec::new();
-    let mut keys: Vec<CellKey> = cells.iter().map(|c| c.key.clone()).collect();
-    keys.extend(
-        base.iter()
-            .map(|c| c.key.clone())
-            .filter(|k| !cells.iter().any(|c| c.key == *k)),
-    );
-    fn find<'a>(side: &'a [Cell], k: &CellKey, empty: &'a Vec<f64>) -> &'a Vec<f64> {
-        side.iter().find(|c| c.key == *k).map_or(empty, |c| &c.means)
-    }
-    let both: Paired<&Vec<f64>> = keys
-        .into_iter()
-        .map(|k| (k.clone(), (find(cells, &k, &empty), find(base, &k, &empty))))
+    let both: Paired<&Vec<f64>> = cells
+        .iter()
+        .filter_map(|x| {
+            base.iter()
+                .find(|y| y.key == x.key)
+                .map(|y| (x.key.clone(), (&x.means, &y.means)))
+        })
         .collect();
     let means_of = |s: &[Vec<Vec<f64>>]| {
         let m = |side: usize| mean(&s.iter().flat_map(|c| c[side].iter().copied()).collect::<Vec<_>>());

@@ -174,6 +174,23 @@ impl Comparison {
                 r
             ));
         }
+        // Every number of a row is computed on the strata it shares with the baseline: say which were
+        // left out, so that a reader knows what the row compares.
+        for v in self.values.iter().filter(|v| !v.unpaired.is_empty()) {
+            let shown: Vec<&str> = v.unpaired.iter().take(4).map(String::as_str).collect();
+            let more = match v.unpaired.len() {
+                n if n > 4 => format!(" and {} more", n - 4),
+                _ => String::new(),
+            };
+            s.push_str(&format!(
+                "note: {} = {}: compared with the baseline within the {} strata both have; left out, with no run \
+                 of the other side beside them: {}{more}\n",
+                self.by,
+                v.value,
+                v.paired_strata.unwrap_or(0),
+                shown.join("; ")
+            ));
+        }
         s
     }
 }

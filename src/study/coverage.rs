@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use super::StudyError;
 use super::inputs::read_runs;
+use crate::base::ConfigError;
 use crate::base::rng::seeded_stream;
 use crate::export::ParamColumns;
 use crate::stats::MeanInterval;
@@ -43,6 +44,44 @@ impl Default for CoverageOptions {
     }
 }
 
+/// The most work one measurement takes: the intervals it computes (cells x replications), each from its
+/// resamples of its seeds. 1e11 draws take about half an hour on 2 cores; the defaults take 2.5e9.
+pub const MAX_WORK: f64 = 1e11;
+
+impl CoverageOptions {
+    /// Refuses a seed count given twice (it would be measured twice, and shown once), and a measurement
+    /// of `cells_per_size` cells per seed count whose work passes [`MAX_WORK`]: better refused with its
+    /// size than run for hours without a word.
+    fn check(&self, cells_per_size: usize) -> Result<(), ConfigError> {
+        if let Some(n) = self
+            .sizes
+            .iter()
+            .enumerate()
+            .find_map(|(i, n)| self.sizes[..i].contains(n).then_some(n))
+        {
+            return Err(ConfigError::option(
+                "sizes",
+                format!("{n} is given twice: each seed count is measured once"),
+            ));
+        }
+        let seeds: usize = self.sizes.iter().sum();
+        let work = cells_per_size as f64 * self.replications as f64 * self.resamples.max(1) as f64 * seeds as f64;
+        if work > MAX_WORK {
+            return Err(ConfigError::option(
+                "replications",
+                format!(
+                    "{cells_per_size} cells per seed count x {} replications x {} resamples x {seeds} seeds (the sizes \
+                     summed) make {work:.1e} draws, more than the {MAX_WORK:.0e} one measurement takes (about half an \
+                     hour on 2 cores): give fewer replications (2,000 measure a coverage within a point), resamples \
+                     or sizes",
+                    self.replications, self.resamples
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One cell of a coverage table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
@@ -60,8 +99,9 @@ pub struct Cell {
 
 /// The coverage of every method of the mean, and of the IQM and the probability of improvement
 /// (stratified bootstrap, as rliable), on each simulated population and seed count. The cells are
-/// independent streams, computed in parallel.
-pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
+/// independent streams, computed in parallel. A seed count given twice, or a measurement past
+/// [`MAX_WORK`], is refused before any is made.
+pub fn simulated(opts: &CoverageOptions) -> Result<Vec<Cell>, ConfigError> {
     let mut jobs = Vec::new();
     for population in Population::ALL {
         for &n in &opts.sizes {
@@ -80,7 +120,10 @@ pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
             jobs.push((if nested { "nested" } else { "fixed" }, None, Population::Normal, n));
         }
     }
-    jobs.into_par_iter()
+    // A layout cell draws its seeds on each of its maps.
+    opts.check(jobs.len().div_ceil(opts.sizes.len().max(1)) + 2 * (LAYOUT_MAPS - 1))?;
+    Ok(jobs
+        .into_par_iter()
         .enumerate()
         .map(|(i, (statistic, method, population, n))| {
             let mut rng = seeded_stream(opts.seed, 0xC0FE, i as u64);
@@ -115,13 +158,21 @@ pub fn simulated(opts: &CoverageOptions) -> Vec<Cell> {
                 coverage,
             }
         })
-        .collect()
+        .collect())
 }
 
 /// The coverage of every method of the mean on the runs of a sweep directory, at the windows ending at
 /// `steps`: per grid point and window, the pool of its seeds' scores is the truth's stand-in. Each grid
 /// point is measured on its own (its seeds are one population; two grid points are two).
 pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cell>, StudyError> {
+    if let Some(s) = steps
+        .iter()
+        .enumerate()
+        .find_map(|(i, s)| steps[..i].contains(s).then_some(s))
+    {
+        return Err(ConfigError::option("steps", format!("{s} is given twice: each window is measured once")).into());
+    }
+    opts.check(0)?;
     let rows = read_runs(dir)?;
     let path = dir.join(crate::export::sweep::RUNS_FILE);
     let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
@@ -152,7 +203,7 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
                 format!("real runs of {}", values.join(", "))
             };
             if pool.len() < need {
-                return Err(crate::base::ConfigError::option(
+                return Err(ConfigError::option(
                     "steps",
                     format!(
                         "{name}: the window ending at step {step} has {} seeds in {}, too few to draw subsets of \
@@ -172,6 +223,7 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
             pools.push((format!("{name}, window at {at} steps ({} seeds)", pool.len()), pool));
         }
     }
+    opts.check(pools.len() * MeanInterval::ALL.len())?;
     let mut jobs = Vec::new();
     for (p, _) in pools.iter().enumerate() {
         for &n in &opts.sizes {

@@ -77,13 +77,19 @@ pub(crate) fn effect_panel(
             .collect()
     };
     let mut lines: Vec<Vec<String>> = Vec::new();
+    let mut seen: std::collections::HashSet<Vec<String>> = std::collections::HashSet::new();
     for r in runs {
         let l = line_of(r);
-        if !lines.contains(&l) {
+        if seen.insert(l.clone()) {
             lines.push(l);
         }
     }
     lines.sort_by(|a, b| compare_values(a, b));
+    // A series per line and value: refused before its effects are resampled (999 of them once took 11 s
+    // to be refused).
+    if lines.len() * others.len() > super::figure::MAX_SERIES {
+        return Err(StudyError::TooManySeries(lines.len() * others.len()));
+    }
     let mut series = Vec::new();
     let mut drawn = Vec::new();
     let mut counts = Counts {

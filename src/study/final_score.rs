@@ -342,6 +342,12 @@ pub(crate) fn heatmap_figure(
     metric: Metric,
     facet: Option<&str>,
 ) -> Result<(ScoreGridFigure, Vec<Drawn>), ConfigError> {
+    if x == y {
+        return Err(ConfigError::option(
+            "y",
+            format!("is the key of x ({x}): a heat map draws two keys against each other; give another key"),
+        ));
+    }
     // When a drawn key is a column of the map, a cell pools the maps that share its value.
     let pooled = [Some(x), Some(y), facet]
         .into_iter()
@@ -351,6 +357,8 @@ pub(crate) fn heatmap_figure(
         .axes()
         .into_iter()
         .filter(|a| *a != x && *a != y && Some(*a) != facet && !(pooled && ParamColumns::is_map_key(a)))
+        // With main_steps, steps follow pretrain: the axis to choose a value of is pretrain.
+        .filter(|a| !(*a == "steps" && spec.main_steps.is_some()))
         .collect();
     one_value_each(runs, &others)?;
     let ordered = |key: &str| numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(key))));

@@ -93,6 +93,7 @@ pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<Metrics
         )
         .into());
     }
+    check_span_within_main(&rows, metric, &main_start)?;
     for w in read_runs(dir)? {
         let Some(Some(start)) = main_start.get(&w.run_id) else {
             continue;
@@ -109,8 +110,64 @@ pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<Metrics
             .get(&r.run_id)
             .filter(|(_, len)| *len > 0)
             .map(|(episodes, len)| *episodes as f64 / *len as f64);
+        if r.metrics.window_mean.is_none() {
+            let (bin, main) = (bin_of(r), r.metrics.main_steps.unwrap_or(0));
+            return Err(ConfigError::option(
+                "metric",
+                format!(
+                    "run {} has no {metric}: no whole main-phase window lies in main-phase steps [{from}, {to}) (the \
+                     windows are {bin} steps, the main phase {main} steps long): give a span of whole windows, e.g. \
+                     mean:{}-{}",
+                    r.run_id,
+                    main.saturating_sub(bin),
+                    main
+                ),
+            )
+            .into());
+        }
     }
     Ok(rows)
+}
+
+/// A run's window, `bin` (0 if its row lacks it).
+fn bin_of(r: &MetricsRow) -> u64 {
+    r.params.get("bin").and_then(|b| b.parse().ok()).unwrap_or(0)
+}
+
+/// Refuses a span `mean:A-B` that ends past the main phase of a run, by more than the windows' rounding:
+/// that run's mean would be over a shorter span than asked, and cut without a word. The main phase ends
+/// where its last window does; a span may end at that end rounded up to the window.
+fn check_span_within_main(
+    rows: &[MetricsRow],
+    metric: Metric,
+    main_start: &HashMap<u64, Option<u64>>,
+) -> Result<(), ConfigError> {
+    let Metric::Mean { to, .. } = metric else {
+        return Ok(());
+    };
+    let shortest = rows
+        .iter()
+        .filter(|r| main_start.get(&r.run_id).is_some_and(Option::is_some))
+        .filter_map(|r| Some((r, r.metrics.main_steps?)))
+        .min_by_key(|(_, main)| *main);
+    let Some((r, main)) = shortest else {
+        return Ok(());
+    };
+    let bin = bin_of(r).max(1);
+    let limit = main.div_ceil(bin) * bin;
+    if to <= limit {
+        return Ok(());
+    }
+    Err(ConfigError::option(
+        "metric",
+        format!(
+            "{metric}: the span ends past the main phase, which is {main} steps long in run {} (the shortest here; \
+             its windows are {bin} steps): its mean would be cut to the main phase without a word; end the span at \
+             {limit} at most, e.g. mean:{}-{main}, or compare auc, the whole main phase",
+            r.run_id,
+            main.saturating_sub(bin)
+        ),
+    ))
 }
 
 /// The summary rows of a sweep directory, checked as `rgoal plot` checks them; with `spec` (the

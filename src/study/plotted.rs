@@ -123,10 +123,22 @@ pub(crate) fn check_log(fig: &CurveFigure, opts: &PlotOptions) -> Result<(), Con
         ));
     }
     if opts.log_y && (points().any(|p| p.1 <= 0.0 || p.2 <= 0.0) || fig.references.iter().any(|r| r.0 <= 0.0)) {
+        // What can be at or below 0 depends on what is drawn, and so does the way out.
+        let why = match (opts.kind, opts.effect) {
+            (Kind::Effect, Effect::Difference) => {
+                "a difference can be below 0: draw the effect as a ratio (effect = ratio)"
+            }
+            (Kind::Curves, _) => {
+                "a window in which no episode ended scores 0, and an interval's low end is cut at 0: draw the \
+                 curves on a linear axis"
+            }
+            _ => "a run's metric (or an interval's end) is 0 there: draw it on a linear axis, or filter those runs out",
+        };
         return Err(ConfigError::option(
             "log_y",
-            "a value or an interval's end drawn on the y axis is at or below 0, which a log axis cannot show \
-             (a difference can be: draw the effect as a ratio)",
+            format!(
+                "a value or an interval's end drawn on the y axis is at or below 0, which a log axis cannot show ({why})"
+            ),
         ));
     }
     Ok(())

@@ -203,6 +203,27 @@ impl SweepSpec {
     /// that lists them, and last the generated maps, each made once (the costly part).
     fn check_grid(&self, unchecked_maps: &[super::maps::Unchecked]) -> Result<(), ConfigError> {
         for point in self.points() {
+            // With main_steps a point's steps are P x 1000 + main_steps, saturated by `points`: a sum past
+            // 64 bits must be refused here, not run as 2^64 - 1 steps.
+            if let Some(main) = self.main_steps
+                && point
+                    .config
+                    .pretrain
+                    .checked_mul(1000)
+                    .and_then(|p| p.checked_add(main))
+                    .is_none()
+            {
+                let e = ConfigError::new(
+                    "pretrain",
+                    format!(
+                        "with main_steps = {main}, the run's steps (P x 1000 + main_steps) pass the largest step count \
+                         ({}): P is at most {}",
+                        u64::MAX,
+                        (u64::MAX - main) / 1000
+                    ),
+                );
+                return Err(self.locate(e, &point));
+            }
             point.config.validate().map_err(|e| self.locate(e, &point))?;
         }
         let resolved = toml::to_string(&self.resolved()).expect("a table serialises");

@@ -12,6 +12,7 @@ mod determinism;
 mod generated;
 mod grow;
 mod hostile;
+mod hostile_args;
 mod invariants;
 mod journal_truth;
 mod kernel;

@@ -21,13 +21,17 @@ fn paper_maze_matches_the_paper() {
     assert_eq!(maze.pos(maze.landmark_cell(Landmark(0))), Pos { row: 1, col: 3 });
 }
 
+/// The paper's maze and the authors' second layout are shipped as they were given, and every committed
+/// result was run on them: their grids are pinned by fingerprint (the one in `results/*/manifest.toml`),
+/// so that a change to either file fails here before it changes a result.
 #[test]
-fn shipped_maps_are_copies_of_the_shared_ones() {
-    for name in ["paper-fig4.txt", "rooms-10.txt"] {
-        let shared = Path::new("../shared/maps").join(name);
-        if let Ok(theirs) = std::fs::read(&shared) {
-            assert_eq!(std::fs::read(Path::new("maps").join(name)).unwrap(), theirs, "{name}");
-        }
+fn the_shipped_paper_maps_are_the_ones_the_results_were_run_on() {
+    for (name, fingerprint) in [
+        ("paper-fig4.txt", 0x8fd0_b3bd_e967_b12d_u64),
+        ("rooms-10.txt", 0x0c76_1cc9_1409_1cbe),
+    ] {
+        let maze = Maze::load(&Path::new("maps").join(name)).unwrap();
+        assert_eq!(maze.fingerprint(), fingerprint, "{name}: {:016x}", maze.fingerprint());
     }
 }
 

@@ -231,6 +231,7 @@ fn the_markdown_report_has_its_figures_beside_it() {
     assert_eq!(
         files,
         [
+            rgoal::base::OWNED_MARKER,
             "sweep-1-effect-depth.svg",
             "sweep-1-effect-think.svg",
             "sweep-1-final-depth.svg",
@@ -238,8 +239,8 @@ fn the_markdown_report_has_its_figures_beside_it() {
             "sweep-1-main.svg"
         ]
     );
-    for f in &files {
-        assert!(text.contains(&format!("](notes-figures/{f})")), "{f} linked");
+    for f in files.iter().filter(|f| *f != rgoal::base::OWNED_MARKER) {
+        assert!(text.contains(&format!("](<notes-figures/{f}>)")), "{f} linked");
         // Each is an SVG document of its own (with its namespace), as a viewer needs.
         let svg = std::fs::read_to_string(figures.join(f)).unwrap();
         roxmltree::Document::parse(&svg).unwrap();

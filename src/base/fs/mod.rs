@@ -33,8 +33,8 @@ pub(crate) use atomic::{AtomicFile, is_stale_temp, remove_stale_temps, write_ato
 pub(crate) use input::{read_input, read_input_if_any};
 pub use lock::LOCK_FILE;
 pub(crate) use lock::{DirLock, writer_of};
-pub use output::check_output;
 pub(crate) use output::check_plain_name;
+pub use output::{check_output, same_output};
 pub use owned::{OWNED_MARKER, OwnedDir};
 
 /// A file or directory that could not be used.

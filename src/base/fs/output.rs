@@ -48,6 +48,22 @@ pub fn check_output(path: &Path, inputs: &[&Path]) -> Result<(), FileError> {
     }
 }
 
+/// Whether writes to `a` and to `b` would land on one file, for a command with two outputs (a figure and
+/// its numbers): the same path once links are followed (a dangling link's target, which a write would
+/// create, included), or one existing file by device and inode.
+pub fn same_output(a: &Path, b: &Path) -> bool {
+    let landing = |p: &Path| -> Option<std::path::PathBuf> {
+        let target = write_target(p);
+        let name = target.file_name()?.to_owned();
+        let parent = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => Path::new(".").to_path_buf(),
+        };
+        Some(parent.canonicalize().ok()?.join(name))
+    };
+    same_file(a, b) || landing(a).is_some_and(|x| landing(b) == Some(x))
+}
+
 /// Whether two paths name the same file (device and inode, through links). A path that does not exist
 /// is no file.
 fn same_file(a: &Path, b: &Path) -> bool {

@@ -97,7 +97,7 @@ pub(super) fn cmd_coverage(args: CoverageArgs) -> Result<(), Error> {
             sweep_dir(dir)?;
             coverage::real(dir, &args.steps, &opts)?
         }
-        None => coverage::simulated(&opts),
+        None => coverage::simulated(&opts)?,
     };
     print_stdout(&coverage::markdown(&cells, &args.sizes))?;
     print_note(&format!(

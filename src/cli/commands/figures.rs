@@ -7,7 +7,7 @@ use crate::cli::error::Error;
 use crate::cli::output::print_note;
 use crate::cli::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
-use rgoal::base::{check_output, write_file};
+use rgoal::base::{check_output, same_output, write_file};
 use rgoal::plot::Format;
 use rgoal::plot::render_maze;
 use rgoal::study::drawn;
@@ -63,10 +63,19 @@ pub(super) fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
     check_output(&png_path, &inputs)?;
     let data_format = match &args.data {
         Some(path) => {
-            let mut taken = inputs.clone();
-            taken.push(&png_path);
-            check_output(path, &taken)?;
-            Some(data_format(path)?)
+            let json = data_format(path)?;
+            if same_output(path, &png_path) {
+                return Err(ConfigError::new(
+                    "--data",
+                    format!(
+                        "{} is also the figure's file (--out): give the figure's numbers a file of their own",
+                        path.display()
+                    ),
+                )
+                .into());
+            }
+            check_output(path, &inputs)?;
+            Some(json)
         }
         None => None,
     };

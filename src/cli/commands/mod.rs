@@ -62,12 +62,15 @@ impl ParamArgs {
 
 /// The command line as typed, for manifests.
 fn command_line() -> String {
-    std::env::args()
+    // The arguments as the OS gives them: a name that is not UTF-8 (`out\xFF`) is a valid path, and it is
+    // written here with its bad bytes replaced, for the manifest's record (never parsed back).
+    std::env::args_os()
         .map(|a| {
-            if a.contains(char::is_whitespace) {
-                format!("{a:?}")
+            let text = a.to_string_lossy().into_owned();
+            if text.contains(char::is_whitespace) || a.to_str().is_none() {
+                format!("{text:?}")
             } else {
-                a
+                text
             }
         })
         .collect::<Vec<_>>()
