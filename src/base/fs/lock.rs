@@ -71,9 +71,10 @@ impl DirLock {
 }
 
 /// The process id of the rgoal that holds `dir`'s lock (a sweep, a merge or a reproduce writing it), if
-/// one does: what a reader asks before it reads the directory's files. It creates nothing: a directory
-/// without a lock file has no writer. The probe takes a shared lock for an instant, and a writer starting
-/// in that instant waits it out ([`DirLock::acquire`]).
+/// another process does: what a reader asks before it reads the directory's files. (This process's own
+/// lock is no other writer's: `reproduce` draws a sweep's figures once it has written its files, still
+/// holding it.) It creates nothing: a directory without a lock file has no writer. The probe takes a
+/// shared lock for an instant, and a writer starting in that instant waits it out ([`DirLock::acquire`]).
 pub(crate) fn writer_of(dir: &Path) -> Option<String> {
     let mut file = std::fs::File::open(dir.join(LOCK_FILE)).ok()?;
     match file.try_lock_shared() {
@@ -81,12 +82,11 @@ pub(crate) fn writer_of(dir: &Path) -> Option<String> {
         Err(std::fs::TryLockError::WouldBlock) => {
             let mut holder = String::new();
             let _ = file.read_to_string(&mut holder);
-            let holder = holder.trim();
-            Some(if holder.is_empty() {
-                "unknown".to_string()
-            } else {
-                holder.to_string()
-            })
+            match holder.trim() {
+                "" => Some("unknown".to_string()),
+                h if h == std::process::id().to_string() => None,
+                h => Some(h.to_string()),
+            }
         }
         // A lock that cannot even be asked about (a file system without locks) is no writer's.
         Err(std::fs::TryLockError::Error(_)) => None,
@@ -102,7 +102,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         assert_eq!(writer_of(dir.path()), None);
         let first = DirLock::acquire(dir.path()).unwrap();
-        assert_eq!(writer_of(dir.path()), Some(std::process::id().to_string()));
+        // This process's own lock is no other writer's; another's pid is named.
+        assert_eq!(writer_of(dir.path()), None);
+        std::fs::write(dir.path().join(LOCK_FILE), "41532\n").unwrap();
+        assert_eq!(writer_of(dir.path()), Some("41532".to_string()));
+        std::fs::write(dir.path().join(LOCK_FILE), format!("{}\n", std::process::id())).unwrap();
         let e = DirLock::acquire(dir.path()).unwrap_err().to_string();
         assert!(e.contains(&format!("rgoal process {}", std::process::id())), "{e}");
         drop(first);
