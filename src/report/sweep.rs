@@ -299,12 +299,12 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
     ]
 }
 
-/// The rows a table of the report shows at most before it is cut to its extremes: past it a page is
-/// read by nobody (3,000 grid points once made a 29 MB page).
-pub(super) const MAX_ROWS: usize = 2 * SHOWN;
+/// The rows a table of the report shows at most before it is cut to its extremes: past a hundred a
+/// page is read by nobody (3,000 grid points once made a 29 MB page).
+pub(super) const MAX_ROWS: usize = 4 * SHOWN;
 
 /// How many rows of each end a cut table shows.
-pub(super) const SHOWN: usize = 20;
+pub(super) const SHOWN: usize = 25;
 
 /// `rows` as they are if they are at most [`MAX_ROWS`]; else the [`SHOWN`] with the highest `score` and
 /// the [`SHOWN`] with the lowest, highest first, with a row between them that says how many were left out.

@@ -206,12 +206,12 @@ fn a_directory_name_with_a_blank_line_and_html_stays_text_in_markdown() {
 }
 
 /// A report of a 3,000-point sweep took 23.5 s and made a 29 MB page nobody reads. Its time grows
-/// linearly, its tables show their extremes past 40 rows (and say what was left out and where it is),
+/// linearly, its tables show their extremes past 100 rows (and say what was left out and where it is),
 /// and a figure is never spread over more than a dozen panels.
 #[test]
 fn a_report_of_many_grid_points_shows_the_extremes_of_its_tables_and_says_so() {
     let dir = tempfile::tempdir().unwrap();
-    let alphas: Vec<String> = (1..=45).map(|k| format!("{:.3}", k as f64 / 50.0)).collect();
+    let alphas: Vec<String> = (1..=105).map(|k| format!("{:.4}", k as f64 / 110.0)).collect();
     let config = dir.path().join("many.toml");
     std::fs::write(
         &config,
@@ -229,11 +229,11 @@ fn a_report_of_many_grid_points_shows_the_extremes_of_its_tables_and_says_so() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let html = std::fs::read_to_string(&out).unwrap();
     assert!(
-        html.contains("Of its 90 grid points, the 20 with the highest mean final score and the 20 with the lowest")
+        html.contains("Of its 210 grid points, the 25 with the highest mean final score and the 25 with the lowest")
     );
-    assert!(html.contains("... 50 left out ..."), "the cut is marked in the table");
-    assert!(html.contains("Of its 45 values, the baseline and the 20 with the highest mean"));
-    // The learning curves (90 series) are not spread over 45 panels of alpha.
+    assert!(html.contains("... 160 left out ..."), "the cut is marked in the table");
+    assert!(html.contains("Of its 105 values, the baseline and the 25 with the highest mean"));
+    // The learning curves (210 series) are not spread over 105 panels of alpha.
     assert!(html.matches("<svg").count() < 12, "{}", html.matches("<svg").count());
     assert!(html.len() < 2_000_000, "a page of {} bytes", html.len());
 }
