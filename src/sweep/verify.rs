@@ -33,7 +33,7 @@ pub(crate) fn check_readable(dir: &Path, manifest: &Manifest) -> Result<(), File
             ),
         ));
     }
-    let again = rerun(manifest);
+    let again = rerun(manifest, dir);
     match manifest.files_made {
         Some(true) => {}
         Some(false) if dir.join(GROWN_FILE).exists() => {
@@ -101,7 +101,7 @@ pub(crate) fn read_made(
     what: &str,
 ) -> Result<Vec<u8>, FileError> {
     let path = dir.join(name);
-    let again = rerun(manifest);
+    let again = rerun(manifest, dir);
     let Some(want) = manifest.files.get(name) else {
         let listed: Vec<&str> = manifest.files.keys().map(String::as_str).collect();
         return Err(FileError::unusable(
@@ -155,10 +155,29 @@ pub(crate) fn stale_files(dir: &Path, manifest: &Manifest, runs_file: &str) -> O
     None
 }
 
-/// The command that mends a directory: the one its manifest says made it last.
-fn rerun(manifest: &Manifest) -> String {
-    match manifest.command.trim() {
-        "" => "the sweep's command".to_string(),
-        command => format!("`{command}`"),
+/// The command that mends a directory: the one its manifest says made it last, with its `--out` the
+/// directory as the reader was given it when it was a `sweep` or a `merge` (so that the advice still
+/// works on a directory that was moved or copied since; a relative `--config` is the one thing it cannot
+/// know).
+fn rerun(manifest: &Manifest, dir: &Path) -> String {
+    let words: Vec<&str> = manifest.command.split_whitespace().collect();
+    if words.is_empty() {
+        return "the sweep's command".to_string();
     }
+    let own_out = words.iter().any(|w| *w == "sweep" || *w == "merge");
+    let out = words.iter().position(|w| *w == "--out");
+    let command = match (own_out, out) {
+        (true, Some(k)) if k + 1 < words.len() && !manifest.command.contains('"') => {
+            let here = dir.to_string_lossy();
+            let mut w: Vec<String> = words.iter().map(|w| w.to_string()).collect();
+            w[k + 1] = if here.contains(char::is_whitespace) {
+                format!("{here:?}")
+            } else {
+                here.into_owned()
+            };
+            w.join(" ")
+        }
+        _ => manifest.command.trim().to_string(),
+    };
+    format!("`{command}`")
 }

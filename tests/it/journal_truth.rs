@@ -121,6 +121,11 @@ fn runs_csv_cut_short_is_refused_by_every_reader_and_made_again_by_the_same_swee
     let lines: Vec<&str> = text.lines().collect();
     std::fs::write(cut.join("runs.csv"), lines[..lines.len() - 3].join("\n") + "\n").unwrap();
     readers_of("runs.csv", &cut, "runs.csv: not the file rgoal made from the journal");
+    // The advice names this directory, also when it is a copy (or was moved) since its sweep ran.
+    refused(
+        &["compare", s(&cut), "--by", "depth", "--metric", "mean:0-10k"],
+        &format!("--out {} --quiet` to make it again from the journal", s(&cut)),
+    );
     let err = ok(rgoal()
         .args(["sweep", "--config", s(&small_config(dir.path())), "--out", s(&cut)])
         .output()
