@@ -249,6 +249,10 @@ pub(crate) struct PlotArgs {
     /// from runs.csv).
     #[arg(long, value_name = "METHOD", value_parser = interval_method)]
     pub interval: Option<MeanInterval>,
+    /// Under learning curves over layouts (maps as replicates), each layout's own curve as a thin line:
+    /// the layout key, map_seed (or map).
+    #[arg(long, value_name = "KEY")]
+    pub units: Option<String>,
     /// Also write every number drawn to this .csv or .json file: panel, series, x, estimate, low, high, n.
     #[arg(long, value_name = "FILE")]
     pub data: Option<PathBuf>,
@@ -386,12 +390,24 @@ pub(crate) struct CoverageArgs {
     /// The seed counts to measure at (each 2 to 100,000).
     #[arg(long, value_delimiter = ',', default_value = "3,5,10,30", value_parser = seed_count)]
     pub sizes: Vec<usize>,
+    /// The layout counts of the simulated study over generated maps (each 2 to 1,000; with --simulated),
+    /// e.g. 2,3,4,6,10,20: every interval of a difference over layouts is measured at each.
+    #[arg(long, value_delimiter = ',', default_value = "5", value_parser = layout_count, requires = "simulated")]
+    pub maps: Vec<usize>,
     /// Samples (or subsets) per cell (at most 1,000,000).
     #[arg(long, default_value_t = 2000, value_parser = replication_count)]
     pub replications: usize,
     /// Bootstrap resamples per interval (at most 100,000).
     #[arg(long, default_value_t = 1000, value_parser = resample_count)]
     pub resamples: usize,
+}
+
+/// A layout count of `coverage --maps`: 2 to 1,000.
+fn layout_count(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if (2..=1000).contains(&n) => Ok(n),
+        _ => Err(format!("{text:?} is not a layout count from 2 to 1000")),
+    }
 }
 
 /// The most seeds per sample of `coverage --sizes` (a sample is drawn from a pool twice its size).

@@ -278,6 +278,15 @@ where
     mesh.draw()?;
 
     let style_of = |i: usize, s: &Series| s.style_at(i);
+    // Each unit's own line (a layout under its curve over layouts), thin and faint, beneath everything.
+    for (parent, points) in &fig.units {
+        let Some(s) = fig.series.get(*parent) else {
+            continue;
+        };
+        let (c, _) = style_of(*parent, s);
+        let points = points.iter().map(|&(x, y)| (a.tx(x), a.ty(y)));
+        chart.draw_series(LineSeries::new(points, c.mix(0.45).stroke_width(1)))?;
+    }
     for (i, s) in fig.series.iter().enumerate() {
         let (c, _) = style_of(i, s);
         let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (a.tx(x), a.ty(hi))).collect();

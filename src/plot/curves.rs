@@ -40,6 +40,9 @@ pub struct CurveFigure {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
+    /// Thin lines beneath the series, each (the index of its series, its points): the units a series
+    /// pools (each layout under a curve over layouts), drawn in its colour, faint, with no band or legend.
+    pub units: Vec<(usize, Vec<(f64, f64)>)>,
     /// Dashed horizontal reference lines and their legend labels (the best scores possible).
     pub references: Vec<(f64, String)>,
     /// A line under the title, in smaller grey type: a caveat about the figure.
@@ -78,6 +81,7 @@ impl CurveFigure {
             x_label: "real steps (millions)".into(),
             y_label: "episodes per step (mean over seeds, 95% CI)".into(),
             series,
+            units: Vec::new(),
             references: Vec::new(),
             note: None,
             x_is_steps: true,

@@ -66,11 +66,7 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
         );
         let (others, left_out) = highest_and_lowest(others, |r| r[2].parse().unwrap_or(f64::NAN));
         let rows: Vec<Vec<String>> = baseline.into_iter().chain(others).collect();
-        let how = if c.maps_resampled {
-            format!("maps as replicates: a two-level bootstrap over {} maps", c.maps)
-        } else {
-            "a stratified bootstrap".to_string()
-        };
+        let how = &c.method;
         let strata = if c.strata_axes.is_empty() {
             "none".to_string()
         } else {
@@ -79,7 +75,7 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
         blocks.push(Block::Heading(4, format!("final by {axis}")));
         let mut note = vec![
             text(format!(
-                "Strata: {strata}; 95% intervals by {how}, {RESAMPLES} resamples; "
+                "Strata: {strata}; {how}; a bootstrap draws {RESAMPLES} resamples; "
             )),
             code(format!("rgoal compare DIR --by {axis}")),
             text("."),

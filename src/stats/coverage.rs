@@ -193,46 +193,112 @@ pub fn improvement_coverage(
 }
 
 /// A study over generated layouts, as a population: each of `maps` layouts has its own level, N(0.05,
-/// 0.01^2), and its own effect of the setting compared, N(0.01, 0.005^2) (the benefit of calls differs
-/// from maze to maze); a seed scores its layout's level (plus its effect, for the setting) plus
-/// N(0, 0.01^2). The truth is the mean effect over layouts, 0.01.
-pub(crate) const LAYOUT_EFFECT: f64 = 0.01;
+/// 0.01^2), and its own effect of the setting compared, N(0.01, sd^2) with `sd` the layout SD (the
+/// benefit of calls differs from maze to maze); a seed scores its layout's level (plus its effect, for
+/// the setting) plus N(0, 0.01^2), the seed SD. The truth is the mean effect over layouts, 0.01 (and the
+/// ratio of the mean scores, 0.06 / 0.05).
+pub const LAYOUT_EFFECT: f64 = 0.01;
+
+/// The seed SD of the layout study.
+pub const SEED_SD: f64 = 0.01;
+
+/// What an interval over layouts is computed by, in the coverage tables.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum LayoutMethod {
+    /// Student's t on the layout means (a difference: on the layouts' differences), df = M - 1.
+    LayoutT,
+    /// The two-level bootstrap: layouts, then seeds within them.
+    TwoLevelBootstrap,
+    /// The stratified bootstrap with the layouts fixed: seeds within each (it answers "on these layouts").
+    Fixed,
+}
+
+impl LayoutMethod {
+    /// Every method measured.
+    pub const ALL: [LayoutMethod; 3] = [
+        LayoutMethod::LayoutT,
+        LayoutMethod::TwoLevelBootstrap,
+        LayoutMethod::Fixed,
+    ];
+
+    /// Its name in the coverage tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            LayoutMethod::LayoutT => "t on the layout means (df = M - 1)",
+            LayoutMethod::TwoLevelBootstrap => "two-level bootstrap (maps, then seeds)",
+            LayoutMethod::Fixed => "stratified bootstrap (maps fixed)",
+        }
+    }
+}
 
 /// The coverage of the interval of a difference of means (a setting against a baseline, `n` seeds of
-/// each on each of `maps` layouts) that `compare` gives: with the maps as replicates (`nested`: the
-/// two-level bootstrap, maps then seeds) or as fixed strata (the stratified bootstrap, seeds within
-/// maps). The second answers "on these layouts"; only the first covers the mean over layouts.
+/// each on each of `maps` layouts whose effects have SD `layout_sd`) by `method`. Only the layout-level
+/// methods answer the mean over layouts; the fixed one answers "on these layouts".
 pub fn layout_coverage(
-    n: usize,
+    method: LayoutMethod,
     maps: usize,
-    nested: bool,
+    n: usize,
+    layout_sd: f64,
     replications: usize,
     resamples: usize,
     rng: &mut Xoshiro256PlusPlus,
 ) -> f64 {
     share_holding(LAYOUT_EFFECT, replications, rng, |rng| {
-        let samples: Vec<(Vec<f64>, Vec<f64>)> = (0..maps)
-            .map(|_| {
-                let level = 0.05 + 0.01 * normal(rng);
-                let effect = LAYOUT_EFFECT + 0.005 * normal(rng);
-                let x = (0..n).map(|_| level + effect + 0.01 * normal(rng)).collect();
-                let y = (0..n).map(|_| level + 0.01 * normal(rng)).collect();
-                (x, y)
-            })
-            .collect();
-        let clusters: Vec<Cluster> = samples
-            .iter()
-            .map(|(x, y)| vec![vec![x.as_slice(), y.as_slice()]])
-            .collect();
-        let classes: Vec<Vec<Cluster>> = if nested {
-            vec![clusters]
-        } else {
-            clusters.into_iter().map(|c| vec![c]).collect()
-        };
-        let difference = |cells: &[Vec<Vec<f64>>]| {
-            let side = |k: usize| mean(&cells.iter().flat_map(|c| c[k].iter().copied()).collect::<Vec<_>>());
-            side(0) - side(1)
-        };
-        nested_bootstrap(&classes, difference, resamples, rng)
+        let samples = layout_samples(maps, n, layout_sd, rng);
+        match method {
+            LayoutMethod::LayoutT => {
+                let (x, y) = layout_means(&samples);
+                super::layouts::layout_difference(&[x], &[y], true).1
+            }
+            _ => {
+                let clusters: Vec<Cluster> = samples
+                    .iter()
+                    .map(|(x, y)| vec![vec![x.as_slice(), y.as_slice()]])
+                    .collect();
+                let classes: Vec<Vec<Cluster>> = if method == LayoutMethod::TwoLevelBootstrap {
+                    vec![clusters]
+                } else {
+                    clusters.into_iter().map(|c| vec![c]).collect()
+                };
+                let difference = |cells: &[Vec<Vec<f64>>]| {
+                    let side = |k: usize| mean(&cells.iter().flat_map(|c| c[k].iter().copied()).collect::<Vec<_>>());
+                    side(0) - side(1)
+                };
+                nested_bootstrap(&classes, difference, resamples, rng)
+            }
+        }
     })
+}
+
+/// The coverage of Fieller's interval of the ratio of the two settings' mean scores over layouts, on the
+/// population of [`layout_coverage`]: the truth is (0.05 + 0.01) / 0.05.
+pub fn layout_ratio_coverage(
+    maps: usize,
+    n: usize,
+    layout_sd: f64,
+    replications: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> f64 {
+    share_holding((0.05 + LAYOUT_EFFECT) / 0.05, replications, rng, |rng| {
+        let (x, y) = layout_means(&layout_samples(maps, n, layout_sd, rng));
+        super::layouts::layout_ratio(&[x], &[y], true).1
+    })
+}
+
+/// `maps` layouts of the layout study: each one's `n` seeds with the setting and `n` without.
+fn layout_samples(maps: usize, n: usize, layout_sd: f64, rng: &mut Xoshiro256PlusPlus) -> Vec<(Vec<f64>, Vec<f64>)> {
+    (0..maps)
+        .map(|_| {
+            let level = 0.05 + 0.01 * normal(rng);
+            let effect = LAYOUT_EFFECT + layout_sd * normal(rng);
+            let x = (0..n).map(|_| level + effect + SEED_SD * normal(rng)).collect();
+            let y = (0..n).map(|_| level + SEED_SD * normal(rng)).collect();
+            (x, y)
+        })
+        .collect()
+}
+
+/// Each layout's mean of each side.
+fn layout_means(samples: &[(Vec<f64>, Vec<f64>)]) -> (Vec<f64>, Vec<f64>) {
+    samples.iter().map(|(x, y)| (mean(x), mean(y))).unzip()
 }

@@ -1,10 +1,12 @@
 //! Statistics over seeds: the mean with its 95% intervals (`interval`), the robust statistics of
-//! rliable (`robust`), and the distribution functions they need (`dist`). Pure functions of their
+//! rliable (`robust`), intervals over layouts where maps are replicates (`layouts`), and the
+//! distribution functions they need (`dist`). Pure functions of their
 //! inputs and a seeded stream, so that every interval is reproducible.
 
 pub mod coverage;
 pub(crate) mod dist;
 pub(crate) mod interval;
+pub mod layouts;
 pub(crate) mod robust;
 
 pub use interval::{MeanInterval, percentile_bootstrap, std_dev};

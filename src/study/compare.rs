@@ -11,7 +11,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::StudyError;
-use super::compare_stats::{Cell, CellKey, describe, difference_and_ratio, improvement, unpaired};
+use super::compare_stats::{
+    Cell, CellKey, Layouts, describe, difference_and_ratio, improvement, layout_effect, unpaired,
+};
 pub use super::compare_stats::{Compared, Estimate, Stratum};
 use super::inputs::read_metrics_for;
 pub use super::metric::Metric;
@@ -63,9 +65,12 @@ pub struct Comparison {
     pub strata_axes: Vec<String>,
     /// The maps the compared runs are on.
     pub maps: usize,
-    /// Whether the intervals resample the maps, then the runs within them (maps as replicates: a
-    /// two-level bootstrap), rather than the runs within fixed maps.
+    /// Whether the maps are replicates and every value ran on the same layouts: the difference and ratio
+    /// are over layouts (Student's t on the layouts' differences), IQM and P(improvement) resample the
+    /// maps, then the runs within them; rather than the runs within fixed maps.
     pub maps_resampled: bool,
+    /// How the intervals were computed, and what they rest on ("M layouts x n seeds"), in words.
+    pub method: String,
     /// The filters the runs were chosen by, as `KEY=VALUE`.
     pub filters: Vec<String>,
     /// The shortest and the longest main phase among the runs, in real steps (what `final`, `auc` and
@@ -272,7 +277,15 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .first()
         .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
     let maps = distinct(rows.iter().filter_map(|r| r.params.get("map"))).len();
-    let replicates = !is_map_key(&opts.by) && maps > 1 && opts.maps.pools(generated);
+    // Maps as replicates: the intervals are over layouts. A comparison of map settings (map_width, say)
+    // compares two samples of layouts; any other pairs each layout with itself.
+    let pooled = maps > 1 && opts.maps.pools(generated);
+    let replicates = !is_map_key(&opts.by) && pooled;
+    let layouts = match (pooled, replicates) {
+        (false, _) => Layouts::Fixed,
+        (true, true) => Layouts::Paired,
+        (true, false) => Layouts::Unpaired,
+    };
     // A generated map's parameters vary with the map, so they never split a stratum further; and a
     // comparison of maps (or of map sizes) pools the maps of each value instead of pairing them. Maps
     // that are replicates are clusters, not strata.
@@ -319,15 +332,18 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         .enumerate()
         .map(|(i, (value, cells))| {
             let base = (i != b).then(|| groups[b].1.as_slice());
-            let mut c = compared(value, cells, base, lower, opts.resamples);
+            let mut c = compared(value, cells, base, lower, opts.resamples, layouts)
+                .map_err(|m| ConfigError::option("maps", format!("{} = {value}: {m}", opts.by)))?;
             if let Some(base) = base {
                 c.paired_strata = Some(cells.iter().filter(|x| base.iter().any(|y| y.key == x.key)).count());
                 c.unpaired = unpaired(cells, base, &strata_axes);
             }
             c.seeds = seeds[i].len();
-            c
+            Ok(c)
         })
-        .collect();
+        .collect::<Result<Vec<Compared>, ConfigError>>()?;
+    let seeds_per_layout = values.iter().map(|v| v.seeds).max().unwrap_or(0);
+    let method = interval_method(layouts, maps, seeds_per_layout);
     Ok(Comparison {
         by: opts.by.clone(),
         metric: opts.metric,
@@ -336,6 +352,7 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         strata_axes,
         maps,
         maps_resampled: replicates,
+        method,
         filters: opts.filters.iter().map(|(k, v)| format!("{k}={v}")).collect(),
         main_steps: rows
             .iter()
@@ -374,28 +391,62 @@ fn cells_by_value(
         let g = *value_at.get(value).expect("a value of the rows");
         seeds[g].insert(r.seed);
         let key = key_of(r);
+        let layout = (
+            CLASS_COLUMNS
+                .iter()
+                .map(|a| r.params.get(a).unwrap_or("").to_string())
+                .collect(),
+            r.params.get("map").unwrap_or("").to_string(),
+        );
         let cells = &mut groups[g].1;
-        match cell_at.get(&(g, key.clone())) {
-            Some(&i) => {
-                cells[i].ranked.push(rank);
-                cells[i].means.push(mean_score);
-            }
+        let i = match cell_at.get(&(g, key.clone())) {
+            Some(&i) => i,
             None => {
                 cell_at.insert((g, key.clone()), cells.len());
                 cells.push(Cell {
                     key,
-                    ranked: vec![rank],
-                    means: vec![mean_score],
+                    ranked: Vec::new(),
+                    means: Vec::new(),
+                    layouts: Vec::new(),
                 });
+                cells.len() - 1
             }
-        }
+        };
+        cells[i].ranked.push(rank);
+        cells[i].means.push(mean_score);
+        cells[i].layouts.push(layout);
     }
     Ok((groups, seeds))
 }
 
+/// How a comparison's intervals are computed, in words for its header and its rows: over layouts where
+/// the maps are replicates (`maps` of them, `seeds` per layout), else over runs within fixed strata.
+fn interval_method(layouts: Layouts, maps: usize, seeds: usize) -> String {
+    let over = format!("{maps} layouts x {seeds} seeds");
+    match layouts {
+        Layouts::Fixed => "95% stratified-bootstrap intervals (runs resampled within each stratum)".to_string(),
+        Layouts::Paired => format!(
+            "maps as replicates, {over}: difference and ratio by Student's t on the layouts' differences \
+             (Fieller's for the ratio), IQM and P(improvement) by the two-level bootstrap (maps, then seeds)"
+        ),
+        Layouts::Unpaired => format!(
+            "maps as replicates, {over}, each value on layouts of its own: difference by Welch's t on the layout \
+             means (Fieller's for the ratio), IQM and P(improvement) over the runs within each stratum"
+        ),
+    }
+}
+
 /// One value's statistics from its cells, and, unless it is the baseline (`base` is `None`), its
-/// improvement on the baseline's cells, difference and ratio.
-fn compared(value: &str, cells: &[Cell], base: Option<&[Cell]>, lower: bool, resamples: usize) -> Compared {
+/// improvement on the baseline's cells, difference and ratio: over layouts where `layouts` pools them
+/// (refused, with the reason, where they are too few), else by the stratified bootstrap.
+fn compared(
+    value: &str,
+    cells: &[Cell],
+    base: Option<&[Cell]>,
+    lower: bool,
+    resamples: usize,
+    layouts: Layouts,
+) -> Result<Compared, String> {
     // Each value's stream is named by the value, so that the same runs give the same intervals whichever
     // other values are compared beside them (an effect figure's point is the compare of two values).
     let mut name = Fnv1a::new();
@@ -407,9 +458,16 @@ fn compared(value: &str, cells: &[Cell], base: Option<&[Cell]>, lower: bool, res
         improvement(&mut c, cells, base, lower, resamples, &mut rng);
         // With no stratum in common there is nothing to compare: no number rather than a pooled one.
         if cells.iter().any(|x| base.iter().any(|y| y.key == x.key)) {
-            let (d, r) = difference_and_ratio(cells, base, resamples, &mut rng);
+            let (d, r) = match layouts {
+                Layouts::Fixed => difference_and_ratio(cells, base, resamples, &mut rng),
+                mode => {
+                    let (d, r, m, df) = layout_effect(cells, base, mode)?;
+                    (c.layouts, c.df) = (Some(m), Some(df));
+                    (d, r)
+                }
+            };
             (c.difference, c.ratio) = (Some(d), Some(r));
         }
     }
-    c
+    Ok(c)
 }

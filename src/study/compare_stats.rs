@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use super::select::distinct;
+use crate::stats::layouts::{MIN_LAYOUTS, layout_difference, layout_ratio, too_few_layouts};
 use crate::stats::robust::Cluster;
 use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
 
@@ -61,6 +62,11 @@ pub struct Compared {
     /// The strata left out of this value's comparison with the baseline, each as `key=value, ...`: the
     /// value's strata without a baseline run, then the baseline's without a run of this value.
     pub unpaired: Vec<String>,
+    /// The layouts its difference and ratio rest on, where the maps are replicates: the layouts both
+    /// it and the baseline ran on (paired), or the fewer of the two's (unpaired); `None` otherwise.
+    pub layouts: Option<usize>,
+    /// The degrees of freedom of the t interval over layouts (Welch and Satterthwaite's), where there is one.
+    pub df: Option<f64>,
     /// This value's mean minus the baseline's, over the strata both have (`None` for the baseline).
     pub difference: Option<Estimate>,
     /// This value's mean over the baseline's (`None` for the baseline).
@@ -81,6 +87,24 @@ pub(super) struct Cell {
     pub(super) key: CellKey,
     pub(super) ranked: Vec<f64>,
     pub(super) means: Vec<f64>,
+    /// Each run's layout (beside `means`): its generator setting and its map.
+    pub(super) layouts: Vec<Layout>,
+}
+
+/// A run's layout: its map's generator setting (the values of the generator's columns) and its map.
+pub(super) type Layout = (Vec<String>, String);
+
+/// How a comparison's difference and ratio pool layouts, where its maps are replicates.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub(super) enum Layouts {
+    /// The maps are fixed (or one): no interval over layouts.
+    Fixed,
+    /// Every value ran on the same layouts: a difference per layout (Student's t on them; Fieller's
+    /// ratio with their covariance).
+    Paired,
+    /// Each value ran on its own layouts (the values are map sizes): Welch's t, and Fieller's ratio of
+    /// independent means.
+    Unpaired,
 }
 
 /// (class, cluster, stratum).
@@ -159,6 +183,8 @@ pub(super) fn describe(
         p_high: None,
         paired_strata: None,
         unpaired: Vec::new(),
+        layouts: None,
+        df: None,
         difference: None,
         ratio: None,
         strata: cells
@@ -172,6 +198,89 @@ pub(super) fn describe(
             })
             .collect(),
     }
+}
+
+/// This value's difference from the baseline and their ratio over layouts, each with its 95% interval,
+/// from the layouts' means (`crate::stats::layouts`): per layout, the mean of the value's runs in the
+/// strata it shares with the baseline, and the baseline's; the layouts grouped by generator setting.
+/// Refused (the reason returned) where the layouts are too few for an interval: fewer than
+/// [`MIN_LAYOUTS`] in all, or a generator setting with one layout, whose spread cannot be measured.
+pub(super) fn layout_effect(
+    cells: &[Cell],
+    base: &[Cell],
+    mode: Layouts,
+) -> Result<(Estimate, Estimate, usize, f64), String> {
+    let shared = |side: &[Cell], other: &[Cell]| -> Vec<Cell> {
+        side.iter()
+            .filter(|x| other.iter().any(|y| y.key == x.key))
+            .cloned()
+            .collect()
+    };
+    let (mine, theirs) = (shared(cells, base), shared(base, cells));
+    let per_layout = |side: &[Cell]| -> Vec<(Layout, f64)> {
+        let mut sums: Vec<(Layout, f64, usize)> = Vec::new();
+        for c in side {
+            for (l, v) in c.layouts.iter().zip(&c.means) {
+                match sums.iter_mut().find(|(k, _, _)| k == l) {
+                    Some(e) => (e.1, e.2) = (e.1 + v, e.2 + 1),
+                    None => sums.push((l.clone(), *v, 1)),
+                }
+            }
+        }
+        sums.into_iter().map(|(l, s, n)| (l, s / n as f64)).collect()
+    };
+    let (x, y) = (per_layout(&mine), per_layout(&theirs));
+    let by_class = |side: &[(Layout, f64)]| -> Vec<Vec<f64>> {
+        let mut classes: Vec<(Vec<String>, Vec<f64>)> = Vec::new();
+        for ((class, _), v) in side {
+            match classes.iter_mut().find(|(c, _)| c == class) {
+                Some(e) => e.1.push(*v),
+                None => classes.push((class.clone(), vec![*v])),
+            }
+        }
+        classes.into_iter().map(|(_, v)| v).collect()
+    };
+    let paired = mode == Layouts::Paired;
+    let (xs, ys) = if paired {
+        // The layouts both ran on, in the value's order.
+        let both: Vec<((Layout, f64), f64)> = x
+            .iter()
+            .filter_map(|(l, a)| y.iter().find(|(k, _)| k == l).map(|(_, b)| ((l.clone(), *a), *b)))
+            .collect();
+        let xs: Vec<(Layout, f64)> = both.iter().map(|(a, _)| a.clone()).collect();
+        let ys: Vec<(Layout, f64)> = both.iter().map(|((l, _), b)| (l.clone(), *b)).collect();
+        (by_class(&xs), by_class(&ys))
+    } else {
+        (by_class(&x), by_class(&y))
+    };
+    let count = |c: &[Vec<f64>]| c.iter().map(Vec::len).sum::<usize>();
+    let layouts = count(&xs).min(count(&ys));
+    let too_few = if layouts < MIN_LAYOUTS {
+        Some(format!("{layouts} layouts"))
+    } else if xs.iter().chain(&ys).any(|c| c.len() < 2) {
+        Some("a generator setting with one layout and its others".to_string())
+    } else {
+        None
+    };
+    if let Some(what) = too_few {
+        return Err(too_few_layouts(&what));
+    }
+    let (d, (d_lo, d_hi)) = layout_difference(&xs, &ys, paired);
+    let (r, (r_lo, r_hi)) = layout_ratio(&xs, &ys, paired);
+    Ok((
+        Estimate {
+            estimate: d.estimate,
+            low: d_lo,
+            high: d_hi,
+        },
+        Estimate {
+            estimate: r,
+            low: r_lo,
+            high: r_hi,
+        },
+        layouts,
+        d.df,
+    ))
 }
 
 /// The strata of `cells` and `base` that the other lacks, as `key=value, ...` (the stratum axes named by

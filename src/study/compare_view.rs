@@ -4,6 +4,7 @@
 use super::compare::{Comparison, Estimate};
 use crate::base::rng::seeded_stream;
 use crate::plot::{CurveFigure, Series, human};
+use crate::stats::layouts::{MIN_LAYOUTS, layout_mean_interval};
 use crate::stats::stratified_bootstrap;
 
 /// The number of thresholds at which a performance profile is evaluated.
@@ -35,16 +36,33 @@ impl Comparison {
             .map(|(i, v)| {
                 let slices: Vec<&[f64]> = v.strata.iter().map(|(_, s)| s.as_slice()).collect();
                 let pooled: Vec<f64> = slices.iter().flat_map(|s| s.iter().copied()).collect();
+                // Maps as replicates: the band is over layouts, as the comparison's difference is: each
+                // layout's fraction above tau (each stratum's first key is its map), Student's t on them.
+                let mut layouts: Vec<(&str, Vec<f64>)> = Vec::new();
+                for (key, scores) in &v.strata {
+                    let map = key.first().map_or("", String::as_str);
+                    match layouts.iter_mut().find(|(m, _)| *m == map) {
+                        Some(c) => c.1.extend(scores.iter().copied()),
+                        None => layouts.push((map, scores.clone())),
+                    }
+                }
                 let points = taus
                     .iter()
                     .map(|&tau| {
                         let mut rng = seeded_stream(0x9E4F_0F11E, i as u64, 0);
-                        let (lo, hi) = stratified_bootstrap(
-                            &slices,
-                            |s| above(&s.iter().flatten().copied().collect::<Vec<_>>(), tau),
-                            resamples,
-                            &mut rng,
-                        );
+                        let (lo, hi) = match self.maps_resampled && layouts.len() >= MIN_LAYOUTS {
+                            true => {
+                                let fractions: Vec<f64> = layouts.iter().map(|(_, s)| above(s, tau)).collect();
+                                let (lo, hi) = layout_mean_interval(&[fractions]).1;
+                                (lo.max(0.0), hi.min(1.0))
+                            }
+                            false => stratified_bootstrap(
+                                &slices,
+                                |s| above(&s.iter().flatten().copied().collect::<Vec<_>>(), tau),
+                                resamples,
+                                &mut rng,
+                            ),
+                        };
                         (tau, above(&pooled, tau), lo, hi)
                     })
                     .collect();
@@ -63,7 +81,13 @@ impl Comparison {
         fig.x_is_steps = false;
         fig.markers = false;
         fig.x_label = format!("threshold tau on {}", self.metric.column());
-        fig.y_label = "fraction of runs with a score > tau (95% stratified bootstrap)".into();
+        fig.y_label = match self.maps_resampled {
+            true => format!(
+                "fraction of runs with a score > tau (95% t interval over {} layouts)",
+                self.maps
+            ),
+            false => "fraction of runs with a score > tau (95% stratified bootstrap)".into(),
+        };
         fig.legend_lower_right = false;
         fig
     }
@@ -77,15 +101,7 @@ impl Comparison {
         } else {
             "higher is better"
         };
-        let method = if self.maps_resampled {
-            format!(
-                "maps as replicates: 95% two-level bootstrap intervals over {} maps (maps resampled, then seeds \
-                 within them)",
-                self.maps
-            )
-        } else {
-            "95% stratified-bootstrap intervals".to_string()
-        };
+        let method = &self.method;
         let phase = match self.main_steps {
             // A main phase begins at the first episode's end after pre-training's budget: lengths that
             // differ by less than a window are the same design.
@@ -100,8 +116,13 @@ impl Comparison {
             ),
             None => String::new(),
         };
+        // Where layouts pair values, every cell is a layout's: say so beside the strata.
+        let within = match self.method.starts_with("maps as replicates") && self.maps_resampled {
+            true => format!(" (within each of the {} maps)", self.maps),
+            false => String::new(),
+        };
         format!(
-            "{} by {} ({direction}; strata: {}; filters: {}; {method}{phase})\n",
+            "{} by {} ({direction}; strata: {}{within}; filters: {}; {method}{phase})\n",
             self.metric,
             self.by,
             list(&self.strata_axes),

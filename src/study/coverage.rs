@@ -14,17 +14,24 @@ use crate::base::rng::seeded_stream;
 use crate::export::ParamColumns;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{
-    Population, coverage, coverage_from_pool, improvement_coverage, iqm_coverage, layout_coverage,
+    LayoutMethod, Population, SEED_SD, coverage, coverage_from_pool, improvement_coverage, iqm_coverage,
+    layout_coverage, layout_ratio_coverage,
 };
 
-/// The layouts of the simulated study over generated maps.
-const LAYOUT_MAPS: usize = 5;
+/// The layouts of the simulated study over generated maps, unless `--maps` says otherwise.
+pub const LAYOUT_MAPS: usize = 5;
+
+/// The layout SDs of the simulated study over generated maps, in seed SDs: the effect of the setting
+/// varies from layout to layout by a quarter of a seed's spread, as much, or four times as much.
+pub const LAYOUT_RATIOS: [f64; 3] = [0.25, 1.0, 4.0];
 
 /// How to measure.
 #[derive(Clone, Debug)]
 pub struct CoverageOptions {
     /// The seed counts to measure at.
     pub sizes: Vec<usize>,
+    /// The layout counts of the simulated study over generated maps.
+    pub maps: Vec<usize>,
     /// Samples (or subsets) per cell of the table.
     pub replications: usize,
     /// Bootstrap resamples per interval.
@@ -37,6 +44,7 @@ impl Default for CoverageOptions {
     fn default() -> Self {
         CoverageOptions {
             sizes: vec![3, 5, 10, 30],
+            maps: vec![LAYOUT_MAPS],
             replications: 2000,
             resamples: 1000,
             seed: 16,
@@ -45,36 +53,35 @@ impl Default for CoverageOptions {
 }
 
 /// The most work one measurement takes: the intervals it computes (cells x replications), each from its
-/// resamples of its seeds. 1e11 draws take about half an hour on 2 cores; the defaults take 2.5e9.
+/// resamples of its seeds. 1e11 draws take about half an hour on 2 cores; the defaults take about 5e9.
 pub const MAX_WORK: f64 = 1e11;
 
 impl CoverageOptions {
-    /// Refuses a seed count given twice (it would be measured twice, and shown once), and a measurement
-    /// of `cells_per_size` cells per seed count whose work passes [`MAX_WORK`]: better refused with its
-    /// size than run for hours without a word.
-    fn check(&self, cells_per_size: usize) -> Result<(), ConfigError> {
-        if let Some(n) = self
-            .sizes
-            .iter()
-            .enumerate()
-            .find_map(|(i, n)| self.sizes[..i].contains(n).then_some(n))
-        {
-            return Err(ConfigError::option(
-                "sizes",
-                format!("{n} is given twice: each seed count is measured once"),
-            ));
+    /// Refuses a seed or layout count given twice (it would be measured twice, and shown once), and a
+    /// measurement whose work (`draws` per replication, summed over its cells) passes [`MAX_WORK`]: better
+    /// refused with its size than run for hours without a word.
+    fn check(&self, draws: f64, cells: usize) -> Result<(), ConfigError> {
+        for (name, list) in [("sizes", &self.sizes), ("maps", &self.maps)] {
+            if let Some(n) = list
+                .iter()
+                .enumerate()
+                .find_map(|(i, n)| list[..i].contains(n).then_some(n))
+            {
+                return Err(ConfigError::option(
+                    name,
+                    format!("{n} is given twice: each count is measured once"),
+                ));
+            }
         }
-        let seeds: usize = self.sizes.iter().sum();
-        let work = cells_per_size as f64 * self.replications as f64 * self.resamples.max(1) as f64 * seeds as f64;
+        let work = draws * self.replications as f64;
         if work > MAX_WORK {
             return Err(ConfigError::option(
                 "replications",
                 format!(
-                    "{cells_per_size} cells per seed count x {} replications x {} resamples x {seeds} seeds (the sizes \
-                     summed) make {work:.1e} draws, more than the {MAX_WORK:.0e} one measurement takes (about half an \
-                     hour on 2 cores): give fewer replications (2,000 measure a coverage within a point), resamples \
-                     or sizes",
-                    self.replications, self.resamples
+                    "{cells} cells x {} replications, each of its resamples of its seeds, make {work:.1e} draws, more \
+                     than the {MAX_WORK:.0e} one measurement takes (about half an hour on 2 cores): give fewer \
+                     replications (2,000 measure a coverage within a point), resamples, sizes or maps",
+                    self.replications
                 ),
             ));
         }
@@ -85,7 +92,7 @@ impl CoverageOptions {
 /// One cell of a coverage table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
-    /// `mean`, `IQM` or `P(improvement)`.
+    /// `mean`, `IQM`, `P(improvement)`, `difference` or `ratio`.
     pub statistic: &'static str,
     /// The interval's method.
     pub method: &'static str,
@@ -97,63 +104,107 @@ pub struct Cell {
     pub coverage: f64,
 }
 
+/// A cell to measure of the simulated table.
+#[derive(Copy, Clone)]
+enum Job {
+    Mean(MeanInterval, Population, usize),
+    Iqm(Population, usize),
+    Improvement(Population, usize),
+    /// A difference over `maps` layouts of layout SD `ratio` seed SDs.
+    Layouts(LayoutMethod, usize, f64, usize),
+    /// Fieller's ratio over layouts.
+    LayoutRatio(usize, f64, usize),
+}
+
+impl Job {
+    /// The draws one replication takes, for the bound on work.
+    fn draws(self, resamples: usize) -> f64 {
+        let b = resamples.max(1) as f64;
+        match self {
+            Job::Mean(_, _, n) | Job::Iqm(_, n) => b * n as f64,
+            Job::Improvement(_, n) => 2.0 * b * n as f64,
+            Job::Layouts(LayoutMethod::LayoutT, m, _, n) | Job::LayoutRatio(m, _, n) => 2.0 * (m * n) as f64,
+            Job::Layouts(_, m, _, n) => 2.0 * b * (m * n) as f64,
+        }
+    }
+}
+
 /// The coverage of every method of the mean, and of the IQM and the probability of improvement
-/// (stratified bootstrap, as rliable), on each simulated population and seed count. The cells are
-/// independent streams, computed in parallel. A seed count given twice, or a measurement past
-/// [`MAX_WORK`], is refused before any is made.
+/// (stratified bootstrap, as rliable), on each simulated population and seed count; then of every
+/// interval of a difference (and the ratio) over layouts, at each layout count of `opts.maps` and each
+/// layout SD of [`LAYOUT_RATIOS`]. The cells are independent streams, computed in parallel. A count
+/// given twice, or a measurement past [`MAX_WORK`], is refused before any is made.
 pub fn simulated(opts: &CoverageOptions) -> Result<Vec<Cell>, ConfigError> {
     let mut jobs = Vec::new();
     for population in Population::ALL {
         for &n in &opts.sizes {
             for method in MeanInterval::ALL {
-                jobs.push(("mean", Some(method), population, n));
+                jobs.push(Job::Mean(method, population, n));
             }
-            jobs.push(("IQM", None, population, n));
-            jobs.push(("P(improvement)", None, population, n));
+            jobs.push(Job::Iqm(population, n));
+            jobs.push(Job::Improvement(population, n));
         }
     }
-    // The difference of means over generated layouts, maps as replicates or fixed, after the rest (so
-    // that the cells above keep their streams).
-    let layouts = jobs.len();
-    for nested in [true, false] {
-        for &n in &opts.sizes {
-            jobs.push((if nested { "nested" } else { "fixed" }, None, Population::Normal, n));
+    // The intervals over layouts after the rest, so that the cells above keep their streams.
+    for &m in &opts.maps {
+        for ratio in LAYOUT_RATIOS {
+            for &n in &opts.sizes {
+                for method in LayoutMethod::ALL {
+                    jobs.push(Job::Layouts(method, m, ratio, n));
+                }
+                jobs.push(Job::LayoutRatio(m, ratio, n));
+            }
         }
     }
-    // A layout cell draws its seeds on each of its maps.
-    opts.check(jobs.len().div_ceil(opts.sizes.len().max(1)) + 2 * (LAYOUT_MAPS - 1))?;
+    opts.check(jobs.iter().map(|j| j.draws(opts.resamples)).sum(), jobs.len())?;
     Ok(jobs
         .into_par_iter()
         .enumerate()
-        .map(|(i, (statistic, method, population, n))| {
+        .map(|(i, job)| {
             let mut rng = seeded_stream(opts.seed, 0xC0FE, i as u64);
             let (r, b) = (opts.replications, opts.resamples);
-            if i >= layouts {
-                let nested = statistic == "nested";
-                return Cell {
-                    statistic: "difference",
-                    method: if nested {
-                        "two-level bootstrap (maps, then seeds)"
-                    } else {
-                        "stratified bootstrap (maps fixed)"
-                    },
-                    data: format!("{LAYOUT_MAPS} layouts, effect varying by layout"),
+            let layouts = |m: usize, ratio: f64| format!("{m} layouts, layout SD {ratio} x seed SD");
+            let (statistic, method, data, n, coverage) = match job {
+                Job::Mean(m, p, n) => (
+                    "mean",
+                    m.name(),
+                    p.name().to_string(),
                     n,
-                    coverage: layout_coverage(n, LAYOUT_MAPS, nested, r, b, &mut rng),
-                };
-            }
-            let (method_name, coverage) = match (statistic, method) {
-                ("mean", Some(m)) => (m.name(), coverage(m, population, n, r, b, &mut rng)),
-                ("IQM", _) => ("stratified-bootstrap", iqm_coverage(population, n, r, b, &mut rng)),
-                _ => (
+                    coverage(m, p, n, r, b, &mut rng),
+                ),
+                Job::Iqm(p, n) => (
+                    "IQM",
                     "stratified-bootstrap",
-                    improvement_coverage(population, 1.0, n, r, b, &mut rng),
+                    p.name().to_string(),
+                    n,
+                    iqm_coverage(p, n, r, b, &mut rng),
+                ),
+                Job::Improvement(p, n) => (
+                    "P(improvement)",
+                    "stratified-bootstrap",
+                    p.name().to_string(),
+                    n,
+                    improvement_coverage(p, 1.0, n, r, b, &mut rng),
+                ),
+                Job::Layouts(method, m, ratio, n) => (
+                    "difference",
+                    method.name(),
+                    layouts(m, ratio),
+                    n,
+                    layout_coverage(method, m, n, ratio * SEED_SD, r, b, &mut rng),
+                ),
+                Job::LayoutRatio(m, ratio, n) => (
+                    "ratio",
+                    "Fieller's, on the layout means (df = M - 1)",
+                    layouts(m, ratio),
+                    n,
+                    layout_ratio_coverage(m, n, ratio * SEED_SD, r, &mut rng),
                 ),
             };
             Cell {
                 statistic,
-                method: method_name,
-                data: population.name().to_string(),
+                method,
+                data,
                 n,
                 coverage,
             }
@@ -172,7 +223,7 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
     {
         return Err(ConfigError::option("steps", format!("{s} is given twice: each window is measured once")).into());
     }
-    opts.check(0)?;
+    opts.check(0.0, 0)?;
     let rows = read_runs(dir)?;
     let path = dir.join(crate::export::sweep::RUNS_FILE);
     let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
@@ -223,7 +274,10 @@ pub fn real(dir: &Path, steps: &[u64], opts: &CoverageOptions) -> Result<Vec<Cel
             pools.push((format!("{name}, window at {at} steps ({} seeds)", pool.len()), pool));
         }
     }
-    opts.check(pools.len() * MeanInterval::ALL.len())?;
+    let seeds: usize = opts.sizes.iter().sum();
+    let cells = pools.len() * MeanInterval::ALL.len() * opts.sizes.len();
+    let draws = (pools.len() * MeanInterval::ALL.len()) as f64 * (opts.resamples.max(1) * seeds) as f64;
+    opts.check(draws, cells)?;
     let mut jobs = Vec::new();
     for (p, _) in pools.iter().enumerate() {
         for &n in &opts.sizes {

@@ -97,6 +97,7 @@ pub(crate) fn effect_panel(
         maps: 0,
         censored: 0,
         resampled: false,
+        method: String::new(),
     };
     for line in &lines {
         for value in &others {
@@ -179,6 +180,7 @@ fn cell_effect(
     };
     let c = compare_rows(cell, &opts)?;
     counts.resampled |= c.maps_resampled;
+    counts.method = c.method.clone();
     let find = |v: &str| c.values.iter().find(|x| x.value == v).expect("a value of the cell");
     let (mine, base): (&Compared, &Compared) = (find(value), find(baseline));
     let e = match o.effect {
@@ -228,6 +230,8 @@ struct Counts {
     maps: usize,
     censored: usize,
     resampled: bool,
+    /// How the points' intervals were computed (the compare's words, the last point's).
+    method: String,
 }
 
 /// The effect figure's title (or the panel's), axes, no-effect line and notes.
@@ -236,7 +240,8 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
         seeds,
         maps,
         censored,
-        resampled,
+        method,
+        ..
     } = c;
     let what = o.metric.short();
     let per_point = if maps > 1 {
@@ -249,11 +254,8 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
     fig.markers = true;
     fig.y_from_zero = false;
     fig.x_label = o.x.to_string();
-    let method = if resampled {
-        "95% two-level bootstrap intervals: maps, then seeds"
-    } else {
-        "95% stratified-bootstrap intervals"
-    };
+    // The intervals drawn are of the effect drawn: the method's words for it.
+    let method = method_of_effect(&method, o.effect);
     let mean = if censored > 0 { "restricted mean" } else { "mean" };
     // The metric is the title's; the axis says what the number is.
     fig.y_label = match o.effect {
@@ -264,7 +266,7 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
         o.effect.none(),
         format!("no effect ({} {})", o.effect.name(), o.effect.none()),
     ));
-    let mut notes = vec![per_point, method.to_string()];
+    let mut notes = vec![per_point, method];
     if o.metric.lower_is_better() {
         notes.push(format!(
             "lower is better: below the dashed line {} needs fewer steps than {} = {baseline}",
@@ -277,6 +279,21 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
         ));
     }
     fig.note = Some(notes.join("; "));
+}
+
+/// The words of a compare's interval method for one effect: over layouts, the t (or Fieller's) interval
+/// of a difference (or ratio) on M layouts; else the stratified bootstrap.
+fn method_of_effect(method: &str, effect: Effect) -> String {
+    match method.split_once(": ") {
+        Some((over, _)) if over.starts_with("maps as replicates") => {
+            let how = match effect {
+                Effect::Difference => "Student's t on the layout means",
+                Effect::Ratio => "Fieller's interval on the layout means",
+            };
+            format!("{over}: 95% intervals by {how}")
+        }
+        _ => "95% stratified-bootstrap intervals".to_string(),
+    }
 }
 
 /// A panel's own title, or the figure's title when it stands alone.

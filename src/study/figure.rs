@@ -9,6 +9,7 @@ use super::compare::RESAMPLES;
 use super::drawn::Drawn;
 use super::effect::{EffectOptions, effect_panel};
 use super::final_score::{final_figure, heatmap_figure};
+use super::layout_curves::{LAYOUT_KEYS, over_layouts, pools_layouts};
 pub use super::plotted::{Figure, Kind, PlotOptions, Plotted};
 use super::plotted::{check_log, style_by_label, with_logs};
 use super::select::{distinct, numeric_order};
@@ -19,6 +20,7 @@ use super::compare::read_joined;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
+use crate::export::sweep::SummaryRow;
 use crate::plot::{CurveFigure, Format, PanelFigure};
 use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
@@ -55,10 +57,39 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
         )?;
         mark_axes(&mut spec, rows.iter().map(|r| &r.params));
         keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
-        if main_clock {
-            return with_logs(main_clock_curves(&spec, rows, opts), opts);
+        // Maps as replicates: a curve per grid point of the other axes, over its layouts.
+        let pooled = match pools_layouts(&rows, opts.maps) {
+            true => over_layouts(&rows)?,
+            false => None,
+        };
+        let layouts = match pooled {
+            Some((pooled, units)) => {
+                let seeds = rows.iter().map(|r| r.n).max().unwrap_or(0);
+                rows = pooled;
+                Some((seeds, units))
+            }
+            None if opts.units.is_some() => {
+                return Err(ConfigError::option(
+                    "units",
+                    "is for learning curves over layouts, where the maps are replicates (generated maps, or \
+                     maps = replicates) and several: here each map's curve is drawn already",
+                )
+                .into());
+            }
+            None => None,
+        };
+        let units = match (&opts.units, &layouts) {
+            (Some(_), Some((_, units))) => Some(units.as_slice()),
+            _ => None,
+        };
+        let mut plotted = match main_clock {
+            true => main_clock_curves(&spec, rows.clone(), opts, units),
+            false => curves(&spec, &rows, opts, units),
+        };
+        if let Some((seeds, _)) = &layouts {
+            over_layouts_labels(&mut plotted, &rows, *seeds);
         }
-        return with_logs(curves(&spec, &rows, opts), opts);
+        return with_logs(plotted, opts);
     }
     let needs = |option: &str, what: &str| ConfigError::option(option, what.to_string());
     let x = opts.x.as_deref().ok_or_else(|| {
@@ -117,6 +148,43 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
     }
 }
 
+/// Says on curves over layouts what they are: their title's count is of layouts and seeds, their band
+/// an interval over layouts.
+fn over_layouts_labels(plotted: &mut Plotted, rows: &[SummaryRow], seeds: u64) {
+    let layouts = rows.iter().map(|r| r.n).max().unwrap_or(0);
+    let fewest = rows.iter().map(|r| r.n).min().unwrap_or(0);
+    let y_label = "episodes per step (mean over layouts, 95% t interval over layouts)";
+    let count = format!("{layouts} layouts x {seeds} seeds");
+    let note = format!(
+        "maps as replicates: each curve the mean over {count} of its layouts' means, its band Student's t over \
+         layouts (df = {})",
+        fewest.saturating_sub(1)
+    );
+    match &mut plotted.figure {
+        Figure::Curves(f) => {
+            f.title = retitle(&f.title, &count);
+            f.note = Some(note);
+            f.y_label = y_label.into();
+        }
+        Figure::Panels(p) => {
+            p.title = retitle(&p.title, &count);
+            p.note = Some(note);
+            for f in &mut p.panels {
+                f.y_label = y_label.into();
+            }
+        }
+        Figure::Grid(_) => {}
+    }
+}
+
+/// A curves figure's title with its count of seeds replaced by `count`.
+fn retitle(title: &str, count: &str) -> String {
+    match title.rsplit_once(" (") {
+        Some((t, rest)) if rest.ends_with("seeds)") => format!("{t} ({count})"),
+        _ => format!("{title} ({count})"),
+    }
+}
+
 /// Applies the flags that replace a sweep's settings (`--title`, `--legend`, `--interval`) to `spec`, and
 /// checks every key and flag against the sweep and the kind drawn; whether curves are on the main
 /// phase's clock (`--x main`).
@@ -162,6 +230,17 @@ fn apply_options(spec: &mut SweepSpec, opts: &PlotOptions) -> Result<bool, Confi
             if opts.log_x { "log_x" } else { "log_y" },
             "a heat map's axes are its values, one cell each: there is no scale to take the log of",
         ));
+    }
+    if let Some(unit) = opts.units.as_deref() {
+        if opts.kind != Kind::Curves {
+            return Err(ConfigError::option("units", "is for learning curves (kind curves)"));
+        }
+        if !LAYOUT_KEYS.contains(&unit) {
+            return Err(ConfigError::option(
+                "units",
+                format!("{unit:?}: the units drawn are layouts, by their key map_seed (or map)"),
+            ));
+        }
     }
     if let Some(method) = opts.interval {
         if matches!(opts.kind, Kind::Effect | Kind::Heatmap) {

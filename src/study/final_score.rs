@@ -11,8 +11,7 @@ use crate::base::ConfigError;
 use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, ScoreGridFigure, ScoreGridPanel, Series};
-use crate::stats::nested_bootstrap;
-use crate::stats::robust::Cluster;
+use crate::stats::layouts::{MIN_LAYOUTS, layout_mean_interval, too_few_layouts};
 use crate::sweep::SweepSpec;
 
 /// The value of `metric` for run `r`. A run that never reached half the best score has no time to
@@ -35,8 +34,8 @@ type Point = (f64, String, Vec<(String, Vec<String>, f64)>);
 /// Each run's `metric` against the column `x`: per line (a value of the other axes), per value of `x`,
 /// the mean over its runs and its 95% interval (cut at 0), in the panel titled `panel`, and the numbers
 /// drawn. Generated maps are replicates (unless `maps` says they are fixed): a point pools the layouts
-/// of its setting and its interval resamples them, then the seeds within them (a two-level bootstrap);
-/// else the sweep's interval over its runs. When `x` is a column of the map (`map_width`, say), the
+/// of its setting and its interval is over them (Student's t on the layout means); else the sweep's
+/// interval over its runs. When `x` is a column of the map (`map_width`, say), the
 /// maps are never lines.
 pub(crate) fn final_figure(
     spec: &SweepSpec,
@@ -58,9 +57,9 @@ pub(crate) fn final_figure(
         mut xs,
         per,
         resampled,
-    } = summarise(spec, lines, pooled, panel);
+    } = summarise(spec, lines, pooled, panel)?;
     let method = if resampled {
-        "95% two-level bootstrap intervals: maps, then seeds"
+        "maps as replicates: 95% intervals by Student's t on the layout means"
     } else {
         spec.interval.label()
     };
@@ -196,58 +195,54 @@ struct Summary {
     resampled: bool,
 }
 
-fn summarise(spec: &SweepSpec, lines: Vec<Line>, pooled: bool, panel: &str) -> Summary {
+fn summarise(spec: &SweepSpec, lines: Vec<Line>, pooled: bool, panel: &str) -> Result<Summary, ConfigError> {
     let (mut per_point, mut seeds, mut most_maps) = (0, 0, 0);
     let mut resampled = false;
     let mut drawn = Vec::new();
     let mut xs: Vec<(f64, String)> = Vec::new();
-    let series: Vec<Series> = lines
-        .into_iter()
-        .map(|Line { label, mut points, .. }| {
-            points.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let points = points
-                .into_iter()
-                .map(|(xv, written, entries)| {
-                    let (vs, names, m, (lo, hi)) = point_interval(spec, &entries, pooled);
-                    per_point = per_point.max(vs.len());
-                    most_maps = most_maps.max(names.len());
-                    seeds = seeds.max(vs.len() / names.len().max(1));
-                    resampled |= pooled && names.len() > 1;
-                    if !xs.iter().any(|(p, _)| *p == xv) {
-                        xs.push((xv, written.clone()));
-                    }
-                    drawn.push(Drawn {
-                        panel: panel.to_string(),
-                        series: label.clone(),
-                        x: written,
-                        estimate: m,
-                        low: Some(lo.max(0.0)),
-                        high: Some(hi),
-                        n: vs.len(),
-                    });
-                    (xv, m, lo.max(0.0), hi)
-                })
-                .collect();
-            Series {
-                label,
-                colour: None,
-                style: None,
-                points,
+    let mut series: Vec<Series> = Vec::with_capacity(lines.len());
+    for Line { label, mut points, .. } in lines {
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut drawn_points = Vec::with_capacity(points.len());
+        for (xv, written, entries) in points {
+            let (vs, names, m, (lo, hi)) = point_interval(spec, &entries, pooled)?;
+            per_point = per_point.max(vs.len());
+            most_maps = most_maps.max(names.len());
+            seeds = seeds.max(vs.len() / names.len().max(1));
+            resampled |= pooled && names.len() > 1;
+            if !xs.iter().any(|(p, _)| *p == xv) {
+                xs.push((xv, written.clone()));
             }
-        })
-        .collect();
+            drawn.push(Drawn {
+                panel: panel.to_string(),
+                series: label.clone(),
+                x: written,
+                estimate: m,
+                low: Some(lo.max(0.0)),
+                high: Some(hi),
+                n: vs.len(),
+            });
+            drawn_points.push((xv, m, lo.max(0.0), hi));
+        }
+        series.push(Series {
+            label,
+            colour: None,
+            style: None,
+            points: drawn_points,
+        });
+    }
     let per = if most_maps > 1 && pooled {
-        format!("{seeds} seeds x {most_maps} maps per point")
+        format!("{most_maps} layouts x {seeds} seeds per point")
     } else {
         format!("{per_point} runs per point")
     };
-    Summary {
+    Ok(Summary {
         series,
         drawn,
         xs,
         per,
         resampled,
-    }
+    })
 }
 
 /// A final-score figure's note: the config's title, what each point rests on, and what to know of
@@ -266,60 +261,56 @@ fn final_note(spec: &SweepSpec, metric: Metric, points: &str, censored: usize, r
     notes.join("; ")
 }
 
-/// A point's runs (their values and maps), their mean and its 95% interval: by the two-level bootstrap
-/// where the point pools several maps as replicates, else by the sweep's interval.
+/// A point as drawn: its runs' values, their maps, the mean and its 95% interval.
+type PointDrawn = (Vec<f64>, Vec<String>, f64, (f64, f64));
+
+/// A point's runs (their values and maps), their mean and its 95% interval: Student's t on the layout
+/// means where the point pools several maps as replicates (refused where they are too few for it), else
+/// by the sweep's interval.
 fn point_interval(
     spec: &SweepSpec,
     entries: &[(String, Vec<String>, f64)],
     pooled: bool,
-) -> (Vec<f64>, Vec<String>, f64, (f64, f64)) {
+) -> Result<PointDrawn, ConfigError> {
     let vs: Vec<f64> = entries.iter().map(|e| e.2).collect();
     let names = distinct(entries.iter().map(|e| e.0.as_str()));
     let m = vs.iter().sum::<f64>() / vs.len() as f64;
     let mut rng = crate::base::rng::seeded_stream(0xF1A1, 0, 0);
     let interval = if pooled && names.len() > 1 {
-        maps_then_seeds(entries, &names, spec.bootstrap as usize, &mut rng)
+        over_layouts(entries, &names)?
     } else {
         spec.interval.interval(&vs, spec.bootstrap as usize, &mut rng)
     };
-    (vs, names, m, interval)
+    Ok((vs, names, m, interval))
 }
 
-/// The 95% interval of the mean of a point's runs by the two-level bootstrap: the maps of each generator
-/// setting resampled, then the runs within each drawn map.
-fn maps_then_seeds(
-    entries: &[(String, Vec<String>, f64)],
-    names: &[String],
-    resamples: usize,
-    rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
-) -> (f64, f64) {
-    let per_map: Vec<(Vec<String>, Vec<f64>)> = names
+/// The 95% interval of the mean of a point's runs over its layouts: each map's mean over its runs is one
+/// observation, grouped by generator setting (`crate::stats::layouts`).
+fn over_layouts(entries: &[(String, Vec<String>, f64)], names: &[String]) -> Result<(f64, f64), ConfigError> {
+    let per_map: Vec<(Vec<String>, f64)> = names
         .iter()
         .map(|n| {
             let these: Vec<&(String, Vec<String>, f64)> = entries.iter().filter(|e| e.0 == *n).collect();
-            (these[0].1.clone(), these.iter().map(|e| e.2).collect())
+            (
+                these[0].1.clone(),
+                these.iter().map(|e| e.2).sum::<f64>() / these.len() as f64,
+            )
         })
         .collect();
     let class_keys = distinct_keys(per_map.iter().map(|(c, _)| c));
-    let classes: Vec<Vec<Cluster>> = class_keys
+    let classes: Vec<Vec<f64>> = class_keys
         .iter()
-        .map(|k| {
-            per_map
-                .iter()
-                .filter(|(c, _)| c == k)
-                .map(|(_, vs)| vec![vec![vs.as_slice()]])
-                .collect()
-        })
+        .map(|k| per_map.iter().filter(|(c, _)| c == k).map(|(_, v)| *v).collect())
         .collect();
-    nested_bootstrap(
-        &classes,
-        |cells| {
-            let all: Vec<f64> = cells.iter().flat_map(|c| c[0].iter().copied()).collect();
-            all.iter().sum::<f64>() / all.len() as f64
-        },
-        resamples,
-        rng,
-    )
+    if names.len() < MIN_LAYOUTS || classes.iter().any(|c| c.len() < 2) {
+        let what = format!(
+            "a point's {} layouts (in {} generator settings)",
+            names.len(),
+            classes.len()
+        );
+        return Err(ConfigError::option("maps", too_few_layouts(&what)));
+    }
+    Ok(layout_mean_interval(&classes).1)
 }
 
 fn distinct_keys<'a>(keys: impl Iterator<Item = &'a Vec<String>>) -> Vec<Vec<String>> {

@@ -17,6 +17,7 @@ pub mod figure;
 mod final_score;
 pub mod inputs;
 pub(crate) mod landmark_use;
+mod layout_curves;
 pub(crate) mod metric;
 pub(crate) mod plotted;
 pub mod reproduce;

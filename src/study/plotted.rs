@@ -47,6 +47,8 @@ pub struct PlotOptions {
     pub log_y: bool,
     /// The interval of the mean to draw instead of the sweep's (curves are recomputed from `runs.csv`).
     pub interval: Option<MeanInterval>,
+    /// Under learning curves over layouts, each layout's own curve, thin (the layout key, `map_seed`).
+    pub units: Option<String>,
 }
 
 /// What a sweep's figure draws (`rgoal plot --kind`).

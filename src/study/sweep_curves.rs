@@ -9,6 +9,7 @@ use super::StudyError;
 use super::best::{Best, best_of_map};
 use super::drawn::Drawn;
 use super::inputs::{read_runs, read_summary};
+use super::layout_curves::UnitCurve;
 use super::plotted::{Figure, PlotOptions, Plotted, style_by_label};
 use super::select::{distinct, numeric_order};
 use crate::base::{ConfigError, FileError};
@@ -179,11 +180,35 @@ pub(crate) fn summary_from_runs(dir: &Path, spec: &SweepSpec) -> Result<Vec<Summ
     Ok(rows)
 }
 
-/// The learning curves of `rows` (filtered), in one chart or in a panel per value of the facet key.
-pub(crate) fn curves(spec: &SweepSpec, rows: &[SummaryRow], opts: &PlotOptions) -> Plotted {
+/// Gives `fig`, the curves of `rows`, the units beneath its series: each unit under the series of its
+/// pooled grid point (the series are the distinct points of `rows`, in order).
+fn attach_units(fig: &mut CurveFigure, rows: &[SummaryRow], units: &[UnitCurve]) {
+    let mut order: Vec<&ParamColumns> = Vec::new();
+    for r in rows {
+        if order.last() != Some(&&r.params) && !order.contains(&&r.params) {
+            order.push(&r.params);
+        }
+    }
+    fig.units = units
+        .iter()
+        .filter_map(|u| Some((order.iter().position(|p| **p == u.pooled)?, u.points.clone())))
+        .collect();
+}
+
+/// The learning curves of `rows` (filtered), in one chart or in a panel per value of the facet key;
+/// with `units`, each unit's thin line beneath its curve.
+pub(crate) fn curves(
+    spec: &SweepSpec,
+    rows: &[SummaryRow],
+    opts: &PlotOptions,
+    units: Option<&[UnitCurve]>,
+) -> Plotted {
     let Some(facet) = &opts.facet else {
         let best = best_of_rows(spec, rows);
-        let (fig, data) = sweep_figure_drawn(spec, rows, best, None, "");
+        let (mut fig, data) = sweep_figure_drawn(spec, rows, best, None, "");
+        if let Some(units) = units {
+            attach_units(&mut fig, rows, units);
+        }
         return Plotted {
             figure: Figure::Curves(fig),
             data,
@@ -202,6 +227,9 @@ pub(crate) fn curves(spec: &SweepSpec, rows: &[SummaryRow], opts: &PlotOptions) 
             let best = best_of_rows(spec, &these);
             let title = format!("{facet} = {v}");
             let (mut panel, d) = sweep_figure_drawn(spec, &these, best, Some(facet), &title);
+            if let Some(units) = units {
+                attach_units(&mut panel, &these, units);
+            }
             data.extend(d);
             panel.title = title;
             panel
@@ -307,13 +335,35 @@ pub(crate) fn joined_summary(
 
 /// The learning curves on the main phase's clock: steps since pre-training's budget (P x 1000 real
 /// steps) ran out, so that runs of different P line up where their main phases begin.
-pub(crate) fn main_clock_curves(spec: &SweepSpec, mut rows: Vec<SummaryRow>, opts: &PlotOptions) -> Plotted {
+pub(crate) fn main_clock_curves(
+    spec: &SweepSpec,
+    mut rows: Vec<SummaryRow>,
+    opts: &PlotOptions,
+    units: Option<&[UnitCurve]>,
+) -> Plotted {
     rows.retain(|r| r.phase == Phase::Main);
+    let pretrain = |p: &ParamColumns| -> u64 { p.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0) * 1000 };
     for r in &mut rows {
-        let p: u64 = r.params.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0);
-        r.step = r.step.saturating_sub(p * 1000);
+        r.step = r.step.saturating_sub(pretrain(&r.params));
     }
-    let mut plotted = curves(spec, &rows, opts);
+    // The units on the same clock, their pre-training's windows left out.
+    let shifted: Option<Vec<UnitCurve>> = units.map(|us| {
+        us.iter()
+            .map(|u| {
+                let p = pretrain(&u.pooled) as f64;
+                UnitCurve {
+                    pooled: u.pooled.clone(),
+                    points: u
+                        .points
+                        .iter()
+                        .filter(|(x, _)| *x > p)
+                        .map(|(x, y)| (x - p, *y))
+                        .collect(),
+                }
+            })
+            .collect()
+    });
+    let mut plotted = curves(spec, &rows, opts, shifted.as_deref());
     let label = "real steps after pre-training (millions)";
     match &mut plotted.figure {
         Figure::Curves(f) => f.x_label = label.into(),

@@ -375,8 +375,8 @@ fn layouts_dir() -> tempfile::TempDir {
 }
 
 /// Generated maps are draws of a layout generator: the interval of a comparison that pools them must
-/// carry the spread between layouts (resample maps, then seeds), which resampling seeds within fixed
-/// maps misses; every table and JSON says how many seeds and maps it has.
+/// carry the spread between layouts (Student's t on the layouts' differences), which resampling seeds
+/// within fixed maps misses; every table and JSON says how many seeds and maps it has.
 #[test]
 fn compare_resamples_generated_maps_as_replicates() {
     let dir = layouts_dir();
@@ -398,6 +398,13 @@ fn compare_resamples_generated_maps_as_replicates() {
         lo < 1.0 && hi > 2.0,
         "the layouts' gains 0..3 give a wide interval: [{lo}, {hi}]"
     );
+    // Student's t on the 4 layouts' gains 0, 1, 2, 3: 1.5 +- t(0.975, 3) x sd / 2, by hand.
+    let half = 3.182_446_305_284_263 * (5.0f64 / 3.0).sqrt() / 2.0;
+    assert!(
+        (lo - (1.5 - half)).abs() < 1e-9 && (hi - (1.5 + half)).abs() < 1e-9,
+        "[{lo}, {hi}]"
+    );
+    assert_eq!((d4["layouts"].clone(), d4["df"].clone()), (4.into(), 3.0.into()));
     // The same runs with the maps fixed: constant within each map, so the interval is a point.
     let fixed = json(&["compare", d, "--by", "depth", "--maps", "fixed"]);
     assert_eq!(fixed["maps_resampled"], false);
@@ -409,7 +416,10 @@ fn compare_resamples_generated_maps_as_replicates() {
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("two-level bootstrap intervals over 4 maps") && text.contains("12 (3 x 4)"),
+        text.contains(
+            "maps as replicates, 4 layouts x 3 seeds: difference and ratio by Student's t on the layouts' \
+                       differences"
+        ) && text.contains("12 (3 x 4)"),
         "{text}"
     );
 }

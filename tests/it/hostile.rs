@@ -1066,14 +1066,14 @@ fn with_no_run_in_flight_the_first_signal_ends_the_command_at_once() {
     let dir = tempfile::tempdir().unwrap();
     let big = dir.path().join("big.txt");
     for args in [
-        // Long (about 20 minutes here), but within coverage's bound on work.
+        // Long (about half an hour here), but within coverage's bound on work.
         vec![
             "coverage",
             "--simulated",
             "--sizes",
             "10",
             "--replications",
-            "100000",
+            "50000",
             "--resamples",
             "2000",
         ],

@@ -87,6 +87,7 @@ pub(super) fn cmd_agree(args: AgreeArgs) -> Result<(), Error> {
 pub(super) fn cmd_coverage(args: CoverageArgs) -> Result<(), Error> {
     let opts = CoverageOptions {
         sizes: args.sizes.clone(),
+        maps: args.maps.clone(),
         replications: args.replications,
         resamples: args.resamples,
         ..CoverageOptions::default()

@@ -95,6 +95,7 @@ pub(super) fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
         log_x: args.log_x,
         log_y: args.log_y,
         interval: args.interval,
+        units: args.units.clone(),
     };
     let plotted = plot_sweep_dirs(&args.dirs, &opts)?;
     let bytes = plotted.figure.render(format)?;
