@@ -352,9 +352,20 @@ pub(crate) struct CompareArgs {
     /// Compare only the runs whose column KEY holds VALUE (as written in the CSV); repeatable.
     #[arg(long, value_name = "KEY=VALUE", value_parser = key_value)]
     pub filter: Vec<(String, String)>,
-    /// One comparison per value of this column (one table, or one JSON group, each).
+    /// One comparison per value of these columns (KEY or KEY,KEY...: one per combination of their
+    /// values; one table, or one JSON group, each).
+    #[arg(long, value_name = "KEY[,KEY...]", value_delimiter = ',')]
+    pub within: Vec<String>,
+    /// The interaction with this column: how the effect of each value (against the baseline) at each
+    /// of its values differs from the effect at its first value (the difference of the differences, the
+    /// ratio of the ratios), with intervals, in each stratum of --within.
     #[arg(long, value_name = "KEY")]
-    pub within: Option<String>,
+    pub contrast: Option<String>,
+    /// Also write the numbers as a table a data frame takes: a row per stratum, value and statistic,
+    /// each axis its own column, then baseline, metric, statistic, estimate, low, high, n_runs,
+    /// n_baseline, n_maps, n_seeds, method (a .csv file).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
     /// What the intervals resample where runs pool several maps: auto (generated maps are replicates,
     /// map files fixed), fixed (runs within each map) or replicates (maps, then runs within them).
     #[arg(long, value_enum, default_value_t = MapsFlag::Auto)]

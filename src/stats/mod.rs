@@ -10,7 +10,7 @@ pub mod layouts;
 pub(crate) mod robust;
 
 pub use interval::{MeanInterval, percentile_bootstrap, std_dev};
-pub use robust::{iqm, nested_bootstrap, probability_of_improvement, stratified_bootstrap};
+pub use robust::{iqm, nested_bootstrap, nested_bootstrap_draws, probability_of_improvement, stratified_bootstrap};
 
 /// The mean of `values` (NaN for none).
 pub fn mean(values: &[f64]) -> f64 {

@@ -79,7 +79,21 @@ pub fn nested_bootstrap(
     resamples: usize,
     rng: &mut Xoshiro256PlusPlus,
 ) -> (f64, f64) {
-    let mut stats: Vec<f64> = (0..resamples)
+    let mut stats = nested_bootstrap_draws(classes, stat, resamples, rng);
+    stats.sort_by(f64::total_cmp);
+    (quantile(&stats, 0.025), quantile(&stats, 0.975))
+}
+
+/// The resampled values of `stat` that [`nested_bootstrap`] takes its percentiles of, in the order they
+/// were drawn: for a statistic of two independent estimates (a difference of two effects on disjoint
+/// runs), the i-th draws of their own streams are a draw of both.
+pub fn nested_bootstrap_draws(
+    classes: &[Vec<Cluster<'_>>],
+    stat: impl Fn(&[Vec<Vec<f64>>]) -> f64,
+    resamples: usize,
+    rng: &mut Xoshiro256PlusPlus,
+) -> Vec<f64> {
+    (0..resamples)
         .map(|_| {
             let mut drawn: Vec<Vec<Vec<f64>>> = Vec::new();
             for class in classes {
@@ -103,9 +117,7 @@ pub fn nested_bootstrap(
             }
             stat(&drawn)
         })
-        .collect();
-    stats.sort_by(f64::total_cmp);
-    (quantile(&stats, 0.025), quantile(&stats, 0.975))
+        .collect()
 }
 
 #[cfg(test)]

@@ -43,8 +43,8 @@ pub struct CompareOptions {
     pub resamples: usize,
     /// Only the runs whose column KEY holds VALUE (as written in the CSV), for every (KEY, VALUE).
     pub filters: Vec<(String, String)>,
-    /// One comparison per value of this key (see [`compare_within`]).
-    pub within: Option<String>,
+    /// One comparison per combination of values of these keys (see [`compare_within`]).
+    pub within: Vec<String>,
     /// Whether the maps are fixed or replicates (what the intervals resample).
     pub maps: MapsAs,
 }
@@ -83,13 +83,26 @@ pub struct Comparison {
     pub values: Vec<Compared>,
 }
 
-/// One comparison of [`compare_within`]: the value of the `within` key, and the comparison of its runs.
+/// One comparison of [`compare_within`]: the values of the `within` keys, and the comparison of its runs.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Group {
-    /// The value of the `within` axis (empty when there is none).
+    /// The values of the `within` keys, as `KEY = VALUE, ...` (empty when there are none).
     pub value: String,
+    /// Each `within` key and its value here.
+    pub within: Vec<(String, String)>,
     /// The comparison among its runs.
     pub comparison: Comparison,
+}
+
+impl Group {
+    /// The comparison of all the runs, as the one group of no stratum.
+    pub fn of(comparison: Comparison) -> Group {
+        Group {
+            value: String::new(),
+            within: Vec::new(),
+            comparison,
+        }
+    }
 }
 
 /// Compares the values of `opts.by` in the sweep directory `dir` (the runs that pass `opts.filters`).
@@ -102,45 +115,105 @@ pub fn compare(dir: &Path, opts: &CompareOptions) -> Result<Comparison, StudyErr
 /// seed) may be in two of them.
 pub fn compare_dirs(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Comparison, StudyError> {
     let rows = read_joined(dirs, opts.metric)?;
-    let keys = keys_of(&rows);
-    known(&keys, "by", &opts.by)?;
-    let rows = filtered(&rows, &keys, &opts.filters)?;
+    let rows = filtered_rows(
+        &rows,
+        &CompareOptions {
+            within: Vec::new(),
+            ..opts.clone()
+        },
+        &[],
+    )?;
     compare_rows(&rows, opts)
 }
 
-/// One comparison of the values of `opts.by` per value of `opts.within` (in numeric order where the
-/// values are numbers), each over the runs with that value.
+/// One comparison of the values of `opts.by` per combination of values of `opts.within` (each key's
+/// values in numeric order where they are numbers, the first key slowest), each over the runs with them.
 pub fn compare_within(dirs: &[PathBuf], opts: &CompareOptions) -> Result<Vec<Group>, StudyError> {
     let rows = read_joined(dirs, opts.metric)?;
-    let keys = keys_of(&rows);
-    known(&keys, "by", &opts.by)?;
-    let Some(within) = opts.within.as_deref() else {
-        return Ok(vec![Group {
-            value: String::new(),
-            comparison: compare_rows(&filtered(&rows, &keys, &opts.filters)?, opts)?,
-        }]);
-    };
-    known(&keys, "within", within)?;
-    if within == opts.by {
-        return Err(ConfigError::option("within", "is the key compared (by): give another key").into());
-    }
-    let rows = filtered(&rows, &keys, &opts.filters)?;
-    let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(within))));
-    values
+    let rows = filtered_rows(&rows, opts, &[])?;
+    strata_of(&rows, &opts.within)
         .into_iter()
-        .map(|v| {
-            let these: Vec<&MetricsRow> = rows
-                .iter()
-                .copied()
-                .filter(|r| r.params.get(within) == Some(&v))
-                .collect();
+        .map(|(within, these)| {
             let comparison = compare_rows(&these, opts).map_err(|e| match e {
-                StudyError::Config(c) => ConfigError::new(c.key, format!("{within} = {v}: {}", c.message)).into(),
+                StudyError::Config(c) if !within.is_empty() => {
+                    ConfigError::new(c.key, format!("{}: {}", words(&within), c.message)).into()
+                }
                 other => other,
             })?;
-            Ok(Group { value: v, comparison })
+            Ok(Group {
+                value: words(&within),
+                within,
+                comparison,
+            })
         })
         .collect()
+}
+
+/// A stratum as `KEY = VALUE, ...`.
+fn words(within: &[(String, String)]) -> String {
+    within
+        .iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The rows that pass `opts.filters`, once `opts.by`, every `opts.within` key and the `extra` keys are
+/// known keys of theirs (and no `within` key is `by`).
+pub(crate) fn filtered_rows<'a>(
+    rows: &'a [MetricsRow],
+    opts: &CompareOptions,
+    extra: &[&str],
+) -> Result<Vec<&'a MetricsRow>, StudyError> {
+    let keys = keys_of(rows);
+    known(&keys, "by", &opts.by)?;
+    for w in &opts.within {
+        known(&keys, "within", w)?;
+        if *w == opts.by {
+            return Err(ConfigError::option("within", "is the key compared (by): give another key").into());
+        }
+    }
+    if let Some(w) = opts
+        .within
+        .iter()
+        .enumerate()
+        .find_map(|(i, w)| opts.within[..i].contains(w).then_some(w))
+    {
+        return Err(ConfigError::option("within", format!("{w} is given twice")).into());
+    }
+    for k in extra {
+        known(&keys, "contrast", k)?;
+    }
+    Ok(filtered(rows, &keys, &opts.filters)?)
+}
+
+/// A stratum of `--within`: each key and its value, and the stratum's runs.
+pub(crate) type WithinStratum<'a> = (Vec<(String, String)>, Vec<&'a MetricsRow>);
+
+/// The runs of each combination of values of the keys `within` (one stratum of all the runs for none),
+/// each key's values in numeric order, the first key slowest; a combination with no run is left out.
+pub(crate) fn strata_of<'a>(
+    rows: &[&'a MetricsRow],
+    within: &[String],
+) -> Vec<WithinStratum<'a>> {
+    let mut strata: Vec<WithinStratum<'a>> = vec![(Vec::new(), rows.to_vec())];
+    for key in within {
+        let mut next = Vec::new();
+        for (stratum, these) in strata {
+            for v in numeric_order(distinct(these.iter().filter_map(|r| r.params.get(key)))) {
+                let kept: Vec<&MetricsRow> = these
+                    .iter()
+                    .copied()
+                    .filter(|r| r.params.get(key) == Some(&v))
+                    .collect();
+                let mut s = stratum.clone();
+                s.push((key.clone(), v));
+                next.push((s, kept));
+            }
+        }
+        strata = next;
+    }
+    strata
 }
 
 /// The runs of every directory's `metrics.csv`, in the order given. A directory whose columns differ
@@ -458,15 +531,15 @@ fn compared(
         improvement(&mut c, cells, base, lower, resamples, &mut rng);
         // With no stratum in common there is nothing to compare: no number rather than a pooled one.
         if cells.iter().any(|x| base.iter().any(|y| y.key == x.key)) {
-            let (d, r) = match layouts {
+            let (d, r, basis) = match layouts {
                 Layouts::Fixed => difference_and_ratio(cells, base, resamples, &mut rng),
                 mode => {
-                    let (d, r, m, df) = layout_effect(cells, base, mode)?;
+                    let (d, r, m, df, basis) = layout_effect(cells, base, mode)?;
                     (c.layouts, c.df) = (Some(m), Some(df));
-                    (d, r)
+                    (d, r, basis)
                 }
             };
-            (c.difference, c.ratio) = (Some(d), Some(r));
+            (c.difference, c.ratio, c.basis) = (Some(d), Some(r), Some(basis));
         }
     }
     Ok(c)

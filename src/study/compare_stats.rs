@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::select::distinct;
 use crate::stats::layouts::{MIN_LAYOUTS, layout_difference, layout_ratio, too_few_layouts};
 use crate::stats::robust::Cluster;
-use crate::stats::{iqm, mean, nested_bootstrap, probability_of_improvement};
+use crate::stats::{iqm, mean, nested_bootstrap, nested_bootstrap_draws, probability_of_improvement, quantile};
 
 /// An estimate with its 95% stratified-bootstrap interval.
 #[non_exhaustive]
@@ -74,6 +74,9 @@ pub struct Compared {
     /// The scores of the value's runs, by stratum (for its performance profile).
     #[serde(skip)]
     pub strata: Vec<Stratum>,
+    /// What its difference and ratio intervals were made from (for a contrast of two effects).
+    #[serde(skip)]
+    pub(crate) basis: Option<EffectBasis>,
 }
 
 /// One stratum of a value: the other axes' values, and its runs' scores.
@@ -92,7 +95,7 @@ pub(super) struct Cell {
 }
 
 /// A run's layout: its map's generator setting (the values of the generator's columns) and its map.
-pub(super) type Layout = (Vec<String>, String);
+pub(crate) type Layout = (Vec<String>, String);
 
 /// How a comparison's difference and ratio pool layouts, where its maps are replicates.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -185,6 +188,7 @@ pub(super) fn describe(
         unpaired: Vec::new(),
         layouts: None,
         df: None,
+        basis: None,
         difference: None,
         ratio: None,
         strata: cells
@@ -209,7 +213,7 @@ pub(super) fn layout_effect(
     cells: &[Cell],
     base: &[Cell],
     mode: Layouts,
-) -> Result<(Estimate, Estimate, usize, f64), String> {
+) -> Result<(Estimate, Estimate, usize, f64, EffectBasis), String> {
     let shared = |side: &[Cell], other: &[Cell]| -> Vec<Cell> {
         side.iter()
             .filter(|x| other.iter().any(|y| y.key == x.key))
@@ -265,6 +269,11 @@ pub(super) fn layout_effect(
     if let Some(what) = too_few {
         return Err(too_few_layouts(&what));
     }
+    let basis = EffectBasis::Layouts {
+        paired,
+        value: if paired { pairs_kept(&x, &y) } else { x.clone() },
+        baseline: if paired { pairs_kept(&y, &x) } else { y.clone() },
+    };
     let (d, (d_lo, d_hi)) = layout_difference(&xs, &ys, paired);
     let (r, (r_lo, r_hi)) = layout_ratio(&xs, &ys, paired);
     Ok((
@@ -280,7 +289,34 @@ pub(super) fn layout_effect(
         },
         layouts,
         d.df,
+        basis,
     ))
+}
+
+/// The layouts of `side` that `other` has too, in `side`'s order.
+fn pairs_kept(side: &[(Layout, f64)], other: &[(Layout, f64)]) -> Vec<(Layout, f64)> {
+    side.iter()
+        .filter(|(l, _)| other.iter().any(|(k, _)| k == l))
+        .cloned()
+        .collect()
+}
+
+/// What an effect's interval was made from, for a contrast of two effects: the bootstrap's draws of the
+/// difference and the ratio (in the order drawn), or each layout's mean of the value and of the baseline.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum EffectBasis {
+    /// The draws of the difference and of the ratio.
+    Draws(Vec<f64>, Vec<f64>),
+    /// Each layout's mean of the value's runs and of the baseline's: on the same layouts (`paired`,
+    /// in the same order), or on layouts of their own.
+    Layouts {
+        /// Whether the value and the baseline ran on the same layouts.
+        paired: bool,
+        /// The value's layouts and their means.
+        value: Vec<(Layout, f64)>,
+        /// The baseline's layouts and their means.
+        baseline: Vec<(Layout, f64)>,
+    },
 }
 
 /// The strata of `cells` and `base` that the other lacks, as `key=value, ...` (the stratum axes named by
@@ -352,7 +388,7 @@ pub(super) fn difference_and_ratio(
     base: &[Cell],
     resamples: usize,
     rng: &mut rand_xoshiro::Xoshiro256PlusPlus,
-) -> (Estimate, Estimate) {
+) -> (Estimate, Estimate, EffectBasis) {
     let both: Paired<&Vec<f64>> = cells
         .iter()
         .filter_map(|x| {
@@ -368,7 +404,7 @@ pub(super) fn difference_and_ratio(
     let whole: Vec<Vec<Vec<f64>>> = both.iter().map(|(_, (x, y))| vec![x.to_vec(), y.to_vec()]).collect();
     let (x, y) = means_of(&whole);
     let classes = design(&both, |(x, y)| vec![x.as_slice(), y.as_slice()]);
-    let (d_low, d_high) = nested_bootstrap(
+    let differences = nested_bootstrap_draws(
         &classes,
         |s| {
             let (a, b) = means_of(s);
@@ -377,7 +413,7 @@ pub(super) fn difference_and_ratio(
         resamples,
         rng,
     );
-    let (r_low, r_high) = nested_bootstrap(
+    let ratios = nested_bootstrap_draws(
         &classes,
         |s| {
             let (a, b) = means_of(s);
@@ -386,6 +422,8 @@ pub(super) fn difference_and_ratio(
         resamples,
         rng,
     );
+    let (d_low, d_high) = percentile_interval(&differences);
+    let (r_low, r_high) = percentile_interval(&ratios);
     (
         Estimate {
             estimate: x - y,
@@ -397,5 +435,13 @@ pub(super) fn difference_and_ratio(
             low: r_low,
             high: r_high,
         },
+        EffectBasis::Draws(differences, ratios),
     )
+}
+
+/// The 95% percentile interval of `draws`.
+pub(super) fn percentile_interval(draws: &[f64]) -> (f64, f64) {
+    let mut sorted = draws.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    (quantile(&sorted, 0.025), quantile(&sorted, 0.975))
 }

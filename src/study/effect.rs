@@ -175,7 +175,7 @@ fn cell_effect(
         baseline: Some(baseline.to_string()),
         resamples: o.resamples,
         filters: Vec::new(),
-        within: None,
+        within: Vec::new(),
         maps: o.maps,
     };
     let c = compare_rows(cell, &opts)?;

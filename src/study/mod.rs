@@ -8,6 +8,7 @@ mod best;
 pub mod compare;
 mod compare_stats;
 mod compare_view;
+pub mod contrast;
 pub mod coverage;
 pub mod drawn;
 pub mod effect;
@@ -26,6 +27,7 @@ pub(crate) mod select;
 pub(crate) mod studies;
 mod sweep_curves;
 pub mod throughput;
+pub mod tidy;
 pub(crate) mod variants;
 
 pub use error::StudyError;

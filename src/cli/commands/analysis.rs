@@ -1,6 +1,6 @@
 //! The commands that analyse sweeps: `compare`, `agree` and `coverage`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::figures::figure_format;
@@ -9,14 +9,17 @@ use crate::cli::error::Error;
 use crate::cli::output::{print_note, print_result, print_stdout};
 use crate::cli::sweep_dirs::{sweep_dir, sweep_inputs};
 use rgoal::base::ConfigError;
-use rgoal::base::{check_output, write_file};
+use rgoal::base::{check_output, same_output, write_file};
 use rgoal::plot::render_curves_as;
 use rgoal::study::agree::agree;
-use rgoal::study::compare::{CompareOptions, compare_dirs, compare_within};
+use rgoal::study::compare::{CompareOptions, Group, compare_dirs, compare_within};
+use rgoal::study::contrast::{Contrast, contrasts};
 use rgoal::study::coverage::{self, CoverageOptions};
+use rgoal::study::tidy;
 
 pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
     let inputs = sweep_inputs(&args.dirs)?;
+    let input_paths: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
     let opts = CompareOptions {
         by: args.by.clone(),
         metric: args.metric,
@@ -27,10 +30,10 @@ pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
         maps: args.maps.into(),
     };
     let plot = match &args.plot {
-        Some(_) if args.within.is_some() => {
+        Some(_) if !args.within.is_empty() || args.contrast.is_some() => {
             return Err(ConfigError::new(
                 "--plot",
-                "draws the profiles of one comparison: give --filter KEY=VALUE instead of --within",
+                "draws the profiles of one comparison: give --filter KEY=VALUE instead of --within or --contrast",
             )
             .into());
         }
@@ -44,18 +47,40 @@ pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
         }
         Some(path) => {
             let format = figure_format(path, "--plot")?;
-            check_output(path, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+            check_output(path, &input_paths)?;
             Some((path, format))
         }
         None => None,
     };
-    if let Some(within) = &args.within {
+    if let Some(path) = &args.csv {
+        check_csv_path(path)?;
+        check_output(path, &input_paths)?;
+        if args.plot.as_ref().is_some_and(|p| same_output(p, path)) {
+            return Err(ConfigError::new("--csv", "is also the --plot file: give each its own file").into());
+        }
+    }
+    if let Some(key) = &args.contrast {
+        let found = contrasts(&args.dirs, &opts, key)?;
+        let table = tidy::of_contrasts(&found, &args.within, key, &args.by);
+        write_csv(args.csv.as_deref(), &table)?;
+        let json = serde_json::json!({
+            "by": args.by,
+            "contrast": key,
+            "within": args.within,
+            "contrasts": found,
+            "rows": table.to_json(),
+        });
+        return print_result(args.json, &json, || contrast_text(&found));
+    }
+    if !args.within.is_empty() {
         let groups = compare_within(&args.dirs, &opts)?;
-        let json = serde_json::json!({ "within": within, "groups": groups });
+        let table = tidy::of_groups(&groups, &args.within);
+        write_csv(args.csv.as_deref(), &table)?;
+        let json = serde_json::json!({ "within": args.within, "groups": groups, "rows": table.to_json() });
         return print_result(args.json, &json, || {
             groups
                 .iter()
-                .map(|g| format!("{within} = {}:\n{}", g.value, g.comparison.to_human()))
+                .map(|g| format!("{}:\n{}", g.value, g.comparison.to_human()))
                 .collect::<Vec<_>>()
                 .join("\n")
         });
@@ -65,7 +90,82 @@ pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
         write_file(path, &render_curves_as(&c.profile_figure(args.resamples), format)?)?;
         print_note(&format!("wrote {}", path.display()))?;
     }
-    print_result(args.json, &c, || c.to_human())
+    let groups = [Group::of(c.clone())];
+    let table = tidy::of_groups(&groups, &[]);
+    write_csv(args.csv.as_deref(), &table)?;
+    let mut json = serde_json::to_value(&c).expect("a comparison serialises");
+    json["rows"] = table.to_json();
+    print_result(args.json, &json, || c.to_human())
+}
+
+/// Refuses a `--csv` file that does not end in `.csv`.
+fn check_csv_path(path: &Path) -> Result<(), ConfigError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("csv") => Ok(()),
+        _ => Err(ConfigError::new(
+            "--csv",
+            format!("{} must end in .csv", path.display()),
+        )),
+    }
+}
+
+/// Writes the table to `path`, if asked, and says so.
+fn write_csv(path: Option<&Path>, table: &tidy::Tidy) -> Result<(), Error> {
+    if let Some(path) = path {
+        write_file(path, &table.to_csv())?;
+        print_note(&format!("wrote {} ({} rows)", path.display(), table.rows.len()))?;
+    }
+    Ok(())
+}
+
+/// Contrasts for a person at a terminal: a line per contrast.
+fn contrast_text(found: &[Contrast]) -> String {
+    let mut s = String::new();
+    let mut last_header = String::new();
+    for c in found {
+        let stratum = c
+            .within
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let header = format!(
+            "{} of {} = V against {} = {}, at {} = L against {} = {}{}{}\n  ({})\n",
+            c.metric,
+            c.by,
+            c.by,
+            c.baseline,
+            c.key,
+            c.key,
+            c.level_baseline,
+            if stratum.is_empty() { "" } else { "; within " },
+            stratum,
+            c.method
+        );
+        if header != last_header {
+            s.push_str(&header);
+            s.push_str(&format!(
+                "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
+                "V", "L", "difference at L", "difference of differences", "ratio of ratios"
+            ));
+            last_header = header;
+        }
+        let e = |e: &rgoal::study::compare::Estimate| format!("{:.5} [{:.5}, {:.5}]", e.estimate, e.low, e.high);
+        s.push_str(&format!(
+            "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
+            c.value,
+            c.level,
+            e(&c.differences.0),
+            e(&c.difference_of_differences),
+            e(&c.ratio_of_ratios)
+        ));
+    }
+    s
 }
 
 pub(super) fn cmd_agree(args: AgreeArgs) -> Result<(), Error> {
