@@ -199,11 +199,12 @@ fn compare_within_a_key_is_the_comparison_of_each_of_its_values_filtered() {
     let dir = metrics_dir();
     let d = dir.path().to_str().unwrap();
     let within = json(&["compare", d, "--by", "depth", "--within", "think"]);
-    assert_eq!(within["within"], "think");
+    assert_eq!(within["within"], serde_json::json!(["think"]));
     let groups = within["groups"].as_array().unwrap();
     assert_eq!(groups.len(), 2);
     for (g, think) in groups.iter().zip(["0", "2"]) {
-        assert_eq!(g["value"], think);
+        assert_eq!(g["value"], format!("think = {think}"));
+        assert_eq!(g["within"], serde_json::json!([["think", think]]));
         let filtered = json(&["compare", d, "--by", "depth", "--filter", &format!("think={think}")]);
         assert_eq!(g["comparison"]["values"], filtered["values"]);
         assert_eq!(filtered["filters"], serde_json::json!([format!("think={think}")]));
