@@ -192,10 +192,7 @@ pub(crate) type WithinStratum<'a> = (Vec<(String, String)>, Vec<&'a MetricsRow>)
 
 /// The runs of each combination of values of the keys `within` (one stratum of all the runs for none),
 /// each key's values in numeric order, the first key slowest; a combination with no run is left out.
-pub(crate) fn strata_of<'a>(
-    rows: &[&'a MetricsRow],
-    within: &[String],
-) -> Vec<WithinStratum<'a>> {
+pub(crate) fn strata_of<'a>(rows: &[&'a MetricsRow], within: &[String]) -> Vec<WithinStratum<'a>> {
     let mut strata: Vec<WithinStratum<'a>> = vec![(Vec::new(), rows.to_vec())];
     for key in within {
         let mut next = Vec::new();

@@ -114,17 +114,22 @@ pub(crate) fn effect_panel(
                 if !has(value) || !has(&baseline) {
                     continue;
                 }
-                let (e, n) = cell_effect(&cell, o, value, &baseline, &mut counts)?;
+                let (e, mine, base) = cell_effect(&cell, o, value, &baseline, &mut counts)?;
                 points.push((position(i), e.estimate, e.low, e.high));
-                drawn.push(Drawn {
-                    panel: panel.to_string(),
-                    series: label.clone(),
-                    x: xv.clone(),
-                    estimate: e.estimate,
-                    low: Some(e.low),
-                    high: Some(e.high),
-                    n,
-                });
+                let mut d = Drawn::mean(panel, &label, xv, e.estimate, Some((e.low, e.high)), mine.n);
+                d.keys = line_axes
+                    .iter()
+                    .zip(line.iter())
+                    .map(|(k, v)| (k.to_string(), v.clone()))
+                    .chain([(o.x.to_string(), xv.clone()), (o.by.to_string(), value.to_string())])
+                    .collect();
+                d.statistic = o.effect.name().to_string();
+                d.metric = o.metric.column().to_string();
+                d.baseline = baseline.clone();
+                d.n_baseline = Some(base.n);
+                (d.n_maps, d.n_seeds) = (mine.maps.max(1), mine.seeds);
+                d.method = method_of_effect(&counts.method, o.effect);
+                drawn.push(d);
             }
             series.push(Series {
                 label,
@@ -168,7 +173,7 @@ fn cell_effect(
     value: &str,
     baseline: &str,
     counts: &mut Counts,
-) -> Result<(Estimate, usize), StudyError> {
+) -> Result<(Estimate, Compared, Compared), StudyError> {
     let opts = CompareOptions {
         by: o.by.to_string(),
         metric: o.metric,
@@ -191,7 +196,7 @@ fn cell_effect(
     counts.seeds = counts.seeds.max(mine.seeds).max(base.seeds);
     counts.maps = counts.maps.max(mine.maps).max(base.maps);
     counts.censored += mine.censored + base.censored;
-    Ok((e, mine.n + base.n))
+    Ok((e, mine.clone(), base.clone()))
 }
 
 /// The values of `o.by` among `runs` in numeric order, and the baseline among them (by default the

@@ -160,6 +160,11 @@ fn over_layouts_labels(plotted: &mut Plotted, rows: &[SummaryRow], seeds: u64) {
          layouts (df = {})",
         fewest.saturating_sub(1)
     );
+    for d in &mut plotted.data {
+        (d.n_maps, d.n_seeds) = (d.n, seeds as usize);
+        d.n = d.n_maps * d.n_seeds;
+        d.method = "Student's t on the layout means".into();
+    }
     match &mut plotted.figure {
         Figure::Curves(f) => {
             f.title = retitle(&f.title, &count);
@@ -363,9 +368,14 @@ fn faceted(
             .collect();
         let whole = panel(&these, "")?.0;
         title = format!("{} by {facet}", whole.title);
-        let (fig, d) = panel(&these, &format!("{facet} = {v}"))?;
+        let (fig, mut d) = panel(&these, &format!("{facet} = {v}"))?;
         check_log(&fig, opts)?;
         panels.push(logs(fig));
+        // The panel's facet is a column of its numbers too.
+        for p in &mut d {
+            p.keys.retain(|(k, _)| k != facet);
+            p.keys.insert(0, (facet.clone(), v.clone()));
+        }
         data.extend(d);
     }
     Ok(Plotted {

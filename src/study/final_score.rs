@@ -57,7 +57,7 @@ pub(crate) fn final_figure(
         mut xs,
         per,
         resampled,
-    } = summarise(spec, lines, pooled, panel)?;
+    } = summarise(spec, lines, (x, metric), pooled, panel)?;
     let method = if resampled {
         "maps as replicates: 95% intervals by Student's t on the layout means"
     } else {
@@ -195,14 +195,26 @@ struct Summary {
     resampled: bool,
 }
 
-fn summarise(spec: &SweepSpec, lines: Vec<Line>, pooled: bool, panel: &str) -> Result<Summary, ConfigError> {
+fn summarise(
+    spec: &SweepSpec,
+    lines: Vec<Line>,
+    (x, metric): (&str, Metric),
+    pooled: bool,
+    panel: &str,
+) -> Result<Summary, ConfigError> {
     let (mut per_point, mut seeds, mut most_maps) = (0, 0, 0);
     let mut resampled = false;
     let mut drawn = Vec::new();
     let mut xs: Vec<(f64, String)> = Vec::new();
     let mut series: Vec<Series> = Vec::with_capacity(lines.len());
-    for Line { label, mut points, .. } in lines {
+    for Line { label, mut points, key } in lines {
         points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // The line's own axes, for the data's columns (x's is the point's).
+        let line_keys: Vec<(String, String)> = crate::study::sweep_curves::data_keys(spec, Some(&key))
+            .into_iter()
+            .filter(|k| *k != x)
+            .map(|k| (k.to_string(), key.get(k).unwrap_or("").to_string()))
+            .collect();
         let mut drawn_points = Vec::with_capacity(points.len());
         for (xv, written, entries) in points {
             let (vs, names, m, (lo, hi)) = point_interval(spec, &entries, pooled)?;
@@ -213,15 +225,16 @@ fn summarise(spec: &SweepSpec, lines: Vec<Line>, pooled: bool, panel: &str) -> R
             if !xs.iter().any(|(p, _)| *p == xv) {
                 xs.push((xv, written.clone()));
             }
-            drawn.push(Drawn {
-                panel: panel.to_string(),
-                series: label.clone(),
-                x: written,
-                estimate: m,
-                low: Some(lo.max(0.0)),
-                high: Some(hi),
-                n: vs.len(),
-            });
+            let mut d = Drawn::mean(panel, &label, &written, m, Some((lo.max(0.0), hi)), vs.len());
+            d.keys = line_keys.clone();
+            d.keys.push((x.to_string(), written));
+            d.metric = metric.column().to_string();
+            (d.n_maps, d.n_seeds) = (names.len().max(1), vs.len() / names.len().max(1));
+            d.method = match pooled && names.len() > 1 {
+                true => "Student's t on the layout means".to_string(),
+                false => spec.interval.label().to_string(),
+            };
+            drawn.push(d);
             drawn_points.push((xv, m, lo.max(0.0), hi));
         }
         series.push(Series {
@@ -499,15 +512,17 @@ fn heat_panel(
     };
     let mut drawn = Vec::new();
     for (c, &(s, n)) in sums.iter().enumerate().filter(|(_, (_, n))| *n > 0) {
-        drawn.push(Drawn {
-            panel: title.clone(),
-            series: format!("{y} = {}", ys[c / xs.len()]),
-            x: xs[c % xs.len()].clone(),
-            estimate: s / n as f64,
-            low: None,
-            high: None,
-            n,
-        });
+        let (xv, yv) = (&xs[c % xs.len()], &ys[c / xs.len()]);
+        let mut d = Drawn::mean(&title, &format!("{y} = {yv}"), xv, s / n as f64, None, n);
+        d.keys = facet
+            .zip(value)
+            .map(|(f, v)| (f.to_string(), v.to_string()))
+            .into_iter()
+            .chain([(x.to_string(), xv.clone()), (y.to_string(), yv.clone())])
+            .collect();
+        d.metric = metric.column().to_string();
+        (d.n_maps, d.n_seeds) = (maps[c].len().max(1), n / maps[c].len().max(1));
+        drawn.push(d);
     }
     let panel = ScoreGridPanel {
         title,

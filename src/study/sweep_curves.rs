@@ -55,6 +55,20 @@ fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: &[&str]) -> Stri
         .join(", ")
 }
 
+/// The keys that are columns of a figure's data: every axis of the sweep and every generator setting of
+/// its maps, but those blank in `params` (a layout's keys where the curves pool layouts).
+pub(crate) fn data_keys(spec: &SweepSpec, params: Option<&ParamColumns>) -> Vec<&'static str> {
+    let mut keys = spec.axes();
+    for k in crate::world::source::GENERATED_COLUMNS {
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    keys.into_iter()
+        .filter(|k| params.is_some_and(|p| p.get(k).is_some_and(|v| !v.is_empty())))
+        .collect()
+}
+
 /// The legend label of one grid point of `spec`, as the sweep's figure labels it.
 pub fn point_label(spec: &SweepSpec, point: &GridPoint) -> String {
     label(spec, &spec.columns(point))
@@ -83,6 +97,9 @@ fn sweep_figure_drawn(
             skip.push(axis);
         }
     }
+    // The data's columns: every axis of the sweep (a facet's and a filtered one's too), but a layout's
+    // keys where the curves pool layouts (they are blank there).
+    let varying: Vec<&str> = data_keys(spec, rows.first().map(|r| &r.params));
     let mut series: Vec<Series> = Vec::new();
     let mut last: Option<&ParamColumns> = None;
     let (mut seeds, mut fewest) = (0, u64::MAX);
@@ -100,15 +117,23 @@ fn sweep_figure_drawn(
         fewest = fewest.min(row.n);
         let line = series.last_mut().expect("pushed above");
         line.points.push((row.step as f64, row.mean, row.ci_low, row.ci_high));
-        drawn.push(Drawn {
-            panel: panel.to_string(),
-            series: line.label.clone(),
-            x: row.step.to_string(),
-            estimate: row.mean,
-            low: Some(row.ci_low),
-            high: Some(row.ci_high),
-            n: row.n as usize,
-        });
+        let mut d = Drawn::mean(
+            panel,
+            &line.label,
+            &row.step.to_string(),
+            row.mean,
+            Some((row.ci_low, row.ci_high)),
+            row.n as usize,
+        );
+        // Every axis that varies among the figure's rows is a column, and the window's step.
+        d.keys = varying
+            .iter()
+            .map(|a| (a.to_string(), row.params.get(a).unwrap_or("").to_string()))
+            .chain(std::iter::once(("step".to_string(), row.step.to_string())))
+            .collect();
+        d.metric = "episodes_per_step".into();
+        d.method = spec.interval.label().to_string();
+        drawn.push(d);
     }
     let title = plot.title.clone().unwrap_or_else(|| "RGoal learning curves".into());
     // Below the seed count at which the interval was measured to hold its level, the figure says so

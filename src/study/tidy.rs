@@ -96,11 +96,18 @@ impl Tidy {
 
     /// The table as CSV, a header first; a number a row lacks is an empty field.
     pub fn to_csv(&self) -> Vec<u8> {
+        self.to_csv_with(None)
+    }
+
+    /// [`Tidy::to_csv`] with a last column `(name, a value per row)`.
+    pub fn to_csv_with(&self, last: Option<(&str, &[String])>) -> Vec<u8> {
         let mut w = csv::Writer::from_writer(Vec::new());
         let field = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let mut write = || -> csv::Result<()> {
-            w.write_record(self.header())?;
-            for r in &self.rows {
+            let mut header = self.header();
+            header.extend(last.map(|(n, _)| n.to_string()));
+            w.write_record(header)?;
+            for (i, r) in self.rows.iter().enumerate() {
                 let mut record = r.keys.clone();
                 record.extend([
                     r.baseline.clone(),
@@ -115,6 +122,7 @@ impl Tidy {
                     r.n_seeds.to_string(),
                     r.method.clone(),
                 ]);
+                record.extend(last.map(|(_, values)| values[i].clone()));
                 w.write_record(record)?;
             }
             w.flush()?;

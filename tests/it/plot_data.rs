@@ -1,5 +1,7 @@
-//! `plot --kind effect` and `plot --data`: every number a figure draws, written out, and equal to a
-//! recomputation from the sweep's own CSV files here.
+//! `plot --kind effect` and `plot --data`: every number a figure draws, written out as a data frame takes
+//! it (each axis its own column, then baseline, metric, statistic, estimate, low, high, n_runs,
+//! n_baseline, n_maps, n_seeds, method, series), and equal to a recomputation from the sweep's own CSV
+//! files here.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -32,23 +34,44 @@ fn data_of(sweep: &Path, args: &[&str], name: &str) -> Vec<serde_json::Value> {
     } else {
         let mut r = csv::Reader::from_reader(bytes.as_slice());
         let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
-        assert_eq!(header, ["panel", "series", "x", "estimate", "low", "high", "n"]);
+        assert_eq!(&header[header.len() - 12..], TIDY, "the columns after the keys");
         r.records()
             .map(|rec| {
                 let rec = rec.unwrap();
-                let num = |i: usize| {
-                    rec[i]
-                        .parse::<f64>()
-                        .map_or(serde_json::Value::Null, serde_json::Value::from)
-                };
-                serde_json::json!({
-                    "panel": &rec[0], "series": &rec[1], "x": &rec[2],
-                    "estimate": num(3), "low": num(4), "high": num(5), "n": rec[6].parse::<u64>().unwrap(),
-                })
+                let mut o = serde_json::Map::new();
+                for (name, field) in header.iter().zip(rec.iter()) {
+                    let numeric = ["estimate", "low", "high", "n_runs", "n_baseline", "n_maps", "n_seeds"];
+                    let v = match (numeric.contains(&name.as_str()), field.parse::<f64>()) {
+                        (true, Ok(x)) if x.fract() == 0.0 && !["estimate", "low", "high"].contains(&name.as_str()) => {
+                            serde_json::Value::from(x as u64)
+                        }
+                        (true, Ok(x)) => serde_json::Value::from(x),
+                        (true, Err(_)) => serde_json::Value::Null,
+                        (false, _) => serde_json::Value::String(field.to_string()),
+                    };
+                    o.insert(name.clone(), v);
+                }
+                serde_json::Value::Object(o)
             })
             .collect()
     }
 }
+
+/// The columns of `plot --data` after the key columns.
+const TIDY: [&str; 12] = [
+    "baseline",
+    "metric",
+    "statistic",
+    "estimate",
+    "low",
+    "high",
+    "n_runs",
+    "n_baseline",
+    "n_maps",
+    "n_seeds",
+    "method",
+    "series",
+];
 
 /// The mean final score of the runs with these (key, value) columns, and their count.
 fn mean_final(sweep: &Path, at: &[(&str, &str)]) -> (f64, usize) {
@@ -74,12 +97,12 @@ fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
         // depth 2 and depth 100 each against depth 0, at think 0 and 2.
         assert_eq!(rows.len(), 4, "{rows:?}");
         for row in &rows {
-            let think = row["x"].as_str().unwrap();
-            let series = row["series"].as_str().unwrap();
-            let depth = series
-                .strip_prefix("depth=")
-                .and_then(|t| t.strip_suffix(" vs 0"))
-                .unwrap();
+            let think = row["think"].as_str().unwrap();
+            let depth = row["depth"].as_str().unwrap();
+            assert_eq!(
+                (&row["baseline"], &row["statistic"], &row["metric"]),
+                (&"0".into(), &effect.into(), &"final".into())
+            );
             let (mine, n1) = mean_final(&sweep, &[("depth", depth), ("think", think)]);
             let (base, n0) = mean_final(&sweep, &[("depth", "0"), ("think", think)]);
             let want = if effect == "difference" {
@@ -89,7 +112,14 @@ fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
             };
             let got = row["estimate"].as_f64().unwrap();
             assert!((got - want).abs() <= 1e-12 * want.abs().max(1e-12), "{row}: {want}");
-            assert_eq!(row["n"].as_u64().unwrap() as usize, n1 + n0);
+            assert_eq!(
+                (
+                    row["n_runs"].as_u64().unwrap() as usize,
+                    row["n_baseline"].as_u64().unwrap() as usize
+                ),
+                (n1, n0)
+            );
+            assert_eq!((row["n_maps"].as_u64(), row["n_seeds"].as_u64()), (Some(1), Some(3)));
             let (lo, hi) = (row["low"].as_f64().unwrap(), row["high"].as_f64().unwrap());
             assert!(lo <= got + 1e-12 && got <= hi + 1e-12, "{row}");
         }
@@ -101,10 +131,7 @@ fn effect_data_is_each_points_difference_and_ratio_of_means_from_metrics_csv() {
         .output()
         .unwrap();
     let c: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let row = rows
-        .iter()
-        .find(|r| r["x"] == "2" && r["series"] == "depth=100 vs 0")
-        .unwrap();
+    let row = rows.iter().find(|r| r["think"] == "2" && r["depth"] == "100").unwrap();
     let ratio = &c["values"]
         .as_array()
         .unwrap()
@@ -124,17 +151,20 @@ fn data_of_every_kind_equals_its_csv_source() {
     let rows = data_of(&sweep, &["--kind", "final", "--x", "depth"], "f.csv");
     assert_eq!(rows.len(), 6);
     for row in &rows {
-        let think = row["series"].as_str().unwrap().strip_prefix("think=").unwrap();
-        let (want, n) = mean_final(&sweep, &[("depth", row["x"].as_str().unwrap()), ("think", think)]);
+        let (think, depth) = (row["think"].as_str().unwrap(), row["depth"].as_str().unwrap());
+        let (want, n) = mean_final(&sweep, &[("depth", depth), ("think", think)]);
         assert!((row["estimate"].as_f64().unwrap() - want).abs() < 1e-12, "{row}");
-        assert_eq!(row["n"], n as u64);
+        assert_eq!(
+            (&row["n_runs"], &row["statistic"]),
+            (&(n as u64).into(), &"mean".into())
+        );
     }
     // A heat map's cells: the same means, with no interval.
     let rows = data_of(&sweep, &["--kind", "heatmap", "--x", "depth", "--y", "think"], "h.json");
     assert_eq!(rows.len(), 6);
     for row in &rows {
-        let think = row["series"].as_str().unwrap().strip_prefix("think = ").unwrap();
-        let (want, _) = mean_final(&sweep, &[("depth", row["x"].as_str().unwrap()), ("think", think)]);
+        let (think, depth) = (row["think"].as_str().unwrap(), row["depth"].as_str().unwrap());
+        let (want, _) = mean_final(&sweep, &[("depth", depth), ("think", think)]);
         assert!((row["estimate"].as_f64().unwrap() - want).abs() < 1e-12, "{row}");
         assert_eq!(row["low"], serde_json::Value::Null);
     }
@@ -153,15 +183,17 @@ fn data_of_every_kind_equals_its_csv_source() {
         by_key.insert(key, (r.mean, r.ci_low, r.ci_high, r.n));
     }
     for row in &rows {
-        let think = row["panel"].as_str().unwrap().strip_prefix("think = ").unwrap();
-        let depth = row["series"].as_str().unwrap().strip_prefix("depth=").unwrap();
-        let step: u64 = row["x"].as_str().unwrap().parse().unwrap();
+        let (think, depth) = (row["think"].as_str().unwrap(), row["depth"].as_str().unwrap());
+        let step: u64 = row["step"].as_str().unwrap().parse().unwrap();
         let (m, lo, hi, n) = by_key[&(depth.to_string(), think.to_string(), step)];
         assert_eq!(
             (row["estimate"].as_f64(), row["low"].as_f64(), row["high"].as_f64()),
             (Some(m), Some(lo), Some(hi))
         );
-        assert_eq!(row["n"], n);
+        assert_eq!(
+            (&row["n_runs"], &row["metric"]),
+            (&n.into(), &"episodes_per_step".into())
+        );
     }
 }
 
@@ -297,7 +329,7 @@ fn another_interval_is_recomputed_from_runs_csv_as_the_sweep_would_write_it() {
     let summary = read_summary(&percentile, None).unwrap();
     assert_eq!(rows.len(), summary.len());
     for (row, s) in rows.iter().zip(&summary) {
-        assert_eq!(row["x"], s.step.to_string());
+        assert_eq!(row["step"], s.step.to_string());
         assert_eq!(
             (row["estimate"].as_f64(), row["low"].as_f64(), row["high"].as_f64()),
             (Some(s.mean), Some(s.ci_low), Some(s.ci_high))
