@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::builder::PossibleValuesParser;
 use clap::{Args, Parser, Subcommand};
 
-use super::choices::{EffectFlag, KindFlag, MapsFlag};
+use super::choices::{EffectFlag, KindFlag, MapsFlag, XScaleFlag};
 use super::run_flags::RunFlags;
 use rgoal::run::{BATCH, DEFAULT_BASE_SEED};
 use rgoal::stats::MeanInterval;
@@ -203,6 +203,18 @@ pub(crate) struct PlotArgs {
     /// A panel per value of this column, on shared axes.
     #[arg(long, value_name = "KEY")]
     pub facet: Option<String>,
+    /// A row of panels per value of this column (with --col, a grid; --kind curves, final and effect).
+    #[arg(long, value_name = "KEY", conflicts_with = "facet")]
+    pub row: Option<String>,
+    /// A column of panels per value of this column.
+    #[arg(long, value_name = "KEY", conflicts_with = "facet")]
+    pub col: Option<String>,
+    /// The column whose value gives a line its colour, the same in every panel.
+    #[arg(long, value_name = "KEY")]
+    pub hue: Option<String>,
+    /// The column whose value gives a line its dash pattern.
+    #[arg(long, value_name = "KEY")]
+    pub style: Option<String>,
     /// What to draw: learning curves, each run's final score against --x, a heat map over --x and --y,
     /// or the effect of --by against --x.
     #[arg(long, value_enum, default_value_t = KindFlag::Curves)]
@@ -238,9 +250,14 @@ pub(crate) struct PlotArgs {
     /// fixed), fixed or replicates.
     #[arg(long, value_enum, default_value_t = MapsFlag::Auto)]
     pub maps: MapsFlag,
-    /// A logarithmic x axis (--kind final and effect).
-    #[arg(long)]
+    /// A logarithmic x axis (--kind final and effect; as --x-scale log).
+    #[arg(long, conflicts_with = "x_scale")]
     pub log_x: bool,
+    /// How the x axis of --kind final and effect places its values: categorical (each value that ran at
+    /// its own tick, evenly apart: the default where they are not evenly spaced), linear (the default
+    /// where they are) or log.
+    #[arg(long, value_enum, value_name = "SCALE")]
+    pub x_scale: Option<XScaleFlag>,
     /// A logarithmic y axis (--kind final and effect).
     #[arg(long)]
     pub log_y: bool,

@@ -1,11 +1,11 @@
-//! The flag forms of the library's choices: `--kind`, `--effect` and `--maps`. Each value's help speaks
+//! The flag forms of the library's choices: `--kind`, `--effect`, `--maps` and `--x-scale`. Each value's help speaks
 //! of the other flags, which is the command line's business, so the enums clap reads are written here,
 //! and each converts to the library's own by an exhaustive match: a value added to the library's enum
 //! does not compile here until it has a flag.
 
 use rgoal::study::compare::MapsAs;
 use rgoal::study::effect::Effect;
-use rgoal::study::figure::Kind;
+use rgoal::study::figure::{Kind, XScale};
 
 /// `--kind`: what `rgoal plot` draws ([`Kind`]).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
@@ -77,6 +77,28 @@ impl From<MapsFlag> for MapsAs {
     }
 }
 
+/// `--x-scale`: how the x axis of kind final and effect places its values ([`XScale`]).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum XScaleFlag {
+    /// Each value that ran at its own tick, evenly apart (the default where the values are not evenly
+    /// spaced: depth 0, 1, 4, 100).
+    Categorical,
+    /// The values at their numbers (the default where they are evenly spaced).
+    Linear,
+    /// The values at their logarithms (every value must be positive), as --log-x.
+    Log,
+}
+
+impl From<XScaleFlag> for XScale {
+    fn from(x: XScaleFlag) -> XScale {
+        match x {
+            XScaleFlag::Categorical => XScale::Categorical,
+            XScaleFlag::Linear => XScale::Linear,
+            XScaleFlag::Log => XScale::Log,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use clap::ValueEnum;
@@ -97,6 +119,10 @@ mod tests {
         for m in MapsFlag::value_variants() {
             let name = m.to_possible_value().unwrap().get_name().to_string();
             assert_eq!(format!("{:?}", MapsAs::from(*m)).to_lowercase(), name);
+        }
+        for x in XScaleFlag::value_variants() {
+            let name = x.to_possible_value().unwrap().get_name().to_string();
+            assert_eq!(XScale::from(*x).to_string(), name);
         }
         assert_eq!(Kind::from(KindFlag::default()), Kind::default());
         assert_eq!(Effect::from(EffectFlag::default()), Effect::default());

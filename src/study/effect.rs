@@ -139,11 +139,30 @@ pub(crate) fn effect_panel(
             });
         }
     }
+    // A figure the data cannot give is refused, never drawn empty.
+    if series.iter().all(|s| s.points.is_empty()) {
+        return Err(ConfigError::option(
+            "filter",
+            format!(
+                "no point has runs of both a value of {} and its baseline {baseline}{}: each value of {} ran at other \
+                 settings of the other axes ({}); filter those axes to one value, or draw the effect against \
+                 another x",
+                o.by,
+                if panel.is_empty() {
+                    String::new()
+                } else {
+                    format!(" in {panel}")
+                },
+                o.by,
+                line_axes.join(", ")
+            ),
+        )
+        .into());
+    }
     let mut fig = CurveFigure::new(String::new(), series);
     annotate(&mut fig, o, panel, &baseline, counts);
-    if xs.len() <= 12 {
-        fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
-    }
+    // Every value of x as a tick: the figure's x scale keeps them, or drops them on a long linear axis.
+    fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
     Ok((fig, drawn))
 }
 
@@ -160,8 +179,9 @@ fn line_axes<'a>(runs: &[&'a MetricsRow], o: &EffectOptions) -> Vec<&'a str> {
         .into_iter()
         .filter(|a| *a != o.x && *a != o.by && !(pooled_maps && (*a == "map" || *a == "map_seed")))
         .filter(|a| !(derived && *a == "steps"))
-        // A map's column that follows from x (its height, when x is its width) is no line of its own.
-        .filter(|a| !(ParamColumns::is_map_key(a) && follows(runs, o.x, a)))
+        // A map's column that follows from x or from by (its height, when x or by is its width) is no
+        // line of its own: split by it, no point would hold both arms.
+        .filter(|a| !(ParamColumns::is_map_key(a) && (follows(runs, o.x, a) || follows(runs, o.by, a))))
         .collect()
 }
 

@@ -10,9 +10,9 @@ use super::drawn::Drawn;
 use super::effect::{EffectOptions, effect_panel};
 use super::final_score::{final_figure, heatmap_figure};
 use super::layout_curves::{LAYOUT_KEYS, over_layouts, pools_layouts};
-pub use super::plotted::{Figure, Kind, PlotOptions, Plotted};
-use super::plotted::{check_log, style_by_label, with_logs};
-use super::select::{distinct, numeric_order};
+use super::plotted::{Facets, check_log, place_x, style_by_label, tie_styles, with_logs};
+pub use super::plotted::{Figure, Kind, PlotOptions, Plotted, XScale};
+use super::select::distinct;
 use super::sweep_curves::{curves, joined_summary, main_clock_curves, manifest_interval};
 pub use super::sweep_curves::{point_label, sweep_figure};
 
@@ -40,7 +40,86 @@ pub(crate) fn plot_sweep_dir(dir: &Path, opts: &PlotOptions) -> Result<Plotted, 
 /// columns the same and no run in two, as `compare` joins them); the first directory's manifest gives
 /// the figure's settings, and every column that varies across them is an axis of the figure.
 pub fn plot_sweep_dirs(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
-    check_series(plot_unchecked(dirs, opts)?)
+    check_series(plot_titled(dirs, opts)?)
+}
+
+/// The figure of `plot_unchecked`, with `--title` (every kind's, as given) and the legend template (the
+/// flag's, else the config's: every `{key}` filled from the series' own values) applied.
+fn plot_titled(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
+    let mut plotted = plot_unchecked(dirs, opts)?;
+    tie_styles(&mut plotted, opts.hue.as_deref(), opts.style.as_deref())?;
+    if opts.kind != Kind::Curves
+        && let Some(template) = opts.legend.clone().or_else(|| config_legend(dirs))
+    {
+        relabel(&mut plotted, &template);
+    }
+    // A curves figure's title is the config's (or the flag's) with its count added, as it always was.
+    if let (Some(title), false) = (&opts.title, opts.kind == Kind::Curves) {
+        match &mut plotted.figure {
+            Figure::Curves(f) => f.title = title.clone(),
+            Figure::Panels(p) => p.title = title.clone(),
+            Figure::Grid(g) => g.title = title.clone(),
+        }
+    }
+    Ok(plotted)
+}
+
+/// The `[plot] legend` of the first directory's config, if it has one.
+fn config_legend(dirs: &[std::path::PathBuf]) -> Option<String> {
+    let dir = dirs.first()?;
+    let spec = Manifest::read(dir).ok()??.spec(dir).ok()?;
+    spec.plot?.legend
+}
+
+/// Gives each series of a final or effect figure the legend `template` with each `{key}` replaced by the
+/// series' value of key (from its numbers' columns: a key that is constant along the series). Where a
+/// `{key}` names a key the series do not hold one value of (the x axis), the default labels stay, and
+/// the figure's note says why.
+fn relabel(plotted: &mut Plotted, template: &str) {
+    let mut labels: Vec<(String, String)> = Vec::new();
+    let mut unfilled: Option<String> = None;
+    for d in &plotted.data {
+        if labels.iter().any(|(old, _)| *old == d.series) {
+            continue;
+        }
+        let rows: Vec<&Drawn> = plotted.data.iter().filter(|x| x.series == d.series).collect();
+        let mut out = template.to_string();
+        for (k, v) in &d.keys {
+            if rows.iter().all(|r| r.keys.iter().any(|(k2, v2)| k2 == k && v2 == v)) {
+                out = out.replace(&format!("{{{k}}}"), v);
+            }
+        }
+        if let Some(open) = out.find('{').filter(|&i| out[i..].contains('}')) {
+            let key = &out[open + 1..open + out[open..].find('}').unwrap_or(0)];
+            unfilled = Some(key.to_string());
+            break;
+        }
+        labels.push((d.series.clone(), out));
+    }
+    let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
+        Figure::Curves(f) => vec![f],
+        Figure::Panels(p) => p.panels.iter_mut().collect(),
+        Figure::Grid(_) => return,
+    };
+    if let Some(key) = unfilled {
+        let why = format!("the legend template's {{{key}}} is not one value along a series: default labels");
+        for f in figures {
+            f.note = Some(f.note.take().map_or(why.clone(), |n| format!("{n}; {why}")));
+        }
+        return;
+    }
+    for f in figures {
+        for s in &mut f.series {
+            if let Some((_, new)) = labels.iter().find(|(old, _)| *old == s.label) {
+                s.label = new.clone();
+            }
+        }
+    }
+    for d in &mut plotted.data {
+        if let Some((_, new)) = labels.iter().find(|(old, _)| *old == d.series) {
+            d.series = new.clone();
+        }
+    }
 }
 
 fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
@@ -83,8 +162,8 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
             _ => None,
         };
         let mut plotted = match main_clock {
-            true => main_clock_curves(&spec, rows.clone(), opts, units),
-            false => curves(&spec, &rows, opts, units),
+            true => main_clock_curves(&spec, rows.clone(), opts, units)?,
+            false => curves(&spec, &rows, opts, units)?,
         };
         if let Some((seeds, _)) = &layouts {
             over_layouts_labels(&mut plotted, &rows, *seeds);
@@ -130,7 +209,8 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
                 effect: opts.effect,
                 maps: opts.maps,
                 resamples: RESAMPLES,
-                legend: spec.plot.as_ref().and_then(|p| p.legend.clone()),
+                // The legend template is applied to every kind alike, once the figure is made.
+                legend: None,
             };
             if opts.facet.as_deref().is_some_and(|f| f == x || f == by) {
                 return Err(needs("facet", "is the key of x or by: give another key").into());
@@ -217,6 +297,26 @@ fn apply_options(spec: &mut SweepSpec, opts: &PlotOptions) -> Result<bool, Confi
         known("filter", Some(key))?;
     }
     known("facet", opts.facet.as_deref())?;
+    for (option, key) in [
+        ("hue", &opts.hue),
+        ("style", &opts.style),
+        ("row", &opts.row),
+        ("col", &opts.col),
+    ] {
+        known(option, key.as_deref())?;
+    }
+    if opts.kind == Kind::Heatmap
+        && (opts.row.is_some() || opts.col.is_some() || opts.hue.is_some() || opts.style.is_some())
+    {
+        return Err(ConfigError::option(
+            if opts.hue.is_some() || opts.style.is_some() {
+                "hue"
+            } else {
+                "row"
+            },
+            "a heat map has no lines to colour and takes its panels from facet alone",
+        ));
+    }
     let main_clock = opts.kind == Kind::Curves && opts.x.as_deref() == Some("main");
     if opts.kind == Kind::Curves && opts.x.is_some() && !main_clock {
         return Err(ConfigError::option(
@@ -344,49 +444,67 @@ fn faceted(
     opts: &PlotOptions,
     panel: impl Fn(&[&MetricsRow], &str) -> Result<(CurveFigure, Vec<Drawn>), StudyError>,
 ) -> Result<Plotted, StudyError> {
+    let scale = match opts.log_x {
+        true => Some(XScale::Log),
+        false => opts.x_scale,
+    };
     let logs = |mut f: CurveFigure| {
-        (f.log_x, f.log_y) = (opts.log_x, opts.log_y);
+        f.log_y = opts.log_y;
         f
     };
-    let Some(facet) = &opts.facet else {
-        let (fig, data) = panel(runs, "")?;
+    let mut facets = Facets::of(opts)?;
+    if !facets.any() {
+        let (mut fig, data) = panel(runs, "")?;
+        place_x(&mut [&mut fig], scale);
         check_log(&fig, opts)?;
         return Ok(Plotted {
             figure: Figure::Curves(logs(fig)),
             data,
         });
-    };
-    let values = numeric_order(distinct(runs.iter().filter_map(|r| r.params.get(facet))));
+    }
     let mut panels = Vec::new();
     let mut data = Vec::new();
     let mut title = String::new();
-    for v in &values {
+    for (label, kv) in facets.panels(runs, |r| &r.params, opts)? {
         let these: Vec<&MetricsRow> = runs
             .iter()
             .copied()
-            .filter(|r| r.params.get(facet) == Some(v.as_str()))
+            .filter(|r| kv.iter().all(|(k, v)| r.params.get(k) == Some(v.as_str())))
             .collect();
-        let whole = panel(&these, "")?.0;
-        title = format!("{} by {facet}", whole.title);
-        let (fig, mut d) = panel(&these, &format!("{facet} = {v}"))?;
-        check_log(&fig, opts)?;
+        if these.is_empty() {
+            continue;
+        }
+        // Drawn once: the figure's title is the first panel's own, "by" the facets.
+        let (mut fig, mut d) = panel(&these, "")?;
+        if title.is_empty() {
+            title = format!("{} by {}", fig.title, facets.keys.join(" and "));
+        }
+        fig.title = label.clone();
         panels.push(logs(fig));
-        // The panel's facet is a column of its numbers too.
+        // The panel's facets are columns of its numbers too.
         for p in &mut d {
-            p.keys.retain(|(k, _)| k != facet);
-            p.keys.insert(0, (facet.clone(), v.clone()));
+            p.panel = label.clone();
+            p.keys.retain(|(k, _)| !facets.keys.contains(k));
+            for (i, (k, v)) in kv.iter().enumerate() {
+                p.keys.insert(i, (k.clone(), v.clone()));
+            }
         }
         data.extend(d);
     }
+    // One x scale for every panel, on shared axes.
+    place_x(&mut panels.iter_mut().collect::<Vec<_>>(), scale);
+    for p in &panels {
+        check_log(p, opts)?;
+    }
     Ok(Plotted {
-        figure: Figure::Panels(panel_grid(title, panels)),
+        figure: Figure::Panels(panel_grid(title, panels, facets.columns)),
         data,
     })
 }
 
 /// Panels in a grid under one title: one legend for the grid (the first panel's, whose series every panel
 /// shares, coloured alike), the panels in rows of up to three.
-fn panel_grid(title: String, mut panels: Vec<CurveFigure>) -> PanelFigure {
+fn panel_grid(title: String, mut panels: Vec<CurveFigure>, columns: Option<usize>) -> PanelFigure {
     style_by_label(&mut panels);
     // The panels' notes under the grid's title: once if they agree, else each by its panel.
     let notes: Vec<(String, String)> = panels
@@ -407,11 +525,11 @@ fn panel_grid(title: String, mut panels: Vec<CurveFigure>) -> PanelFigure {
     for p in &mut panels {
         p.note = None;
     }
-    let columns = match panels.len() {
+    let columns = columns.unwrap_or(match panels.len() {
         1 => 1,
         2 | 4 => 2,
         _ => 3,
-    };
+    });
     let rows = panels.len().div_ceil(columns);
     PanelFigure {
         title,

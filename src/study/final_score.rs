@@ -79,9 +79,8 @@ pub(crate) fn final_figure(
     fig.x_label = x.to_string();
     fig.y_label = metric.label();
     xs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    if xs.len() <= 12 {
-        fig.x_ticks = Some(xs);
-    }
+    // Every value of x as a tick: the figure's x scale keeps them, or drops them on a long linear axis.
+    fig.x_ticks = Some(xs);
     if let (Metric::Final, Some(b)) = (metric, best_of(spec)) {
         fig.references.push((
             b.main,

@@ -10,8 +10,8 @@ use super::best::{Best, best_of_map};
 use super::drawn::Drawn;
 use super::inputs::{read_runs, read_summary};
 use super::layout_curves::UnitCurve;
-use super::plotted::{Figure, PlotOptions, Plotted, style_by_label};
-use super::select::{distinct, numeric_order};
+use super::plotted::{Facets, Figure, PlotOptions, Plotted, style_by_label};
+use super::select::distinct;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
 use crate::export::sweep::SummaryRow;
@@ -86,12 +86,12 @@ fn sweep_figure_drawn(
     spec: &SweepSpec,
     rows: &[SummaryRow],
     best: Option<Best>,
-    skip: Option<&str>,
+    skip: Option<&[String]>,
     panel: &str,
 ) -> (CurveFigure, Vec<Drawn>) {
     let mut drawn = Vec::new();
     let plot = spec.plot.clone().unwrap_or_default();
-    let mut skip: Vec<&str> = skip.into_iter().collect();
+    let mut skip: Vec<&str> = skip.into_iter().flatten().map(String::as_str).collect();
     for axis in spec.axes() {
         if distinct(rows.iter().filter_map(|r| r.params.get(axis))).len() == 1 {
             skip.push(axis);
@@ -227,65 +227,68 @@ pub(crate) fn curves(
     rows: &[SummaryRow],
     opts: &PlotOptions,
     units: Option<&[UnitCurve]>,
-) -> Plotted {
-    let Some(facet) = &opts.facet else {
+) -> Result<Plotted, ConfigError> {
+    let mut facets = Facets::of(opts)?;
+    if !facets.any() {
         let best = best_of_rows(spec, rows);
         let (mut fig, data) = sweep_figure_drawn(spec, rows, best, None, "");
         if let Some(units) = units {
             attach_units(&mut fig, rows, units);
         }
-        return Plotted {
+        return Ok(Plotted {
             figure: Figure::Curves(fig),
             data,
-        };
-    };
-    let values = numeric_order(distinct(rows.iter().filter_map(|r| r.params.get(facet))));
+        });
+    }
     let mut data = Vec::new();
-    let panels: Vec<CurveFigure> = values
-        .iter()
-        .map(|v| {
-            let these: Vec<SummaryRow> = rows
-                .iter()
-                .filter(|r| r.params.get(facet) == Some(v.as_str()))
-                .cloned()
-                .collect();
-            let best = best_of_rows(spec, &these);
-            let title = format!("{facet} = {v}");
-            let (mut panel, d) = sweep_figure_drawn(spec, &these, best, Some(facet), &title);
-            if let Some(units) = units {
-                attach_units(&mut panel, &these, units);
-            }
-            data.extend(d);
-            panel.title = title;
-            panel
-        })
-        .collect();
-    let mut panels = panels;
+    let mut panels: Vec<CurveFigure> = Vec::new();
+    for (title, kv) in facets.panels(rows, |r| &r.params, opts)? {
+        let these: Vec<SummaryRow> = rows
+            .iter()
+            .filter(|r| kv.iter().all(|(k, v)| r.params.get(k) == Some(v.as_str())))
+            .cloned()
+            .collect();
+        if these.is_empty() {
+            continue;
+        }
+        let best = best_of_rows(spec, &these);
+        let (mut panel, d) = sweep_figure_drawn(spec, &these, best, Some(&facets.keys), &title);
+        if let Some(units) = units {
+            attach_units(&mut panel, &these, units);
+        }
+        data.extend(d);
+        panel.title = title;
+        panels.push(panel);
+    }
     style_by_label(&mut panels);
     let first = panels.first().expect("a filtered sweep keeps a row");
-    let columns = match panels.len() {
+    let columns = facets.columns.unwrap_or(match panels.len() {
         1 => 1,
         2 | 4 => 2,
         _ => 3,
+    });
+    // The config's (or --title's) title as it is; the default one says what the panels are by.
+    let title = match spec.plot.as_ref().and_then(|p| p.title.clone()) {
+        Some(t) => t,
+        None => format!("RGoal learning curves by {}", facets.keys.join(" and ")),
     };
+    let rows_of_panels = panels.len().div_ceil(columns) as u32;
     let fig = PanelFigure {
-        title: format!(
-            "{} by {facet}",
-            spec.plot
-                .as_ref()
-                .and_then(|p| p.title.clone())
-                .unwrap_or_else(|| "RGoal learning curves".into())
-        ),
+        title,
         note: first.note.clone(),
         columns,
         width: 1800,
-        height: if panels.len() > columns { 1150 } else { 700 },
+        height: if rows_of_panels > 1 {
+            150 + 520 * rows_of_panels
+        } else {
+            700
+        },
         panels,
     };
-    Plotted {
+    Ok(Plotted {
         figure: Figure::Panels(fig),
         data,
-    }
+    })
 }
 
 /// The best scores of the one map of `rows`, for its dashed line (pre-training's for each near distance
@@ -365,7 +368,7 @@ pub(crate) fn main_clock_curves(
     mut rows: Vec<SummaryRow>,
     opts: &PlotOptions,
     units: Option<&[UnitCurve]>,
-) -> Plotted {
+) -> Result<Plotted, ConfigError> {
     rows.retain(|r| r.phase == Phase::Main);
     let pretrain = |p: &ParamColumns| -> u64 { p.get("pretrain").and_then(|p| p.parse().ok()).unwrap_or(0) * 1000 };
     for r in &mut rows {
@@ -388,12 +391,12 @@ pub(crate) fn main_clock_curves(
             })
             .collect()
     });
-    let mut plotted = curves(spec, &rows, opts, shifted.as_deref());
+    let mut plotted = curves(spec, &rows, opts, shifted.as_deref())?;
     let label = "real steps after pre-training (millions)";
     match &mut plotted.figure {
         Figure::Curves(f) => f.x_label = label.into(),
         Figure::Panels(f) => f.panels.iter_mut().for_each(|p| p.x_label = label.into()),
         Figure::Grid(_) => {}
     }
-    plotted
+    Ok(plotted)
 }

@@ -96,6 +96,11 @@ pub(super) fn cmd_plot(args: PlotArgs) -> Result<(), Error> {
         log_y: args.log_y,
         interval: args.interval,
         units: args.units.clone(),
+        x_scale: args.x_scale.map(Into::into),
+        hue: args.hue.clone(),
+        style: args.style.clone(),
+        row: args.row.clone(),
+        col: args.col.clone(),
     };
     let plotted = plot_sweep_dirs(&args.dirs, &opts)?;
     let bytes = plotted.figure.render(format)?;
