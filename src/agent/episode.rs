@@ -129,6 +129,10 @@ pub trait Observer {
     /// Called after the last step, with the final table (if [`Observer::wants_tables`]).
     #[inline]
     fn run_end(&mut self, _q: &QTable) {}
+    /// Called when the main phase begins after pre-training, before its first episode, with the table
+    /// pre-training left (if [`Observer::wants_tables`]).
+    #[inline]
+    fn main_start(&mut self, _q: &QTable) {}
 }
 
 impl Observer for () {
@@ -162,6 +166,10 @@ impl<O: Observer> Observer for &mut O {
     #[inline]
     fn run_end(&mut self, q: &QTable) {
         (**self).run_end(q)
+    }
+    #[inline]
+    fn main_start(&mut self, q: &QTable) {
+        (**self).main_start(q)
     }
 }
 

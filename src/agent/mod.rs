@@ -4,6 +4,7 @@
 //! [`Learner`]) that the fast kernel and the run schedule share with it.
 
 mod episode;
+pub mod greedy;
 mod qtable;
 mod reference;
 pub mod variant;

@@ -8,6 +8,7 @@ use clap::{Args, Parser, Subcommand};
 
 use super::choices::{EffectFlag, KindFlag, MapsFlag, XScaleFlag};
 use super::run_flags::RunFlags;
+use rgoal::run::record::GreedyPairs;
 use rgoal::run::{BATCH, DEFAULT_BASE_SEED};
 use rgoal::stats::MeanInterval;
 use rgoal::study::compare::{Metric, RESAMPLES};
@@ -135,9 +136,26 @@ pub(crate) struct RunArgs {
     /// Write the score windows here as CSV: phase,step,episodes,episodes_per_step.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also score the learned policy greedily (no exploration, no learning) at the end and when the main
+    /// phase begins: over N (start, goal) pairs, or all of them.
+    #[arg(long, value_name = "N|all", value_parser = greedy_pairs)]
+    pub greedy: Option<GreedyPairs>,
     /// Print exactly one JSON object on stdout instead of the human summary.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--greedy`: a number of pairs (1 to 1,000,000) or `all`.
+fn greedy_pairs(text: &str) -> Result<GreedyPairs, String> {
+    match text {
+        "all" => Ok(GreedyPairs::All),
+        n => match n.parse::<u64>() {
+            Ok(n @ 1..=1_000_000) => Ok(GreedyPairs::Sample(n)),
+            _ => Err(format!(
+                "{text:?} is neither a number of pairs from 1 to 1000000 nor all"
+            )),
+        },
+    }
 }
 
 #[derive(Args)]

@@ -56,6 +56,9 @@ pub struct RunSummary {
     pub steps_per_second: f64,
     /// Virtual transitions (calls, returns, thought) per second of wall time.
     pub virtual_transitions_per_second: f64,
+    /// The learned policy's greedy scores, where asked (`--greedy`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub greedy: Option<crate::run::GreedyScores>,
 }
 
 impl RunSummary {
@@ -91,6 +94,7 @@ impl RunSummary {
             wall_seconds,
             steps_per_second: per_second(result.counters.steps),
             virtual_transitions_per_second: per_second(result.counters.virtual_transitions),
+            greedy: result.greedy,
         }
     }
 
@@ -121,6 +125,16 @@ impl RunSummary {
             (c.n_windows() / 10).max(1),
             self.final_mean_episodes_per_step
         ));
+        if let Some(g) = &self.greedy {
+            let main = match (g.main, g.main_capped) {
+                (Some(m), Some(c)) => format!("; {m:.6} when the main phase began ({c} capped)"),
+                _ => String::new(),
+            };
+            s.push_str(&format!(
+                "  greedy: {:.6} episodes/step over {} pairs, no exploration ({} capped){main}\n",
+                g.end, g.pairs, g.end_capped
+            ));
+        }
         let truncated = k.truncated_episodes + k.virtual_capped_episodes + k.truncated_thought_episodes;
         if truncated > 0 {
             s.push_str(&format!(

@@ -218,8 +218,10 @@ impl CsvRow for MetricsRow {
         "steps_to_half_main",
         "main_steps",
         "near_pairs",
+        "greedy",
+        "greedy_main",
     ];
-    const ADDED: usize = 3;
+    const ADDED: usize = 5;
 
     fn params(&self) -> &ParamColumns {
         &self.params
@@ -239,6 +241,8 @@ impl CsvRow for MetricsRow {
             optional(m.steps_to_half_main),
             optional(m.main_steps),
             optional(self.near_pairs),
+            optional(m.greedy),
+            optional(m.greedy_main),
         ]
     }
     fn from_columns(leading: &[&str], params: ParamColumns, t: &[&str]) -> Result<Self, String> {
@@ -254,6 +258,8 @@ impl CsvRow for MetricsRow {
                 normalized_final: read_optional(t[5], "normalized_final")?,
                 steps_to_half_main: read_optional(t[6], "steps_to_half_main")?,
                 main_steps: read_optional(t[7], "main_steps")?,
+                greedy: read_optional(t[9], "greedy")?,
+                greedy_main: read_optional(t[10], "greedy_main")?,
                 window_mean: None,
             },
             near_pairs: read_optional(t[8], "near_pairs")?,
@@ -481,6 +487,8 @@ mod tests {
                 normalized_final: best_possible.map(|b| 0.061 / b),
                 steps_to_half_main: steps_to_half.map(|s| s - 500_000),
                 main_steps: Some(2_500_000),
+                greedy: Some(0.0625),
+                greedy_main: None,
                 window_mean: None,
             },
             near_pairs: Some(58),
@@ -493,7 +501,8 @@ mod tests {
     }
 
     /// A `metrics.csv` of an older rgoal, without the columns added since (steps_to_half_main,
-    /// main_steps, near_pairs), is read with those empty; a file missing more is refused.
+    /// main_steps, near_pairs, greedy, greedy_main), is read with those empty; a file missing more is
+    /// refused.
     #[test]
     fn an_older_metrics_csv_is_read_without_its_later_columns() {
         let row = MetricsRow {
@@ -508,6 +517,8 @@ mod tests {
                 normalized_final: Some(0.5),
                 steps_to_half_main: Some(500),
                 main_steps: Some(2_000),
+                greedy: Some(0.04),
+                greedy_main: Some(0.01),
                 window_mean: None,
             },
             near_pairs: Some(60),
@@ -518,18 +529,20 @@ mod tests {
                 .map(|l| l.rsplitn(n + 1, ',').last().unwrap().to_string() + "\n")
                 .collect()
         };
-        let old = parse_rows::<MetricsRow>(cut(3).as_bytes(), "m.csv").unwrap();
+        let old = parse_rows::<MetricsRow>(cut(5).as_bytes(), "m.csv").unwrap();
         let want = MetricsRow {
             metrics: RunMetrics {
                 steps_to_half_main: None,
                 main_steps: None,
+                greedy: None,
+                greedy_main: None,
                 ..row.metrics
             },
             near_pairs: None,
             ..row
         };
         assert_eq!(old, vec![want]);
-        assert!(parse_rows::<MetricsRow>(cut(4).as_bytes(), "m.csv").is_err());
+        assert!(parse_rows::<MetricsRow>(cut(6).as_bytes(), "m.csv").is_err());
     }
 
     #[test]

@@ -90,6 +90,12 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
             note.push(text(", as data)."));
         }
         blocks.push(Block::Note(note));
+        for w in &c.warnings {
+            blocks.push(Block::Paragraph(vec![
+                Inline::Warning("Note: ".into()),
+                text(w.clone()),
+            ]));
+        }
         let better = format!("P(better than {})", c.baseline);
         blocks.push(table(
             &[

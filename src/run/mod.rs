@@ -28,7 +28,7 @@ pub use error::RunError;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
 pub use param::{Fingerprint, Param, RawValue};
 pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
-pub use result::{Counters, Phase, RunMetrics, RunResult, Window, windows_from};
+pub use result::{Counters, GreedyScores, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};
 
 /// Runs one agent with the fast kernel.

@@ -81,6 +81,26 @@ pub struct RunResult {
     pub counters: Counters,
     /// The real step count at which the main phase began, if it did.
     pub main_start: Option<u64>,
+    /// The greedy policy's scores, where the run was asked for them (see [`crate::agent::greedy`]).
+    pub greedy: Option<GreedyScores>,
+}
+
+/// The learned policy's greedy scores (no exploration, no learning): at the run's end, and when its main
+/// phase began after pre-training.
+#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GreedyScores {
+    /// The (start, goal) pairs each score is over.
+    pub pairs: u64,
+    /// Episodes per real step at the run's end.
+    pub end: f64,
+    /// Of its episodes, those a cap ended before the goal.
+    pub end_capped: u64,
+    /// Episodes per real step when the main phase began, after pre-training (none without it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main: Option<f64>,
+    /// Of those episodes, those a cap ended before the goal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub main_capped: Option<u64>,
 }
 
 impl RunResult {
@@ -114,6 +134,8 @@ impl RunResult {
             normalized_final: best_possible.filter(|b| *b > 0.0).map(|b| final_ / b),
             steps_to_half_main: steps_to_half.zip(main_start).map(|(s, m)| s - m),
             main_steps: main_start.map(|m| self.windows.last().map_or(m, |w| w.step) - m),
+            greedy: self.greedy.map(|g| g.end),
+            greedy_main: self.greedy.and_then(|g| g.main),
             window_mean: None,
         }
     }
@@ -138,6 +160,11 @@ pub struct RunMetrics {
     pub steps_to_half_main: Option<u64>,
     /// The main phase's length in real steps (`None` in a file of an older rgoal, which lacks it).
     pub main_steps: Option<u64>,
+    /// The learned policy's greedy score at the run's end: episodes per real step with no exploration
+    /// and no learning (`None` where the sweep did not ask for it, `greedy = 0`).
+    pub greedy: Option<f64>,
+    /// The same when the main phase began, after pre-training (`None` without pre-training).
+    pub greedy_main: Option<f64>,
     /// The mean score over a span of the main phase (`--metric mean:A-B`), computed from `runs.csv` by
     /// the analysis that asks for it; never written.
     #[serde(skip)]
@@ -180,6 +207,7 @@ mod tests {
             ..RunConfig::default()
         };
         let result = RunResult {
+            greedy: None,
             windows: windows_from(&config, &[9, 3, 2, 5, 4], Some(150)),
             counters: Counters::default(),
             main_start: Some(150),

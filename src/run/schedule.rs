@@ -112,7 +112,11 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
                     self.done = true;
                     return Ok(());
                 }
+                let was = self.schedule.phase;
                 let (info, start, limits) = self.schedule.next_episode(&mut self.rng);
+                if was == Phase::Pretrain && self.schedule.phase == Phase::Main && self.observer.wants_tables() {
+                    self.observer.main_start(&self.learner.table());
+                }
                 if let Some(beta) = self.schedule.config.scheduled_beta(info.step) {
                     self.learner.set_beta(beta);
                 }
@@ -317,6 +321,7 @@ impl<'a> Schedule<'a> {
             windows: windows_from(self.config, &self.window_episodes, self.main_start),
             counters: self.counters,
             main_start: self.main_start,
+            greedy: None,
         }
     }
 }

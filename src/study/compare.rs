@@ -81,6 +81,9 @@ pub struct Comparison {
     pub bin: u64,
     /// Per value of the axis, in numeric order where the values are numbers.
     pub values: Vec<Compared>,
+    /// What a reader must know of these numbers' grain: a time to half the best score reached within a
+    /// few windows (its resolution is one window), or censored runs in the middle half.
+    pub warnings: Vec<String>,
 }
 
 /// One comparison of [`compare_within`]: the values of the `within` keys, and the comparison of its runs.
@@ -434,8 +437,54 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
             .filter_map(|r| r.params.get("bin")?.parse().ok())
             .max()
             .unwrap_or(0),
+        warnings: coarse(opts, rows, &values),
         values,
     })
+}
+
+/// The warnings of a comparison whose numbers are coarse (see [`Comparison::warnings`]): a time to half
+/// the best score is a window's end, so one reached within 3 windows tells apart no more than 3 values;
+/// and where more than a quarter of a value's runs never reached it, its IQM is only a bound.
+fn coarse(opts: &CompareOptions, rows: &[&MetricsRow], values: &[Compared]) -> Vec<String> {
+    if !opts.metric.censored() {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    let bin = rows
+        .iter()
+        .filter_map(|r| r.params.get("bin")?.parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    for v in values {
+        let these: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.params.get(&opts.by) == Some(v.value.as_str()))
+            .filter_map(|r| opts.metric.of(r))
+            .collect();
+        let mut sorted = these.clone();
+        sorted.sort_by(f64::total_cmp);
+        if let Some(median) = sorted.get(sorted.len() / 2)
+            && bin > 0.0
+            && *median <= 3.0 * bin
+        {
+            out.push(format!(
+                "{} = {}: half of its runs reach half the best score within {} windows of {} steps: {} is a \
+                 window's end, so it tells apart only a few values here (give the sweep a smaller bin)",
+                opts.by,
+                v.value,
+                (median / bin).ceil(),
+                bin,
+                opts.metric
+            ));
+        }
+        if v.censored * 4 > v.n {
+            out.push(format!(
+                "{} = {}: {} of its {} runs never reached half the best score, into the middle half: its IQM is \
+                 only a bound (above the budget), and its mean a restricted one",
+                opts.by, v.value, v.censored, v.n
+            ));
+        }
+    }
+    out
 }
 
 /// A value of the compared axis and its cells.

@@ -195,6 +195,9 @@ impl Comparison {
                 r
             ));
         }
+        for w in &self.warnings {
+            s.push_str(&format!("note: {w}\n"));
+        }
         // Every number of a row is computed on the strata it shares with the baseline: say which were
         // left out, so that a reader knows what the row compares.
         for v in self.values.iter().filter(|v| !v.unpaired.is_empty()) {

@@ -21,6 +21,11 @@ pub enum Metric {
     StepsToHalfMain,
     /// `final` over the map's best possible score (comparable across maps).
     NormalizedFinal,
+    /// The learned policy's greedy score at the run's end: episodes per step with no exploration and no
+    /// learning (the sweep's `greedy` key asks for it).
+    Greedy,
+    /// The greedy score when the main phase began, after pre-training.
+    GreedyMain,
     /// Episodes per step over main-phase steps [from, to), counted from the main phase's start: whole
     /// windows of `runs.csv`.
     Mean {
@@ -32,7 +37,8 @@ pub enum Metric {
 }
 
 /// The names `--metric` takes, for its help and its errors.
-pub(crate) const METRIC_NAMES: &str = "final, auc, steps_to_half, steps_to_half_main, normalized_final or mean:A-B";
+pub(crate) const METRIC_NAMES: &str =
+    "final, auc, steps_to_half, steps_to_half_main, normalized_final, greedy, greedy_main or mean:A-B";
 
 impl std::str::FromStr for Metric {
     type Err = String;
@@ -46,6 +52,8 @@ impl std::str::FromStr for Metric {
             "steps_to_half" => Metric::StepsToHalf,
             "steps_to_half_main" => Metric::StepsToHalfMain,
             "normalized_final" => Metric::NormalizedFinal,
+            "greedy" => Metric::Greedy,
+            "greedy_main" => Metric::GreedyMain,
             _ => {
                 let span = text
                     .strip_prefix("mean:")
@@ -107,6 +115,8 @@ impl Metric {
             Metric::StepsToHalf => "steps_to_half",
             Metric::StepsToHalfMain => "steps_to_half_main",
             Metric::NormalizedFinal => "normalized_final",
+            Metric::Greedy => "greedy",
+            Metric::GreedyMain => "greedy_main",
             Metric::Mean { .. } => "mean",
         }
     }
@@ -124,6 +134,8 @@ impl Metric {
             Metric::StepsToHalf => "steps to half the best score".into(),
             Metric::StepsToHalfMain => "steps after pre-training to half the best score".into(),
             Metric::NormalizedFinal => "final score / best possible".into(),
+            Metric::Greedy => "greedy score".into(),
+            Metric::GreedyMain => "greedy score after pre-training".into(),
         }
     }
 
@@ -135,6 +147,8 @@ impl Metric {
             Metric::StepsToHalf => "real steps to half the best possible score".into(),
             Metric::StepsToHalfMain => "real steps after pre-training to half the best possible score".into(),
             Metric::NormalizedFinal => "final score / best possible".into(),
+            Metric::Greedy => "greedy score: the learned policy's episodes per step, no exploration".into(),
+            Metric::GreedyMain => "greedy score when the main phase began, episodes per step".into(),
             Metric::Mean { from, to } => format!(
                 "episodes per step over main-phase steps {}-{}",
                 crate::plot::human(from as f64),
@@ -161,6 +175,8 @@ impl Metric {
             Metric::StepsToHalf => r.metrics.steps_to_half.map(|s| s as f64),
             Metric::StepsToHalfMain => r.metrics.steps_to_half_main.map(|s| s as f64),
             Metric::NormalizedFinal => r.metrics.normalized_final,
+            Metric::Greedy => r.metrics.greedy,
+            Metric::GreedyMain => r.metrics.greedy_main,
             Metric::Mean { .. } => r.metrics.window_mean,
         }
     }
@@ -197,6 +213,12 @@ pub(crate) fn missing_column(metric: Metric, r: &MetricsRow) -> Result<(), Confi
 pub(crate) fn no_value(metric: Metric, r: &MetricsRow) -> ConfigError {
     let why = match metric {
         Metric::Mean { .. } => "its runs.csv holds no main-phase window inside the span",
+        Metric::Greedy => {
+            "its sweep did not measure it: give the config greedy = \"all\" (or a number of pairs) and run it in a new directory"
+        }
+        Metric::GreedyMain => {
+            "it had no pre-training (or its sweep did not measure greedy: give the config greedy = \"all\")"
+        }
         _ => "its map's best possible score is unknown",
     };
     ConfigError::option("metric", format!("run {} has no {metric}: {why}", r.run_id))

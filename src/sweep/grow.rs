@@ -18,7 +18,7 @@ use super::journal::{self, Entry};
 use super::journal::{bad_journal, fits};
 use super::manifest::Manifest;
 use super::shard::Shard;
-use super::spec::{OUTPUT_KEYS, SweepSpec};
+use super::spec::{SweepSpec, is_runs_key};
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
 
@@ -29,7 +29,7 @@ pub(super) const GROWN_FILE: &str = "journal.jsonl.grown";
 /// [`Manifest::same_runs`]). The error says what else differs, naming the directory's value as the
 /// directory's.
 pub(crate) fn grows(old: &Manifest, new: &Manifest) -> Result<(), String> {
-    let runs_key = |k: &str| !OUTPUT_KEYS.contains(&k);
+    let runs_key = |k: &str| is_runs_key(k);
     let items = |v: &toml::Value| match v {
         toml::Value::Array(a) => a.clone(),
         other => vec![other.clone()],

@@ -18,7 +18,7 @@ use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{RecordAppender, read_input_if_any};
 use crate::base::{ConfigError, FileError};
 use crate::run::record::RunRecord;
-use crate::run::{Counters, RunConfig, RunResult, windows_from};
+use crate::run::{Counters, GreedyScores, RunConfig, RunResult, windows_from};
 use hdrhistogram::Histogram;
 
 /// The journal's file name in a sweep directory.
@@ -55,6 +55,10 @@ pub(crate) struct Entry {
     pub lengths_pretrain: Vec<(u64, u64)>,
     #[serde(default)]
     pub lengths_main: Vec<(u64, u64)>,
+    /// The learned policy's greedy scores, where the sweep asked for them (`greedy`); absent otherwise,
+    /// so that a journal without them keeps its bytes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub greedy: Option<GreedyScores>,
 }
 
 fn buckets(h: &Histogram<u64>) -> Vec<(u64, u64)> {
@@ -75,6 +79,7 @@ impl Entry {
             episodes: record.result.windows.iter().map(|w| w.episodes).collect(),
             lengths_pretrain: buckets(&record.lengths.pretrain),
             lengths_main: buckets(&record.lengths.main),
+            greedy: record.result.greedy,
         }
     }
 
@@ -89,6 +94,7 @@ impl Entry {
             episodes: Vec::new(),
             lengths_pretrain: Vec::new(),
             lengths_main: Vec::new(),
+            greedy: None,
         }
     }
 
@@ -98,6 +104,7 @@ impl Entry {
             windows: windows_from(config, &self.episodes, self.main_start),
             counters: self.counters,
             main_start: self.main_start,
+            greedy: self.greedy,
         }
     }
 

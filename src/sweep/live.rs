@@ -123,7 +123,7 @@ impl Live<'_> {
             .collect();
         let mut reported = vec![false; chunk.len()];
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            crate::run::record::run_records(jobs, |i, r| {
+            crate::run::record::run_records(jobs, self.spec.greedy, |i, r| {
                 reported[i] = true;
                 // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
                 if !matches!(r, Err(RunError::Interrupted { .. })) {

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bounds::{MANIFEST_ROOM, MAX_MANIFEST_BYTES};
 use super::shard::Shard;
-use super::spec::{OUTPUT_KEYS, SweepSpec};
+use super::spec::{EVALUATION_KEYS, OUTPUT_KEYS, SweepSpec, is_runs_key};
 use crate::base::ConfigError;
 use crate::base::fs::read_input_if_any;
 use crate::base::hash::FileSum;
@@ -230,7 +230,7 @@ impl Manifest {
     /// `bootstrap`, `interval` and `[plot]` change no run) and maps. Names the first difference, calling this manifest's side `mine`
     /// and the other's `theirs` ("the directory", "this config").
     pub(crate) fn same_runs(&self, other: &Manifest, mine: &str, theirs: &str) -> Result<(), String> {
-        let runs_key = |k: &str| !OUTPUT_KEYS.contains(&k);
+        let runs_key = |k: &str| is_runs_key(k);
         for (key, here) in self.config.iter().filter(|(k, _)| runs_key(k)) {
             match other.config.get(key) {
                 Some(there) if there == here => {}
@@ -259,8 +259,8 @@ impl Manifest {
     /// is known for one.
     pub(crate) fn fingerprint(&self) -> String {
         let mut config = self.config.clone();
-        for key in OUTPUT_KEYS {
-            config.remove(key);
+        for key in OUTPUT_KEYS.iter().chain(&EVALUATION_KEYS) {
+            config.remove(*key);
         }
         let mut h = crate::base::hash::Fnv1a::new();
         h.write(toml::to_string(&config).expect("a table serialises").as_bytes());

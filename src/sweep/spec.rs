@@ -19,9 +19,10 @@ use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
 pub use super::format::RunsFormat;
+use crate::run::record::GreedyPairs;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 8] = [
+const SWEEP_KEYS: [&str; 9] = [
     "map",
     "seeds",
     "base_seed",
@@ -30,11 +31,23 @@ const SWEEP_KEYS: [&str; 8] = [
     "plot",
     "main_steps",
     "format",
+    "greedy",
 ];
 
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
 pub(crate) const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
+
+/// The keys that say what is measured of a run beside its training, without changing it: a resume, a
+/// merge or a growth does not compare them, and they are not in the journal's sweep fingerprint. A run
+/// is measured as the invocation that ran it said; one done before keeps what it had.
+pub(crate) const EVALUATION_KEYS: [&str; 1] = ["greedy"];
+
+/// Whether `key` is a key of a sweep's runs, as a resume compares them: neither an output key nor an
+/// evaluation key.
+pub(crate) fn is_runs_key(key: &str) -> bool {
+    !OUTPUT_KEYS.contains(&key) && !EVALUATION_KEYS.contains(&key)
+}
 
 /// The largest sweep config read (a config is a few hundred bytes).
 const MAX_CONFIG_BYTES: u64 = 1 << 20;
@@ -94,6 +107,8 @@ pub struct SweepSpec {
     pub main_steps: Option<u64>,
     /// The format of the per-window rows.
     pub format: RunsFormat,
+    /// The pairs of each run's greedy score (`greedy`: 0, the default, none; N pairs; or "all").
+    pub greedy: GreedyPairs,
 }
 
 /// One point of the grid.
@@ -175,6 +190,7 @@ impl SweepSpec {
             bootstrap: scalar("bootstrap", DEFAULT_BOOTSTRAP, 1)?,
             interval: interval_of(&table)?,
             format: RunsFormat::from_config(table.get("format"))?,
+            greedy: greedy_of(&table)?,
             plot: match table.get("plot") {
                 None => None,
                 Some(v) => Some(
@@ -337,6 +353,16 @@ impl SweepSpec {
                 list_or_scalar(vals.iter().map(RawValue::to_toml).collect(), *axis),
             );
         }
+        // Only where asked: a sweep of an older rgoal, without the key, is the same sweep.
+        match self.greedy {
+            GreedyPairs::Off => {}
+            GreedyPairs::All => {
+                t.insert("greedy".into(), toml::Value::String("all".into()));
+            }
+            GreedyPairs::Sample(n) => {
+                t.insert("greedy".into(), toml::Value::Integer(n as i64));
+            }
+        }
         if let Some(main) = self.main_steps {
             t.insert("main_steps".into(), toml::Value::Integer(main as i64));
         }
@@ -461,6 +487,24 @@ fn main_steps_of(table: &toml::Table) -> Result<Option<u64>, ConfigError> {
             return Err(ConfigError::new(
                 "main_steps",
                 format!("expected a single integer of at least 1 (real steps), got {other}"),
+            ));
+        }
+    })
+}
+
+/// `greedy`: the pairs of each run's greedy score: 0 (none, the default), a number of pairs, or "all".
+fn greedy_of(table: &toml::Table) -> Result<GreedyPairs, ConfigError> {
+    Ok(match table.get("greedy") {
+        None | Some(toml::Value::Integer(0)) => GreedyPairs::Off,
+        Some(toml::Value::Integer(n)) if *n > 0 && *n <= 1_000_000 => GreedyPairs::Sample(*n as u64),
+        Some(toml::Value::String(s)) if s == "all" => GreedyPairs::All,
+        Some(other) => {
+            return Err(ConfigError::new(
+                "greedy",
+                format!(
+                    "expected the pairs of each run's greedy score: 0 (none), a number up to 1000000, or \"all\", got \
+                     {other}"
+                ),
             ));
         }
     })

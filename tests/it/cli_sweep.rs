@@ -56,7 +56,7 @@ fn outputs_have_the_documented_headers_and_rows() {
         metrics.lines().next().unwrap(),
         format!(
             "run_id,{params},seed,final,auc,steps_to_half,best_possible,normalized_final,steps_to_half_main,\
-             main_steps,near_pairs"
+             main_steps,near_pairs,greedy,greedy_main"
         )
     );
     assert_eq!(metrics.lines().count(), 1 + 18);

@@ -10,6 +10,7 @@ mod compare;
 mod coverage;
 mod determinism;
 mod generated;
+mod greedy;
 mod grow;
 mod hostile;
 mod hostile_args;

@@ -9,7 +9,7 @@ use rgoal::base::ConfigError;
 use rgoal::base::{check_output, write_file};
 use rgoal::export::run::{RunSummary, windows_csv};
 use rgoal::run::agent_bytes;
-use rgoal::run::record::run_record;
+use rgoal::run::record::run_record_with;
 use rgoal::study::throughput::{Engine, throughput};
 use rgoal::world::Env;
 use rgoal::world::mapgen::{MapSpec, generate};
@@ -24,7 +24,7 @@ pub(super) fn cmd_run(args: RunArgs) -> Result<(), Error> {
     let env = Env::new(maze);
     let seed = args.params.seed();
     let t0 = Instant::now();
-    let record = run_record(&env, &config, seed)?;
+    let record = run_record_with(&env, &config, seed, args.greedy.unwrap_or_default())?;
     let wall = t0.elapsed().as_secs_f64();
     let result = record.result;
 
