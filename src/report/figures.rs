@@ -23,7 +23,12 @@ pub(crate) fn figure(
     let tries = std::iter::once(opts.facet.clone()).chain(
         facets
             .iter()
-            .filter(|f| opts.facet.is_none() && ![&opts.x, &opts.y, &opts.by].contains(&&Some(f.to_string())))
+            .filter(|f| {
+                opts.facet.is_none()
+                    && opts.row.is_none()
+                    && opts.col.is_none()
+                    && ![&opts.x, &opts.y, &opts.by].contains(&&Some(f.to_string()))
+            })
             .filter(|f| facet_values(dir, f) <= MAX_PANELS)
             .map(|f| Some(f.to_string())),
     );
@@ -92,6 +97,10 @@ pub(crate) fn command(opts: &PlotOptions) -> String {
         ("--y", &opts.y),
         ("--by", &opts.by),
         ("--facet", &opts.facet),
+        ("--row", &opts.row),
+        ("--col", &opts.col),
+        ("--hue", &opts.hue),
+        ("--style", &opts.style),
     ] {
         if let Some(v) = value {
             c.push_str(&format!(" {flag} {v}"));

@@ -13,7 +13,7 @@
 //!   contrast of the two is Welch's.
 //!
 //! Every contrast's estimate is the difference (or ratio) of the two effects that `compare --filter
-//! K=VALUE` gives, to the last bit.
+//! K=VALUE` gives (to rounding: the runs are summed in another order).
 
 use std::path::PathBuf;
 

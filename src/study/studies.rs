@@ -22,7 +22,7 @@ impl Study {
 }
 
 /// The studies, in the order they run: the cheapest first, so that the first figures come soon.
-pub(crate) const STUDIES: [Study; 5] = [
+pub(crate) const STUDIES: [Study; 6] = [
     Study {
         name: "sensitivity",
         question: "how sensitive is RGoal to alpha and beta?",
@@ -68,6 +68,18 @@ pub(crate) const STUDIES: [Study; 5] = [
             x: Some("map_landmarks".into()),
             by: Some("depth".into()),
             metric: Metric::StepsToHalf,
+            ..PlotOptions::default()
+        },
+    },
+    Study {
+        name: "exploration",
+        question: "does the exploration rule matter for RGoal, and does its effect depend on the depth and the maze's size?",
+        // rgoal plot DIR --kind effect --x depth --by policy --col map_width
+        plot: || PlotOptions {
+            kind: Kind::Effect,
+            x: Some("depth".into()),
+            by: Some("policy".into()),
+            col: Some("map_width".into()),
             ..PlotOptions::default()
         },
     },

@@ -14,6 +14,7 @@ mod greedy;
 mod grow;
 mod hostile;
 mod hostile_args;
+mod interactions;
 mod invariants;
 mod journal_truth;
 mod kernel;
