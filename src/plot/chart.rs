@@ -287,10 +287,19 @@ where
         let points = points.iter().map(|&(x, y)| (a.tx(x), a.ty(y)));
         chart.draw_series(LineSeries::new(points, c.mix(0.45).stroke_width(1)))?;
     }
+    // An interval's end that is unbounded, or at or below 0 on a log axis (a ratio over layouts one of
+    // which has a mean of 0), is drawn to the axis's edge.
+    let edge = |v: f64| {
+        let t = a.ty(v);
+        match t.is_nan() {
+            true => a.y0,
+            false => t.clamp(a.y0, a.y1),
+        }
+    };
     for (i, s) in fig.series.iter().enumerate() {
         let (c, _) = style_of(i, s);
-        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (a.tx(x), a.ty(hi))).collect();
-        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (a.tx(x), a.ty(lo))));
+        let mut band: Vec<(f64, f64)> = s.points.iter().map(|&(x, _, _, hi)| (a.tx(x), edge(hi))).collect();
+        band.extend(s.points.iter().rev().map(|&(x, _, lo, _)| (a.tx(x), edge(lo))));
         chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.18).filled())))?;
     }
     for (i, s) in fig.series.iter().enumerate() {

@@ -270,8 +270,10 @@ pub fn layout_coverage(
     })
 }
 
-/// The coverage of Fieller's interval of the ratio of the two settings' mean scores over layouts, on the
-/// population of [`layout_coverage`]: the truth is (0.05 + 0.01) / 0.05.
+/// The coverage of the interval of the ratio over layouts (the geometric mean of each layout's ratio of
+/// the two settings' mean scores, t on the log ratios) on the population of [`layout_coverage`]: the
+/// truth is the population's geometric mean of a layout's true ratio, exp(E[log((level + effect) /
+/// level)]), from a million layouts.
 pub fn layout_ratio_coverage(
     maps: usize,
     n: usize,
@@ -279,9 +281,19 @@ pub fn layout_ratio_coverage(
     replications: usize,
     rng: &mut Xoshiro256PlusPlus,
 ) -> f64 {
-    share_holding((0.05 + LAYOUT_EFFECT) / 0.05, replications, rng, |rng| {
+    let draws = 1_000_000;
+    let log_mean = (0..draws)
+        .map(|_| {
+            let level = 0.05 + 0.01 * normal(rng);
+            let effect = LAYOUT_EFFECT + layout_sd * normal(rng);
+            ((level + effect) / level).ln()
+        })
+        .filter(|v| v.is_finite())
+        .sum::<f64>()
+        / draws as f64;
+    share_holding(log_mean.exp(), replications, rng, |rng| {
         let (x, y) = layout_means(&layout_samples(maps, n, layout_sd, rng));
-        super::layouts::layout_ratio(&[x], &[y], true).1
+        super::layouts::layout_log_ratio(&[x], &[y], true).1
     })
 }
 

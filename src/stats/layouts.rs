@@ -9,10 +9,13 @@
 //!
 //! Layouts of several generator settings (maze sizes, say) are strata: the estimate weighs each
 //! setting's mean by its share of the layouts, its variance is the sum of each setting's, and the degrees
-//! of freedom are Welch and Satterthwaite's. A ratio of two means is Fieller's interval on the same
-//! variances (it is exact where the delta method is not, and says when the denominator cannot be told
-//! from 0). `rgoal coverage --simulated --maps M` measures these intervals against the two-level
-//! bootstrap at 2 to 20 layouts.
+//! of freedom are Welch and Satterthwaite's. A ratio over layouts is multiplicative, layout by layout:
+//! the geometric mean over layouts of each layout's ratio of means, with Student's t on the log ratios
+//! ([`layout_log_ratio`]). (Fieller's interval of the ratio of the two means over layouts,
+//! [`layout_ratio`], is exact too, but where the layouts' levels differ much, as a maze's difficulty
+//! does, a handful of them cannot tell the baseline's mean from 0, and it is unbounded.)
+//! `rgoal coverage --simulated --maps M` measures these intervals against the two-level bootstrap at 2
+//! to 20 layouts.
 
 use super::dist::student_t_quantile;
 use super::mean;
@@ -165,6 +168,21 @@ pub fn layout_ratio(x: &[Vec<f64>], y: &[Vec<f64>], paired: bool) -> (f64, (f64,
     (ratio, ((qb - root) / qa, (qb + root) / qa))
 }
 
+/// The geometric mean over layouts of each layout's ratio of the two settings' means, with its 95%
+/// interval: Student's t on the layouts' log ratios (paired: `x` and `y` on the same layouts, each
+/// setting's values one per layout), or Welch's on the two samples' log means (unpaired). A layout mean
+/// at or below 0 has no log: the ratio is then the ratio of the means, its interval unbounded.
+pub fn layout_log_ratio(x: &[Vec<f64>], y: &[Vec<f64>], paired: bool) -> (f64, (f64, f64)) {
+    let positive = |v: &[Vec<f64>]| v.iter().flatten().all(|m| *m > 0.0);
+    if !positive(x) || !positive(y) {
+        let (a, b) = (Stratified::of(x).estimate, Stratified::of(y).estimate);
+        return (a / b, (f64::NEG_INFINITY, f64::INFINITY));
+    }
+    let ln = |v: &[Vec<f64>]| -> Vec<Vec<f64>> { v.iter().map(|s| s.iter().map(|m| m.ln()).collect()).collect() };
+    let (d, (lo, hi)) = layout_difference(&ln(x), &ln(y), paired);
+    (d.estimate.exp(), (lo.exp(), hi.exp()))
+}
+
 /// Each setting's values of `x` and `y`, layout by layout.
 fn pairs_of(x: &[Vec<f64>], y: &[Vec<f64>]) -> Vec<Vec<(f64, f64)>> {
     x.iter()
@@ -219,6 +237,17 @@ mod tests {
         assert!((w.estimate - 1.75).abs() < 1e-12);
         let (vx, vy) = (Stratified::of(&x).variance, Stratified::of(&y).variance);
         assert!((w.variance - (vx + vy)).abs() < 1e-12);
+    }
+
+    /// The ratio over layouts is the geometric mean of the layouts' ratios, its interval t on their logs:
+    /// two layouts of ratio 2 and 8 give 4, whatever their levels.
+    #[test]
+    fn the_ratio_over_layouts_is_the_geometric_mean_of_each_layouts_ratio() {
+        let (r, (lo, hi)) = layout_log_ratio(&[vec![0.2, 0.008, 0.5]], &[vec![0.1, 0.001, 0.0625]], true);
+        assert!((r - (2.0f64 * 8.0 * 8.0).cbrt()).abs() < 1e-12, "{r}");
+        assert!(lo < r && r < hi);
+        let (_, (lo, hi)) = layout_log_ratio(&[vec![0.2, 0.1, 0.3]], &[vec![0.1, 0.0, 0.2]], true);
+        assert!(lo.is_infinite() && hi.is_infinite());
     }
 
     /// Fieller's interval holds its ratio, is asymmetric about it, and is unbounded where the

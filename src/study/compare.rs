@@ -545,12 +545,14 @@ fn interval_method(layouts: Layouts, maps: usize, seeds: usize) -> String {
     match layouts {
         Layouts::Fixed => "95% stratified-bootstrap intervals (runs resampled within each stratum)".to_string(),
         Layouts::Paired => format!(
-            "maps as replicates, {over}: difference and ratio by Student's t on the layouts' differences \
-             (Fieller's for the ratio), IQM and P(improvement) by the two-level bootstrap (maps, then seeds)"
+            "maps as replicates, {over}: difference by Student's t on the layouts' differences, ratio the geometric \
+             mean of the layouts' ratios by t on their logs, IQM and P(improvement) by the two-level bootstrap \
+             (maps, then seeds)"
         ),
         Layouts::Unpaired => format!(
             "maps as replicates, {over}, each value on layouts of its own: difference by Welch's t on the layout \
-             means (Fieller's for the ratio), IQM and P(improvement) over the runs within each stratum"
+             means, ratio of the geometric means by Welch's t on their logs, IQM and P(improvement) over the runs \
+             within each stratum"
         ),
     }
 }

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use super::select::distinct;
-use crate::stats::layouts::{MIN_LAYOUTS, layout_difference, layout_ratio, too_few_layouts};
+use crate::stats::layouts::{MIN_LAYOUTS, layout_difference, layout_log_ratio, too_few_layouts};
 use crate::stats::robust::Cluster;
 use crate::stats::{iqm, mean, nested_bootstrap, nested_bootstrap_draws, probability_of_improvement, quantile};
 
@@ -102,11 +102,11 @@ pub(crate) type Layout = (Vec<String>, String);
 pub(super) enum Layouts {
     /// The maps are fixed (or one): no interval over layouts.
     Fixed,
-    /// Every value ran on the same layouts: a difference per layout (Student's t on them; Fieller's
-    /// ratio with their covariance).
+    /// Every value ran on the same layouts: a difference per layout (Student's t on them), and the
+    /// geometric mean of each layout's ratio (t on their logs).
     Paired,
-    /// Each value ran on its own layouts (the values are map sizes): Welch's t, and Fieller's ratio of
-    /// independent means.
+    /// Each value ran on its own layouts (the values are map sizes): Welch's t on the layout means, and
+    /// on their logs for the ratio of the geometric means.
     Unpaired,
 }
 
@@ -275,7 +275,7 @@ pub(super) fn layout_effect(
         baseline: if paired { pairs_kept(&y, &x) } else { y.clone() },
     };
     let (d, (d_lo, d_hi)) = layout_difference(&xs, &ys, paired);
-    let (r, (r_lo, r_hi)) = layout_ratio(&xs, &ys, paired);
+    let (r, (r_lo, r_hi)) = layout_log_ratio(&xs, &ys, paired);
     Ok((
         Estimate {
             estimate: d.estimate,

@@ -7,8 +7,8 @@
 //!   disjoint runs (different values of K), so the i-th draws of both are a draw of the pair: the
 //!   contrast's interval is the percentiles of the draws' contrasts.
 //! - Maps as replicates, K not a map column: both effects are on the same layouts, so the contrast is
-//!   taken per layout (its difference of differences; for the ratio, the linearised log ratio), with
-//!   Student's t on the layouts.
+//!   taken per layout (its difference of differences; for the ratio, the difference of its log ratios),
+//!   with Student's t on the layouts.
 //! - Maps as replicates, K a map column (map sizes): the effects are on layouts of their own, so the
 //!   contrast of the two is Welch's.
 //!
@@ -257,21 +257,15 @@ impl Sides<'_> {
         side.iter().find(|(k, _)| k == l).map(|(_, v)| *v)
     }
 
-    fn mean(side: &[(Layout, f64)]) -> f64 {
-        side.iter().map(|(_, v)| v).sum::<f64>() / side.len() as f64
-    }
-
     /// The layout's difference of the value's mean from the baseline's.
     fn difference(&self, l: &Layout) -> Option<f64> {
         Some(Self::get(self.value, l)? - Self::get(self.baseline, l)?)
     }
 
-    /// The layout's term of the linearised log ratio of the two means over layouts.
-    fn log_ratio_term(&self, l: &Layout) -> Option<f64> {
-        Some(
-            Self::get(self.value, l)? / Self::mean(self.value)
-                - Self::get(self.baseline, l)? / Self::mean(self.baseline),
-        )
+    /// The layout's log ratio of the value's mean to the baseline's (none where either is not positive).
+    fn log_ratio(&self, l: &Layout) -> Option<f64> {
+        let (a, b) = (Self::get(self.value, l)?, Self::get(self.baseline, l)?);
+        (a > 0.0 && b > 0.0).then(|| (a / b).ln())
     }
 }
 
@@ -281,8 +275,8 @@ type ContrastIntervals = ((f64, f64), (f64, f64), String);
 /// The contrast over layouts of two paired effects, at the level (`one`) and at the first level
 /// (`zero`), and the two ratios. On the same layouts (`separate` false) the contrast is taken per layout;
 /// on layouts of their own (`separate`: the key is a map column), Welch's. The ratio of ratios is the
-/// exponential of the log ratios' contrast, whose per-layout terms are the linearised (influence) terms
-/// of each log mean.
+/// exponential of the contrast of the layouts' log ratios, as each ratio over layouts is the geometric
+/// mean of its layouts' ratios.
 fn layout_contrast(
     one: Sides,
     zero: Sides,
@@ -298,8 +292,8 @@ fn layout_contrast(
             false,
         );
         let (l, _) = layout_difference(
-            &by_class(one.value, |l| one.log_ratio_term(l)),
-            &by_class(zero.value, |l| zero.log_ratio_term(l)),
+            &by_class(one.value, |l| one.log_ratio(l)),
+            &by_class(zero.value, |l| zero.log_ratio(l)),
             false,
         );
         let half = t(l) * l.variance.sqrt();
@@ -307,15 +301,13 @@ fn layout_contrast(
             dd,
             (rr * (-half).exp(), rr * half.exp()),
             "maps as replicates, each level of the key on layouts of its own: Welch's t on the two effects' layouts \
-             (the ratio of ratios on the linearised log ratios)"
+             (the ratio of ratios on the layouts' log ratios)"
                 .to_string(),
         ));
     }
     // The same layouts at both levels: the contrast of each layout.
     let d = Stratified::of(&by_class(one.value, |l| Some(one.difference(l)? - zero.difference(l)?)));
-    let l = Stratified::of(&by_class(one.value, |l| {
-        Some(one.log_ratio_term(l)? - zero.log_ratio_term(l)?)
-    }));
+    let l = Stratified::of(&by_class(one.value, |l| Some(one.log_ratio(l)? - zero.log_ratio(l)?)));
     if d.layouts < crate::stats::layouts::MIN_LAYOUTS {
         return Err(ConfigError::option(
             "maps",
@@ -329,7 +321,7 @@ fn layout_contrast(
         (rr * (-half).exp(), rr * half.exp()),
         format!(
             "maps as replicates, {} layouts at both levels: Student's t on each layout's difference of differences \
-             (the ratio of ratios on the linearised log ratios)",
+             (the ratio of ratios on the layouts' log ratios)",
             d.layouts
         ),
     ))

@@ -112,7 +112,7 @@ enum Job {
     Improvement(Population, usize),
     /// A difference over `maps` layouts of layout SD `ratio` seed SDs.
     Layouts(LayoutMethod, usize, f64, usize),
-    /// Fieller's ratio over layouts.
+    /// The ratio over layouts (the geometric mean of the layouts' ratios, t on their logs).
     LayoutRatio(usize, f64, usize),
 }
 
@@ -195,7 +195,7 @@ pub fn simulated(opts: &CoverageOptions) -> Result<Vec<Cell>, ConfigError> {
                 ),
                 Job::LayoutRatio(m, ratio, n) => (
                     "ratio",
-                    "Fieller's, on the layout means (df = M - 1)",
+                    "t on the layouts' log ratios (df = M - 1)",
                     layouts(m, ratio),
                     n,
                     layout_ratio_coverage(m, n, ratio * SEED_SD, r, &mut rng),

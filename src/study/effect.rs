@@ -161,6 +161,16 @@ pub(crate) fn effect_panel(
     }
     let mut fig = CurveFigure::new(String::new(), series);
     annotate(&mut fig, o, panel, &baseline, counts);
+    let unbounded = fig
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .any(|p| !p.2.is_finite() || !p.3.is_finite() || (o.effect == Effect::Ratio && p.2 <= 0.0));
+    if unbounded {
+        let why =
+            "an interval drawn to the axis's edge is unbounded there: a layout's mean is 0, so its ratio has no log";
+        fig.note = Some(fig.note.take().map_or(why.to_string(), |n| format!("{n}; {why}")));
+    }
     // Every value of x as a tick: the figure's x scale keeps them, or drops them on a long linear axis.
     fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
     Ok((fig, drawn))
@@ -306,16 +316,16 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
     fig.note = Some(notes.join("; "));
 }
 
-/// The words of a compare's interval method for one effect: over layouts, the t (or Fieller's) interval
+/// The words of a compare's interval method for one effect: over layouts, the t interval
 /// of a difference (or ratio) on M layouts; else the stratified bootstrap.
 fn method_of_effect(method: &str, effect: Effect) -> String {
     match method.split_once(": ") {
         Some((over, _)) if over.starts_with("maps as replicates") => {
             let how = match effect {
                 Effect::Difference => "Student's t on the layout means",
-                Effect::Ratio => "Fieller's interval on the layout means",
+                Effect::Ratio => "t on the layouts' log ratios (their geometric mean)",
             };
-            format!("{over}: 95% intervals by {how}")
+            format!("{over}: 95% intervals, {how}")
         }
         _ => "95% stratified-bootstrap intervals".to_string(),
     }

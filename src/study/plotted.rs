@@ -378,7 +378,12 @@ pub(crate) fn check_log(fig: &CurveFigure, opts: &PlotOptions) -> Result<(), Con
             "the x axis has a value at or below 0, which a log axis cannot show",
         ));
     }
-    if opts.log_y && (points().any(|p| p.1 <= 0.0 || p.2 <= 0.0) || fig.references.iter().any(|r| r.0 <= 0.0)) {
+    // A ratio's interval may be unbounded (a layout whose mean is 0 has no log ratio): drawn to the axis's
+    // edge. Only a value drawn at or below 0 cannot be.
+    let ends_count = !(opts.kind == Kind::Effect && opts.effect == Effect::Ratio);
+    if opts.log_y
+        && (points().any(|p| p.1 <= 0.0 || (ends_count && p.2 <= 0.0)) || fig.references.iter().any(|r| r.0 <= 0.0))
+    {
         // What can be at or below 0 depends on what is drawn, and so does the way out.
         let why = match (opts.kind, opts.effect) {
             (Kind::Effect, Effect::Difference) => {
