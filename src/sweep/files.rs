@@ -20,6 +20,11 @@ use crate::export::sweep::{
 use crate::export::{CsvSink, ParamColumns, csv_bytes};
 use crate::run::{Phase, Window};
 
+/// The format of the files a sweep makes from its journal: raised whenever their bytes change for the
+/// same journal (a column added), so that a complete sweep made by an older rgoal has its files made
+/// again. 2: `metrics.csv` gained `greedy` and `greedy_main`.
+pub(crate) const FILES_FORMAT: u32 = 2;
+
 /// The seed of the bootstrap resampling; each (grid point, window) gets its own stream from it.
 const BOOTSTRAP_SEED: u64 = 0xB007_5743;
 
@@ -408,6 +413,7 @@ pub(crate) fn write_outputs(
     }
     let made = Manifest {
         files_made: Some(true),
+        files_format: Some(FILES_FORMAT),
         files: sums,
         ..manifest.clone()
     };

@@ -46,6 +46,11 @@ pub(crate) struct Manifest {
     /// than the checksums, whose files can be checked only by making them again.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub files_made: Option<bool>,
+    /// The format of the files made from the journal ([`super::files::FILES_FORMAT`] when this rgoal
+    /// made them; absent before the formats were numbered): a complete sweep of an older format has its
+    /// files made again, as this rgoal writes them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub files_format: Option<u32>,
     /// Each map as written in the config, and its grid's fingerprint.
     pub maps: BTreeMap<String, String>,
     /// Each map's best score possible in the main phase (optimal routes), for `metrics.csv`.
@@ -302,6 +307,7 @@ mod tests {
             runs_failed: 0,
             base_seed: 0,
             files_made: Some(false),
+            files_format: None,
             maps: BTreeMap::from([("m.txt".to_string(), "00ff".to_string())]),
             best_possible: BTreeMap::new(),
             files: BTreeMap::new(),

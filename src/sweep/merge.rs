@@ -106,6 +106,7 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         runs_done: entries.len() as u64,
         runs_failed,
         files_made: Some(false),
+        files_format: None,
         files: Default::default(),
         ..first.clone()
     };

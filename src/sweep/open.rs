@@ -216,6 +216,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         runs_failed: 0,
         base_seed: spec.base_seed,
         files_made: Some(false),
+        files_format: None,
         maps: spec
             .maps
             .iter()

@@ -13,6 +13,7 @@
 
 use std::path::Path;
 
+use super::files::FILES_FORMAT;
 use super::grow::GROWN_FILE;
 use super::journal;
 use super::manifest::{self, Manifest};
@@ -141,6 +142,12 @@ pub(crate) fn stale_files(dir: &Path, manifest: &Manifest, runs_file: &str) -> O
         None => return Some("an older rgoal made its files, without checksums".into()),
         Some(false) => return Some("the invocation that was making its files stopped before it ended".into()),
         Some(true) => {}
+    }
+    if manifest.files_format != Some(FILES_FORMAT) {
+        return Some(format!(
+            "its files are of an older format than this rgoal's ({}; {FILES_FORMAT} adds metrics.csv's greedy columns)",
+            manifest.files_format.map_or("1".to_string(), |f| f.to_string())
+        ));
     }
     if !manifest.files.contains_key(runs_file) {
         return Some(format!("its manifest lists no {runs_file}"));
