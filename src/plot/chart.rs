@@ -147,6 +147,24 @@ where
     Ok(())
 }
 
+/// A log axis's labelled values between 10^lo and 10^hi: 1, 2 and 5 times the powers of ten, or, where
+/// that labels fewer than four values (an axis of less than a decade or two, as a ratio's often is),
+/// 1, 1.5, 2, 3, 4, 6 and 8 times them, so that the axis can be read without counting minor ticks.
+pub(crate) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let within = |ms: &[f64]| -> Vec<f64> {
+        (lo.floor() as i32..=hi.ceil() as i32)
+            .flat_map(|e| ms.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| (lo..=hi).contains(&v.log10()))
+            .collect()
+    };
+    let sparse = within(&[1.0, 2.0, 5.0]);
+    if sparse.len() >= 4 {
+        sparse
+    } else {
+        within(&[1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0])
+    }
+}
+
 /// The x axis's ticks at given values (a parameter's), with their labels, under the plot area.
 fn draw_ticks<'a, DB: DrawingBackend + 'a>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
@@ -164,32 +182,19 @@ where
             plotters::style::text_anchor::HPos::Right,
             plotters::style::text_anchor::VPos::Center,
         ));
-        let (lo, hi) = (a.y0.floor() as i32, a.y1.ceil() as i32);
-        for e in lo..=hi {
-            for m in [1.0, 2.0, 5.0] {
-                let v = m * 10f64.powi(e);
-                let y = v.log10();
-                if y < a.y0 || y > a.y1 {
-                    continue;
-                }
-                let (px, py) = chart.backend_coord(&(a.x0, y));
-                let (px, py) = (px - bx, py - by);
-                area.draw(&PathElement::new(vec![(px - 6, py), (px, py)], BLACK.stroke_width(1)))?;
-                area.draw(&Text::new(human(v), (px - 10, py), style.clone()))?;
-            }
+        for v in log_ticks(a.y0, a.y1) {
+            let (px, py) = chart.backend_coord(&(a.x0, v.log10()));
+            let (px, py) = (px - bx, py - by);
+            area.draw(&PathElement::new(vec![(px - 6, py), (px, py)], BLACK.stroke_width(1)))?;
+            area.draw(&Text::new(human(v), (px - 10, py), style.clone()))?;
         }
     }
-    // A log x axis without given ticks: 1, 2 and 5 times the powers of ten, as the y axis.
+    // A log x axis without given ticks: as the y axis's.
     let decades: Vec<(f64, String)>;
     let ticks = match (&fig.x_ticks, a.log_x) {
         (Some(t), _) => t,
         (None, true) => {
-            let (lo, hi) = (a.x0.floor() as i32, a.x1.ceil() as i32);
-            decades = (lo..=hi)
-                .flat_map(|e| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(e)))
-                .filter(|v| (a.x0..=a.x1).contains(&v.log10()))
-                .map(|v| (v, human(v)))
-                .collect();
+            decades = log_ticks(a.x0, a.x1).into_iter().map(|v| (v, human(v))).collect();
             &decades
         }
         (None, false) => return Ok(()),
@@ -275,7 +280,33 @@ where
         (None, false) => mesh.x_label_formatter(&x_format),
         _ => mesh.x_label_formatter(&no_label),
     };
+    // An axis whose ticks `draw_ticks` draws has neither the mesh's tick marks nor its grid lines, which
+    // sit at evenly spaced values of the transformed axis (between 1 and 1.5, or halfway from 1 to 4 on
+    // a categorical axis) and would read as ticks that name no value; its grid lines are drawn here at
+    // its own ticks.
+    let (own_x, own_y) = (fig.x_ticks.is_some() || log_x, log_y);
+    if own_x {
+        mesh.disable_x_mesh().x_labels(0);
+    }
+    if own_y {
+        mesh.disable_y_mesh().y_labels(0);
+    }
     mesh.draw()?;
+    let grid = RGBColor(210, 210, 210).stroke_width(1);
+    if own_y {
+        for v in log_ticks(a.y0, a.y1) {
+            chart.draw_series(LineSeries::new([(a.x0, v.log10()), (a.x1, v.log10())], grid))?;
+        }
+    }
+    if own_x {
+        let xs: Vec<f64> = match &fig.x_ticks {
+            Some(t) => t.iter().map(|(x, _)| a.tx(*x)).collect(),
+            None => log_ticks(a.x0, a.x1).into_iter().map(f64::log10).collect(),
+        };
+        for x in xs {
+            chart.draw_series(LineSeries::new([(x, a.y0), (x, a.y1)], grid))?;
+        }
+    }
 
     let style_of = |i: usize, s: &Series| s.style_at(i);
     // Each unit's own line (a layout under its curve over layouts), thin and faint, beneath everything.
@@ -339,4 +370,27 @@ where
             });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(lo: f64, hi: f64) -> Vec<String> {
+        log_ticks(lo.log10(), hi.log10()).into_iter().map(human).collect()
+    }
+
+    #[test]
+    fn a_log_axis_of_a_ratio_is_labelled_densely_enough_to_read() {
+        // The exploration study's effect axis, 0.55 to 4.3: 1, 2 and 5 would label only 1 and 2.
+        assert_eq!(labels(0.55, 4.3), ["0.6", "0.8", "1", "1.5", "2", "3", "4"]);
+    }
+
+    #[test]
+    fn a_log_axis_of_decades_keeps_one_two_five() {
+        assert_eq!(
+            labels(0.001, 0.2),
+            ["0.001", "0.002", "0.005", "0.01", "0.02", "0.05", "0.1", "0.2"]
+        );
+    }
 }

@@ -290,18 +290,26 @@ fn annotate(fig: &mut CurveFigure, o: &EffectOptions, panel: &str, baseline: &st
     fig.y_from_zero = false;
     fig.x_label = o.x.to_string();
     // The intervals drawn are of the effect drawn: the method's words for it.
+    let over_layouts = method.starts_with("maps as replicates");
     let method = method_of_effect(&method, o.effect);
     let mean = if censored > 0 { "restricted mean" } else { "mean" };
-    // The metric is the title's; the axis says what the number is.
-    fig.y_label = match o.effect {
-        Effect::Ratio => format!("ratio of the {mean} to {} = {baseline}'s", o.by),
-        Effect::Difference => format!("difference of the {mean} from {} = {baseline}'s", o.by),
+    // The metric is the title's; the axis says what the number is: over layouts a ratio is
+    // the geometric mean of each layout's ratio of means, not a ratio of two pooled means.
+    fig.y_label = match (o.effect, over_layouts) {
+        (Effect::Ratio, false) => format!("ratio of the {mean} to {} = {baseline}'s", o.by),
+        (Effect::Ratio, true) => format!("ratio to {} = {baseline}'s (geometric mean over layouts)", o.by),
+        (Effect::Difference, _) => format!("difference of the {mean} from {} = {baseline}'s", o.by),
     };
     fig.references.push((
         o.effect.none(),
         format!("no effect ({} {})", o.effect.name(), o.effect.none()),
     ));
-    let mut notes = vec![per_point, method];
+    // Over layouts the method's words already count the layouts and seeds.
+    let mut notes = if over_layouts {
+        vec![method]
+    } else {
+        vec![per_point, method]
+    };
     if o.metric.lower_is_better() {
         notes.push(format!(
             "lower is better: below the dashed line {} needs fewer steps than {} = {baseline}",
