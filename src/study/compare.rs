@@ -466,12 +466,13 @@ fn coarse(opts: &CompareOptions, rows: &[&MetricsRow], values: &[Compared]) -> V
             && bin > 0.0
             && *median <= 3.0 * bin
         {
+            let windows = (median / bin).ceil();
             out.push(format!(
-                "{} = {}: half of its runs reach half the best score within {} windows of {} steps: {} is a \
-                 window's end, so it tells apart only a few values here (give the sweep a smaller bin)",
+                "{} = {}: half of its runs reach half the best score within {windows} window{} of {} steps: {} is \
+                 a window's end, so it tells apart only a few values here (give the sweep a smaller bin)",
                 opts.by,
                 v.value,
-                (median / bin).ceil(),
+                if windows == 1.0 { "" } else { "s" },
                 bin,
                 opts.metric
             ));

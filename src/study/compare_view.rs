@@ -220,7 +220,7 @@ impl Comparison {
 }
 
 /// A number for the table: a step count as a whole number, a score with 5 decimals.
-fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     if x.abs() >= 1000.0 {
         format!("{x:.0}")
     } else {

@@ -22,6 +22,7 @@ use serde::Serialize;
 use super::StudyError;
 use super::compare::{CompareOptions, Compared, Comparison, Estimate, compare_rows, read_joined};
 use super::compare_stats::{EffectBasis, Layout, percentile_interval};
+use super::compare_view::number;
 use super::select::{distinct, numeric_order};
 use crate::base::ConfigError;
 use crate::export::ParamColumns;
@@ -124,6 +125,52 @@ pub fn contrasts(dirs: &[PathBuf], opts: &CompareOptions, key: &str) -> Result<V
         }
     }
     Ok(out)
+}
+
+/// Contrasts for a person at a terminal: a line per contrast, its numbers rounded as compare's
+/// table rounds them (a step count whole, a score to 5 decimals).
+pub fn to_human(found: &[Contrast]) -> String {
+    let mut s = String::new();
+    let mut last_header = String::new();
+    for c in found {
+        let stratum = c
+            .within
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let header = format!(
+            "{} of {} = V against {} = {}, at {} = L against {} = {}{}{}\n  ({})\n",
+            c.metric,
+            c.by,
+            c.by,
+            c.baseline,
+            c.key,
+            c.key,
+            c.level_baseline,
+            if stratum.is_empty() { "" } else { "; within " },
+            stratum,
+            c.method
+        );
+        if header != last_header {
+            s.push_str(&header);
+            s.push_str(&format!(
+                "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
+                "V", "L", "difference at L", "difference of differences", "ratio of ratios"
+            ));
+            last_header = header;
+        }
+        let e = |e: &Estimate| format!("{} [{}, {}]", number(e.estimate), number(e.low), number(e.high));
+        s.push_str(&format!(
+            "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
+            c.value,
+            c.level,
+            e(&c.differences.0),
+            e(&c.difference_of_differences),
+            e(&c.ratio_of_ratios)
+        ));
+    }
+    s
 }
 
 /// ", within A = a, B = b" for a stratum's messages (nothing for none).

@@ -418,8 +418,8 @@ fn compare_resamples_generated_maps_as_replicates() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
         text.contains(
-            "maps as replicates, 4 layouts x 3 seeds: difference and ratio by Student's t on the layouts' \
-                       differences"
+            "maps as replicates, 4 layouts x 3 seeds: difference by Student's t on the layouts' \
+                       differences, ratio the geometric mean of the layouts' ratios by t on their logs"
         ) && text.contains("12 (3 x 4)"),
         "{text}"
     );

@@ -13,7 +13,7 @@ use rgoal::base::{check_output, same_output, write_file};
 use rgoal::plot::render_curves_as;
 use rgoal::study::agree::agree;
 use rgoal::study::compare::{CompareOptions, Group, compare_dirs, compare_within};
-use rgoal::study::contrast::{Contrast, contrasts};
+use rgoal::study::contrast::{contrasts, to_human as contrasts_text};
 use rgoal::study::coverage::{self, CoverageOptions};
 use rgoal::study::tidy;
 
@@ -70,7 +70,7 @@ pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
             "contrasts": found,
             "rows": table.to_json(),
         });
-        return print_result(args.json, &json, || contrast_text(&found));
+        return print_result(args.json, &json, || contrasts_text(&found));
     }
     if !args.within.is_empty() {
         let groups = compare_within(&args.dirs, &opts)?;
@@ -121,51 +121,6 @@ fn write_csv(path: Option<&Path>, table: &tidy::Tidy) -> Result<(), Error> {
         print_note(&format!("wrote {} ({} rows)", path.display(), table.rows.len()))?;
     }
     Ok(())
-}
-
-/// Contrasts for a person at a terminal: a line per contrast.
-fn contrast_text(found: &[Contrast]) -> String {
-    let mut s = String::new();
-    let mut last_header = String::new();
-    for c in found {
-        let stratum = c
-            .within
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let header = format!(
-            "{} of {} = V against {} = {}, at {} = L against {} = {}{}{}\n  ({})\n",
-            c.metric,
-            c.by,
-            c.by,
-            c.baseline,
-            c.key,
-            c.key,
-            c.level_baseline,
-            if stratum.is_empty() { "" } else { "; within " },
-            stratum,
-            c.method
-        );
-        if header != last_header {
-            s.push_str(&header);
-            s.push_str(&format!(
-                "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
-                "V", "L", "difference at L", "difference of differences", "ratio of ratios"
-            ));
-            last_header = header;
-        }
-        let e = |e: &rgoal::study::compare::Estimate| format!("{:.5} [{:.5}, {:.5}]", e.estimate, e.low, e.high);
-        s.push_str(&format!(
-            "{:>10} {:>10} {:>36} {:>36} {:>36}\n",
-            c.value,
-            c.level,
-            e(&c.differences.0),
-            e(&c.difference_of_differences),
-            e(&c.ratio_of_ratios)
-        ));
-    }
-    s
 }
 
 pub(super) fn cmd_agree(args: AgreeArgs) -> Result<(), Error> {
