@@ -1,5 +1,6 @@
-//! Every command written in a code block of the README or the guide (`docs/`) parses with this command
-//! line, so that a renamed flag or subcommand cannot leave the documentation behind.
+//! Every command written in a code block of the README, the guide (`docs/`) or a study's notes
+//! (`scripts/sweeps/NAME.md`) parses with this command line, so that a renamed flag or subcommand cannot
+//! leave the documentation behind; and the guide's account of each study is its notes, word for word.
 
 use std::path::{Path, PathBuf};
 
@@ -18,7 +19,20 @@ fn documents() -> Vec<PathBuf> {
         .collect();
     guide.sort();
     files.extend(guide);
+    files.extend(notes());
     files
+}
+
+/// The studies' notes, `scripts/sweeps/NAME.md`: what the report opens each study with.
+fn notes() -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut notes: Vec<PathBuf> = std::fs::read_dir(root.join("scripts/sweeps"))
+        .expect("scripts/sweeps/ exists")
+        .map(|e| e.expect("a readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    notes.sort();
+    notes
 }
 
 /// The rgoal command lines of a document's `sh` and `console` code blocks: each line that runs
@@ -208,4 +222,36 @@ fn every_link_in_the_docs_resolves() {
         "statistics-intervals-that-mean-what-they-say"
     );
     assert_eq!(anchor("`rgoal run`"), "rgoal-run");
+}
+
+/// Text with every run of white space one space: a paragraph as Markdown reads it, however wrapped.
+fn one_spaced(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The guide's page of studies shows each study's figure and then says what the report says of it: every
+/// paragraph of the study's notes, word for word (a number updated in one and not the other was how the
+/// page and the report came to disagree).
+#[test]
+fn the_guide_quotes_every_studys_notes() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let guide = std::fs::read_to_string(root.join("docs/studies.md")).unwrap();
+    let flat = one_spaced(&guide);
+    let mut quoted = 0;
+    for note in notes() {
+        let name = note.file_stem().unwrap().to_str().unwrap();
+        if !guide.contains(&format!("](../results/{name}.png)")) {
+            continue;
+        }
+        quoted += 1;
+        for paragraph in std::fs::read_to_string(&note).unwrap().split("\n\n") {
+            let paragraph = one_spaced(paragraph);
+            assert!(
+                flat.contains(&paragraph),
+                "docs/studies.md shows results/{name}.png but not this paragraph of {}: {paragraph}",
+                note.display()
+            );
+        }
+    }
+    assert!(quoted >= 6, "docs/studies.md shows {quoted} studies' figures");
 }

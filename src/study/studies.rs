@@ -74,12 +74,14 @@ pub(crate) const STUDIES: [Study; 6] = [
     Study {
         name: "exploration",
         question: "does the exploration rule matter for RGoal, and does its effect depend on the depth and the maze's size?",
-        // rgoal plot DIR --kind effect --x depth --by policy --col map_width
+        // rgoal plot DIR --kind effect --x depth --by policy --col map_width --log-y (a ratio: 0.5 and 2
+        // are as far from 1)
         plot: || PlotOptions {
             kind: Kind::Effect,
             x: Some("depth".into()),
             by: Some("policy".into()),
             col: Some("map_width".into()),
+            log_y: true,
             ..PlotOptions::default()
         },
     },
