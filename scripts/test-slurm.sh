@@ -89,7 +89,8 @@ sinfo -h -o %T | grep -qx idle || { say "FAILED: the node did not come up"; cat 
 say "single-node Slurm $(slurmctld -V | cut -d' ' -f2) up on $host with $(nproc) CPUs"
 
 cargo build --release --quiet
-export RGOAL=$PWD/target/release/rgoal
+# Where cargo put it: under CARGO_TARGET_DIR when that is set (a CI's shared target), else target/.
+export RGOAL=${CARGO_TARGET_DIR:-$PWD/target}/release/rgoal
 # About 2 minutes of work per shard on one CPU here: more than the time limit (which Slurm enforces 60 to
 # 90 s after the start), so the shards are cut.
 config=$work/sweep.toml
