@@ -43,15 +43,18 @@ pub(crate) fn register_fonts() {
     });
 }
 
-/// Okabe and Ito's colour-blind-safe palette, black last.
+/// The series' colours: Okabe and Ito's colour-blind-safe palette where its colours stand out on white,
+/// the rest darkened so that every line has at least 3:1 contrast with the background (WCAG's
+/// minimum for a graphic's parts): their orange (2.2:1) is an ochre, their sky blue (2.3:1) a wine and
+/// their yellow (1.3:1) a grey; black last.
 pub const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),   // blue
     RGBColor(213, 94, 0),    // vermillion
     RGBColor(0, 158, 115),   // bluish green
     RGBColor(204, 121, 167), // reddish purple
-    RGBColor(230, 159, 0),   // orange
-    RGBColor(86, 180, 233),  // sky blue
-    RGBColor(240, 228, 66),  // yellow
+    RGBColor(160, 110, 0),   // ochre
+    RGBColor(136, 34, 85),   // wine
+    RGBColor(110, 110, 110), // grey
     RGBColor(0, 0, 0),       // black
 ];
 
@@ -79,4 +82,35 @@ pub(crate) fn encode_png(rgb: &[u8], width: u32, height: u32) -> Vec<u8> {
         .write_image(rgb, width, height, image::ColorType::Rgb8)
         .expect("encoding a well-sized RGB buffer to memory cannot fail");
     out
+}
+
+#[cfg(test)]
+mod palette_tests {
+    use super::PALETTE;
+
+    /// WCAG 2's contrast ratio of two colours: (L1 + 0.05) / (L2 + 0.05) of their relative luminances.
+    fn contrast(a: (u8, u8, u8), b: (u8, u8, u8)) -> f64 {
+        let channel = |c: u8| {
+            let c = f64::from(c) / 255.0;
+            if c <= 0.03928 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        let lum = |(r, g, b): (u8, u8, u8)| 0.2126 * channel(r) + 0.7152 * channel(g) + 0.0722 * channel(b);
+        let (x, y) = (lum(a), lum(b));
+        (x.max(y) + 0.05) / (x.min(y) + 0.05)
+    }
+
+    #[test]
+    fn every_line_colour_has_three_to_one_contrast_on_white() {
+        for c in PALETTE {
+            let ratio = contrast((c.0, c.1, c.2), (255, 255, 255));
+            assert!(ratio >= 3.0, "{c:?} has {ratio:.2}:1 on white");
+        }
+        // The formula as WCAG gives it: black on white is 21:1, Okabe and Ito's yellow 1.32:1.
+        assert!((contrast((0, 0, 0), (255, 255, 255)) - 21.0).abs() < 1e-9);
+        assert!((contrast((240, 228, 66), (255, 255, 255)) - 1.32).abs() < 0.01);
+    }
 }
