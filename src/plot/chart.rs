@@ -232,8 +232,9 @@ where
         .build_cartesian_2d(a.x0..a.x1, a.y0..a.y1)?)
 }
 
-/// The bands, the curves (with markers on a parameter's axis) and the reference lines.
-fn draw_data<'a, DB: DrawingBackend + 'a>(
+/// The axes, their labels and the grid: the mesh's, except on an axis whose ticks `draw_ticks` draws
+/// (log, or at given values), whose grid lines are drawn at its own ticks.
+fn draw_mesh<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     fig: &CurveFigure,
     a: &Axes,
@@ -307,7 +308,20 @@ where
             chart.draw_series(LineSeries::new([(x, a.y0), (x, a.y1)], grid))?;
         }
     }
+    Ok(())
+}
 
+/// The bands, the curves (with markers on a parameter's axis) and the reference lines.
+fn draw_data<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    fig: &CurveFigure,
+    a: &Axes,
+    z: Sizes,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    draw_mesh(chart, fig, a, z)?;
     let style_of = |i: usize, s: &Series| s.style_at(i);
     // Each unit's own line (a layout under its curve over layouts), thin and faint, beneath everything.
     for (parent, points) in &fig.units {

@@ -1,84 +1,65 @@
-//! A report's statistics: the comparison of each axis as `rgoal compare DIR --by AXIS` prints it, and
-//! the measured coverage of the sweep's interval method at its seed count.
-
-use std::path::Path;
+//! A report's statistics: the comparison of each axis by each fair metric, as `rgoal compare DIR --by
+//! AXIS --metric M` computes it, in numbers for people (three significant figures), with each setting's
+//! spread; and the measured coverage of the sweep's interval method at its seed count.
 
 use rayon::prelude::*;
 
 use super::document::{Block, Inline, code, heading, table, text};
-use super::sweep::{SHOWN, highest_and_lowest};
+use super::extremes::{SHOWN, highest_and_lowest};
+use super::verdict::Comparisons;
 use crate::base::rng::seeded_stream;
+use crate::plot::human;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{Population, coverage};
-use crate::study::StudyError;
-use crate::study::compare::{CompareOptions, Estimate, Metric, RESAMPLES, compare_dirs};
+use crate::study::compare::{Compared, Comparison, Estimate, RESAMPLES};
 
-/// The comparison of the final score along each of `axes`.
-pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, StudyError> {
+/// A table per axis and metric of `compared`: each value's runs, mean, spread (SD, min and max), IQM,
+/// P(value > baseline), and the difference and ratio of means with their intervals.
+pub(crate) fn comparisons(compared: &Comparisons) -> Vec<Block> {
     let mut blocks = Vec::new();
-    for axis in axes {
-        let opts = CompareOptions {
-            by: axis.clone(),
-            metric: Metric::Final,
-            resamples: RESAMPLES,
-            ..CompareOptions::default()
+    for (axis, metric, c) in compared {
+        blocks.push(Block::Heading(4, format!("{metric} by {axis}")));
+        let c = match c {
+            Ok(c) => c,
+            Err(why) => {
+                blocks.push(Block::Paragraph(vec![
+                    Inline::Warning("Not compared: ".into()),
+                    text(why.clone()),
+                ]));
+                continue;
+            }
         };
-        let c = compare_dirs(&[dir.to_path_buf()], &opts)?;
-        let est = |e: Option<Estimate>| {
-            e.map_or("-".to_string(), |e| {
-                format!("{:.4} [{:.4}, {:.4}]", e.estimate, e.low, e.high)
-            })
-        };
-        let rows: Vec<Vec<String>> = c
-            .values
-            .iter()
-            .map(|v| {
-                vec![
-                    v.value.clone(),
-                    if c.maps_resampled {
-                        format!("{} ({} x {})", v.n, v.seeds, v.maps)
-                    } else {
-                        v.n.to_string()
-                    },
-                    format!("{:.5}", v.mean),
-                    match (v.iqm, v.iqm_low, v.iqm_high) {
-                        (Some(i), Some(l), Some(h)) => format!("{i:.5} [{l:.5}, {h:.5}]"),
-                        _ => "-".into(),
-                    },
-                    if v.is_baseline {
-                        "baseline".into()
-                    } else {
-                        match (v.p_improvement, v.p_low, v.p_high) {
-                            (Some(p), Some(l), Some(h)) => format!("{p:.3} [{l:.3}, {h:.3}]"),
-                            _ => "-".into(),
-                        }
-                    },
-                    est(v.difference),
-                    est(v.ratio),
-                ]
+        let rows: Vec<Vec<String>> = c.values.iter().map(|v| row(c, v)).collect();
+        // Each row carries its mean, unrounded, in a last cell while the extremes are chosen.
+        let (baseline, others): (Vec<_>, Vec<_>) = rows.into_iter().zip(&c.values).partition(|(_, v)| v.is_baseline);
+        let baseline: Vec<Vec<String>> = baseline.into_iter().map(|(r, _)| r).collect();
+        let others: Vec<Vec<String>> = others
+            .into_iter()
+            .map(|(mut r, v)| {
+                r.push(v.mean.to_string());
+                r
             })
             .collect();
-        // The baseline first, then the other values; past the page's size, the extremes by mean.
-        let (baseline, others): (Vec<_>, Vec<_>) = rows.into_iter().zip(&c.values).partition(|(_, v)| v.is_baseline);
-        let (baseline, others): (Vec<Vec<String>>, Vec<Vec<String>>) = (
-            baseline.into_iter().map(|(r, _)| r).collect(),
-            others.into_iter().map(|(r, _)| r).collect(),
-        );
-        let (others, left_out) = highest_and_lowest(others, |r| r[2].parse().unwrap_or(f64::NAN));
+        let (mut others, left_out) =
+            highest_and_lowest(others, |r| r.last().and_then(|m| m.parse().ok()).unwrap_or(f64::NAN));
+        for r in &mut others {
+            r.pop();
+        }
         let rows: Vec<Vec<String>> = baseline.into_iter().chain(others).collect();
-        let how = &c.method;
         let strata = if c.strata_axes.is_empty() {
             "none".to_string()
         } else {
             c.strata_axes.join(", ")
         };
-        blocks.push(Block::Heading(4, format!("final by {axis}")));
         let mut note = vec![
             text(format!(
-                "Strata: {strata}; {how}; a bootstrap draws {RESAMPLES} resamples; "
+                "{}{}. Strata: {strata}; {}; ",
+                metric.label(),
+                if c.lower_is_better { " (lower is better)" } else { "" },
+                c.method
             )),
-            code(format!("rgoal compare DIR --by {axis}")),
-            text("."),
+            code(format!("rgoal compare DIR --by {axis} --metric {metric}")),
+            text(" gives these numbers in full."),
         ];
         if left_out > 0 {
             note.push(text(format!(
@@ -96,25 +77,91 @@ pub(crate) fn comparisons(dir: &Path, axes: &[String]) -> Result<Vec<Block>, Stu
                 text(w.clone()),
             ]));
         }
-        let better = format!("P(better than {})", c.baseline);
+        let better = format!(
+            "P({axis} = v {} {axis} = {}) [95%]",
+            if c.lower_is_better { "<" } else { ">" },
+            c.baseline
+        );
+        let ratio = if c.maps_resampled {
+            "ratio (geometric mean over layouts) [95%]"
+        } else {
+            "ratio of means [95%]"
+        };
         blocks.push(table(
             &[
                 axis,
                 "runs",
                 "mean",
+                "SD",
+                "min to max",
                 "IQM [95%]",
                 &better,
-                "difference [95%]",
-                "ratio [95%]",
+                "difference of means [95%]",
+                ratio,
             ],
             rows,
         ));
     }
     if blocks.is_empty() {
-        return Ok(blocks);
+        return blocks;
     }
     blocks.insert(0, heading("Comparisons"));
-    Ok(blocks)
+    blocks.insert(
+        1,
+        Block::Note(vec![text(format!(
+            "A bootstrap interval (IQM, P) draws {RESAMPLES} resamples; the config's bootstrap key sets the \
+             resamples of the sweep's own curve bands, not these."
+        ))]),
+    );
+    blocks
+}
+
+/// A value's row of a comparison table: its value, runs, mean, SD, min to max, IQM, P(A > B), and the
+/// difference and ratio with their intervals, in three significant figures.
+fn row(c: &Comparison, v: &Compared) -> Vec<String> {
+    let est = |e: Option<Estimate>| {
+        e.map_or("-".to_string(), |e| {
+            format!("{} [{}, {}]", human(e.estimate), human(e.low), human(e.high))
+        })
+    };
+    let scores: Vec<f64> = v.strata.iter().flat_map(|(_, s)| s.iter().copied()).collect();
+    let (lo, hi) = scores
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let sd = if scores.len() > 1 {
+        human(crate::stats::std_dev(&scores))
+    } else {
+        "-".into()
+    };
+    vec![
+        v.value.clone(),
+        if c.maps_resampled {
+            format!("{} ({} x {})", v.n, v.seeds, v.maps)
+        } else {
+            v.n.to_string()
+        },
+        human(v.mean),
+        sd,
+        if scores.is_empty() {
+            "-".into()
+        } else {
+            format!("{} to {}", human(lo), human(hi))
+        },
+        match (v.iqm, v.iqm_low, v.iqm_high) {
+            (Some(i), Some(l), Some(h)) => format!("{} [{}, {}]", human(i), human(l), human(h)),
+            _ => "-".into(),
+        },
+        if v.is_baseline {
+            "baseline".into()
+        } else {
+            match (v.p_improvement, v.p_low, v.p_high) {
+                (Some(p), Some(l), Some(h)) => format!("{p:.2} [{l:.2}, {h:.2}]"),
+                _ => "-".into(),
+            }
+        },
+        est(v.difference),
+        est(v.ratio),
+    ]
 }
 
 /// Simulated samples per population for [`interval_coverage`]: its Monte Carlo standard error at 95% is
@@ -140,38 +187,64 @@ pub(crate) fn interval_coverage(method: MeanInterval, seeds: usize) -> Vec<Block
             )
         })
         .collect();
-    let holds = method.holds_from();
-    let mut first = vec![text(format!(
-        "Bands and intervals of the mean: {} (rgoal measured it to hold its level from {holds} seeds",
-        method.label()
-    ))];
-    if seeds < holds {
-        first.push(text("; "));
-        first.push(Inline::Warning(format!(
-            "this sweep has {seeds}, so its bands are indicative only"
-        )));
-    }
-    first.push(text(")."));
-    let rows = cells
+    // What the measurement says at this count, in words: the populations it holds on, and those it
+    // does not (a share below 92.5% is short of 95% by more than three of the measurement's standard
+    // errors).
+    let short: Vec<String> = cells
         .iter()
-        .map(|(p, c)| vec![p.name().to_string(), format!("{:.1}%", 100.0 * c)])
+        .filter(|(_, c)| *c < 0.925)
+        .map(|(p, c)| format!("{} on {} scores", pct(*c), p.name()))
         .collect();
+    let held: Vec<f64> = cells.iter().filter(|(_, c)| *c >= 0.925).map(|(_, c)| *c).collect();
+    let mut first = vec![text(format!("Bands and intervals of the mean: {}. ", method.label()))];
+    let at = if n == seeds {
+        format!("At this sweep's {seeds} seeds")
+    } else {
+        format!("At {n} seeds (this sweep has {seeds})")
+    };
+    let held_text = match (held.first(), held.len()) {
+        (None, _) => String::new(),
+        (Some(_), k) => format!(
+            "it covers {} to {} on {k} of the {} simulated populations",
+            pct(held.iter().copied().fold(f64::INFINITY, f64::min)),
+            pct(held.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+            cells.len()
+        ),
+    };
+    match (short.is_empty(), held_text.is_empty()) {
+        (true, _) => first.push(text(format!("{at} {held_text}: it holds its level here."))),
+        (false, true) => first.push(Inline::Warning(format!(
+            "{at} it falls short of 95% on every population ({}): its bands are indicative only.",
+            short.join(", ")
+        ))),
+        (false, false) => {
+            first.push(text(format!("{at} {held_text}, ")));
+            first.push(Inline::Warning(format!("but only {}", short.join(", "))));
+            first.push(text("."));
+        }
+    }
+    let rows = cells.iter().map(|(p, c)| vec![p.name().to_string(), pct(*c)]).collect();
     vec![
         heading("Intervals"),
         Block::Paragraph(first),
-        Block::Note(vec![
-            text(format!(
-                "Its coverage at {n} seeds{}, measured on {COVERAGE_SAMPLES} simulated samples of each population \
-                 (a share of 95% is its target; the measurement's own standard error is 0.7 points); ",
-                if n == seeds {
-                    String::new()
-                } else {
-                    format!(" (this sweep has {seeds})")
-                }
-            )),
-            code(format!("rgoal coverage --simulated --sizes {n}")),
-            text(" measures every method."),
-        ]),
-        table(&["population", &format!("coverage at n = {n}")], rows),
+        Block::Details {
+            summary: format!("The coverage of the {} at n = {n}, as measured", method.label()),
+            blocks: vec![
+                Block::Note(vec![
+                    text(format!(
+                        "Measured on {COVERAGE_SAMPLES} simulated samples of each population (a share of 95% is its \
+                         target; the measurement's own standard error is 0.7 points); "
+                    )),
+                    code(format!("rgoal coverage --simulated --sizes {n}")),
+                    text(" measures every method."),
+                ]),
+                table(&["population", &format!("coverage at n = {n}")], rows),
+            ],
+        },
     ]
+}
+
+/// A share as a percentage with one decimal.
+fn pct(share: f64) -> String {
+    format!("{:.1}%", 100.0 * share)
 }

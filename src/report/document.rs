@@ -22,6 +22,8 @@ pub struct Section {
     pub title: String,
     /// What the section says, in order.
     pub blocks: Vec<Block>,
+    /// Its headline finding for the page's summary, as (reading, finding): "better", "depth = 4 ends ...".
+    pub headline: Option<(String, String)>,
 }
 
 /// A block of a section.
@@ -42,15 +44,27 @@ pub enum Block {
         /// The rows, a cell per header.
         rows: Vec<Vec<String>>,
     },
-    /// A figure: its file stem (unique in the section, for Markdown's files), the SVG document, and
-    /// its description (the image's alternative text).
+    /// A figure: its file stem (unique in the section, for Markdown's files and the page's anchors), the
+    /// SVG document, its short name, what it shows in words, and every number it draws.
     Figure {
         /// The file stem.
         name: String,
         /// The SVG document.
         svg: String,
-        /// The image's alternative text.
+        /// The image's short name (its title and alternative text).
         alt: String,
+        /// What the figure shows, in words (the SVG's description).
+        desc: String,
+        /// Its numbers as CSV, as `rgoal plot --data` writes them.
+        data: Vec<u8>,
+    },
+    /// Matter a reader opens when they want it (a config, the provenance, a coverage table): a summary
+    /// line, and the blocks beneath it.
+    Details {
+        /// The line shown closed.
+        summary: String,
+        /// What it holds.
+        blocks: Vec<Block>,
     },
     /// Text shown as written, in a monospace block (a config).
     Preformatted(String),
@@ -98,7 +112,8 @@ pub(super) fn table(headers: &[&str], rows: Vec<Vec<String>>) -> Block {
 }
 
 /// The blocks of a short Markdown text (a study's notes): paragraphs separated by blank lines, `- `
-/// items, `#`-headings, and `code` spans; anything else is kept as text.
+/// items, `#`-headings, fenced code blocks (commands, kept as written), and `code` spans; anything else
+/// is kept as text.
 pub fn from_markdown(source: &str) -> Vec<Block> {
     let mut blocks = Vec::new();
     // The lines of the paragraph or list being read (a list item's continuations joined to it).
@@ -114,9 +129,23 @@ pub fn from_markdown(source: &str) -> Vec<Block> {
         }
         lines.clear();
     };
+    // The lines of a fenced code block being read (commands), kept as written.
+    let mut fenced: Option<Vec<String>> = None;
     for line in source.lines().map(str::trim_end) {
+        if let Some(code) = fenced.as_mut() {
+            if line.trim_start().starts_with("```") {
+                blocks.push(Block::Preformatted(code.join("\n")));
+                fenced = None;
+            } else {
+                code.push(line.to_string());
+            }
+            continue;
+        }
         let in_list = lines.first().is_some_and(|l| l.starts_with("- "));
-        if line.trim().is_empty() {
+        if line.trim_start().starts_with("```") {
+            flush(&mut lines, &mut blocks);
+            fenced = Some(Vec::new());
+        } else if line.trim().is_empty() {
             flush(&mut lines, &mut blocks);
         } else if let Some(h) = line.strip_prefix('#') {
             flush(&mut lines, &mut blocks);
@@ -131,6 +160,10 @@ pub fn from_markdown(source: &str) -> Vec<Block> {
         }
     }
     flush(&mut lines, &mut blocks);
+    // A fence left open keeps what it holds.
+    if let Some(code) = fenced {
+        blocks.push(Block::Preformatted(code.join("\n")));
+    }
     blocks
 }
 
@@ -173,6 +206,15 @@ mod tests {
                     text(" is worst.")
                 ]),
                 Block::List(vec![vec![text("one more")], vec![text("two "), code("x")]]),
+            ]
+        );
+        // A fenced block is kept line by line, not joined into a paragraph.
+        assert_eq!(
+            from_markdown("Run:\n\n```sh\nrgoal sweep\nrgoal plot\n```\nThen.\n"),
+            vec![
+                Block::Paragraph(vec![text("Run:")]),
+                Block::Preformatted("rgoal sweep\nrgoal plot".into()),
+                Block::Paragraph(vec![text("Then.")]),
             ]
         );
     }

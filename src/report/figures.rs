@@ -41,6 +41,8 @@ pub(crate) fn figure(
                     name: name.to_string(),
                     svg,
                     alt: heading.to_string(),
+                    desc: plotted.figure.describe(),
+                    data: crate::study::drawn::to_csv(&plotted.data),
                 });
                 blocks.push(Block::Note(vec![text("Drawn by "), code(command(&opts))]));
                 return Ok(blocks);
@@ -108,6 +110,9 @@ pub(crate) fn command(opts: &PlotOptions) -> String {
     }
     if opts.kind != Kind::Curves && opts.metric != Metric::Final {
         c.push_str(&format!(" --metric {}", opts.metric));
+    }
+    if let Some(template) = &opts.legend {
+        c.push_str(&format!(" --legend {template:?}"));
     }
     for (flag, on) in [(" --log-x", opts.log_x), (" --log-y", opts.log_y)] {
         if on {

@@ -35,8 +35,8 @@ pub fn render(doc: &Document, figures_dir: &str) -> Markdown {
     md
 }
 
-fn blocks(md: &mut Markdown, section: &str, blocks: &[Block], figures_dir: &str) {
-    for b in blocks {
+fn blocks(md: &mut Markdown, section: &str, list: &[Block], figures_dir: &str) {
+    for b in list {
         let out = &mut md.text;
         match b {
             Block::Heading(level, t) => out.push_str(&format!("{} {}\n\n", "#".repeat(*level as usize), escape(t))),
@@ -56,8 +56,11 @@ fn blocks(md: &mut Markdown, section: &str, blocks: &[Block], figures_dir: &str)
                 }
                 out.push('\n');
             }
-            Block::Figure { name, svg, alt } => {
-                let file = format!("{}-{}.svg", file_safe(section), file_safe(name));
+            Block::Figure {
+                name, svg, alt, data, ..
+            } => {
+                let stem = format!("{}-{}", file_safe(section), file_safe(name));
+                let file = format!("{stem}.svg");
                 // In angle brackets, a destination may hold spaces and parentheses; only `<`, `>` and a
                 // line break would end it.
                 out.push_str(&format!(
@@ -66,6 +69,20 @@ fn blocks(md: &mut Markdown, section: &str, blocks: &[Block], figures_dir: &str)
                     link_destination(&format!("{figures_dir}/{file}"))
                 ));
                 md.figures.push((file, svg.clone().into_bytes()));
+                if !data.is_empty() {
+                    let csv = format!("{stem}.csv");
+                    out.push_str(&format!(
+                        "<sub>[The figure's numbers (CSV)](<{}>)</sub>\n\n",
+                        link_destination(&format!("{figures_dir}/{csv}"))
+                    ));
+                    md.figures.push((csv, data.clone()));
+                }
+            }
+            Block::Details { summary, blocks: inner } => {
+                md.text
+                    .push_str(&format!("<details>\n<summary>{}</summary>\n\n", escape(summary)));
+                blocks(md, section, inner, figures_dir);
+                md.text.push_str("</details>\n\n");
             }
             Block::Preformatted(t) => {
                 let fence = "`".repeat(longest_run(t, '`').max(2) + 1);
@@ -234,14 +251,18 @@ mod tests {
                             name: "curves".into(),
                             svg: "<svg/>".into(),
                             alt: "Learning [curves]".into(),
+                            desc: "curves".into(),
+                            data: b"x,y\n".to_vec(),
                         },
                         Block::Preformatted("x = \"```\"".into()),
                     ],
+                    headline: None,
                 },
                 Section {
                     id: "sweep-2".into(),
                     title: "Two".into(),
                     blocks: Vec::new(),
+                    headline: None,
                 },
             ],
         };
@@ -250,9 +271,16 @@ mod tests {
             md.text,
             "# Calls &lt;b&gt;\n\n## Contents\n\n1. [Depth &amp; think](#depth--think)\n2. [Two](#two)\n\n\
              ## Depth &amp; think\n\nsee ``a`b`` \\*now\\*\n\n| map | final |\n|---|---|\n| a\\|b.txt | 0.5 |\n\n\
-             ![Learning curves](<r-figures/sweep-1-curves.svg>)\n\n````toml\nx = \"```\"\n````\n\n## Two\n\n"
+             ![Learning curves](<r-figures/sweep-1-curves.svg>)\n\n<sub>[The figure's numbers \
+             (CSV)](<r-figures/sweep-1-curves.csv>)</sub>\n\n````toml\nx = \"```\"\n````\n\n## Two\n\n"
         );
-        assert_eq!(md.figures, vec![("sweep-1-curves.svg".to_string(), b"<svg/>".to_vec())]);
+        assert_eq!(
+            md.figures,
+            vec![
+                ("sweep-1-curves.svg".to_string(), b"<svg/>".to_vec()),
+                ("sweep-1-curves.csv".to_string(), b"x,y\n".to_vec())
+            ]
+        );
     }
 
     /// A directory named with a blank line and HTML left its code span: the HTML became a raw block.
@@ -278,6 +306,7 @@ mod tests {
             id: id.into(),
             title: "Depth".into(),
             blocks: vec![Block::Heading(3, "Learning curves".into())],
+            headline: None,
         };
         let doc = Document {
             title: "Report".into(),
@@ -306,7 +335,10 @@ mod tests {
                     name: "f".into(),
                     svg: "<svg/>".into(),
                     alt: "a".into(),
+                    desc: String::new(),
+                    data: Vec::new(),
                 }],
+                headline: None,
             }],
         };
         let md = render(&doc, "my report (v2)-figures");

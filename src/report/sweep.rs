@@ -8,8 +8,10 @@ use std::path::Path;
 
 use super::comparisons::{comparisons, interval_coverage};
 use super::document::{Block, Inline, Section, heading, paragraph, table, text};
+use super::extremes::{SHOWN, highest_and_lowest};
 use super::figures::figure;
 use super::history::provenance;
+use super::verdict::{FairMetrics, comparisons_of, fair_metrics, verdict};
 use crate::base::FileError;
 use crate::export::parse_rows;
 use crate::export::sweep::{MetricsRow, STATUS_FILE, StatusRow};
@@ -44,17 +46,30 @@ pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Sec
             dir.file_name()
                 .map_or_else(|| dir.display().to_string(), |n| n.to_string_lossy().into())
         });
-    let mut blocks = opts.notes.clone();
-    blocks.extend(provenance(dir, &manifest));
+    let runs = read_metrics(dir)?;
+    let axes = factors(&runs);
+    let fair = fair_metrics(&runs);
+    let compared = if runs.is_empty() {
+        Vec::new()
+    } else {
+        comparisons_of(dir, &axes, &fair.metrics)?
+    };
+    // The verdict first, then the reading, then what it rests on.
+    let (mut blocks, headline) = if runs.is_empty() {
+        (Vec::new(), None)
+    } else {
+        let prefer = opts.figure.as_ref().and_then(|f| f.by.as_deref());
+        let v = verdict(&runs, &fair, &compared, prefer);
+        (v.blocks, v.headline)
+    };
+    blocks.extend(opts.notes.clone());
     blocks.extend(grid(&spec, &manifest));
     blocks.extend(status(dir, &manifest)?);
-    let runs = read_metrics(dir)?;
     if runs.is_empty() {
         blocks.push(Block::Paragraph(vec![Inline::Warning(
             "No run finished: there is nothing to draw or compare yet.".into(),
         )]));
     } else {
-        let axes = factors(&runs);
         let facets: Vec<&str> = axes.iter().map(String::as_str).collect();
         let main = opts.figure.clone().unwrap_or_default();
         let main_heading = match main.kind {
@@ -71,20 +86,36 @@ pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Sec
                 &facets,
             )?);
         }
-        blocks.extend(axis_figures(dir, &runs, &axes, &facets)?);
+        let legend = spec.plot.as_ref().and_then(|p| p.legend.as_deref());
+        blocks.extend(axis_figures(dir, &runs, &axes, &facets, &fair, legend)?);
         blocks.extend(metrics_table(&runs));
-        blocks.extend(comparisons(dir, &axes)?);
+        blocks.extend(comparisons(&compared));
     }
     blocks.extend(interval_coverage(spec.interval, spec.seeds as usize));
     blocks.extend(best(&manifest));
+    let mut history = provenance(dir, &manifest);
+    if !history.is_empty() {
+        let head = history.remove(0);
+        blocks.push(head);
+        blocks.push(Block::Details {
+            summary: format!(
+                "The invocations that made these runs ({}), their builds, machines and times",
+                manifest.invocations.len().max(1)
+            ),
+            blocks: history,
+        });
+    }
     blocks.push(heading("The config as it ran"));
-    blocks.push(Block::Preformatted(
-        toml::to_string(&manifest.config).unwrap_or_default(),
-    ));
+    let config = toml::to_string(&manifest.config).unwrap_or_default();
+    blocks.push(Block::Details {
+        summary: format!("The config, {} lines", config.lines().count()),
+        blocks: vec![Block::Preformatted(config)],
+    });
     Ok(Section {
         id: id.to_string(),
         title,
         blocks,
+        headline,
     })
 }
 
@@ -105,10 +136,25 @@ fn factors(runs: &[MetricsRow]) -> Vec<String> {
     out
 }
 
-/// The final score against each numeric axis, and the effect of each axis (its first value the
-/// baseline) against a numeric other. Where two or more axes remain beside those drawn, a panel per value
-/// of the one with the most values keeps each panel's lines few.
-fn axis_figures(dir: &Path, runs: &[MetricsRow], axes: &[String], facets: &[&str]) -> Result<Vec<Block>, StudyError> {
+/// The headline metric (the verdict's first: the final score, or the first main-phase window's where runs
+/// pre-train) against each numeric axis, and the effect of each axis (its first value the baseline)
+/// against a numeric other. Where two or more axes remain beside those drawn, a panel per value of the
+/// one with the most values keeps each panel's lines few.
+fn axis_figures(
+    dir: &Path,
+    runs: &[MetricsRow],
+    axes: &[String],
+    facets: &[&str],
+    fair: &FairMetrics,
+    legend: Option<&str>,
+) -> Result<Vec<Block>, StudyError> {
+    let metric = fair.metrics.first().copied().unwrap_or_default();
+    // The config's legend template where it can name these series, else the default labels: a template
+    // of the x axis's key ("S = {depth}" on a figure against depth) names no series.
+    let legend_along = |x: &str| match legend {
+        Some(t) if t.contains(&format!("{{{x}}}")) => Some(String::new()),
+        _ => None,
+    };
     let numeric = |key: &String| {
         runs.iter()
             .all(|r| r.params.get(key).is_some_and(|v| v.parse::<f64>().is_ok()))
@@ -127,12 +173,15 @@ fn axis_figures(dir: &Path, runs: &[MetricsRow], axes: &[String], facets: &[&str
             kind: Kind::Final,
             x: Some(axis.clone()),
             facet: facet_beside(&[axis]),
+            metric,
+            legend: legend_along(axis),
             ..PlotOptions::default()
         };
+        let what = metric.short();
         blocks.extend(figure(
             dir,
             &format!("final-{axis}"),
-            &format!("Final score by {axis}"),
+            &format!("{}{} by {axis}", what[..1].to_uppercase(), &what[1..]),
             &opts,
             facets,
         )?);
@@ -146,9 +195,11 @@ fn axis_figures(dir: &Path, runs: &[MetricsRow], axes: &[String], facets: &[&str
             x: Some(x.clone()),
             by: Some(by.clone()),
             facet: facet_beside(&[x, by]),
+            metric,
+            legend: legend_along(x),
             ..PlotOptions::default()
         };
-        let heading = format!("The effect of {by} on the final score, by {x}");
+        let heading = format!("The effect of {by} on the {}, by {x}", metric.short());
         blocks.extend(figure(dir, &format!("effect-{by}"), &heading, &opts, facets)?);
     }
     Ok(blocks)
@@ -241,15 +292,16 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
     }
     let mean = |xs: &[f64]| match xs {
         [] => String::new(),
-        xs => format!("{:.5}", xs.iter().sum::<f64>() / xs.len() as f64),
+        xs => crate::plot::human(xs.iter().sum::<f64>() / xs.len() as f64),
     };
     let rows: Vec<Vec<String>> = points
         .iter()
         .map(|(p, rs)| {
             let mut row: Vec<String> = axes.iter().map(|a| p.get(a).unwrap_or("").to_string()).collect();
+            // Half the best possible score, on the main phase's clock (after any pre-training).
             let reached: Vec<f64> = rs
                 .iter()
-                .filter_map(|r| r.metrics.steps_to_half.map(|s| s as f64))
+                .filter_map(|r| r.metrics.steps_to_half_main.map(|s| s as f64))
                 .collect();
             row.push(rs.len().to_string());
             row.push(mean(&rs.iter().map(|r| r.metrics.final_).collect::<Vec<_>>()));
@@ -257,10 +309,7 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
             row.push(mean(
                 &rs.iter().filter_map(|r| r.metrics.normalized_final).collect::<Vec<_>>(),
             ));
-            row.push(match reached.as_slice() {
-                [] => String::new(),
-                xs => format!("{:.0}", xs.iter().sum::<f64>() / xs.len() as f64),
-            });
+            row.push(mean(&reached));
             row.push((rs.len() - reached.len()).to_string());
             row
         })
@@ -270,12 +319,23 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
         "runs",
         "final",
         "auc",
-        "normalized final",
-        "steps to half (reached)",
+        "final / best possible",
+        "steps after pre-training to half the best (runs that reached it)",
         "never reached half",
     ]);
-    let final_column = axes.len() + 1;
-    let (rows, left_out) = highest_and_lowest(rows, |r| r[final_column].parse().unwrap_or(f64::NAN));
+    // Rows cut to their extremes by the mean final score, carried unrounded in a last cell meanwhile.
+    let rows: Vec<Vec<String>> = rows
+        .into_iter()
+        .zip(&points)
+        .map(|(mut row, (_, rs))| {
+            row.push((rs.iter().map(|r| r.metrics.final_).sum::<f64>() / rs.len() as f64).to_string());
+            row
+        })
+        .collect();
+    let (mut rows, left_out) = highest_and_lowest(rows, |r| r.last().and_then(|m| m.parse().ok()).unwrap_or(f64::NAN));
+    for r in &mut rows {
+        r.pop();
+    }
     let mut note = vec![
         text("Means over each point's runs, from "),
         super::document::code("metrics.csv"),
@@ -297,36 +357,6 @@ fn metrics_table(runs: &[MetricsRow]) -> Vec<Block> {
         Block::Note(note),
         table(&headers, rows),
     ]
-}
-
-/// The rows a table of the report shows at most before it is cut to its extremes: past a hundred a
-/// page is read by nobody (3,000 grid points once made a 29 MB page).
-pub(super) const MAX_ROWS: usize = 4 * SHOWN;
-
-/// How many rows of each end a cut table shows.
-pub(super) const SHOWN: usize = 25;
-
-/// `rows` as they are if they are at most [`MAX_ROWS`]; else the [`SHOWN`] with the highest `score` and
-/// the [`SHOWN`] with the lowest, highest first, with a row between them that says how many were left out.
-/// Returns the rows and the count left out.
-pub(super) fn highest_and_lowest(
-    mut rows: Vec<Vec<String>>,
-    score: impl Fn(&[String]) -> f64,
-) -> (Vec<Vec<String>>, usize) {
-    if rows.len() <= MAX_ROWS {
-        return (rows, 0);
-    }
-    let width = rows[0].len();
-    // Highest first; a row without a score last.
-    rows.sort_by(|a, b| score(b).total_cmp(&score(a)));
-    let left_out = rows.len() - 2 * SHOWN;
-    let low = rows.split_off(rows.len() - SHOWN);
-    rows.truncate(SHOWN);
-    let mut gap = vec![String::new(); width];
-    gap[0] = format!("... {left_out} left out ...");
-    rows.push(gap);
-    rows.extend(low);
-    (rows, left_out)
 }
 
 /// The best score possible on each map (optimal routes), from the manifest.

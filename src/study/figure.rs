@@ -50,6 +50,8 @@ fn plot_titled(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotte
     tie_styles(&mut plotted, opts.hue.as_deref(), opts.style.as_deref())?;
     if opts.kind != Kind::Curves
         && let Some(template) = opts.legend.clone().or_else(|| config_legend(dirs))
+        // An empty template (`--legend ""`) keeps the default labels.
+        && !template.is_empty()
     {
         relabel(&mut plotted, &template);
     }

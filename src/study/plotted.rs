@@ -352,6 +352,46 @@ impl Figure {
             Figure::Grid(f) => render_grid(f, format),
         }
     }
+
+    /// What the figure shows, in words, for a reader who cannot see it (an SVG's `<desc>`): its title and
+    /// note, its axes, and its lines or panels.
+    pub fn describe(&self) -> String {
+        let lines = |f: &CurveFigure| {
+            let labels: Vec<&str> = f.series.iter().map(|s| s.label.as_str()).collect();
+            let mut d = format!("{} against {}", f.y_label, f.x_label);
+            if !labels.is_empty() {
+                d.push_str(&format!(", {} line(s): {}", labels.len(), labels.join(", ")));
+            }
+            d
+        };
+        let (title, note, body) = match self {
+            Figure::Curves(f) => (&f.title, &f.note, lines(f)),
+            Figure::Panels(p) => {
+                let panels: Vec<String> = p.panels.iter().map(|f| format!("{}: {}", f.title, lines(f))).collect();
+                (
+                    &p.title,
+                    &p.note,
+                    format!("{} panels. {}", p.panels.len(), panels.join(". ")),
+                )
+            }
+            Figure::Grid(g) => (
+                &g.title,
+                &g.note,
+                format!(
+                    "a heat map of {} panel(s), {} ({}) across by {} ({}) down",
+                    g.panels.len(),
+                    g.x_label,
+                    g.x_values.join(", "),
+                    g.y_label,
+                    g.y_values.join(", ")
+                ),
+            ),
+        };
+        match note {
+            Some(n) => format!("{title} ({n}). {body}."),
+            None => format!("{title}. {body}."),
+        }
+    }
 }
 
 /// The learning curves with the log axes `opts` asks for, refused where a value drawn is not positive

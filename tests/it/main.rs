@@ -33,6 +33,7 @@ mod queue;
 mod reliability;
 mod report;
 mod report_outputs;
+mod report_page;
 mod reproduce;
 mod schedule;
 mod scripts;

@@ -25,27 +25,32 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
     let out = dir.path().join("r.html");
     let html = report(&[&sweep], &out);
     assert!(html.starts_with("<!DOCTYPE html>"));
-    // The history, the grid, the metrics by grid point, a comparison per axis (depth, think), the
-    // intervals' coverage, the best scores.
-    assert_eq!(html.matches("<table>").count(), 7, "{html}");
+    // The verdict, the grid, the metrics by grid point, a comparison per axis (depth, think) and metric
+    // (final, steps_to_half_main), the intervals' coverage, the best scores, the history.
+    assert_eq!(html.matches("<table>").count(), 10, "{html}");
     // The curves, the final score by each axis, the effect of each axis: inline.
     assert_eq!(html.matches("<svg").count(), 5);
     for part in [
-        "<h3>Provenance</h3>",
-        "<h3>Grid</h3>",
-        "<h3>Runs</h3>",
+        "<h3 id=\"sweep-1-verdict\">Verdict</h3>",
+        ">Provenance</h3>",
+        ">Grid</h3>",
+        ">Runs</h3>",
         "18 done, 0 failed, 0 not run.",
-        "<h3>Learning curves</h3>",
-        "<h3>Final score by depth</h3>",
-        "<h3>The effect of think on the final score, by depth</h3>",
+        ">Learning curves</h3>",
+        ">Final score by depth</h3>",
+        ">The effect of think on the final score, by depth</h3>",
         "<code>rgoal plot DIR --kind effect --x depth --by think</code>",
         "final by depth",
         "final by think",
-        "<h3>Intervals</h3>",
+        "steps_to_half_main by depth",
+        ">Intervals</h3>",
         "coverage at n = 3",
-        "<h3>The config as it ran</h3>",
+        ">The config as it ran</h3>",
+        "<details>\n<summary>The config, ",
         "95% t-interval",
-        "this sweep has 3, so its bands are indicative only",
+        "At this sweep&#39;s 3 seeds it covers",
+        "but only 85.1% on skewed (log-normal) scores",
+        "3 seeds (&lt; 10): the intervals may be too narrow",
     ] {
         assert!(html.contains(part), "{part}");
     }
@@ -61,7 +66,7 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
                 .filter(|r| r.params.get("depth") == Some(depth) && r.params.get("think") == Some(think))
                 .map(|r| r.metrics.final_)
                 .collect();
-            let mean = format!("{:.5}", finals.iter().sum::<f64>() / finals.len() as f64);
+            let mean = rgoal::plot::human(finals.iter().sum::<f64>() / finals.len() as f64);
             assert!(
                 html.contains(&format!("<td class=\"n\">{mean}</td>")),
                 "depth {depth}, think {think}: {mean}"
@@ -78,15 +83,132 @@ fn the_report_of_a_sweep_holds_every_part_and_loads_nothing() {
         for v in json["values"].as_array().unwrap() {
             let (value, mean) = (v["value"].as_str().unwrap(), v["mean"].as_f64().unwrap());
             let row = format!(
-                "<tr><td class=\"n\">{value}</td><td class=\"n\">{}</td><td class=\"n\">{mean:.5}</td>",
-                v["n"]
+                "<tr><td class=\"n\">{value}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>",
+                v["n"],
+                rgoal::plot::human(mean)
             );
             assert!(html.contains(&row), "{axis} = {value}: {row}");
         }
+        verdict_quotes_compare(&html, &json);
     }
+    every_figures_numbers_are_plot_data(&html, &sweep, dir.path());
     // Two reports of the same files are the same page, byte for byte.
     let again = dir.path().join("again.html");
     assert_eq!(report(&[&sweep], &again), html);
+}
+
+/// Each figure's `data:` link holds the CSV that `rgoal plot --data` writes with the figure's own
+/// "Drawn by" command.
+fn every_figures_numbers_are_plot_data(html: &str, sweep: &Path, tmp: &Path) {
+    let mut checked = 0;
+    for (k, figure) in html.split("<figure id=").skip(1).enumerate() {
+        let encoded = figure
+            .split("href=\"data:text/csv;charset=utf-8,")
+            .nth(1)
+            .map(|s| &s[..s.find('"').unwrap()])
+            .expect("a data link");
+        let mut csv = Vec::new();
+        let bytes = encoded.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            if bytes[i] == b'%' {
+                csv.push(u8::from_str_radix(&encoded[i + 1..i + 3], 16).unwrap());
+                i += 3;
+            } else {
+                csv.push(bytes[i]);
+                i += 1;
+            }
+        }
+        let command = figure
+            .split("Drawn by <code>rgoal plot DIR")
+            .nth(1)
+            .map(|s| &s[..s.find("</code>").unwrap()])
+            .expect("the command that draws it");
+        let data = tmp.join(format!("figure-{k}.csv"));
+        let mut args: Vec<String> = vec!["plot".into(), sweep.to_str().unwrap().into()];
+        // The page escapes the command's quotes; a legend template is one argument (`--legend ""`).
+        let command = command.replace("&quot;", "\"");
+        let mut rest = command.as_str();
+        while let Some(word) = rest.trim_start().split(' ').next().filter(|w| !w.is_empty()) {
+            rest = rest.trim_start()[word.len()..].trim_start();
+            if let Some(quoted) = word.strip_prefix('"') {
+                args.push(quoted.trim_end_matches('"').to_string());
+            } else {
+                args.push(word.to_string());
+            }
+        }
+        args.extend([
+            "--out".into(),
+            tmp.join(format!("figure-{k}.svg")).to_str().unwrap().into(),
+        ]);
+        args.extend(["--data".into(), data.to_str().unwrap().into()]);
+        let run = crate::common::rgoal().args(&args).output().unwrap();
+        assert!(
+            run.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        assert_eq!(
+            String::from_utf8_lossy(&csv),
+            std::fs::read_to_string(&data).unwrap(),
+            "figure {k}: {args:?}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 5);
+}
+
+/// Every finding of the verdict for the final score states `compare --json`'s ratio, its interval and
+/// P(improvement), rounded as the page rounds them.
+fn verdict_quotes_compare(html: &str, json: &serde_json::Value) {
+    use rgoal::plot::human;
+    let by = json["by"].as_str().unwrap();
+    let base = json["baseline"].as_str().unwrap();
+    for v in json["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["is_baseline"] == false)
+    {
+        let value = v["value"].as_str().unwrap();
+        let r = &v["ratio"];
+        let (e, lo, hi) = (
+            r["estimate"].as_f64().unwrap(),
+            r["low"].as_f64().unwrap(),
+            r["high"].as_f64().unwrap(),
+        );
+        let effect = if e >= 2.0 {
+            format!(
+                "ends {} times the score of {by} = {base} (95%: {} to {} times",
+                human(e),
+                human(lo),
+                human(hi)
+            )
+        } else {
+            let side = |x: f64| if x >= 1.0 { "higher" } else { "lower" };
+            let pct = |x: f64| human((100.0 * (x - 1.0)).abs());
+            let interval = if (lo >= 1.0) == (hi >= 1.0) {
+                let (a, b) = (pct(lo), pct(hi));
+                let (a, b) = if (100.0 * (lo - 1.0)).abs() <= (100.0 * (hi - 1.0)).abs() {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
+                format!("{a}% to {b}% {}", side(e))
+            } else {
+                format!("{}% lower to {}% higher", pct(lo), pct(hi))
+            };
+            format!("ends {}% {} than {by} = {base} (95%: {interval}", pct(e), side(e))
+        };
+        let p = format!(
+            "P({by} = {value} &gt; {by} = {base}) = {:.2} [{:.2}, {:.2}]",
+            v["p_improvement"].as_f64().unwrap(),
+            v["p_low"].as_f64().unwrap(),
+            v["p_high"].as_f64().unwrap()
+        );
+        let finding = format!("{by} = {value} {effect}; final score; {p}; {} seeds each)", v["seeds"]);
+        assert!(html.contains(&finding), "the verdict says {finding}");
+    }
 }
 
 #[test]
@@ -232,22 +354,31 @@ fn the_markdown_report_has_its_figures_beside_it() {
         files,
         [
             rgoal::base::OWNED_MARKER,
+            "sweep-1-effect-depth.csv",
             "sweep-1-effect-depth.svg",
+            "sweep-1-effect-think.csv",
             "sweep-1-effect-think.svg",
+            "sweep-1-final-depth.csv",
             "sweep-1-final-depth.svg",
+            "sweep-1-final-think.csv",
             "sweep-1-final-think.svg",
+            "sweep-1-main.csv",
             "sweep-1-main.svg"
         ]
     );
     for f in files.iter().filter(|f| *f != rgoal::base::OWNED_MARKER) {
         assert!(text.contains(&format!("](<notes-figures/{f}>)")), "{f} linked");
+        if f.ends_with(".csv") {
+            continue;
+        }
         // Each is an SVG document of its own (with its namespace), as a viewer needs.
         let svg = std::fs::read_to_string(figures.join(f)).unwrap();
         roxmltree::Document::parse(&svg).unwrap();
         assert!(svg.contains("xmlns=\"http://www.w3.org/2000/svg\""));
     }
-    // The same tables as the page: the history, grid, metrics, two comparisons, coverage, best scores.
-    assert_eq!(text.matches("\n|---|").count(), 7, "{text}");
+    // The same tables as the page: the verdict, grid, metrics, four comparisons, coverage, best scores,
+    // history.
+    assert_eq!(text.matches("\n|---|").count(), 10, "{text}");
     assert!(text.contains("18 done, 0 failed, 0 not run."));
 }
 

@@ -80,16 +80,19 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 20_000, "{png}");
     }
 
-    // The page of it all, beside the figures: a section per experiment, each with its notes.
+    // The page of it all, beside the figures: a section per experiment, each with its verdict.
     let page = std::fs::read_to_string(out.path().join("report.html")).unwrap();
     // Every learning-curve experiment of the registry, and the first variant sweep.
     for id in rgoal::study::reproduce::experiments().chain(["variants-paper"]) {
         assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
     }
+    // A quick page does not carry the full run's hand-written reading, whose numbers are not its own.
     assert!(
-        page.contains("The paper: a deeper stack converges faster"),
-        "fig5's notes"
+        !page.contains("The paper: a deeper stack converges faster"),
+        "fig5's notes quote the full run"
     );
+    assert!(page.contains("<code>--quick</code> run: the authors&#39; reading of the full run"));
+    assert!(page.contains("At a glance</h3>") && page.contains(">Verdict</h3>"));
     assert!(!page.contains("Not drawn") && !page.contains("Too many series"));
 
     // Fig. 5: the last 300,000 steps. Calls help: S = 4 and S = 100 end far above flat Sarsa (S = 0),

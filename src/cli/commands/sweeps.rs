@@ -180,7 +180,7 @@ pub(super) fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
     let page = opts.out.join("report.html");
     write_file(
         &page,
-        rgoal::report::html(&rgoal::report::reproduction(&opts.out, &opts.configs)?).as_bytes(),
+        rgoal::report::html(&rgoal::report::reproduction(&opts.out, &opts.configs, opts.quick)?).as_bytes(),
     )?;
     if !args.quiet {
         for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {
