@@ -98,6 +98,7 @@ fn relabel(plotted: &mut Plotted, template: &str) {
         }
         labels.push((d.series.clone(), out));
     }
+    tell_apart(&mut labels, &plotted.data);
     let figures: Vec<&mut CurveFigure> = match &mut plotted.figure {
         Figure::Curves(f) => vec![f],
         Figure::Panels(p) => p.panels.iter_mut().collect(),
@@ -120,6 +121,47 @@ fn relabel(plotted: &mut Plotted, template: &str) {
     for d in &mut plotted.data {
         if let Some((_, new)) = labels.iter().find(|(old, _)| *old == d.series) {
             d.series = new.clone();
+        }
+    }
+}
+
+/// Adds to the new labels that several series share (a template that leaves out a varying key, "T =
+/// {think}" with a line per depth too) the keys that tell those series apart, as `, key=value`: each a
+/// key constant along each series of the group.
+fn tell_apart(labels: &mut [(String, String)], data: &[Drawn]) {
+    let constant = |series: &str| -> Vec<(String, String)> {
+        let rows: Vec<&Drawn> = data.iter().filter(|d| d.series == series).collect();
+        rows.first().map_or(Vec::new(), |first| {
+            first
+                .keys
+                .iter()
+                .filter(|(k, v)| rows.iter().all(|r| r.keys.iter().any(|(k2, v2)| k2 == k && v2 == v)))
+                .cloned()
+                .collect()
+        })
+    };
+    let news: Vec<String> = labels.iter().map(|(_, n)| n.clone()).collect();
+    for new in distinct(news.iter().map(String::as_str)) {
+        let group: Vec<usize> = (0..labels.len()).filter(|&k| news[k] == new).collect();
+        if group.len() < 2 {
+            continue;
+        }
+        let consts: Vec<Vec<(String, String)>> = group.iter().map(|&k| constant(&labels[k].0)).collect();
+        let keys: Vec<&str> = consts[0].iter().map(|(k, _)| k.as_str()).collect();
+        let value = |m: usize, key: &str| {
+            consts[m]
+                .iter()
+                .find(|(k, _)| k == key)
+                .map_or(String::new(), |(_, v)| v.clone())
+        };
+        let telling: Vec<String> = super::select::telling_keys(group.len(), &keys, value)
+            .into_iter()
+            .map(str::to_string)
+            .collect();
+        for (m, &k) in group.iter().enumerate() {
+            for key in &telling {
+                labels[k].1.push_str(&format!(", {key}={}", value(m, key)));
+            }
         }
     }
 }

@@ -61,3 +61,30 @@ pub(crate) fn numeric_order(mut values: Vec<String>) -> Vec<String> {
     }
     values
 }
+
+/// The keys, in the order of `keys`, that tell apart members of a group whose labels read alike: each
+/// key whose values differ among them, leaving out a key that follows from those chosen before it (a
+/// map's height from its width). `value(member, key)` gives a member's value of a key.
+pub(crate) fn telling_keys<'k>(
+    members: usize,
+    keys: &[&'k str],
+    value: impl Fn(usize, &str) -> String,
+) -> Vec<&'k str> {
+    let mut chosen: Vec<&str> = Vec::new();
+    for &key in keys {
+        let values: std::collections::HashSet<String> = (0..members).map(|m| value(m, key)).collect();
+        if values.len() < 2 {
+            continue;
+        }
+        let mut seen: std::collections::HashMap<Vec<String>, String> = std::collections::HashMap::new();
+        let follows = !chosen.is_empty()
+            && (0..members).all(|m| {
+                let by: Vec<String> = chosen.iter().map(|c| value(m, c)).collect();
+                seen.entry(by).or_insert_with(|| value(m, key)) == &value(m, key)
+            });
+        if !follows {
+            chosen.push(key);
+        }
+    }
+    chosen
+}

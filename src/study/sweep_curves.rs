@@ -55,6 +55,28 @@ fn label_without(spec: &SweepSpec, params: &ParamColumns, skip: &[&str]) -> Stri
         .join(", ")
 }
 
+/// Adds to each label that several series share the keys among `keys` whose values tell those series
+/// apart, as `, key=value` (leaving out a key that follows from one added already, a map's height from its
+/// width). Returns whether any label changed.
+fn tell_apart(series: &mut [Series], params: &[&ParamColumns], keys: &[&str]) -> bool {
+    let mut changed = false;
+    let labels: Vec<String> = series.iter().map(|s| s.label.clone()).collect();
+    for label in distinct(labels.iter().map(String::as_str)) {
+        let group: Vec<usize> = (0..series.len()).filter(|&k| labels[k] == label).collect();
+        if group.len() < 2 {
+            continue;
+        }
+        let value = |m: usize, key: &str| params[group[m]].get(key).unwrap_or("").to_string();
+        for key in super::select::telling_keys(group.len(), keys, value) {
+            for (m, &k) in group.iter().enumerate() {
+                series[k].label.push_str(&format!(", {key}={}", value(m, key)));
+                changed = true;
+            }
+        }
+    }
+    changed
+}
+
 /// The keys that are columns of a figure's data: every axis of the sweep and every generator setting of
 /// its maps, but those blank in `params` (a layout's keys where the curves pool layouts).
 pub(crate) fn data_keys(spec: &SweepSpec, params: Option<&ParamColumns>) -> Vec<&'static str> {
@@ -101,6 +123,9 @@ fn sweep_figure_drawn(
     // keys where the curves pool layouts (they are blank there).
     let varying: Vec<&str> = data_keys(spec, rows.first().map(|r| &r.params));
     let mut series: Vec<Series> = Vec::new();
+    // Each series' columns, and each drawn number's series.
+    let mut params_of: Vec<&ParamColumns> = Vec::new();
+    let mut series_of: Vec<usize> = Vec::new();
     let mut last: Option<&ParamColumns> = None;
     let (mut seeds, mut fewest) = (0, u64::MAX);
     for row in rows.iter().filter(|r| r.phase == Phase::Main || !plot.after_pretrain) {
@@ -111,6 +136,7 @@ fn sweep_figure_drawn(
                 style: None,
                 points: Vec::new(),
             });
+            params_of.push(&row.params);
             last = Some(&row.params);
         }
         seeds = seeds.max(row.n);
@@ -134,6 +160,13 @@ fn sweep_figure_drawn(
         d.metric = "episodes_per_step".into();
         d.method = spec.interval.label().to_string();
         drawn.push(d);
+        series_of.push(series.len() - 1);
+    }
+    // Lines whose labels read alike (a template that leaves out a varying key) are told apart by it.
+    if tell_apart(&mut series, &params_of, &varying) {
+        for (d, &k) in drawn.iter_mut().zip(&series_of) {
+            d.series = series[k].label.clone();
+        }
     }
     let title = plot.title.clone().unwrap_or_else(|| "RGoal learning curves".into());
     // Below the seed count at which the interval was measured to hold its level, the figure says so

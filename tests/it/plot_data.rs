@@ -266,7 +266,7 @@ fn plot_refuses_an_effect_or_data_file_it_cannot_make() {
 /// Past the 32 styles that stay distinct, a figure is refused with what to do; a legend template that
 /// leaves out a varying key gives repeated labels, which are numbered and the figure says so.
 #[test]
-fn too_many_series_are_refused_and_repeated_labels_numbered() {
+fn too_many_series_are_refused_and_repeated_labels_told_apart_by_their_key() {
     let dir = tempfile::tempdir().unwrap();
     let config = dir.path().join("many.toml");
     let depths: Vec<String> = (0..33).map(|d| d.to_string()).collect();
@@ -293,7 +293,7 @@ fn too_many_series_are_refused_and_repeated_labels_numbered() {
         .output()
         .unwrap();
     assert!(run.status.success());
-    // One series: nothing repeated. Two with the same label: numbered.
+    // One series: nothing repeated.
     assert!(!std::fs::read_to_string(&svg).unwrap().contains("numbered"));
     let small = tempfile::tempdir().unwrap();
     let config = crate::common::small_config(small.path());
@@ -307,9 +307,14 @@ fn too_many_series_are_refused_and_repeated_labels_numbered() {
         .output()
         .unwrap();
     assert!(run.status.success());
+    // A template that leaves out the key the lines differ by: each label gets it, rather than a number.
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(
-        text.contains("calls (2)") && text.contains("calls (3)") && text.contains("numbered"),
+        ["calls, depth=0", "calls, depth=2", "calls, depth=100"]
+            .iter()
+            .all(|l| text.contains(l))
+            && !text.contains("calls (2)")
+            && !text.contains("numbered"),
         "{text}"
     );
 }
