@@ -68,6 +68,22 @@ pub(crate) struct ReportArgs {
     /// files in FILE-figures/ beside it.
     #[arg(long)]
     pub markdown: Option<PathBuf>,
+    /// The metrics of each verdict and comparison, the headline first (instead of the config's [report]
+    /// metrics; by default final and steps_to_half_main, or spans every run has where main phases
+    /// differ): final, auc, steps_to_half, steps_to_half_main, normalized_final, greedy, greedy_main or
+    /// mean:A-B.
+    #[arg(long, value_name = "METRIC[,METRIC...]", value_delimiter = ',', value_parser = metric)]
+    pub metric: Vec<Metric>,
+    /// The axes compared with their baselines, in order (instead of the config's [report] by; by
+    /// default every axis of the design).
+    #[arg(long, value_name = "KEY[,KEY...]", value_delimiter = ',')]
+    pub by: Vec<String>,
+    /// Compare within each combination of these keys' values, as compare --within.
+    #[arg(long, value_name = "KEY[,KEY...]", value_delimiter = ',')]
+    pub within: Vec<String>,
+    /// Also contrast each axis's effect between this key's values, as compare --contrast.
+    #[arg(long, value_name = "KEY")]
+    pub contrast: Option<String>,
 }
 
 #[derive(Args)]

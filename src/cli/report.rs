@@ -63,8 +63,23 @@ pub(super) fn cmd_report(args: ReportArgs) -> Result<(), Error> {
         }
         None => None,
     };
-    let dirs: Vec<(PathBuf, rgoal::report::SectionOptions)> =
-        args.dirs.iter().map(|d| (d.clone(), Default::default())).collect();
+    let choice = rgoal::report::ReportChoice {
+        metrics: args.metric.clone(),
+        by: args.by.clone(),
+        within: args.within.clone(),
+        contrast: args.contrast.clone(),
+    };
+    let dirs: Vec<(PathBuf, rgoal::report::SectionOptions)> = args
+        .dirs
+        .iter()
+        .map(|d| {
+            let opts = rgoal::report::SectionOptions {
+                choice: choice.clone(),
+                ..Default::default()
+            };
+            (d.clone(), opts)
+        })
+        .collect();
     let doc = rgoal::report::report(&dirs, None, Vec::new())?;
     let markdown = match markdown {
         Some((path, figures, what)) => {

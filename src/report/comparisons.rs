@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::document::{Block, Inline, code, heading, table, text};
 use super::extremes::{SHOWN, highest_and_lowest};
-use super::verdict::Comparisons;
+use super::verdict::{Comparisons, Entry};
 use crate::base::rng::seeded_stream;
 use crate::plot::human;
 use crate::stats::MeanInterval;
@@ -17,90 +17,18 @@ use crate::study::compare::{Compared, Comparison, Estimate, RESAMPLES};
 /// P(value > baseline), and the difference and ratio of means with their intervals.
 pub(crate) fn comparisons(compared: &Comparisons) -> Vec<Block> {
     let mut blocks = Vec::new();
-    for (axis, metric, c) in compared {
-        blocks.push(Block::Heading(4, format!("{metric} by {axis}")));
-        let c = match c {
-            Ok(c) => c,
-            Err(why) => {
-                blocks.push(Block::Paragraph(vec![
-                    Inline::Warning("Not compared: ".into()),
-                    text(why.clone()),
-                ]));
-                continue;
-            }
-        };
-        let rows: Vec<Vec<String>> = c.values.iter().map(|v| row(c, v)).collect();
-        // Each row carries its mean, unrounded, in a last cell while the extremes are chosen.
-        let (baseline, others): (Vec<_>, Vec<_>) = rows.into_iter().zip(&c.values).partition(|(_, v)| v.is_baseline);
-        let baseline: Vec<Vec<String>> = baseline.into_iter().map(|(r, _)| r).collect();
-        let others: Vec<Vec<String>> = others
-            .into_iter()
-            .map(|(mut r, v)| {
-                r.push(v.mean.to_string());
-                r
-            })
-            .collect();
-        let (mut others, left_out) =
-            highest_and_lowest(others, |r| r.last().and_then(|m| m.parse().ok()).unwrap_or(f64::NAN));
-        for r in &mut others {
-            r.pop();
+    for e in &compared.entries {
+        blocks.extend(entry_table(e));
+    }
+    for (axis, metric, found) in &compared.contrasts {
+        blocks.push(Block::Heading(4, format!("{metric}: the effect of {axis}, contrasted")));
+        match found {
+            Ok(t) => blocks.push(Block::Preformatted(t.clone())),
+            Err(why) => blocks.push(Block::Paragraph(vec![
+                Inline::Warning("Not contrasted: ".into()),
+                text(why.clone()),
+            ])),
         }
-        let rows: Vec<Vec<String>> = baseline.into_iter().chain(others).collect();
-        let strata = if c.strata_axes.is_empty() {
-            "none".to_string()
-        } else {
-            c.strata_axes.join(", ")
-        };
-        let mut note = vec![
-            text(format!(
-                "{}{}. Strata: {strata}; {}; ",
-                metric.label(),
-                if c.lower_is_better { " (lower is better)" } else { "" },
-                c.method
-            )),
-            code(format!("rgoal compare DIR --by {axis} --metric {metric}")),
-            text(" gives these numbers in full."),
-        ];
-        if left_out > 0 {
-            note.push(text(format!(
-                " Of its {} values, the baseline and the {SHOWN} with the highest mean and the {SHOWN} with the \
-                 lowest; the command above gives every value (with ",
-                c.values.len()
-            )));
-            note.push(code("--json"));
-            note.push(text(", as data)."));
-        }
-        blocks.push(Block::Note(note));
-        for w in &c.warnings {
-            blocks.push(Block::Paragraph(vec![
-                Inline::Warning("Note: ".into()),
-                text(w.clone()),
-            ]));
-        }
-        let better = format!(
-            "P({axis} = v {} {axis} = {}) [95%]",
-            if c.lower_is_better { "<" } else { ">" },
-            c.baseline
-        );
-        let ratio = if c.maps_resampled {
-            "ratio (geometric mean over layouts) [95%]"
-        } else {
-            "ratio of means [95%]"
-        };
-        blocks.push(table(
-            &[
-                axis,
-                "runs",
-                "mean",
-                "SD",
-                "min to max",
-                "IQM [95%]",
-                &better,
-                "difference of means [95%]",
-                ratio,
-            ],
-            rows,
-        ));
     }
     if blocks.is_empty() {
         return blocks;
@@ -113,6 +41,107 @@ pub(crate) fn comparisons(compared: &Comparisons) -> Vec<Block> {
              resamples of the sweep's own curve bands, not these."
         ))]),
     );
+    blocks
+}
+
+/// One comparison's heading, note, warnings and table (or why it could not be made).
+fn entry_table(e: &Entry) -> Vec<Block> {
+    let Entry {
+        axis,
+        within,
+        metric,
+        result,
+    } = e;
+    let mut blocks = Vec::new();
+    blocks.push(Block::Heading(
+        4,
+        match within.is_empty() {
+            true => format!("{metric} by {axis}"),
+            false => format!("{metric} by {axis}, {within}"),
+        },
+    ));
+    let c = match result {
+        Ok(c) => c,
+        Err(why) => {
+            blocks.push(Block::Paragraph(vec![
+                Inline::Warning("Not compared: ".into()),
+                text(why.clone()),
+            ]));
+            return blocks;
+        }
+    };
+    let rows: Vec<Vec<String>> = c.values.iter().map(|v| row(c, v)).collect();
+    // Each row carries its mean, unrounded, in a last cell while the extremes are chosen.
+    let (baseline, others): (Vec<_>, Vec<_>) = rows.into_iter().zip(&c.values).partition(|(_, v)| v.is_baseline);
+    let baseline: Vec<Vec<String>> = baseline.into_iter().map(|(r, _)| r).collect();
+    let others: Vec<Vec<String>> = others
+        .into_iter()
+        .map(|(mut r, v)| {
+            r.push(v.mean.to_string());
+            r
+        })
+        .collect();
+    let (mut others, left_out) =
+        highest_and_lowest(others, |r| r.last().and_then(|m| m.parse().ok()).unwrap_or(f64::NAN));
+    for r in &mut others {
+        r.pop();
+    }
+    let rows: Vec<Vec<String>> = baseline.into_iter().chain(others).collect();
+    let strata = if c.strata_axes.is_empty() {
+        "none".to_string()
+    } else {
+        c.strata_axes.join(", ")
+    };
+    let mut note = vec![
+        text(format!(
+            "{}{}. Strata: {strata}; {}; ",
+            metric.label(),
+            if c.lower_is_better { " (lower is better)" } else { "" },
+            c.method
+        )),
+        code(format!("rgoal compare DIR --by {axis} --metric {metric}")),
+        text(" gives these numbers in full."),
+    ];
+    if left_out > 0 {
+        note.push(text(format!(
+            " Of its {} values, the baseline and the {SHOWN} with the highest mean and the {SHOWN} with the \
+             lowest; the command above gives every value (with ",
+            c.values.len()
+        )));
+        note.push(code("--json"));
+        note.push(text(", as data)."));
+    }
+    blocks.push(Block::Note(note));
+    for w in &c.warnings {
+        blocks.push(Block::Paragraph(vec![
+            Inline::Warning("Note: ".into()),
+            text(w.clone()),
+        ]));
+    }
+    let better = format!(
+        "P({axis} = v {} {axis} = {}) [95%]",
+        if c.lower_is_better { "<" } else { ">" },
+        c.baseline
+    );
+    let ratio = if c.maps_resampled {
+        "ratio (geometric mean over layouts) [95%]"
+    } else {
+        "ratio of means [95%]"
+    };
+    blocks.push(table(
+        &[
+            axis,
+            "runs",
+            "mean",
+            "SD",
+            "min to max",
+            "IQM [95%]",
+            &better,
+            "difference of means [95%]",
+            ratio,
+        ],
+        rows,
+    ));
     blocks
 }
 

@@ -24,6 +24,7 @@ pub use html::{escape, render as html};
 pub use markdown::{Markdown, render as markdown};
 pub use reproduction::reproduction;
 pub use sweep::SectionOptions;
+pub use verdict::ReportChoice;
 
 use crate::study::StudyError;
 

@@ -234,6 +234,7 @@ fn options(
         title: title.map(str::to_string),
         notes,
         figure,
+        ..SectionOptions::default()
     })
 }
 

@@ -11,16 +11,18 @@ use super::document::{Block, Inline, Section, heading, paragraph, table, text};
 use super::extremes::{SHOWN, highest_and_lowest};
 use super::figures::figure;
 use super::history::provenance;
-use super::verdict::{FairMetrics, comparisons_of, fair_metrics, verdict};
+use super::verdict::{Comparisons, FairMetrics, ReportChoice, comparisons_of, fair_metrics, verdict};
+use crate::base::ConfigError;
 use crate::base::FileError;
 use crate::export::parse_rows;
 use crate::export::sweep::{MetricsRow, STATUS_FILE, StatusRow};
 use crate::study::StudyError;
 use crate::study::figure::{Kind, PlotOptions};
 use crate::study::inputs::{open_input, read_file, read_metrics};
+use crate::study::metric::Metric;
 use crate::study::select::{distinct, follows, steps_follow_pretrain};
-use crate::sweep::SweepSpec;
 use crate::sweep::manifest::Manifest;
+use crate::sweep::{ReportSpec, SweepSpec};
 
 /// What a section says beyond the directory's files.
 #[derive(Clone, Debug, Default)]
@@ -31,6 +33,8 @@ pub struct SectionOptions {
     pub notes: Vec<Block>,
     /// The section's main figure, instead of the learning curves.
     pub figure: Option<PlotOptions>,
+    /// What it compares, instead of the config's `[report]` table (`rgoal report`'s flags).
+    pub choice: ReportChoice,
 }
 
 /// The section of the sweep directory `dir`, anchored at `id`.
@@ -48,11 +52,17 @@ pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Sec
         });
     let runs = read_metrics(dir)?;
     let axes = factors(&runs);
-    let fair = fair_metrics(&runs);
+    let (choice, fair) = chosen(&opts.choice, spec.report.as_ref(), &runs, &axes)?;
     let compared = if runs.is_empty() {
-        Vec::new()
+        Comparisons::default()
     } else {
-        comparisons_of(dir, &axes, &fair.metrics)?
+        comparisons_of(
+            dir,
+            &choice.by,
+            &choice.metrics,
+            &choice.within,
+            choice.contrast.as_deref(),
+        )?
     };
     // The verdict first, then the reading, then what it rests on.
     let (mut blocks, headline) = if runs.is_empty() {
@@ -71,21 +81,7 @@ pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Sec
         )]));
     } else {
         let facets: Vec<&str> = axes.iter().map(String::as_str).collect();
-        let main = opts.figure.clone().unwrap_or_default();
-        let main_heading = match main.kind {
-            Kind::Curves => "Learning curves".to_string(),
-            _ => "The study's figure".to_string(),
-        };
-        blocks.extend(figure(dir, "main", &main_heading, &main, &facets)?);
-        if main.kind != Kind::Curves {
-            blocks.extend(figure(
-                dir,
-                "curves",
-                "Learning curves",
-                &PlotOptions::default(),
-                &facets,
-            )?);
-        }
+        blocks.extend(curve_figures(dir, &spec, opts, &axes, &facets)?);
         let legend = spec.plot.as_ref().and_then(|p| p.legend.as_deref());
         blocks.extend(axis_figures(dir, &runs, &axes, &facets, &fair, legend)?);
         blocks.extend(metrics_table(&runs));
@@ -117,6 +113,105 @@ pub(super) fn section(dir: &Path, id: &str, opts: &SectionOptions) -> Result<Sec
         blocks,
         headline,
     })
+}
+
+/// The section's main figure (a study's, else the learning curves), the learning curves beside a study's
+/// figure, and the curves on the main clock where pre-training varies.
+fn curve_figures(
+    dir: &Path,
+    spec: &SweepSpec,
+    opts: &SectionOptions,
+    axes: &[String],
+    facets: &[&str],
+) -> Result<Vec<Block>, StudyError> {
+    let mut blocks = Vec::new();
+    let main = opts.figure.clone().unwrap_or_default();
+    let main_heading = match main.kind {
+        Kind::Curves => "Learning curves".to_string(),
+        _ => "The study's figure".to_string(),
+    };
+    blocks.extend(figure(dir, "main", &main_heading, &main, facets)?);
+    if main.kind != Kind::Curves {
+        blocks.extend(figure(
+            dir,
+            "curves",
+            "Learning curves",
+            &PlotOptions::default(),
+            facets,
+        )?);
+    }
+    // Where pre-training varies, the main phases start at different steps of the run: the curves on
+    // the main clock put them side by side (unless the config draws only the main phase already).
+    let main_only = spec.plot.as_ref().is_some_and(|p| p.after_pretrain);
+    if axes.iter().any(|a| a == "pretrain") && !main_only {
+        let opts = PlotOptions {
+            x: Some("main".into()),
+            ..PlotOptions::default()
+        };
+        blocks.extend(figure(
+            dir,
+            "curves-main",
+            "Learning curves on the main clock",
+            &opts,
+            facets,
+        )?);
+    }
+    Ok(blocks)
+}
+
+/// What a section compares: each field of the flags' `choice`, else of the config's `[report]` table,
+/// else the default (every factor, by [`fair_metrics`]); and the fair metrics with the reason for
+/// them, or a warning where the metrics chosen average over main phases of different lengths.
+fn chosen(
+    flags: &ReportChoice,
+    config: Option<&ReportSpec>,
+    runs: &[MetricsRow],
+    axes: &[String],
+) -> Result<(ReportChoice, FairMetrics), StudyError> {
+    let mut fair = fair_metrics(runs);
+    let config = config.cloned().unwrap_or_default();
+    let metrics = match (flags.metrics.is_empty(), config.metrics.is_empty()) {
+        (false, _) => flags.metrics.clone(),
+        (true, false) => config
+            .metrics
+            .iter()
+            .map(|m| {
+                m.parse::<Metric>()
+                    .map_err(|e| ConfigError::new("report.metrics", e).into())
+            })
+            .collect::<Result<Vec<Metric>, StudyError>>()?,
+        (true, true) => fair.metrics.clone(),
+    };
+    if metrics != fair.metrics {
+        let whole = metrics.iter().any(|m| {
+            matches!(
+                m,
+                Metric::Final | Metric::Auc | Metric::NormalizedFinal | Metric::Greedy
+            )
+        });
+        fair.why = match (fair.why.take(), whole) {
+            (Some(_), true) => Some(
+                "The main phases differ in length here, and final, auc, normalized_final and greedy are each \
+                 over (or at the end of) a run's own main phase: a comparison by them is not over equal spans. \
+                 Compare mean:A-B over a span every run has instead."
+                    .into(),
+            ),
+            _ => None,
+        };
+        fair.metrics = metrics;
+    }
+    let pick = |flag: &[String], config: &[String], default: &[String]| match (flag.is_empty(), config.is_empty()) {
+        (false, _) => flag.to_vec(),
+        (true, false) => config.to_vec(),
+        (true, true) => default.to_vec(),
+    };
+    let choice = ReportChoice {
+        metrics: fair.metrics.clone(),
+        by: pick(&flags.by, &config.by, axes),
+        within: pick(&flags.within, &config.within, &[]),
+        contrast: flags.contrast.clone().or(config.contrast),
+    };
+    Ok((choice, fair))
 }
 
 /// The columns that vary among the runs as factors of the design: not the map's name or seed (a map's

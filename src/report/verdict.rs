@@ -15,8 +15,9 @@ use super::document::{Block, Inline, table, text};
 use crate::export::sweep::MetricsRow;
 use crate::plot::human;
 use crate::study::StudyError;
-use crate::study::compare::{CompareOptions, Comparison, RESAMPLES, compare_dirs};
+use crate::study::compare::{CompareOptions, Comparison, RESAMPLES, compare_within};
 use crate::study::compare::{Compared, Estimate};
+use crate::study::contrast::{contrasts, to_human as contrasts_text};
 use crate::study::metric::Metric;
 
 /// Below this share of the best possible score at its end, a run has not learned the task.
@@ -83,26 +84,90 @@ pub(crate) fn fair_metrics(runs: &[MetricsRow]) -> FairMetrics {
     }
 }
 
-/// The comparisons of every axis by every metric: `(axis, metric, comparison)`, and what could not be
-/// compared (a metric no run has, say), as a reason per `(axis, metric)`.
-pub(crate) type Comparisons = Vec<(String, Metric, Result<Comparison, String>)>;
+/// What a section compares: the metrics (the headline first), the axes, the keys to compare within,
+/// and a key to contrast effects along. Empty fields take the config's `[report]` table, then the
+/// defaults (every factor, [`fair_metrics`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReportChoice {
+    /// The metrics, the headline first.
+    pub metrics: Vec<Metric>,
+    /// The axes compared.
+    pub by: Vec<String>,
+    /// Compare within each combination of these keys' values.
+    pub within: Vec<String>,
+    /// Contrast each axis's effect between this key's values.
+    pub contrast: Option<String>,
+}
 
-/// `rgoal compare DIR --by AXIS --metric M` for each axis and metric.
-pub(crate) fn comparisons_of(dir: &Path, axes: &[String], metrics: &[Metric]) -> Result<Comparisons, StudyError> {
-    let mut out = Vec::new();
+/// One comparison of a section: `rgoal compare DIR --by AXIS --metric M [--within ...]`, in one stratum
+/// of the `within` keys (`within` its words, empty for all runs), or why it could not be made.
+#[derive(Clone, Debug)]
+pub(crate) struct Entry {
+    /// The axis compared.
+    pub axis: String,
+    /// The stratum, as `KEY = VALUE, ...` (empty where there are no `within` keys).
+    pub within: String,
+    /// The metric.
+    pub metric: Metric,
+    /// The comparison, or what the data cannot give (a metric no run has, say).
+    pub result: Result<Comparison, String>,
+}
+
+/// Every comparison of a section, and each contrast as `compare --contrast` prints it: (axis, metric,
+/// the text or why it could not be made).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Comparisons {
+    /// The comparisons, axis by axis, each by every metric.
+    pub entries: Vec<Entry>,
+    /// The contrasts, where one was asked for.
+    pub contrasts: Vec<(String, Metric, Result<String, String>)>,
+}
+
+/// `rgoal compare DIR --by AXIS --metric M` for each axis and metric (within each stratum of
+/// `within`), and `--contrast KEY` where asked.
+pub(crate) fn comparisons_of(
+    dir: &Path,
+    axes: &[String],
+    metrics: &[Metric],
+    within: &[String],
+    contrast: Option<&str>,
+) -> Result<Comparisons, StudyError> {
+    let dirs = [dir.to_path_buf()];
+    let mut out = Comparisons::default();
+    // What the data cannot give is said where the comparison would stand.
+    let said = |e: StudyError| match e {
+        StudyError::Config(e) => Ok(e.to_string()),
+        e => Err(e),
+    };
     for axis in axes {
         for &metric in metrics {
             let opts = CompareOptions {
                 by: axis.clone(),
                 metric,
                 resamples: RESAMPLES,
+                within: within.to_vec(),
                 ..CompareOptions::default()
             };
-            match compare_dirs(&[dir.to_path_buf()], &opts) {
-                Ok(c) => out.push((axis.clone(), metric, Ok(c))),
-                // What the data cannot give is said where the comparison would stand.
-                Err(StudyError::Config(e)) => out.push((axis.clone(), metric, Err(e.to_string()))),
-                Err(e) => return Err(e),
+            match compare_within(&dirs, &opts) {
+                Ok(groups) => out.entries.extend(groups.into_iter().map(|g| Entry {
+                    axis: axis.clone(),
+                    within: g.value,
+                    metric,
+                    result: Ok(g.comparison),
+                })),
+                Err(e) => out.entries.push(Entry {
+                    axis: axis.clone(),
+                    within: String::new(),
+                    metric,
+                    result: Err(said(e)?),
+                }),
+            }
+            if let Some(key) = contrast {
+                let text = match contrasts(&dirs, &opts, key) {
+                    Ok(found) => Ok(contrasts_text(&found)),
+                    Err(e) => Err(said(e)?),
+                };
+                out.contrasts.push((axis.clone(), metric, text));
             }
         }
     }
@@ -118,6 +183,12 @@ pub(crate) struct Verdict {
     pub headline: Option<(String, String)>,
 }
 
+/// How to read the verdict's table, under it.
+const HOW_TO_READ: &str = "Each finding is a ratio of the two values' means (over layouts, the geometric mean \
+    of the layouts' ratios) with its 95% interval; P(A > B) is the chance that a run of A beats a run of B (a \
+    higher score, or fewer steps). A reading is \"better\" or \"worse\" only where the interval excludes no \
+    difference. The comparisons below give every number.";
+
 /// The verdict: whether the runs learned, why the metrics are these, and a finding per value of each
 /// axis (at most [`MOST_FINDINGS`] per axis and metric), with the warnings `compare` gives.
 ///
@@ -131,14 +202,12 @@ pub(crate) fn verdict(
 ) -> Verdict {
     let mut blocks = vec![Block::Heading(3, "Verdict".into())];
     let not_learned = learned(runs);
-    let mut headline: Option<(String, String)> = not_learned.first().map(|_| {
-        (
-            "nothing learned".to_string(),
-            format!(
-                "every run ends below {}% of the best possible score",
-                human(100.0 * LEARNED)
-            ),
-        )
+    let mut headline = not_learned.first().map(|_| {
+        let what = format!(
+            "every run ends below {}% of the best possible score",
+            human(100.0 * LEARNED)
+        );
+        ("nothing learned".to_string(), what)
     });
     // The headline's candidates: (preference, clear, size, reading, finding).
     let mut best: Option<((u8, bool), f64, String, String)> = None;
@@ -152,8 +221,16 @@ pub(crate) fn verdict(
     // The rows of each axis, the study's own axis first, a map's settings last.
     let mut rows: Vec<(u8, Vec<String>)> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();
-    for (axis, _, c) in compared {
-        let Ok(c) = c else { continue };
+    for Entry {
+        axis, within, result, ..
+    } in &compared.entries
+    {
+        let Ok(c) = result else { continue };
+        // A stratum's findings say which stratum: "map_width = 16: policy = epsilon-greedy ends ...".
+        let stratum = |f: String| match within.is_empty() {
+            true => f,
+            false => format!("{within}: {f}"),
+        };
         let preference = match (Some(axis.as_str()) == prefer, axis.starts_with("map")) {
             (true, _) => 2,
             (false, false) => 1,
@@ -171,10 +248,10 @@ pub(crate) fn verdict(
                     c.baseline,
                     by = c.by
                 );
-                rows.push((preference, vec!["not compared".into(), none, String::new()]));
+                rows.push((preference, vec!["not compared".into(), stratum(none), String::new()]));
                 continue;
             }
-            let (r, f, warn) = (reading(c, v), sentence(c, v), caution(c, v));
+            let (r, f, warn) = (reading(c, v), stratum(sentence(c, v)), caution(c, v));
             if Some(&c.metric) == fair.metrics.first() {
                 let size = v.ratio.map_or(0.0, |e| e.estimate.ln().abs());
                 let rank = (preference, matches!(r, "better" | "worse"));
@@ -206,12 +283,7 @@ pub(crate) fn verdict(
     rows.sort_by_key(|(preference, _)| std::cmp::Reverse(*preference));
     let rows = rows.into_iter().map(|(_, r)| r).collect();
     blocks.push(table(&["reading", "finding (95% intervals)", "caution"], rows));
-    blocks.push(Block::Note(vec![text(
-        "Each finding is a ratio of the two values' means (over layouts, the geometric mean of the layouts' \
-         ratios) with its 95% interval; P(A > B) is the chance that a run of A beats a run of B (a higher \
-         score, or fewer steps). A reading is \"better\" or \"worse\" only where the interval excludes no \
-         difference. The comparisons below give every number.",
-    )]));
+    blocks.push(Block::Note(vec![text(HOW_TO_READ)]));
     for w in warnings {
         blocks.push(Block::Paragraph(vec![Inline::Warning("Note: ".into()), text(w)]));
     }

@@ -43,7 +43,7 @@ pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
 pub(crate) use open::create_out_dir;
 pub use shard::Shard;
-pub use spec::{GridPoint, PlotSpec, RunsFormat, SweepSpec};
+pub use spec::{GridPoint, PlotSpec, ReportSpec, RunsFormat, SweepSpec};
 
 /// How to run a sweep.
 #[derive(Clone, Debug)]

@@ -22,13 +22,14 @@ pub use super::format::RunsFormat;
 use crate::run::record::GreedyPairs;
 
 /// The keys that are not run parameters.
-const SWEEP_KEYS: [&str; 9] = [
+const SWEEP_KEYS: [&str; 10] = [
     "map",
     "seeds",
     "base_seed",
     "bootstrap",
     "interval",
     "plot",
+    "report",
     "main_steps",
     "format",
     "greedy",
@@ -36,7 +37,7 @@ const SWEEP_KEYS: [&str; 9] = [
 
 /// The keys that say how the results are summarised and drawn, not which runs are run: a resume or a
 /// merge does not compare them, and they are not in the journal's sweep fingerprint.
-pub(crate) const OUTPUT_KEYS: [&str; 4] = ["bootstrap", "interval", "plot", "format"];
+pub(crate) const OUTPUT_KEYS: [&str; 5] = ["bootstrap", "interval", "plot", "report", "format"];
 
 /// The keys that say what is measured of a run beside its training, without changing it: a resume, a
 /// merge or a growth does not compare them, and they are not in the journal's sweep fingerprint. A run
@@ -79,6 +80,48 @@ impl PlotSpec {
     }
 }
 
+/// The `[report]` table of a sweep config: what `rgoal report` compares in the sweep's section (its
+/// flags `--metric`, `--by`, `--within` and `--contrast` override it). Like `[plot]`, it changes no run.
+/// Every key is optional: the defaults compare every axis by metrics chosen to compare like with like.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReportSpec {
+    /// The metrics of the verdict and the comparison tables, the headline first, as `--metric` takes
+    /// them (`final`, `steps_to_half_main`, `mean:0-1M`): checked when the report is made.
+    pub metrics: Vec<String>,
+    /// The axes compared with their first value, in this order.
+    pub by: Vec<String>,
+    /// Compare within each combination of these keys' values (`compare --within`).
+    pub within: Vec<String>,
+    /// Also contrast each axis's effect between the values of this key (`compare --contrast`).
+    pub contrast: Option<String>,
+}
+
+impl ReportSpec {
+    /// Refuses a key that is no column of a sweep, naming it and the keys there are.
+    pub fn check(&self) -> Result<(), ConfigError> {
+        let keys = crate::export::ParamColumns::all_keys();
+        let named = self
+            .by
+            .iter()
+            .map(|k| ("report.by", k))
+            .chain(self.within.iter().map(|k| ("report.within", k)))
+            .chain(self.contrast.iter().map(|k| ("report.contrast", k)));
+        for (at, key) in named {
+            if !keys.contains(&key.as_str()) {
+                return Err(ConfigError::new(
+                    at,
+                    format!(
+                        "{key:?} is not a key of a sweep's runs; the keys are {}",
+                        keys.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A parsed sweep config.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSpec {
@@ -101,6 +144,8 @@ pub struct SweepSpec {
     pub interval: MeanInterval,
     /// How to draw the curves (`None` if the config has no `[plot]` table).
     pub plot: Option<PlotSpec>,
+    /// What its report compares (`None` if the config has no `[report]` table).
+    pub report: Option<ReportSpec>,
     /// The main phase's length in real steps, the same at every grid point: a point's `steps` is then
     /// its pre-training budget (`pretrain` x 1000) plus this, so that runs of different P get equal main
     /// phases (`steps` is not given then).
@@ -198,6 +243,13 @@ impl SweepSpec {
                         .map_err(|e| ConfigError::new("plot", e.to_string().trim_end().to_string()))?,
                 ),
             },
+            report: match table.get("report") {
+                None => None,
+                Some(v) => Some(
+                    ReportSpec::deserialize(v.clone())
+                        .map_err(|e| ConfigError::new("report", e.to_string().trim_end().to_string()))?,
+                ),
+            },
         };
         // Check every point now, so that no run starts before every bad value is known.
         super::bounds::Sizes {
@@ -210,6 +262,9 @@ impl SweepSpec {
         .check()?;
         if let Some(plot) = &spec.plot {
             super::bounds::check_plot_text(plot)?;
+        }
+        if let Some(report) = &spec.report {
+            report.check()?;
         }
         spec.check_grid(&unchecked_maps)?;
         Ok(spec)
@@ -374,6 +429,12 @@ impl SweepSpec {
             t.insert(
                 "plot".into(),
                 toml::Value::try_from(plot).expect("a plot spec serialises"),
+            );
+        }
+        if let Some(report) = &self.report {
+            t.insert(
+                "report".into(),
+                toml::Value::try_from(report).expect("a report spec serialises"),
             );
         }
         t

@@ -422,3 +422,95 @@ fn the_report_lists_every_invocation_that_made_the_directory() {
         assert!(html.contains(&format!("<td>{shard}</td>")), "{shard}");
     }
 }
+
+/// The report's content is the user's: `--metric`, `--by`, `--within` and `--contrast`, or the config's
+/// `[report]` table, choose what the verdict and the tables compare.
+#[test]
+fn the_report_compares_what_its_flags_or_the_configs_report_table_ask() {
+    let (dir, sweep) = crate::common::small_sweep();
+    let s = sweep.to_str().unwrap();
+    let out = dir.path().join("chosen.html");
+    let run = crate::common::rgoal()
+        .args([
+            "report",
+            s,
+            "--by",
+            "depth",
+            "--metric",
+            "auc",
+            "--within",
+            "think",
+            "--contrast",
+            "think",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    // A key that is a stratum cannot be contrasted: said in the page, the rest made.
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let html = std::fs::read_to_string(&out).unwrap();
+    for part in [
+        "<h4>auc by depth, think = 0</h4>",
+        "<h4>auc by depth, think = 2</h4>",
+        "think = 0: depth = 2 ",
+        "Not contrasted: ",
+    ] {
+        assert!(html.contains(part), "{part}");
+    }
+    assert!(
+        !html.contains("<h4>final by") && !html.contains("by think</h4>"),
+        "only what was asked"
+    );
+    let run = crate::common::rgoal()
+        .args(["report", s, "--by", "depth", "--metric", "final", "--contrast", "think"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success());
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains("<h4>final: the effect of depth, contrasted</h4>") && html.contains("ratio of ratios"));
+
+    // The same choice in the config, checked when the config is read.
+    let config = crate::common::small_config(dir.path());
+    let text = std::fs::read_to_string(&config).unwrap();
+    let with = |table: &str| {
+        let c = dir.path().join("with-report.toml");
+        std::fs::write(&c, format!("{text}\n[report]\n{table}\n")).unwrap();
+        c
+    };
+    let refused = |table: &str, says: &str| {
+        let out = dir.path().join("refused");
+        let run = crate::common::rgoal()
+            .args(["sweep", "--quiet", "--config"])
+            .arg(with(table))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{table}: {err}");
+        assert!(err.contains(says), "{table}: {err}");
+        assert!(!out.exists(), "nothing run");
+    };
+    refused("by = [\"dpeth\"]", "report.by");
+    refused("within = [\"thnik\"]", "report.within");
+    refused("colour = \"red\"", "report");
+    let chosen = dir.path().join("chosen");
+    crate::common::sweep(
+        &with("by = [\"think\"]\nmetrics = [\"mean:0-10k\"]"),
+        &chosen,
+        &["--quiet"],
+    );
+    let html = report(&[&chosen], &dir.path().join("config.html"));
+    assert!(html.contains("<h4>mean:0-10000 by think</h4>") && !html.contains("by depth</h4>"));
+    let bad = dir.path().join("bad-metric");
+    crate::common::sweep(&with("metrics = [\"fnial\"]"), &bad, &["--quiet"]);
+    let run = crate::common::rgoal().arg("report").arg(&bad).output().unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        run.status.code() == Some(2) && err.contains("report.metrics") && err.contains("fnial"),
+        "{err}"
+    );
+}
