@@ -7,11 +7,12 @@ use std::path::Path;
 use super::document::{Block, Inline, code, text};
 use crate::plot::Format;
 use crate::study::StudyError;
-use crate::study::figure::{Kind, PlotOptions, plot_sweep_dir};
+use crate::study::figure::{Figure, Kind, PlotOptions, Plotted, plot_sweep_dir};
 use crate::study::metric::Metric;
 
-/// A figure of `dir` drawn with `opts`, under a level-3 heading: as asked if it fits, else with a panel
-/// per value of the first of `facets` that makes it fit. Named `name` in the Markdown's files.
+/// A figure of `dir` drawn with `opts`, under a level-3 heading: as asked if it fits in a few lines, else
+/// with a panel per value of the first of `facets` that makes it fit (in at most [`MOST_LINES`] lines a
+/// chart where one does). Named `name` in the Markdown's files.
 pub(crate) fn figure(
     dir: &Path,
     name: &str,
@@ -32,33 +33,46 @@ pub(crate) fn figure(
             .filter(|f| facet_values(dir, f) <= MAX_PANELS)
             .map(|f| Some(f.to_string())),
     );
-    for facet in tries {
+    // The first figure that can be drawn, unless a facet gives charts of at most MOST_LINES lines where
+    // it has more: then the first such facet's.
+    let mut drawn: Option<(PlotOptions, Plotted)> = None;
+    for (k, facet) in tries.enumerate() {
         let opts = PlotOptions { facet, ..opts.clone() };
         match plot_sweep_dir(dir, &opts) {
             Ok(plotted) => {
-                let svg = String::from_utf8_lossy(&plotted.figure.render(Format::Svg)?).into_owned();
-                blocks.push(Block::Figure {
-                    name: name.to_string(),
-                    svg,
-                    alt: heading.to_string(),
-                    desc: plotted.figure.describe(),
-                    data: crate::study::drawn::to_csv(&plotted.data),
-                });
-                blocks.push(Block::Note(vec![text("Drawn by "), code(command(&opts))]));
-                return Ok(blocks);
+                let few = most_lines(&plotted.figure) <= MOST_LINES;
+                if few || drawn.is_none() {
+                    drawn = Some((opts, plotted));
+                }
+                if few {
+                    break;
+                }
             }
             Err(StudyError::TooManySeries(_)) => continue,
             // What the data cannot give (an axis with one value, a metric no run reached) is said, and
             // the rest of the report is made.
-            Err(StudyError::Config(e)) => {
+            Err(StudyError::Config(e)) if k == 0 => {
                 blocks.push(Block::Paragraph(vec![
                     Inline::Warning("Not drawn: ".into()),
                     text(e.to_string()),
                 ]));
                 return Ok(blocks);
             }
+            Err(StudyError::Config(_)) => continue,
             Err(e) => return Err(e),
         }
+    }
+    if let Some((opts, plotted)) = drawn {
+        let svg = String::from_utf8_lossy(&plotted.figure.render(Format::Svg)?).into_owned();
+        blocks.push(Block::Figure {
+            name: name.to_string(),
+            svg,
+            alt: heading.to_string(),
+            desc: plotted.figure.describe(),
+            data: crate::study::drawn::to_csv(&plotted.data),
+        });
+        blocks.push(Block::Note(vec![text("Drawn by "), code(command(&opts))]));
+        return Ok(blocks);
     }
     blocks.push(Block::Paragraph(vec![
         Inline::Warning("Too many series to draw, even a panel per axis (at most ".into()),
@@ -70,6 +84,19 @@ pub(crate) fn figure(
         code(format!("{} --filter KEY=VALUE", command(opts))),
     ]));
     Ok(blocks)
+}
+
+/// The most lines a chart of the report draws where a panel per value of an axis gives fewer: a legend
+/// of 32 entries ran past the figure's foot.
+const MOST_LINES: usize = 12;
+
+/// The lines of the figure's fullest chart.
+fn most_lines(figure: &Figure) -> usize {
+    match figure {
+        Figure::Curves(f) => f.series.len(),
+        Figure::Panels(p) => p.panels.iter().map(|f| f.series.len()).max().unwrap_or(0),
+        Figure::Grid(_) => 0,
+    }
 }
 
 /// The most panels a figure of the report is spread over: past a dozen a page no longer shows a figure but

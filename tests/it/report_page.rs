@@ -94,6 +94,13 @@ fn every_figure_is_an_image_with_a_title_and_a_description() {
     assert_eq!(text.matches("<title id=").count(), figures);
     for desc in text.split("<desc id=").skip(1) {
         let words = &desc[desc.find('>').unwrap() + 1..desc.find("</desc>").unwrap()];
+        // No chart of more lines than a legend names legibly: 32 lines in one chart ran its legend past
+        // the figure's foot; the report spreads them over panels.
+        for part in words.split(" line(s)").filter(|p| !p.is_empty()) {
+            if let Some(n) = part.rsplit(' ').next().and_then(|n| n.parse::<usize>().ok()) {
+                assert!(n <= 12, "a chart of {n} lines: {words}");
+            }
+        }
         assert!(
             words.len() > 40
                 && [" against ", "a heat map of", "maze", "route"]
