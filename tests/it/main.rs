@@ -30,6 +30,7 @@ mod paths;
 mod plot;
 mod plot_data;
 mod queue;
+mod readings;
 mod reliability;
 mod report;
 mod report_outputs;
