@@ -281,8 +281,14 @@ pub(crate) fn verdict(
         return Verdict { blocks, headline };
     }
     rows.sort_by_key(|(preference, _)| std::cmp::Reverse(*preference));
-    let rows = rows.into_iter().map(|(_, r)| r).collect();
-    blocks.push(table(&["reading", "finding (95% intervals)", "caution"], rows));
+    let mut rows: Vec<Vec<String>> = rows.into_iter().map(|(_, r)| r).collect();
+    // A caution column with nothing in it only narrows the findings (on a phone most of all).
+    if rows.iter().all(|r| r[2].is_empty()) {
+        rows.iter_mut().for_each(|r| r.truncate(2));
+        blocks.push(table(&["reading", "finding (95% intervals)"], rows));
+    } else {
+        blocks.push(table(&["reading", "finding (95% intervals)", "caution"], rows));
+    }
     blocks.push(Block::Note(vec![text(HOW_TO_READ)]));
     for w in warnings {
         blocks.push(Block::Paragraph(vec![Inline::Warning("Note: ".into()), text(w)]));
