@@ -64,6 +64,7 @@ pub(crate) fn figure(
     }
     if let Some((opts, plotted)) = drawn {
         let svg = String::from_utf8_lossy(&plotted.figure.render(Format::Svg)?).into_owned();
+        let svg = with_hover(&svg, &plotted.figure, &plotted.data);
         blocks.push(Block::Figure {
             name: name.to_string(),
             svg,
@@ -147,4 +148,70 @@ pub(crate) fn command(opts: &PlotOptions) -> String {
         }
     }
     c
+}
+
+/// `svg` with each marker of a figure's points (an SVG circle, drawn series by series and point by point
+/// in `figure`'s order) holding a `<title>`: its series, x, value, interval and runs, which a browser
+/// shows on hover with no script. Where the circles are not the markers one for one (a figure drawn
+/// otherwise), the SVG is left as it is.
+pub(crate) fn with_hover(svg: &str, figure: &Figure, data: &[crate::study::drawn::Drawn]) -> String {
+    let charts: Vec<&crate::plot::CurveFigure> = match figure {
+        Figure::Curves(f) => vec![f],
+        Figure::Panels(p) => p.panels.iter().collect(),
+        Figure::Grid(_) => Vec::new(),
+    };
+    let single = charts.len() == 1;
+    let mut titles: Vec<String> = Vec::new();
+    for f in charts.iter().filter(|f| f.markers) {
+        for s in &f.series {
+            for &(x, mean, lo, hi) in &s.points {
+                // The value x stands for: a categorical axis's tick there, else x itself.
+                let value = f
+                    .x_ticks
+                    .as_ref()
+                    .and_then(|t| t.iter().find(|(at, _)| *at == x))
+                    .map_or_else(|| crate::plot::human(x), |(_, label)| label.clone());
+                let same = |d: &str| {
+                    d == value
+                        || d.parse::<f64>()
+                            .is_ok_and(|dx| (dx - x).abs() <= 1e-9 * x.abs().max(1.0))
+                };
+                // The point's runs, from the figure's numbers (the same panel, series and x).
+                let n = data
+                    .iter()
+                    .find(|d| (single || d.panel == f.title) && d.series == s.label && same(&d.x))
+                    .map_or(String::new(), |d| format!("; {} runs", d.n));
+                let panel = if single {
+                    String::new()
+                } else {
+                    format!("{}: ", f.title)
+                };
+                titles.push(format!(
+                    "{panel}{}, {} = {}: {} [{}, {}]{n}",
+                    s.label,
+                    f.x_label,
+                    value,
+                    crate::plot::human(mean),
+                    crate::plot::human(lo),
+                    crate::plot::human(hi)
+                ));
+            }
+        }
+    }
+    if titles.is_empty() || svg.matches("<circle ").count() != titles.len() {
+        return svg.to_string();
+    }
+    let mut out = String::with_capacity(svg.len() + titles.len() * 80);
+    let mut rest = svg;
+    for title in &titles {
+        let Some(at) = rest.find("<circle ") else { break };
+        let Some(end) = rest[at..].find("/>").map(|e| at + e) else {
+            break;
+        };
+        out.push_str(&rest[..end]);
+        out.push_str(&format!("><title>{}</title></circle>", super::html::escape(title)));
+        rest = &rest[end + 2..];
+    }
+    out.push_str(rest);
+    out
 }

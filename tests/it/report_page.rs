@@ -92,6 +92,17 @@ fn every_figure_is_an_image_with_a_title_and_a_description() {
     );
     assert_eq!(text.matches(" role=\"img\" aria-labelledby=").count(), figures);
     assert_eq!(text.matches("<title id=").count(), figures);
+    // Each point a marker marks names its series, x, value, interval and runs on hover (an SVG title).
+    let markers: Vec<&str> = text.split("<circle ").skip(1).collect();
+    assert!(markers.len() > 100, "{} markers", markers.len());
+    for m in markers {
+        let title = m.split_once("><title>").map(|(_, t)| &t[..t.find("</title>").unwrap()]);
+        assert!(
+            title.is_some_and(|t| t.contains(" = ") && t.contains(" [") && t.ends_with(" runs")),
+            "a marker without its numbers: {}",
+            &m[..m.len().min(200)]
+        );
+    }
     for desc in text.split("<desc id=").skip(1) {
         let words = &desc[desc.find('>').unwrap() + 1..desc.find("</desc>").unwrap()];
         // No chart of more lines than a legend names legibly: 32 lines in one chart ran its legend past
