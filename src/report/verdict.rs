@@ -86,7 +86,7 @@ pub(crate) fn fair_metrics(runs: &[MetricsRow]) -> FairMetrics {
 
 /// What a section compares: the metrics (the headline first), the axes, the keys to compare within,
 /// and a key to contrast effects along. Empty fields take the config's `[report]` table, then the
-/// defaults (every factor, [`fair_metrics`]).
+/// defaults (every factor, by metrics that compare like with like).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ReportChoice {
     /// The metrics, the headline first.
