@@ -212,12 +212,11 @@ pub(crate) fn verdict(
     // The headline's candidates: (preference, clear, size, reading, finding).
     let mut best: Option<((u8, bool), f64, String, String)> = None;
     blocks.extend(not_learned);
-    if let Some(why) = &fair.why {
-        blocks.push(Block::Paragraph(vec![
-            Inline::Warning("Fair comparison: ".into()),
-            text(why.clone()),
-        ]));
-    }
+    blocks.extend(
+        fair.why
+            .iter()
+            .map(|why| Block::Paragraph(vec![Inline::Warning("Fair comparison: ".into()), text(why.clone())])),
+    );
     // The rows of each axis, the study's own axis first, a map's settings last.
     let mut rows: Vec<(u8, Vec<String>)> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();

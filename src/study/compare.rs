@@ -335,16 +335,18 @@ impl MapsAs {
     }
 }
 
-/// Compares the values of `opts.by` among `rows`.
-pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
-    let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
-    if !axes.contains(&opts.by.as_str()) {
-        return Err(ConfigError::option(
-            "by",
-            format!("{} takes one value in these runs: nothing to compare", opts.by),
-        )
-        .into());
-    }
+/// How a comparison's runs are laid out: the maps they are on, whether the maps are replicates paired
+/// across values (`replicates`), what the intervals resample (`layouts`), and the other axes whose
+/// combinations are its strata.
+struct Design {
+    maps: usize,
+    replicates: bool,
+    layouts: Layouts,
+    strata_axes: Vec<String>,
+}
+
+/// The [`Design`] of comparing `opts.by` among `rows`, whose varying columns are `axes`.
+fn design(rows: &[&MetricsRow], opts: &CompareOptions, axes: &[&str]) -> Design {
     let is_map_key = ParamColumns::is_map_key;
     let generated = rows
         .first()
@@ -375,6 +377,30 @@ pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Resul
         })
         .map(|a| a.to_string())
         .collect();
+    Design {
+        maps,
+        replicates,
+        layouts,
+        strata_axes,
+    }
+}
+
+/// Compares the values of `opts.by` among `rows`.
+pub(crate) fn compare_rows(rows: &[&MetricsRow], opts: &CompareOptions) -> Result<Comparison, StudyError> {
+    let axes = ParamColumns::varying(rows.iter().map(|r| &r.params));
+    if !axes.contains(&opts.by.as_str()) {
+        return Err(ConfigError::option(
+            "by",
+            format!("{} takes one value in these runs: nothing to compare", opts.by),
+        )
+        .into());
+    }
+    let Design {
+        maps,
+        replicates,
+        layouts,
+        strata_axes,
+    } = design(rows, opts, &axes);
     let key_of = |r: &MetricsRow| -> CellKey {
         let get = |a: &str| r.params.get(a).unwrap_or("").to_string();
         let stratum = strata_axes.iter().map(|a| get(a)).collect();

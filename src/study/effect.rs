@@ -76,15 +76,7 @@ pub(crate) fn effect_panel(
             .map(|a| r.params.get(a).unwrap_or("").to_string())
             .collect()
     };
-    let mut lines: Vec<Vec<String>> = Vec::new();
-    let mut seen: std::collections::HashSet<Vec<String>> = std::collections::HashSet::new();
-    for r in runs {
-        let l = line_of(r);
-        if seen.insert(l.clone()) {
-            lines.push(l);
-        }
-    }
-    lines.sort_by(|a, b| compare_values(a, b));
+    let lines = distinct_lines(runs.iter().map(|r| line_of(r)));
     // A series per line and value: refused before its effects are resampled (999 of them once took 11 s
     // to be refused).
     if lines.len() * others.len() > super::figure::MAX_SERIES {
@@ -141,26 +133,53 @@ pub(crate) fn effect_panel(
     }
     // A figure the data cannot give is refused, never drawn empty.
     if series.iter().all(|s| s.points.is_empty()) {
-        return Err(ConfigError::option(
-            "filter",
-            format!(
-                "no point has runs of both a value of {} and its baseline {baseline}{}: each value of {} ran at other \
-                 settings of the other axes ({}); filter those axes to one value, or draw the effect against \
-                 another x",
-                o.by,
-                if panel.is_empty() {
-                    String::new()
-                } else {
-                    format!(" in {panel}")
-                },
-                o.by,
-                line_axes.join(", ")
-            ),
-        )
-        .into());
+        return Err(nothing_to_draw(o, panel, &baseline, &line_axes));
     }
     let mut fig = CurveFigure::new(String::new(), series);
     annotate(&mut fig, o, panel, &baseline, counts);
+    note_unbounded(&mut fig, o);
+    // Every value of x as a tick: the figure's x scale keeps them, or drops them on a long linear axis.
+    fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
+    Ok((fig, drawn))
+}
+
+/// The distinct lines among `lines` (each a line's values of its axes), in the axes' order.
+fn distinct_lines(lines: impl Iterator<Item = Vec<String>>) -> Vec<Vec<String>> {
+    let mut out: Vec<Vec<String>> = Vec::new();
+    let mut seen: std::collections::HashSet<Vec<String>> = std::collections::HashSet::new();
+    for l in lines {
+        if seen.insert(l.clone()) {
+            out.push(l);
+        }
+    }
+    out.sort_by(|a, b| compare_values(a, b));
+    out
+}
+
+/// The refusal of an effect figure no point of which has runs of both a value and its baseline: what
+/// to filter, or to draw against.
+fn nothing_to_draw(o: &EffectOptions, panel: &str, baseline: &str, line_axes: &[&str]) -> StudyError {
+    let within = if panel.is_empty() {
+        String::new()
+    } else {
+        format!(" in {panel}")
+    };
+    ConfigError::option(
+        "filter",
+        format!(
+            "no point has runs of both a value of {by} and its baseline {baseline}{within}: each value of {by} ran at \
+             other settings of the other axes ({}); filter those axes to one value, or draw the effect against \
+             another x",
+            line_axes.join(", "),
+            by = o.by,
+        ),
+    )
+    .into()
+}
+
+/// Says in the figure's note where an interval is drawn to the axis's edge because it is unbounded there
+/// (a layout's mean of 0 has no log ratio).
+fn note_unbounded(fig: &mut CurveFigure, o: &EffectOptions) {
     let unbounded = fig
         .series
         .iter()
@@ -171,9 +190,6 @@ pub(crate) fn effect_panel(
             "an interval drawn to the axis's edge is unbounded there: a layout's mean is 0, so its ratio has no log";
         fig.note = Some(fig.note.take().map_or(why.to_string(), |n| format!("{n}; {why}")));
     }
-    // Every value of x as a tick: the figure's x scale keeps them, or drops them on a long linear axis.
-    fig.x_ticks = Some(xs.iter().enumerate().map(|(i, v)| (position(i), v.clone())).collect());
-    Ok((fig, drawn))
 }
 
 /// The axes an effect figure draws a line per value of: the varying ones but x and `by`, and not the

@@ -166,6 +166,57 @@ fn tell_apart(labels: &mut [(String, String)], data: &[Drawn]) {
     }
 }
 
+/// The learning curves of `dirs`: each grid point's, or over its layouts where the maps are replicates,
+/// on the run's clock or the main phase's.
+fn learning_curves(
+    dirs: &[std::path::PathBuf],
+    mut spec: SweepSpec,
+    manifest: &Manifest,
+    opts: &PlotOptions,
+    main_clock: bool,
+) -> Result<Plotted, StudyError> {
+    let mut rows = joined_summary(
+        dirs,
+        &spec,
+        opts.interval.is_some_and(|m| Some(m) != manifest_interval(manifest)),
+    )?;
+    mark_axes(&mut spec, rows.iter().map(|r| &r.params));
+    keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
+    // Maps as replicates: a curve per grid point of the other axes, over its layouts.
+    let pooled = match pools_layouts(&rows, opts.maps) {
+        true => over_layouts(&rows)?,
+        false => None,
+    };
+    let layouts = match pooled {
+        Some((pooled, units)) => {
+            let seeds = rows.iter().map(|r| r.n).max().unwrap_or(0);
+            rows = pooled;
+            Some((seeds, units))
+        }
+        None if opts.units.is_some() => {
+            return Err(ConfigError::option(
+                "units",
+                "is for learning curves over layouts, where the maps are replicates (generated maps, or \
+                 maps = replicates) and several: here each map's curve is drawn already",
+            )
+            .into());
+        }
+        None => None,
+    };
+    let units = match (&opts.units, &layouts) {
+        (Some(_), Some((_, units))) => Some(units.as_slice()),
+        _ => None,
+    };
+    let mut plotted = match main_clock {
+        true => main_clock_curves(&spec, rows.clone(), opts, units)?,
+        false => curves(&spec, &rows, opts, units)?,
+    };
+    if let Some((seeds, _)) = &layouts {
+        over_layouts_labels(&mut plotted, &rows, *seeds);
+    }
+    with_logs(plotted, opts)
+}
+
 fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plotted, StudyError> {
     let dir = dirs.first().map(|d| d.as_path()).unwrap_or(Path::new("."));
     let manifest =
@@ -173,46 +224,7 @@ fn plot_unchecked(dirs: &[std::path::PathBuf], opts: &PlotOptions) -> Result<Plo
     let mut spec = manifest.spec(dir)?;
     let main_clock = apply_options(&mut spec, opts)?;
     if opts.kind == Kind::Curves {
-        let mut rows = joined_summary(
-            dirs,
-            &spec,
-            opts.interval.is_some_and(|m| Some(m) != manifest_interval(&manifest)),
-        )?;
-        mark_axes(&mut spec, rows.iter().map(|r| &r.params));
-        keep_filtered(&mut rows, &opts.filters, |r| &r.params)?;
-        // Maps as replicates: a curve per grid point of the other axes, over its layouts.
-        let pooled = match pools_layouts(&rows, opts.maps) {
-            true => over_layouts(&rows)?,
-            false => None,
-        };
-        let layouts = match pooled {
-            Some((pooled, units)) => {
-                let seeds = rows.iter().map(|r| r.n).max().unwrap_or(0);
-                rows = pooled;
-                Some((seeds, units))
-            }
-            None if opts.units.is_some() => {
-                return Err(ConfigError::option(
-                    "units",
-                    "is for learning curves over layouts, where the maps are replicates (generated maps, or \
-                     maps = replicates) and several: here each map's curve is drawn already",
-                )
-                .into());
-            }
-            None => None,
-        };
-        let units = match (&opts.units, &layouts) {
-            (Some(_), Some((_, units))) => Some(units.as_slice()),
-            _ => None,
-        };
-        let mut plotted = match main_clock {
-            true => main_clock_curves(&spec, rows.clone(), opts, units)?,
-            false => curves(&spec, &rows, opts, units)?,
-        };
-        if let Some((seeds, _)) = &layouts {
-            over_layouts_labels(&mut plotted, &rows, *seeds);
-        }
-        return with_logs(plotted, opts);
+        return learning_curves(dirs, spec, &manifest, opts, main_clock);
     }
     let needs = |option: &str, what: &str| ConfigError::option(option, what.to_string());
     let x = opts.x.as_deref().ok_or_else(|| {

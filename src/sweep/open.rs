@@ -197,12 +197,10 @@ fn resume(
     })
 }
 
-/// Creates the directory and takes its lock, and checks that the sweep it holds is this one, or one
-/// this config grows (which it then grows: see [`super::grow`]).
-pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Result<Opened, SweepError> {
-    create_out_dir(dir)?;
-    let lock = DirLock::acquire(dir)?;
-    let mut manifest = Manifest {
+/// The manifest of this invocation of `spec`, before the directory's own is read: not complete, no
+/// file made yet, its maps' fingerprints and best possible scores.
+fn new_manifest(spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Manifest {
+    Manifest {
         rgoal_version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: manifest::git_commit(),
         command: opts.command.clone(),
@@ -232,7 +230,15 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         files: Default::default(),
         invocations: Vec::new(),
         config: spec.resolved(),
-    };
+    }
+}
+
+/// Creates the directory and takes its lock, and checks that the sweep it holds is this one, or one
+/// this config grows (which it then grows: see [`super::grow`]).
+pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Result<Opened, SweepError> {
+    create_out_dir(dir)?;
+    let lock = DirLock::acquire(dir)?;
+    let mut manifest = new_manifest(spec, opts, envs);
     let refuse = |m: String| {
         ConfigError::new(
             dir.join(manifest::FILE).display().to_string(),
@@ -271,8 +277,10 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 let (there, here) = (&old.shard, &manifest.shard);
                 return Err(refuse(format!("it is shard {there} and this is shard {here}")).into());
             }
+            // `[report]` makes no file of the directory's: a change to it remakes none.
             let outputs_changed = OUTPUT_KEYS
                 .iter()
+                .filter(|k| **k != "report")
                 .any(|k| old.config.get(*k) != manifest.config.get(*k));
             remake = match outputs_changed {
                 true => Some("the config summarises or draws them otherwise (interval, bootstrap or [plot])".into()),
