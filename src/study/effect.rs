@@ -14,35 +14,7 @@ use crate::export::sweep::MetricsRow;
 use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, Series};
 
-/// What an effect is: the value's mean over the baseline's, or minus it.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
-pub enum Effect {
-    /// The value's mean over the baseline's (no effect: 1).
-    #[default]
-    Ratio,
-    /// The value's mean minus the baseline's (no effect: 0).
-    Difference,
-}
-
-impl Effect {
-    /// The value of no effect, where the reference line is drawn.
-    pub fn none(self) -> f64 {
-        match self {
-            Effect::Ratio => 1.0,
-            Effect::Difference => 0.0,
-        }
-    }
-
-    /// Its name, as figures and the command line write it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Effect::Ratio => "ratio",
-            Effect::Difference => "difference",
-        }
-    }
-}
-
-crate::base::display_by_name!(Effect);
+pub use super::plotted::Effect;
 
 /// How an effect figure is made.
 #[derive(Clone, Debug)]
@@ -79,7 +51,7 @@ pub(crate) fn effect_panel(
     let lines = distinct_lines(runs.iter().map(|r| line_of(r)));
     // A series per line and value: refused before its effects are resampled (999 of them once took 11 s
     // to be refused).
-    if lines.len() * others.len() > super::figure::MAX_SERIES {
+    if lines.len() * others.len() > super::plotted::MAX_SERIES {
         return Err(StudyError::TooManySeries(lines.len() * others.len()));
     }
     let mut series = Vec::new();

@@ -11,7 +11,7 @@ use super::effect::{EffectOptions, effect_panel};
 use super::final_score::{final_figure, heatmap_figure};
 use super::layout_curves::{LAYOUT_KEYS, over_layouts, pools_layouts};
 use super::plotted::{Facets, check_log, place_x, style_by_label, tie_styles, with_logs};
-pub use super::plotted::{Figure, Kind, PlotOptions, Plotted, XScale};
+pub use super::plotted::{Figure, Kind, MAX_SERIES, PlotOptions, Plotted, XScale};
 use super::select::distinct;
 use super::sweep_curves::{curves, joined_summary, main_clock_curves, manifest_interval};
 pub use super::sweep_curves::{point_label, sweep_figure};
@@ -415,10 +415,6 @@ fn apply_options(spec: &mut SweepSpec, opts: &PlotOptions) -> Result<bool, Confi
     }
     Ok(main_clock)
 }
-
-/// The most series a figure (or a facet grid) draws: past the 32 styles of `plot::style`, two series
-/// would look alike.
-pub const MAX_SERIES: usize = 32;
 
 /// Refuses a figure with more series than there are distinct styles, and makes repeated labels
 /// unique (a legend template that leaves out a key that varies), saying so in the note.

@@ -4,7 +4,6 @@
 use super::StudyError;
 use super::compare::MapsAs;
 use super::drawn::Drawn;
-use super::effect::Effect;
 use super::metric::Metric;
 use crate::base::ConfigError;
 use crate::export::ParamColumns;
@@ -12,6 +11,40 @@ use crate::plot::{
     CurveFigure, Format, PanelFigure, PlotError, ScoreGridFigure, render_curves_as, render_grid, render_panels_as,
 };
 use crate::stats::MeanInterval;
+
+/// The most series a figure (or a facet grid) draws: past the 32 styles of `plot::style`, two series
+/// would look alike.
+pub const MAX_SERIES: usize = 32;
+
+/// What an effect is: the value's mean over the baseline's, or minus it.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Effect {
+    /// The value's mean over the baseline's (no effect: 1).
+    #[default]
+    Ratio,
+    /// The value's mean minus the baseline's (no effect: 0).
+    Difference,
+}
+
+impl Effect {
+    /// The value of no effect, where the reference line is drawn.
+    pub fn none(self) -> f64 {
+        match self {
+            Effect::Ratio => 1.0,
+            Effect::Difference => 0.0,
+        }
+    }
+
+    /// Its name, as figures and the command line write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::Ratio => "ratio",
+            Effect::Difference => "difference",
+        }
+    }
+}
+
+crate::base::display_by_name!(Effect);
 
 /// A figure of a sweep directory, and the numbers it draws (`plot --data`).
 /// What `rgoal plot` draws of a sweep: only the rows that match every filter, in one chart or in a

@@ -149,3 +149,92 @@ fn the_layer_tables_list_the_layers_in_order_and_name_only_files_that_exist() {
         .collect();
     assert_eq!(listed, LAYERS[..LAYERS.len() - 1], "src/lib.rs's layer table");
 }
+
+/// The modules of a layer (its files and sub-folders) that a source text names: `super::NAME` and
+/// `crate::LAYER::NAME`, comments aside.
+fn siblings_used(text: &str, layer: &str, names: &BTreeSet<String>, nested: bool) -> BTreeSet<String> {
+    let mut used = BTreeSet::new();
+    let own = format!("crate::{layer}::");
+    let up = if nested { "super::super::" } else { "super::" };
+    for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+        for prefix in [own.as_str(), up] {
+            for (i, _) in line.match_indices(prefix) {
+                // `super::super::x` read with the prefix `super::` names `super`, no module.
+                let rest = &line[i + prefix.len()..];
+                let lists: Vec<&str> = match rest.strip_prefix('{') {
+                    Some(list) => list[..list.find('}').unwrap_or(list.len())].split(',').collect(),
+                    None => vec![rest],
+                };
+                for item in lists {
+                    let head: String = item
+                        .trim()
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    if names.contains(&head) {
+                        used.insert(head);
+                    }
+                }
+            }
+        }
+    }
+    used
+}
+
+/// Within a layer, no module imports, through any chain, a module that imports it: a cycle makes two
+/// files one job (`study::effect`, `figure`, `final_score`, `plotted` and `sweep_curves` once were).
+#[test]
+fn no_layer_has_a_cycle_among_its_modules() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    for layer in LAYERS {
+        let dir = src.join(layer);
+        let mut names = BTreeSet::new();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+            if path.is_dir() || (path.extension().is_some_and(|e| e == "rs") && stem != "mod") {
+                names.insert(stem);
+            }
+        }
+        // Each module's imports of its siblings; a folder's are those of every file in it.
+        let mut edges: std::collections::BTreeMap<String, BTreeSet<String>> = Default::default();
+        for name in &names {
+            let (mut paths, nested) = (Vec::new(), dir.join(name).is_dir());
+            match nested {
+                true => files(&dir.join(name), &mut paths),
+                false => paths.push(dir.join(format!("{name}.rs"))),
+            }
+            let used = edges.entry(name.clone()).or_default();
+            for p in paths {
+                // A file's unit tests (from `#[cfg(test)]` on) are no part of its module's imports.
+                let text = std::fs::read_to_string(&p).unwrap();
+                let text = text.split("#[cfg(test)]").next().unwrap_or("");
+                used.extend(
+                    siblings_used(text, layer, &names, nested)
+                        .into_iter()
+                        .filter(|n| n != name),
+                );
+            }
+        }
+        // Depth-first search for a path back to where it started.
+        fn reaches(
+            from: &str,
+            to: &str,
+            edges: &std::collections::BTreeMap<String, BTreeSet<String>>,
+            seen: &mut BTreeSet<String>,
+        ) -> bool {
+            edges
+                .get(from)
+                .into_iter()
+                .flatten()
+                .any(|next| next == to || (seen.insert(next.clone()) && reaches(next, to, edges, seen)))
+        }
+        for name in &names {
+            assert!(
+                !reaches(name, name, &edges, &mut BTreeSet::new()),
+                "{layer}::{name} imports, through its siblings, a module that imports it: {:?}",
+                edges
+            );
+        }
+    }
+}
