@@ -30,6 +30,7 @@ pub mod manifest;
 mod maps;
 mod merge;
 mod open;
+mod presentation;
 mod shard;
 pub(crate) mod spec;
 pub(crate) mod verify;
