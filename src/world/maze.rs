@@ -1,6 +1,6 @@
 //! The maze: a grid of walls, floor and landmarks, parsed from the plain-text map format.
 //!
-//! The format (see `docs/architecture.md` and `../shared/spec.md`): one grid row per line, `#` wall, `.` floor,
+//! The format (see `docs/architecture.md`): one grid row per line, `#` wall, `.` floor,
 //! `m` landmark. Landmarks are numbered 0, 1, 2, ... in reading order. All rows have the same length;
 //! a trailing `\r` and empty trailing lines are accepted. Anything outside the grid counts as wall.
 //!
