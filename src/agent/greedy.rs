@@ -166,17 +166,20 @@ mod tests {
     use crate::base::rng::seeded_stream;
     use crate::world::{Maze, Move};
 
+    /// The map `text` and a table of every value -50, with no noise.
+    fn flat_table(text: &str) -> (Env, QTable) {
+        let env = Env::new(Maze::parse(text, std::path::Path::new("t.txt")).unwrap());
+        let init = QInit {
+            value: -50.0,
+            noise: 0.0,
+        };
+        let q = QTable::new(&env, init, &mut seeded_stream(0, 0, 0));
+        (env, q)
+    }
+
     /// `#m..m#`: c0 (L0), c1, c2, c3 (L1), with a table that goes east to L1 and west to L0.
     fn corridor() -> (Env, QTable) {
-        let env = Env::new(Maze::parse("######\n#m..m#\n######\n", std::path::Path::new("c.txt")).unwrap());
-        let mut q = QTable::new(
-            &env,
-            QInit {
-                value: -50.0,
-                noise: 0.0,
-            },
-            &mut seeded_stream(0, 0, 0),
-        );
+        let (env, mut q) = flat_table("######\n#m..m#\n######\n");
         for c in 0..4 {
             q.set(Cell(c), Landmark(1), Action::Move(Move::E), -1.0);
             q.set(Cell(c), Landmark(0), Action::Move(Move::W), -1.0);
@@ -214,15 +217,7 @@ mod tests {
     /// to the goal (no real step is a call's).
     #[test]
     fn a_call_is_followed_by_its_subroutine_then_the_goal() {
-        let env = Env::new(Maze::parse("#######\n#m.m.m#\n#######\n", std::path::Path::new("t.txt")).unwrap());
-        let mut q = QTable::new(
-            &env,
-            QInit {
-                value: -50.0,
-                noise: 0.0,
-            },
-            &mut seeded_stream(0, 0, 0),
-        );
+        let (env, mut q) = flat_table("#######\n#m.m.m#\n#######\n");
         for c in 0..5 {
             q.set(Cell(c), Landmark(1), Action::Move(Move::E), -1.0);
             q.set(Cell(c), Landmark(2), Action::Move(Move::E), -2.0);
