@@ -193,6 +193,9 @@ fn row(c: &Comparison, v: &Compared) -> Vec<String> {
     ]
 }
 
+/// How a coverage table's summary line begins: the page keeps each such table once (`once_per_page`).
+pub(crate) const COVERAGE: &str = "The coverage of";
+
 /// Simulated samples per population for [`interval_coverage`]: its Monte Carlo standard error at 95% is
 /// 0.7 points.
 const COVERAGE_SAMPLES: usize = 1000;
@@ -257,7 +260,7 @@ pub(crate) fn interval_coverage(method: MeanInterval, seeds: usize) -> Vec<Block
         heading("Intervals"),
         Block::Paragraph(first),
         Block::Details {
-            summary: format!("The coverage of the {} at n = {n}, as measured", method.label()),
+            summary: format!("{COVERAGE} the {} at n = {n}, as measured", method.label()),
             blocks: vec![
                 Block::Note(vec![
                     text(format!(

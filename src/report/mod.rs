@@ -93,7 +93,7 @@ fn once_per_page(sections: &mut [Section]) {
     for s in sections.iter_mut() {
         for b in s.blocks.iter_mut() {
             let Block::Details { summary, .. } = b else { continue };
-            if !summary.starts_with("The coverage of") {
+            if !summary.starts_with(comparisons::COVERAGE) {
                 continue;
             }
             match seen.iter().find(|(t, _)| t == summary) {
