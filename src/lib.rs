@@ -11,6 +11,7 @@
 //! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, the landmark rows' cached weights, SSE2, the kernel's draws |
 //! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
 //! | `kernel` | the fast agent, every variant, proven bit-identical to the reference (`tests/it/kernel.rs`) |
+//! | [`baseline`] | the methods RGoal is compared with: all-goals, Dyna, landmark options, MAXQ-Q |
 //! | [`run`](mod@run) | the run parameters (declared once), the schedule and its one driver, batches, results |
 //! | [`stats`] | statistics over seeds |
 //! | [`export`] | every CSV as typed rows, and one run's reports |
@@ -41,6 +42,7 @@
 
 pub mod agent;
 pub mod base;
+pub mod baseline;
 pub mod export;
 pub(crate) mod kernel;
 pub mod plot;

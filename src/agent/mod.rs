@@ -12,4 +12,4 @@ pub mod variant;
 pub use episode::{EpisodeEnd, EpisodeLimits, EpisodeOutcome, EpisodeStart, Learner, Mode, Observer, Transition};
 pub use qtable::{Action, EntryNumbers, QInit, QTable};
 pub use reference::{Agent, AgentParams, PendingEpisode, QEdit};
-pub use variant::{BetaSchedule, Policy, Start, Target, ValueTerm, Variant};
+pub use variant::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm, Variant};

@@ -125,6 +125,11 @@ impl<'e> Agent<'e> {
         QEdit(self)
     }
 
+    /// The environment the agent learns on.
+    pub fn env(&self) -> &'e Env {
+        self.env
+    }
+
     /// The agent's learning parameters.
     pub fn params(&self) -> &AgentParams {
         &self.params
@@ -360,6 +365,21 @@ impl<'e> Agent<'e> {
         let q_sa = self.q.get(s, g, a);
         let td = r + q_next - q_sa + v;
         let q = q_sa + self.params.alpha * td;
+        self.q.set(s, g, a, q);
+        if let (Some(m), Some(col)) = (self.env.landmark_at(s), a.column())
+            && self.weights.set(m, g, col, q) == Stored::RebuildRow
+        {
+            self.weights.rebuild(m, g, self.q.row(s, g));
+        }
+        q
+    }
+
+    /// Q(s, g, a) <- Q(s, g, a) + alpha (target - Q(s, g, a)): an update toward a target made outside
+    /// Fig. 3's loop (the baselines' updates of other goals and of their models), recorded in the cached
+    /// weights as [`Agent::update`] records its own. Returns the new value.
+    pub fn update_toward(&mut self, s: Cell, g: Landmark, a: Action, target: f32) -> f32 {
+        let q_sa = self.q.get(s, g, a);
+        let q = q_sa + self.params.alpha * (target - q_sa);
         self.q.set(s, g, a, q);
         if let (Some(m), Some(col)) = (self.env.landmark_at(s), a.column())
             && self.weights.set(m, g, col, q) == Stored::RebuildRow

@@ -120,6 +120,48 @@ choice! {
     }
 }
 
+choice! {
+    /// The learning method: the paper's RGoal, or one of the baselines it is compared with
+    /// (`docs/baselines.md` settles each one's details).
+    Method {
+        /// The paper's RGoal (recursive subroutine calls with the value decomposition).
+        #[default]
+        Rgoal = "rgoal",
+        /// Flat goal-conditioned Sarsa with all-goals updating (Kaelbling 1993).
+        AllGoals = "all-goals",
+        /// Flat Sarsa with a learned model and `planning` model updates per real step (Sutton 1990).
+        Dyna = "dyna",
+        /// One level of landmark options with SMDP Q-learning (Sutton, Precup & Singh 1999).
+        Options = "options",
+        /// MAXQ-Q with the hierarchy Root(g) -> Navigate(m) -> moves (Dietterich 2000).
+        Maxq = "maxq",
+    }
+}
+
+choice! {
+    /// How the landmark options of `method = options` move inside an option.
+    OptionPolicy {
+        /// The softmax over the moves of the table's row (s, m), learned from each move (intra-option
+        /// learning).
+        #[default]
+        Learned = "learned",
+        /// A shortest path to m, given, not learned: an upper bound on what learned options can give.
+        Oracle = "oracle",
+    }
+}
+
+impl Method {
+    /// The stack depth S that describes the method's hierarchy: 0 for the flat methods, 1 for the two
+    /// with one level of subtasks; `None` for RGoal, whose S is a parameter.
+    pub fn fixed_depth(self) -> Option<u32> {
+        match self {
+            Method::Rgoal => None,
+            Method::AllGoals | Method::Dyna => Some(0),
+            Method::Options | Method::Maxq => Some(1),
+        }
+    }
+}
+
 impl BetaSchedule {
     /// Beta after `step` of `steps` real steps. The schedule is applied at the start of every episode
     /// (thought and real), so beta is constant within an episode.

@@ -2,24 +2,107 @@
 //! that gives a row type its header, its record and its reader.
 
 use crate::base::ConfigError;
-use crate::run::{PARAMS, RawValue, RunConfig};
+use crate::run::{PARAMS, Param, Presence, RawValue, RunConfig};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
 /// a sweep with a generated map that map's parameters (`GENERATED_COLUMNS`, empty for a map file),
-/// then every parameter of [`PARAMS`] as shown in CSV, in that order.
+/// then every parameter of [`PARAMS`] as shown in CSV, in that order. A row in memory has every
+/// parameter; a file leaves out those its [`ParamLayout`] has not got, and a reader puts them back.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ParamColumns(pub Vec<String>);
 
-/// Which columns describe a row's map: its name, or its name and a generated map's parameters (in the
-/// CSVs of a sweep with a generated map).
+/// Which optional groups of columns a file's rows have: a generated map's parameters (in the CSVs of a
+/// sweep with a generated map), and the parameters written only where used ([`Presence::WhenUsed`]:
+/// the baselines' `method` and its settings, in a sweep that runs a baseline). A file is written in its
+/// sweep's layout, so that a sweep of the paper's agent is written byte for byte as before the
+/// baselines existed; a reader fills in the parameters a file lacks with their defaults, which every
+/// run of that file had.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub enum MapColumns {
-    /// A map file: the `map` column alone.
-    #[default]
-    Name,
-    /// A generated map: `map` and the generator's settings.
-    NameAndGenerator,
+pub struct ParamLayout {
+    /// The generator's settings after `map`.
+    pub generator: bool,
+    /// The parameters of [`Presence::WhenUsed`].
+    pub methods: bool,
+}
+
+impl ParamLayout {
+    /// A map file, the paper's agent: `map` and the parameters every sweep writes.
+    pub const PLAIN: ParamLayout = ParamLayout {
+        generator: false,
+        methods: false,
+    };
+    /// A generated map, the paper's agent.
+    pub const GENERATED: ParamLayout = ParamLayout {
+        generator: true,
+        methods: false,
+    };
+
+    /// This layout with the parameters written only where used, or without them.
+    pub fn with_methods(self, methods: bool) -> ParamLayout {
+        ParamLayout { methods, ..self }
+    }
+
+    /// The layout a sweep wrote `rows` in (rows in memory): a generated map's columns as theirs, and the
+    /// parameters written only where used if any row gives one of them a value other than its default
+    /// (a sweep writes them exactly then).
+    pub fn of_rows<'a>(mut rows: impl Iterator<Item = &'a ParamColumns>) -> ParamLayout {
+        let Some(first) = rows.next() else {
+            return ParamLayout::PLAIN;
+        };
+        let defaults = RunConfig::default();
+        let used = |p: &ParamColumns| {
+            PARAMS
+                .iter()
+                .filter(|k| k.presence == Presence::WhenUsed)
+                .any(|k| p.get(k.name) != Some((k.show)(&defaults).as_str()))
+        };
+        let methods = used(first) || rows.any(used);
+        first.layout().with_methods(methods)
+    }
+
+    /// This layout as rows hold it in memory: with every parameter.
+    pub fn in_memory(self) -> ParamLayout {
+        self.with_methods(true)
+    }
+
+    /// Whether this layout has a column for parameter `p`.
+    fn has(self, p: &Param) -> bool {
+        self.methods || p.presence == Presence::Always
+    }
+
+    /// The values of the columns of this layout among `params`, a row's columns in memory.
+    pub(crate) fn written(self, params: &ParamColumns) -> impl Iterator<Item = &str> {
+        let lead = 1 + if params.layout().generator {
+            GENERATED_COLUMNS.len()
+        } else {
+            0
+        };
+        params.0.iter().enumerate().filter_map(move |(i, v)| {
+            let keep = i < lead || PARAMS.get(i - lead).is_none_or(|p| self.has(p));
+            keep.then_some(v.as_str())
+        })
+    }
+}
+
+impl ParamLayout {
+    /// The fields of a record of a file in this layout, its first `lead` fields a row's own, with the
+    /// parameters this layout leaves out put back as their defaults: the record as a row in memory
+    /// has it.
+    pub(crate) fn in_memory_fields(self, lead: usize, mut fields: Vec<String>) -> Vec<String> {
+        if self.methods {
+            return fields;
+        }
+        let defaults = RunConfig::default();
+        let first = lead + 1 + if self.generator { GENERATED_COLUMNS.len() } else { 0 };
+        for (k, p) in PARAMS.iter().enumerate() {
+            if !self.has(p) {
+                let at = (first + k).min(fields.len());
+                fields.insert(at, (p.show)(&defaults));
+            }
+        }
+        fields
+    }
 }
 
 impl ParamColumns {
@@ -44,20 +127,17 @@ impl ParamColumns {
     }
 
     /// The names of the parameter columns.
-    pub fn header(map: MapColumns) -> Vec<&'static str> {
-        let generator: &[&'static str] = match map {
-            MapColumns::Name => &[],
-            MapColumns::NameAndGenerator => &GENERATED_COLUMNS,
-        };
+    pub fn header(layout: ParamLayout) -> Vec<&'static str> {
+        let generator: &[&'static str] = if layout.generator { &GENERATED_COLUMNS } else { &[] };
         std::iter::once("map")
             .chain(generator.iter().copied())
-            .chain(PARAMS.iter().map(|p| p.name))
+            .chain(PARAMS.iter().filter(|p| layout.has(p)).map(|p| p.name))
             .collect()
     }
 
     /// Every key a parameter column can have, generated-map parameters included.
     pub fn all_keys() -> Vec<&'static str> {
-        Self::header(MapColumns::NameAndGenerator)
+        Self::header(ParamLayout::GENERATED.with_methods(true))
     }
 
     /// Whether `key` is a column of the map: its name or a generated map's parameter.
@@ -65,18 +145,18 @@ impl ParamColumns {
         key == "map" || GENERATED_COLUMNS.contains(&key)
     }
 
-    /// Which map columns these columns have.
-    pub fn map_columns(&self) -> MapColumns {
-        if self.0.len() == 1 + PARAMS.len() {
-            MapColumns::Name
-        } else {
-            MapColumns::NameAndGenerator
+    /// Which column groups these columns have: in memory, every parameter, and a generated map's
+    /// settings or not.
+    pub fn layout(&self) -> ParamLayout {
+        ParamLayout {
+            generator: self.0.len() != 1 + PARAMS.len(),
+            methods: true,
         }
     }
 
     /// The names of these columns.
     pub fn keys(&self) -> Vec<&'static str> {
-        Self::header(self.map_columns())
+        Self::header(self.layout())
     }
 
     /// The keys that take more than one value over `rows` (a sweep's axes), in column order; none for no
@@ -147,12 +227,9 @@ pub trait TypedRow: CsvRow {
 
 /// The kind of each column of a file of `R` whose rows have the map columns `map`, in the order of
 /// [`csv_header`], and whether it may be empty (a generated map's parameter, in the row of a map file).
-pub fn column_kinds<R: TypedRow>(map: MapColumns) -> Vec<(ColumnKind, bool)> {
+pub fn column_kinds<R: TypedRow>(map: ParamLayout) -> Vec<(ColumnKind, bool)> {
     let defaults = RunConfig::default();
-    let generator: &[&str] = match map {
-        MapColumns::Name => &[],
-        MapColumns::NameAndGenerator => &GENERATED_COLUMNS,
-    };
+    let generator: &[&str] = if map.generator { &GENERATED_COLUMNS } else { &[] };
     let required = |kinds: &'static [ColumnKind]| kinds.iter().map(|k| (*k, false));
     required(R::LEADING_KINDS)
         .chain(std::iter::once((ColumnKind::Text, false)))
@@ -165,7 +242,7 @@ pub fn column_kinds<R: TypedRow>(map: MapColumns) -> Vec<(ColumnKind, bool)> {
             };
             (kind, true)
         }))
-        .chain(PARAMS.iter().map(|p| {
+        .chain(PARAMS.iter().filter(|p| map.has(p)).map(|p| {
             let kind = match (p.get)(&defaults) {
                 RawValue::Int(_) => ColumnKind::Integer,
                 RawValue::Float(_) => ColumnKind::Float,
@@ -183,7 +260,7 @@ pub fn column_kinds<R: TypedRow>(map: MapColumns) -> Vec<(ColumnKind, bool)> {
 /// reader behind [`parse_rows`] and the Parquet reader.
 pub(crate) fn row_from_fields<R: CsvRow>(
     mut fields: Vec<&str>,
-    map: MapColumns,
+    map: ParamLayout,
     missing: usize,
     at: &str,
 ) -> Result<R, ConfigError> {
@@ -204,7 +281,7 @@ pub(crate) fn row_from_fields<R: CsvRow>(
 }
 
 /// The header of the CSV of `R` whose rows have the map columns `map`.
-pub fn csv_header<R: CsvRow>(map: MapColumns) -> Vec<String> {
+pub fn csv_header<R: CsvRow>(map: ParamLayout) -> Vec<String> {
     R::LEADING
         .iter()
         .copied()
@@ -214,10 +291,23 @@ pub fn csv_header<R: CsvRow>(map: MapColumns) -> Vec<String> {
         .collect()
 }
 
-/// The CSV bytes of `rows`, with the header of rows with the map columns `header` first if it is given
-/// (a file grown by appending rows writes it once).
-pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<MapColumns>) -> Vec<u8> {
-    let mut sink = CsvSink::<R, _>::new(Vec::new(), header).expect("writing to memory cannot fail");
+/// The CSV bytes of `rows` in the layout `header`, its header first.
+pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<ParamLayout>) -> Vec<u8> {
+    let mut sink = match header {
+        Some(layout) => CsvSink::<R, _>::new(Vec::new(), layout),
+        None => Ok(CsvSink::<R, _>::body(Vec::new(), ParamLayout::default().in_memory())),
+    }
+    .expect("writing to memory cannot fail");
+    for r in rows {
+        sink.push(r).expect("writing to memory cannot fail");
+    }
+    sink.into_inner().expect("writing to memory cannot fail")
+}
+
+/// The CSV bytes of `rows` in the layout `layout`, without a header: a piece of a file that is grown
+/// by appending rows, its header written once.
+pub fn csv_body<R: CsvRow>(rows: &[R], layout: ParamLayout) -> Vec<u8> {
+    let mut sink = CsvSink::<R, _>::body(Vec::new(), layout);
     for r in rows {
         sink.push(r).expect("writing to memory cannot fail");
     }
@@ -232,6 +322,8 @@ pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<MapColumns>) -> Vec<u8> {
 /// `tests::the_sink_writes_what_the_csv_crate_writes` holds it to the crate's bytes.
 pub struct CsvSink<R, W: std::io::Write> {
     w: W,
+    /// The columns the file has.
+    layout: ParamLayout,
     /// The parameter columns of the last row, and their encoded bytes.
     params: Option<(ParamColumns, Vec<u8>)>,
     line: Vec<u8>,
@@ -239,27 +331,32 @@ pub struct CsvSink<R, W: std::io::Write> {
 }
 
 impl<R: CsvRow, W: std::io::Write> CsvSink<R, W> {
-    /// A sink into `w`, which first gets the header of rows with the map columns `header`, if given.
-    pub fn new(mut w: W, header: Option<MapColumns>) -> std::io::Result<Self> {
-        if let Some(map) = header {
-            let mut line = Vec::new();
-            encode_fields(&mut line, csv_header::<R>(map).iter().map(String::as_str));
-            line.push(b'\n');
-            w.write_all(&line)?;
-        }
-        Ok(CsvSink {
+    /// A sink into `w` of a file in the layout `layout`, which first gets the header.
+    pub fn new(mut w: W, layout: ParamLayout) -> std::io::Result<Self> {
+        let mut line = Vec::new();
+        encode_fields(&mut line, csv_header::<R>(layout).iter().map(String::as_str));
+        line.push(b'\n');
+        w.write_all(&line)?;
+        Ok(Self::body(w, layout))
+    }
+
+    /// A sink into `w` of rows in the layout `layout`, without a header (a piece of a file whose header
+    /// is written once).
+    pub fn body(w: W, layout: ParamLayout) -> Self {
+        CsvSink {
             w,
+            layout,
             params: None,
             line: Vec::new(),
             rows: std::marker::PhantomData,
-        })
+        }
     }
 
     /// Writes one row.
     pub fn push(&mut self, r: &R) -> std::io::Result<()> {
         if self.params.as_ref().is_none_or(|(p, _)| p != r.params()) {
             let mut bytes = Vec::new();
-            encode_fields(&mut bytes, r.params().0.iter().map(String::as_str));
+            encode_fields(&mut bytes, self.layout.written(r.params()));
             self.params = Some((r.params().clone(), bytes));
         }
         let params = &self.params.as_ref().expect("just set").1;
@@ -322,10 +419,11 @@ pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, Confi
         .map_err(|e| ConfigError::new(format!("{source}:1"), e.to_string()))?
         .clone();
     let map = if got.iter().any(|h| h == GENERATED_COLUMNS[0]) {
-        MapColumns::NameAndGenerator
+        ParamLayout::GENERATED
     } else {
-        MapColumns::Name
-    };
+        ParamLayout::PLAIN
+    }
+    .in_memory();
     let plan = column_plan::<R>(&got.iter().collect::<Vec<_>>(), map)
         .map_err(|m| ConfigError::new(format!("{source}:1"), m))?;
     let mut rows = Vec::new();
@@ -360,7 +458,7 @@ enum Take {
 }
 
 /// Matches a file's header `got` to the one of `R` with the map columns `map` (see [`parse_rows`]).
-fn column_plan<R: CsvRow>(got: &[&str], map: MapColumns) -> Result<Vec<Take>, String> {
+fn column_plan<R: CsvRow>(got: &[&str], map: ParamLayout) -> Result<Vec<Take>, String> {
     let want = csv_header::<R>(map);
     let defaults = RunConfig::default();
     let default_of = |name: &str| PARAMS.iter().find(|p| p.name == name).map(|p| (p.show)(&defaults));
@@ -406,14 +504,14 @@ mod tests {
     use proptest::prelude::*;
 
     /// The bytes the `csv` crate's default writer gives the same records.
-    fn by_the_csv_crate(rows: &[StatusRow], map: MapColumns) -> Vec<u8> {
+    fn by_the_csv_crate(rows: &[StatusRow], map: ParamLayout) -> Vec<u8> {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(csv_header::<StatusRow>(map)).unwrap();
         for r in rows {
             let record = r
                 .leading()
                 .into_iter()
-                .chain(r.params().0.iter().cloned())
+                .chain(map.written(r.params()).map(str::to_string))
                 .chain(r.trailing());
             w.write_record(record).unwrap();
         }
@@ -451,7 +549,7 @@ mod tests {
             error: String::new(),
             counters: Default::default(),
         };
-        let bytes = csv_bytes(std::slice::from_ref(&row), Some(MapColumns::Name));
+        let bytes = csv_bytes(std::slice::from_ref(&row), Some(ParamLayout::PLAIN));
         for name in ["beta_end", "near_distance", "alpha"] {
             let back = parse_rows::<StatusRow>(&without_column(&bytes, name), "s.csv").unwrap();
             let mut want = row.clone();
@@ -471,6 +569,54 @@ mod tests {
             e.message.contains("column 2 is \"colour\" but should be \"map\""),
             "{}",
             e.message
+        );
+    }
+
+    /// Adding the baselines' parameters would have changed every committed CSV: a file of the paper's
+    /// agent is written without their columns, a file with a baseline with them, and both read back
+    /// with every parameter.
+    #[test]
+    fn the_parameters_of_the_baselines_are_columns_only_where_used() {
+        let status = |config: &RunConfig| StatusRow {
+            run_id: 0,
+            params: ParamColumns::of("m.txt", config),
+            seed: 0,
+            ok: true,
+            error: String::new(),
+            counters: Default::default(),
+        };
+        let paper = status(&RunConfig::default());
+        let plain = String::from_utf8(csv_bytes(std::slice::from_ref(&paper), Some(ParamLayout::PLAIN))).unwrap();
+        assert!(plain.lines().next().unwrap().contains(",beta_end,seed,"), "{plain}");
+        assert!(!plain.contains("method"), "{plain}");
+        assert_eq!(
+            parse_rows::<StatusRow>(plain.as_bytes(), "s.csv").unwrap(),
+            vec![paper.clone()]
+        );
+        let dyna = status(&RunConfig {
+            depth: 0,
+            method: crate::agent::Method::Dyna,
+            planning: 5,
+            ..RunConfig::default()
+        });
+        let layout = ParamLayout::PLAIN.with_methods(true);
+        let both = csv_bytes(&[paper.clone(), dyna.clone()], Some(layout));
+        let text = String::from_utf8(both.clone()).unwrap();
+        assert!(
+            text.lines()
+                .next()
+                .unwrap()
+                .contains(",beta_end,method,planning,options,seed,"),
+            "{text}"
+        );
+        assert!(
+            text.contains(",rgoal,0,learned,") && text.contains(",dyna,5,learned,"),
+            "{text}"
+        );
+        assert_eq!(parse_rows::<StatusRow>(&both, "s.csv").unwrap(), vec![paper, dyna]);
+        assert_eq!(
+            both,
+            by_the_csv_crate(&parse_rows::<StatusRow>(&both, "s.csv").unwrap(), layout)
         );
     }
 
@@ -494,7 +640,7 @@ mod tests {
                     counters: Default::default(),
                 })
                 .collect();
-            prop_assert_eq!(csv_bytes(&rows, Some(MapColumns::Name)), by_the_csv_crate(&rows, MapColumns::Name));
+            prop_assert_eq!(csv_bytes(&rows, Some(ParamLayout::PLAIN)), by_the_csv_crate(&rows, ParamLayout::PLAIN));
         }
     }
 }

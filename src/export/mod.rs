@@ -10,5 +10,6 @@ pub mod run;
 pub mod sweep;
 
 pub use columns::{
-    ColumnKind, CsvRow, CsvSink, MapColumns, ParamColumns, TypedRow, column_kinds, csv_bytes, csv_header, parse_rows,
+    ColumnKind, CsvRow, CsvSink, ParamColumns, ParamLayout, TypedRow, column_kinds, csv_body, csv_bytes, csv_header,
+    parse_rows,
 };

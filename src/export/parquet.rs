@@ -21,7 +21,7 @@ use parquet::file::writer::SerializedFileWriter;
 use parquet::record::Field;
 use parquet::schema::types::Type;
 
-use super::columns::{ColumnKind, MapColumns, TypedRow, column_kinds, csv_header, row_from_fields};
+use super::columns::{ColumnKind, ParamLayout, TypedRow, column_kinds, csv_header, row_from_fields};
 use crate::base::ConfigError;
 use crate::world::source::GENERATED_COLUMNS;
 
@@ -33,6 +33,8 @@ pub(crate) const ROWS_PER_GROUP: usize = 65_536;
 /// row group and the footer.
 pub(crate) struct ParquetSink<R, W: Write + Send> {
     writer: SerializedFileWriter<W>,
+    /// The columns the file has.
+    layout: ParamLayout,
     columns: Vec<Column>,
     rows: usize,
     kinds: PhantomData<fn(&R)>,
@@ -54,8 +56,8 @@ enum Values {
 }
 
 impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
-    /// A sink into `w` of rows whose map columns are `map`.
-    pub(crate) fn new(w: W, map: MapColumns) -> std::io::Result<Self> {
+    /// A sink into `w` of rows in the layout `map`.
+    pub(crate) fn new(w: W, map: ParamLayout) -> std::io::Result<Self> {
         let header = csv_header::<R>(map);
         let kinds = column_kinds::<R>(map);
         let fields = header
@@ -94,6 +96,7 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
             .collect();
         Ok(ParquetSink {
             writer,
+            layout: map,
             columns,
             rows: 0,
             kinds: PhantomData,
@@ -103,7 +106,11 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
     /// Writes one row (its row group once it is full).
     pub(crate) fn push(&mut self, r: &R) -> std::io::Result<()> {
         let (leading, trailing) = (r.leading(), r.trailing());
-        let texts = leading.iter().chain(&r.params().0).chain(&trailing).map(String::as_str);
+        let texts = leading
+            .iter()
+            .map(String::as_str)
+            .chain(self.layout.written(r.params()))
+            .chain(trailing.iter().map(String::as_str));
         let mut n = 0;
         for (column, text) in self.columns.iter_mut().zip(texts) {
             column.push(text)?;
@@ -222,7 +229,7 @@ impl Column {
 
 /// The Parquet bytes of `rows`, whose map columns are `map` (the tests' way to write a file in memory).
 #[cfg(test)]
-pub(crate) fn parquet_bytes<R: TypedRow>(rows: &[R], map: MapColumns) -> Vec<u8> {
+pub(crate) fn parquet_bytes<R: TypedRow>(rows: &[R], map: ParamLayout) -> Vec<u8> {
     let mut sink = ParquetSink::<R, _>::new(Vec::new(), map).expect("writing to memory cannot fail");
     for r in rows {
         sink.push(r).expect("rgoal's own rows are of their columns' kinds");
@@ -249,10 +256,11 @@ pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<V
         .map(|c| c.name().to_string())
         .collect();
     let map = if got.get(R::LEADING.len() + 1).map(String::as_str) == Some(GENERATED_COLUMNS[0]) {
-        MapColumns::NameAndGenerator
+        ParamLayout::GENERATED
     } else {
-        MapColumns::Name
+        ParamLayout::PLAIN
     };
+    let map = map.with_methods(got.iter().any(|h| h == "method"));
     let want = csv_header::<R>(map);
     if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k)) {
         return Err(ConfigError::new(
@@ -280,9 +288,10 @@ pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<V
                 })
             })
             .collect::<Result<Vec<String>, ConfigError>>()?;
+        let texts = map.in_memory_fields(R::LEADING.len(), texts);
         rows.push(row_from_fields(
             texts.iter().map(String::as_str).collect(),
-            map,
+            map.in_memory(),
             0,
             &at,
         )?);
@@ -327,7 +336,7 @@ mod tests {
     }
 
     /// The rows as the CSV reader reads them back (a window without episodes has no length there).
-    fn through_csv(rows: &[RunsRow], map: MapColumns) -> Vec<RunsRow> {
+    fn through_csv(rows: &[RunsRow], map: ParamLayout) -> Vec<RunsRow> {
         crate::export::parse_rows(&crate::export::csv_bytes(rows, Some(map)), "runs.csv").unwrap()
     }
 
@@ -376,10 +385,10 @@ mod tests {
                 window(1000, 7, Phase::Main),
             ),
         ];
-        let bytes = parquet_bytes(&rows, MapColumns::NameAndGenerator);
+        let bytes = parquet_bytes(&rows, ParamLayout::GENERATED);
         assert_eq!(&bytes[..4], b"PAR1");
         let back: Vec<RunsRow> = parse_parquet_rows(bytes, "runs.parquet").unwrap();
-        assert_eq!(back, through_csv(&rows, MapColumns::NameAndGenerator));
+        assert_eq!(back, through_csv(&rows, ParamLayout::GENERATED));
 
         let plain = vec![row(
             5,
@@ -388,7 +397,7 @@ mod tests {
             &config,
             window(3000, 56, Phase::Main),
         )];
-        let back: Vec<RunsRow> = parse_parquet_rows(parquet_bytes(&plain, MapColumns::Name), "runs.parquet").unwrap();
+        let back: Vec<RunsRow> = parse_parquet_rows(parquet_bytes(&plain, ParamLayout::PLAIN), "runs.parquet").unwrap();
         assert_eq!(back, plain);
     }
 
@@ -407,12 +416,12 @@ mod tests {
                 )
             })
             .collect();
-        let bytes = parquet_bytes(&rows, MapColumns::Name);
-        assert_eq!(bytes, parquet_bytes(&rows, MapColumns::Name));
+        let bytes = parquet_bytes(&rows, ParamLayout::PLAIN);
+        assert_eq!(bytes, parquet_bytes(&rows, ParamLayout::PLAIN));
         let reader = SerializedFileReader::new(bytes::Bytes::from(bytes.clone())).unwrap();
         assert_eq!(reader.metadata().num_row_groups(), 2);
         let back: Vec<RunsRow> = parse_parquet_rows(bytes, "runs.parquet").unwrap();
-        assert!(back == through_csv(&rows, MapColumns::Name), "the rows differ");
+        assert!(back == through_csv(&rows, ParamLayout::PLAIN), "the rows differ");
     }
 
     #[test]
@@ -424,7 +433,7 @@ mod tests {
             &RunConfig::default(),
             window(1000, 1, Phase::Main),
         )];
-        let mut bytes = parquet_bytes(&rows, MapColumns::Name);
+        let mut bytes = parquet_bytes(&rows, ParamLayout::PLAIN);
         bytes.truncate(bytes.len() - 20);
         let e = parse_parquet_rows::<RunsRow>(bytes, "d/runs.parquet").unwrap_err();
         assert_eq!(e.key, "d/runs.parquet");

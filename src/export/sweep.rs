@@ -370,29 +370,29 @@ impl CsvRow for EpisodesRow {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::export::{MapColumns, csv_bytes, csv_header, parse_rows};
+    use crate::export::{ParamLayout, csv_bytes, csv_header, parse_rows};
     use crate::run::RunConfig;
 
     #[test]
     fn golden_headers() {
         assert_eq!(
-            ParamColumns::header(MapColumns::Name).join(","),
+            ParamColumns::header(ParamLayout::PLAIN).join(","),
             "map,steps,bin,depth,think,pretrain,alpha,beta,call_cost,init_value,init_noise,near_distance,\
              max_episode_steps,max_episode_virtual,stack,policy,epsilon,target,value,start,beta_schedule,beta_end"
         );
-        let params = ParamColumns::header(MapColumns::Name).join(",");
+        let params = ParamColumns::header(ParamLayout::PLAIN).join(",");
         assert_eq!(
-            csv_header::<SummaryRow>(MapColumns::Name).join(","),
+            csv_header::<SummaryRow>(ParamLayout::PLAIN).join(","),
             format!("{params},phase,step,n,mean,ci_low,ci_high")
         );
         assert_eq!(RunsRow::TRAILING[1..], super::super::run::WINDOWS_HEADER);
         // Every file's column names are unique (pandas would rename a second `steps` to `steps.1`).
         for header in [
-            csv_header::<RunsRow>(MapColumns::Name),
-            csv_header::<StatusRow>(MapColumns::Name),
-            csv_header::<SummaryRow>(MapColumns::Name),
-            csv_header::<EpisodesRow>(MapColumns::Name),
-            csv_header::<MetricsRow>(MapColumns::Name),
+            csv_header::<RunsRow>(ParamLayout::PLAIN),
+            csv_header::<StatusRow>(ParamLayout::PLAIN),
+            csv_header::<SummaryRow>(ParamLayout::PLAIN),
+            csv_header::<EpisodesRow>(ParamLayout::PLAIN),
+            csv_header::<MetricsRow>(ParamLayout::PLAIN),
         ] {
             let mut names = header.clone();
             names.sort();
@@ -400,7 +400,7 @@ mod tests {
             assert_eq!(names.len(), header.len(), "{header:?}");
         }
         assert_eq!(
-            csv_header::<RunsRow>(MapColumns::Name).join(","),
+            csv_header::<RunsRow>(ParamLayout::PLAIN).join(","),
             format!("run_id,{params},seed,phase,step,episodes,episodes_per_step")
         );
     }
@@ -428,7 +428,7 @@ mod tests {
                 ci_high: 0.5,
             },
         ];
-        let bytes = csv_bytes(&summary, Some(MapColumns::Name));
+        let bytes = csv_bytes(&summary, Some(ParamLayout::PLAIN));
         assert_eq!(parse_rows::<SummaryRow>(&bytes, "s.csv").unwrap(), summary);
         let runs = vec![RunsRow {
             run_id: 7,
@@ -442,7 +442,7 @@ mod tests {
             },
         }];
         assert_eq!(
-            parse_rows::<RunsRow>(&csv_bytes(&runs, Some(MapColumns::Name)), "r.csv").unwrap(),
+            parse_rows::<RunsRow>(&csv_bytes(&runs, Some(ParamLayout::PLAIN)), "r.csv").unwrap(),
             runs
         );
         let status = vec![StatusRow {
@@ -458,7 +458,7 @@ mod tests {
             },
         }];
         assert_eq!(
-            parse_rows::<StatusRow>(&csv_bytes(&status, Some(MapColumns::Name)), "t.csv").unwrap(),
+            parse_rows::<StatusRow>(&csv_bytes(&status, Some(ParamLayout::PLAIN)), "t.csv").unwrap(),
             status
         );
         let episodes = vec![EpisodesRow {
@@ -472,7 +472,7 @@ mod tests {
             max: 200,
         }];
         assert_eq!(
-            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, Some(MapColumns::Name)), "e.csv").unwrap(),
+            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, Some(ParamLayout::PLAIN)), "e.csv").unwrap(),
             episodes
         );
         let metric = |run_id, steps_to_half, best_possible: Option<f64>| MetricsRow {
@@ -495,7 +495,7 @@ mod tests {
         };
         let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
         assert_eq!(
-            parse_rows::<MetricsRow>(&csv_bytes(&metrics, Some(MapColumns::Name)), "m.csv").unwrap(),
+            parse_rows::<MetricsRow>(&csv_bytes(&metrics, Some(ParamLayout::PLAIN)), "m.csv").unwrap(),
             metrics
         );
     }
@@ -523,7 +523,7 @@ mod tests {
             },
             near_pairs: Some(60),
         };
-        let text = String::from_utf8(csv_bytes(std::slice::from_ref(&row), Some(MapColumns::Name))).unwrap();
+        let text = String::from_utf8(csv_bytes(std::slice::from_ref(&row), Some(ParamLayout::PLAIN))).unwrap();
         let cut = |n: usize| -> String {
             text.lines()
                 .map(|l| l.rsplitn(n + 1, ',').last().unwrap().to_string() + "\n")
@@ -547,7 +547,7 @@ mod tests {
 
     #[test]
     fn a_file_of_another_kind_is_refused_by_its_column() {
-        let runs = csv_bytes::<RunsRow>(&[], Some(MapColumns::Name));
+        let runs = csv_bytes::<RunsRow>(&[], Some(ParamLayout::PLAIN));
         let e = parse_rows::<SummaryRow>(&runs, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:1");
         assert!(
@@ -555,7 +555,7 @@ mod tests {
             "{}",
             e.message
         );
-        let mut bad = csv_bytes::<SummaryRow>(&[], Some(MapColumns::Name));
+        let mut bad = csv_bytes::<SummaryRow>(&[], Some(ParamLayout::PLAIN));
         bad.extend_from_slice(format!("{}main,10,3,zero,0,0\n", "x,".repeat(22)).as_bytes());
         let e = parse_rows::<SummaryRow>(&bad, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:2");

@@ -5,7 +5,7 @@ use super::params::RunConfig;
 use super::result::RunResult;
 use super::schedule::RunState;
 use super::seed::RunSeed;
-use crate::agent::Observer;
+use crate::agent::{Method, Observer};
 use crate::kernel::Kernel;
 use crate::world::Env;
 
@@ -30,6 +30,12 @@ pub fn run_batch<'a, O: Observer>(
     let _in_flight = crate::base::interrupt::RunsInFlight::enter();
     let mut runs: Vec<Slot<'a, O>> = Vec::with_capacity(jobs.len());
     for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
+        if config.method != Method::Rgoal {
+            // A baseline runs alone, with its reference implementation: a whole episode per step of
+            // progress leaves nothing to interleave.
+            done(i, run_baseline(env, config, seed, observer));
+            continue;
+        }
         match RunState::new(env, config, seed, observer, super::kernel_agent(env, config)) {
             Ok(r) => runs.push((i, r, None)),
             Err(e) => done(i, Err(e)),
@@ -63,4 +69,18 @@ pub fn run_batch<'a, O: Observer>(
             }
         }
     }
+}
+
+/// Runs a baseline's run to its end, handing back its observer.
+fn run_baseline<O: Observer>(
+    env: &Env,
+    config: &RunConfig,
+    seed: RunSeed,
+    observer: O,
+) -> Result<(RunResult, O), RunError> {
+    let mut state = RunState::new(env, config, seed, observer, super::baseline_agent(env, config))?;
+    while !state.is_done() {
+        state.advance(u64::MAX)?;
+    }
+    Ok(state.finish())
 }

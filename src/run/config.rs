@@ -45,6 +45,35 @@ impl RunConfig {
         }
     }
 
+    /// What a baseline of this run is built from (see [`RunConfig::method`]).
+    pub fn baseline_params(&self) -> crate::baseline::BaselineParams {
+        crate::baseline::BaselineParams {
+            method: self.method,
+            agent: self.agent_params(),
+            init: self.q_init(),
+            planning: self.planning,
+            options: self.options,
+        }
+    }
+
+    /// Whether a greedy score can be read from this run's table: it follows RGoal's greedy policy, which
+    /// the flat methods' tables and the learned options' (an option's row is a subroutine's) give, and
+    /// MAXQ's decomposition and the oracle's shortest paths do not. The error says why and what to do.
+    pub fn check_greedy(&self) -> Result<(), ConfigError> {
+        use crate::agent::{Method, OptionPolicy};
+        let why = match (self.method, self.options) {
+            (Method::Maxq, _) => {
+                "method maxq keeps its values as MAXQ's completions, which RGoal's greedy policy cannot follow"
+            }
+            (Method::Options, OptionPolicy::Oracle) => "oracle options follow shortest paths that are not in the table",
+            _ => return Ok(()),
+        };
+        Err(ConfigError::new(
+            "greedy",
+            format!("the greedy score reads RGoal's greedy policy from the table, and {why}: leave greedy out for it"),
+        ))
+    }
+
     /// The agent's variant (the paper's RGoal by default).
     pub fn variant(&self) -> Variant {
         Variant {
@@ -116,6 +145,14 @@ impl RunConfig {
     /// What the run does differently from the paper's RGoal, in words, or `None` for the paper's agent.
     pub fn describe_variant(&self) -> Option<String> {
         let mut parts = Vec::new();
+        match self.method {
+            crate::agent::Method::Rgoal => {}
+            crate::agent::Method::Dyna => parts.push(format!("dyna (planning {})", self.planning)),
+            crate::agent::Method::Options if self.options == crate::agent::OptionPolicy::Oracle => {
+                parts.push("options (oracle: shortest paths)".into())
+            }
+            m => parts.push(m.to_string()),
+        }
         if !self.stack {
             parts.push("stackless".to_string());
         }

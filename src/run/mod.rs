@@ -19,19 +19,21 @@ mod seed;
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::agent::{Agent, Learner, Observer};
+use crate::agent::{Agent, Learner, Method, Observer};
+use crate::baseline::Baseline;
 use crate::kernel::Kernel;
 use crate::world::Env;
 
 pub use batch::{BATCH, run_batch};
 pub use error::RunError;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
+pub use param::Presence;
 pub use param::{Fingerprint, Param, RawValue};
-pub use params::{MAX_DEPTH, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
+pub use params::{MAX_DEPTH, MAX_PLANNING, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, GreedyScores, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};
 
-/// Runs one agent with the fast kernel.
+/// Runs one agent: RGoal with the fast kernel, a baseline with its reference implementation.
 /// The config must be valid for the map (see [`RunConfig::validate_for`]).
 pub fn run(env: &Env, config: &RunConfig, seed: RunSeed) -> Result<RunResult, RunError> {
     run_observed(env, config, seed, &mut ())
@@ -44,24 +46,60 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
+    if config.method != Method::Rgoal {
+        return run_alone(env, config, seed, observer, baseline_agent(env, config));
+    }
     run_alone(env, config, seed, observer, kernel_agent(env, config))
 }
 
 /// [`run_observed`] with the plain reference agent of [`crate::agent::Agent`]: the same result, slower.
+/// A baseline has only its reference implementation, so it runs as [`run_observed`] runs it.
 pub fn run_reference<O: Observer>(
     env: &Env,
     config: &RunConfig,
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
+    if config.method != Method::Rgoal {
+        return run_alone(env, config, seed, observer, baseline_agent(env, config));
+    }
     let (params, init) = (config.agent_params(), config.q_init());
     run_alone(env, config, seed, observer, |rng| Agent::new(env, params, init, rng))
+}
+
+/// Runs `config` with the learner `make` builds, its random stream that of a run of `stream_of`: what
+/// shows that two implementations take the same trajectory from the same stream (a baseline reduced
+/// to RGoal at S = 0, say). Both configs must be valid for the map.
+#[doc(hidden)]
+pub fn run_with_stream_of<L: Learner>(
+    env: &Env,
+    config: &RunConfig,
+    stream_of: &RunConfig,
+    seed: RunSeed,
+    make: impl FnOnce(&mut Xoshiro256PlusPlus) -> L,
+) -> Result<RunResult, RunError> {
+    stream_of.validate_for(env.maze())?;
+    let fingerprint = stream_of.fingerprint(env.maze());
+    let mut state = schedule::RunState::with_fingerprint(env, config, fingerprint, seed, (), make)?;
+    while !state.is_done() {
+        state.advance(u64::MAX)?;
+    }
+    Ok(state.finish().0)
 }
 
 /// The fast kernel's agent of `config`, built from the run's stream.
 fn kernel_agent<'e>(env: &'e Env, config: &RunConfig) -> impl FnOnce(&mut Xoshiro256PlusPlus) -> Kernel<'e> + use<'e> {
     let (params, init) = (config.agent_params(), config.q_init());
     move |rng| Kernel::new(env, params, init, rng)
+}
+
+/// The baseline agent of `config`, built from the run's stream.
+fn baseline_agent<'e>(
+    env: &'e Env,
+    config: &RunConfig,
+) -> impl FnOnce(&mut Xoshiro256PlusPlus) -> Baseline<'e> + use<'e> {
+    let params = config.baseline_params();
+    move |rng| Baseline::new(env, params, rng)
 }
 
 /// Runs one run to its end, the agent made by `make` from the run's stream.

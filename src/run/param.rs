@@ -2,7 +2,7 @@
 //! flag's text, shown in a CSV column, and hashed into a run's fingerprint, for each type a parameter can
 //! have; and the [`Param`] entry that the declaration makes of each parameter.
 
-use crate::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
+use crate::agent::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm};
 use crate::base::hash::Fnv1a;
 
 use super::RunConfig;
@@ -66,6 +66,18 @@ pub enum Fingerprint {
     Variant(fn(&RunConfig) -> bool),
 }
 
+/// Where a parameter is written: in every sweep, or only in a sweep that uses it.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Presence {
+    /// A column of every sweep CSV and a key of every manifest.
+    Always,
+    /// A column and a manifest key only in a sweep where some run gives it a value other than its
+    /// default (the baselines' parameters): a sweep of the paper's agent is written byte for byte as
+    /// before they existed, and a file without the column reads as the default, which every run of it
+    /// had.
+    WhenUsed,
+}
+
 /// One run parameter: everything the rest of rgoal needs to know of it, made by the declaration in
 /// `super::params`.
 pub struct Param {
@@ -77,6 +89,8 @@ pub struct Param {
     pub value_name: &'static str,
     /// How the parameter enters a run's fingerprint.
     pub fingerprint: Fingerprint,
+    /// Whether every sweep writes it.
+    pub presence: Presence,
     /// Sets the parameter from a config value; the error says what was expected.
     pub set: fn(&mut RunConfig, &RawValue) -> Result<(), String>,
     /// The parameter's value as a config value, for manifests.
@@ -293,7 +307,7 @@ macro_rules! choice_value {
     )+};
 }
 
-choice_value! { Policy, Target, ValueTerm, Start, BetaSchedule }
+choice_value! { Policy, Target, ValueTerm, Start, BetaSchedule, Method, OptionPolicy }
 
 /// Declares the run parameters: the [`RunConfig`] struct with its documentation and `Default`, and
 /// [`PARAMS`](super::PARAMS), one [`Param`] per field in declaration order. Used once, in
@@ -303,6 +317,7 @@ macro_rules! run_params {
         $(#[doc = $doc:literal])*
         $name:ident: $ty:ty = $default:expr,
             fingerprint: $fp:expr,
+            $(presence: $presence:expr,)?
             check: $check:expr;
     )+) => {
         /// Every parameter of one run. The defaults are the paper's. Declared in `run/params.rs`, which
@@ -327,6 +342,7 @@ macro_rules! run_params {
                 doc: concat!($($doc, "\n",)+),
                 value_name: <$ty as $crate::run::param::ParamValue>::VALUE_NAME,
                 fingerprint: $fp,
+                presence: $crate::run::param::presence!($($presence)?),
                 set: |c, v| {
                     c.$name = <$ty as $crate::run::param::ParamValue>::from_value(v)?;
                     Ok(())
@@ -341,3 +357,14 @@ macro_rules! run_params {
     };
 }
 pub(crate) use run_params;
+
+/// A parameter's [`Presence`], [`Presence::Always`] unless its declaration says otherwise.
+macro_rules! presence {
+    () => {
+        $crate::run::param::Presence::Always
+    };
+    ($presence:expr) => {
+        $presence
+    };
+}
+pub(crate) use presence;

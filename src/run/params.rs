@@ -6,13 +6,15 @@
 //!
 //! A check sees the whole config, so it may compare the parameter with the others.
 
-use super::param::{Fingerprint, run_params};
-use crate::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
+use super::param::{Fingerprint, Presence, run_params};
+use crate::agent::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm};
 
 /// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
 pub const MAX_DEPTH: u32 = 100_000;
 /// The most thought episodes before each real episode. The paper's largest T is 100.
 pub const MAX_THINK: u32 = 100_000;
+/// The most model updates per real step of `method = dyna`.
+pub const MAX_PLANNING: u32 = 10_000;
 /// The most score windows of one run (steps / bin): 8 bytes each while it runs.
 pub const MAX_WINDOWS: u64 = 10_000_000;
 
@@ -176,6 +178,92 @@ run_params! {
     beta_end: f32 = 1.0,
         fingerprint: Fingerprint::Variant(|c| c.beta_schedule != BetaSchedule::Constant),
         check: |c| finite_at_least_zero(c.beta_end);
+    /// The method: rgoal (the paper's), or a baseline: all-goals, dyna, options or maxq.
+    method: Method = Method::Rgoal,
+        // Hashed only for a baseline, so that every RGoal run, variants too, keeps its random stream.
+        fingerprint: Fingerprint::Variant(|c| c.method != Method::Rgoal),
+        presence: Presence::WhenUsed,
+        check: method_fits;
+    /// Model updates per real step of method dyna (n of Dyna-Q; 0 plans nothing).
+    planning: u32 = 0,
+        fingerprint: Fingerprint::Variant(|c| c.method == Method::Dyna),
+        presence: Presence::WhenUsed,
+        check: |c| {
+            if c.planning > MAX_PLANNING {
+                return Err(format!("must be at most {MAX_PLANNING}, got {}", c.planning));
+            }
+            if c.planning > 0 && c.method != Method::Dyna {
+                return Err(format!(
+                    "planning = {} is the model updates of method dyna; method {} does not plan (remove \
+                     planning, or set method = dyna)",
+                    c.planning, c.method
+                ));
+            }
+            Ok(())
+        };
+    /// How the options of method options move: learned (the table's row to the landmark) or oracle
+    /// (a shortest path, labelled as such).
+    options: OptionPolicy = OptionPolicy::Learned,
+        fingerprint: Fingerprint::Variant(|c| c.method == Method::Options),
+        presence: Presence::WhenUsed,
+        check: |c| {
+            if c.options != OptionPolicy::Learned && c.method != Method::Options {
+                return Err(format!(
+                    "options = {} describes the options of method options; method {} has none (remove \
+                     options, or set method = options)",
+                    c.options, c.method
+                ));
+            }
+            Ok(())
+        };
+}
+
+/// What a baseline method accepts of the parameters that were made for RGoal: its own depth, no
+/// thought-mode, the stack, and a call cost only where it has calls. Each refusal names the
+/// parameter and what to set.
+fn method_fits(c: &RunConfig) -> Result<(), String> {
+    let Some(depth) = c.method.fixed_depth() else {
+        return Ok(());
+    };
+    let m = c.method;
+    if c.depth != depth {
+        let shape = if depth == 0 {
+            "learns flat, without calls"
+        } else {
+            "has one level of subtasks"
+        };
+        return Err(format!(
+            "method {m} {shape}: set depth = {depth} (got depth = {}), so that the depth column says what \
+             the method is",
+            c.depth
+        ));
+    }
+    if c.think > 0 {
+        return Err(format!(
+            "think = {} is RGoal's thought-mode; method {m} has none (set think = 0; method dyna's \
+             planning is the planning baseline)",
+            c.think
+        ));
+    }
+    if !c.stack {
+        return Err(format!(
+            "stack = false is the stackless RGoal; method {m} has no stack (set stack = true)"
+        ));
+    }
+    if m == Method::Maxq && (c.target != Target::Sarsa || c.value != ValueTerm::Expectation) {
+        return Err(format!(
+            "target = {} and value = {} do not act for method maxq: MAXQ-Q's completions always learn \
+             toward the max, as Dietterich's do (leave target and value at sarsa and expectation)",
+            c.target, c.value
+        ));
+    }
+    if depth == 0 && c.call_cost != -1.0 {
+        return Err(format!(
+            "call_cost = {} is the cost of a call; method {m} makes none (leave call_cost at -1)",
+            c.call_cost
+        ));
+    }
+    Ok(())
 }
 
 fn at_least_one(n: u64) -> Result<(), String> {

@@ -49,12 +49,25 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
         env: &'a Env,
         config: &'a RunConfig,
         seed: RunSeed,
+        observer: O,
+        make: impl FnOnce(&mut Xoshiro256PlusPlus) -> L,
+    ) -> Result<Self, RunError> {
+        let fingerprint = config.fingerprint(env.maze());
+        Self::with_fingerprint(env, config, fingerprint, seed, observer, make)
+    }
+
+    /// [`RunState::new`] with the random stream of the run whose fingerprint is `fingerprint`.
+    pub(crate) fn with_fingerprint(
+        env: &'a Env,
+        config: &'a RunConfig,
+        fingerprint: u64,
+        seed: RunSeed,
         mut observer: O,
         make: impl FnOnce(&mut Xoshiro256PlusPlus) -> L,
     ) -> Result<Self, RunError> {
         let maze = env.maze();
         config.validate_for(maze)?;
-        let mut rng = seeded_stream(seed.base, config.fingerprint(maze), seed.index);
+        let mut rng = seeded_stream(seed.base, fingerprint, seed.index);
         let learner = make(&mut rng);
         if observer.wants_tables() {
             observer.run_start(&learner.table());

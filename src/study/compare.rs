@@ -22,8 +22,8 @@ use super::select::{CLASS_COLUMNS, distinct, numeric_order, steps_follow_pretrai
 use crate::base::ConfigError;
 use crate::base::hash::Fnv1a;
 use crate::base::rng::seeded_stream;
+use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
-use crate::export::{MapColumns, ParamColumns};
 use crate::world::source::GENERATED_COLUMNS;
 use std::collections::BTreeSet;
 
@@ -225,7 +225,7 @@ pub(crate) fn read_joined(dirs: &[PathBuf], metric: Metric) -> Result<Vec<Metric
     for (k, dir) in dirs.iter().enumerate() {
         let these = read_metrics_for(dir, metric)?;
         if let (Some(first), Some(this)) = (rows.first(), these.first())
-            && first.params.map_columns() != this.params.map_columns()
+            && first.params.layout() != this.params.layout()
         {
             return Err(ConfigError::new(
                 dir.display().to_string(),
@@ -261,7 +261,7 @@ pub(crate) fn read_joined(dirs: &[PathBuf], metric: Metric) -> Result<Vec<Metric
 
 fn keys_of(rows: &[MetricsRow]) -> Vec<&'static str> {
     rows.first().map_or_else(
-        || ParamColumns::header(crate::export::MapColumns::Name),
+        || ParamColumns::header(crate::export::ParamLayout::PLAIN),
         |r| r.params.keys(),
     )
 }
@@ -348,9 +348,7 @@ struct Design {
 /// The [`Design`] of comparing `opts.by` among `rows`, whose varying columns are `axes`.
 fn design(rows: &[&MetricsRow], opts: &CompareOptions, axes: &[&str]) -> Design {
     let is_map_key = ParamColumns::is_map_key;
-    let generated = rows
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let generated = rows.first().is_some_and(|r| r.params.layout().generator);
     let maps = distinct(rows.iter().filter_map(|r| r.params.get("map"))).len();
     // Maps as replicates: the intervals are over layouts. A comparison of map settings (map_width, say)
     // compares two samples of layouts; any other pairs each layout with itself.

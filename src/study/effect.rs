@@ -10,8 +10,8 @@ use super::drawn::Drawn;
 use super::metric::Metric;
 use super::select::{distinct, follows, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
+use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
-use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, Series};
 
 pub use super::plotted::Effect;
@@ -168,9 +168,7 @@ fn note_unbounded(fig: &mut CurveFigure, o: &EffectOptions) {
 /// layout of a generated map when maps are replicates (the points pool the layouts, and their intervals
 /// resample them).
 fn line_axes<'a>(runs: &[&'a MetricsRow], o: &EffectOptions) -> Vec<&'a str> {
-    let generated = runs
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let generated = runs.first().is_some_and(|r| r.params.layout().generator);
     let pooled_maps = o.maps.pools(generated) || ParamColumns::is_map_key(o.x);
     let derived = steps_follow_pretrain(runs);
     ParamColumns::varying(runs.iter().map(|r| &r.params))

@@ -339,7 +339,7 @@ fn apply_options(spec: &mut SweepSpec, opts: &PlotOptions) -> Result<bool, Confi
             .map_err(|e| ConfigError::option(e.key.trim_start_matches("plot."), e.message))?;
         spec.plot = Some(plot);
     }
-    let keys = ParamColumns::header(spec.map_columns());
+    let keys = ParamColumns::header(spec.layout().in_memory());
     let known = |option: &str, key: Option<&str>| -> Result<(), ConfigError> {
         match key {
             Some(key) if !keys.contains(&key) => Err(ConfigError::option(

@@ -8,8 +8,8 @@ use super::metric::Metric;
 use super::metric::{missing_column, no_value};
 use super::select::{CLASS_COLUMNS, distinct, follows, numeric_order, steps_follow_pretrain};
 use crate::base::ConfigError;
+use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
-use crate::export::{MapColumns, ParamColumns};
 use crate::plot::{CurveFigure, ScoreGridFigure, ScoreGridPanel, Series};
 use crate::stats::layouts::{MIN_LAYOUTS, layout_mean_interval, too_few_layouts};
 use crate::sweep::SweepSpec;
@@ -45,9 +45,7 @@ pub(crate) fn final_figure(
     maps: MapsAs,
     panel: &str,
 ) -> Result<(CurveFigure, Vec<Drawn>), ConfigError> {
-    let generated = runs
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let generated = runs.first().is_some_and(|r| r.params.layout().generator);
     let pooled = maps.pools(generated);
     let mut censored = 0;
     let lines = lines_of(spec, runs, x, metric, pooled, &mut censored)?;

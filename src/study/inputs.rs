@@ -14,6 +14,7 @@ use super::StudyError;
 use super::metric::Metric;
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
+use crate::export::ParamLayout;
 use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RUNS_PARQUET_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
 use crate::sweep::SweepSpec;
@@ -214,11 +215,11 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, StudyError> {
             check_runs(spec, m, &rows, &dir.join(name).display().to_string())?;
         }
     }
-    let Some(first) = rows.first() else {
+    if rows.is_empty() {
         return Ok(rows);
-    };
+    }
     let source = dir.join(name).display().to_string();
-    let at = Locator::new::<RunsRow>(&first.params, &source);
+    let at = Locator::new(rows.iter(), &source);
     let mut last: HashMap<u64, u64> = HashMap::new();
     for (i, r) in rows.iter_mut().enumerate() {
         let before = last.get(&r.run_id).copied();
@@ -304,7 +305,7 @@ fn check_runs(spec: &SweepSpec, manifest: &Manifest, rows: &[RunsRow], source: &
     let mut columns: HashMap<usize, ParamColumns> = HashMap::new();
     let mut windows: HashMap<u64, (usize, u64)> = HashMap::new();
     for (i, r) in rows.iter().enumerate() {
-        let at = || Locator::new::<RunsRow>(&r.params, source);
+        let at = || Locator::new(rows.iter(), source);
         if r.run_id >= spec.n_runs() {
             let m = format!(
                 "run {} does not exist: the sweep of the manifest has {} runs",
@@ -370,9 +371,11 @@ struct Locator<'a> {
 }
 
 impl<'a> Locator<'a> {
-    fn new<R: CsvRow>(params: &ParamColumns, source: &'a str) -> Locator<'a> {
+    /// The locator of a file of `R` whose rows, in memory, are `rows`: the file has the columns of the
+    /// layout its sweep wrote them in ([`ParamLayout::of_rows`]).
+    fn new<'r, R: CsvRow + 'r>(rows: impl IntoIterator<Item = &'r R>, source: &'a str) -> Locator<'a> {
         Locator {
-            header: csv_header::<R>(params.map_columns()),
+            header: csv_header::<R>(ParamLayout::of_rows(rows.into_iter().map(CsvRow::params))),
             source,
         }
     }
@@ -411,10 +414,10 @@ fn number(v: f64) -> String {
 /// id below the sweep's count, its parameters and seed those of that id) whose `steps_to_half` is at
 /// most its steps and whose `best_possible` is the manifest's for its map.
 fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, source: &str) -> Result<(), ConfigError> {
-    let Some(first) = rows.first() else {
+    if rows.is_empty() {
         return Ok(());
-    };
-    let at = Locator::new::<MetricsRow>(&first.params, source);
+    }
+    let at = Locator::new(rows.iter(), source);
     let grid = sweep.map(|(m, spec)| (m, spec, spec.points().collect::<Vec<_>>()));
     let mut lines: HashMap<u64, usize> = HashMap::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
@@ -499,13 +502,13 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
 /// positive and increasing within a grid point. With `spec`, every row of a grid point of the sweep, and
 /// as many rows as its runs have windows.
 fn check_summary(spec: Option<&SweepSpec>, rows: &[SummaryRow], source: &str) -> Result<(), ConfigError> {
-    let Some(first) = rows.first() else {
+    if rows.is_empty() {
         return Err(ConfigError::new(
             format!("{source}:2"),
             "no rows: the sweep has no finished run to draw yet".to_string(),
         ));
-    };
-    let at = Locator::new::<SummaryRow>(&first.params, source);
+    }
+    let at = Locator::new(rows.iter(), source);
     let windows: Option<HashMap<ParamColumns, usize>> = spec.map(|spec| {
         spec.points()
             .map(|p| (spec.columns(&p), p.config.n_windows()))

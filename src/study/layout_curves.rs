@@ -6,8 +6,8 @@
 
 use super::compare::MapsAs;
 use crate::base::ConfigError;
+use crate::export::ParamColumns;
 use crate::export::sweep::SummaryRow;
-use crate::export::{MapColumns, ParamColumns};
 use crate::run::Phase;
 use crate::stats::layouts::{MIN_LAYOUTS, layout_mean_interval, too_few_layouts};
 
@@ -17,9 +17,7 @@ pub(crate) const LAYOUT_KEYS: [&str; 2] = ["map", "map_seed"];
 /// Whether the curves of `rows` are drawn over layouts: more than one map, and the maps replicates (by
 /// `maps`, generated maps by default).
 pub(crate) fn pools_layouts(rows: &[SummaryRow], maps: MapsAs) -> bool {
-    let generated = rows
-        .first()
-        .is_some_and(|r| r.params.map_columns() == MapColumns::NameAndGenerator);
+    let generated = rows.first().is_some_and(|r| r.params.layout().generator);
     let mut names: Vec<&str> = rows.iter().filter_map(|r| r.params.get("map")).collect();
     names.sort_unstable();
     names.dedup();

@@ -368,7 +368,7 @@ pub(crate) fn joined_summary(
             read_summary(d, Some(spec))?
         };
         if let (Some(a), Some(b)) = (rows.first(), these.first())
-            && a.params.map_columns() != b.params.map_columns()
+            && a.params.layout() != b.params.layout()
         {
             return Err(ConfigError::new(
                 d.display().to_string(),

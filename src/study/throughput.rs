@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::agent::QTable;
+use crate::agent::{Method, QTable};
 use crate::kernel::Kernel;
 use crate::policy::weights::RowWeights;
 use crate::run::{Counters, RunConfig, RunError, RunSeed, run_batch, run_reference};
@@ -18,13 +18,17 @@ pub enum Engine {
     Kernel,
     /// The plain reference of `agent.rs`.
     Reference,
+    /// A baseline method's implementation (it has only its reference one).
+    Baseline,
 }
 
 /// What a throughput measurement found.
 #[non_exhaustive]
 #[derive(Clone, Debug, Serialize)]
 pub struct ThroughputReport {
-    /// The agent that ran: the kernel or the reference.
+    /// The method that ran: RGoal or a baseline.
+    pub method: Method,
+    /// The agent that ran: the kernel or the reference (RGoal), or the baseline's implementation.
     pub engine: Engine,
     /// Agents run.
     pub agents: u64,
@@ -67,6 +71,12 @@ pub fn throughput(
     base_seed: u64,
 ) -> Result<ThroughputReport, RunError> {
     config.validate_for(env.maze())?;
+    // A baseline has one implementation, which both engines of RGoal's run as it is.
+    let engine = if config.method == Method::Rgoal {
+        engine
+    } else {
+        Engine::Baseline
+    };
     let pool = crate::base::pool::thread_pool(threads)?;
     let threads = pool.current_num_threads();
     let t0 = std::time::Instant::now();
@@ -92,7 +102,7 @@ pub fn throughput(
                             return Err(e);
                         }
                     }
-                    Engine::Reference => {
+                    Engine::Reference | Engine::Baseline => {
                         for &index in chunk {
                             let seed = RunSeed { base: base_seed, index };
                             counters.push(run_reference(env, config, seed, &mut ())?.counters);
@@ -110,8 +120,10 @@ pub fn throughput(
     let q_bytes = match engine {
         Engine::Kernel => Kernel::bytes_for(env.maze()),
         Engine::Reference => QTable::bytes_for(env.maze()) + RowWeights::bytes_for(env.maze().n_landmarks() as u64),
+        Engine::Baseline => crate::baseline::bytes_for(config.method, env),
     };
     Ok(ThroughputReport {
+        method: config.method,
         engine,
         agents,
         threads,
@@ -136,9 +148,10 @@ impl ThroughputReport {
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
         format!(
-            "throughput ({:?}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
+            "throughput ({} {:?}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
              {:.2} M real steps/s ({:.2} M per thread), {:.2} M virtual transitions/s\n  \
-             Q table and weights {:.1} KiB per agent, peak memory {rss}\n",
+             tables {:.1} KiB per agent, peak memory {rss}\n",
+            self.method,
             self.engine,
             self.batch,
             self.agents,

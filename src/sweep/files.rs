@@ -17,7 +17,7 @@ use crate::base::rng::seeded_stream;
 use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
 };
-use crate::export::{CsvSink, ParamColumns, csv_bytes};
+use crate::export::{CsvSink, ParamColumns, csv_body, csv_bytes};
 use crate::run::{Phase, Window};
 
 /// The format of the files a sweep makes from its journal: raised whenever their bytes change for the
@@ -35,7 +35,7 @@ fn point_of<'a>(spec: &SweepSpec, points: &'a [GridPoint], run_id: u64) -> &'a G
 
 /// The `runs.csv` bytes of one finished run's rows, header left out (none for a failed run).
 pub(crate) fn runs_csv_rows(spec: &SweepSpec, point: &GridPoint, entry: &Entry) -> Vec<u8> {
-    let mut sink = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
+    let mut sink = CsvSink::<RunsRow, _>::body(Vec::new(), spec.layout());
     if entry.status == Status::Ok {
         let windows = entry.result(&point.config).windows;
         push_window_rows(spec, &spec.columns(point), entry.run_id, &windows, |r| sink.push(r))
@@ -79,7 +79,7 @@ pub(crate) fn write_runs_csv(
     entries: &[Entry],
 ) -> Result<(), FileError> {
     let mut file = AtomicFile::create(path).map_err(FileError::write(path))?;
-    file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.map_columns())))
+    file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.layout())))
         .map_err(FileError::write(path))?;
     for e in entries {
         let rows = runs_csv_rows(spec, point_of(spec, points, e.run_id), e);
@@ -258,13 +258,13 @@ impl RunsSink {
         match spec.format {
             RunsFormat::Csv => {
                 let mut file = file;
-                file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.map_columns())))?;
+                file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.layout())))?;
                 Ok(RunsSink::Csv(file))
             }
             #[cfg(feature = "parquet")]
             RunsFormat::Parquet => Ok(RunsSink::Parquet(Box::new(crate::export::parquet::ParquetSink::new(
                 file,
-                spec.map_columns(),
+                spec.layout(),
             )?))),
             #[cfg(not(feature = "parquet"))]
             RunsFormat::Parquet => Err(std::io::Error::other(
@@ -285,7 +285,7 @@ impl RunsSink {
             #[cfg(feature = "parquet")]
             RunsFormat::Parquet => RunsPiece::Parquet(params.clone(), ok.iter().map(|e| e.run_id).collect()),
             _ => {
-                let mut runs = CsvSink::<RunsRow, _>::new(Vec::new(), None).expect("writing to memory cannot fail");
+                let mut runs = CsvSink::<RunsRow, _>::body(Vec::new(), spec.layout());
                 for (e, result) in ok.iter().zip(results) {
                     push_window_rows(spec, params, e.run_id, &result.windows, |r| runs.push(r))
                         .expect("writing to memory cannot fail");
@@ -340,7 +340,7 @@ pub(crate) fn write_outputs(
     }
     let runs_path = dir.join(spec.format.file());
     let mut runs = RunsSink::create(&runs_path, spec).map_err(FileError::write(&runs_path))?;
-    let map = Some(spec.map_columns());
+    let map = Some(spec.layout());
     let headers: [Vec<u8>; 5] = [
         Vec::new(),
         csv_bytes::<StatusRow>(&[], map),
@@ -515,7 +515,8 @@ impl PointSummary {
                 max: h.max(),
             })
             .collect();
-        (csv_bytes(&summary, None), csv_bytes(&episodes, None))
+        let layout = spec.layout();
+        (csv_body(&summary, layout), csv_body(&episodes, layout))
     }
 }
 
@@ -556,8 +557,8 @@ fn piece(
     Piece {
         journal: journal.into_bytes(),
         runs,
-        status: csv_bytes(&status, None),
-        metrics: csv_bytes(&metrics, None),
+        status: csv_body(&status, spec.layout()),
+        metrics: csv_body(&metrics, spec.layout()),
         windows: results.into_iter().map(|r| r.windows).collect(),
         lengths,
     }

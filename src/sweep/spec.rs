@@ -13,8 +13,8 @@ use serde::Deserialize;
 
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
-use crate::export::{MapColumns, ParamColumns};
-use crate::run::{DEFAULT_BASE_SEED, PARAMS, RawValue, RunConfig};
+use crate::export::{ParamColumns, ParamLayout};
+use crate::run::{DEFAULT_BASE_SEED, PARAMS, Presence, RawValue, RunConfig};
 use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
@@ -231,29 +231,35 @@ impl SweepSpec {
                 return Err(self.locate(e, &point));
             }
             point.config.validate().map_err(|e| self.locate(e, &point))?;
+            if self.greedy != GreedyPairs::Off {
+                point.config.check_greedy().map_err(|e| self.locate(e, &point))?;
+            }
         }
         let resolved = toml::to_string(&self.resolved()).expect("a table serialises");
         super::bounds::check_manifest_size(resolved.len(), self.maps.iter())?;
         super::maps::check_generated(unchecked_maps)
     }
 
-    /// Which map columns the sweep's CSVs have: a generated map's parameters if any map is generated.
-    pub fn map_columns(&self) -> MapColumns {
-        if self.map_sources.iter().any(|m| matches!(m, MapSource::Generated(_))) {
-            MapColumns::NameAndGenerator
-        } else {
-            MapColumns::Name
-        }
+    /// Which columns the sweep's CSVs have: a generated map's parameters if any map is generated, and
+    /// the parameters written only where used ([`Presence::WhenUsed`]) if any run gives one of them a
+    /// value other than its default.
+    pub fn layout(&self) -> ParamLayout {
+        let generator = self.map_sources.iter().any(|m| matches!(m, MapSource::Generated(_)));
+        let defaults = RunConfig::default();
+        let methods =
+            self.values.iter().zip(PARAMS).any(|((vals, _), p)| {
+                p.presence == Presence::WhenUsed && vals.iter().any(|v| *v != (p.get)(&defaults))
+            });
+        ParamLayout { generator, methods }
     }
 
-    /// The parameter columns of a grid point in the sweep's CSVs.
+    /// The parameter columns of a grid point, as rows hold them in memory (every parameter).
     pub fn columns(&self, point: &GridPoint) -> ParamColumns {
         let name = &self.maps[point.map];
-        match self.map_columns() {
-            MapColumns::Name => ParamColumns::of(name, &point.config),
-            MapColumns::NameAndGenerator => {
-                ParamColumns::with_generator(name, self.map_sources[point.map].columns(), &point.config)
-            }
+        if self.layout().generator {
+            ParamColumns::with_generator(name, self.map_sources[point.map].columns(), &point.config)
+        } else {
+            ParamColumns::of(name, &point.config)
         }
     }
 
@@ -333,9 +339,14 @@ impl SweepSpec {
         t.insert("base_seed".into(), toml::Value::Integer(self.base_seed as i64));
         t.insert("bootstrap".into(), toml::Value::Integer(self.bootstrap as i64));
         t.insert("interval".into(), toml::Value::String(self.interval.name().into()));
+        let methods = self.layout().methods;
         for ((vals, axis), p) in self.values.iter().zip(PARAMS) {
             // With main_steps, each point's steps follow from it (and steps was not given).
             if p.name == "steps" && self.main_steps.is_some() {
+                continue;
+            }
+            // Only where used: a sweep of the paper's agent is the sweep it was before the baselines.
+            if p.presence == Presence::WhenUsed && !methods {
                 continue;
             }
             t.insert(

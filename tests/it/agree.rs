@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use rgoal::export::sweep::MetricsRow;
-use rgoal::export::{MapColumns, ParamColumns, csv_bytes};
+use rgoal::export::{ParamColumns, ParamLayout, csv_bytes};
 use rgoal::run::{RunConfig, RunMetrics};
 
 const DEPTHS: [u32; 3] = [0, 4, 100];
@@ -37,7 +37,7 @@ fn metrics(dir: &Path, depths: [u32; 3], score: impl Fn(u32, u64) -> f64) {
             });
         }
     }
-    std::fs::write(dir.join("metrics.csv"), csv_bytes(&rows, Some(MapColumns::Name))).unwrap();
+    std::fs::write(dir.join("metrics.csv"), csv_bytes(&rows, Some(ParamLayout::PLAIN))).unwrap();
 }
 
 fn old_score(depth: u32, seed: u64) -> f64 {

@@ -1,7 +1,7 @@
 //! `rgoal compare` on a metrics file whose IQM and probability of improvement are worked out by hand.
 
 use rgoal::export::sweep::MetricsRow;
-use rgoal::export::{MapColumns, ParamColumns, csv_bytes};
+use rgoal::export::{ParamColumns, ParamLayout, csv_bytes};
 use rgoal::run::{RunConfig, RunMetrics};
 
 /// A sweep directory holding only `metrics.csv`: depth in {0, 4} x think in {0, 2}, with these finals.
@@ -37,7 +37,11 @@ fn metrics_dir() -> tempfile::TempDir {
             });
         }
     }
-    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, Some(MapColumns::Name))).unwrap();
+    std::fs::write(
+        dir.path().join("metrics.csv"),
+        csv_bytes(&rows, Some(ParamLayout::PLAIN)),
+    )
+    .unwrap();
     dir
 }
 
@@ -260,7 +264,11 @@ fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
             });
         }
     }
-    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, Some(MapColumns::Name))).unwrap();
+    std::fs::write(
+        dir.path().join("metrics.csv"),
+        csv_bytes(&rows, Some(ParamLayout::PLAIN)),
+    )
+    .unwrap();
     let v = json(&[
         "compare",
         dir.path().to_str().unwrap(),
@@ -370,7 +378,7 @@ fn layouts_dir() -> tempfile::TempDir {
             }
         }
     }
-    let bytes = csv_bytes(&rows, Some(MapColumns::NameAndGenerator));
+    let bytes = csv_bytes(&rows, Some(ParamLayout::GENERATED));
     std::fs::write(dir.path().join("metrics.csv"), bytes).unwrap();
     dir
 }

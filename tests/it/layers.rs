@@ -6,8 +6,9 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 /// The layers, lowest first, as `src/lib.rs` lists them.
-const LAYERS: [&str; 13] = [
-    "base", "world", "policy", "agent", "kernel", "run", "stats", "export", "sweep", "plot", "study", "report", "cli",
+const LAYERS: [&str; 14] = [
+    "base", "world", "policy", "agent", "kernel", "baseline", "run", "stats", "export", "sweep", "plot", "study",
+    "report", "cli",
 ];
 
 /// The layers a source text names through `crate::`, comments aside (a doc comment may point up).

@@ -3,6 +3,7 @@
 
 mod agree;
 mod bad_input;
+mod baselines;
 mod cli_run;
 mod cli_sweep;
 mod common;

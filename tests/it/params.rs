@@ -4,7 +4,7 @@
 //! without a change to this file, except to give it a value other than its default in `probe()`.
 
 use assert_cmd::Command;
-use rgoal::agent::{BetaSchedule, Policy, Start, Target, ValueTerm};
+use rgoal::agent::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm};
 use rgoal::export::sweep::RunsRow;
 use rgoal::export::{ParamColumns, parse_rows};
 use rgoal::run::{PARAMS, RunConfig};
@@ -12,8 +12,24 @@ use rgoal::sweep::SweepSpec;
 
 const MAP: &str = "maps/paper-fig4.txt";
 
-/// A valid config in which every parameter differs from its default, so that a flag or key that set
-/// nothing would be seen.
+/// Valid configs between which every parameter differs from its default, so that a flag or key that
+/// set nothing would be seen: RGoal with every one of its parameters changed, and a baseline with the
+/// baselines' parameters changed (a baseline refuses most of RGoal's switches).
+fn probes() -> [RunConfig; 3] {
+    [
+        probe(),
+        baseline_probe(),
+        RunConfig {
+            depth: 1,
+            method: Method::Options,
+            options: OptionPolicy::Oracle,
+            planning: 0,
+            ..baseline_probe()
+        },
+    ]
+}
+
+/// RGoal with every parameter of its own changed.
 fn probe() -> RunConfig {
     RunConfig {
         steps: 2_000,
@@ -37,19 +53,35 @@ fn probe() -> RunConfig {
         start: Start::Anywhere,
         beta_schedule: BetaSchedule::Linear,
         beta_end: 3.0,
+        ..RunConfig::default()
+    }
+}
+
+/// A baseline with the baselines' parameters changed (and what it accepts of RGoal's).
+fn baseline_probe() -> RunConfig {
+    RunConfig {
+        steps: 2_000,
+        bin: 500,
+        depth: 0,
+        alpha: 0.2,
+        method: Method::Dyna,
+        planning: 3,
+        ..RunConfig::default()
     }
 }
 
 #[test]
-fn the_probe_differs_from_the_defaults_in_every_parameter() {
-    let (p, d) = (probe(), RunConfig::default());
+fn the_probes_differ_from_the_defaults_in_every_parameter() {
+    let d = RunConfig::default();
     for param in PARAMS {
-        assert_ne!(
-            (param.show)(&p),
-            (param.show)(&d),
-            "give {} a value other than its default in probe()",
+        assert!(
+            probes().iter().any(|p| (param.show)(p) != (param.show)(&d)),
+            "give {} a value other than its default in one of probes()",
             param.name
         );
+    }
+    for p in probes() {
+        p.validate().unwrap();
     }
 }
 
@@ -75,33 +107,43 @@ fn every_parameter_is_a_flag_of_rgoal_run_with_its_help() {
         );
     }
     // And the flags set the fields: rgoal run echoes its config in its JSON.
-    let probe = probe();
+    for probe in probes() {
+        flags_set_the_fields(&probe);
+    }
+}
+
+fn flags_set_the_fields(probe: &RunConfig) {
     let mut args = vec!["run".to_string(), "--map".into(), MAP.into(), "--json".into()];
     for p in PARAMS {
         args.push(p.flag());
-        args.push((p.show)(&probe));
+        args.push((p.show)(probe));
     }
     let out = Command::cargo_bin("rgoal").unwrap().args(&args).output().unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let echoed: RunConfig = serde_json::from_value(json["config"].clone()).unwrap();
-    assert_eq!(echoed, probe);
+    assert_eq!(&echoed, probe);
 }
 
 #[test]
 fn every_parameter_is_a_sweep_key_and_a_csv_column() {
-    let probe = probe();
+    for probe in probes() {
+        sweep_keys_set_the_columns(&probe);
+    }
+}
+
+fn sweep_keys_set_the_columns(probe: &RunConfig) {
     let mut table = toml::Table::new();
     table.insert("map".into(), toml::Value::String(MAP.into()));
     table.insert("seeds".into(), toml::Value::Integer(1));
     for p in PARAMS {
-        table.insert(p.name.into(), (p.get)(&probe).to_toml());
+        table.insert(p.name.into(), (p.get)(probe).to_toml());
     }
     let text = toml::to_string(&table).unwrap();
     let spec = SweepSpec::parse(&text, std::path::Path::new("")).unwrap();
     let points: Vec<_> = spec.points().collect();
     assert_eq!(points.len(), 1);
-    assert_eq!(points[0].config, probe);
+    assert_eq!(&points[0].config, probe);
 
     // Through the binary: the CSV columns of the run show the values the keys set.
     let dir = tempfile::tempdir().unwrap();
@@ -119,9 +161,9 @@ fn every_parameter_is_a_sweep_key_and_a_csv_column() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let rows: Vec<RunsRow> = parse_rows(&std::fs::read(out.join("runs.csv")).unwrap(), "runs.csv").unwrap();
     assert_eq!(rows.len(), 4);
-    let want = ParamColumns::of(MAP, &probe);
+    let want = ParamColumns::of(MAP, probe);
     for p in PARAMS {
         assert_eq!(rows[0].params.get(p.name), want.get(p.name), "column {}", p.name);
-        assert_eq!(want.get(p.name), Some((p.show)(&probe).as_str()));
+        assert_eq!(want.get(p.name), Some((p.show)(probe).as_str()));
     }
 }

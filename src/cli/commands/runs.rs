@@ -16,6 +16,9 @@ use rgoal::world::mapgen::{MapSpec, generate};
 
 pub(super) fn cmd_run(args: RunArgs) -> Result<(), Error> {
     let (config, maze) = args.params.load(1)?;
+    if args.greedy.is_some_and(|g| g != rgoal::run::record::GreedyPairs::Off) {
+        config.check_greedy()?;
+    }
     if let Some(out) = &args.out {
         check_output(out, &[&args.params.map])?;
     }
