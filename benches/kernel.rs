@@ -1,7 +1,7 @@
 //! Per-step throughput of the pieces of an RGoal step and of whole runs, kernel against reference.
 //!
-//! `cargo bench` runs them all (about 2 minutes on a 2-core machine); `cargo bench -- run` only the
-//! whole runs. Throughput is in elements per second: draws, updates, push/pop pairs, or real steps.
+//! `cargo bench` runs them all (about 3 minutes on a 2-core machine); `cargo bench -- run` only the
+//! whole runs, `cargo bench -- baselines` the baselines beside RGoal. Throughput is in elements per second: draws, updates, push/pop pairs, or real steps.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -10,7 +10,7 @@ use std::time::Duration;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 use rgoal::__bench::{expectation_weights, sample_weights, sample8, sample8_scalar};
-use rgoal::agent::{Action, Agent, AgentParams, Policy, QInit, QTable};
+use rgoal::agent::{Action, Agent, AgentParams, Method, OptionPolicy, Policy, QInit, QTable};
 use rgoal::base::rng::{seeded_stream, uniform_f32};
 use rgoal::policy;
 use rgoal::policy::weights::RowWeights;
@@ -201,10 +201,52 @@ fn runs(c: &mut Criterion) {
     g.finish();
 }
 
+/// The baselines' runs beside RGoal's on the paper maze, 300,000 steps each (`cargo bench -- baselines`):
+/// each method's real steps per second under the same schedule, RGoal's reference implementation the
+/// like-for-like one (a baseline has only its reference implementation).
+fn baselines(c: &mut Criterion) {
+    let env = paper();
+    let mut g = c.benchmark_group("baselines");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(6));
+    let seed = RunSeed { base: 1, index: 0 };
+    let base = RunConfig {
+        steps: 300_000,
+        bin: 100_000,
+        ..RunConfig::default()
+    };
+    g.throughput(Throughput::Elements(base.steps));
+    g.bench_function("rgoal, S = 100 (kernel)", |b| {
+        b.iter(|| run(&env, &base, seed).unwrap())
+    });
+    g.bench_function("rgoal, S = 100 (reference)", |b| {
+        b.iter(|| run_reference(&env, &base, seed, &mut ()).unwrap())
+    });
+    let methods = [
+        ("all-goals", Method::AllGoals, 0, 0, OptionPolicy::Learned),
+        ("dyna, planning 5", Method::Dyna, 0, 5, OptionPolicy::Learned),
+        ("options", Method::Options, 1, 0, OptionPolicy::Learned),
+        ("options, oracle", Method::Options, 1, 0, OptionPolicy::Oracle),
+        ("maxq", Method::Maxq, 1, 0, OptionPolicy::Learned),
+    ];
+    for (name, method, depth, planning, options) in methods {
+        let config = RunConfig {
+            method,
+            depth,
+            planning,
+            options,
+            ..base.clone()
+        };
+        g.bench_function(name, |b| b.iter(|| run(&env, &config, seed).unwrap()));
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: they need system fonts, and the numbers are what matters here.
     config = Criterion::default().without_plots();
-    targets = softmax, update_and_stack, runs
+    targets = softmax, update_and_stack, runs, baselines
 }
 criterion_main!(benches);

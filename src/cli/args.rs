@@ -414,7 +414,7 @@ pub(crate) struct CompareArgs {
     pub contrast: Option<String>,
     /// Also write the numbers as a table a data frame takes: a row per stratum, value and statistic,
     /// each axis its own column, then baseline, metric, statistic, estimate, low, high, n_runs,
-    /// n_baseline, n_maps, n_seeds, method (a .csv file).
+    /// n_baseline, n_maps, n_seeds, interval (a .csv file).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
     /// What the intervals resample where runs pool several maps: auto (generated maps are replicates,

@@ -10,6 +10,7 @@ use super::document::{Block, Document, Section, code, from_markdown, text};
 use super::sweep::SectionOptions;
 use crate::base::fs::read_input_if_any;
 use crate::study::StudyError;
+use crate::study::baselines::{BASELINES, RGOAL};
 use crate::study::experiments::{LANDMARK_USE, VARIANTS, experiments};
 use crate::study::figure::PlotOptions;
 use crate::study::studies::STUDIES;
@@ -44,6 +45,14 @@ pub fn reproduction(out: &Path, configs: &Path, quick: bool) -> Result<Document,
             let opts = options(configs, study.name, Some(&title), Some(study.plot_options()), quick)?;
             dirs.push((out.join(study.name), opts));
         }
+    }
+    for (k, method) in member_dirs(&out.join(BASELINES), RGOAL)?.into_iter().enumerate() {
+        let notes = if k == 0 { BASELINES } else { "" };
+        let title = format!("{BASELINES}: {method}");
+        dirs.push((
+            out.join(BASELINES).join(&method),
+            options(configs, notes, Some(&title), None, quick)?,
+        ));
     }
     let mut others: Vec<&str> = vec!["maze.png", "route.png"];
     let heat_map = format!("{LANDMARK_USE}.png");
@@ -80,6 +89,16 @@ pub fn reproduction(out: &Path, configs: &Path, quick: bool) -> Result<Document,
             .unwrap_or(section.blocks.len());
         section.blocks.splice(at..at, panels);
     }
+    // The baselines' figures in the first method's section (RGoal's), before its grid.
+    let figures = baseline_figures(out)?;
+    if let Some(section) = doc.sections.iter_mut().find(|s| s.id.starts_with(BASELINES)) {
+        let at = section
+            .blocks
+            .iter()
+            .position(|b| matches!(b, Block::Heading(3, h) if h == "Grid"))
+            .unwrap_or(section.blocks.len());
+        section.blocks.splice(at..at, figures);
+    }
     let pictures = pictures(out, &heat_map)?;
     if !pictures.is_empty() {
         doc.sections.push(Section {
@@ -113,6 +132,34 @@ fn variant_panels(out: &Path) -> Result<Vec<Block>, StudyError> {
         .flatten()
         .flatten()
         .collect())
+}
+
+/// The baselines' figures: each method's final score over RGoal's, and the learning curves.
+fn baseline_figures(out: &Path) -> Result<Vec<Block>, StudyError> {
+    Ok([
+        picture(
+            out,
+            &format!("{BASELINES}.png"),
+            "RGoal against the baselines",
+            "Each baseline's final score and its steps to half the best score, each a ratio against RGoal's \
+             (log scale; 1 = as RGoal) at its best beta, by map, a panel per metric, kind of map and \
+             pre-training setting, with 95% intervals.",
+            Some(&format!("{BASELINES}.csv")),
+        )?,
+        picture(
+            out,
+            &format!("{BASELINES}-curves.png"),
+            "The learning curves of RGoal and the baselines",
+            "Each method's learning curve at its best beta: the fraction of the map's best possible score \
+             against real steps of the main phase, a panel per map and pre-training setting (a generated size \
+             pools its layouts), with 95% bands.",
+            Some(&format!("{BASELINES}-curves.csv")),
+        )?,
+    ]
+    .into_iter()
+    .flatten()
+    .flatten()
+    .collect())
 }
 
 /// The pictures that are not sweeps: the maze, a learned route, and the landmark use (`heat_map`) with
@@ -240,6 +287,11 @@ fn options(
 
 /// The variant sweeps under `dir`: the paper's agent first, then the others by name.
 fn variant_dirs(dir: &Path) -> Result<Vec<String>, StudyError> {
+    member_dirs(dir, "paper")
+}
+
+/// The sweeps of a family under `dir`: `first` first, then the others by name.
+fn member_dirs(dir: &Path, first: &str) -> Result<Vec<String>, StudyError> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return Ok(Vec::new());
     };
@@ -248,6 +300,6 @@ fn variant_dirs(dir: &Path) -> Result<Vec<String>, StudyError> {
         .filter(|e| e.path().join(manifest::FILE).is_file())
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
-    names.sort_by_key(|n| (n != "paper", n.clone()));
+    names.sort_by_key(|n| (n != first, n.clone()));
     Ok(names)
 }

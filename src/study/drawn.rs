@@ -1,7 +1,7 @@
 //! The numbers a figure draws, for `plot --data FILE.csv|FILE.json`: one row per point (a window of a
 //! curve, a value of a parameter, a heat-map cell), as a data frame takes them (`study::tidy`): each axis
 //! the point stands at its own column (the facet's, the line's, x's, and the compared value's), then
-//! `baseline, metric, statistic, estimate, low, high, n_runs, n_baseline, n_maps, n_seeds, method`, and
+//! `baseline, metric, statistic, estimate, low, high, n_runs, n_baseline, n_maps, n_seeds, interval`, and
 //! last the point's `series` (its legend label). Pure functions from the rows to the file's bytes.
 
 use serde::Serialize;
@@ -152,7 +152,7 @@ mod tests {
         let text = String::from_utf8(to_csv(&points())).unwrap();
         assert_eq!(
             text,
-            "think,depth,alpha,baseline,metric,statistic,estimate,low,high,n_runs,n_baseline,n_maps,n_seeds,method,series\n\
+            "think,depth,alpha,baseline,metric,statistic,estimate,low,high,n_runs,n_baseline,n_maps,n_seeds,interval,series\n\
              0,4,8,,final,mean,0.5,0.25,0.75,30,,1,30,t,\"depth=4, \"\"quoted\"\"\"\n\
              ,,0.1,,final,mean,1743333.3333,,,5,,1,5,,y = 2\n"
         );

@@ -35,10 +35,11 @@ pub(crate) fn config_path(configs: &Path, name: &str, quick: bool) -> PathBuf {
 }
 
 /// Every experiment `reproduce --only` knows, in the order it runs them: the learning-curve experiments,
-/// the landmark-use heat map, the variants and the studies.
+/// the landmark-use heat map, the variants, the studies and the baselines.
 pub fn known_experiments() -> Vec<&'static str> {
     experiments()
         .chain([LANDMARK_USE, VARIANTS])
         .chain(STUDIES.iter().map(|s| s.name))
+        .chain([super::baselines::BASELINES])
         .collect()
 }

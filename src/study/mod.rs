@@ -4,6 +4,7 @@
 //! ([`throughput`]), and whether two runs of one sweep agree ([`agree`]).
 
 pub mod agree;
+pub(crate) mod baselines;
 mod best;
 pub mod compare;
 mod compare_stats;
@@ -14,6 +15,7 @@ pub mod drawn;
 pub mod effect;
 mod error;
 pub(crate) mod experiments;
+mod family;
 pub mod figure;
 mod final_score;
 pub mod inputs;

@@ -8,6 +8,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::StudyError;
+use super::baselines::{self, BASELINES};
 use super::experiments::{LANDMARK_USE, PAPER_MAP, VARIANTS, config_path};
 pub use super::experiments::{experiments, known_experiments};
 use super::figure::{PlotOptions, render_sweep_dir};
@@ -98,6 +99,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
             sweep: report.clone(),
             figure: match item.figure {
                 Figure::Variants => opts.out.join(format!("{VARIANTS}-s*.png")),
+                Figure::Baselines => opts.out.join(format!("{BASELINES}.png")),
                 _ => opts.out.join(format!("{}.png", item.name)),
             },
         })
@@ -121,6 +123,8 @@ struct Plan {
     studies: Vec<(Study, SweepSpec)>,
     /// The sweeps of the variants' comparison, by name.
     variants: Vec<(String, SweepSpec)>,
+    /// The sweeps of the baselines' study, a method each, by name.
+    baselines: Vec<(String, SweepSpec)>,
 }
 
 impl Plan {
@@ -162,11 +166,17 @@ impl Plan {
         } else {
             Vec::new()
         };
+        let baselines = if opts.runs_study(BASELINES) {
+            baselines::load(&config(BASELINES)?)?
+        } else {
+            Vec::new()
+        };
         Ok(Plan {
             curves,
             landmark_use,
             studies,
             variants,
+            baselines,
         })
     }
 
@@ -194,6 +204,13 @@ impl Plan {
                 figure: Figure::Sweep(Box::new(study.plot_options())),
             });
         }
+        for (name, spec) in &self.baselines {
+            items.push(QueueItem {
+                name: format!("{BASELINES}/{name}"),
+                spec,
+                figure: Figure::Baselines,
+            });
+        }
         items
     }
 }
@@ -206,7 +223,7 @@ struct QueueItem<'a> {
 }
 
 /// Runs every run of every sweep in one work queue, the longest first; each figure is drawn as soon as
-/// its sweep is over (the variants' figures when the last variant sweep is). A figure that fails stops
+/// its sweep is over (the variants' and the baselines' figures when the last sweep of theirs is). A figure that fails stops
 /// nothing but is the error returned.
 fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Result<QueueReport, StudyError> {
     let sweep_opts: Vec<SweepOptions> = items
@@ -225,6 +242,7 @@ fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Resul
     let queue: Vec<(&SweepSpec, &SweepOptions)> =
         items.iter().zip(&sweep_opts).map(|(item, o)| (item.spec, o)).collect();
     let variants_left = AtomicUsize::new(plan.variants.len());
+    let baselines_left = AtomicUsize::new(plan.baselines.len());
     let draw_failure: Mutex<Option<StudyError>> = Mutex::new(None);
     let draw = |i: usize, report: &SweepReport| {
         if report.interrupted {
@@ -238,6 +256,10 @@ fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Resul
                 variants::figures(&opts.out.join(VARIANTS), &plan.variants)
             }
             Figure::Variants => Ok(Vec::new()),
+            Figure::Baselines if baselines_left.fetch_sub(1, Ordering::AcqRel) == 1 => {
+                baselines::figures(&opts.out.join(BASELINES), &plan.baselines)
+            }
+            Figure::Baselines => Ok(Vec::new()),
         };
         let drawn = figures.and_then(|figures| {
             figures
@@ -292,6 +314,8 @@ enum Figure {
     Sweep(Box<PlotOptions>),
     /// The variants' figures, once every variant sweep is over.
     Variants,
+    /// The baselines' figures and their numbers, once every method's sweep is over.
+    Baselines,
 }
 
 /// What `reproduce` did: each sweep's report, and the work queue's threads, wall time and parallel

@@ -148,11 +148,15 @@ impl ThroughputReport {
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
         format!(
-            "throughput ({} {:?}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
+            "throughput ({}, {}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
              {:.2} M real steps/s ({:.2} M per thread), {:.2} M virtual transitions/s\n  \
              tables {:.1} KiB per agent, peak memory {rss}\n",
             self.method,
-            self.engine,
+            match self.engine {
+                Engine::Kernel => "kernel",
+                Engine::Reference => "reference",
+                Engine::Baseline => "its reference implementation",
+            },
             self.batch,
             self.agents,
             self.steps_per_agent,

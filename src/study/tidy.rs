@@ -1,7 +1,7 @@
 //! Numbers as a data frame takes them (`compare --csv`, the `rows` of `compare --json`, `plot --data`):
 //! one row per (stratum, value, statistic), every axis and generator setting its own column, then the
 //! same columns everywhere: `baseline, metric, statistic, estimate, low, high, n_runs, n_baseline, n_maps,
-//! n_seeds, method`. pandas, polars or seaborn read it as it is: `pd.read_csv(F)`, then
+//! n_seeds, interval`. pandas, polars or seaborn read it as it is: `pd.read_csv(F)`, then
 //! `sns.pointplot(data=df[df.statistic == "ratio"], x="map_width", y="estimate", hue="depth")`.
 
 use serde::Serialize;
@@ -21,7 +21,7 @@ pub const COLUMNS: [&str; 11] = [
     "n_baseline",
     "n_maps",
     "n_seeds",
-    "method",
+    "interval",
 ];
 
 /// A table of numbers: its key columns, and its rows.
@@ -60,7 +60,8 @@ pub struct TidyRow {
     pub n_maps: usize,
     /// The distinct seeds among the runs.
     pub n_seeds: usize,
-    /// How the interval was computed.
+    /// How the interval was computed (the column `interval`: `method` is a run parameter's).
+    #[serde(rename = "interval")]
     pub method: String,
 }
 
@@ -270,7 +271,7 @@ mod tests {
         let csv = String::from_utf8(t.to_csv()).unwrap();
         assert_eq!(
             csv,
-            "map_width,depth,baseline,metric,statistic,estimate,low,high,n_runs,n_baseline,n_maps,n_seeds,method\n\
+            "map_width,depth,baseline,metric,statistic,estimate,low,high,n_runs,n_baseline,n_maps,n_seeds,interval\n\
              16,4,0,final,ratio,1.5,1.25,1.75,10,10,5,2,\"t, \"\"quoted\"\"\"\n"
         );
         let json = t.to_json();

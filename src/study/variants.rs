@@ -7,9 +7,8 @@ use std::path::{Path, PathBuf};
 
 use super::StudyError;
 use super::best::best_of;
+use super::family::Family;
 use super::inputs::read_summary;
-use crate::base::ConfigError;
-use crate::base::fs::{check_plain_name, read_input};
 use crate::export::sweep::SummaryRow;
 use crate::plot::{CurveFigure, PanelFigure, RGBColor, Series, render_panels};
 use crate::sweep::SweepSpec;
@@ -19,44 +18,15 @@ pub(crate) const PAPER: &str = "paper";
 
 /// The sweeps of a variants config: the paper's agent first, then each switch, by name.
 pub(crate) fn load(path: &Path) -> Result<Vec<(String, SweepSpec)>, StudyError> {
-    let bad = |key: &str, m: String| ConfigError::new(format!("{}: {key}", path.display()), m);
-    let bytes = read_input(path, 1 << 20, "the variants config")?;
-    let mut table: toml::Table = String::from_utf8_lossy(&bytes)
-        .parse()
-        .map_err(|e: toml::de::Error| bad("toml", e.to_string().trim_end().to_string()))?;
-    let Some(toml::Value::Table(switches)) = table.remove("switches") else {
-        return Err(bad(
-            "switches",
-            "missing: a table of switches, each a table of the keys it changes".into(),
-        )
-        .into());
-    };
-    if !switches.contains_key(PAPER) {
-        return Err(bad(
-            "switches",
-            format!("needs an entry `{PAPER} = {{}}`: the agent every switch is drawn beside"),
-        )
-        .into());
-    }
-    let mut names: Vec<&String> = switches.keys().collect();
-    names.sort_by_key(|n| (n.as_str() != PAPER, switches.keys().position(|k| k == *n)));
-    let mut sweeps = Vec::new();
-    for name in names {
-        // Each switch is run into a directory of its name under the output.
-        check_plain_name(name).map_err(|m| bad(&format!("switches.{name:?}"), m))?;
-        let Some(toml::Value::Table(keys)) = switches.get(name) else {
-            return Err(bad(&format!("switches.{name}"), "expected a table of keys".into()).into());
-        };
-        let mut config = table.clone();
-        for (k, v) in keys {
-            config.insert(k.clone(), v.clone());
-        }
-        let text = toml::to_string(&config).expect("a table serialises");
-        let spec = SweepSpec::parse(&text, Path::new(""))
-            .map_err(|e| bad(&format!("switches.{name}.{}", e.key), e.message))?;
-        sweeps.push((name.clone(), spec));
-    }
-    Ok(sweeps)
+    super::family::load(
+        path,
+        &Family {
+            table: "switches",
+            member: "switch",
+            first: PAPER,
+            what: "the variants config",
+        },
+    )
 }
 
 /// One panel figure per stack depth of the sweeps, from their directories under `dir`: each switch's

@@ -162,7 +162,7 @@ fn compare_csv_has_a_row_per_stratum_value_and_statistic_equal_to_metrics_csv() 
             "n_baseline",
             "n_maps",
             "n_seeds",
-            "method"
+            "interval"
         ]
     );
     let metrics = rgoal::study::inputs::read_metrics(&d).unwrap();

@@ -1,6 +1,6 @@
 //! `plot --kind effect` and `plot --data`: every number a figure draws, written out as a data frame takes
 //! it (each axis its own column, then baseline, metric, statistic, estimate, low, high, n_runs,
-//! n_baseline, n_maps, n_seeds, method, series), and equal to a recomputation from the sweep's own CSV
+//! n_baseline, n_maps, n_seeds, interval, series), and equal to a recomputation from the sweep's own CSV
 //! files here.
 
 use std::collections::BTreeMap;
@@ -69,7 +69,7 @@ const TIDY: [&str; 12] = [
     "n_baseline",
     "n_maps",
     "n_seeds",
-    "method",
+    "interval",
     "series",
 ];
 

@@ -260,3 +260,75 @@ fn the_quick_figures_agree_with_those_before_the_cached_weights() {
         assert!(text.contains("the sweeps agree"), "{sweep}:\n{text}");
     }
 }
+
+/// The baselines' study at the quick scale: a sweep per method, its figures and their numbers, each
+/// method's best beta the one whose runs have the highest mean normalized final score, and Dyna's
+/// virtual updates per real step its planning.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: cargo test --release --test it reproduce::"
+)]
+fn the_baselines_study_runs_at_the_quick_scale_and_draws_its_figures() {
+    let out = tempfile::tempdir().unwrap();
+    assert!(quick(out.path(), &["--only", "baselines"]).success());
+    for name in ["baselines.png", "baselines-curves.png"] {
+        let png = std::fs::read(out.path().join(name)).unwrap();
+        assert!(png.starts_with(b"\x89PNG") && png.len() > 10_000, "{name}");
+        let numbers = out.path().join(name.replace(".png", ".csv"));
+        assert!(
+            std::fs::read_to_string(numbers).unwrap().lines().count() > 10,
+            "{name}'s numbers"
+        );
+    }
+    let dir = out.path().join("baselines");
+    let table = |path: &Path| {
+        let mut r = csv::Reader::from_path(path).unwrap();
+        let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+        let rows: Vec<Vec<String>> = r
+            .records()
+            .map(|x| x.unwrap().iter().map(str::to_string).collect())
+            .collect();
+        (header, rows)
+    };
+    let col = |header: &[String], name: &str| header.iter().position(|h| h == name).unwrap();
+    // RGoal's files are written as before the baselines; a baseline's have their columns.
+    let (rgoal, _) = table(&dir.join("rgoal/metrics.csv"));
+    assert!(!rgoal.iter().any(|h| h == "method"), "{rgoal:?}");
+    let (drawn_header, drawn) = table(&out.path().join("baselines.csv"));
+    for method in ["all-goals", "dyna", "options", "maxq", "options-oracle"] {
+        let (h, rows) = table(&dir.join(method).join("metrics.csv"));
+        assert!(h.iter().any(|k| k == "method"), "{method}: {h:?}");
+        let (beta, score) = (col(&h, "beta"), col(&h, "normalized_final"));
+        let mean = |b: &str| {
+            let xs: Vec<f64> = rows
+                .iter()
+                .filter(|r| r[beta] == b)
+                .map(|r| r[score].parse().unwrap())
+                .collect();
+            xs.iter().sum::<f64>() / xs.len() as f64
+        };
+        let best = if mean("2") > mean("1") { "2" } else { "1" };
+        let mine: Vec<&Vec<String>> = drawn
+            .iter()
+            .filter(|r| r[col(&drawn_header, "series")] == method)
+            .collect();
+        // A ratio per metric (final, steps to half), map (two files, one generated size) and
+        // pre-training setting.
+        assert_eq!(mine.len(), 12, "{method}");
+        for r in mine {
+            assert_eq!(r[col(&drawn_header, "beta")], best, "{method}");
+            assert_eq!(r[col(&drawn_header, "statistic")], "ratio");
+            assert_eq!(r[col(&drawn_header, "baseline")], "rgoal");
+        }
+    }
+    // Dyna: 5 model updates per real step, less the rare draws of the goal's own cell.
+    let (h, rows) = table(&dir.join("dyna/status.csv"));
+    for r in &rows {
+        let per_step = r[col(&h, "virtual_transitions")].parse::<f64>().unwrap()
+            / r[col(&h, "steps_taken")].parse::<f64>().unwrap();
+        assert!(per_step > 4.5 && per_step <= 5.0, "{per_step}");
+    }
+    let page = std::fs::read_to_string(out.path().join("report.html")).unwrap();
+    assert!(page.contains("RGoal against the baselines"));
+}
