@@ -97,9 +97,9 @@ impl<'e> Baseline<'e> {
     }
 }
 
-/// The bytes of one agent's tables and model under `method` on `env`.
-pub fn bytes_for(method: Method, env: &Env) -> u64 {
-    let maze = env.maze();
+/// The bytes of one agent's tables and model under `method` (a baseline's, or RGoal's reference
+/// agent's) on `maze`.
+pub fn bytes_for(method: Method, maze: &crate::world::Maze) -> u64 {
     let table = QTable::bytes_for(maze);
     let weights = crate::policy::weights::RowWeights::bytes_for(maze.n_landmarks() as u64);
     let moves = (maze.n_cells() * crate::world::N_MOVES) as u64;

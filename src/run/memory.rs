@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::agent::Method;
 use crate::kernel::Kernel;
 use crate::world::Maze;
 
@@ -41,9 +42,13 @@ fn bytes(n: u64) -> String {
     }
 }
 
-/// The bytes one kernel agent's tables on `maze` take: its Q values and the landmark rows' weights.
-pub fn agent_bytes(maze: &Maze) -> u64 {
-    Kernel::bytes_for(maze)
+/// The bytes one agent's tables on `maze` take: for RGoal the kernel's Q values and the landmark rows'
+/// weights, for a baseline its tables and model (`crate::baseline::bytes_for`).
+pub fn agent_bytes(maze: &Maze, method: Method) -> u64 {
+    match method {
+        Method::Rgoal => Kernel::bytes_for(maze),
+        m => crate::baseline::bytes_for(m, maze),
+    }
 }
 
 /// The bytes that `agents` kernel agents on `maze` take at once, as they are built and run, besides the
@@ -56,19 +61,29 @@ pub fn agent_bytes(maze: &Maze) -> u64 {
 /// - once, the environment's tables, shared by every agent on the map: the transitions and rewards
 ///   (8 moves x a cell and an f32 per cell), the kernel's step table (the same again) and the landmark of
 ///   each cell (4 bytes per cell).
-pub fn memory_need(maze: &Maze, agents: u64) -> u64 {
+///
+/// A baseline's agent counts its own tables instead ([`agent_bytes`]).
+pub fn memory_need(maze: &Maze, agents: u64, method: Method) -> u64 {
     let cells = maze.n_cells() as u64;
     let agents = agents.max(1);
     let env_bytes = cells.saturating_mul(2 * 8 * 8 + 4);
-    Kernel::bytes_for(maze).saturating_mul(agents).saturating_add(env_bytes)
+    agent_bytes(maze, method)
+        .saturating_mul(agents)
+        .saturating_add(env_bytes)
 }
 
-/// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` agents of it, with
-/// every table they need ([`memory_need`]), would not fit in `available` bytes (the system's free
-/// memory, when it is known). Without this, a huge map would be met by the allocator's abort instead
-/// of a message.
-pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64>) -> Result<(), MemoryError> {
-    let need = memory_need(maze, agents);
+/// Refuses `maze` (read from `file`) before any Q table is allocated if `agents` agents of `method` on
+/// it, with every table they need ([`memory_need`]), would not fit in `available` bytes (the system's
+/// free memory, when it is known). Without this, a huge map would be met by the allocator's abort
+/// instead of a message.
+pub fn check_memory(
+    maze: &Maze,
+    file: &Path,
+    agents: u64,
+    available: Option<u64>,
+    method: Method,
+) -> Result<(), MemoryError> {
+    let need = memory_need(maze, agents, method);
     let limit = available.unwrap_or(isize::MAX as u64).min(isize::MAX as u64);
     if need <= limit {
         return Ok(());
@@ -77,9 +92,32 @@ pub fn check_memory(maze: &Maze, file: &Path, agents: u64, available: Option<u64
         file: file.to_path_buf(),
         cells: maze.n_cells(),
         landmarks: maze.n_landmarks(),
-        per_agent: Kernel::bytes_for(maze),
+        per_agent: agent_bytes(maze, method),
         need,
         agents: agents.max(1),
         available: limit,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The memory check once counted RGoal's kernel tables for every run, so that a MAXQ sweep (two
+    /// tables per agent) could pass it and then not fit: each method counts its own.
+    #[test]
+    fn each_method_is_checked_against_its_own_tables() {
+        let maze = Maze::parse(
+            "#########\n#m.m...m#\n#.......#\n#m.....m#\n#########\n",
+            Path::new("t.txt"),
+        )
+        .unwrap();
+        let rgoal = agent_bytes(&maze, Method::Rgoal);
+        let maxq = agent_bytes(&maze, Method::Maxq);
+        assert!(maxq > rgoal, "{maxq} <= {rgoal}");
+        let between = memory_need(&maze, 4, Method::Rgoal) + 1;
+        assert!(check_memory(&maze, Path::new("t.txt"), 4, Some(between), Method::Rgoal).is_ok());
+        let e = check_memory(&maze, Path::new("t.txt"), 4, Some(between), Method::Maxq).unwrap_err();
+        assert_eq!(e.per_agent, maxq);
+    }
 }

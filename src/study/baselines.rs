@@ -332,98 +332,119 @@ fn curve_panels(methods: &[AtBest], pretrains: &[String]) -> Result<(Vec<CurveFi
             .filter(|r| generated(&r.params))
             .filter_map(|r| r.params.get("map_width")),
     ));
+    // RGoal grey, each baseline in the colour the effect figure gives it (its place among the
+    // baselines' names in order).
+    let mut names: Vec<&str> = methods
+        .iter()
+        .map(|m| m.name.as_str())
+        .filter(|n| *n != RGOAL)
+        .collect();
+    names.sort_unstable();
+    let colour_of = |name: &str| match names.iter().position(|n| *n == name) {
+        Some(k) => colour(k),
+        None => RGBColor(90, 90, 90),
+    };
     let mut panels = Vec::new();
     let mut drawn = Vec::new();
     for p in pretrains {
         let groups = files
             .iter()
-            .map(|f| (f.clone(), "map", false))
-            .chain(sizes.iter().map(|w| (w.clone(), "map_width", true)));
-        for (value, key, pooled) in groups {
+            .map(|f| Group {
+                key: "map",
+                value: f.clone(),
+                pooled: false,
+            })
+            .chain(sizes.iter().map(|w| Group {
+                key: "map_width",
+                value: w.clone(),
+                pooled: true,
+            }));
+        for group in groups {
+            let title = format!("{}, P = {p}", group.name());
             let mut series = Vec::new();
-            // RGoal grey, each baseline in the colour the effect figure gives it (its place among the
-            // baselines' names in order).
-            let mut names: Vec<&str> = methods
-                .iter()
-                .map(|m| m.name.as_str())
-                .filter(|n| *n != RGOAL)
-                .collect();
-            names.sort_unstable();
             for m in methods {
-                let colour = match names.iter().position(|n| *n == m.name) {
-                    Some(k) => colour(k),
-                    None => RGBColor(90, 90, 90),
-                };
-                let rows: Vec<SummaryRow> = m
-                    .curves
-                    .iter()
-                    .filter(|r| {
-                        r.params.get("pretrain") == Some(p.as_str()) && r.params.get(key) == Some(value.as_str())
-                    })
-                    .cloned()
-                    .collect();
-                let rows = match pooled {
-                    true => over_layouts(&rows)?.map_or(rows, |(pooled, _)| pooled),
-                    false => rows,
-                };
-                // The main phase on its own clock: pre-training's near pairs are another task, whose
-                // episodes per step are not a fraction of the main task's best.
-                let start = p.parse::<u64>().unwrap_or(0) * 1000;
-                let rows: Vec<&SummaryRow> = rows.iter().filter(|r| r.phase == Phase::Main).collect();
-                let label = format!("{} ({TUNED} {})", m.name, m.tuned);
-                let panel = format!(
-                    "{}, P = {p}",
-                    if pooled {
-                        format!("generated {value} x {value}")
-                    } else {
-                        stem(&value)
-                    }
-                );
-                for r in &rows {
-                    let step = r.step.saturating_sub(start);
-                    let mut d = Drawn::mean(
-                        &panel,
-                        &label,
-                        &step.to_string(),
-                        r.mean,
-                        Some((r.ci_low, r.ci_high)),
-                        r.n as usize,
-                    );
-                    d.keys = vec![
-                        ("pretrain".into(), p.clone()),
-                        (key.into(), if pooled { value.clone() } else { stem(&value) }),
-                        ("method".into(), m.name.clone()),
-                        (TUNED.into(), m.tuned.clone()),
-                        ("step".into(), step.to_string()),
-                    ];
-                    d.metric = "fraction_of_best_possible".into();
-                    d.n_maps = if pooled { r.n as usize } else { 1 };
-                    d.method = if pooled {
-                        "interval over layouts".into()
-                    } else {
-                        "the sweep's interval".into()
-                    };
-                    drawn.push(d);
-                }
-                series.push(Series {
-                    label,
-                    colour: Some(colour),
-                    style: None,
-                    points: rows
-                        .iter()
-                        .map(|r| (r.step.saturating_sub(start) as f64, r.mean, r.ci_low, r.ci_high))
-                        .collect(),
-                });
+                let (mut curve, numbers) = method_curve(m, p, &group, &title)?;
+                curve.colour = Some(colour_of(&m.name));
+                series.push(curve);
+                drawn.extend(numbers);
             }
-            let name = match pooled {
-                true => format!("generated {value} x {value}"),
-                false => stem(&value),
-            };
-            let mut panel = CurveFigure::new(format!("{name}, P = {p}"), series);
+            let mut panel = CurveFigure::new(title, series);
             panel.y_label = "fraction of the best possible score".into();
             panel.x_label = "real steps of the main phase".into();
             panels.push(panel);
         }
     }
     Ok((panels, drawn))
+}
+
+/// The maps of one curve panel: a map file, or a generated size whose layouts are pooled.
+struct Group {
+    key: &'static str,
+    value: String,
+    pooled: bool,
+}
+
+impl Group {
+    /// The panel's name for the maps: a file's stem, or the generated size.
+    fn name(&self) -> String {
+        match self.pooled {
+            true => format!("generated {0} x {0}", self.value),
+            false => stem(&self.value),
+        }
+    }
+}
+
+/// Method `m`'s main-phase curve on the maps of `group` with pre-training `p`, and its numbers (in the
+/// panel `panel`).
+fn method_curve(m: &AtBest, p: &str, group: &Group, panel: &str) -> Result<(Series, Vec<Drawn>), StudyError> {
+    let rows: Vec<SummaryRow> = m
+        .curves
+        .iter()
+        .filter(|r| r.params.get("pretrain") == Some(p) && r.params.get(group.key) == Some(group.value.as_str()))
+        .cloned()
+        .collect();
+    let rows = match group.pooled {
+        true => over_layouts(&rows)?.map_or(rows, |(pooled, _)| pooled),
+        false => rows,
+    };
+    // The main phase on its own clock: pre-training's near pairs are another task, whose episodes per
+    // step are not a fraction of the main task's best.
+    let start = p.parse::<u64>().unwrap_or(0) * 1000;
+    let rows: Vec<&SummaryRow> = rows.iter().filter(|r| r.phase == Phase::Main).collect();
+    let label = format!("{} ({TUNED} {})", m.name, m.tuned);
+    let mut drawn = Vec::with_capacity(rows.len());
+    for r in &rows {
+        let step = r.step.saturating_sub(start);
+        let interval = Some((r.ci_low, r.ci_high));
+        let mut d = Drawn::mean(panel, &label, &step.to_string(), r.mean, interval, r.n as usize);
+        let maps = if group.pooled {
+            group.value.clone()
+        } else {
+            stem(&group.value)
+        };
+        d.keys = vec![
+            ("pretrain".into(), p.to_string()),
+            (group.key.into(), maps),
+            ("method".into(), m.name.clone()),
+            (TUNED.into(), m.tuned.clone()),
+            ("step".into(), step.to_string()),
+        ];
+        d.metric = "fraction_of_best_possible".into();
+        (d.n_maps, d.method) = match group.pooled {
+            true => (r.n as usize, "interval over layouts".into()),
+            false => (1, "the sweep's interval".into()),
+        };
+        drawn.push(d);
+    }
+    let points = rows
+        .iter()
+        .map(|r| (r.step.saturating_sub(start) as f64, r.mean, r.ci_low, r.ci_high))
+        .collect();
+    let series = Series {
+        label,
+        colour: None,
+        style: None,
+        points,
+    };
+    Ok((series, drawn))
 }

@@ -120,7 +120,7 @@ pub fn throughput(
     let q_bytes = match engine {
         Engine::Kernel => Kernel::bytes_for(env.maze()),
         Engine::Reference => QTable::bytes_for(env.maze()) + RowWeights::bytes_for(env.maze().n_landmarks() as u64),
-        Engine::Baseline => crate::baseline::bytes_for(config.method, env),
+        Engine::Baseline => crate::baseline::bytes_for(config.method, env.maze()),
     };
     Ok(ThroughputReport {
         method: config.method,

@@ -117,9 +117,15 @@ pub(crate) fn open_sweep<'a>(
 fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<Env>, SweepError> {
     let available = crate::base::os::available_memory_bytes();
     let mut envs = Vec::with_capacity(spec.map_sources.len());
+    // Every method of the grid: a baseline's agent may need more than RGoal's.
+    let mut methods: Vec<crate::agent::Method> = points.iter().map(|p| p.config.method).collect();
+    methods.sort_by_key(|m| m.name());
+    methods.dedup();
     for (source, name) in spec.map_sources.iter().zip(&spec.maps) {
         let maze = source.load()?;
-        check_memory(&maze, Path::new(name), agents, available)?;
+        for &method in &methods {
+            check_memory(&maze, Path::new(name), agents, available, method)?;
+        }
         envs.push(Env::new(maze));
     }
     for point in points {

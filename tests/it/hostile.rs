@@ -643,7 +643,7 @@ fn the_memory_check_counts_every_table_a_run_allocates() {
         .output()
         .unwrap());
     let maze = rgoal::world::Maze::load(&path).unwrap();
-    let need = rgoal::run::memory_need(&maze, 1);
+    let need = rgoal::run::memory_need(&maze, 1, rgoal::agent::Method::Rgoal);
     // The maze's own tables (a byte per tile, a cell index per tile, a position and a landmark per cell,
     // the text it was read from) and the process's own memory.
     let tiles = u64::from(maze.width()) * u64::from(maze.height());

@@ -48,7 +48,7 @@ impl ParamArgs {
         config.validate().map_err(ConfigError::as_flag)?;
         let maze = Maze::load(&self.map)?;
         config.validate_for(&maze).map_err(ConfigError::as_flag)?;
-        check_memory(&maze, &self.map, agents, available_memory_bytes())?;
+        check_memory(&maze, &self.map, agents, available_memory_bytes(), config.method)?;
         Ok((config, maze))
     }
 

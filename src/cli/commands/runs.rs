@@ -23,7 +23,7 @@ pub(super) fn cmd_run(args: RunArgs) -> Result<(), Error> {
         check_output(out, &[&args.params.map])?;
     }
 
-    let q_bytes = agent_bytes(&maze) as usize;
+    let q_bytes = agent_bytes(&maze, config.method) as usize;
     let env = Env::new(maze);
     let seed = args.params.seed();
     let t0 = Instant::now();
