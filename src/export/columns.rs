@@ -89,6 +89,7 @@ impl ParamLayout {
     /// The fields of a record of a file in this layout, its first `lead` fields a row's own, with the
     /// parameters this layout leaves out put back as their defaults: the record as a row in memory
     /// has it.
+    #[cfg(feature = "parquet")]
     pub(crate) fn in_memory_fields(self, lead: usize, mut fields: Vec<String>) -> Vec<String> {
         if self.methods {
             return fields;

@@ -401,6 +401,35 @@ mod tests {
         assert_eq!(back, plain);
     }
 
+    /// A sweep with a baseline writes the baselines' columns, a sweep without them does not, and both
+    /// read back with every parameter (as the CSV does).
+    #[test]
+    fn the_baselines_columns_are_written_where_used_and_read_back() {
+        let dyna = RunConfig {
+            depth: 0,
+            method: crate::agent::Method::Dyna,
+            planning: 5,
+            ..RunConfig::default()
+        };
+        let rows = vec![
+            row(0, "m.txt", None, &RunConfig::default(), window(1000, 3, Phase::Main)),
+            row(1, "m.txt", None, &dyna, window(1000, 9, Phase::Main)),
+        ];
+        let layout = ParamLayout::PLAIN.with_methods(true);
+        let back: Vec<RunsRow> = parse_parquet_rows(parquet_bytes(&rows, layout), "runs.parquet").unwrap();
+        assert_eq!(back, through_csv(&rows, layout));
+        assert_eq!(back[1].params.get("planning"), Some("5"));
+        let paper = &rows[..1];
+        let plain = parquet_bytes(paper, ParamLayout::PLAIN);
+        assert!(
+            plain.len() < parquet_bytes(paper, layout).len(),
+            "no method columns in a paper sweep"
+        );
+        let back: Vec<RunsRow> = parse_parquet_rows(plain, "runs.parquet").unwrap();
+        assert_eq!(back, through_csv(paper, ParamLayout::PLAIN));
+        assert_eq!(back[0].params.get("method"), Some("rgoal"));
+    }
+
     /// More rows than a row group: several groups, the same rows back, and the same bytes every time.
     #[test]
     fn rows_span_row_groups_and_bytes_repeat() {
