@@ -19,7 +19,8 @@ pub const BATCH: usize = 3;
 type Slot<'a, O> = (usize, RunState<'a, Kernel<'a>, O>, Option<RunError>);
 
 /// Runs several runs interleaved on this thread, a step of each in turn (see [`BATCH`]), and hands each
-/// one's outcome to `done` with its index as soon as it is over. Every run gives exactly what
+/// one's outcome to `done` with its index as soon as it is over (a baseline's run alone, first: it takes
+/// a whole episode per step of progress). Every run gives exactly what
 /// [`super::run_observed`] gives it alone: the same driver takes the same transitions in the same order,
 /// only their interleaving with other runs differs.
 pub fn run_batch<'a, O: Observer>(

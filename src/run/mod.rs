@@ -4,7 +4,8 @@
 //! [`run`] gives its [`RunResult`]. The schedule (`schedule.rs`) is carried out by one driver for any
 //! implementation of the agent: the fast kernel, which runs every variant, for [`run`] and, several runs
 //! interleaved on a thread, for [`run_batch`]; the reference agent of Fig. 3 for [`run_reference`] (the
-//! same results, slower). [`record`] adds the episode-length histograms that sweeps report.
+//! same results, slower); and a baseline's implementation (`crate::baseline`) wherever the config's
+//! `method` is not RGoal. [`record`] adds the episode-length histograms that sweeps report.
 
 mod batch;
 mod config;
