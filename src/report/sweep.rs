@@ -216,18 +216,19 @@ fn chosen(
 
 /// The columns that vary among the runs as factors of the design: not the map's name or seed (a map's
 /// generator settings stand for it), not `steps` where it only follows pre-training, not a generator
-/// setting that takes one value (beside map files, which have none), and one of any two columns that
-/// determine each other (a map's height beside its width).
+/// setting where map files (which have none) are beside the generated maps, and one of any two columns
+/// that determine each other (a map's height beside its width).
 fn factors(runs: &[MetricsRow]) -> Vec<String> {
     let rows: Vec<&MetricsRow> = runs.iter().collect();
     let varying = crate::export::ParamColumns::varying(runs.iter().map(|r| &r.params));
     let mut out: Vec<String> = Vec::new();
     for key in varying {
         let twin = out.iter().any(|k| follows(&rows, k, key) && follows(&rows, key, k));
-        // A generator's setting with one value, empty on the map files beside the generated maps, only
-        // says which maps are generated: the map's name says it already.
+        // A generator's setting in a sweep of map files beside generated maps is empty on the files: it
+        // would compare the generated maps with "no setting", the files, which the maps' names tell
+        // apart already (the study's own figures compare such maps).
         let one_setting = crate::export::ParamColumns::is_map_key(key)
-            && distinct(runs.iter().filter_map(|r| r.params.get(key)).filter(|v| !v.is_empty())).len() <= 1;
+            && runs.iter().any(|r| r.params.get(key).is_some_and(str::is_empty));
         let skip = matches!(key, "map" | "map_seed") || (key == "steps" && steps_follow_pretrain(&rows)) || one_setting;
         if !twin && !skip {
             out.push(key.to_string());

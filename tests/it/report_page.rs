@@ -53,6 +53,14 @@ fn no_page_of_reproduce_all_has_an_unfilled_placeholder_or_a_figure_without_data
     for empty in [" 0 seeds per value", "Not drawn", "Too many series"] {
         assert!(!text.contains(empty), "the page says {empty:?}");
     }
+    // A sweep of map files beside generated maps once had its generated maps compared with the files'
+    // empty generator settings: "map_width = 16 scores 3.91 times the score of map_width = (95%: ...)".
+    for against_nothing in [" = (95%", " = )"] {
+        assert!(
+            !text.contains(against_nothing),
+            "a finding against an empty value: {against_nothing:?}"
+        );
+    }
     // Every figure rgoal plot draws has its numbers: a CSV with a header and at least one row. Only a
     // picture (the maze, a route) has none.
     let figures: Vec<&str> = text
