@@ -79,9 +79,5 @@ fn run_baseline<O: Observer>(
     seed: RunSeed,
     observer: O,
 ) -> Result<(RunResult, O), RunError> {
-    let mut state = RunState::new(env, config, seed, observer, super::baseline_agent(env, config))?;
-    while !state.is_done() {
-        state.advance(u64::MAX)?;
-    }
-    Ok(state.finish())
+    RunState::new(env, config, seed, observer, super::baseline_agent(env, config))?.run_to_end()
 }

@@ -81,11 +81,8 @@ pub fn run_with_stream_of<L: Learner>(
 ) -> Result<RunResult, RunError> {
     stream_of.validate_for(env.maze())?;
     let fingerprint = stream_of.fingerprint(env.maze());
-    let mut state = schedule::RunState::with_fingerprint(env, config, fingerprint, seed, (), make)?;
-    while !state.is_done() {
-        state.advance(u64::MAX)?;
-    }
-    Ok(state.finish().0)
+    let state = schedule::RunState::with_fingerprint(env, config, fingerprint, seed, (), make)?;
+    Ok(state.run_to_end()?.0)
 }
 
 /// The fast kernel's agent of `config`, built from the run's stream.
@@ -112,9 +109,7 @@ fn run_alone<L: Learner, O: Observer>(
     make: impl FnOnce(&mut Xoshiro256PlusPlus) -> L,
 ) -> Result<RunResult, RunError> {
     let _in_flight = crate::base::interrupt::RunsInFlight::enter();
-    let mut state = schedule::RunState::new(env, config, seed, observer, make)?;
-    while !state.is_done() {
-        state.advance(u64::MAX)?;
-    }
-    Ok(state.finish().0)
+    Ok(schedule::RunState::new(env, config, seed, observer, make)?
+        .run_to_end()?
+        .0)
 }

@@ -180,6 +180,14 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
     }
 
     /// The run's result and its observer, once [`RunState::is_done`].
+    /// Runs the run to its end, as a run alone goes (no other run to interleave with), and finishes it.
+    pub(crate) fn run_to_end(mut self) -> Result<(RunResult, O), RunError> {
+        while !self.is_done() {
+            self.advance(u64::MAX)?;
+        }
+        Ok(self.finish())
+    }
+
     pub(crate) fn finish(mut self) -> (RunResult, O) {
         if self.observer.wants_tables() {
             self.observer.run_end(&self.learner.table());
