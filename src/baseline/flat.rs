@@ -4,7 +4,8 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::agent::{Action, Agent, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Mode, Observer, Transition};
+use super::episode::{Step, begun, see};
+use crate::agent::{Action, Agent, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Observer};
 use crate::world::{Cell, Landmark, Move};
 
 /// A real move as the flat loop saw it: (s, a, r, s') toward the episode's goal.
@@ -34,7 +35,7 @@ pub(crate) fn episode<O: Observer>(
     debug_assert_eq!(agent.params().depth, 0, "the flat baselines learn at S = 0");
     let env = agent.env();
     let goal_cell = env.landmark_cell(goal);
-    let mut out = super::episode::begun();
+    let mut out = begun();
     agent.set_episode(goal, limits.calls);
     let mut s = start;
     if s == goal_cell {
@@ -70,8 +71,7 @@ pub(crate) fn episode<O: Observer>(
                 return out;
             }
         }
-        observer.transition(&Transition {
-            mode: Mode::Real,
+        let step = Step {
             s,
             g: goal,
             a,
@@ -81,7 +81,8 @@ pub(crate) fn episode<O: Observer>(
             a2,
             depth: 0,
             updated: true,
-        });
+        };
+        see(observer, step);
         (s, a) = (s2, a2);
         if s == goal_cell {
             out.end = EpisodeEnd::Goal;

@@ -124,25 +124,28 @@ impl<'e> Maxq<'e> {
 
     /// Q(Root(g), s, .) over the actions available, into `buf`.
     fn root_row(&mut self, s: Cell, g: Landmark, navigate: bool) {
-        let c = self.root.row(s, g);
-        let moves = &self.moves[s.index() * N_MOVES..][..N_MOVES];
         let here = self.env.landmark_at(s).filter(|_| navigate);
-        let width = if here.is_some() { c.len() } else { N_MOVES };
-        let values = (0..width).map(|col| {
-            if col < N_MOVES {
-                moves[col] + c[col]
-            } else {
-                let m = Landmark((col - N_MOVES) as u32);
-                if Some(m) == here {
-                    0.0
-                } else {
-                    self.navigate_value(s, m) + c[col]
-                }
-            }
-        });
+        let width = if here.is_some() {
+            self.root.row(s, g).len()
+        } else {
+            N_MOVES
+        };
         let own = here.map(|l| N_MOVES + l.index());
-        let values: Vec<f32> = values.collect();
-        self.buf.fill(values.into_iter(), |col| Some(col) != own);
+        // The buffer is taken out while the row is read, so that filling it allocates nothing.
+        let mut buf = std::mem::take(&mut self.buf);
+        buf.fill((0..width).map(|col| self.root_entry(s, g, col)), |col| Some(col) != own);
+        self.buf = buf;
+    }
+
+    /// Q(Root(g), s, a) of the action in column `col` of the row (s, g): V(a, s) + C(Root(g), s, a), V
+    /// of a Navigate its own value.
+    fn root_entry(&self, s: Cell, g: Landmark, col: usize) -> f32 {
+        let c = self.root.row(s, g)[col];
+        if col < N_MOVES {
+            self.moves[s.index() * N_MOVES + col] + c
+        } else {
+            self.navigate_value(s, Landmark((col - N_MOVES) as u32)) + c
+        }
     }
 
     /// Q(Root(g), s, a) for every action a available, in the table's layout: the Root-level values that
@@ -155,17 +158,9 @@ impl<'e> Maxq<'e> {
                 if s == maze.landmark_cell(g) {
                     continue;
                 }
-                let row: Vec<f32> = (0..self.root.row(s, g).len())
-                    .map(|col| {
-                        let c = self.root.row(s, g)[col];
-                        if col < N_MOVES {
-                            self.moves[s.index() * N_MOVES + col] + c
-                        } else {
-                            self.navigate_value(s, Landmark((col - N_MOVES) as u32)) + c
-                        }
-                    })
-                    .collect();
-                q.row_mut(s, g).copy_from_slice(&row);
+                for col in 0..self.root.row(s, g).len() {
+                    q.row_mut(s, g)[col] = self.root_entry(s, g, col);
+                }
             }
         }
         q

@@ -107,10 +107,13 @@ impl<'e> Options<'e> {
         }
     }
 
-    /// Draws a top-level action in (s, g).
-    fn choose_top(&mut self, s: Cell, g: Landmark, options: bool, rng: &mut Xoshiro256PlusPlus) -> Action {
+    /// Draws a top-level action in (s, g), with its value in the target of an update toward it (its own
+    /// value under Sarsa, the row's max under Q-learning), read from the same row.
+    fn choose_top(&mut self, s: Cell, g: Landmark, options: bool, rng: &mut Xoshiro256PlusPlus) -> (Action, f32) {
         self.top_row(s, g, options);
-        Action::from_column(self.buf.columns[self.rules.draw(&self.buf.values, rng)])
+        let drawn = self.rules.draw(&self.buf.values, rng);
+        let next = self.rules.next(&self.buf.values, drawn);
+        (Action::from_column(self.buf.columns[drawn]), next)
     }
 
     /// V_g(x): the value of the top-level row (x, g); 0 at g.
@@ -120,19 +123,6 @@ impl<'e> Options<'e> {
         }
         self.top_row(x, g, options);
         self.rules.value(&self.buf.values)
-    }
-
-    /// The value in a target of the next top-level action `a2` drawn in (s2, g) (RET: 0, at the goal).
-    fn top_next(&mut self, s2: Cell, g: Landmark, a2: Action, options: bool) -> f32 {
-        let Some(col) = a2.column() else { return 0.0 };
-        self.top_row(s2, g, options);
-        let drawn = self
-            .buf
-            .columns
-            .iter()
-            .position(|&c| c == col)
-            .expect("a2 was drawn from this row");
-        self.rules.next(&self.buf.values, drawn)
     }
 
     /// Q(s, g, a) <- Q(s, g, a) + alpha (target - Q(s, g, a)); the new value.
@@ -160,18 +150,18 @@ impl<'e> Options<'e> {
         if s == goal_cell {
             return out;
         }
-        let mut a = self.choose_top(s, goal, options, rng);
+        let mut a = self.choose_top(s, goal, options, rng).0;
         loop {
             match a {
                 Action::Move(mv) => {
                     out.steps += 1;
                     let (s2, r) = env.step(s, mv);
-                    let a2 = if s2 == goal_cell {
-                        Action::Ret
+                    let (a2, next) = if s2 == goal_cell {
+                        (Action::Ret, 0.0)
                     } else {
                         self.choose_top(s2, goal, options, rng)
                     };
-                    let target = r + self.top_next(s2, goal, a2, options);
+                    let target = r + next;
                     let q = self.update(s, goal, a, target);
                     if !q.is_finite() {
                         broke(&mut out, (s, goal, a, q));
@@ -208,7 +198,7 @@ impl<'e> Options<'e> {
                         return out;
                     }
                     s = env.landmark_cell(m);
-                    a = self.choose_top(s, goal, options, rng);
+                    a = self.choose_top(s, goal, options, rng).0;
                 }
                 Action::Ret => unreachable!("RET is never drawn at the top level"),
             }

@@ -171,7 +171,8 @@ pub(crate) fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<
              over layouts)"
                 .into(),
         ),
-        columns: groups(&methods),
+        // A row of panels per pre-training setting.
+        columns: curve_panels.len().div_ceil(pretrains.len().max(1)).max(1),
         panels: curve_panels,
         width: 2200,
         height: 1000,
@@ -296,24 +297,6 @@ fn effect_panel_of(
         d.keys.push((format!("{RGOAL}_{TUNED}"), tuned(RGOAL)));
     }
     Ok(Some((fig, numbers)))
-}
-
-/// The curve panels per pre-training setting: a map file's or a generated size's each.
-fn groups(methods: &[AtBest]) -> usize {
-    let first = methods.first().map(|m| m.curves.as_slice()).unwrap_or_default();
-    let files = super::select::distinct(
-        first
-            .iter()
-            .filter(|r| !generated(&r.params))
-            .filter_map(|r| r.params.get("map")),
-    );
-    let sizes = super::select::distinct(
-        first
-            .iter()
-            .filter(|r| generated(&r.params))
-            .filter_map(|r| r.params.get("map_width")),
-    );
-    (files.len() + sizes.len()).max(1)
 }
 
 /// The curve panels: per pre-training setting, a panel per map file and per generated size, a curve per
