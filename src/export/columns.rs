@@ -1,8 +1,9 @@
 //! The columns every sweep CSV shares, the parameters of a row's grid point, and the [`CsvRow`] trait
 //! that gives a row type its header, its record and its reader.
 
+use super::layout::ParamLayout;
 use crate::base::ConfigError;
-use crate::run::{PARAMS, Param, Presence, RawValue, RunConfig};
+use crate::run::{PARAMS, Presence, RawValue, RunConfig};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The parameter columns of a row: the map as the config wrote it (a generated map by its label), in
@@ -12,41 +13,11 @@ use crate::world::source::GENERATED_COLUMNS;
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct ParamColumns(pub Vec<String>);
 
-/// Which optional groups of columns a file's rows have: a generated map's parameters (in the CSVs of a
-/// sweep with a generated map), and the parameters written only where used ([`Presence::WhenUsed`]:
-/// the baselines' `method` and its settings, in a sweep that runs a baseline). A file is written in its
-/// sweep's layout, so that a sweep of the paper's agent is written byte for byte as before the
-/// baselines existed; a reader fills in the parameters a file lacks with their defaults, which every
-/// run of that file had.
-#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub struct ParamLayout {
-    /// The generator's settings after `map`.
-    pub generator: bool,
-    /// The parameters of [`Presence::WhenUsed`].
-    pub methods: bool,
-}
-
-impl ParamLayout {
-    /// A map file, the paper's agent: `map` and the parameters every sweep writes.
-    pub const PLAIN: ParamLayout = ParamLayout {
-        generator: false,
-        methods: false,
-    };
-    /// A generated map, the paper's agent.
-    pub const GENERATED: ParamLayout = ParamLayout {
-        generator: true,
-        methods: false,
-    };
-
-    /// This layout with the parameters written only where used, or without them.
-    pub fn with_methods(self, methods: bool) -> ParamLayout {
-        ParamLayout { methods, ..self }
-    }
-
+impl ParamColumns {
     /// The layout a sweep wrote `rows` in (rows in memory): a generated map's columns as theirs, and the
     /// parameters written only where used if any row gives one of them a value other than its default
     /// (a sweep writes them exactly then).
-    pub fn of_rows<'a>(mut rows: impl Iterator<Item = &'a ParamColumns>) -> ParamLayout {
+    pub fn layout_of<'a>(mut rows: impl Iterator<Item = &'a ParamColumns>) -> ParamLayout {
         let Some(first) = rows.next() else {
             return ParamLayout::PLAIN;
         };
@@ -61,52 +32,19 @@ impl ParamLayout {
         first.layout().with_methods(methods)
     }
 
-    /// This layout as rows hold it in memory: with every parameter.
-    pub fn in_memory(self) -> ParamLayout {
-        self.with_methods(true)
-    }
-
-    /// Whether this layout has a column for parameter `p`.
-    fn has(self, p: &Param) -> bool {
-        self.methods || p.presence == Presence::Always
-    }
-
-    /// The values of the columns of this layout among `params`, a row's columns in memory.
-    pub(crate) fn written(self, params: &ParamColumns) -> impl Iterator<Item = &str> {
-        let lead = 1 + if params.layout().generator {
+    /// The values of these columns (a row's in memory) that a file in `layout` has.
+    pub(crate) fn written(&self, layout: ParamLayout) -> impl Iterator<Item = &str> {
+        let lead = 1 + if self.layout().generator {
             GENERATED_COLUMNS.len()
         } else {
             0
         };
-        params.0.iter().enumerate().filter_map(move |(i, v)| {
-            let keep = i < lead || PARAMS.get(i - lead).is_none_or(|p| self.has(p));
+        self.0.iter().enumerate().filter_map(move |(i, v)| {
+            let keep = i < lead || PARAMS.get(i - lead).is_none_or(|p| layout.has(p));
             keep.then_some(v.as_str())
         })
     }
-}
 
-impl ParamLayout {
-    /// The fields of a record of a file in this layout, its first `lead` fields a row's own, with the
-    /// parameters this layout leaves out put back as their defaults: the record as a row in memory
-    /// has it.
-    #[cfg(feature = "parquet")]
-    pub(crate) fn in_memory_fields(self, lead: usize, mut fields: Vec<String>) -> Vec<String> {
-        if self.methods {
-            return fields;
-        }
-        let defaults = RunConfig::default();
-        let first = lead + 1 + if self.generator { GENERATED_COLUMNS.len() } else { 0 };
-        for (k, p) in PARAMS.iter().enumerate() {
-            if !self.has(p) {
-                let at = (first + k).min(fields.len());
-                fields.insert(at, (p.show)(&defaults));
-            }
-        }
-        fields
-    }
-}
-
-impl ParamColumns {
     /// The columns of a run of `config` on the map written `map`.
     pub fn of(map: &str, config: &RunConfig) -> ParamColumns {
         ParamColumns(
@@ -292,13 +230,9 @@ pub fn csv_header<R: CsvRow>(map: ParamLayout) -> Vec<String> {
         .collect()
 }
 
-/// The CSV bytes of `rows` in the layout `header`, its header first.
-pub fn csv_bytes<R: CsvRow>(rows: &[R], header: Option<ParamLayout>) -> Vec<u8> {
-    let mut sink = match header {
-        Some(layout) => CsvSink::<R, _>::new(Vec::new(), layout),
-        None => Ok(CsvSink::<R, _>::body(Vec::new(), ParamLayout::default().in_memory())),
-    }
-    .expect("writing to memory cannot fail");
+/// The CSV bytes of `rows` in the layout `layout`, its header first.
+pub fn csv_bytes<R: CsvRow>(rows: &[R], layout: ParamLayout) -> Vec<u8> {
+    let mut sink = CsvSink::<R, _>::new(Vec::new(), layout).expect("writing to memory cannot fail");
     for r in rows {
         sink.push(r).expect("writing to memory cannot fail");
     }
@@ -357,7 +291,7 @@ impl<R: CsvRow, W: std::io::Write> CsvSink<R, W> {
     pub fn push(&mut self, r: &R) -> std::io::Result<()> {
         if self.params.as_ref().is_none_or(|(p, _)| p != r.params()) {
             let mut bytes = Vec::new();
-            encode_fields(&mut bytes, self.layout.written(r.params()));
+            encode_fields(&mut bytes, r.params().written(self.layout));
             self.params = Some((r.params().clone(), bytes));
         }
         let params = &self.params.as_ref().expect("just set").1;
@@ -512,7 +446,7 @@ mod tests {
             let record = r
                 .leading()
                 .into_iter()
-                .chain(map.written(r.params()).map(str::to_string))
+                .chain(r.params().written(map).map(str::to_string))
                 .chain(r.trailing());
             w.write_record(record).unwrap();
         }
@@ -550,7 +484,7 @@ mod tests {
             error: String::new(),
             counters: Default::default(),
         };
-        let bytes = csv_bytes(std::slice::from_ref(&row), Some(ParamLayout::PLAIN));
+        let bytes = csv_bytes(std::slice::from_ref(&row), ParamLayout::PLAIN);
         for name in ["beta_end", "near_distance", "alpha"] {
             let back = parse_rows::<StatusRow>(&without_column(&bytes, name), "s.csv").unwrap();
             let mut want = row.clone();
@@ -587,7 +521,7 @@ mod tests {
             counters: Default::default(),
         };
         let paper = status(&RunConfig::default());
-        let plain = String::from_utf8(csv_bytes(std::slice::from_ref(&paper), Some(ParamLayout::PLAIN))).unwrap();
+        let plain = String::from_utf8(csv_bytes(std::slice::from_ref(&paper), ParamLayout::PLAIN)).unwrap();
         assert!(plain.lines().next().unwrap().contains(",beta_end,seed,"), "{plain}");
         assert!(!plain.contains("method"), "{plain}");
         assert_eq!(
@@ -601,7 +535,7 @@ mod tests {
             ..RunConfig::default()
         });
         let layout = ParamLayout::PLAIN.with_methods(true);
-        let both = csv_bytes(&[paper.clone(), dyna.clone()], Some(layout));
+        let both = csv_bytes(&[paper.clone(), dyna.clone()], layout);
         let text = String::from_utf8(both.clone()).unwrap();
         assert!(
             text.lines()
@@ -641,7 +575,7 @@ mod tests {
                     counters: Default::default(),
                 })
                 .collect();
-            prop_assert_eq!(csv_bytes(&rows, Some(ParamLayout::PLAIN)), by_the_csv_crate(&rows, ParamLayout::PLAIN));
+            prop_assert_eq!(csv_bytes(&rows, ParamLayout::PLAIN), by_the_csv_crate(&rows, ParamLayout::PLAIN));
         }
     }
 }

@@ -4,12 +4,13 @@
 //! write the bytes to files.
 
 mod columns;
+mod layout;
 #[cfg(feature = "parquet")]
 pub mod parquet;
 pub mod run;
 pub mod sweep;
 
 pub use columns::{
-    ColumnKind, CsvRow, CsvSink, ParamColumns, ParamLayout, TypedRow, column_kinds, csv_body, csv_bytes, csv_header,
-    parse_rows,
+    ColumnKind, CsvRow, CsvSink, ParamColumns, TypedRow, column_kinds, csv_body, csv_bytes, csv_header, parse_rows,
 };
+pub use layout::ParamLayout;

@@ -21,8 +21,10 @@ use parquet::file::writer::SerializedFileWriter;
 use parquet::record::Field;
 use parquet::schema::types::Type;
 
-use super::columns::{ColumnKind, ParamLayout, TypedRow, column_kinds, csv_header, row_from_fields};
+use super::columns::{ColumnKind, TypedRow, column_kinds, csv_header, row_from_fields};
+use super::layout::ParamLayout;
 use crate::base::ConfigError;
+use crate::run::{PARAMS, RunConfig};
 use crate::world::source::GENERATED_COLUMNS;
 
 /// The rows of a row group: a reader can skip or read one group at a time, and a writer holds one group
@@ -109,7 +111,7 @@ impl<R: TypedRow, W: Write + Send> ParquetSink<R, W> {
         let texts = leading
             .iter()
             .map(String::as_str)
-            .chain(self.layout.written(r.params()))
+            .chain(r.params().written(self.layout))
             .chain(trailing.iter().map(String::as_str));
         let mut n = 0;
         for (column, text) in self.columns.iter_mut().zip(texts) {
@@ -288,7 +290,7 @@ pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<V
                 })
             })
             .collect::<Result<Vec<String>, ConfigError>>()?;
-        let texts = map.in_memory_fields(R::LEADING.len(), texts);
+        let texts = in_memory_fields(map, R::LEADING.len(), texts);
         rows.push(row_from_fields(
             texts.iter().map(String::as_str).collect(),
             map.in_memory(),
@@ -297,6 +299,23 @@ pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<V
         )?);
     }
     Ok(rows)
+}
+
+/// The fields of a record of a file in `layout`, its first `lead` fields a row's own, with the
+/// parameters the layout leaves out put back as their defaults: the record as a row in memory has it.
+fn in_memory_fields(layout: ParamLayout, lead: usize, mut fields: Vec<String>) -> Vec<String> {
+    if layout.methods {
+        return fields;
+    }
+    let defaults = RunConfig::default();
+    let first = lead + 1 + if layout.generator { GENERATED_COLUMNS.len() } else { 0 };
+    for (k, p) in PARAMS.iter().enumerate() {
+        if !layout.has(p) {
+            let at = (first + k).min(fields.len());
+            fields.insert(at, (p.show)(&defaults));
+        }
+    }
+    fields
 }
 
 /// A value as its CSV column writes it: a real number in its shortest exact form, as Rust prints it
@@ -337,7 +356,7 @@ mod tests {
 
     /// The rows as the CSV reader reads them back (a window without episodes has no length there).
     fn through_csv(rows: &[RunsRow], map: ParamLayout) -> Vec<RunsRow> {
-        crate::export::parse_rows(&crate::export::csv_bytes(rows, Some(map)), "runs.csv").unwrap()
+        crate::export::parse_rows(&crate::export::csv_bytes(rows, map), "runs.csv").unwrap()
     }
 
     fn window(step: u64, episodes: u64, phase: Phase) -> Window {

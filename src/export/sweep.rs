@@ -428,7 +428,7 @@ mod tests {
                 ci_high: 0.5,
             },
         ];
-        let bytes = csv_bytes(&summary, Some(ParamLayout::PLAIN));
+        let bytes = csv_bytes(&summary, ParamLayout::PLAIN);
         assert_eq!(parse_rows::<SummaryRow>(&bytes, "s.csv").unwrap(), summary);
         let runs = vec![RunsRow {
             run_id: 7,
@@ -442,7 +442,7 @@ mod tests {
             },
         }];
         assert_eq!(
-            parse_rows::<RunsRow>(&csv_bytes(&runs, Some(ParamLayout::PLAIN)), "r.csv").unwrap(),
+            parse_rows::<RunsRow>(&csv_bytes(&runs, ParamLayout::PLAIN), "r.csv").unwrap(),
             runs
         );
         let status = vec![StatusRow {
@@ -458,7 +458,7 @@ mod tests {
             },
         }];
         assert_eq!(
-            parse_rows::<StatusRow>(&csv_bytes(&status, Some(ParamLayout::PLAIN)), "t.csv").unwrap(),
+            parse_rows::<StatusRow>(&csv_bytes(&status, ParamLayout::PLAIN), "t.csv").unwrap(),
             status
         );
         let episodes = vec![EpisodesRow {
@@ -472,7 +472,7 @@ mod tests {
             max: 200,
         }];
         assert_eq!(
-            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, Some(ParamLayout::PLAIN)), "e.csv").unwrap(),
+            parse_rows::<EpisodesRow>(&csv_bytes(&episodes, ParamLayout::PLAIN), "e.csv").unwrap(),
             episodes
         );
         let metric = |run_id, steps_to_half, best_possible: Option<f64>| MetricsRow {
@@ -495,7 +495,7 @@ mod tests {
         };
         let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
         assert_eq!(
-            parse_rows::<MetricsRow>(&csv_bytes(&metrics, Some(ParamLayout::PLAIN)), "m.csv").unwrap(),
+            parse_rows::<MetricsRow>(&csv_bytes(&metrics, ParamLayout::PLAIN), "m.csv").unwrap(),
             metrics
         );
     }
@@ -523,7 +523,7 @@ mod tests {
             },
             near_pairs: Some(60),
         };
-        let text = String::from_utf8(csv_bytes(std::slice::from_ref(&row), Some(ParamLayout::PLAIN))).unwrap();
+        let text = String::from_utf8(csv_bytes(std::slice::from_ref(&row), ParamLayout::PLAIN)).unwrap();
         let cut = |n: usize| -> String {
             text.lines()
                 .map(|l| l.rsplitn(n + 1, ',').last().unwrap().to_string() + "\n")
@@ -547,7 +547,7 @@ mod tests {
 
     #[test]
     fn a_file_of_another_kind_is_refused_by_its_column() {
-        let runs = csv_bytes::<RunsRow>(&[], Some(ParamLayout::PLAIN));
+        let runs = csv_bytes::<RunsRow>(&[], ParamLayout::PLAIN);
         let e = parse_rows::<SummaryRow>(&runs, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:1");
         assert!(
@@ -555,7 +555,7 @@ mod tests {
             "{}",
             e.message
         );
-        let mut bad = csv_bytes::<SummaryRow>(&[], Some(ParamLayout::PLAIN));
+        let mut bad = csv_bytes::<SummaryRow>(&[], ParamLayout::PLAIN);
         bad.extend_from_slice(format!("{}main,10,3,zero,0,0\n", "x,".repeat(22)).as_bytes());
         let e = parse_rows::<SummaryRow>(&bad, "x.csv").unwrap_err();
         assert_eq!(e.key, "x.csv:2");

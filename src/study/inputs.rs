@@ -14,7 +14,6 @@ use super::StudyError;
 use super::metric::Metric;
 use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
-use crate::export::ParamLayout;
 use crate::export::sweep::{METRICS_FILE, MetricsRow, RUNS_FILE, RUNS_PARQUET_FILE, RunsRow, SUMMARY_FILE, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
 use crate::sweep::SweepSpec;
@@ -372,10 +371,10 @@ struct Locator<'a> {
 
 impl<'a> Locator<'a> {
     /// The locator of a file of `R` whose rows, in memory, are `rows`: the file has the columns of the
-    /// layout its sweep wrote them in ([`ParamLayout::of_rows`]).
+    /// layout its sweep wrote them in ([`ParamColumns::layout_of`]).
     fn new<'r, R: CsvRow + 'r>(rows: impl IntoIterator<Item = &'r R>, source: &'a str) -> Locator<'a> {
         Locator {
-            header: csv_header::<R>(ParamLayout::of_rows(rows.into_iter().map(CsvRow::params))),
+            header: csv_header::<R>(ParamColumns::layout_of(rows.into_iter().map(CsvRow::params))),
             source,
         }
     }

@@ -79,7 +79,7 @@ pub(crate) fn write_runs_csv(
     entries: &[Entry],
 ) -> Result<(), FileError> {
     let mut file = AtomicFile::create(path).map_err(FileError::write(path))?;
-    file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.layout())))
+    file.write_all(&csv_bytes::<RunsRow>(&[], spec.layout()))
         .map_err(FileError::write(path))?;
     for e in entries {
         let rows = runs_csv_rows(spec, point_of(spec, points, e.run_id), e);
@@ -258,7 +258,7 @@ impl RunsSink {
         match spec.format {
             RunsFormat::Csv => {
                 let mut file = file;
-                file.write_all(&csv_bytes::<RunsRow>(&[], Some(spec.layout())))?;
+                file.write_all(&csv_bytes::<RunsRow>(&[], spec.layout()))?;
                 Ok(RunsSink::Csv(file))
             }
             #[cfg(feature = "parquet")]
@@ -340,7 +340,7 @@ pub(crate) fn write_outputs(
     }
     let runs_path = dir.join(spec.format.file());
     let mut runs = RunsSink::create(&runs_path, spec).map_err(FileError::write(&runs_path))?;
-    let map = Some(spec.layout());
+    let map = spec.layout();
     let headers: [Vec<u8>; 5] = [
         Vec::new(),
         csv_bytes::<StatusRow>(&[], map),

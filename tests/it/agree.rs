@@ -37,7 +37,7 @@ fn metrics(dir: &Path, depths: [u32; 3], score: impl Fn(u32, u64) -> f64) {
             });
         }
     }
-    std::fs::write(dir.join("metrics.csv"), csv_bytes(&rows, Some(ParamLayout::PLAIN))).unwrap();
+    std::fs::write(dir.join("metrics.csv"), csv_bytes(&rows, ParamLayout::PLAIN)).unwrap();
 }
 
 fn old_score(depth: u32, seed: u64) -> f64 {

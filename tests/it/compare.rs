@@ -37,11 +37,7 @@ fn metrics_dir() -> tempfile::TempDir {
             });
         }
     }
-    std::fs::write(
-        dir.path().join("metrics.csv"),
-        csv_bytes(&rows, Some(ParamLayout::PLAIN)),
-    )
-    .unwrap();
+    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, ParamLayout::PLAIN)).unwrap();
     dir
 }
 
@@ -264,11 +260,7 @@ fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
             });
         }
     }
-    std::fs::write(
-        dir.path().join("metrics.csv"),
-        csv_bytes(&rows, Some(ParamLayout::PLAIN)),
-    )
-    .unwrap();
+    std::fs::write(dir.path().join("metrics.csv"), csv_bytes(&rows, ParamLayout::PLAIN)).unwrap();
     let v = json(&[
         "compare",
         dir.path().to_str().unwrap(),
@@ -378,7 +370,7 @@ fn layouts_dir() -> tempfile::TempDir {
             }
         }
     }
-    let bytes = csv_bytes(&rows, Some(ParamLayout::GENERATED));
+    let bytes = csv_bytes(&rows, ParamLayout::GENERATED);
     std::fs::write(dir.path().join("metrics.csv"), bytes).unwrap();
     dir
 }
