@@ -7,12 +7,14 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 
 use rgoal::__bench::{expectation_weights, sample_weights, sample8, sample8_scalar};
 use rgoal::agent::{Action, Agent, AgentParams, Method, OptionPolicy, Policy, QInit, QTable};
 use rgoal::base::rng::{seeded_stream, uniform_f32};
 use rgoal::policy;
+use rgoal::policy::isa::{Isa, LaneWidth, Portable};
 use rgoal::policy::weights::RowWeights;
 use rgoal::run::{RunConfig, RunSeed, run, run_reference};
 use rgoal::world::{Cell, Env, Landmark, Maze, Move};
@@ -115,6 +117,87 @@ fn softmax(c: &mut Criterion) {
     g.finish();
 }
 
+/// The kernel's draws on every lane width this processor has (`cargo bench -- lanes`): the 8-move draw
+/// from fresh weights, and the draw and the expectation over a landmark row's stored weights (8 moves
+/// and 20 calls, as on the paper maze). Each is timed through one function call that is not inlined, so
+/// the widths pay the same call; within a run they are inlined into the kernel's loop.
+fn lanes(c: &mut Criterion) {
+    let mut g = c.benchmark_group("lanes");
+    g.throughput(Throughput::Elements(1));
+    let eight: Vec<[f32; 8]> = rows(256, 8).iter().map(|r| r.as_slice().try_into().unwrap()).collect();
+    let wide = rows(256, 28);
+    let mut cache = RowWeights::new(20, 1.0);
+    for (i, r) in wide.iter().enumerate() {
+        cache.rebuild(Landmark((i / 20) as u32), Landmark((i % 20) as u32), r);
+    }
+    let data = LaneData { eight, wide, cache };
+    lane_width(&mut g, Portable, &data);
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some(isa) = rgoal::policy::isa::Avx2::detect() {
+            lane_width(&mut g, isa, &data);
+        }
+        if let Some(isa) = rgoal::policy::isa::Avx512::detect() {
+            lane_width(&mut g, isa, &data);
+        }
+    }
+    g.finish();
+}
+
+struct LaneData {
+    eight: Vec<[f32; 8]>,
+    wide: Vec<Vec<f32>>,
+    cache: RowWeights,
+}
+
+fn lane_width<I: Isa>(g: &mut BenchmarkGroup<'_, WallTime>, isa: I, d: &LaneData) {
+    #[inline(never)]
+    fn draw8<I: Isa>(isa: I, q: &[f32; 8]) -> usize {
+        isa.sample8(q, 1.0, 0.37)
+    }
+    #[inline(never)]
+    fn draw_stored<I: Isa>(isa: I, w: &[policy::weights::Chunk]) -> usize {
+        isa.sample_weights(w, 0.37)
+    }
+    #[inline(never)]
+    fn expect_stored<I: Isa>(isa: I, w: &[policy::weights::Chunk], moves: &[f32; 8], calls: &[f32]) -> f32 {
+        isa.expectation_weights(w, moves, calls)
+    }
+    let name = I::WIDTH.name();
+    let row_of = |i: usize| (Landmark((i / 20) as u32), Landmark((i % 20) as u32));
+    let calls: Vec<Vec<f32>> = d
+        .wide
+        .iter()
+        .map(|r| {
+            let mut c = r[8..].to_vec();
+            c.resize(24, 0.0);
+            c
+        })
+        .collect();
+    let mut i = 0usize;
+    g.bench_function(format!("draw, 8 moves ({name})"), |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            draw8(isa, black_box(&d.eight[i]))
+        })
+    });
+    g.bench_function(format!("draw, 28 actions, stored weights ({name})"), |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, gl) = row_of(i);
+            draw_stored(isa, black_box(d.cache.row(m, gl)))
+        })
+    });
+    g.bench_function(format!("V expectation, 28 actions, stored weights ({name})"), |b| {
+        b.iter(|| {
+            i = (i + 1) & 255;
+            let (m, gl) = row_of(i);
+            let moves: &[f32; 8] = d.wide[i][..8].try_into().unwrap();
+            expect_stored(isa, black_box(d.cache.row(m, gl)), moves, &calls[i])
+        })
+    });
+}
+
 fn update_and_stack(c: &mut Criterion) {
     let env = paper();
     let mut g = c.benchmark_group("update");
@@ -180,6 +263,13 @@ fn runs(c: &mut Criterion) {
     g.bench_function("1,000,000 steps, paper maze, S = 4 (kernel)", |b| {
         b.iter(|| run(&env, &long, seed).unwrap())
     });
+    // The same run on every lane width this processor has (the default is the widest).
+    for width in LaneWidth::available() {
+        g.bench_function(
+            format!("1,000,000 steps, paper maze, S = 4 (kernel, {})", width.name()),
+            |b| b.iter(|| rgoal::run::run_observed_on(width, &env, &long, seed, &mut ()).unwrap()),
+        );
+    }
     g.bench_function("1,000,000 steps, paper maze, S = 4 (reference)", |b| {
         b.iter(|| run_reference(&env, &long, seed, &mut ()).unwrap())
     });
@@ -247,6 +337,6 @@ criterion_group! {
     name = benches;
     // No HTML plots: they need system fonts, and the numbers are what matters here.
     config = Criterion::default().without_plots();
-    targets = softmax, update_and_stack, runs, baselines
+    targets = softmax, lanes, update_and_stack, runs, baselines
 }
 criterion_main!(benches);

@@ -547,6 +547,7 @@ fn at_most(n: usize, max: usize) -> Result<usize, String> {
 /// the cap of `--threads` (rayon would spawn that many threads for the pools that take its default),
 /// or one rayon cannot read (it would silently use every core instead).
 pub(crate) fn check_environment() -> Result<(), rgoal::base::ConfigError> {
+    rgoal::policy::isa::LaneWidth::from_env().map_err(|m| rgoal::base::ConfigError::new("RGOAL_LANES", m))?;
     let bad = |m: String| rgoal::base::ConfigError::new("RAYON_NUM_THREADS", m);
     let Some(value) = std::env::var_os("RAYON_NUM_THREADS") else {
         return Ok(());

@@ -6,9 +6,8 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::{Code, Kernel, RET};
 use crate::agent::{Action, EpisodeEnd, EpisodeLimits, EpisodeOutcome, Learner, Mode, Observer, QTable, Transition};
-use crate::agent::{Policy, Target};
 use crate::base::rng::uniform_f32;
-use crate::policy::simd_draws::sample8;
+use crate::policy::isa::Isa;
 use crate::world::{Cell, Landmark, N_MOVES, NO_LANDMARK};
 
 /// The fewest transitions a thought episode takes per `proceed` call, also when runs are interleaved a
@@ -19,16 +18,22 @@ const THOUGHT_QUANTUM: u64 = 64;
 /// An episode in progress: where Fig. 3's loop stands (see [`Kernel::begin`] and [`Kernel::proceed`]).
 #[derive(Clone, Debug)]
 pub(crate) struct Ongoing {
-    s: u32,
-    g: u32,
-    a: Code,
-    goal_cell: u32,
-    mode: Mode,
-    limits: EpisodeLimits,
+    at: Position,
+    course: Course,
     out: EpisodeOutcome,
+    /// Whether the episode goes on with the fast path: a real episode whose action at `at` is a move off a
+    /// landmark (kept up to date by every transition, so that `proceed` need not look).
+    fast: bool,
 }
 
-impl Kernel<'_> {
+impl<I: Isa> Kernel<'_, I> {
+    /// Whether an episode of `mode` at `at` goes on with the fast path: a real episode, and a move off a
+    /// landmark.
+    #[inline(always)]
+    fn takes_fast_path(&self, mode: Mode, at: Position) -> bool {
+        mode != Mode::Thought && (at.a as usize) < N_MOVES && self.landmark_of[at.s as usize] == NO_LANDMARK
+    }
+
     fn decode(a: Code) -> Action {
         if a == RET {
             Action::Ret
@@ -38,19 +43,22 @@ impl Kernel<'_> {
     }
 }
 
-/// Where Fig. 3's loop stands inside a `proceed` call: the state (s, g) and the action chosen for it.
-#[derive(Clone, Copy)]
+/// Where Fig. 3's loop stands: the state (s, g) and the action chosen for it.
+#[derive(Clone, Copy, Debug)]
 struct Position {
     s: u32,
     g: u32,
     a: Code,
 }
 
-/// What does not change during an episode: its goal's cell, its mode and its limits.
+/// What does not change during an episode: its goal's cell, its mode and its limits, and the step count at
+/// which the fast path must stop (the nearer of the budget and the step cap).
+#[derive(Clone, Copy, Debug)]
 struct Course {
     goal_cell: u32,
     mode: Mode,
     limits: EpisodeLimits,
+    fast_limit: u64,
 }
 
 /// How the fast path stopped.
@@ -64,41 +72,31 @@ enum FastExit {
     Ended,
 }
 
-impl Kernel<'_> {
-    /// The fast path: real moves between cells that are not landmarks, from `at` (a move off a landmark).
-    /// There g, the stack and the available actions cannot change, no virtual transition happens, and only
-    /// the budget and the step cap can end the episode, so this loop does just that. A move onto a
-    /// landmark leaves it with the move taken, for the general body to finish.
+impl<I: Isa> Kernel<'_, I> {
+    /// The fast path: real moves between cells that are not landmarks, from `ep.at` (a move off a
+    /// landmark). There g, the stack and the available actions cannot change, no virtual transition
+    /// happens, and only the budget and the step cap can end the episode, so this loop does just that. A
+    /// move onto a landmark leaves it with the move taken, for the general body to finish.
     #[inline(always)]
-    fn fast_moves(
-        &mut self,
-        at: &mut Position,
-        out: &mut EpisodeOutcome,
-        limits: EpisodeLimits,
-        fast_steps: u64,
-        rng: &mut Xoshiro256PlusPlus,
-    ) -> FastExit {
+    fn fast_moves(&mut self, ep: &mut Ongoing, fast_steps: u64, rng: &mut Xoshiro256PlusPlus) -> FastExit {
         let alpha = self.params.alpha;
-        let (mut s, g, mut a) = (at.s, at.g, at.a);
-        // The paper's choice and target, tested once here so that the loop is specialised to them
-        // (a loop-invariant condition, which the compiler hoists out of the loop).
-        let v = self.params.variant;
-        let paper = v.policy == Policy::Softmax && v.target == Target::Sarsa;
+        let Position { mut s, g, mut a } = ep.at;
+        let paper = self.paper_fast;
         let beta = self.params.beta;
+        let mut steps = ep.out.steps;
         let mut fast = 0u64;
-        loop {
+        let exit = loop {
             let i = s as usize * N_MOVES + a as usize;
             debug_assert!(i < self.step.len());
             // SAFETY: s is a cell of the map and a < 8, so i < cells * 8 = step.len().
             let (s2, r) = unsafe { *self.step.get_unchecked(i) };
-            out.steps += 1;
+            steps += 1;
             if self.landmark_of[s2 as usize] != NO_LANDMARK {
-                (at.s, at.a) = (s, a);
-                return FastExit::Landed { s2, r };
+                break FastExit::Landed { s2, r };
             }
             // The choice sees the values before this step's update (Fig. 3), also after a wall hit.
             let a2 = if paper {
-                sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code
+                self.isa.sample8(&self.move_row(s2, g).0, beta, uniform_f32(rng)) as Code
             } else {
                 self.choose_move(s2, g, rng)
             };
@@ -112,25 +110,28 @@ impl Kernel<'_> {
             let q = q_sa + alpha * (r + q_next - q_sa + 0.0);
             self.move_row_mut(s, g).0[a as usize] = q;
             if !q.is_finite() {
-                out.end = EpisodeEnd::NonFinite;
-                out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
-                return FastExit::Ended;
+                ep.out.end = EpisodeEnd::NonFinite;
+                ep.out.fault = Some((Cell(s), Landmark(g), Self::decode(a), q));
+                break FastExit::Ended;
             }
             (s, a) = (s2, a2);
-            if out.steps >= limits.budget {
-                out.end = EpisodeEnd::Budget;
-                return FastExit::Ended;
-            }
-            if out.steps >= limits.max_steps {
-                out.end = EpisodeEnd::StepCap;
-                return FastExit::Ended;
+            if steps >= ep.course.fast_limit {
+                let limits = ep.course.limits;
+                ep.out.end = if steps >= limits.budget {
+                    EpisodeEnd::Budget
+                } else {
+                    EpisodeEnd::StepCap
+                };
+                break FastExit::Ended;
             }
             fast += 1;
             if fast >= fast_steps {
-                (at.s, at.a) = (s, a);
-                return FastExit::Paused;
+                break FastExit::Paused;
             }
-        }
+        };
+        ep.out.steps = steps;
+        (ep.at.s, ep.at.a) = (s, a);
+        exit
     }
 
     /// Fig. 3's "take action" for the action at `at`: the next state (s', g') and the reward. A move the
@@ -261,7 +262,7 @@ impl Kernel<'_> {
     }
 }
 
-impl Learner for Kernel<'_> {
+impl<I: Isa> Learner for Kernel<'_, I> {
     type Episode = Ongoing;
 
     /// Starts Fig. 3's EPISODE(S, G, think-flag): the episode in progress, or its outcome if it ends before
@@ -289,14 +290,21 @@ impl Learner for Kernel<'_> {
             return Err(out);
         }
         let a = self.choose(start.0, goal.0, limits.calls, rng);
-        Ok(Ongoing {
+        let at = Position {
             s: start.0,
             g: goal.0,
             a,
-            goal_cell,
-            mode,
-            limits,
+        };
+        Ok(Ongoing {
+            at,
+            course: Course {
+                goal_cell,
+                mode,
+                limits,
+                fast_limit: limits.budget.min(limits.max_steps),
+            },
             out,
+            fast: self.takes_fast_path(mode, at),
         })
     }
 
@@ -312,35 +320,15 @@ impl Learner for Kernel<'_> {
         rng: &mut Xoshiro256PlusPlus,
         observer: &mut O,
     ) -> Option<EpisodeOutcome> {
-        let Ongoing {
-            s,
-            g,
-            a,
-            goal_cell,
-            mode,
-            limits,
-            out,
-        } = ep;
-        let course = Course {
-            goal_cell: *goal_cell,
-            mode: *mode,
-            limits: *limits,
-        };
-        let think = course.mode == Mode::Thought;
-        // The outcome is updated in place; the state is kept in a local and saved on the way out.
-        let mut at = Position { s: *s, g: *g, a: *a };
-        let save = |at: Position, s: &mut u32, g: &mut u32, a: &mut Code| (*s, *g, *a) = (at.s, at.g, at.a);
+        let think = ep.course.mode == Mode::Thought;
         // The common case first: real moves between cells that are not landmarks (see `fast_moves`).
         // (From a landmark the general body takes the move: its update changes the row's weights.)
         let mut landed = None;
-        if !O::TRANSITIONS && !think && (at.a as usize) < N_MOVES && self.landmark_of[at.s as usize] == NO_LANDMARK {
-            match self.fast_moves(&mut at, out, course.limits, fast_steps, rng) {
+        if !O::TRANSITIONS && ep.fast {
+            match self.fast_moves(ep, fast_steps, rng) {
                 FastExit::Landed { s2, r } => landed = Some((s2, r)),
-                FastExit::Paused => {
-                    save(at, s, g, a);
-                    return None;
-                }
-                FastExit::Ended => return Some(*out),
+                FastExit::Paused => return None,
+                FastExit::Ended => return Some(ep.out),
             }
         }
         // Thought episodes go on here for up to `fast_steps` transitions, and at least THOUGHT_QUANTUM
@@ -352,12 +340,12 @@ impl Learner for Kernel<'_> {
             fast_steps
         };
         loop {
-            if self.transition(&mut at, landed.take(), &course, out, rng, observer) {
-                return Some(*out);
+            if self.transition(&mut ep.at, landed.take(), &ep.course, &mut ep.out, rng, observer) {
+                return Some(ep.out);
             }
             left = left.saturating_sub(1);
             if !think || left == 0 {
-                save(at, s, g, a);
+                ep.fast = self.takes_fast_path(ep.course.mode, ep.at);
                 return None;
             }
         }

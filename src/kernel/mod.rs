@@ -22,8 +22,9 @@
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::agent::{AgentParams, EntryNumbers, QInit, QTable};
+use crate::agent::{AgentParams, EntryNumbers, Policy, QInit, QTable, Target};
 use crate::base::counter::CounterStream;
+use crate::policy::isa::{Isa, Portable};
 use crate::policy::weights::{RowWeights, Stored};
 use crate::policy::{LANES, Lanes};
 use crate::world::{Cell, Env, Landmark, Maze, N_MOVES};
@@ -51,7 +52,9 @@ const RET: Code = u32::MAX;
 
 /// One agent of the fast kernel.
 #[derive(Clone, Debug)]
-pub(crate) struct Kernel<'e> {
+pub(crate) struct Kernel<'e, I: Isa = Portable> {
+    /// The instruction set of the draws (see [`crate::policy::isa`]).
+    isa: I,
     env: &'e Env,
     params: AgentParams,
     n_landmarks: usize,
@@ -70,6 +73,9 @@ pub(crate) struct Kernel<'e> {
     /// together so that a move is one load).
     step: &'e [(u32, f32)],
     stack: Vec<u32>,
+    /// Whether the fast path draws with the paper's softmax and takes the Sarsa target (tested once, so
+    /// that the path is specialised to them).
+    paper_fast: bool,
     /// The stackless variant's count of calls made since the subgoal was last reset to the goal.
     open_calls: u32,
     /// The goal G of the episode in progress (the stackless variant returns to it).
@@ -79,14 +85,20 @@ pub(crate) struct Kernel<'e> {
     scratch: Vec<f32>,
 }
 
-impl<'e> Kernel<'e> {
+impl<'e, I: Isa> Kernel<'e, I> {
     /// A new agent whose table is initialised exactly as the reference's, from the same draw.
     ///
     /// The table is built in the kernel's layout straight away: each of its two arrays is one run of the
     /// initial values' numbering ([`EntryNumbers`]), filled in one pass, and then the rows where s == g
     /// are zeroed. The landmark rows' weights are built on first use (a row is read to choose an action
     /// before it is first updated, so they are those of its initial values, as if built here).
-    pub(crate) fn new(env: &'e Env, params: AgentParams, init: QInit, rng: &mut Xoshiro256PlusPlus) -> Kernel<'e> {
+    pub(crate) fn new(
+        isa: I,
+        env: &'e Env,
+        params: AgentParams,
+        init: QInit,
+        rng: &mut Xoshiro256PlusPlus,
+    ) -> Kernel<'e, I> {
         let maze = env.maze();
         let l = maze.n_landmarks();
         let (noise, numbers) = (CounterStream::draw(rng), EntryNumbers::of(maze));
@@ -109,6 +121,7 @@ impl<'e> Kernel<'e> {
             calls[o..o + l].fill(0.0);
         }
         Kernel {
+            isa,
             env,
             params,
             n_landmarks: l,
@@ -119,6 +132,7 @@ impl<'e> Kernel<'e> {
             cell_of: env.landmark_cells(),
             step: env.step_table(),
             stack: Vec::with_capacity(params.depth.min(1024) as usize),
+            paper_fast: params.variant.policy == Policy::Softmax && params.variant.target == Target::Sarsa,
             open_calls: 0,
             goal: 0,
             scratch: Vec::with_capacity(N_MOVES + l),
@@ -257,7 +271,9 @@ impl<'e> Kernel<'e> {
         self.scratch.extend_from_slice(&self.moves[b].0);
         self.scratch.extend_from_slice(&self.calls[o..o + self.n_landmarks]);
     }
+}
 
+impl Kernel<'_> {
     /// The bytes of Q values and cached weights a kernel agent holds on `maze`, without building one: 8
     /// moves per (cell, landmark), L calls per (landmark, landmark) and 8 zeros after them, and the
     /// weights of the landmark rows.
@@ -268,7 +284,7 @@ impl<'e> Kernel<'e> {
 }
 
 /// A finished agent leaves its tables to the next agent built on its thread (see `spare`).
-impl Drop for Kernel<'_> {
+impl<I: Isa> Drop for Kernel<'_, I> {
     fn drop(&mut self) {
         spare::give(spare::Tables {
             moves: std::mem::take(&mut self.moves),

@@ -8,12 +8,12 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use super::{Code, Kernel, RET};
 use crate::agent::{Policy, Target, ValueTerm};
 use crate::base::rng::uniform_f32;
+use crate::policy::isa::Isa;
 use crate::policy::lanes::larger;
-use crate::policy::simd_draws::{expectation_weights, sample_weights, sample8};
 use crate::policy::{self, Lanes};
 use crate::world::{Landmark, NO_LANDMARK};
 
-impl Kernel<'_> {
+impl<I: Isa> Kernel<'_, I> {
     /// Whether calls are available in s: a landmark, fewer than S open calls (the stack's, or the
     /// stackless count), and calls enabled for the episode.
     #[inline(always)]
@@ -37,7 +37,8 @@ impl Kernel<'_> {
             Policy::Softmax => {
                 let u = uniform_f32(rng);
                 let m = self.landmark_of[s as usize];
-                sample_weights(self.current_weights(m, g), u) as Code
+                let isa = self.isa;
+                isa.sample_weights(self.current_weights(m, g), u) as Code
             }
             Policy::EpsilonGreedy => {
                 self.fill_scratch(s, g);
@@ -52,7 +53,7 @@ impl Kernel<'_> {
     pub(super) fn choose_move(&self, s: u32, g: u32, rng: &mut Xoshiro256PlusPlus) -> Code {
         let moves: &Lanes = &self.move_row(s, g).0;
         match self.params.variant.policy {
-            Policy::Softmax => sample8(moves, self.params.beta, uniform_f32(rng)) as Code,
+            Policy::Softmax => self.isa.sample8(moves, self.params.beta, uniform_f32(rng)) as Code,
             Policy::EpsilonGreedy => policy::epsilon_greedy_sample(moves, self.params.variant.epsilon, rng) as Code,
         }
     }
@@ -107,7 +108,7 @@ impl Kernel<'_> {
             (ValueTerm::Max, _) => self.row_max(cell, g, true),
             (ValueTerm::Expectation, Policy::Softmax) => {
                 self.current_weights(x, g);
-                expectation_weights(
+                self.isa.expectation_weights(
                     self.weights.row(Landmark(x), Landmark(g)),
                     &self.move_row(cell, g).0,
                     self.call_chunks(x, g),

@@ -31,7 +31,12 @@
 //! expectation over them), `sse2` the same lane operations in SIMD registers, and `simd_draws`
 //! the kernel's draws: over 8 moves, and over a landmark row's stored weights.
 
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx2;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod avx512;
 pub(crate) mod exp;
+pub mod isa;
 pub(crate) mod lanes;
 mod row;
 pub(crate) mod simd_draws;

@@ -7,6 +7,7 @@ use super::schedule::RunState;
 use super::seed::RunSeed;
 use crate::agent::{Method, Observer};
 use crate::kernel::Kernel;
+use crate::policy::isa::{Isa, LaneWidth, WithIsa, dispatch};
 use crate::world::Env;
 
 /// How many agents [`run_batch`] interleaves on one thread. One agent's steps form a single dependency
@@ -16,7 +17,7 @@ use crate::world::Env;
 pub const BATCH: usize = 3;
 
 /// One run of a batch: its place in the job list, its state, and why it stopped early if it did.
-type Slot<'a, O> = (usize, RunState<'a, Kernel<'a>, O>, Option<RunError>);
+type Slot<'a, I, O> = (usize, RunState<'a, Kernel<'a, I>, O>, Option<RunError>);
 
 /// Runs several runs interleaved on this thread, a step of each in turn (see [`BATCH`]), and hands each
 /// one's outcome to `done` with its index as soon as it is over (a baseline's run alone, first: it takes
@@ -25,11 +26,43 @@ type Slot<'a, O> = (usize, RunState<'a, Kernel<'a>, O>, Option<RunError>);
 /// only their interleaving with other runs differs.
 pub fn run_batch<'a, O: Observer>(
     jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
+    done: impl FnMut(usize, Result<(RunResult, O), RunError>),
+) {
+    run_batch_on(LaneWidth::selected(), jobs, done);
+}
+
+/// [`run_batch`] with the kernel's draws on the lanes of `width` (which must be available): every width
+/// gives the same results (see [`crate::policy::isa`]).
+#[doc(hidden)]
+pub fn run_batch_on<'a, O: Observer>(
+    width: LaneWidth,
+    jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
+    done: impl FnMut(usize, Result<(RunResult, O), RunError>),
+) {
+    struct Batch<'a, O, D> {
+        jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
+        done: D,
+    }
+    impl<'a, O: Observer, D: FnMut(usize, Result<(RunResult, O), RunError>)> WithIsa for Batch<'a, O, D> {
+        type Output = ();
+        #[inline(always)]
+        fn call<I: Isa>(self, isa: I) {
+            interleave(isa, self.jobs, self.done);
+        }
+    }
+    dispatch(width, Batch { jobs, done });
+}
+
+/// [`run_batch`] on the lanes of `isa`: compiled once per width, the whole loop inlined into it.
+#[inline(always)]
+fn interleave<'a, I: Isa, O: Observer>(
+    isa: I,
+    jobs: Vec<(&'a Env, &'a RunConfig, RunSeed, O)>,
     mut done: impl FnMut(usize, Result<(RunResult, O), RunError>),
 ) {
     // A first signal asks these runs to stop (see `base::interrupt`) rather than ending the process.
     let _in_flight = crate::base::interrupt::RunsInFlight::enter();
-    let mut runs: Vec<Slot<'a, O>> = Vec::with_capacity(jobs.len());
+    let mut runs: Vec<Slot<'a, I, O>> = Vec::with_capacity(jobs.len());
     for (i, (env, config, seed, observer)) in jobs.into_iter().enumerate() {
         if config.method != Method::Rgoal {
             // A baseline runs alone, with its reference implementation: a whole episode per step of
@@ -37,7 +70,7 @@ pub fn run_batch<'a, O: Observer>(
             done(i, run_baseline(env, config, seed, observer));
             continue;
         }
-        match RunState::new(env, config, seed, observer, super::kernel_agent(env, config)) {
+        match RunState::new(env, config, seed, observer, super::kernel_agent(isa, env, config)) {
             Ok(r) => runs.push((i, r, None)),
             Err(e) => done(i, Err(e)),
         }

@@ -23,9 +23,10 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::agent::{Agent, Learner, Method, Observer};
 use crate::baseline::Baseline;
 use crate::kernel::Kernel;
+use crate::policy::isa::{Isa, LaneWidth, WithIsa, dispatch};
 use crate::world::Env;
 
-pub use batch::{BATCH, run_batch};
+pub use batch::{BATCH, run_batch, run_batch_on};
 pub use error::RunError;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
 pub use param::Presence;
@@ -47,10 +48,50 @@ pub fn run_observed<O: Observer>(
     seed: RunSeed,
     observer: &mut O,
 ) -> Result<RunResult, RunError> {
+    run_observed_on(LaneWidth::selected(), env, config, seed, observer)
+}
+
+/// [`run_observed`] with the kernel's draws on the lanes of `width` (which must be available): every
+/// width gives the same results (see [`crate::policy::isa`]).
+#[doc(hidden)]
+pub fn run_observed_on<O: Observer>(
+    width: LaneWidth,
+    env: &Env,
+    config: &RunConfig,
+    seed: RunSeed,
+    observer: &mut O,
+) -> Result<RunResult, RunError> {
     if config.method != Method::Rgoal {
         return run_alone(env, config, seed, observer, baseline_agent(env, config));
     }
-    run_alone(env, config, seed, observer, kernel_agent(env, config))
+    struct Alone<'a, O> {
+        env: &'a Env,
+        config: &'a RunConfig,
+        seed: RunSeed,
+        observer: &'a mut O,
+    }
+    impl<O: Observer> WithIsa for Alone<'_, O> {
+        type Output = Result<RunResult, RunError>;
+        #[inline(always)]
+        fn call<I: Isa>(self, isa: I) -> Self::Output {
+            run_alone(
+                self.env,
+                self.config,
+                self.seed,
+                self.observer,
+                kernel_agent(isa, self.env, self.config),
+            )
+        }
+    }
+    dispatch(
+        width,
+        Alone {
+            env,
+            config,
+            seed,
+            observer,
+        },
+    )
 }
 
 /// [`run_observed`] with the plain reference agent of [`crate::agent::Agent`]: the same result, slower.
@@ -86,9 +127,13 @@ pub fn run_with_stream_of<L: Learner>(
 }
 
 /// The fast kernel's agent of `config`, built from the run's stream.
-fn kernel_agent<'e>(env: &'e Env, config: &RunConfig) -> impl FnOnce(&mut Xoshiro256PlusPlus) -> Kernel<'e> + use<'e> {
+fn kernel_agent<'e, I: Isa>(
+    isa: I,
+    env: &'e Env,
+    config: &RunConfig,
+) -> impl FnOnce(&mut Xoshiro256PlusPlus) -> Kernel<'e, I> + use<'e, I> {
     let (params, init) = (config.agent_params(), config.q_init());
-    move |rng| Kernel::new(env, params, init, rng)
+    move |rng| Kernel::new(isa, env, params, init, rng)
 }
 
 /// The baseline agent of `config`, built from the run's stream.
@@ -101,6 +146,7 @@ fn baseline_agent<'e>(
 }
 
 /// Runs one run to its end, the agent made by `make` from the run's stream.
+#[inline(always)]
 fn run_alone<L: Learner, O: Observer>(
     env: &Env,
     config: &RunConfig,

@@ -181,6 +181,7 @@ impl<'a, L: Learner, O: Observer> RunState<'a, L, O> {
 
     /// The run's result and its observer, once [`RunState::is_done`].
     /// Runs the run to its end, as a run alone goes (no other run to interleave with), and finishes it.
+    #[inline(always)]
     pub(crate) fn run_to_end(mut self) -> Result<(RunResult, O), RunError> {
         while !self.is_done() {
             self.advance(u64::MAX)?;

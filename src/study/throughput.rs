@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::agent::{Method, QTable};
 use crate::kernel::Kernel;
+use crate::policy::isa::LaneWidth;
 use crate::policy::weights::RowWeights;
 use crate::run::{Counters, RunConfig, RunError, RunSeed, run_batch, run_reference};
 use crate::world::Env;
@@ -36,6 +37,10 @@ pub struct ThroughputReport {
     pub threads: usize,
     /// Agents interleaved per thread (the kernel only).
     pub batch: usize,
+    /// The lane width of the kernel's draws (`portable`, `avx2` or `avx512`; see
+    /// [`crate::policy::isa`]): the widest this processor has unless `RGOAL_LANES` asks for another. The
+    /// reference and the baselines always run the portable code.
+    pub lanes: &'static str,
     /// Real steps each agent took.
     pub steps_per_agent: u64,
     /// Real steps in all.
@@ -128,6 +133,10 @@ pub fn throughput(
         agents,
         threads,
         batch: if engine == Engine::Kernel { batch.max(1) } else { 1 },
+        lanes: match engine {
+            Engine::Kernel => LaneWidth::selected().name(),
+            Engine::Reference | Engine::Baseline => LaneWidth::Portable.name(),
+        },
         steps_per_agent: config.steps,
         steps,
         virtual_transitions,
@@ -148,7 +157,7 @@ impl ThroughputReport {
             .peak_rss_bytes
             .map_or("unknown".into(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
         format!(
-            "throughput ({}, {}, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
+            "throughput ({}, {} on {} lanes, {} interleaved per thread): {} agents x {} real steps on {} thread(s) in {:.3} s\n  \
              {:.2} M real steps/s ({:.2} M per thread), {:.2} M virtual transitions/s\n  \
              tables {:.1} KiB per agent, peak memory {rss}\n",
             self.method,
@@ -157,6 +166,7 @@ impl ThroughputReport {
                 Engine::Reference => "reference",
                 Engine::Baseline => "its reference implementation",
             },
+            self.lanes,
             self.batch,
             self.agents,
             self.steps_per_agent,

@@ -7,7 +7,8 @@ use proptest::prelude::*;
 
 use rgoal::agent::QTable;
 use rgoal::agent::{Observer, Transition};
-use rgoal::run::{RunConfig, RunSeed, run_observed, run_reference};
+use rgoal::policy::isa::LaneWidth;
+use rgoal::run::{RunConfig, RunSeed, run_batch_on, run_observed_on, run_reference};
 use rgoal::world::Env;
 use rgoal::world::Maze;
 use rgoal::world::mapgen::{MapSpec, generate};
@@ -46,24 +47,31 @@ fn bits(q: &QTable) -> Vec<u32> {
     q.values().iter().map(|v| v.to_bits()).collect()
 }
 
+/// The kernel, on every lane width this processor has, against the reference: the same scores and final
+/// table on its fast path, and the same transitions on its general path.
 fn check(env: &Env, config: &RunConfig, seed: RunSeed) {
-    let (mut fast, mut slow) = (FinalTable::default(), FinalTable::default());
-    let kernel = run_observed(env, config, seed, &mut fast).unwrap();
+    let mut slow = FinalTable::default();
     let reference = run_reference(env, config, seed, &mut slow).unwrap();
-    assert_eq!(kernel, reference, "scores differ for {config:?}");
-    assert_eq!(
-        bits(fast.0.as_ref().unwrap()),
-        bits(slow.0.as_ref().unwrap()),
-        "tables differ for {config:?}"
-    );
+    let mut r = Everything::default();
+    let reference_all = run_reference(env, config, seed, &mut r).unwrap();
+    assert_eq!(reference, reference_all);
+    for width in LaneWidth::available() {
+        let mut fast = FinalTable::default();
+        let kernel = run_observed_on(width, env, config, seed, &mut fast).unwrap();
+        assert_eq!(kernel, reference, "scores differ on {width:?} for {config:?}");
+        assert_eq!(
+            bits(fast.0.as_ref().unwrap()),
+            bits(slow.0.as_ref().unwrap()),
+            "tables differ on {width:?} for {config:?}"
+        );
 
-    let (mut k, mut r) = (Everything::default(), Everything::default());
-    let kernel = run_observed(env, config, seed, &mut k).unwrap();
-    let reference = run_reference(env, config, seed, &mut r).unwrap();
-    assert_eq!(kernel, reference);
-    assert_eq!(k.0.len(), r.0.len());
-    assert!(k.0 == r.0, "transitions differ for {config:?}");
-    assert_eq!(bits(k.1.as_ref().unwrap()), bits(r.1.as_ref().unwrap()));
+        let mut k = Everything::default();
+        let kernel = run_observed_on(width, env, config, seed, &mut k).unwrap();
+        assert_eq!(kernel, reference_all, "{width:?}");
+        assert_eq!(k.0.len(), r.0.len(), "{width:?}");
+        assert!(k.0 == r.0, "transitions differ on {width:?} for {config:?}");
+        assert_eq!(bits(k.1.as_ref().unwrap()), bits(r.1.as_ref().unwrap()), "{width:?}");
+    }
 }
 
 #[test]
@@ -310,15 +318,23 @@ fn interleaved_runs_equal_the_same_runs_alone() {
     ];
     let envs = [&paper, &rooms, &paper, &rooms, &rooms, &rooms, &paper];
     let seeds: Vec<RunSeed> = (0..7).map(|i| RunSeed { base: 17, index: i }).collect();
-    let jobs = (0..7)
-        .map(|i| (envs[i], &configs[i], seeds[i], Ends::default()))
-        .collect();
-    let mut batched: Vec<Option<Result<(rgoal::run::RunResult, Ends), rgoal::run::RunError>>> =
-        (0..7).map(|_| None).collect();
-    rgoal::run::run_batch(jobs, |i, r| batched[i] = Some(r));
-    for i in 0..7 {
+    // Interleaved on every lane width this processor has, each against the runs alone on the portable one.
+    for width in LaneWidth::available() {
+        let jobs = (0..7)
+            .map(|i| (envs[i], &configs[i], seeds[i], Ends::default()))
+            .collect();
+        let mut batched: Batched = (0..7).map(|_| None).collect();
+        run_batch_on(width, jobs, |i, r| batched[i] = Some(r));
+        check_batch(&envs, &configs, &seeds, batched);
+    }
+}
+
+type Batched = Vec<Option<Result<(rgoal::run::RunResult, Ends), rgoal::run::RunError>>>;
+
+fn check_batch(envs: &[&Env], configs: &[RunConfig], seeds: &[RunSeed], mut batched: Batched) {
+    for i in 0..batched.len() {
         let mut alone = Ends::default();
-        let single = run_observed(envs[i], &configs[i], seeds[i], &mut alone);
+        let single = run_observed_on(LaneWidth::Portable, envs[i], &configs[i], seeds[i], &mut alone);
         match (batched[i].take().expect("every run is reported"), single) {
             (Ok((result, ends)), Ok(expected)) => {
                 assert_eq!(result, expected, "run {i}");
