@@ -11,6 +11,9 @@
 //! - **The common choice.** Off landmarks, or when calls are not available, a choice is a softmax over
 //!   one 8-lane block: [`crate::policy::simd_draws::sample8`], the reference's [`crate::policy::sample_with`] specialised to 8 live
 //!   lanes, built from the same [`crate::policy`] lane functions, so the same bits come out.
+//! - **Lanes as wide as the processor.** The kernel is generic over the instruction set of its draws
+//!   ([`crate::policy::isa::Isa`]: SSE2, AVX2 or AVX-512, the same bits on each); `run` and `run_batch`
+//!   choose one when the runs start and compile the whole loop for it.
 //! - **The landmark rows** keep their softmax weights beside them, by the one definition of
 //!   [`crate::policy::weights`] (the reference keeps the same ones): a choice with calls available and the
 //!   V term of a call are a scan of stored weights and a dot product of them with the row

@@ -21,15 +21,17 @@
 //!   are computed afresh (`row`) or kept beside a landmark row (`weights`).
 //!
 //! The 8-lane loops are written so that the compiler turns each into a few SIMD instructions, whatever
-//! the target: the results are bit-identical with SSE2, AVX2 or scalar code, so a shard run on another
-//! machine gives the same bytes.
+//! the target, and the kernel's draws are also written by hand for SSE2, AVX2 and AVX-512: the results are
+//! bit-identical with any of them or scalar code, so a shard run on another machine gives the same bytes.
 //!
 //! The files: `exp` holds the exp, `lanes` the definitions on one chunk (the tree sum, the doubling
 //! scan, the weights),
 //! `row` the functions on a whole row that the reference agent calls, `weights` the cached weights of
 //! the landmark rows (their rules of offset, rebuild, underflow and overflow, and the draw and
-//! expectation over them), `sse2` the same lane operations in SIMD registers, and `simd_draws`
-//! the kernel's draws: over 8 moves, and over a landmark row's stored weights.
+//! expectation over them), `sse2` the same lane operations in SIMD registers, `simd_draws`
+//! the kernel's draws on them (over 8 moves, and over a landmark row's stored weights), `avx2` and
+//! `avx512` the same draws on wider registers, and `isa` the choice among the three at run time (one
+//! token per instruction set, and the dispatch that compiles the kernel's loop once per width).
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx2;

@@ -617,6 +617,63 @@ fn rayon_num_threads_has_the_cap_of_threads() {
         .unwrap());
 }
 
+/// `RGOAL_LANES` names a lane width the processor has, or the command refuses it before any run; the
+/// widths it has all give a sweep the same files, and `throughput` says which one ran.
+#[test]
+fn rgoal_lanes_is_a_width_this_processor_has() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let out = dir.path().join("out");
+    let run = rgoal()
+        .env("RGOAL_LANES", "avx1024")
+        .args(["sweep", "--config", s(&config), "--out", s(&out)])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("RGOAL_LANES") && err.contains("portable, avx2 or avx512"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let mut first: Option<Vec<u8>> = None;
+    for width in rgoal::policy::isa::LaneWidth::available() {
+        let out = dir.path().join(width.name());
+        ok(&rgoal()
+            .env("RGOAL_LANES", width.name())
+            .args(["sweep", "--config", s(&config), "--out", s(&out), "--quiet"])
+            .output()
+            .unwrap());
+        let runs = std::fs::read(out.join("runs.csv")).unwrap();
+        match &first {
+            None => first = Some(runs),
+            Some(f) => assert!(f == &runs, "runs.csv differs on {width:?}"),
+        }
+        let t = rgoal()
+            .env("RGOAL_LANES", width.name())
+            .args([
+                "throughput",
+                "--map",
+                "maps/paper-fig4.txt",
+                "--steps",
+                "2000",
+                "--bin",
+                "1000",
+                "--agents",
+                "1",
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&t.stdout);
+        assert!(
+            text.contains(&format!("\"lanes\":\"{}\"", width.name())),
+            "{text} {}",
+            String::from_utf8_lossy(&t.stderr)
+        );
+    }
+}
+
 /// A 5000 x 5000 map passed the memory check at 1.1 GiB and then used 5.4 GB: the check counted the Q
 /// table and not the table each agent is built from, its step table or its landmark index. The peak
 /// memory of a run on a large generated map must lie within the check's count (and what the maze
