@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The lane-width table of docs/performance.md: real steps per second of rgoal's kernel on its widest lanes
-# and on the portable ones (RGOAL_LANES=portable), for S = 0, 4 and 100 and thought-mode (S = 100,
+# The lane-width table of docs/performance.md: real steps per second of rgoal's kernel on its widest lanes,
+# on AVX2 where the processor has it, and on the portable ones (RGOAL_LANES=portable), for S = 0, 4 and 100 and thought-mode (S = 100,
 # P = 2000, T = 100), on 1 and 2 threads, each build alternated with the others in every round (this
 # machine's speed drifts from minute to minute, so only ratios within a round mean much).
 #
@@ -17,7 +17,12 @@ cargo build --release --quiet
 rgoal=target/release/rgoal
 map=maps/paper-fig4.txt
 rounds=${ROUNDS:-3}
-builds=("widest=$rgoal throughput --json" "portable=env RGOAL_LANES=portable $rgoal throughput --json")
+builds=("widest=$rgoal throughput --json")
+# AVX2 on a machine that has AVX-512 stands in for an AVX2-only machine.
+if RGOAL_LANES=avx2 "$rgoal" maze --map "$map" >/dev/null 2>&1; then
+    builds+=("avx2=env RGOAL_LANES=avx2 $rgoal throughput --json")
+fi
+builds+=("portable=env RGOAL_LANES=portable $rgoal throughput --json")
 if [ -n "${OTHER:-}" ]; then builds+=("${OTHER%%=*}=${OTHER#*=} throughput --json"); fi
 if [ -n "${PROTOTYPE:-}" ]; then builds+=("prototype=$PROTOTYPE --seed 1"); fi
 out=$(mktemp)

@@ -8,7 +8,7 @@
 //! |---|---|
 //! | [`base`] | seeded random streams, stable hashes, safe file writes, OS facts, the Ctrl-C flag |
 //! | [`world`] | the maze: map parsing and its errors, cells and landmarks, moves, the environment, map generation, optimal routes |
-//! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, the landmark rows' cached weights, SSE2, the kernel's draws |
+//! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, the landmark rows' cached weights, SSE2, the kernel's draws, and their AVX2 and AVX-512 versions chosen at run time |
 //! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
 //! | `kernel` | the fast agent, every variant, proven bit-identical to the reference (`tests/it/kernel.rs`) |
 //! | [`baseline`] | the methods RGoal is compared with: all-goals, Dyna, landmark options, MAXQ-Q |
