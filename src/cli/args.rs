@@ -13,6 +13,7 @@ use rgoal::run::{BATCH, DEFAULT_BASE_SEED};
 use rgoal::stats::MeanInterval;
 use rgoal::study::compare::{Metric, RESAMPLES};
 use rgoal::study::reproduce::known_experiments;
+use rgoal::sweep::Shard;
 
 #[derive(Parser)]
 #[command(
@@ -33,9 +34,11 @@ pub(crate) enum Command {
     Sweep(SweepArgs),
     /// Join the directories of a sharded sweep into one, byte-identical to an unsharded sweep.
     Merge(MergeArgs),
-    /// Run the paper's three experiments and draw their figures, the maze and a route.
+    /// Run the registered experiments (by default the paper's Figs. 5-7 and the comparisons beside them;
+    /// with --all every study) in one work queue, and draw their figures, the report and the probes.
     Reproduce(ReproduceArgs),
-    /// Redraw the learning curves of a sweep directory from its CSV files, without running anything.
+    /// Draw a figure of sweep directories from their files, without running anything: learning curves,
+    /// final scores, heat maps, effects.
     Plot(PlotArgs),
     /// Draw a map with its numbered landmarks.
     Maze(MazeArgs),
@@ -53,6 +56,24 @@ pub(crate) enum Command {
     Agree(AgreeArgs),
     /// Write one self-contained HTML page of sweep directories: grid, runs, curves, metrics, comparisons.
     Report(ReportArgs),
+    /// Print a shell completion script: `source <(rgoal completions bash)`, or save it where the shell
+    /// loads completions from.
+    Completions(CompletionsArgs),
+    /// Print rgoal's manual page, or one command's (roff): `rgoal man > rgoal.1`, `rgoal man sweep | man -l -`.
+    Man(ManArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct ManArgs {
+    /// The command whose page to print (rgoal-COMMAND(1), every flag); rgoal's own page lists them all.
+    pub command: Option<String>,
+}
+
+#[derive(Args)]
+pub(crate) struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
 }
 
 #[derive(Args)]
@@ -98,8 +119,8 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_parser = thread_count)]
     pub threads: Option<usize>,
     /// Run only shard K of N: the runs with run_id % N == K (K = a Slurm array task id).
-    #[arg(long, value_name = "K/N")]
-    pub shard: Option<String>,
+    #[arg(long, value_name = "K/N", value_parser = shard)]
+    pub shard: Option<Shard>,
     /// No progress bar and no summary on stderr.
     #[arg(long)]
     pub quiet: bool,
@@ -215,6 +236,7 @@ pub(crate) struct ThroughputArgs {
 
 #[derive(Args)]
 pub(crate) struct MazeArgs {
+    /// The map file to draw (`#` wall, `.` floor, `m` landmark).
     #[arg(long)]
     pub map: PathBuf,
     /// Where to write the picture.
@@ -354,10 +376,13 @@ pub(crate) struct ReproduceArgs {
 
 #[derive(Args)]
 pub(crate) struct GenmapArgs {
+    /// The maze's width in cells, its outer wall included.
     #[arg(long)]
     pub width: u32,
+    /// The maze's height in cells, its outer wall included.
     #[arg(long)]
     pub height: u32,
+    /// How many landmarks to place (at least 2), each able to reach every other.
     #[arg(long)]
     pub landmarks: u32,
     /// The side of a room in cells, walls included.
@@ -366,6 +391,7 @@ pub(crate) struct GenmapArgs {
     /// The fraction of the room interiors turned into short wall stubs.
     #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
     pub wall_density: f64,
+    /// The generator's seed: the same seed and sizes give the same maze on every machine.
     #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     pub seed: u64,
     /// Where to write the map (stdout if absent).
@@ -527,6 +553,11 @@ fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(text: &str) -> Resu
 const MAX_THREADS: usize = 1024;
 /// The most agents interleaved on a thread.
 const MAX_BATCH: usize = 64;
+
+/// `K/N`, read as a sweep's `shard` is.
+fn shard(text: &str) -> Result<Shard, String> {
+    text.parse::<Shard>().map_err(|e| e.message)
+}
 
 fn thread_count(text: &str) -> Result<usize, String> {
     at_most(at_least_one(text)?, MAX_THREADS)

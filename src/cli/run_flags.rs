@@ -23,6 +23,7 @@ fn arg(p: &'static Param) -> Arg {
         .long(leak(p.flag().trim_start_matches('-').to_string()))
         .value_name(p.value_name)
         .help(leak(help.join(" ")))
+        .help_heading(p.group.heading())
         .default_value(leak((p.show)(&RunConfig::default())))
         .allow_negative_numbers(true)
         // Read the text as the config value would be, and check that the parameter takes it (an

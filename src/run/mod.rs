@@ -30,7 +30,7 @@ pub use batch::{BATCH, run_batch, run_batch_on};
 pub use error::RunError;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
 pub use param::Presence;
-pub use param::{Fingerprint, Param, RawValue};
+pub use param::{Fingerprint, Group, Param, RawValue};
 pub use params::{MAX_DEPTH, MAX_PLANNING, MAX_THINK, MAX_WINDOWS, PARAMS, RunConfig};
 pub use result::{Counters, GreedyScores, Phase, RunMetrics, RunResult, Window, windows_from};
 pub use seed::{DEFAULT_BASE_SEED, RunSeed};

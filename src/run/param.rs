@@ -89,6 +89,8 @@ pub struct Param {
     pub value_name: &'static str,
     /// How the parameter enters a run's fingerprint.
     pub fingerprint: Fingerprint,
+    /// What the parameter is about: the heading of its flag in `rgoal run --help`.
+    pub group: Group,
     /// Whether every sweep writes it.
     pub presence: Presence,
     /// Sets the parameter from a config value; the error says what was expected.
@@ -102,6 +104,37 @@ pub struct Param {
     /// Whether the value can be used: its range, and its agreement with the parameters before it.
     pub check: fn(&RunConfig) -> Result<(), String>,
     pub(crate) hash: fn(&RunConfig, &mut Fnv1a),
+}
+
+/// What a run parameter is about, in the order `rgoal run --help` lists the groups.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// The run's length and its score windows.
+    Length,
+    /// RGoal's S, T and P.
+    Rgoal,
+    /// The update's and the policy's numbers and the initial values.
+    Learning,
+    /// Where episodes start, the pre-training pairs, and the caps.
+    Episodes,
+    /// The variants of the authors' code.
+    Variants,
+    /// The methods RGoal is compared with.
+    Baselines,
+}
+
+impl Group {
+    /// The heading of the group's flags.
+    pub fn heading(self) -> &'static str {
+        match self {
+            Group::Length => "Run length and scoring",
+            Group::Rgoal => "RGoal (S, T, P)",
+            Group::Learning => "Learning",
+            Group::Episodes => "Episodes",
+            Group::Variants => "Variants",
+            Group::Baselines => "Baselines",
+        }
+    }
 }
 
 impl Param {
@@ -317,6 +350,7 @@ macro_rules! run_params {
         $(#[doc = $doc:literal])*
         $name:ident: $ty:ty = $default:expr,
             fingerprint: $fp:expr,
+            group: $group:expr,
             $(presence: $presence:expr,)?
             check: $check:expr;
     )+) => {
@@ -342,6 +376,7 @@ macro_rules! run_params {
                 doc: concat!($($doc, "\n",)+),
                 value_name: <$ty as $crate::run::param::ParamValue>::VALUE_NAME,
                 fingerprint: $fp,
+                group: $group,
                 presence: $crate::run::param::presence!($($presence)?),
                 set: |c, v| {
                     c.$name = <$ty as $crate::run::param::ParamValue>::from_value(v)?;

@@ -6,7 +6,7 @@
 //!
 //! A check sees the whole config, so it may compare the parameter with the others.
 
-use super::param::{Fingerprint, Presence, run_params};
+use super::param::{Fingerprint, Group, Presence, run_params};
 use crate::agent::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm};
 
 /// The largest stack depth limit S accepted. The paper's "unlimited" is S = 100.
@@ -22,10 +22,12 @@ run_params! {
     /// Real steps in the run.
     steps: u64 = 3_000_000,
         fingerprint: Fingerprint::Skip,
+        group: Group::Length,
         check: |c| at_least_one(c.steps);
     /// W, the window of real steps over which the score is counted.
     bin: u64 = 10_000,
         fingerprint: Fingerprint::Skip,
+        group: Group::Length,
         check: |c| {
             if c.bin == 0 || c.bin > c.steps {
                 return Err(format!("the window must be between 1 and steps ({}), got {}", c.steps, c.bin));
@@ -41,6 +43,7 @@ run_params! {
     /// S, the stack depth limit (0 = flat Sarsa; the paper's "unlimited" is 100).
     depth: u32 = 100,
         fingerprint: Fingerprint::Core,
+        group: Group::Rgoal,
         check: |c| {
             if c.depth > MAX_DEPTH {
                 return Err(format!("must be at most {MAX_DEPTH}, got {}", c.depth));
@@ -50,6 +53,7 @@ run_params! {
     /// T, thought episodes before each real episode of the main phase.
     think: u32 = 0,
         fingerprint: Fingerprint::Core,
+        group: Group::Rgoal,
         check: |c| {
             if c.think > MAX_THINK {
                 return Err(format!("must be at most {MAX_THINK}, got {}", c.think));
@@ -59,6 +63,7 @@ run_params! {
     /// P, pre-training length in thousands of real steps.
     pretrain: u64 = 0,
         fingerprint: Fingerprint::Core,
+        group: Group::Rgoal,
         check: |c| {
             let Some(steps) = c.pretrain.checked_mul(1000) else {
                 return Err(format!(
@@ -80,6 +85,7 @@ run_params! {
     /// Learning rate alpha, in (0, 1].
     alpha: f32 = 0.1,
         fingerprint: Fingerprint::Core,
+        group: Group::Learning,
         check: |c| {
             if !(c.alpha > 0.0 && c.alpha <= 1.0) {
                 return Err(format!("must be in (0, 1], got {}", c.alpha));
@@ -89,10 +95,12 @@ run_params! {
     /// Softmax inverse temperature beta, >= 0.
     beta: f32 = 1.0,
         fingerprint: Fingerprint::Core,
+        group: Group::Learning,
         check: |c| finite_at_least_zero(c.beta);
     /// Rc, the reward of a subroutine call, <= 0.
     call_cost: f32 = -1.0,
         fingerprint: Fingerprint::Core,
+        group: Group::Learning,
         check: |c| {
             if !(c.call_cost.is_finite() && c.call_cost <= 0.0) {
                 return Err(format!(
@@ -105,6 +113,7 @@ run_params! {
     /// The initial Q value where s != g (the paper's -50).
     init_value: f32 = -50.0,
         fingerprint: Fingerprint::Core,
+        group: Group::Learning,
         check: |c| {
             if !c.init_value.is_finite() {
                 return Err(format!("must be finite, got {}", c.init_value));
@@ -114,10 +123,12 @@ run_params! {
     /// The width of the uniform noise subtracted from the initial Q values (the authors' 0.01).
     init_noise: f32 = 0.01,
         fingerprint: Fingerprint::Core,
+        group: Group::Learning,
         check: |c| finite_at_least_zero(c.init_noise);
     /// Pre-training draws landmark pairs within this Euclidean distance (the paper's 8).
     near_distance: f64 = 8.0,
         fingerprint: Fingerprint::Core,
+        group: Group::Episodes,
         check: |c| {
             if !(c.near_distance.is_finite() && c.near_distance > 0.0) {
                 return Err(format!("must be a finite number > 0, got {}", c.near_distance));
@@ -127,22 +138,27 @@ run_params! {
     /// Step cap per episode (the authors' 100,000).
     max_episode_steps: u64 = 100_000,
         fingerprint: Fingerprint::Core,
+        group: Group::Episodes,
         check: |c| at_least_one(c.max_episode_steps);
     /// Virtual-transition (calls, returns, teleports) cap per episode.
     max_episode_virtual: u64 = 1_000_000,
         fingerprint: Fingerprint::Core,
+        group: Group::Episodes,
         check: |c| at_least_one(c.max_episode_virtual);
     /// Keep a stack of subgoals (the paper's RGoal); false is the stackless RGoal of its Sec. 2.1.
     stack: bool = true,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Variants,
         check: |_| Ok(());
     /// The policy: softmax or epsilon-greedy.
     policy: Policy = Policy::Softmax,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Variants,
         check: |_| Ok(());
     /// The exploration rate of the epsilon-greedy policy, in [0, 1].
     epsilon: f32 = 0.1,
         fingerprint: Fingerprint::Variant(|c| c.policy == Policy::EpsilonGreedy),
+        group: Group::Variants,
         check: |c| {
             if !(0.0..=1.0).contains(&c.epsilon) {
                 return Err(format!("must be in [0, 1], got {}", c.epsilon));
@@ -153,18 +169,22 @@ run_params! {
     /// stored entry); or q-learning-available (the largest Q over the actions available there).
     target: Target = Target::Sarsa,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Variants,
         check: |_| Ok(());
     /// The V term: the row's expectation under the policy, or its max.
     value: ValueTerm = ValueTerm::Expectation,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Variants,
         check: |_| Ok(());
     /// Where main-phase episodes start: on a landmark, or anywhere on the floor.
     start: Start = Start::Landmark,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Episodes,
         check: |_| Ok(());
     /// How beta changes over the run: constant, linear or geometric from beta to beta_end.
     beta_schedule: BetaSchedule = BetaSchedule::Constant,
         fingerprint: Fingerprint::Variant(|_| true),
+        group: Group::Variants,
         check: |c| {
             if c.beta_schedule == BetaSchedule::Geometric && !(c.beta > 0.0 && c.beta_end > 0.0) {
                 return Err(format!(
@@ -177,16 +197,19 @@ run_params! {
     /// Beta at the end of the run under a linear or geometric schedule.
     beta_end: f32 = 1.0,
         fingerprint: Fingerprint::Variant(|c| c.beta_schedule != BetaSchedule::Constant),
+        group: Group::Variants,
         check: |c| finite_at_least_zero(c.beta_end);
     /// The method: rgoal (the paper's), or a baseline: all-goals, dyna, options or maxq.
     method: Method = Method::Rgoal,
         // Hashed only for a baseline, so that every RGoal run, variants too, keeps its random stream.
         fingerprint: Fingerprint::Variant(|c| c.method != Method::Rgoal),
+        group: Group::Baselines,
         presence: Presence::WhenUsed,
         check: method_fits;
     /// Model updates per real step of method dyna (n of Dyna-Q; 0 plans nothing).
     planning: u32 = 0,
         fingerprint: Fingerprint::Variant(|c| c.method == Method::Dyna),
+        group: Group::Baselines,
         presence: Presence::WhenUsed,
         check: |c| {
             if c.planning > MAX_PLANNING {
@@ -205,6 +228,7 @@ run_params! {
     /// (a shortest path, labelled as such).
     options: OptionPolicy = OptionPolicy::Learned,
         fingerprint: Fingerprint::Variant(|c| c.method == Method::Options),
+        group: Group::Baselines,
         presence: Presence::WhenUsed,
         check: |c| {
             if c.options != OptionPolicy::Learned && c.method != Method::Options {

@@ -265,10 +265,11 @@ fn every_bad_flag_is_refused_by_name() {
         refused(&args, culprit);
         assert!(!out.exists());
     };
-    sweep(&["--shard", "3/3"], "--shard: K must be below N");
+    // clap refuses them by the flag: "invalid value '3/3' for '--shard <K/N>': K must be below N ...".
+    sweep(&["--shard", "3/3"], "for '--shard <K/N>': K must be below N");
     sweep(&["--shard", "4/3"], "--shard");
-    sweep(&["--shard", "0/0"], "--shard: N in K/N must be at least 1");
-    sweep(&["--shard", "1"], "--shard: expected K/N");
+    sweep(&["--shard", "0/0"], "for '--shard <K/N>': N in K/N must be at least 1");
+    sweep(&["--shard", "1"], "for '--shard <K/N>': expected K/N");
     sweep(&["--threads", "0"], "--threads");
     refused(&["throughput", "--map", &four, "--agents", "0"], "--agents");
     refused(&["throughput", "--map", &four, "--batch", "0"], "--batch");

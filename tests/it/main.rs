@@ -39,5 +39,6 @@ mod report_page;
 mod reproduce;
 mod schedule;
 mod scripts;
+mod shell;
 mod update;
 mod variants;

@@ -2,11 +2,13 @@
 //! library, and writes or prints what it returns.
 //!
 //! The commands are grouped by what they work on: `runs.rs` (one agent or map), `sweeps.rs`,
-//! `figures.rs` and `analysis.rs`; this file dispatches and holds what several of them share.
+//! `figures.rs` and `analysis.rs`, and `shell.rs` (the completion scripts and the manual page); this file
+//! dispatches and holds what several of them share.
 
 mod analysis;
 mod figures;
 mod runs;
+mod shell;
 mod sweeps;
 
 use crate::cli::args::*;
@@ -37,6 +39,8 @@ pub(crate) fn dispatch(command: Command) -> Result<(), Error> {
         Command::Coverage(args) => cmd_coverage(args),
         Command::Compare(args) => cmd_compare(args),
         Command::Agree(args) => cmd_agree(args),
+        Command::Completions(args) => shell::cmd_completions(args),
+        Command::Man(args) => shell::cmd_man(args),
     }
 }
 

@@ -7,19 +7,12 @@ use super::command_line;
 use crate::cli::args::*;
 use crate::cli::error::Error;
 use crate::cli::output::print_note;
-use rgoal::base::ConfigError;
 use rgoal::base::write_file;
 use rgoal::study::reproduce::{ReproduceOptions, reproduce};
 use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
 
 pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
-    let shard = args
-        .shard
-        .as_deref()
-        .map(str::parse::<Shard>)
-        .transpose()
-        .map_err(ConfigError::as_flag)?
-        .unwrap_or(Shard::ALL);
+    let shard = args.shard.unwrap_or(Shard::ALL);
     let spec = SweepSpec::load(&args.config)?;
     if !args.quiet {
         print_note(&format!(
