@@ -239,3 +239,52 @@ fn no_layer_has_a_cycle_among_its_modules() {
         }
     }
 }
+
+/// Every text file a clone has, outside `target/` and the generated `results/`.
+fn repository_texts(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        if path.is_dir() {
+            if !matches!(name.as_str(), "target" | "results" | ".git") {
+                repository_texts(&path, out);
+            }
+        } else if ["rs", "md", "toml", "sh", "txt", "py", "yml"]
+            .iter()
+            .any(|e| path.extension().is_some_and(|x| x == *e))
+            || matches!(name.as_str(), "run" | "LICENSE")
+        {
+            out.push(path);
+        }
+    }
+}
+
+/// The repository stands alone: no file points at a path a clone does not have (the workspace's copies
+/// of the paper, its maps or its tools beside the repository, or a machine's absolute paths).
+#[test]
+fn nothing_points_outside_the_repository() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut texts = Vec::new();
+    repository_texts(root, &mut texts);
+    assert!(texts.len() > 100, "only {} files read", texts.len());
+    // Written in pieces, so that this file does not name them itself.
+    let outside = [
+        format!("..{}shared", '/'),
+        format!("shared{}spec", '/'),
+        format!("shared{}paper", '/'),
+        format!("shared{}tools", '/'),
+        format!("{}work{}", '/', '/'),
+    ];
+    let mut found = Vec::new();
+    for path in &texts {
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        for (n, line) in text.lines().enumerate() {
+            if outside.iter().any(|o| line.contains(o.as_str())) {
+                found.push(format!("{}:{}: {}", path.strip_prefix(root).unwrap().display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "paths outside the repository:\n{}", found.join("\n"));
+}
