@@ -133,6 +133,10 @@ pub(crate) struct SweepArgs {
     /// Resume past bad journal lines: keep every good line and rerun only the runs of the bad ones.
     #[arg(long)]
     pub repair: bool,
+    /// Print exactly one JSON object on stdout when done (docs/runs-and-sweeps.md, "JSON output"); notes
+    /// stay on stderr.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args)]
@@ -147,6 +151,10 @@ pub(crate) struct MergeArgs {
     /// shard completes it); without it, a merge with runs missing writes nothing and exits 1.
     #[arg(long)]
     pub allow_partial: bool,
+    /// Print exactly one JSON object on stdout when done (docs/runs-and-sweeps.md, "JSON output"); notes
+    /// stay on stderr.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The map, the seed and every run parameter: the flags of `rgoal run`, shared by the commands that
@@ -372,6 +380,10 @@ pub(crate) struct ReproduceArgs {
     /// Also run the studies beyond the paper (about 1.5 more minutes on 2 cores).
     #[arg(long, conflicts_with = "only")]
     pub all: bool,
+    /// Print exactly one JSON object on stdout when done (docs/runs-and-sweeps.md, "JSON output"); notes
+    /// stay on stderr.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args)]
@@ -488,6 +500,10 @@ pub(crate) struct CoverageArgs {
     /// Bootstrap resamples per interval (at most 100,000).
     #[arg(long, default_value_t = 1000, value_parser = resample_count)]
     pub resamples: usize,
+    /// Print exactly one JSON object on stdout when done (docs/runs-and-sweeps.md, "JSON output"); notes
+    /// stay on stderr.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// A layout count of `coverage --maps`: 2 to 1,000.

@@ -23,13 +23,18 @@ pub(crate) fn print_result(
     human: impl FnOnce() -> String,
 ) -> Result<(), Error> {
     if json {
-        print_stdout(&format!(
-            "{}\n",
-            serde_json::to_string(result).expect("a command's result serialises")
-        ))
+        print_json(result)
     } else {
         print_stdout(&human())
     }
+}
+
+/// Writes `value` to stdout as exactly one JSON object and a newline (what `--json` prints).
+pub(crate) fn print_json(value: &impl serde::Serialize) -> Result<(), Error> {
+    print_stdout(&format!(
+        "{}\n",
+        serde_json::to_string(value).expect("a command's result serialises")
+    ))
 }
 
 /// Writes `text` and a newline to stderr.

@@ -90,7 +90,7 @@ impl CoverageOptions {
 }
 
 /// One cell of a coverage table.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Cell {
     /// `mean`, `IQM`, `P(improvement)`, `difference` or `ratio`.
     pub statistic: &'static str,

@@ -62,7 +62,7 @@ impl ReproduceOptions {
 
 /// What one experiment did.
 #[non_exhaustive]
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct ExperimentReport {
     /// The experiment's name.
     pub name: String,
@@ -321,7 +321,7 @@ enum Figure {
 /// What `reproduce` did: each sweep's report, and the work queue's threads, wall time and parallel
 /// efficiency (the CPU time of the runs over the wall time times the threads).
 #[non_exhaustive]
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct ReproduceReport {
     /// What each experiment did, in the queue's order.
     pub experiments: Vec<ExperimentReport>,

@@ -26,7 +26,7 @@ pub struct MergeOptions {
 }
 
 /// What `merge` did.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct MergeReport {
     /// The runs of the sweep.
     pub runs_total: u64,

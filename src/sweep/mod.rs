@@ -85,7 +85,7 @@ impl SweepOptions {
 
 /// What a sweep invocation did.
 #[non_exhaustive]
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct SweepReport {
     /// The runs this shard owns.
     pub runs_in_shard: u64,

@@ -532,3 +532,107 @@ fn variant_axes_sweep_and_match_rgoal_run() {
     assert_eq!(from_run.len(), 4);
     assert_eq!(from_run, run_curve(&out, 7));
 }
+
+/// `sweep --json` and `merge --json` print exactly one JSON object with the documented keys, for a sweep
+/// that runs, one already complete, and the merge of its shards; `coverage --json` the cells of its table.
+#[test]
+fn sweep_merge_and_coverage_json_is_one_object_with_the_documented_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = small_config(dir.path());
+    let object = |out: &std::process::Output| -> serde_json::Map<String, serde_json::Value> {
+        let text = String::from_utf8(out.stdout.clone()).unwrap();
+        assert_eq!(text.lines().count(), 1, "one line: {text}");
+        match serde_json::from_str(&text).unwrap() {
+            serde_json::Value::Object(m) => m,
+            other => panic!("not an object: {other}"),
+        }
+    };
+    let keys = |m: &serde_json::Map<String, serde_json::Value>| m.keys().cloned().collect::<Vec<_>>();
+    let out = dir.path().join("out");
+    let first = object(&sweep(&config, &out, &["--json", "--quiet"]));
+    assert_eq!(
+        keys(&first),
+        [
+            "already_complete",
+            "complete",
+            "done_before",
+            "failed",
+            "first_failure",
+            "grown",
+            "interrupted",
+            "out",
+            "peak_rss_bytes",
+            "ran",
+            "remade",
+            "repaired",
+            "runs_in_shard",
+            "shard",
+            "steps",
+            "threads",
+            "wall_seconds"
+        ]
+    );
+    assert_eq!(first["ran"], 18);
+    assert_eq!(first["runs_in_shard"], 18);
+    assert_eq!(first["complete"], true);
+    assert_eq!(first["shard"], "0/1");
+    assert_eq!(first["steps"], 18 * 20_000);
+    assert_eq!(first["out"], out.to_str().unwrap());
+    let again = object(&sweep(&config, &out, &["--json", "--quiet"]));
+    assert_eq!(again["already_complete"], true);
+    assert_eq!(again["ran"], 0);
+
+    let shards: Vec<_> = (0..2).map(|k| dir.path().join(format!("s{k}"))).collect();
+    for (k, shard) in shards.iter().enumerate() {
+        sweep(&config, shard, &["--shard", &format!("{k}/2"), "--quiet"]);
+    }
+    let merged = dir.path().join("merged");
+    let run = rgoal()
+        .arg("merge")
+        .args(&shards)
+        .arg("--out")
+        .arg(&merged)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let m = object(&run);
+    assert_eq!(
+        keys(&m),
+        [
+            "missing",
+            "missing_ids",
+            "out",
+            "runs_done",
+            "runs_failed",
+            "runs_total",
+            "written"
+        ]
+    );
+    assert_eq!((m["runs_done"].clone(), m["written"].clone()), (18.into(), true.into()));
+
+    let run = rgoal()
+        .args([
+            "coverage",
+            "--simulated",
+            "--sizes",
+            "3,5",
+            "--replications",
+            "20",
+            "--resamples",
+            "50",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let c = object(&run);
+    assert_eq!(keys(&c), ["cells", "replications", "resamples", "seconds"]);
+    let cells = c["cells"].as_array().unwrap();
+    assert!(!cells.is_empty());
+    for cell in cells {
+        let coverage = cell["coverage"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&coverage), "{cell}");
+        assert!(cell["n"] == 3 || cell["n"] == 5, "{cell}");
+    }
+}

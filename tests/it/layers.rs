@@ -282,7 +282,12 @@ fn nothing_points_outside_the_repository() {
         };
         for (n, line) in text.lines().enumerate() {
             if outside.iter().any(|o| line.contains(o.as_str())) {
-                found.push(format!("{}:{}: {}", path.strip_prefix(root).unwrap().display(), n + 1, line.trim()));
+                found.push(format!(
+                    "{}:{}: {}",
+                    path.strip_prefix(root).unwrap().display(),
+                    n + 1,
+                    line.trim()
+                ));
             }
         }
     }

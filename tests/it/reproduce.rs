@@ -173,7 +173,7 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
         .collect();
     let again = std::process::Command::new(env!("CARGO_BIN_EXE_rgoal"))
-        .args(["reproduce", "--quick", "--out"])
+        .args(["reproduce", "--quick", "--json", "--out"])
         .arg(out.path())
         .output()
         .unwrap();
@@ -183,6 +183,18 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
         said.contains("runs already complete") && said.contains("nothing to run"),
         "{said}"
     );
+    // `--json`: one object, each experiment's sweep report in it, every one already complete.
+    let json: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    let experiments = json["experiments"].as_array().unwrap();
+    assert!(experiments.len() >= 7, "{json}");
+    assert!(
+        experiments.iter().all(|e| e["sweep"]["already_complete"] == true),
+        "{json}"
+    );
+    assert!(json["report_page"].as_str().unwrap().ends_with("report.html"));
+    for key in ["out", "seconds", "threads", "wall_seconds", "efficiency"] {
+        assert!(json.get(key).is_some(), "{key} in {json}");
+    }
     for (path, before) in manifests {
         assert_eq!(
             std::fs::read(&path).unwrap(),

@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::figures::figure_format;
 use crate::cli::args::*;
 use crate::cli::error::Error;
-use crate::cli::output::{print_note, print_result, print_stdout};
+use crate::cli::output::{print_json, print_note, print_result, print_stdout};
 use crate::cli::sweep_dirs::{sweep_dir, sweep_inputs};
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, same_output, write_file};
@@ -155,7 +155,24 @@ pub(super) fn cmd_coverage(args: CoverageArgs) -> Result<(), Error> {
         }
         None => coverage::simulated(&opts)?,
     };
-    print_stdout(&coverage::markdown(&cells, &args.sizes))?;
+    if args.json {
+        /// `coverage --json`: the cells of the table, and what they were measured with.
+        #[derive(serde::Serialize)]
+        struct CoverageJson<'a> {
+            replications: usize,
+            resamples: usize,
+            seconds: f64,
+            cells: &'a [coverage::Cell],
+        }
+        print_json(&CoverageJson {
+            replications: args.replications,
+            resamples: args.resamples,
+            seconds: t0.elapsed().as_secs_f64(),
+            cells: &cells,
+        })?;
+    } else {
+        print_stdout(&coverage::markdown(&cells, &args.sizes))?;
+    }
     print_note(&format!(
         "coverage: {} cells of {} replications in {:.1} s",
         cells.len(),

@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::command_line;
 use crate::cli::args::*;
 use crate::cli::error::Error;
-use crate::cli::output::print_note;
+use crate::cli::output::{print_json, print_note};
 use rgoal::base::write_file;
 use rgoal::study::reproduce::{ReproduceOptions, reproduce};
 use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
@@ -34,6 +34,21 @@ pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
         command: command_line(),
     };
     let report = sweep(&spec, &opts)?;
+    if args.json {
+        /// `sweep --json`: where and which shard, then the report's fields.
+        #[derive(serde::Serialize)]
+        struct SweepJson<'a> {
+            out: &'a Path,
+            shard: String,
+            #[serde(flatten)]
+            report: &'a rgoal::sweep::SweepReport,
+        }
+        print_json(&SweepJson {
+            out: &args.out,
+            shard: shard.to_string(),
+            report: &report,
+        })?;
+    }
     if report.already_complete {
         if !args.quiet {
             print_note(&format!(
@@ -132,6 +147,19 @@ pub(super) fn cmd_merge(args: MergeArgs) -> Result<(), Error> {
         command: command_line(),
     };
     let report = merge(&args.dirs, &opts)?;
+    if args.json {
+        /// `merge --json`: where, then the report's fields.
+        #[derive(serde::Serialize)]
+        struct MergeJson<'a> {
+            out: &'a Path,
+            #[serde(flatten)]
+            report: &'a rgoal::sweep::MergeReport,
+        }
+        print_json(&MergeJson {
+            out: &args.out,
+            report: &report,
+        })?;
+    }
     if !report.written {
         return Err(Error::Incomplete(format!(
             "{} of {} runs are in no directory (among them {:?}); nothing was written: merge again when the \
@@ -175,6 +203,23 @@ pub(super) fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
         &page,
         rgoal::report::html(&rgoal::report::reproduction(&opts.out, &opts.configs, opts.quick)?).as_bytes(),
     )?;
+    if args.json {
+        /// `reproduce --json`: where, the page, the whole command's time, then the report's fields.
+        #[derive(serde::Serialize)]
+        struct ReproduceJson<'a> {
+            out: &'a Path,
+            report_page: &'a Path,
+            seconds: f64,
+            #[serde(flatten)]
+            report: &'a rgoal::study::reproduce::ReproduceReport,
+        }
+        print_json(&ReproduceJson {
+            out: &opts.out,
+            report_page: &page,
+            seconds: t0.elapsed().as_secs_f64(),
+            report: &report,
+        })?;
+    }
     if !args.quiet {
         for line in report.summary(&opts, t0.elapsed().as_secs_f64()) {
             print_note(&line)?;
