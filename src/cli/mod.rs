@@ -9,6 +9,7 @@
 //! Errors go to stderr as one line that names the culprit (file:line:column, flag, key or path) and
 //! says how to fix it; [`error`] maps each to its exit status: 2 for bad input, 1 for any other
 //! failure, 130 after Ctrl-C. clap prints help and its own refusals, also with status 2.
+//! The library draws nothing: a sweep's progress comes to `progress`, which draws indicatif's bar.
 
 mod args;
 mod choices;
@@ -17,6 +18,7 @@ mod commands;
 mod doc_commands;
 mod error;
 mod output;
+mod progress;
 mod report;
 mod run_flags;
 mod sweep_dirs;

@@ -19,7 +19,7 @@ use super::variants;
 use crate::base::fs::{DirLock, remove_stale_temps, write_file};
 use crate::base::{ConfigError, FileError};
 use crate::plot::{Format, render_maze};
-use crate::sweep::{QueueReport, Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
+use crate::sweep::{Progress, QueueReport, Shard, SweepOptions, SweepReport, SweepSpec, create_out_dir, sweep_queue};
 use crate::world::{Env, Maze};
 
 /// How to reproduce.
@@ -33,8 +33,6 @@ pub struct ReproduceOptions {
     pub threads: Option<usize>,
     /// Where the sweep configs are.
     pub configs: PathBuf,
-    /// No progress bars.
-    pub quiet: bool,
     /// The command line, for the manifests.
     pub command: String,
     /// Run only these experiments (names of [`experiments`], `LANDMARK_USE`, `VARIANTS` and the
@@ -73,8 +71,8 @@ pub struct ExperimentReport {
 }
 
 /// Runs every experiment into `out/<name>/` (resuming what is there) and draws `out/<name>.png`, then
-/// `out/maze.png` and `out/route.png`.
-pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError> {
+/// `out/maze.png` and `out/route.png`. The queue's progress goes to `progress` (`()` shows nothing).
+pub fn reproduce(opts: &ReproduceOptions, progress: &impl Progress) -> Result<ReproduceReport, StudyError> {
     let plan = Plan::load(opts)?;
     let env = load_drawn_maps(plan.landmark_use.as_ref())?;
     // One reproduce per output directory at a time; each experiment's sweep locks its own as well.
@@ -82,7 +80,7 @@ pub fn reproduce(opts: &ReproduceOptions) -> Result<ReproduceReport, StudyError>
     let _lock = DirLock::acquire(&opts.out)?;
     remove_stale_temps(&opts.out);
     let items = plan.queue_items();
-    let ran = run_queue(opts, &plan, &items)?;
+    let ran = run_queue(opts, &plan, &items, progress)?;
     if ran.reports.iter().any(|r| r.interrupted) {
         let done: u64 = ran.reports.iter().map(|r| r.done_before + r.ran).sum();
         let total: u64 = ran.reports.iter().map(|r| r.runs_in_shard).sum();
@@ -225,14 +223,17 @@ struct QueueItem<'a> {
 /// Runs every run of every sweep in one work queue, the longest first; each figure is drawn as soon as
 /// its sweep is over (the variants' and the baselines' figures when the last sweep of theirs is). A figure that fails stops
 /// nothing but is the error returned.
-fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Result<QueueReport, StudyError> {
+fn run_queue(
+    opts: &ReproduceOptions,
+    plan: &Plan,
+    items: &[QueueItem],
+    progress: &impl Progress,
+) -> Result<QueueReport, StudyError> {
     let sweep_opts: Vec<SweepOptions> = items
         .iter()
         .map(|item| SweepOptions {
             out: opts.out.join(&item.name),
-            threads: opts.threads,
             shard: Shard::ALL,
-            quiet: opts.quiet,
             fail_fast: false,
             limit: None,
             repair: false,
@@ -270,7 +271,7 @@ fn run_queue(opts: &ReproduceOptions, plan: &Plan, items: &[QueueItem]) -> Resul
             draw_failure.lock().expect("not poisoned").get_or_insert(e);
         }
     };
-    let ran = sweep_queue(&queue, opts.threads, opts.quiet, draw)?;
+    let ran = sweep_queue(&queue, opts.threads, progress, draw)?;
     if let Some(e) = draw_failure.into_inner().expect("not poisoned") {
         return Err(e);
     }

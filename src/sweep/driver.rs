@@ -9,6 +9,7 @@ use std::time::Instant;
 use super::error::SweepError;
 use super::live::Live;
 use super::open::{Stage, open_sweep};
+use super::progress::Progress;
 use super::spec::SweepSpec;
 use super::{SweepOptions, SweepReport};
 use crate::run::BATCH;
@@ -24,7 +25,7 @@ use crate::run::BATCH;
 /// let config = "map = \"four-rooms.txt\"\nsteps = 20000\nbin = 10000\nseeds = 2\ndepth = [0, 4]\n";
 /// let spec = SweepSpec::parse(config, maps.as_ref())?;
 /// let out = std::env::temp_dir().join(format!("rgoal-sweep-example-{}", std::process::id()));
-/// let report = sweep(&spec, &SweepOptions { threads: Some(1), ..SweepOptions::new(&out) })?;
+/// let report = sweep(&spec, &SweepOptions::new(&out))?;
 /// assert!(report.complete);
 /// assert_eq!(report.ran, 4); // 2 grid points x 2 seeds
 /// // summary.csv: a header, then one row per grid point and score window.
@@ -35,8 +36,11 @@ use crate::run::BATCH;
 /// std::fs::remove_dir_all(&out)?;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+///
+/// It runs on rayon's default threads (`RAYON_NUM_THREADS`, else every core) and shows nothing;
+/// [`sweep_queue`] of one sweep chooses the threads and tells its progress.
 pub fn sweep(spec: &SweepSpec, opts: &SweepOptions) -> Result<SweepReport, SweepError> {
-    let mut queue = sweep_queue(&[(spec, opts)], opts.threads, opts.quiet, |_, _| {})?;
+    let mut queue = sweep_queue(&[(spec, opts)], None, &(), |_, _| {})?;
     Ok(queue.reports.pop().expect("one sweep, one report"))
 }
 
@@ -67,12 +71,12 @@ impl QueueReport {
 /// episodes per real one), so that no thread idles behind the last long runs of one sweep while another
 /// sweep has work. Each sweep behaves as [`sweep`] alone would (its directory, lock, journal, resume and
 /// files; its `limit`, `repair` and `fail_fast`); `done(i, report)` is called as soon as sweep `i` is
-/// over, from the thread that finished it (a sweep already complete at once). The threads and the
-/// progress bar are the queue's: `threads` (else rayon's default) and `quiet`.
+/// over, from the thread that finished it (a sweep already complete at once). The queue runs on
+/// `threads` (`None`: rayon's default) and tells `progress` how it goes.
 pub fn sweep_queue(
     sweeps: &[(&SweepSpec, &SweepOptions)],
     threads: Option<usize>,
-    quiet: bool,
+    progress: &impl Progress,
     done: impl Fn(usize, &SweepReport) + Sync,
 ) -> Result<QueueReport, SweepError> {
     let t0 = Instant::now();
@@ -105,7 +109,7 @@ pub fn sweep_queue(
         l.batches_left
             .store(l.todo.chunks(BATCH).count() as u64, Ordering::Relaxed);
     }
-    let bar = progress_bar(live.iter().map(|(_, l)| l.todo.len() as u64).sum(), quiet);
+    progress.start(live.iter().map(|(_, l)| l.todo.len() as u64).sum());
     let finished: Vec<Mutex<Option<Result<SweepReport, SweepError>>>> = live.iter().map(|_| Mutex::new(None)).collect();
     let end = |k: usize| {
         let (i, l) = &live[k];
@@ -137,7 +141,7 @@ pub fn sweep_queue(
                     let l = &live[k].1;
                     // The thread's CPU time in the batch (its wall time where the system does not say).
                     let (t, cpu) = (Instant::now(), crate::base::os::thread_cpu_nanos());
-                    l.run_batch(chunk, &bar);
+                    l.run_batch(chunk, progress);
                     let used = match (cpu, crate::base::os::thread_cpu_nanos()) {
                         (Some(a), Some(b)) => b.saturating_sub(a),
                         _ => t.elapsed().as_nanos() as u64,
@@ -146,7 +150,7 @@ pub fn sweep_queue(
                     l.busy_nanos.fetch_add(used, Ordering::Relaxed);
                     let steps: u64 = live.iter().map(|(_, l)| l.steps.load(Ordering::Relaxed)).sum();
                     let secs = t0.elapsed().as_secs_f64().max(1e-9);
-                    bar.set_message(format!("{:.1} M steps/s", steps as f64 / secs / 1e6));
+                    progress.rate(steps as f64 / secs);
                     if l.batches_left.fetch_sub(1, Ordering::AcqRel) == 1 {
                         end(k);
                     }
@@ -155,7 +159,7 @@ pub fn sweep_queue(
         }
     });
     drop(in_flight);
-    bar.finish_and_clear();
+    progress.finish();
     for ((i, _), f) in live.iter().zip(finished) {
         let report = f.into_inner().expect("not poisoned").expect("every live sweep ends")?;
         reports[*i] = Some(report);
@@ -166,19 +170,4 @@ pub fn sweep_queue(
         wall_seconds: t0.elapsed().as_secs_f64(),
         busy_seconds: busy_nanos.into_inner() as f64 / 1e9,
     })
-}
-
-fn progress_bar(total: u64, quiet: bool) -> indicatif::ProgressBar {
-    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-    // The stderr target draws nothing when stderr is not a terminal.
-    let target = if quiet {
-        ProgressDrawTarget::hidden()
-    } else {
-        ProgressDrawTarget::stderr()
-    };
-    let bar = ProgressBar::with_draw_target(Some(total), target);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {msg}  ETA {eta}").expect("the template is valid"),
-    );
-    bar
 }

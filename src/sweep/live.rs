@@ -11,6 +11,7 @@ use super::files::{Entries, runs_csv_rows, write_outputs};
 use super::journal::{self, Entry, Status};
 use super::journal::{bad_journal, fits};
 use super::manifest::{self, Manifest};
+use super::progress::Progress;
 use super::spec::{GridPoint, RunsFormat, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
@@ -66,7 +67,7 @@ impl Live<'_> {
         &self,
         run_id: u64,
         outcome: Result<crate::run::record::RunRecord, String>,
-        bar: &indicatif::ProgressBar,
+        progress: &impl Progress,
     ) {
         let point = &self.points[(run_id / self.spec.seeds) as usize];
         let entry = match outcome {
@@ -101,12 +102,12 @@ impl Live<'_> {
             return;
         }
         self.ran.fetch_add(1, Ordering::Relaxed);
-        bar.inc(1);
+        progress.run_done();
     }
 
     /// Runs one batch of runs interleaved (a table each, freed when its run is over), unless the sweep
     /// or the process was told to stop.
-    pub(crate) fn run_batch(&self, chunk: &[u64], bar: &indicatif::ProgressBar) {
+    pub(crate) fn run_batch(&self, chunk: &[u64], progress: &impl Progress) {
         if self.stop.load(Ordering::Relaxed) || crate::base::interrupt::requested() {
             return;
         }
@@ -127,14 +128,14 @@ impl Live<'_> {
                 reported[i] = true;
                 // A run cut short by Ctrl-C leaves no trace: a resume runs it again.
                 if !matches!(r, Err(RunError::Interrupted { .. })) {
-                    self.record_run(chunk[i], r.map_err(|e| e.to_string()), bar);
+                    self.record_run(chunk[i], r.map_err(|e| e.to_string()), progress);
                 }
             })
         }));
         if let Err(panic) = outcome {
             let why = format!("internal error (a bug in rgoal): {}", panic_text(&panic));
             for (&run_id, _) in chunk.iter().zip(&reported).filter(|(_, r)| !**r) {
-                self.record_run(run_id, Err(why.clone()), bar);
+                self.record_run(run_id, Err(why.clone()), progress);
             }
         }
     }

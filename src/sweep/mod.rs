@@ -13,7 +13,7 @@
 //! `bounds.rs` its limits, `format.rs` its `format` key), `open.rs` opens a sweep (its maps, its locked
 //! directory, growth by `grow.rs`, the resume from its journal), `live.rs` is an open sweep with runs to
 //! do (each run's lines as it ends, the files at the end), `driver.rs` runs one sweep or a queue of
-//! several on one pool,
+//! several on one pool, telling its progress to a `Progress` (`progress.rs`),
 //! `journal.rs` and `manifest.rs` are the directory's record, `files.rs` makes the output files from the
 //! journal, `verify.rs` says whether they are still what it made (for a reader, and for `sweep` opening a
 //! complete directory), `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
@@ -31,6 +31,7 @@ mod maps;
 mod merge;
 mod open;
 mod presentation;
+mod progress;
 mod shard;
 pub(crate) mod spec;
 pub(crate) mod verify;
@@ -43,6 +44,7 @@ pub use error::SweepError;
 pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
 pub(crate) use open::create_out_dir;
+pub use progress::Progress;
 pub use shard::Shard;
 pub use spec::{GridPoint, PlotSpec, ReportSpec, RunsFormat, SweepSpec};
 
@@ -51,12 +53,8 @@ pub use spec::{GridPoint, PlotSpec, ReportSpec, RunsFormat, SweepSpec};
 pub struct SweepOptions {
     /// The sweep's directory.
     pub out: PathBuf,
-    /// Worker threads; `None` for rayon's default (`RAYON_NUM_THREADS`, else every core).
-    pub threads: Option<usize>,
     /// The share of the runs to run (every run by default).
     pub shard: Shard,
-    /// Show no progress bar.
-    pub quiet: bool,
     /// Stop at the first failed run.
     pub fail_fast: bool,
     /// Run at most this many of the remaining runs, then stop as if interrupted (resumable).
@@ -68,13 +66,11 @@ pub struct SweepOptions {
 }
 
 impl SweepOptions {
-    /// Every run of the sweep into `out`, on rayon's default threads, with no progress bar.
+    /// Every run of the sweep into `out`.
     pub fn new(out: impl Into<PathBuf>) -> SweepOptions {
         SweepOptions {
             out: out.into(),
-            threads: None,
             shard: Shard::ALL,
-            quiet: true,
             fail_fast: false,
             limit: None,
             repair: false,

@@ -21,13 +21,10 @@ fn sweeps_in_one_queue_write_the_files_each_writes_alone() {
     let a = spec("steps = 20_000\nbin = 2_000\nseeds = 3\ndepth = [0, 4]\n");
     // Longer runs with thought-mode: the queue starts them first.
     let b = spec("steps = 40_000\nbin = 4_000\nseeds = 2\ndepth = [2, 100]\nthink = [0, 2]\n");
-    let opts = |name: &str| SweepOptions {
-        threads: Some(2),
-        ..SweepOptions::new(dir.path().join(name))
-    };
+    let opts = |name: &str| SweepOptions::new(dir.path().join(name));
     let (qa, qb) = (opts("queue-a"), opts("queue-b"));
     let ended = Mutex::new(Vec::new());
-    let queue = sweep_queue(&[(&a, &qa), (&b, &qb)], Some(2), true, |i, r| {
+    let queue = sweep_queue(&[(&a, &qa), (&b, &qb)], Some(2), &(), |i, r| {
         ended.lock().unwrap().push((i, r.complete));
     })
     .unwrap();
@@ -48,6 +45,6 @@ fn sweeps_in_one_queue_write_the_files_each_writes_alone() {
         }
     }
     // Again: both complete, nothing runs, and each is reported as already complete.
-    let again = sweep_queue(&[(&a, &qa), (&b, &qb)], Some(2), true, |_, _| {}).unwrap();
+    let again = sweep_queue(&[(&a, &qa), (&b, &qb)], Some(2), &(), |_, _| {}).unwrap();
     assert!(again.reports.iter().all(|r| r.already_complete && r.ran == 0));
 }

@@ -7,9 +7,10 @@ use super::command_line;
 use crate::cli::args::*;
 use crate::cli::error::Error;
 use crate::cli::output::{print_json, print_note};
+use crate::cli::progress::Bar;
 use rgoal::base::write_file;
 use rgoal::study::reproduce::{ReproduceOptions, reproduce};
-use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep};
+use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep_queue};
 
 pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
     let shard = args.shard.unwrap_or(Shard::ALL);
@@ -25,15 +26,14 @@ pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
     }
     let opts = SweepOptions {
         out: args.out.clone(),
-        threads: args.threads,
         shard,
-        quiet: args.quiet,
         fail_fast: args.fail_fast,
         limit: args.limit,
         repair: args.repair,
         command: command_line(),
     };
-    let report = sweep(&spec, &opts)?;
+    let mut queue = sweep_queue(&[(&spec, &opts)], args.threads, &Bar::new(args.quiet), |_, _| {})?;
+    let report = queue.reports.pop().expect("one sweep, one report");
     if args.json {
         /// `sweep --json`: where and which shard, then the report's fields.
         #[derive(serde::Serialize)]
@@ -190,13 +190,12 @@ pub(super) fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
         quick: args.quick,
         threads: args.threads,
         configs: args.configs,
-        quiet: args.quiet,
         command: command_line(),
         only: args.only,
         all: args.all,
     };
     let t0 = Instant::now();
-    let report = reproduce(&opts)?;
+    let report = reproduce(&opts, &Bar::new(args.quiet))?;
     // The page of everything the directory holds, beside its figures.
     let page = opts.out.join("report.html");
     write_file(
