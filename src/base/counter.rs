@@ -10,7 +10,7 @@
 //! get distinct numbers. The noise is 0.01 wide and only breaks the ties of equal initial values; a
 //! bijective hash with good avalanche is more than that needs, and it runs 8 lanes at a time.
 
-use rand::Rng;
+use rand_core::Rng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The key of a counter-based stream (see the module's doc).

@@ -7,7 +7,7 @@
 //! here rather than taken from `rand`'s distributions so that a result does not change when a dependency
 //! changes its sampling algorithms.
 
-use rand::{Rng, SeedableRng};
+use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// One step of SplitMix64 (Steele, Lea, Flood 2014), the generator recommended for seeding xoshiro.

@@ -4,7 +4,7 @@
 //! transition window, where some seeds have converged and some have not), or from a large pool of real
 //! runs whose mean stands for the truth (`coverage_from_pool`).
 
-use rand::Rng;
+use rand_core::Rng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use super::interval::MeanInterval;
