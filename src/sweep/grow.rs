@@ -16,9 +16,10 @@ use std::path::Path;
 use super::error::SweepError;
 use super::journal::{self, Entry};
 use super::journal::{bad_journal, fits};
+use super::keys::is_runs_key;
 use super::manifest::Manifest;
 use super::shard::Shard;
-use super::spec::{SweepSpec, is_runs_key};
+use super::spec::SweepSpec;
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
 

@@ -7,8 +7,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::bounds::{MANIFEST_ROOM, MAX_MANIFEST_BYTES};
+use super::keys::{EVALUATION_KEYS, OUTPUT_KEYS, is_runs_key};
 use super::shard::Shard;
-use super::spec::{EVALUATION_KEYS, OUTPUT_KEYS, SweepSpec, is_runs_key};
+use super::spec::SweepSpec;
 use crate::base::ConfigError;
 use crate::base::fs::read_input_if_any;
 use crate::base::hash::FileSum;

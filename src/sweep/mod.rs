@@ -9,8 +9,9 @@
 //! shards, and at the end every output file is made from it in run order and written atomically, so
 //! the files are byte-identical whatever the thread count, the shard split or the interruptions.
 //!
-//! The files: `spec.rs` reads a config into a grid (`maps.rs` its `map` key, generated maps included,
-//! `bounds.rs` its limits, `format.rs` its `format` key), `open.rs` opens a sweep (its maps, its locked
+//! The files: `spec.rs` reads a config into a grid (`keys.rs` its keys beside the run parameters and how
+//! each value is read, `maps.rs` its `map` key, generated maps included, `bounds.rs` its limits,
+//! `format.rs` its `format` key), `open.rs` opens a sweep (its maps, its locked
 //! directory, growth by `grow.rs`, the resume from its journal), `live.rs` is an open sweep with runs to
 //! do (each run's lines as it ends, the files at the end), `driver.rs` runs one sweep or a queue of
 //! several on one pool, telling its progress to a `Progress` (`progress.rs`),
@@ -25,6 +26,7 @@ pub(crate) mod files;
 mod format;
 mod grow;
 pub(crate) mod journal;
+mod keys;
 mod live;
 pub mod manifest;
 mod maps;
