@@ -35,19 +35,7 @@ pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
     let mut queue = sweep_queue(&[(&spec, &opts)], args.threads, &Bar::new(args.quiet), |_, _| {})?;
     let report = queue.reports.pop().expect("one sweep, one report");
     if args.json {
-        /// `sweep --json`: where and which shard, then the report's fields.
-        #[derive(serde::Serialize)]
-        struct SweepJson<'a> {
-            out: &'a Path,
-            shard: String,
-            #[serde(flatten)]
-            report: &'a rgoal::sweep::SweepReport,
-        }
-        print_json(&SweepJson {
-            out: &args.out,
-            shard: shard.to_string(),
-            report: &report,
-        })?;
+        print_sweep_json(&args.out, shard, &report)?;
     }
     if report.already_complete {
         if !args.quiet {
@@ -112,6 +100,22 @@ pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
         }
     }
     Ok(())
+}
+
+/// `sweep --json`: where and which shard, then the report's fields (docs/runs-and-sweeps.md).
+fn print_sweep_json(out: &Path, shard: Shard, report: &rgoal::sweep::SweepReport) -> Result<(), Error> {
+    #[derive(serde::Serialize)]
+    struct SweepJson<'a> {
+        out: &'a Path,
+        shard: String,
+        #[serde(flatten)]
+        report: &'a rgoal::sweep::SweepReport,
+    }
+    print_json(&SweepJson {
+        out,
+        shard: shard.to_string(),
+        report,
+    })
 }
 
 /// The notes of a sweep whose journal `--repair` mended, or whose files were made again for a changed
