@@ -4,6 +4,8 @@
 
 use plotters::prelude::*;
 
+use super::Colour;
+
 /// One setting's curve: (step, mean, ci_low, ci_high) per window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Series {
@@ -12,7 +14,7 @@ pub struct Series {
     /// (x, mean, interval low, interval high), in order of x.
     pub points: Vec<(f64, f64, f64, f64)>,
     /// Its colour, when it must be the same in every panel of a figure; else its place in the palette.
-    pub colour: Option<RGBColor>,
+    pub colour: Option<Colour>,
     /// Its style (colour and dash, one of 32), when it must be the same in every panel of a grid (a
     /// series of one label); else its place among the chart's series.
     pub style: Option<usize>,
@@ -22,7 +24,7 @@ impl Series {
     /// How the series is drawn as the chart's `i`-th: its colour, else its style, else the `i`-th style.
     pub(crate) fn style_at(&self, i: usize) -> (RGBColor, super::style::Dash) {
         match (self.colour, self.style) {
-            (Some(c), _) => (c, super::style::Dash::Solid),
+            (Some(c), _) => (c.into(), super::style::Dash::Solid),
             (None, Some(k)) => super::style::line_style(k),
             (None, None) => super::style::line_style(i),
         }

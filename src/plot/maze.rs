@@ -187,7 +187,7 @@ fn stretch_colour(r: &RouteTrace, s: &Stretch) -> RGBColor {
             seen.push(t.subgoal);
         }
     }
-    colour(seen.iter().position(|&l| l == s.subgoal).unwrap_or(0) % 7)
+    colour(seen.iter().position(|&l| l == s.subgoal).unwrap_or(0) % 7).into()
 }
 
 fn draw_route<DB: DrawingBackend>(

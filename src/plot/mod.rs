@@ -17,7 +17,7 @@ pub(crate) mod panels;
 mod style;
 
 use plotters::style::FontStyle;
-pub use plotters::style::RGBColor;
+pub(crate) use plotters::style::RGBColor;
 
 pub use chart::{render_curves, render_curves_as};
 pub use curves::{CurveFigure, Series};
@@ -47,19 +47,29 @@ pub(crate) fn register_fonts() {
 /// the rest darkened so that every line has at least 3:1 contrast with the background (WCAG's
 /// minimum for a graphic's parts): their orange (2.2:1) is an ochre, their sky blue (2.3:1) a wine and
 /// their yellow (1.3:1) a grey; black last.
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),   // blue
-    RGBColor(213, 94, 0),    // vermillion
-    RGBColor(0, 158, 115),   // bluish green
-    RGBColor(204, 121, 167), // reddish purple
-    RGBColor(160, 110, 0),   // ochre
-    RGBColor(136, 34, 85),   // wine
-    RGBColor(110, 110, 110), // grey
-    RGBColor(0, 0, 0),       // black
+pub const PALETTE: [Colour; 8] = [
+    Colour(0, 114, 178),   // blue
+    Colour(213, 94, 0),    // vermillion
+    Colour(0, 158, 115),   // bluish green
+    Colour(204, 121, 167), // reddish purple
+    Colour(160, 110, 0),   // ochre
+    Colour(136, 34, 85),   // wine
+    Colour(110, 110, 110), // grey
+    Colour(0, 0, 0),       // black
 ];
 
+/// A colour of a figure: its red, green and blue, 0 to 255 (plotters' own type stays inside this layer).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Colour(pub u8, pub u8, pub u8);
+
+impl From<Colour> for RGBColor {
+    fn from(c: Colour) -> RGBColor {
+        RGBColor(c.0, c.1, c.2)
+    }
+}
+
 /// The colour of series `i`.
-pub fn colour(i: usize) -> RGBColor {
+pub fn colour(i: usize) -> Colour {
     PALETTE[i % PALETTE.len()]
 }
 

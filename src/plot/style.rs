@@ -9,7 +9,7 @@ use super::colour;
 /// lines, then again dashed, then with short dashes, then dotted, so that up to 32 series differ.
 pub(crate) fn line_style(i: usize) -> (RGBColor, Dash) {
     const DASHES: [Dash; 4] = [Dash::Solid, Dash::Long, Dash::Short, Dash::Dotted];
-    (colour(i), DASHES[(i / super::PALETTE.len()) % DASHES.len()])
+    (colour(i).into(), DASHES[(i / super::PALETTE.len()) % DASHES.len()])
 }
 
 /// A line's dash pattern.

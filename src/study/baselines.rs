@@ -27,7 +27,7 @@ use super::metric::Metric;
 use super::select::numeric_order;
 use crate::export::ParamColumns;
 use crate::export::sweep::{MetricsRow, SummaryRow};
-use crate::plot::{CurveFigure, PanelFigure, RGBColor, Series, colour, render_panels};
+use crate::plot::{Colour, CurveFigure, PanelFigure, Series, colour, render_panels};
 use crate::run::Phase;
 use crate::sweep::SweepSpec;
 
@@ -325,7 +325,7 @@ fn curve_panels(methods: &[AtBest], pretrains: &[String]) -> Result<(Vec<CurveFi
     names.sort_unstable();
     let colour_of = |name: &str| match names.iter().position(|n| *n == name) {
         Some(k) => colour(k),
-        None => RGBColor(90, 90, 90),
+        None => Colour(90, 90, 90),
     };
     let mut panels = Vec::new();
     let mut drawn = Vec::new();

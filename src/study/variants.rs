@@ -10,7 +10,7 @@ use super::best::best_of;
 use super::family::Family;
 use super::inputs::read_summary;
 use crate::export::sweep::SummaryRow;
-use crate::plot::{CurveFigure, PanelFigure, RGBColor, Series, render_panels};
+use crate::plot::{Colour, CurveFigure, PanelFigure, Series, render_panels};
 use crate::sweep::SweepSpec;
 
 /// The name of the switch that is the paper's agent, drawn in every panel.
@@ -45,7 +45,7 @@ pub(crate) fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<
     let seeds = summaries.iter().flatten().map(|r| r.n).max().unwrap_or(0);
     let fewest = summaries.iter().flatten().map(|r| r.n).min().unwrap_or(0);
     let interval = sweeps[0].1.interval;
-    let curve = |rows: &[SummaryRow], depth: &str, label: String, colour: RGBColor| Series {
+    let curve = |rows: &[SummaryRow], depth: &str, label: String, colour: Colour| Series {
         label,
         colour: Some(colour),
         style: None,
@@ -65,7 +65,7 @@ pub(crate) fn figures(dir: &Path, sweeps: &[(String, SweepSpec)]) -> Result<Vec<
                 let mut panel = CurveFigure::new(
                     name.clone(),
                     vec![
-                        curve(&summaries[0], depth, "the paper's agent".into(), RGBColor(90, 90, 90)),
+                        curve(&summaries[0], depth, "the paper's agent".into(), Colour(90, 90, 90)),
                         curve(rows, depth, name.clone(), crate::plot::PALETTE[0]),
                     ],
                 );

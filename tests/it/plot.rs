@@ -17,7 +17,7 @@ fn colours(img: &image::RgbImage) -> HashSet<[u8; 3]> {
     img.pixels().map(|p| p.0).collect()
 }
 
-fn has(img: &image::RgbImage, c: plotters::style::RGBColor) -> bool {
+fn has(img: &image::RgbImage, c: rgoal::plot::Colour) -> bool {
     img.pixels().any(|p| p.0 == [c.0, c.1, c.2])
 }
 
