@@ -20,10 +20,11 @@ use std::path::PathBuf;
 use serde::Serialize;
 
 use super::StudyError;
-use super::compare::{CompareOptions, Compared, Comparison, Estimate, compare_rows, read_joined};
+use super::compare::{CompareOptions, Compared, Comparison, Estimate, compare_rows};
 use super::compare_stats::{EffectBasis, Layout, percentile_interval};
 use super::compare_view::number;
 use super::select::{distinct, numeric_order};
+use super::select::{filtered_rows, read_joined, strata_of, stratum_text};
 use crate::base::ConfigError;
 use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;
@@ -81,9 +82,9 @@ pub fn contrasts(dirs: &[PathBuf], opts: &CompareOptions, key: &str) -> Result<V
         .into());
     }
     let rows = read_joined(dirs, opts.metric)?;
-    let rows = super::compare::filtered_rows(&rows, opts, &[key])?;
+    let rows = filtered_rows(&rows, &opts.by, &opts.within, &opts.filters, &[key])?;
     let mut out = Vec::new();
-    for (within, these) in super::compare::strata_of(&rows, &opts.within) {
+    for (within, these) in strata_of(&rows, &opts.within) {
         let levels = numeric_order(distinct(these.iter().filter_map(|r| r.params.get(key))));
         if levels.len() < 2 {
             return Err(ConfigError::option(
@@ -177,13 +178,7 @@ pub fn to_human(found: &[Contrast]) -> String {
 fn stratum_words(within: &[(String, String)]) -> String {
     match within {
         [] => String::new(),
-        w => format!(
-            " within {}",
-            w.iter()
-                .map(|(k, v)| format!("{k} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        w => format!(" within {}", stratum_text(w)),
     }
 }
 

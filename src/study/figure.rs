@@ -16,7 +16,7 @@ use super::select::distinct;
 use super::sweep_curves::{curves, joined_summary, main_clock_curves, manifest_interval};
 pub use super::sweep_curves::{point_label, sweep_figure};
 
-use super::compare::read_joined;
+use super::select::read_joined;
 use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
 use crate::export::sweep::MetricsRow;

@@ -2,10 +2,11 @@
 //!
 //! - **Reading and checking a sweep's files, and their statistics** (analysis): `inputs` (the files of a
 //!   sweep directory the analysis commands read, checked against its journal), `metric` (the per-run
-//!   metrics of `metrics.csv`), `select` (which runs go together), `compare` with `compare_stats` (an
-//!   axis's values compared as rliable recommends: `rgoal compare`), `contrast` (interactions), `agree`
-//!   (whether two runs of one sweep agree: `rgoal agree`), `coverage` (the measured coverage of every
-//!   interval: `rgoal coverage`), `tidy` (numbers as a data frame takes them).
+//!   metrics of `metrics.csv`), `select` (which runs go together: directories joined, filters, strata),
+//!   `compare` with `compare_stats` (an axis's values compared as rliable recommends: `rgoal compare`),
+//!   `contrast` (interactions), `agree` (whether two runs of one sweep agree: `rgoal agree`), `coverage`
+//!   (the measured coverage of every interval: `rgoal coverage`), `tidy` (numbers as a data frame takes
+//!   them).
 //! - **Figures from sweep data** (what `rgoal plot` and the report draw): `figure` (plot's options checked
 //!   against the sweep), `plotted` (the three kinds and their numbers), `sweep_curves` and
 //!   `layout_curves` (learning curves, over seeds and over layouts), `final_score` (a per-run metric
