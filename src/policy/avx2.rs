@@ -10,6 +10,7 @@
 use core::arch::x86_64::*;
 
 use super::exp::{C1, C2, C3, C4, C5, EXP_CEIL, EXP_FLOOR};
+use super::simd_draws::split_chunk;
 use super::weights::Chunk;
 use super::{LANES, Lanes};
 
@@ -175,15 +176,7 @@ pub(crate) fn expectation_weights(w: &[Chunk], moves: &Lanes, calls: &[f32]) -> 
     let (mut total, mut weighted) = (0.0f32, 0.0f32);
     for (k, c) in w.iter().enumerate() {
         let wv = load(&c.0);
-        let q = if k == 0 {
-            load(moves)
-        } else {
-            load(
-                calls[(k - 1) * LANES..k * LANES]
-                    .try_into()
-                    .expect("call rows are read in whole chunks"),
-            )
-        };
+        let q = load(split_chunk(moves, calls, k));
         total += sum8v(wv);
         // w Q where w > 0, else 0: never 0 * -inf.
         weighted += sum8v(_mm256_and_ps(

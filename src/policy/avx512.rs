@@ -12,6 +12,7 @@
 use core::arch::x86_64::*;
 
 use super::avx2::{exp8v, load, max8v};
+use super::simd_draws::split_chunk;
 use super::weights::Chunk;
 use super::{LANES, Lanes};
 
@@ -139,21 +140,12 @@ pub(crate) fn sample_weights(w: &[Chunk], u: f32) -> usize {
 #[inline]
 pub(crate) fn expectation_weights(w: &[Chunk], moves: &Lanes, calls: &[f32]) -> f32 {
     debug_assert_eq!(calls.len(), (w.len() - 1) * LANES);
-    let chunk = |k: usize| -> &Lanes {
-        if k == 0 {
-            moves
-        } else {
-            calls[(k - 1) * LANES..k * LANES]
-                .try_into()
-                .expect("call rows are read in whole chunks")
-        }
-    };
     let zero = _mm512_setzero_ps();
     let (mut total, mut weighted) = (0.0f32, 0.0f32);
     let (pairs, tail) = w.as_chunks::<2>();
     for (k, [a, b]) in pairs.iter().enumerate() {
         let wv = load2(&a.0, &b.0);
-        let q = load2(chunk(2 * k), chunk(2 * k + 1));
+        let q = load2(split_chunk(moves, calls, 2 * k), split_chunk(moves, calls, 2 * k + 1));
         // w Q where w > 0, else 0: never 0 * -inf.
         let x = _mm512_maskz_mul_ps(_mm512_cmp_ps_mask::<_CMP_GT_OQ>(wv, zero), wv, q);
         let ((ta, tb), (xa, xb)) = (sum8x2(wv), sum8x2(x));
@@ -164,7 +156,7 @@ pub(crate) fn expectation_weights(w: &[Chunk], moves: &Lanes, calls: &[f32]) -> 
     }
     if let [c] = tail {
         let wv = load(&c.0);
-        let q = load(chunk(2 * pairs.len()));
+        let q = load(split_chunk(moves, calls, 2 * pairs.len()));
         let x = _mm256_maskz_mul_ps(_mm256_cmp_ps_mask::<_CMP_GT_OQ>(wv, _mm256_setzero_ps()), wv, q);
         total += super::avx2::sum8v(wv);
         weighted += super::avx2::sum8v(x);

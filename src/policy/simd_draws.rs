@@ -66,12 +66,12 @@ pub fn sample8(q: &Lanes, beta: f32, u: f32) -> usize {
     }
 }
 
-/// Chunk k of the row [moves | calls] (calls in whole chunks).
+/// Chunk k of the row [moves | calls] (calls in whole chunks): what every width's expectation reads.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
-fn split_chunk(moves: &Lanes, calls: &[f32], k: usize) -> Lanes {
+pub(crate) fn split_chunk<'a>(moves: &'a Lanes, calls: &'a [f32], k: usize) -> &'a Lanes {
     if k == 0 {
-        *moves
+        moves
     } else {
         calls[(k - 1) * LANES..k * LANES]
             .try_into()
@@ -132,7 +132,7 @@ pub fn expectation_weights(w: &[Chunk], moves: &Lanes, calls: &[f32]) -> f32 {
     let (mut total, mut weighted) = (0.0f32, 0.0f32);
     for (k, c) in w.iter().enumerate() {
         let (wl, wh) = simd::load(&c.0);
-        let (ql, qh) = simd::load(&split_chunk(moves, calls, k));
+        let (ql, qh) = simd::load(split_chunk(moves, calls, k));
         total += simd::sum8v(wl, wh);
         // SAFETY: SSE2 is always available on x86_64.
         unsafe {
