@@ -70,14 +70,7 @@ fn softmax(c: &mut Criterion) {
         let (m, g) = row_of(i);
         cache.rebuild(m, g, r);
     }
-    let calls: Vec<Vec<f32>> = wide
-        .iter()
-        .map(|r| {
-            let mut c = r[8..].to_vec();
-            c.resize(24, 0.0);
-            c
-        })
-        .collect();
+    let calls = call_chunks(&wide);
     g.bench_function("draw, 28 actions, stored weights (definition)", |b| {
         b.iter(|| {
             i = (i + 1) & 255;
@@ -130,7 +123,13 @@ fn lanes(c: &mut Criterion) {
     for (i, r) in wide.iter().enumerate() {
         cache.rebuild(Landmark((i / 20) as u32), Landmark((i % 20) as u32), r);
     }
-    let data = LaneData { eight, wide, cache };
+    let calls = call_chunks(&wide);
+    let data = LaneData {
+        eight,
+        wide,
+        calls,
+        cache,
+    };
     lane_width(&mut g, Portable, &data);
     #[cfg(target_arch = "x86_64")]
     {
@@ -147,7 +146,20 @@ fn lanes(c: &mut Criterion) {
 struct LaneData {
     eight: Vec<[f32; 8]>,
     wide: Vec<Vec<f32>>,
+    /// The calls of each wide row in whole chunks, as the kernel reads them.
+    calls: Vec<Vec<f32>>,
     cache: RowWeights,
+}
+
+/// The 20 calls of each 28-action row padded to whole chunks (24), as the kernel's call rows are read.
+fn call_chunks(wide: &[Vec<f32>]) -> Vec<Vec<f32>> {
+    wide.iter()
+        .map(|r| {
+            let mut c = r[8..].to_vec();
+            c.resize(24, 0.0);
+            c
+        })
+        .collect()
 }
 
 fn lane_width<I: Isa>(g: &mut BenchmarkGroup<'_, WallTime>, isa: I, d: &LaneData) {
@@ -165,15 +177,6 @@ fn lane_width<I: Isa>(g: &mut BenchmarkGroup<'_, WallTime>, isa: I, d: &LaneData
     }
     let name = I::WIDTH.name();
     let row_of = |i: usize| (Landmark((i / 20) as u32), Landmark((i % 20) as u32));
-    let calls: Vec<Vec<f32>> = d
-        .wide
-        .iter()
-        .map(|r| {
-            let mut c = r[8..].to_vec();
-            c.resize(24, 0.0);
-            c
-        })
-        .collect();
     let mut i = 0usize;
     g.bench_function(format!("draw, 8 moves ({name})"), |b| {
         b.iter(|| {
@@ -193,7 +196,7 @@ fn lane_width<I: Isa>(g: &mut BenchmarkGroup<'_, WallTime>, isa: I, d: &LaneData
             i = (i + 1) & 255;
             let (m, gl) = row_of(i);
             let moves: &[f32; 8] = d.wide[i][..8].try_into().unwrap();
-            expect_stored(isa, black_box(d.cache.row(m, gl)), moves, &calls[i])
+            expect_stored(isa, black_box(d.cache.row(m, gl)), moves, &d.calls[i])
         })
     });
 }
