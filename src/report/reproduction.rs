@@ -79,26 +79,10 @@ pub fn reproduction(out: &Path, configs: &Path, quick: bool) -> Result<Document,
         let name = dir.strip_prefix(out).unwrap_or(dir).to_string_lossy().replace('/', "-");
         section.id = name;
     }
-    // The variants' panels in the first variant's section, before its grid.
-    let panels = variant_panels(out)?;
-    if let Some(section) = doc.sections.iter_mut().find(|s| s.id.starts_with(VARIANTS)) {
-        let at = section
-            .blocks
-            .iter()
-            .position(|b| matches!(b, Block::Heading(3, h) if h == "Grid"))
-            .unwrap_or(section.blocks.len());
-        section.blocks.splice(at..at, panels);
-    }
-    // The baselines' figures in the first method's section (RGoal's), before its grid.
-    let figures = baseline_figures(out)?;
-    if let Some(section) = doc.sections.iter_mut().find(|s| s.id.starts_with(BASELINES)) {
-        let at = section
-            .blocks
-            .iter()
-            .position(|b| matches!(b, Block::Heading(3, h) if h == "Grid"))
-            .unwrap_or(section.blocks.len());
-        section.blocks.splice(at..at, figures);
-    }
+    // The variants' panels in the first variant's section, and the baselines' figures in the first
+    // method's section (RGoal's), each before its grid.
+    insert_before_grid(&mut doc, VARIANTS, variant_panels(out)?);
+    insert_before_grid(&mut doc, BASELINES, baseline_figures(out)?);
     let pictures = pictures(out, &heat_map)?;
     if !pictures.is_empty() {
         doc.sections.push(Section {
@@ -109,6 +93,19 @@ pub fn reproduction(out: &Path, configs: &Path, quick: bool) -> Result<Document,
         });
     }
     Ok(doc)
+}
+
+/// Puts `blocks` into the first section whose id starts with `prefix`, before its grid (at its end if it
+/// has none); nothing when no section has the prefix.
+fn insert_before_grid(doc: &mut Document, prefix: &str, blocks: Vec<Block>) {
+    if let Some(section) = doc.sections.iter_mut().find(|s| s.id.starts_with(prefix)) {
+        let at = section
+            .blocks
+            .iter()
+            .position(|b| matches!(b, Block::Heading(3, h) if h == "Grid"))
+            .unwrap_or(section.blocks.len());
+        section.blocks.splice(at..at, blocks);
+    }
 }
 
 /// The variants' panel figures (every variant against the paper's agent, at S = 4 and at S = 100).
