@@ -7,17 +7,20 @@
 //! | layer | its job |
 //! |---|---|
 //! | [`base`] | seeded random streams, stable hashes, safe file writes, OS facts, the Ctrl-C flag |
+//! | [`stats`] | statistics over seeds |
 //! | [`world`] | the maze: map parsing and its errors, cells and landmarks, moves, the environment, map generation, optimal routes |
+//! | [`plot`] | PNG and SVG figures: learning curves, final scores, effects, heat maps, the maze and a route |
 //! | [`policy`] | the canonical softmax arithmetic, bit for bit: scalar definitions, the landmark rows' cached weights, SSE2, the kernel's draws, and their AVX2 and AVX-512 versions chosen at run time |
 //! | [`agent`] | the Q table, the reference agent of Fig. 3, its variants, the episode vocabulary |
 //! | `kernel` | the fast agent, every variant, proven bit-identical to the reference (`tests/it/kernel.rs`) |
 //! | [`baseline`] | the methods RGoal is compared with: all-goals, Dyna, landmark options, MAXQ-Q |
 //! | [`run`](mod@run) | the run parameters (declared once), the schedule and its one driver, batches, results |
-//! | [`stats`] | statistics over seeds |
 //! | [`export`] | every CSV as typed rows, and one run's reports |
 //! | [`sweep`](mod@sweep) | grids of seeded runs in parallel: spec, journal, manifest, files, shards and merge |
-//! | [`plot`] | PNG and SVG figures: learning curves, final scores, effects, heat maps, the maze and a route |
-//! | [`study`] | the paper's experiments, a sweep's figure, comparisons and agreement, routes, landmark use, throughput |
+//! | [`analysis`] | a sweep directory's files read and checked against its journal, per-run metrics, comparisons, interactions, agreement, coverage |
+//! | [`figures`] | the figures of a sweep's data: learning curves, final scores, heat maps, effects, a comparison's profiles |
+//! | [`probes`] | what a trained agent does: its greedy route and calls, the landmarks it uses, its throughput |
+//! | [`experiments`] | the experiments of `reproduce`: the paper's, the studies beyond it, the variants, the baselines |
 //! | [`report`] | a report of sweep directories: one self-contained HTML page, or Markdown with its figures beside |
 //!
 //! The `rgoal` command line is the binary's (`src/cli/`), a client of these layers like any other. What
@@ -41,16 +44,19 @@
 //! ```
 
 pub mod agent;
+pub mod analysis;
 pub mod base;
 pub mod baseline;
+pub mod experiments;
 pub mod export;
+pub mod figures;
 pub(crate) mod kernel;
 pub mod plot;
 pub mod policy;
+pub mod probes;
 pub mod report;
 pub mod run;
 pub mod stats;
-pub mod study;
 pub mod sweep;
 pub mod world;
 

@@ -3,9 +3,9 @@
 //! and each converts to the library's own by an exhaustive match: a value added to the library's enum
 //! does not compile here until it has a flag.
 
-use rgoal::study::compare::MapsAs;
-use rgoal::study::effect::Effect;
-use rgoal::study::figure::{Kind, XScale};
+use rgoal::analysis::compare::MapsAs;
+use rgoal::figures::effect::Effect;
+use rgoal::figures::figure::{Kind, XScale};
 
 /// `--kind`: what `rgoal plot` draws ([`Kind`]).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, clap::ValueEnum)]

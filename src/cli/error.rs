@@ -1,9 +1,9 @@
 //! The command line's error and its exit status: the one place an error becomes a number.
 
+use rgoal::analysis::StudyError;
 use rgoal::base::{ConfigError, FileError};
 use rgoal::plot::PlotError;
 use rgoal::run::{MemoryError, RunError};
-use rgoal::study::StudyError;
 use rgoal::sweep::SweepError;
 use rgoal::world::MapError;
 
@@ -122,7 +122,7 @@ impl From<StudyError> for Error {
                 format!(
                     "the figure would draw {n} series, more than the {} that stay distinct; draw fewer with \
                      --filter KEY=VALUE, or spread them over panels with --facet KEY",
-                    rgoal::study::figure::MAX_SERIES
+                    rgoal::plot::MAX_SERIES
                 ),
             )),
         }
@@ -145,7 +145,7 @@ mod tests {
     #[test]
     fn a_wrapped_error_says_its_message_once_in_its_cause_chain() {
         let config = || ConfigError::new("sweep.toml: alpha[1]", "must be in (0, 1], got 1.5");
-        let study = rgoal::study::StudyError::from(rgoal::sweep::SweepError::from(config()));
+        let study = rgoal::analysis::StudyError::from(rgoal::sweep::SweepError::from(config()));
         for e in [Error::from(config()), Error::from(study)] {
             let messages = chain(&e);
             assert_eq!(messages, ["sweep.toml: alpha[1]: must be in (0, 1], got 1.5"], "{e:?}");

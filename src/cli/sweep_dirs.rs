@@ -32,19 +32,5 @@ pub(super) fn sweep_inputs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, FileError> 
 
 /// The files of a sweep directory that rgoal reads or keeps there.
 pub(super) fn sweep_files(dir: &Path) -> Vec<PathBuf> {
-    use rgoal::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
-    [
-        rgoal::sweep::JOURNAL_FILE,
-        rgoal::sweep::manifest::FILE,
-        RUNS_FILE,
-        RUNS_PARQUET_FILE,
-        SUMMARY_FILE,
-        STATUS_FILE,
-        EPISODES_FILE,
-        METRICS_FILE,
-        rgoal::base::LOCK_FILE,
-    ]
-    .iter()
-    .map(|f| dir.join(f))
-    .collect()
+    rgoal::sweep::DIRECTORY_FILES.iter().map(|f| dir.join(f)).collect()
 }

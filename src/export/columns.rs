@@ -113,8 +113,27 @@ impl ParamColumns {
 
     /// The value of column `key` (`map`, a generated map's parameter, or a run parameter's name).
     pub fn get(&self, key: &str) -> Option<&str> {
-        let i = self.keys().iter().position(|h| *h == key)?;
+        // The columns' positions follow from the layout without building the header: the map, a
+        // generated map's columns, then every parameter (a row in memory has them all).
+        let generated = if self.layout().generator {
+            GENERATED_COLUMNS.len()
+        } else {
+            0
+        };
+        let i = match key {
+            "map" => 0,
+            _ => match GENERATED_COLUMNS[..generated].iter().position(|c| *c == key) {
+                Some(g) => 1 + g,
+                None => 1 + generated + PARAMS.iter().position(|p| p.name == key)?,
+            },
+        };
         self.0.get(i).map(String::as_str)
+    }
+
+    /// The value of column `key` read as a `T` (a number, say): `None` if there is no such column or it
+    /// does not read as one.
+    pub fn parsed<T: std::str::FromStr>(&self, key: &str) -> Option<T> {
+        self.get(key)?.parse().ok()
     }
 }
 
@@ -230,201 +249,6 @@ pub fn csv_header<R: CsvRow>(map: ParamLayout) -> Vec<String> {
         .collect()
 }
 
-/// The CSV bytes of `rows` in the layout `layout`, its header first.
-pub fn csv_bytes<R: CsvRow>(rows: &[R], layout: ParamLayout) -> Vec<u8> {
-    let mut sink = CsvSink::<R, _>::new(Vec::new(), layout).expect("writing to memory cannot fail");
-    for r in rows {
-        sink.push(r).expect("writing to memory cannot fail");
-    }
-    sink.into_inner().expect("writing to memory cannot fail")
-}
-
-/// The CSV bytes of `rows` in the layout `layout`, without a header: a piece of a file that is grown
-/// by appending rows, its header written once.
-pub fn csv_body<R: CsvRow>(rows: &[R], layout: ParamLayout) -> Vec<u8> {
-    let mut sink = CsvSink::<R, _>::body(Vec::new(), layout);
-    for r in rows {
-        sink.push(r).expect("writing to memory cannot fail");
-    }
-    sink.into_inner().expect("writing to memory cannot fail")
-}
-
-/// Rows of `R` written one at a time to `W` as CSV, byte for byte as [`csv_bytes`] writes them all at
-/// once: what writes a file too large to hold as rows. The encoding is the `csv` crate's default (a
-/// field quoted when it holds a comma, a quote, CR or LF; quotes doubled; LF after each record), written
-/// here by hand for the sweep's hot loop: a grid point's parameter columns, the same on every row of
-/// its runs, are encoded once and their bytes reused (a `runs.csv` row is mostly those columns).
-/// `tests::the_sink_writes_what_the_csv_crate_writes` holds it to the crate's bytes.
-pub struct CsvSink<R, W: std::io::Write> {
-    w: W,
-    /// The columns the file has.
-    layout: ParamLayout,
-    /// The parameter columns of the last row, and their encoded bytes.
-    params: Option<(ParamColumns, Vec<u8>)>,
-    line: Vec<u8>,
-    rows: std::marker::PhantomData<fn(&R)>,
-}
-
-impl<R: CsvRow, W: std::io::Write> CsvSink<R, W> {
-    /// A sink into `w` of a file in the layout `layout`, which first gets the header.
-    pub fn new(mut w: W, layout: ParamLayout) -> std::io::Result<Self> {
-        let mut line = Vec::new();
-        encode_fields(&mut line, csv_header::<R>(layout).iter().map(String::as_str));
-        line.push(b'\n');
-        w.write_all(&line)?;
-        Ok(Self::body(w, layout))
-    }
-
-    /// A sink into `w` of rows in the layout `layout`, without a header (a piece of a file whose header
-    /// is written once).
-    pub fn body(w: W, layout: ParamLayout) -> Self {
-        CsvSink {
-            w,
-            layout,
-            params: None,
-            line: Vec::new(),
-            rows: std::marker::PhantomData,
-        }
-    }
-
-    /// Writes one row.
-    pub fn push(&mut self, r: &R) -> std::io::Result<()> {
-        if self.params.as_ref().is_none_or(|(p, _)| p != r.params()) {
-            let mut bytes = Vec::new();
-            encode_fields(&mut bytes, r.params().written(self.layout));
-            self.params = Some((r.params().clone(), bytes));
-        }
-        let params = &self.params.as_ref().expect("just set").1;
-        let line = &mut self.line;
-        line.clear();
-        let leading = r.leading();
-        encode_fields(line, leading.iter().map(String::as_str));
-        if !leading.is_empty() {
-            line.push(b',');
-        }
-        line.extend_from_slice(params);
-        let trailing = r.trailing();
-        if !trailing.is_empty() {
-            line.push(b',');
-        }
-        encode_fields(line, trailing.iter().map(String::as_str));
-        line.push(b'\n');
-        self.w.write_all(line)
-    }
-
-    /// The writer, every row written into it.
-    pub fn into_inner(self) -> std::io::Result<W> {
-        Ok(self.w)
-    }
-}
-
-/// Appends `fields` to `out` as CSV fields separated by commas, each quoted where the `csv` crate's
-/// default writer quotes it.
-fn encode_fields<'a>(out: &mut Vec<u8>, fields: impl Iterator<Item = &'a str>) {
-    for (i, field) in fields.enumerate() {
-        if i > 0 {
-            out.push(b',');
-        }
-        let bytes = field.as_bytes();
-        if bytes.iter().any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n')) {
-            out.push(b'"');
-            for &b in bytes {
-                if b == b'"' {
-                    out.push(b'"');
-                }
-                out.push(b);
-            }
-            out.push(b'"');
-        } else {
-            out.extend_from_slice(bytes);
-        }
-    }
-}
-
-/// Reads the rows of a CSV of `R`; `source` names the file in errors, which give the line. The header
-/// must be the one [`csv_header`] writes, with two allowances for files of an older rgoal: a run
-/// parameter's column may be missing (a parameter added since), and is then read as the parameter's
-/// default, which is what every run of that older rgoal had; and the last `R::ADDED` columns may be
-/// missing, read as empty. Any other difference (a file of another kind or version) is refused by the
-/// first column that differs. The header says whether the rows have a generated map's columns.
-pub fn parse_rows<R: CsvRow>(bytes: &[u8], source: &str) -> Result<Vec<R>, ConfigError> {
-    let mut r = csv::Reader::from_reader(bytes);
-    let got = r
-        .headers()
-        .map_err(|e| ConfigError::new(format!("{source}:1"), e.to_string()))?
-        .clone();
-    let map = if got.iter().any(|h| h == GENERATED_COLUMNS[0]) {
-        ParamLayout::GENERATED
-    } else {
-        ParamLayout::PLAIN
-    }
-    .in_memory();
-    let plan = column_plan::<R>(&got.iter().collect::<Vec<_>>(), map)
-        .map_err(|m| ConfigError::new(format!("{source}:1"), m))?;
-    let mut rows = Vec::new();
-    for (i, rec) in r.records().enumerate() {
-        let at = format!("{source}:{}", i + 2);
-        let rec = rec.map_err(|e| ConfigError::new(&at, e.to_string()))?;
-        if rec.len() != got.len() {
-            let m = format!("{} columns where the header has {}", rec.len(), got.len());
-            return Err(ConfigError::new(&at, m));
-        }
-        let fields: Vec<&str> = plan
-            .iter()
-            .map(|take| match take {
-                Take::Column(c) => &rec[*c],
-                Take::Default(text) => text.as_str(),
-                Take::Empty => "",
-            })
-            .collect();
-        rows.push(row_from_fields(fields, map, 0, &at)?);
-    }
-    Ok(rows)
-}
-
-/// Where each column of the header [`csv_header`] writes comes from in a file.
-enum Take {
-    /// The file's column of that number.
-    Column(usize),
-    /// A parameter's column the file has not got: its default, as a column holds it.
-    Default(String),
-    /// A trailing column added since the file was written.
-    Empty,
-}
-
-/// Matches a file's header `got` to the one of `R` with the map columns `map` (see [`parse_rows`]).
-fn column_plan<R: CsvRow>(got: &[&str], map: ParamLayout) -> Result<Vec<Take>, String> {
-    let want = csv_header::<R>(map);
-    let defaults = RunConfig::default();
-    let default_of = |name: &str| PARAMS.iter().find(|p| p.name == name).map(|p| (p.show)(&defaults));
-    let differs = |k: usize, got: Option<&&str>, want: Option<&String>| {
-        format!(
-            "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
-            k + 1,
-            got.copied().unwrap_or(""),
-            want.map_or("", String::as_str)
-        )
-    };
-    let mut plan = Vec::with_capacity(want.len());
-    let mut c = 0;
-    for (k, name) in want.iter().enumerate() {
-        if got.get(c) == Some(&name.as_str()) {
-            plan.push(Take::Column(c));
-            c += 1;
-        } else if let Some(text) = default_of(name).filter(|_| !got.contains(&name.as_str())) {
-            plan.push(Take::Default(text));
-        } else if c == got.len() && k >= want.len() - R::ADDED {
-            plan.push(Take::Empty);
-        } else {
-            return Err(differs(c, got.get(c), Some(name)));
-        }
-    }
-    if c < got.len() {
-        return Err(differs(c, got.get(c), None));
-    }
-    Ok(plan)
-}
-
 /// Parses column `name` of a row as a `T`, or says which column holds what.
 pub(crate) fn field<T: std::str::FromStr>(value: &str, name: &str) -> Result<T, String> {
     value
@@ -436,7 +260,28 @@ pub(crate) fn field<T: std::str::FromStr>(value: &str, name: &str) -> Result<T, 
 mod tests {
     use super::*;
     use crate::export::sweep::StatusRow;
+    use crate::export::{csv_bytes, parse_rows};
     use proptest::prelude::*;
+
+    /// `get` finds a column by its layout without building the header (it once built it per call):
+    /// every key of both layouts is the value at its place in the header, and an unknown key is none.
+    #[test]
+    fn get_is_the_value_under_the_header() {
+        let config = RunConfig::default();
+        let generated = std::array::from_fn(|i| format!("g{i}"));
+        for row in [
+            ParamColumns::of("maps/a.txt", &config),
+            ParamColumns::with_generator("gen", generated, &config),
+        ] {
+            for (i, key) in row.keys().into_iter().enumerate() {
+                assert_eq!(row.get(key), Some(row.0[i].as_str()), "{key}");
+            }
+            assert_eq!(row.get("no_such_column"), None);
+            assert_eq!(row.parsed::<u64>("steps"), Some(config.steps));
+        }
+        let plain = ParamColumns::of("maps/a.txt", &config);
+        assert_eq!(plain.get(GENERATED_COLUMNS[0]), None);
+    }
 
     /// The bytes the `csv` crate's default writer gives the same records.
     fn by_the_csv_crate(rows: &[StatusRow], map: ParamLayout) -> Vec<u8> {

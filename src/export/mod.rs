@@ -7,10 +7,12 @@ mod columns;
 mod layout;
 #[cfg(feature = "parquet")]
 pub mod parquet;
+mod read;
 pub mod run;
 pub mod sweep;
+mod write;
 
-pub use columns::{
-    ColumnKind, CsvRow, CsvSink, ParamColumns, TypedRow, column_kinds, csv_body, csv_bytes, csv_header, parse_rows,
-};
+pub use columns::{ColumnKind, CsvRow, ParamColumns, TypedRow, column_kinds, csv_header};
 pub use layout::ParamLayout;
+pub use read::{RowReader, parse_rows};
+pub use write::{CsvSink, csv_body, csv_bytes};

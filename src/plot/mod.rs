@@ -68,6 +68,10 @@ impl From<Colour> for RGBColor {
     }
 }
 
+/// The most series a figure (or a facet grid) draws: past the palette's colours solid, long-dashed,
+/// short-dashed and dotted (`style`), two series would look alike.
+pub const MAX_SERIES: usize = PALETTE.len() * 4;
+
 /// The colour of series `i`.
 pub fn colour(i: usize) -> Colour {
     PALETTE[i % PALETTE.len()]

@@ -7,11 +7,11 @@ use rayon::prelude::*;
 use super::document::{Block, Inline, code, heading, table, text};
 use super::extremes::{SHOWN, highest_and_lowest};
 use super::verdict::{Comparisons, Entry};
+use crate::analysis::compare::{Compared, Comparison, Estimate, RESAMPLES};
 use crate::base::rng::seeded_stream;
 use crate::plot::human;
 use crate::stats::MeanInterval;
 use crate::stats::coverage::{Population, coverage};
-use crate::study::compare::{Compared, Comparison, Estimate, RESAMPLES};
 
 /// A table per axis and metric of `compared`: each value's runs, mean, spread (SD, min and max), IQM,
 /// P(value > baseline), and the difference and ratio of means with their intervals.

@@ -5,10 +5,10 @@
 use std::path::Path;
 
 use super::document::{Block, Inline, code, text};
+use crate::analysis::StudyError;
+use crate::analysis::metric::Metric;
+use crate::figures::figure::{Figure, Kind, PlotOptions, Plotted, plot_sweep_dir};
 use crate::plot::Format;
-use crate::study::StudyError;
-use crate::study::figure::{Figure, Kind, PlotOptions, Plotted, plot_sweep_dir};
-use crate::study::metric::Metric;
 
 /// A figure of `dir` drawn with `opts`, under a level-3 heading: as asked if it fits in a few lines, else
 /// with a panel per value of the first of `facets` that makes it fit (in at most [`MOST_LINES`] lines a
@@ -70,17 +70,14 @@ pub(crate) fn figure(
             svg,
             alt: heading.to_string(),
             desc: plotted.figure.describe(),
-            data: crate::study::drawn::to_csv(&plotted.data),
+            data: crate::figures::drawn::to_csv(&plotted.data),
         });
         blocks.push(Block::Note(vec![text("Drawn by "), code(command(&opts))]));
         return Ok(blocks);
     }
     blocks.push(Block::Paragraph(vec![
         Inline::Warning("Too many series to draw, even a panel per axis (at most ".into()),
-        Inline::Warning(format!(
-            "{MAX_PANELS} panels of {} series): ",
-            crate::study::figure::MAX_SERIES
-        )),
+        Inline::Warning(format!("{MAX_PANELS} panels of {} series): ", crate::plot::MAX_SERIES)),
         text("draw some with "),
         code(format!("{} --filter KEY=VALUE", command(opts))),
     ]));
@@ -107,7 +104,7 @@ pub(crate) const MAX_PANELS: usize = 12;
 /// How many values the column `key` takes among the runs of `dir` (0 when they cannot be read: the
 /// figure itself will say why).
 fn facet_values(dir: &Path, key: &str) -> usize {
-    crate::study::inputs::read_metrics(dir).map_or(0, |runs| {
+    crate::sweep::dir::read::read_metrics(dir).map_or(0, |runs| {
         let values: std::collections::HashSet<&str> = runs.iter().filter_map(|r| r.params.get(key)).collect();
         values.len()
     })
@@ -154,7 +151,7 @@ pub(crate) fn command(opts: &PlotOptions) -> String {
 /// in `figure`'s order) holding a `<title>`: its series, x, value, interval and runs, which a browser
 /// shows on hover with no script. Where the circles are not the markers one for one (a figure drawn
 /// otherwise), the SVG is left as it is.
-pub(crate) fn with_hover(svg: &str, figure: &Figure, data: &[crate::study::drawn::Drawn]) -> String {
+pub(crate) fn with_hover(svg: &str, figure: &Figure, data: &[crate::figures::drawn::Drawn]) -> String {
     let charts: Vec<&crate::plot::CurveFigure> = match figure {
         Figure::Curves(f) => vec![f],
         Figure::Panels(p) => p.panels.iter().collect(),

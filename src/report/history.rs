@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::document::{Block, code, heading, table, text};
-use crate::sweep::manifest::{Invocation, Manifest};
+use crate::sweep::dir::manifest::{Invocation, Manifest};
 
 /// The provenance blocks of the sweep in `dir`.
 pub(crate) fn provenance(dir: &Path, m: &Manifest) -> Vec<Block> {

@@ -26,7 +26,7 @@ pub use reproduction::reproduction;
 pub use sweep::SectionOptions;
 pub use verdict::ReportChoice;
 
-use crate::study::StudyError;
+use crate::analysis::StudyError;
 
 /// The report of the sweep directories `dirs`: a section each (and a table of contents for several),
 /// under `title` (else one made from the sections') and `intro`.

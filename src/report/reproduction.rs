@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 
 use super::document::{Block, Document, Section, code, from_markdown, text};
 use super::sweep::SectionOptions;
+use crate::analysis::StudyError;
 use crate::base::fs::read_input_if_any;
-use crate::study::StudyError;
-use crate::study::baselines::{BASELINES, RGOAL};
-use crate::study::experiments::{LANDMARK_USE, VARIANTS, experiments};
-use crate::study::figure::PlotOptions;
-use crate::study::studies::STUDIES;
-use crate::sweep::manifest;
+use crate::experiments::baselines::{BASELINES, RGOAL};
+use crate::experiments::registry::{LANDMARK_USE, VARIANTS, experiments};
+use crate::experiments::studies::studies;
+use crate::figures::figure::PlotOptions;
+use crate::sweep::dir::manifest;
 
 /// The largest notes file read.
 const MAX_NOTES_BYTES: u64 = 1 << 20;
@@ -39,11 +39,11 @@ pub fn reproduction(out: &Path, configs: &Path, quick: bool) -> Result<Document,
             options(configs, notes, Some(&title), None, quick)?,
         ));
     }
-    for study in STUDIES {
-        if is_sweep(&out.join(study.name)) {
+    for study in studies() {
+        if is_sweep(&out.join(&study.name)) {
             let title = format!("{}: {}", study.name, study.question);
-            let opts = options(configs, study.name, Some(&title), Some(study.plot_options()), quick)?;
-            dirs.push((out.join(study.name), opts));
+            let opts = options(configs, &study.name, Some(&title), Some(study.plot_options()), quick)?;
+            dirs.push((out.join(&study.name), opts));
         }
     }
     for (k, method) in member_dirs(&out.join(BASELINES), RGOAL)?.into_iter().enumerate() {

@@ -12,16 +12,15 @@ use super::extremes::{SHOWN, highest_and_lowest};
 use super::figures::figure;
 use super::history::provenance;
 use super::verdict::{Comparisons, FairMetrics, ReportChoice, comparisons_of, fair_metrics, verdict};
+use crate::analysis::StudyError;
+use crate::analysis::metric::Metric;
+use crate::analysis::select::{distinct, follows, steps_follow_pretrain};
 use crate::base::ConfigError;
 use crate::base::FileError;
-use crate::export::parse_rows;
-use crate::export::sweep::{MetricsRow, STATUS_FILE, StatusRow};
-use crate::study::StudyError;
-use crate::study::figure::{Kind, PlotOptions};
-use crate::study::inputs::{open_input, read_file, read_metrics};
-use crate::study::metric::Metric;
-use crate::study::select::{distinct, follows, steps_follow_pretrain};
-use crate::sweep::manifest::Manifest;
+use crate::export::sweep::{MetricsRow, StatusRow};
+use crate::figures::figure::{Kind, PlotOptions};
+use crate::sweep::dir::manifest::Manifest;
+use crate::sweep::dir::read::{open_input, read_metrics, read_status};
 use crate::sweep::{ReportSpec, SweepSpec};
 
 /// What a section says beyond the directory's files.
@@ -256,10 +255,7 @@ fn axis_figures(
         Some(t) if t.contains(&format!("{{{x}}}")) => Some(String::new()),
         _ => None,
     };
-    let numeric = |key: &String| {
-        runs.iter()
-            .all(|r| r.params.get(key).is_some_and(|v| v.parse::<f64>().is_ok()))
-    };
+    let numeric = |key: &String| runs.iter().all(|r| r.params.parsed::<f64>(key).is_some());
     let values = |key: &String| distinct(runs.iter().map(|r| r.params.get(key).unwrap_or(""))).len();
     let facet_beside = |drawn: &[&String]| {
         let rest: Vec<&String> = axes.iter().filter(|a| !drawn.contains(a)).collect();
@@ -335,9 +331,7 @@ fn grid(spec: &SweepSpec, m: &Manifest) -> Vec<Block> {
 
 /// The runs' status: done, failed (each with its error), missing.
 fn status(dir: &Path, m: &Manifest) -> Result<Vec<Block>, StudyError> {
-    let path = dir.join(STATUS_FILE);
-    let bytes = read_file(dir, Some(m), STATUS_FILE, "the runs' status")?;
-    let rows: Vec<StatusRow> = parse_rows(&bytes, &path.display().to_string())?;
+    let rows = read_status(dir, m)?;
     let failed: Vec<&StatusRow> = rows.iter().filter(|r| !r.ok).collect();
     let done = rows.len() - failed.len();
     let missing = m.runs_in_shard.saturating_sub(rows.len() as u64);

@@ -12,13 +12,13 @@
 use std::path::Path;
 
 use super::document::{Block, Inline, table, text};
+use crate::analysis::StudyError;
+use crate::analysis::compare::{CompareOptions, Comparison, RESAMPLES, compare_within};
+use crate::analysis::compare::{Compared, Estimate};
+use crate::analysis::contrast::{contrasts, to_human as contrasts_text};
+use crate::analysis::metric::Metric;
 use crate::export::sweep::MetricsRow;
 use crate::plot::human;
-use crate::study::StudyError;
-use crate::study::compare::{CompareOptions, Comparison, RESAMPLES, compare_within};
-use crate::study::compare::{Compared, Estimate};
-use crate::study::contrast::{contrasts, to_human as contrasts_text};
-use crate::study::metric::Metric;
 
 /// Below this share of the best possible score at its end, a run has not learned the task.
 pub(crate) const LEARNED: f64 = 0.10;

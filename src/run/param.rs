@@ -22,7 +22,7 @@ pub enum RawValue {
 
 impl RawValue {
     /// Converts a TOML value; arrays and tables are not parameter values.
-    pub fn from_toml(v: &toml::Value) -> Option<RawValue> {
+    pub(crate) fn from_toml(v: &toml::Value) -> Option<RawValue> {
         match v {
             toml::Value::Integer(i) => Some(RawValue::Int(*i)),
             toml::Value::Float(f) => Some(RawValue::Float(*f)),
@@ -33,7 +33,7 @@ impl RawValue {
     }
 
     /// The value as TOML, as a config file writes it.
-    pub fn to_toml(&self) -> toml::Value {
+    pub(crate) fn to_toml(&self) -> toml::Value {
         match self {
             RawValue::Int(i) => toml::Value::Integer(*i),
             RawValue::Float(f) => toml::Value::Float(*f),

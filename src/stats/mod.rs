@@ -1,5 +1,6 @@
 //! Statistics over seeds: the mean with its 95% intervals (`interval`), the robust statistics of
-//! rliable (`robust`), intervals over layouts where maps are replicates (`layouts`), and the
+//! rliable (`robust`), intervals over layouts where maps are replicates (`layouts`), the statistic of
+//! `summary.csv` (`window`), and the
 //! distribution functions they need (`dist`). Pure functions of their
 //! inputs and a seeded stream, so that every interval is reproducible.
 
@@ -8,6 +9,7 @@ pub(crate) mod dist;
 pub(crate) mod interval;
 pub mod layouts;
 pub(crate) mod robust;
+pub mod window;
 
 pub use interval::{MeanInterval, percentile_bootstrap, std_dev};
 pub use robust::{iqm, nested_bootstrap, nested_bootstrap_draws, probability_of_improvement, stratified_bootstrap};

@@ -27,7 +27,7 @@ impl RunsFormat {
     }
 
     /// The format a config's `format` key gives (CSV where there is none); the error names the key.
-    pub fn from_config(value: Option<&toml::Value>) -> Result<RunsFormat, ConfigError> {
+    pub(crate) fn from_config(value: Option<&toml::Value>) -> Result<RunsFormat, ConfigError> {
         let expected = "expected \"csv\" or \"parquet\"";
         match value {
             None => Ok(RunsFormat::Csv),

@@ -13,18 +13,16 @@
 
 use std::path::Path;
 
+use super::dir::journal::GROWN_FILE;
+use super::dir::journal::{self, Entry};
+use super::dir::journal::{bad_journal, fits};
+use super::dir::manifest::Manifest;
 use super::error::SweepError;
-use super::journal::{self, Entry};
-use super::journal::{bad_journal, fits};
 use super::keys::is_runs_key;
-use super::manifest::Manifest;
 use super::shard::Shard;
 use super::spec::SweepSpec;
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
-
-/// The journal of a growing sweep, before it replaces the old one.
-pub(super) const GROWN_FILE: &str = "journal.jsonl.grown";
 
 /// Whether the sweep of `new` grows the sweep of `old` (whose runs differ: see
 /// [`Manifest::same_runs`]). The error says what else differs, naming the directory's value as the
@@ -181,7 +179,7 @@ pub(crate) fn commit(dir: &Path) -> Result<(), FileError> {
 /// The run id in `new` of run `run_id` of `old`: the same map, the same value of each parameter and
 /// the same seed index, found by value (a value added before it moves it).
 fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: u64) -> u64 {
-    let (map, picks) = old.picks((run_id / old.seeds) as usize);
+    let (map, picks) = old.picks(old.point_of(run_id));
     let new_map = new
         .maps
         .iter()
@@ -197,5 +195,5 @@ fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: u64) -> u64 {
             index * vals.len() as u64 + at as u64
         },
     );
-    point * new.seeds + run_id % old.seeds
+    new.run_id(point as usize, old.seed_of(run_id))
 }

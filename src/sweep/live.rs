@@ -1,21 +1,21 @@
 //! One sweep in a work queue, once it is open (`open.rs`): its runs left to do, each run's journal line
-//! and rows as soon as it is over, and the files made from the journal at the end.
+//! as soon as it is over (the journal is the only file written as runs finish), and the files made from
+//! the journal, once, at the end (or at a stop).
 
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
+use super::dir::files::{Entries, write_outputs};
+use super::dir::journal::{self, Entry, Status};
+use super::dir::manifest::{self, Manifest};
 use super::error::SweepError;
-use super::files::{Entries, runs_csv_rows, write_outputs};
-use super::journal::{self, Entry, Status};
-use super::journal::{bad_journal, fits};
-use super::manifest::{self, Manifest};
 use super::progress::Progress;
-use super::spec::{GridPoint, RunsFormat, SweepSpec};
+use super::spec::{GridPoint, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
-use crate::base::fs::{DirLock, RecordAppender};
+use crate::base::fs::DirLock;
 use crate::run::{RunError, RunSeed};
 use crate::world::Env;
 
@@ -30,13 +30,14 @@ pub(crate) struct Live<'a> {
     pub(super) sweep_id: String,
     pub(super) sinks: Mutex<Sinks>,
     pub(super) journal_path: PathBuf,
-    pub(super) runs_path: PathBuf,
     pub(super) done_before: u64,
     pub(super) todo: Vec<u64>,
     pub(super) repaired: Vec<(usize, String)>,
     pub(super) grown: Option<u64>,
     /// Every run was done, and the files are made again for this reason (see [`SweepReport::remade`]).
     pub(super) remake: Option<String>,
+    /// The directory's manifest, kept if the files remade are the ones it lists (see `Opened::keep`).
+    pub(super) keep: Option<Manifest>,
     /// Set by a failed write, or by a failed run with `fail_fast`: the sweep's other batches are skipped.
     pub(super) stop: AtomicBool,
     pub(super) write_failure: Mutex<Option<FileError>>,
@@ -56,20 +57,19 @@ impl Live<'_> {
         chunk
             .iter()
             .map(|&r| {
-                let c = &self.points[(r / self.spec.seeds) as usize].config;
+                let c = &self.points[self.spec.point_of(r)].config;
                 c.steps as f64 * (1.0 + f64::from(c.think))
             })
             .sum()
     }
 
-    /// Writes the journal line and the rows of a run that is over, at once, as whole lines.
+    /// Writes the journal line of a run that is over, as one whole line, and keeps where it is.
     fn record_run(
         &self,
         run_id: u64,
         outcome: Result<crate::run::record::RunRecord, String>,
         progress: &impl Progress,
     ) {
-        let point = &self.points[(run_id / self.spec.seeds) as usize];
         let entry = match outcome {
             Ok(record) => {
                 self.steps.fetch_add(record.result.counters.steps, Ordering::Relaxed);
@@ -80,21 +80,12 @@ impl Live<'_> {
         if entry.status == Status::Failed && self.opts.fail_fast {
             self.stop.store(true, Ordering::Relaxed);
         }
-        // Rows are appended as they come to a CSV; a Parquet file is written whole from the journal when
-        // the sweep ends or stops.
-        let rows = match self.spec.format {
-            RunsFormat::Csv => runs_csv_rows(self.spec, point, &entry),
-            RunsFormat::Parquet => Vec::new(),
-        };
         let mut guard = self.sinks.lock().expect("no writer panics while holding the lock");
-        let Sinks { journal, runs, .. } = &mut *guard;
+        let Sinks { journal, spans } = &mut *guard;
         let written = journal
             .append(&entry)
-            .map_err(FileError::write(&self.journal_path))
-            .and_then(|()| match runs {
-                Some(runs) => runs.append(&rows).map_err(FileError::write(&self.runs_path)),
-                None => Ok(()),
-            });
+            .map(|span| spans.push(span))
+            .map_err(FileError::write(&self.journal_path));
         drop(guard);
         if let Err(e) = written {
             self.stop.store(true, Ordering::Relaxed);
@@ -114,10 +105,10 @@ impl Live<'_> {
         let jobs = chunk
             .iter()
             .map(|&run_id| {
-                let point = &self.points[(run_id / self.spec.seeds) as usize];
+                let point = &self.points[self.spec.point_of(run_id)];
                 let seed = RunSeed {
                     base: self.spec.base_seed,
-                    index: run_id % self.spec.seeds,
+                    index: self.spec.seed_of(run_id),
                 };
                 (&self.envs[point.map], &point.config, seed)
             })
@@ -145,22 +136,15 @@ impl Live<'_> {
         if let Some(e) = self.write_failure.lock().expect("not poisoned").take() {
             return Err(e.into());
         }
-        self.sinks
-            .lock()
-            .expect("not poisoned")
-            .journal
-            .sync()
-            .map_err(FileError::write(&self.journal_path))?;
+        let mut sinks = self.sinks.lock().expect("not poisoned");
+        sinks.journal.sync().map_err(FileError::write(&self.journal_path))?;
         let (spec, points, dir) = (self.spec, &self.points, &self.opts.out);
-        // The journal is indexed, not read whole: the files are made from it a slice of runs at a time.
-        let all = journal::index(&self.journal_path, |e| {
-            fits(spec, points, &self.sweep_id, self.opts.shard, e)
-        })?;
-        if let Some(bad) = all.bad.first() {
-            // Only this process writes the journal (it holds the lock), so this is a bug or a failing disk.
-            return Err(bad_journal(&self.journal_path, &all.bad, bad, "after this sweep wrote it").into());
-        }
-        let spans = all.spans;
+        // Where every line is is known (indexed when the sweep opened, kept as lines were appended), so the
+        // journal is not read again to find them: the files are made from it a slice of runs at a time, in
+        // run order. Only this process writes it (it holds the lock), so no run is in it twice.
+        let mut spans = std::mem::take(&mut sinks.spans);
+        drop(sinks);
+        spans.sort_by_key(|s| s.run_id);
         let failed: Vec<&journal::Span> = spans.iter().filter(|s| s.failed).collect();
         let first_failure = match failed.first() {
             Some(span) => journal::read_spans(&self.journal_path, std::slice::from_ref(span))?
@@ -187,7 +171,9 @@ impl Live<'_> {
             path: &self.journal_path,
             spans: &spans,
         };
-        write_outputs(dir, spec, points, entries, &manifest)?;
+        let mazes: Vec<&crate::world::Maze> = self.envs.iter().map(Env::maze).collect();
+        let keep = self.keep.as_ref().filter(|_| self.ran.load(Ordering::Relaxed) == 0);
+        write_outputs(dir, spec, points, &mazes, entries, &manifest, keep)?;
         Ok(SweepReport {
             runs_in_shard: manifest.runs_in_shard,
             done_before: self.done_before,
@@ -208,13 +194,11 @@ impl Live<'_> {
     }
 }
 
-/// The journal and, for a sweep of CSV rows, `runs.csv` open for appending, both cut back to whole
-/// records.
+/// The journal open for appending (cut back to whole lines), and where each of its good lines is: those
+/// found when the sweep opened, then those appended since.
 pub(super) struct Sinks {
     pub(super) journal: journal::Appender,
-    pub(super) journal_path: PathBuf,
-    pub(super) runs: Option<RecordAppender>,
-    pub(super) runs_path: PathBuf,
+    pub(super) spans: Vec<journal::Span>,
 }
 
 fn panic_text(panic: &Box<dyn std::any::Any + Send>) -> String {

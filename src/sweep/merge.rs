@@ -3,14 +3,14 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use super::dir::files::{Entries, write_outputs};
+use super::dir::journal::{self, BadLine, Entry, Status, fits};
+use super::dir::manifest::{self, Invocation, MERGED, Manifest};
 use super::error::SweepError;
-use super::files::{Entries, write_outputs};
 use super::grow::committed_journal;
-use super::journal::{self, BadLine, Entry, Status, fits};
-use super::manifest::{self, Invocation, MERGED, Manifest};
 use super::open::create_out_dir;
 use super::shard::Shard;
-use super::spec::GridPoint;
+use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{DirLock, LOCK_FILE, is_stale_temp, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
 
@@ -40,6 +40,22 @@ pub struct MergeReport {
     pub missing_ids: Vec<u64>,
     /// Whether the merged directory was written (not when runs are missing, unless `allow_partial`).
     pub written: bool,
+}
+
+impl MergeReport {
+    /// What the merged `entries` (one per run) hold of `spec`'s runs, before anything is written.
+    fn of(spec: &SweepSpec, entries: &[Entry]) -> MergeReport {
+        let have = journal::done_runs(spec.n_runs(), entries.iter().map(|e| e.run_id));
+        let missing: Vec<u64> = (0..spec.n_runs()).filter(|&r| !have[r as usize]).collect();
+        MergeReport {
+            runs_total: spec.n_runs(),
+            runs_done: entries.len() as u64,
+            runs_failed: entries.iter().filter(|e| e.status == Status::Failed).count() as u64,
+            missing: missing.len() as u64,
+            missing_ids: missing.iter().copied().take(20).collect(),
+            written: false,
+        }
+    }
 }
 
 /// Joins the sweep directories `dirs` (shards of one sweep, or earlier partial merges of it) into
@@ -78,17 +94,8 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     }
 
     let entries = read_inputs(&inputs, out, &spec, &points, &sweep_id)?;
-    let runs_failed = entries.iter().filter(|e| e.status == Status::Failed).count() as u64;
-    let have = journal::done_runs(spec.n_runs(), &entries);
-    let missing_all: Vec<u64> = (0..spec.n_runs()).filter(|&r| !have[r as usize]).collect();
-    let mut report = MergeReport {
-        runs_total: spec.n_runs(),
-        runs_done: entries.len() as u64,
-        runs_failed,
-        missing: missing_all.len() as u64,
-        missing_ids: missing_all.iter().copied().take(20).collect(),
-        written: false,
-    };
+    let mut report = MergeReport::of(&spec, &entries);
+    let runs_failed = report.runs_failed;
     if report.missing > 0 && !opts.allow_partial {
         return Ok(report);
     }
@@ -110,6 +117,9 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
         files: Default::default(),
         ..first.clone()
     };
+    // The maps are loaded as the sweep loaded them (a generated one made again from its seed): one that
+    // cannot be is an error before the first write, not a metrics.csv without its near pairs.
+    let mazes = spec.mazes()?;
     // Checked before the first write: a manifest rgoal could not read back would strand the merge, and
     // a format this build cannot write would leave it half written.
     manifest.encode()?;
@@ -137,7 +147,16 @@ pub fn merge(dirs: &[PathBuf], opts: &MergeOptions) -> Result<MergeReport, Sweep
     };
     let path = out.join(manifest::FILE);
     write_atomic(&path, provisional.encode()?.as_bytes()).map_err(FileError::write(&path))?;
-    write_outputs(out, &spec, &points, Entries::InMemory(&entries), &manifest)?;
+    let mazes: Vec<&crate::world::Maze> = mazes.iter().collect();
+    write_outputs(
+        out,
+        &spec,
+        &points,
+        &mazes,
+        Entries::InMemory(&entries),
+        &manifest,
+        None,
+    )?;
     drop(lock);
     report.written = true;
     Ok(report)

@@ -2,12 +2,12 @@
 //!
 //! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`. A rayon task takes a
 //! batch of runs (`run::BATCH`, 3), builds their agents, interleaves their steps to the end and drops
-//! them, so memory holds a batch of Q tables per thread, not one per run. A finished run is appended to the journal (`journal`) and its rows to `runs.csv`
-//! at once, under one lock, each as whole lines (a sweep of `format = "parquet"` writes `runs.parquet`
-//! only at the end, from the journal). The journal is the record of truth: a resume reads it
-//! and skips what is there (a kill loses only the runs in flight), `merge` joins the journals of
-//! shards, and at the end every output file is made from it in run order and written atomically, so
-//! the files are byte-identical whatever the thread count, the shard split or the interruptions.
+//! them, so memory holds a batch of Q tables per thread, not one per run. A finished run is appended to the journal (`journal`) at once, as one whole line
+//! under a lock: the journal is the only file written as runs finish, and the record of truth. A
+//! resume indexes it once and skips what is there (a kill loses only the runs in flight), `merge` joins
+//! the journals of shards, and when the sweep ends or stops every other file is made from it, once, in
+//! run order, each written atomically, so that the files are byte-identical whatever the thread count,
+//! the shard split or the interruptions.
 //!
 //! The files: `spec.rs` reads a config into a grid (`keys.rs` its keys beside the run parameters and how
 //! each value is read, `maps.rs` its `map` key, generated maps included, `bounds.rs` its limits,
@@ -15,20 +15,19 @@
 //! directory, growth by `grow.rs`, the resume from its journal), `live.rs` is an open sweep with runs to
 //! do (each run's lines as it ends, the files at the end), `driver.rs` runs one sweep or a queue of
 //! several on one pool, telling its progress to a `Progress` (`progress.rs`),
-//! `journal.rs` and `manifest.rs` are the directory's record, `files.rs` makes the output files from the
-//! journal, `verify.rs` says whether they are still what it made (for a reader, and for `sweep` opening a
-//! complete directory), `merge.rs` joins shards, `shard.rs` says which runs a shard owns.
+//! `dir/` is the directory's format (`journal.rs` and `manifest.rs` its record, `files.rs` the files made
+//! from the journal, `verify.rs` whether they are still what it made, for a reader and for `sweep`
+//! opening a complete directory; its `mod.rs` lists every file with its writer and reader), `merge.rs`
+//! joins shards, `shard.rs` says which runs a shard owns.
 
 mod bounds;
+pub(crate) mod dir;
 mod driver;
 mod error;
-pub(crate) mod files;
 mod format;
 mod grow;
-pub(crate) mod journal;
 mod keys;
 mod live;
-pub mod manifest;
 mod maps;
 mod merge;
 mod open;
@@ -36,14 +35,15 @@ mod presentation;
 mod progress;
 mod shard;
 pub(crate) mod spec;
-pub(crate) mod verify;
 
 use std::path::PathBuf;
 
 pub use bounds::{MAX_BOOTSTRAP, MAX_POINTS, MAX_RUNS, MAX_TOTAL_WINDOWS};
+pub use dir::read::{read_metrics, read_summary};
+pub use dir::runs::{fold_runs, read_runs};
+pub use dir::{DIRECTORY_FILES, JOURNAL_FILE, MANIFEST_FILE};
 pub use driver::{QueueReport, sweep, sweep_queue};
 pub use error::SweepError;
-pub use journal::FILE as JOURNAL_FILE;
 pub use merge::{MergeOptions, MergeReport, merge};
 pub(crate) use open::create_out_dir;
 pub use progress::Progress;

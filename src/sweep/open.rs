@@ -8,19 +8,18 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64};
 use std::time::Instant;
 
+use super::dir::journal::{self, bad_journal, fits};
+use super::dir::manifest::{self, Manifest};
+use super::dir::verify::{only_missing, stale_files};
 use super::error::SweepError;
-use super::files::write_runs_csv;
 use super::grow::{grows, write_grown_journal};
-use super::journal::{self, Entry, bad_journal, fits};
 use super::keys::OUTPUT_KEYS;
 use super::live::{Live, Sinks};
-use super::manifest::{self, Manifest};
-use super::spec::{GridPoint, RunsFormat, SweepSpec};
-use super::verify::stale_files;
+use super::spec::{GridPoint, SweepSpec};
 use super::{SweepOptions, SweepReport};
-use crate::base::fs::{DirLock, RecordAppender, remove_stale_temps, write_atomic};
+use crate::base::fs::{DirLock, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
-use crate::export::sweep::{EPISODES_FILE, METRICS_FILE, RUNS_FILE, RUNS_PARQUET_FILE, STATUS_FILE, SUMMARY_FILE};
+use crate::export::sweep::MADE_FILES;
 use crate::run::{BATCH, check_memory};
 use crate::world::Env;
 
@@ -49,14 +48,19 @@ pub(crate) fn open_sweep<'a>(
         was_complete,
         remake,
         grown,
+        keep,
     } = open_dir(dir, spec, opts, &envs)?;
     let sweep_id = manifest.fingerprint();
+    // The journal is indexed once, here: what it holds decides whether there is work, where the runs
+    // resume, and (kept by the live sweep, with the lines it appends) what the files are made from.
+    let journal_path = dir.join(journal::FILE);
+    let index = journal::index(&journal_path, |e| fits(spec, &points, &sweep_id, opts.shard, e))?;
     // A directory whose runs are all there is left as it is: nothing to run, nothing to rewrite (its
     // manifest keeps the command and commit that made its runs). Unless the config summarises or draws
     // them otherwise, or a file is not the one the journal made: then the files are made again from the
     // journal, with no run.
     let complete = match was_complete {
-        true => already_complete(dir, spec, &points, opts, &sweep_id)?,
+        true => already_complete(spec, opts, &index),
         false => None,
     };
     if let (Some(done), None) = (complete, &remake) {
@@ -78,15 +82,20 @@ pub(crate) fn open_sweep<'a>(
             peak_rss_bytes: crate::base::os::peak_rss_bytes(),
         }));
     }
+    // A restore leaves the directory's manifest in place until its files are made: it still says
+    // truly what the directory holds, whatever stops the restore.
     let manifest_path = dir.join(manifest::FILE);
-    write_atomic(&manifest_path, manifest.encode()?.as_bytes())
-        .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
+    let encoded = manifest.encode()?;
+    if keep.is_none() {
+        write_atomic(&manifest_path, encoded.as_bytes())
+            .map_err(|e| unusable(&manifest_path, "cannot write to the output directory", e))?;
+    }
     let Resumed {
         sinks,
         done_before,
         todo,
         repaired,
-    } = resume(dir, spec, &points, opts, &sweep_id)?;
+    } = resume(&journal_path, spec, opts, index)?;
     Ok(Stage::Live(Box::new(Live {
         spec,
         opts,
@@ -95,14 +104,14 @@ pub(crate) fn open_sweep<'a>(
         _lock: lock,
         manifest,
         sweep_id,
-        journal_path: sinks.journal_path.clone(),
-        runs_path: sinks.runs_path.clone(),
+        journal_path,
         sinks: Mutex::new(sinks),
         done_before,
         todo,
         repaired,
         grown,
         remake: complete.and(remake),
+        keep,
         stop: AtomicBool::new(false),
         write_failure: Mutex::new(None),
         steps: AtomicU64::new(0),
@@ -144,45 +153,28 @@ struct Resumed {
     repaired: Vec<(usize, String)>,
 }
 
-/// Reads what the journal already holds (dropping a torn last line), rebuilds `runs.csv` (of a CSV
-/// sweep) from it so that it matches whatever state a kill left it in, and lists the runs of this shard
-/// still to run. A bad line (damaged, from another sweep, a run that does not fit) refuses the resume unless
-/// `opts.repair`, which rewrites the journal with its good lines and returns the bad ones.
+/// Where a sweep resumes from what its journal holds (`index`; a torn last line is cut off): the runs of
+/// this shard still to run, and the journal open for appending. A bad line (damaged, from another
+/// sweep, a run that does not fit) refuses the resume unless `opts.repair`, which rewrites the journal
+/// with its good lines and returns the bad ones. Nothing else is written: the files made from the
+/// journal are made once, when the sweep ends or stops.
 fn resume(
-    dir: &Path,
+    journal_path: &Path,
     spec: &SweepSpec,
-    points: &[GridPoint],
     opts: &SweepOptions,
-    sweep_id: &str,
+    mut index: journal::Index,
 ) -> Result<Resumed, SweepError> {
-    let journal_path = dir.join(journal::FILE);
-    let mut found = journal::read(&journal_path, |e| fits(spec, points, sweep_id, opts.shard, e))?;
-    if let Some(first) = found.bad.first() {
+    if let Some(first) = index.bad.first() {
         if !opts.repair {
-            return Err(bad_journal(&journal_path, &found.bad, first, "in the journal").into());
+            return Err(bad_journal(journal_path, &index.bad, first, "in the journal").into());
         }
-        let good: String = found.entries.iter().map(Entry::line).collect();
-        write_atomic(&journal_path, good.as_bytes()).map_err(FileError::write(&journal_path))?;
-        found.valid_len = good.len() as u64;
+        index.spans = journal::keep_only(journal_path, &index.spans)?;
+        index.valid_len = index.spans.iter().map(|s| s.end()).max().unwrap_or(0);
     }
-    let done = journal::done_runs(spec.n_runs(), &found.entries);
+    let done = index.done_runs(spec.n_runs());
     let done_before = done.iter().filter(|&&d| d).count() as u64;
-    let journal = journal::Appender::open(&journal_path, found.valid_len)
-        .map_err(|e| unusable(&journal_path, "cannot write the journal", e))?;
-    let runs_path = dir.join(spec.format.file());
-    let runs = match spec.format {
-        RunsFormat::Csv => {
-            let mut sorted = found.entries;
-            sorted.sort_by_key(|e| e.run_id);
-            write_runs_csv(&runs_path, spec, points, &sorted)?;
-            drop(sorted);
-            let runs_len = std::fs::metadata(&runs_path)
-                .map_err(|e| unusable(&runs_path, "cannot read", e))?
-                .len();
-            Some(RecordAppender::open(&runs_path, runs_len).map_err(|e| unusable(&runs_path, "cannot write", e))?)
-        }
-        RunsFormat::Parquet => None,
-    };
+    let journal = journal::Appender::open(journal_path, index.valid_len)
+        .map_err(|e| unusable(journal_path, "cannot write the journal", e))?;
     let mut todo: Vec<u64> = (0..spec.n_runs())
         .filter(|&r| opts.shard.owns(r) && !done[r as usize])
         .collect();
@@ -191,11 +183,9 @@ fn resume(
     }
     let sinks = Sinks {
         journal,
-        journal_path,
-        runs,
-        runs_path,
+        spans: index.spans,
     };
-    let repaired = found.bad.into_iter().map(|b| (b.line, b.why)).collect();
+    let repaired = index.bad.into_iter().map(|b| (b.line, b.why)).collect();
     Ok(Resumed {
         sinks,
         done_before,
@@ -257,6 +247,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
     let mut was_complete = false;
     let mut remake = None;
     let mut grown = None;
+    let mut keep = None;
     let on_disk = Manifest::read(dir)?;
     super::grow::recover(dir, on_disk.as_ref())?;
     match on_disk {
@@ -278,6 +269,7 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                     was_complete,
                     remake,
                     grown,
+                    keep,
                 });
             }
             if !old.resumable_as(&manifest.shard) {
@@ -294,6 +286,9 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 false if old.complete => stale_files(dir, &old, spec.format.file()),
                 false => None,
             };
+            if remake.is_some() && !outputs_changed && only_missing(dir, &old) {
+                keep = Some(old.clone());
+            }
             manifest.started = old.started;
             manifest.invocations = old.invocations;
             was_complete = old.complete;
@@ -320,12 +315,13 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
         was_complete,
         remake,
         grown,
+        keep,
     })
 }
 
 /// Refuses a directory without a manifest that holds files under the names a sweep writes.
 fn refuse_foreign_files(dir: &Path) -> Result<(), FileError> {
-    match OUTPUT_FILES.iter().find(|f| dir.join(f).exists()) {
+    match MADE_FILES.iter().find(|f| dir.join(f).exists()) {
         Some(name) => Err(FileError::unusable(
             &dir.join(name),
             format!(
@@ -337,16 +333,6 @@ fn refuse_foreign_files(dir: &Path) -> Result<(), FileError> {
         None => Ok(()),
     }
 }
-
-/// The files a sweep writes beside its manifest and journal.
-const OUTPUT_FILES: [&str; 6] = [
-    RUNS_FILE,
-    RUNS_PARQUET_FILE,
-    SUMMARY_FILE,
-    STATUS_FILE,
-    METRICS_FILE,
-    EPISODES_FILE,
-];
 
 /// A sweep directory opened by [`open_dir`].
 pub(crate) struct Opened {
@@ -362,27 +348,22 @@ pub(crate) struct Opened {
     pub remake: Option<String>,
     /// When this config grew the directory's sweep: how many of its runs were kept.
     pub grown: Option<u64>,
+    /// The directory's manifest, when the only files to remake are missing ones: it is kept as it is
+    /// (no invocation added) if the remade files are the ones it lists, so that restoring files left
+    /// out of a copy (`runs.csv` of a clone's `results/`) changes nothing else.
+    pub keep: Option<Manifest>,
 }
 
-/// When the directory's manifest said complete: the number of runs done if the journal holds every run
-/// of this shard, each line good, and `--limit`/`--repair` ask for nothing else; else `None`.
-pub(crate) fn already_complete(
-    dir: &Path,
-    spec: &SweepSpec,
-    points: &[GridPoint],
-    opts: &SweepOptions,
-    sweep_id: &str,
-) -> Result<Option<u64>, SweepError> {
-    let found = journal::read(&dir.join(journal::FILE), |e| {
-        fits(spec, points, sweep_id, opts.shard, e)
-    })?;
-    if !found.bad.is_empty() {
-        return Ok(None);
+/// When the directory's manifest said complete: the number of runs done if the journal (`index`) holds
+/// every run of this shard, each line good, and `--limit`/`--repair` ask for nothing else; else `None`.
+fn already_complete(spec: &SweepSpec, opts: &SweepOptions, index: &journal::Index) -> Option<u64> {
+    if !index.bad.is_empty() {
+        return None;
     }
-    let done = journal::done_runs(spec.n_runs(), &found.entries);
+    let done = index.done_runs(spec.n_runs());
     let owned = (0..spec.n_runs()).filter(|&r| opts.shard.owns(r));
     let all = owned.clone().all(|r| done[r as usize]);
-    Ok(all.then(|| owned.count() as u64))
+    all.then(|| owned.count() as u64)
 }
 
 /// Creates an output directory (and its parents), or refuses a path that is something else.

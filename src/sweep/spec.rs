@@ -242,6 +242,28 @@ impl SweepSpec {
         self.n_points() as u64 * self.seeds
     }
 
+    /// The sweep's maps, loaded (a generated one made again from its seed), by map index.
+    pub(crate) fn mazes(&self) -> Result<Vec<crate::world::Maze>, crate::world::MapError> {
+        self.map_sources.iter().map(|source| source.load()).collect()
+    }
+
+    /// The id of seed `seed` of grid point `point`: the runs are numbered point by point,
+    /// `run_id = point * seeds + seed`. This and its inverses, [`point_of`](Self::point_of) and
+    /// [`seed_of`](Self::seed_of), are the one place the numbering is written.
+    pub fn run_id(&self, point: usize, seed: u64) -> u64 {
+        point as u64 * self.seeds + seed
+    }
+
+    /// The grid point of run `run_id`.
+    pub fn point_of(&self, run_id: u64) -> usize {
+        (run_id / self.seeds) as usize
+    }
+
+    /// The seed index of run `run_id` (its [`RunSeed::index`](crate::run::RunSeed::index)).
+    pub fn seed_of(&self, run_id: u64) -> u64 {
+        run_id % self.seeds
+    }
+
     /// The grid points in order: map slowest, then the parameters in [`PARAMS`] order, the last fastest.
     pub fn points(&self) -> impl Iterator<Item = GridPoint> + '_ {
         (0..self.n_points()).map(move |index| {
@@ -284,7 +306,7 @@ impl SweepSpec {
 
     /// The resolved config as a TOML table: every key, a list where the config had one, else a scalar.
     /// Two sweeps with equal tables run the same runs.
-    pub fn resolved(&self) -> toml::Table {
+    pub(crate) fn resolved(&self) -> toml::Table {
         let mut t = toml::Table::new();
         let list_or_scalar = |vals: Vec<toml::Value>, axis: bool| {
             if axis {

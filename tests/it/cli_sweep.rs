@@ -357,20 +357,76 @@ fn memory_does_not_grow_with_the_run_count() {
     assert!(large < 100.0, "10,000 runs: {large} MiB");
 }
 
-/// Checks what a reader may see at any moment: a journal of whole lines, and runs.csv rows that are
-/// whole (every line ends in a newline and has the header's column count).
+/// Checks what a reader may see at any moment: a journal of whole lines, and, if the sweep got as far as
+/// making its files (they are made from the journal at the end or at a stop, each renamed into place
+/// whole), runs.csv rows that are whole (every line ends in a newline and has the header's column
+/// count).
 fn assert_whole_records(dir: &Path) {
     let journal = std::fs::read_to_string(dir.join("journal.jsonl")).unwrap_or_default();
     assert!(journal.is_empty() || journal.ends_with('\n'), "torn journal line");
     for line in journal.lines() {
         serde_json::from_str::<serde_json::Value>(line).unwrap_or_else(|e| panic!("{line}: {e}"));
     }
-    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let Ok(runs) = std::fs::read_to_string(dir.join("runs.csv")) else {
+        return;
+    };
     assert!(runs.ends_with('\n'), "runs.csv ends in a torn row");
     let columns = runs.lines().next().unwrap().split(',').count();
     for row in runs.lines() {
         assert_eq!(row.split(',').count(), columns, "torn row {row:?}");
     }
+}
+
+/// `runs.csv` was written three times per invocation: rebuilt from the journal when a sweep resumed,
+/// appended as runs finished, and rewritten at the end. While runs run, the journal is now the only file
+/// written (a fresh sweep's directory holds it, the manifest and the lock), a resume after a kill
+/// leaves the killed sweep's files as they were until it ends, and the end makes them once.
+#[test]
+fn the_journal_is_the_only_file_written_while_runs_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = kill_config(dir.path());
+    let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
+    sweep(&path, &whole, &["--quiet"]);
+    let wait_for = |n: usize| {
+        let waited = std::time::Instant::now();
+        while journaled(&killed) < n {
+            assert!(waited.elapsed() < Duration::from_secs(60), "no run finished");
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    };
+    let names = |d: &Path| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        names.sort();
+        names
+    };
+    let mut child = spawn_sweep(&path, &killed, &["--threads", "1"], Stdio::null());
+    wait_for(3);
+    assert_eq!(
+        names(&killed),
+        [rgoal::base::LOCK_FILE, "journal.jsonl", "manifest.toml"]
+    );
+    let _ = child.kill(); // SIGKILL: no file is made.
+    child.wait().unwrap();
+    assert_eq!(
+        names(&killed),
+        [rgoal::base::LOCK_FILE, "journal.jsonl", "manifest.toml"]
+    );
+    // A file of the killed sweep's name stays as it is while the resumed one runs.
+    std::fs::write(killed.join("runs.csv"), "left by the user\n").unwrap();
+    let before = journaled(&killed);
+    let mut child = spawn_sweep(&path, &killed, &["--threads", "1"], Stdio::null());
+    wait_for(before + 3);
+    assert_eq!(
+        std::fs::read_to_string(killed.join("runs.csv")).unwrap(),
+        "left by the user\n"
+    );
+    let _ = child.kill();
+    child.wait().unwrap();
+    sweep(&path, &killed, &["--quiet"]);
+    assert_same_files(&whole, &killed);
 }
 
 /// Ctrl-C, SIGTERM (Slurm's `scancel` and time limit) and SIGHUP each stop a sweep the same way: the
@@ -407,6 +463,7 @@ fn each_stop_signal_keeps_what_is_complete_says_how_to_resume_and_the_resume_is_
         // Runs in flight are abandoned, not finished: the stop is quick.
         assert!(t0.elapsed() < Duration::from_secs(5));
         assert_whole_records(&stopped);
+        assert!(stopped.join("runs.csv").is_file(), "{signal}: a stop makes the files");
         let done = journaled(&stopped);
         assert!(
             done < 40,

@@ -120,8 +120,8 @@ fn compare_gives_the_hand_computed_iqm_and_probability_of_improvement() {
 /// the command line's business (it prints `--by: unknown key`, above).
 #[test]
 fn a_study_names_a_bad_option_by_its_name_and_the_cli_by_its_flag() {
-    use rgoal::study::StudyError;
-    use rgoal::study::compare::{CompareOptions, compare};
+    use rgoal::analysis::StudyError;
+    use rgoal::analysis::compare::{CompareOptions, compare};
     let dir = metrics_dir();
     let opts = CompareOptions {
         by: "seedz".into(),
@@ -137,7 +137,7 @@ fn a_study_names_a_bad_option_by_its_name_and_the_cli_by_its_flag() {
 
 #[test]
 fn performance_profiles_are_the_fractions_of_runs_above_each_threshold() {
-    use rgoal::study::compare::{CompareOptions, Metric, compare};
+    use rgoal::analysis::compare::{CompareOptions, Metric, compare};
     let dir = metrics_dir();
     let opts = CompareOptions {
         by: "depth".into(),

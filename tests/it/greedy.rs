@@ -92,7 +92,7 @@ fn a_sweep_measures_greedy_scores_with_one_key_that_changes_no_run() {
     let greedy = dir.path().join("greedy.toml");
     std::fs::write(&greedy, format!("{text}greedy = \"all\"\n")).unwrap();
     sweep(&greedy, &out, &["--quiet"]);
-    let metrics = rgoal::study::inputs::read_metrics(&out).unwrap();
+    let metrics = rgoal::sweep::read_metrics(&out).unwrap();
     let (with, without): (Vec<_>, Vec<_>) = metrics.iter().partition(|r| r.metrics.greedy.is_some());
     assert_eq!(
         (with.len(), without.len()),

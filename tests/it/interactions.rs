@@ -165,7 +165,7 @@ fn compare_csv_has_a_row_per_stratum_value_and_statistic_equal_to_metrics_csv() 
             "interval"
         ]
     );
-    let metrics = rgoal::study::inputs::read_metrics(&d).unwrap();
+    let metrics = rgoal::sweep::read_metrics(&d).unwrap();
     let mut means = 0;
     for rec in r.records() {
         let rec = rec.unwrap();

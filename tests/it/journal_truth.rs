@@ -109,6 +109,50 @@ fn compare_json(dir: &Path) -> String {
     String::from_utf8(out.stdout).unwrap()
 }
 
+/// A complete directory without its `runs.csv` (as `results/` is committed, the file left to be made on
+/// demand): the same `sweep` makes it again from the journal, byte-identical, and leaves the manifest
+/// byte-identical too (no invocation is added, since the directory is now the one it described), so
+/// restoring the files of a clone changes nothing that is committed. A file that was changed, not
+/// missing, is a remake that the manifest's history records.
+#[test]
+fn a_missing_runs_csv_is_restored_and_the_manifest_is_left_as_it_was() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = complete(dir.path(), "good");
+    let bare = copy(&good, &dir.path().join("bare"));
+    std::fs::remove_file(bare.join("runs.csv")).unwrap();
+    let manifest = std::fs::read(bare.join("manifest.toml")).unwrap();
+    let err = ok(rgoal()
+        .args(["sweep", "--config", s(&small_config(dir.path())), "--out", s(&bare)])
+        .output()
+        .unwrap());
+    assert!(
+        err.contains("runs.csv is missing, so its files were made again"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(bare.join("runs.csv")).unwrap(),
+        std::fs::read(good.join("runs.csv")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(bare.join("manifest.toml")).unwrap(),
+        manifest,
+        "the manifest changed"
+    );
+    // A changed file is not a restore: the remake is an invocation of the history.
+    std::fs::write(bare.join("status.csv"), "changed\n").unwrap();
+    ok(rgoal()
+        .args(["sweep", "--config", s(&small_config(dir.path())), "--out", s(&bare)])
+        .output()
+        .unwrap());
+    let after = std::fs::read_to_string(bare.join("manifest.toml")).unwrap();
+    let before = String::from_utf8(manifest).unwrap();
+    assert_eq!(
+        after.matches("[[invocations]]").count(),
+        before.matches("[[invocations]]").count() + 1,
+        "{after}"
+    );
+}
+
 /// `runs.csv` cut short by 3 lines: `compare --metric mean:A-B` and `plot --interval` used the shifted
 /// rows and exited 0. Every reader of it refuses it by its checksum, and the same `sweep` makes it
 /// again, byte-identical.

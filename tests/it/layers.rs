@@ -6,13 +6,33 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 /// The layers, lowest first, as `src/lib.rs` lists them.
-const LAYERS: [&str; 14] = [
-    "base", "world", "policy", "agent", "kernel", "baseline", "run", "stats", "export", "sweep", "plot", "study",
-    "report", "cli",
+const LAYERS: [&str; 17] = [
+    "base",
+    "stats",
+    "world",
+    "plot",
+    "policy",
+    "agent",
+    "kernel",
+    "baseline",
+    "run",
+    "export",
+    "sweep",
+    "analysis",
+    "figures",
+    "probes",
+    "experiments",
+    "report",
+    "cli",
 ];
 
 /// The layers a source text names through `crate::`, comments aside (a doc comment may point up).
 fn layers_used(text: &str) -> BTreeSet<&'static str> {
+    layers_named(text, "crate::")
+}
+
+/// The layers a source text names through `prefix` (`crate::` in the library, `rgoal::` in the binary).
+fn layers_named(text: &str, prefix: &str) -> BTreeSet<&'static str> {
     let code: String = text
         .lines()
         .filter(|l| !l.trim_start().starts_with("//"))
@@ -20,8 +40,8 @@ fn layers_used(text: &str) -> BTreeSet<&'static str> {
         .join("\n");
     let text = code.as_str();
     let mut used = BTreeSet::new();
-    for (i, _) in text.match_indices("crate::") {
-        let rest = &text[i + "crate::".len()..];
+    for (i, _) in text.match_indices(prefix) {
+        let rest = &text[i + prefix.len()..];
         let names: Vec<&str> = if let Some(list) = rest.strip_prefix('{') {
             // `use crate::{a::X, b};`: the first segment of each item.
             let list = &list[..list.find('}').unwrap_or(list.len())];
@@ -125,16 +145,42 @@ fn the_layer_tables_list_the_layers_in_order_and_name_only_files_that_exist() {
         .collect();
     let folders: Vec<&str> = rows.iter().map(|(f, _)| *f).collect();
     assert_eq!(folders, LAYERS, "docs/architecture.md's layer table");
+    // The last column is the layers each one uses, lowest first, as its files' imports say.
+    let src = root.join("src");
+    for (folder, text) in &rows {
+        let column = text.trim_end_matches(" |").rsplit(" | ").next().unwrap();
+        let mut paths = Vec::new();
+        files(&src.join(folder), &mut paths);
+        let prefix = if *folder == "cli" { "rgoal::" } else { "crate::" };
+        let mut used = BTreeSet::new();
+        for path in paths {
+            used.extend(layers_named(&std::fs::read_to_string(path).unwrap(), prefix));
+        }
+        used.remove(folder);
+        let mut used: Vec<&str> = used.into_iter().collect();
+        used.sort_by_key(|l| LAYERS.iter().position(|x| x == l));
+        let mut expected = if used.is_empty() {
+            "nothing".to_string()
+        } else {
+            used.join(", ")
+        };
+        if *folder == "cli" {
+            expected.push_str(" (as `rgoal::`)");
+        }
+        assert_eq!(
+            column, expected,
+            "docs/architecture.md's {folder}/ row: the layers it uses"
+        );
+    }
     for (folder, text) in &rows {
         for (i, _) in text.match_indices(".rs`") {
             let name = &text[text[..i].rfind('`').unwrap() + 1..i + 3];
-            // A name with a folder in it is of another layer's folder.
-            let path = match name.contains('/') {
-                true => root.join("src").join(name),
-                false => root.join("src").join(folder).join(name),
-            };
+            // A name with a folder in it is of the layer's own sub-folder (`dir/journal.rs`), or else of
+            // another layer's folder (`cli/progress.rs`).
+            let own = root.join("src").join(folder).join(name);
+            let other = root.join("src").join(name);
             assert!(
-                path.is_file(),
+                own.is_file() || (name.contains('/') && other.is_file()),
                 "docs/architecture.md's {folder}/ row names {name}, which does not exist"
             );
         }
@@ -183,7 +229,7 @@ fn siblings_used(text: &str, layer: &str, names: &BTreeSet<String>, nested: bool
 }
 
 /// Within a layer, no module imports, through any chain, a module that imports it: a cycle makes two
-/// files one job (`study::effect`, `figure`, `final_score`, `plotted` and `sweep_curves` once were).
+/// files one job (`effect`, `figure`, `final_score`, `plotted` and `sweep_curves`, in the study layer that figures/ came from, once were).
 #[test]
 fn no_layer_has_a_cycle_among_its_modules() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use rgoal::study::inputs::{read_metrics, read_runs};
+use rgoal::sweep::{read_metrics, read_runs};
 
 /// A sweep of four-rooms with pre-training P in {0, 4, 10} (thousand steps) and a main phase of 20,000
 /// steps at every point; 2 seeds.

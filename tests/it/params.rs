@@ -7,7 +7,7 @@ use assert_cmd::Command;
 use rgoal::agent::{BetaSchedule, Method, OptionPolicy, Policy, Start, Target, ValueTerm};
 use rgoal::export::sweep::RunsRow;
 use rgoal::export::{ParamColumns, parse_rows};
-use rgoal::run::{PARAMS, RunConfig};
+use rgoal::run::{PARAMS, RawValue, RunConfig};
 use rgoal::sweep::SweepSpec;
 
 const MAP: &str = "maps/paper-fig4.txt";
@@ -132,12 +132,22 @@ fn every_parameter_is_a_sweep_key_and_a_csv_column() {
     }
 }
 
+/// A parameter's value as a config file writes it.
+fn toml_value(v: &RawValue) -> toml::Value {
+    match v {
+        RawValue::Int(i) => toml::Value::Integer(*i),
+        RawValue::Float(f) => toml::Value::Float(*f),
+        RawValue::Str(s) => toml::Value::String(s.clone()),
+        RawValue::Bool(b) => toml::Value::Boolean(*b),
+    }
+}
+
 fn sweep_keys_set_the_columns(probe: &RunConfig) {
     let mut table = toml::Table::new();
     table.insert("map".into(), toml::Value::String(MAP.into()));
     table.insert("seeds".into(), toml::Value::Integer(1));
     for p in PARAMS {
-        table.insert(p.name.into(), (p.get)(probe).to_toml());
+        table.insert(p.name.into(), toml_value(&(p.get)(probe)));
     }
     let text = toml::to_string(&table).unwrap();
     let spec = SweepSpec::parse(&text, std::path::Path::new("")).unwrap();

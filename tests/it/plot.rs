@@ -89,8 +89,8 @@ fn the_maze_and_a_route_render() {
         depth: 4,
         ..Default::default()
     };
-    let q = rgoal::study::route::train(&env, &config, rgoal::run::RunSeed { base: 1, index: 0 }).unwrap();
-    let trace = rgoal::study::route::greedy_route(
+    let q = rgoal::probes::route::train(&env, &config, rgoal::run::RunSeed { base: 1, index: 0 }).unwrap();
+    let trace = rgoal::probes::route::greedy_route(
         &env,
         q,
         4,

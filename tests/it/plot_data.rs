@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use rgoal::study::inputs::{read_metrics, read_summary};
+use rgoal::sweep::{read_metrics, read_summary};
 
 /// `rgoal plot SWEEP ARGS --out DIR/fig.svg --data DIR/NAME`: the data file's rows as JSON values.
 fn data_of(sweep: &Path, args: &[&str], name: &str) -> Vec<serde_json::Value> {

@@ -17,7 +17,7 @@ fn reading(name: &str) -> String {
 
 /// The mean of `column` over the runs of `dir` whose `key` is `value`.
 fn mean(dir: &str, key: &str, value: &str, column: &str) -> f64 {
-    let runs = rgoal::study::inputs::read_metrics(&root().join("results").join(dir)).unwrap();
+    let runs = rgoal::sweep::read_metrics(&root().join("results").join(dir)).unwrap();
     let xs: Vec<f64> = runs
         .iter()
         .filter(|r| r.params.get(key) == Some(value))

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use rgoal::study::inputs::read_metrics;
+use rgoal::sweep::read_metrics;
 
 fn report(dirs: &[&Path], out: &Path) -> String {
     let run = crate::common::rgoal()

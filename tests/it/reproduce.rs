@@ -83,7 +83,7 @@ fn quick_reproduce_shows_the_orderings_that_hold_at_its_scale() {
     // The page of it all, beside the figures: a section per experiment, each with its verdict.
     let page = std::fs::read_to_string(out.path().join("report.html")).unwrap();
     // Every learning-curve experiment of the registry, and the first variant sweep.
-    for id in rgoal::study::reproduce::experiments().chain(["variants-paper"]) {
+    for id in rgoal::experiments::reproduce::experiments().chain(["variants-paper"]) {
         assert!(page.contains(&format!("<section id=\"{id}\">")), "{id}");
     }
     // A quick page does not carry the full run's hand-written reading, whose numbers are not its own.

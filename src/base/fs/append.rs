@@ -1,4 +1,4 @@
-//! A file that grows by whole records: the journal and `runs.csv` of a sweep.
+//! A file that grows by whole records: the journal of a sweep.
 
 use std::io::Write;
 use std::path::Path;
@@ -20,6 +20,11 @@ impl RecordAppender {
             file.set_len(valid_len)?;
         }
         Ok(RecordAppender { file, len: valid_len })
+    }
+
+    /// The file's length: where the next record goes.
+    pub(crate) fn len(&self) -> u64 {
+        self.len
     }
 
     pub(crate) fn append(&mut self, record: &[u8]) -> std::io::Result<()> {

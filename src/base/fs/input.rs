@@ -10,19 +10,8 @@ use super::{FileError, not_a_file};
 /// before it is opened, so that reading can neither block nor grow without end; `what` names the
 /// input in the message ("the sweep config").
 pub(crate) fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, FileError> {
+    let meta = check_input(path, limit, what)?;
     let refuse = |m: String| FileError::unusable(path, m);
-    let meta = std::fs::metadata(path).map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
-    if let Some(kind) = not_a_file(&meta) {
-        return Err(refuse(format!("this is {kind}; {what} must be a regular file")));
-    }
-    let too_large = |n: u64| {
-        refuse(format!(
-            "{what} has {n} bytes, more than the limit of {limit}; is this the right file?"
-        ))
-    };
-    if meta.len() > limit {
-        return Err(too_large(meta.len()));
-    }
     let file = std::fs::File::open(path).map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     // The file may grow after the check: read one byte past the limit to see it.
@@ -30,9 +19,53 @@ pub(crate) fn read_input(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>,
         .read_to_end(&mut bytes)
         .map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
     if bytes.len() as u64 > limit {
-        return Err(too_large(bytes.len() as u64));
+        return Err(too_large(path, bytes.len() as u64, limit, what));
     }
     Ok(bytes)
+}
+
+/// Refuses an input that [`read_input`] would refuse before reading it (not a regular file, or over
+/// `limit` bytes), for a reader that reads it as a stream; returns what it found of the file.
+pub(crate) fn check_input(path: &Path, limit: u64, what: &str) -> Result<std::fs::Metadata, FileError> {
+    let meta = regular_file(path, std::fs::metadata(path), what)?;
+    if meta.len() > limit {
+        return Err(too_large(path, meta.len(), limit, what));
+    }
+    Ok(meta)
+}
+
+/// Opens an input that is read as a stream (a journal, read line by line): refused as [`read_input`]
+/// refuses one that is not a regular file, before it is opened; `None` when there is none.
+pub(crate) fn open_input_if_any(path: &Path, what: &str) -> Result<Option<std::fs::File>, FileError> {
+    let meta = std::fs::metadata(path);
+    if meta.as_ref().is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
+        return Ok(None);
+    }
+    regular_file(path, meta, what)?;
+    std::fs::File::open(path)
+        .map(Some)
+        .map_err(|e| FileError::unusable(path, format!("cannot read {what}: {e}")))
+}
+
+/// The metadata of an input, refused unless it is of a regular file.
+fn regular_file(
+    path: &Path,
+    meta: std::io::Result<std::fs::Metadata>,
+    what: &str,
+) -> Result<std::fs::Metadata, FileError> {
+    let refuse = |m: String| FileError::unusable(path, m);
+    let meta = meta.map_err(|e| refuse(format!("cannot read {what}: {e}")))?;
+    match not_a_file(&meta) {
+        Some(kind) => Err(refuse(format!("this is {kind}; {what} must be a regular file"))),
+        None => Ok(meta),
+    }
+}
+
+fn too_large(path: &Path, n: u64, limit: u64, what: &str) -> FileError {
+    FileError::unusable(
+        path,
+        format!("{what} has {n} bytes, more than the limit of {limit}; is this the right file?"),
+    )
 }
 
 /// [`read_input`] of a file that may be absent: `None` when there is none.

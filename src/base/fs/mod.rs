@@ -30,7 +30,7 @@ use std::path::{Path, PathBuf};
 pub(crate) use append::RecordAppender;
 pub use atomic::write_file;
 pub(crate) use atomic::{AtomicFile, is_stale_temp, remove_stale_temps, write_atomic};
-pub(crate) use input::{read_input, read_input_if_any};
+pub(crate) use input::{check_input, open_input_if_any, read_input, read_input_if_any};
 pub use lock::LOCK_FILE;
 pub(crate) use lock::{DirLock, writer_of};
 pub(crate) use output::check_plain_name;

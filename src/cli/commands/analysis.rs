@@ -8,14 +8,14 @@ use crate::cli::args::*;
 use crate::cli::error::Error;
 use crate::cli::output::{print_json, print_note, print_result, print_stdout};
 use crate::cli::sweep_dirs::{sweep_dir, sweep_inputs};
+use rgoal::analysis::agree::agree;
+use rgoal::analysis::compare::{CompareOptions, Group, compare_dirs, compare_within};
+use rgoal::analysis::contrast::{contrasts, to_human as contrasts_text};
+use rgoal::analysis::coverage::{self, CoverageOptions};
+use rgoal::analysis::tidy;
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, same_output, write_file};
 use rgoal::plot::render_curves_as;
-use rgoal::study::agree::agree;
-use rgoal::study::compare::{CompareOptions, Group, compare_dirs, compare_within};
-use rgoal::study::contrast::{contrasts, to_human as contrasts_text};
-use rgoal::study::coverage::{self, CoverageOptions};
-use rgoal::study::tidy;
 
 pub(super) fn cmd_compare(args: CompareArgs) -> Result<(), Error> {
     let inputs = sweep_inputs(&args.dirs)?;

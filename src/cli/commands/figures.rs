@@ -8,11 +8,11 @@ use crate::cli::output::print_note;
 use crate::cli::sweep_dirs::sweep_inputs;
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, same_output, write_file};
+use rgoal::figures::drawn;
+use rgoal::figures::figure::{PlotOptions, plot_sweep_dirs};
 use rgoal::plot::Format;
 use rgoal::plot::render_maze;
-use rgoal::study::drawn;
-use rgoal::study::figure::{PlotOptions, plot_sweep_dirs};
-use rgoal::study::route::{greedy_route, train};
+use rgoal::probes::route::{greedy_route, train};
 use rgoal::world::{Env, Landmark, Maze};
 
 /// The format of a figure to write to `path`, given as `flag`: its extension's, or an error. Anything

@@ -8,9 +8,9 @@ use crate::cli::output::{print_result, print_stdout};
 use rgoal::base::ConfigError;
 use rgoal::base::{check_output, write_file};
 use rgoal::export::run::{RunSummary, windows_csv};
+use rgoal::probes::throughput::{Engine, throughput};
 use rgoal::run::agent_bytes;
 use rgoal::run::record::run_record_with;
-use rgoal::study::throughput::{Engine, throughput};
 use rgoal::world::Env;
 use rgoal::world::mapgen::{MapSpec, generate};
 

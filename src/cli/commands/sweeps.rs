@@ -9,7 +9,7 @@ use crate::cli::error::Error;
 use crate::cli::output::{print_json, print_note};
 use crate::cli::progress::Bar;
 use rgoal::base::write_file;
-use rgoal::study::reproduce::{ReproduceOptions, reproduce};
+use rgoal::experiments::reproduce::{ReproduceOptions, reproduce};
 use rgoal::sweep::{MergeOptions, Shard, SweepOptions, SweepSpec, merge, sweep_queue};
 
 pub(super) fn cmd_sweep(args: SweepArgs) -> Result<(), Error> {
@@ -214,7 +214,7 @@ pub(super) fn cmd_reproduce(args: ReproduceArgs) -> Result<(), Error> {
             report_page: &'a Path,
             seconds: f64,
             #[serde(flatten)]
-            report: &'a rgoal::study::reproduce::ReproduceReport,
+            report: &'a rgoal::experiments::reproduce::ReproduceReport,
         }
         print_json(&ReproduceJson {
             out: &opts.out,
