@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use crate::base::ConfigError;
+use crate::run::RunId;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -238,8 +239,8 @@ pub(crate) fn read_metrics_for(dir: &Path, metric: Metric) -> Result<Vec<Metrics
     let Metric::Mean { from, to } = metric else {
         return Ok(rows);
     };
-    let mut spans: HashMap<u64, (u64, u64)> = HashMap::new();
-    let main_start: HashMap<u64, Option<u64>> = rows
+    let mut spans: HashMap<RunId, (u64, u64)> = HashMap::new();
+    let main_start: HashMap<RunId, Option<u64>> = rows
         .iter()
         .map(|r| {
             let total = r.params.parsed::<u64>("steps");
@@ -304,7 +305,7 @@ fn bin_of(r: &MetricsRow) -> u64 {
 fn check_span_within_main(
     rows: &[MetricsRow],
     metric: Metric,
-    main_start: &HashMap<u64, Option<u64>>,
+    main_start: &HashMap<RunId, Option<u64>>,
 ) -> Result<(), ConfigError> {
     let Metric::Mean { to, .. } = metric else {
         return Ok(());

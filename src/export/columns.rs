@@ -261,6 +261,7 @@ mod tests {
     use super::*;
     use crate::export::sweep::StatusRow;
     use crate::export::{csv_bytes, parse_rows};
+    use crate::run::RunId;
     use proptest::prelude::*;
 
     /// `get` finds a column by its layout without building the header (it once built it per call):
@@ -322,7 +323,7 @@ mod tests {
             ..RunConfig::default()
         };
         let row = StatusRow {
-            run_id: 3,
+            run_id: RunId(3),
             params: ParamColumns::of("m.txt", &config),
             seed: 1,
             ok: true,
@@ -358,7 +359,7 @@ mod tests {
     #[test]
     fn the_parameters_of_the_baselines_are_columns_only_where_used() {
         let status = |config: &RunConfig| StatusRow {
-            run_id: 0,
+            run_id: RunId(0),
             params: ParamColumns::of("m.txt", config),
             seed: 0,
             ok: true,
@@ -412,7 +413,7 @@ mod tests {
                 .iter()
                 .enumerate()
                 .map(|(i, error)| StatusRow {
-                    run_id: i as u64,
+                    run_id: RunId(i as u64),
                     params: ParamColumns::of(&maps[i % maps.len()], &RunConfig::default()),
                     seed: i as u64,
                     ok: error.is_empty(),

@@ -340,11 +340,11 @@ mod tests {
     use super::*;
     use crate::export::ParamColumns;
     use crate::export::sweep::RunsRow;
-    use crate::run::{Phase, RunConfig, Window};
+    use crate::run::{Phase, RunConfig, RunId, Window};
 
     fn row(run_id: u64, map: &str, generator: Option<[String; 6]>, config: &RunConfig, window: Window) -> RunsRow {
         RunsRow {
-            run_id,
+            run_id: RunId(run_id),
             params: match generator {
                 Some(g) => ParamColumns::with_generator(map, g, config),
                 None => ParamColumns::of(map, config),

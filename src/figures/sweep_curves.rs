@@ -15,7 +15,7 @@ use crate::base::{ConfigError, FileError};
 use crate::export::ParamColumns;
 use crate::export::sweep::SummaryRow;
 use crate::plot::{CurveFigure, PanelFigure, Series};
-use crate::run::{Phase, Window};
+use crate::run::{Phase, RunId, Window};
 use crate::stats::MeanInterval;
 use crate::sweep::dir::manifest::Manifest;
 use crate::sweep::dir::read::read_summary;
@@ -214,7 +214,7 @@ pub(crate) fn manifest_interval(manifest: &Manifest) -> Option<MeanInterval> {
 /// The summary of every grid point and window, recomputed from `runs.csv` with `spec`'s interval
 /// (`plot --interval`): the rows `summary.csv` would hold had the sweep been run with it.
 pub(crate) fn summary_from_runs(dir: &Path, spec: &SweepSpec) -> Result<Vec<SummaryRow>, StudyError> {
-    let mut by_point: HashMap<ParamColumns, BTreeMap<u64, Vec<Window>>> = HashMap::new();
+    let mut by_point: HashMap<ParamColumns, BTreeMap<RunId, Vec<Window>>> = HashMap::new();
     fold_runs(dir, |r| {
         by_point
             .entry(r.params)

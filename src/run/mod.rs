@@ -10,6 +10,7 @@
 mod batch;
 mod config;
 mod error;
+mod id;
 mod memory;
 pub(crate) mod param;
 mod params;
@@ -28,6 +29,7 @@ use crate::world::Env;
 
 pub use batch::{BATCH, run_batch, run_batch_on};
 pub use error::RunError;
+pub use id::RunId;
 pub use memory::{MemoryError, agent_bytes, check_memory, memory_need};
 pub use param::Presence;
 pub use param::{Fingerprint, Group, Param, RawValue};

@@ -12,7 +12,7 @@ use super::open::{Stage, open_sweep};
 use super::progress::Progress;
 use super::spec::SweepSpec;
 use super::{SweepOptions, SweepReport};
-use crate::run::BATCH;
+use crate::run::{BATCH, RunId};
 
 /// Runs (or resumes) a sweep into `opts.out`: every (grid point, seed) of `spec`, in parallel, each
 /// finished run journaled at once; then `runs.csv` (or `runs.parquet`), `summary.csv`, `status.csv`,
@@ -99,7 +99,7 @@ pub fn sweep_queue(
         }
     }
     // The batches of every live sweep, the most work first (a stable sort: ties keep the sweeps' order).
-    let mut batches: Vec<(usize, &[u64], f64)> = live
+    let mut batches: Vec<(usize, &[RunId], f64)> = live
         .iter()
         .enumerate()
         .flat_map(|(k, (_, l))| l.todo.chunks(BATCH).map(move |chunk| (k, chunk, l.cost(chunk))))

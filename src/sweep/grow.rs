@@ -23,6 +23,7 @@ use super::shard::Shard;
 use super::spec::SweepSpec;
 use crate::base::FileError;
 use crate::base::fs::write_atomic;
+use crate::run::RunId;
 
 /// Whether the sweep of `new` grows the sweep of `old` (whose runs differ: see
 /// [`Manifest::same_runs`]). The error says what else differs, naming the directory's value as the
@@ -178,7 +179,7 @@ pub(crate) fn commit(dir: &Path) -> Result<(), FileError> {
 
 /// The run id in `new` of run `run_id` of `old`: the same map, the same value of each parameter and
 /// the same seed index, found by value (a value added before it moves it).
-fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: u64) -> u64 {
+fn renumber(old: &SweepSpec, new: &SweepSpec, run_id: RunId) -> RunId {
     let (map, picks) = old.picks(old.point_of(run_id));
     let new_map = new
         .maps

@@ -16,7 +16,7 @@ use super::spec::{GridPoint, SweepSpec};
 use super::{SweepOptions, SweepReport};
 use crate::base::FileError;
 use crate::base::fs::DirLock;
-use crate::run::{RunError, RunSeed};
+use crate::run::{RunError, RunId, RunSeed};
 use crate::world::Env;
 
 /// A sweep with runs to do: its grid, maps, directory (locked), open files and the runs left.
@@ -31,7 +31,7 @@ pub(crate) struct Live<'a> {
     pub(super) sinks: Mutex<Sinks>,
     pub(super) journal_path: PathBuf,
     pub(super) done_before: u64,
-    pub(super) todo: Vec<u64>,
+    pub(super) todo: Vec<RunId>,
     pub(super) repaired: Vec<(usize, String)>,
     pub(super) grown: Option<u64>,
     /// Every run was done, and the files are made again for this reason (see [`SweepReport::remade`]).
@@ -53,7 +53,7 @@ pub(crate) struct Live<'a> {
 impl Live<'_> {
     /// The expected work of the runs `chunk`: real steps times one plus the thought episodes per real
     /// one (thought-mode runs are the long ones).
-    pub(crate) fn cost(&self, chunk: &[u64]) -> f64 {
+    pub(crate) fn cost(&self, chunk: &[RunId]) -> f64 {
         chunk
             .iter()
             .map(|&r| {
@@ -66,7 +66,7 @@ impl Live<'_> {
     /// Writes the journal line of a run that is over, as one whole line, and keeps where it is.
     fn record_run(
         &self,
-        run_id: u64,
+        run_id: RunId,
         outcome: Result<crate::run::record::RunRecord, String>,
         progress: &impl Progress,
     ) {
@@ -98,7 +98,7 @@ impl Live<'_> {
 
     /// Runs one batch of runs interleaved (a table each, freed when its run is over), unless the sweep
     /// or the process was told to stop.
-    pub(crate) fn run_batch(&self, chunk: &[u64], progress: &impl Progress) {
+    pub(crate) fn run_batch(&self, chunk: &[RunId], progress: &impl Progress) {
         if self.stop.load(Ordering::Relaxed) || crate::base::interrupt::requested() {
             return;
         }

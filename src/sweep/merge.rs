@@ -13,6 +13,7 @@ use super::shard::Shard;
 use super::spec::{GridPoint, SweepSpec};
 use crate::base::fs::{DirLock, LOCK_FILE, is_stale_temp, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
+use crate::run::RunId;
 
 /// How to merge.
 #[derive(Clone, Debug)]
@@ -37,7 +38,7 @@ pub struct MergeReport {
     /// How many runs no directory had, and up to 20 of their ids.
     pub missing: u64,
     /// Up to 20 of the missing runs' ids.
-    pub missing_ids: Vec<u64>,
+    pub missing_ids: Vec<RunId>,
     /// Whether the merged directory was written (not when runs are missing, unless `allow_partial`).
     pub written: bool,
 }
@@ -46,7 +47,7 @@ impl MergeReport {
     /// What the merged `entries` (one per run) hold of `spec`'s runs, before anything is written.
     fn of(spec: &SweepSpec, entries: &[Entry]) -> MergeReport {
         let have = journal::done_runs(spec.n_runs(), entries.iter().map(|e| e.run_id));
-        let missing: Vec<u64> = (0..spec.n_runs()).filter(|&r| !have[r as usize]).collect();
+        let missing: Vec<RunId> = spec.run_ids().filter(|&r| !have[r.index()]).collect();
         MergeReport {
             runs_total: spec.n_runs(),
             runs_done: entries.len() as u64,
@@ -201,7 +202,7 @@ fn read_inputs(
     points: &[GridPoint],
     sweep_id: &str,
 ) -> Result<Vec<Entry>, SweepError> {
-    let mut by_id: BTreeMap<u64, Entry> = BTreeMap::new();
+    let mut by_id: BTreeMap<RunId, Entry> = BTreeMap::new();
     for (dir, path, shard) in inputs {
         let found = journal::read(path, |e| fits(spec, points, sweep_id, *shard, e))?;
         if let Some(bad) = found.bad.first() {

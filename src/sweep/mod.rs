@@ -1,6 +1,7 @@
 //! Sweeps: thousands of seeded, independent agents over a hyperparameter grid, in parallel.
 //!
-//! Every (grid point, seed) is one run, numbered `run_id = point * seeds + seed`. A rayon task takes a
+//! Every (grid point, seed) is one run, numbered by its [`RunId`](crate::run::RunId), `point * seeds +
+//! seed`. A rayon task takes a
 //! batch of runs (`run::BATCH`, 3), builds their agents, interleaves their steps to the end and drops
 //! them, so memory holds a batch of Q tables per thread, not one per run. A finished run is appended to the journal (`journal`) at once, as one whole line
 //! under a lock: the journal is the only file written as runs finish, and the record of truth. A

@@ -20,7 +20,7 @@ use super::{SweepOptions, SweepReport};
 use crate::base::fs::{DirLock, remove_stale_temps, write_atomic};
 use crate::base::{ConfigError, FileError};
 use crate::export::sweep::MADE_FILES;
-use crate::run::{BATCH, check_memory};
+use crate::run::{BATCH, RunId, check_memory};
 use crate::world::Env;
 
 /// A sweep once its directory is open: complete already, or with runs to do.
@@ -149,7 +149,7 @@ fn load_maps(spec: &SweepSpec, points: &[GridPoint], agents: u64) -> Result<Vec<
 struct Resumed {
     sinks: Sinks,
     done_before: u64,
-    todo: Vec<u64>,
+    todo: Vec<RunId>,
     repaired: Vec<(usize, String)>,
 }
 
@@ -175,8 +175,9 @@ fn resume(
     let done_before = done.iter().filter(|&&d| d).count() as u64;
     let journal = journal::Appender::open(journal_path, index.valid_len)
         .map_err(|e| unusable(journal_path, "cannot write the journal", e))?;
-    let mut todo: Vec<u64> = (0..spec.n_runs())
-        .filter(|&r| opts.shard.owns(r) && !done[r as usize])
+    let mut todo: Vec<RunId> = spec
+        .run_ids()
+        .filter(|&r| opts.shard.owns(r) && !done[r.index()])
         .collect();
     if let Some(limit) = opts.limit {
         todo.truncate(limit as usize);
@@ -206,7 +207,7 @@ fn new_manifest(spec: &SweepSpec, opts: &SweepOptions, envs: &[Env]) -> Manifest
         complete: false,
         shard: opts.shard.to_string(),
         runs_total: spec.n_runs(),
-        runs_in_shard: (0..spec.n_runs()).filter(|&r| opts.shard.owns(r)).count() as u64,
+        runs_in_shard: spec.run_ids().filter(|&r| opts.shard.owns(r)).count() as u64,
         runs_done: 0,
         runs_failed: 0,
         base_seed: spec.base_seed,
@@ -361,8 +362,8 @@ fn already_complete(spec: &SweepSpec, opts: &SweepOptions, index: &journal::Inde
         return None;
     }
     let done = index.done_runs(spec.n_runs());
-    let owned = (0..spec.n_runs()).filter(|&r| opts.shard.owns(r));
-    let all = owned.clone().all(|r| done[r as usize]);
+    let owned = spec.run_ids().filter(|&r| opts.shard.owns(r));
+    let all = owned.clone().all(|r| done[r.index()]);
     all.then(|| owned.count() as u64)
 }
 

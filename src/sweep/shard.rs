@@ -4,6 +4,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::base::ConfigError;
+use crate::run::RunId;
 
 /// The runs with `run_id % n == k`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -19,8 +20,8 @@ impl Shard {
     pub const ALL: Shard = Shard { k: 0, n: 1 };
 
     /// Whether the run `run_id` is this shard's.
-    pub fn owns(&self, run_id: u64) -> bool {
-        run_id % self.n == self.k
+    pub fn owns(&self, run_id: RunId) -> bool {
+        run_id.0 % self.n == self.k
     }
 }
 

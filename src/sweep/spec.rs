@@ -14,7 +14,7 @@ use serde::Deserialize;
 use crate::base::ConfigError;
 use crate::base::fs::read_input;
 use crate::export::{ParamColumns, ParamLayout};
-use crate::run::{DEFAULT_BASE_SEED, PARAMS, Presence, RawValue, RunConfig};
+use crate::run::{DEFAULT_BASE_SEED, PARAMS, Presence, RawValue, RunConfig, RunId};
 use crate::stats::MeanInterval;
 use crate::world::MapSource;
 
@@ -247,21 +247,29 @@ impl SweepSpec {
         self.map_sources.iter().map(|source| source.load()).collect()
     }
 
-    /// The id of seed `seed` of grid point `point`: the runs are numbered point by point,
-    /// `run_id = point * seeds + seed`. This and its inverses, [`point_of`](Self::point_of) and
-    /// [`seed_of`](Self::seed_of), are the one place the numbering is written.
-    pub fn run_id(&self, point: usize, seed: u64) -> u64 {
-        point as u64 * self.seeds + seed
+    /// The id of seed `seed` of grid point `point` ([`RunId::of`], with this sweep's seeds).
+    pub fn run_id(&self, point: usize, seed: u64) -> RunId {
+        RunId::of(point, seed, self.seeds)
+    }
+
+    /// Every run's id, in order.
+    pub fn run_ids(&self) -> impl Iterator<Item = RunId> + Clone + use<> {
+        (0..self.n_runs()).map(RunId)
+    }
+
+    /// Whether run `run_id` is one of this sweep's.
+    pub fn has_run(&self, run_id: RunId) -> bool {
+        run_id.0 < self.n_runs()
     }
 
     /// The grid point of run `run_id`.
-    pub fn point_of(&self, run_id: u64) -> usize {
-        (run_id / self.seeds) as usize
+    pub fn point_of(&self, run_id: RunId) -> usize {
+        run_id.point(self.seeds)
     }
 
     /// The seed index of run `run_id` (its [`RunSeed::index`](crate::run::RunSeed::index)).
-    pub fn seed_of(&self, run_id: u64) -> u64 {
-        run_id % self.seeds
+    pub fn seed_of(&self, run_id: RunId) -> u64 {
+        run_id.seed(self.seeds)
     }
 
     /// The grid points in order: map slowest, then the parameters in [`PARAMS`] order, the last fastest.

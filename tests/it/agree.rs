@@ -4,7 +4,7 @@ use std::path::Path;
 
 use rgoal::export::sweep::MetricsRow;
 use rgoal::export::{ParamColumns, ParamLayout, csv_bytes};
-use rgoal::run::{RunConfig, RunMetrics};
+use rgoal::run::{RunConfig, RunId, RunMetrics};
 
 const DEPTHS: [u32; 3] = [0, 4, 100];
 const SEEDS: u64 = 5;
@@ -22,7 +22,7 @@ fn metrics(dir: &Path, depths: [u32; 3], score: impl Fn(u32, u64) -> f64) {
         for seed in 0..SEEDS {
             let f = score(depth, seed);
             rows.push(MetricsRow {
-                run_id: rows.len() as u64,
+                run_id: RunId(rows.len() as u64),
                 params: ParamColumns::of("m.txt", &config),
                 seed,
                 near_pairs: None,

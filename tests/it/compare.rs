@@ -2,7 +2,7 @@
 
 use rgoal::export::sweep::MetricsRow;
 use rgoal::export::{ParamColumns, ParamLayout, csv_bytes};
-use rgoal::run::{RunConfig, RunMetrics};
+use rgoal::run::{RunConfig, RunId, RunMetrics};
 
 /// A sweep directory holding only `metrics.csv`: depth in {0, 4} x think in {0, 2}, with these finals.
 fn metrics_dir() -> tempfile::TempDir {
@@ -22,7 +22,7 @@ fn metrics_dir() -> tempfile::TempDir {
         };
         for (seed, f) in finals.into_iter().enumerate() {
             rows.push(MetricsRow {
-                run_id: rows.len() as u64,
+                run_id: RunId(rows.len() as u64),
                 params: ParamColumns::of("m.txt", &config),
                 seed: seed as u64,
                 near_pairs: None,
@@ -245,7 +245,7 @@ fn compare_steps_to_half_treats_runs_that_never_reach_half_as_censored() {
         };
         for (seed, h) in halves.into_iter().enumerate() {
             rows.push(MetricsRow {
-                run_id: rows.len() as u64,
+                run_id: RunId(rows.len() as u64),
                 params: ParamColumns::of("m.txt", &config),
                 seed: seed as u64,
                 near_pairs: None,
@@ -354,7 +354,7 @@ fn layouts_dir() -> tempfile::TempDir {
             let score = 10.0 + f64::from(layout) + if depth == 4 { f64::from(layout - 1) } else { 0.0 };
             for seed in 0..3u64 {
                 rows.push(MetricsRow {
-                    run_id: rows.len() as u64,
+                    run_id: RunId(rows.len() as u64),
                     params: ParamColumns::with_generator(&format!("gen-s20-l8-r{layout}"), generator.clone(), &config),
                     seed,
                     near_pairs: None,

@@ -80,7 +80,7 @@ fn main_steps_with_steps_is_refused() {
 }
 
 /// Episodes per step over main-phase steps [A, B) of each run, from runs.csv by hand.
-fn span_means(sweep: &Path, from: u64, to: u64) -> Vec<(u64, f64)> {
+fn span_means(sweep: &Path, from: u64, to: u64) -> Vec<(rgoal::run::RunId, f64)> {
     let metrics = read_metrics(sweep).unwrap();
     let runs = read_runs(sweep).unwrap();
     metrics

@@ -1,7 +1,7 @@
 //! The rows of `metrics.csv`: a run's scalar metrics, one row per finished run.
 
 use crate::export::columns::{CsvRow, ParamColumns, field};
-use crate::run::RunMetrics;
+use crate::run::{RunId, RunMetrics};
 
 /// `metrics.csv`: one row per finished run with its scalar metrics (see [`RunMetrics`]): the main-phase
 /// score over its last 10% of windows, over all of it, the first step at half the best possible score,
@@ -10,8 +10,8 @@ use crate::run::RunMetrics;
 /// has no value (and the last three in a file of an older rgoal, which is read all the same).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsRow {
-    /// The run's id: `point * seeds + seed`.
-    pub run_id: u64,
+    /// The run's id (`point * seeds + seed`, see [`RunId`]).
+    pub run_id: RunId,
     /// The run's parameters, a column each.
     pub params: ParamColumns,
     /// The seed index.

@@ -49,7 +49,7 @@ fn phase(text: &str) -> Result<Phase, String> {
 mod tests {
     use super::*;
     use crate::export::{CsvRow, ParamColumns, ParamLayout, csv_bytes, csv_header, parse_rows};
-    use crate::run::{Counters, RunConfig, RunMetrics, Window};
+    use crate::run::{Counters, RunConfig, RunId, RunMetrics, Window};
 
     #[test]
     fn golden_headers() {
@@ -109,7 +109,7 @@ mod tests {
         let bytes = csv_bytes(&summary, ParamLayout::PLAIN);
         assert_eq!(parse_rows::<SummaryRow>(&bytes, "s.csv").unwrap(), summary);
         let runs = vec![RunsRow {
-            run_id: 7,
+            run_id: RunId(7),
             params: params.clone(),
             seed: 2,
             window: Window {
@@ -124,7 +124,7 @@ mod tests {
             runs
         );
         let status = vec![StatusRow {
-            run_id: 1,
+            run_id: RunId(1),
             params: params.clone(),
             seed: 1,
             ok: false,
@@ -171,7 +171,10 @@ mod tests {
             },
             near_pairs: Some(58),
         };
-        let metrics = vec![metric(4, Some(2_650_000), Some(0.0797)), metric(5, None, None)];
+        let metrics = vec![
+            metric(RunId(4), Some(2_650_000), Some(0.0797)),
+            metric(RunId(5), None, None),
+        ];
         assert_eq!(
             parse_rows::<MetricsRow>(&csv_bytes(&metrics, ParamLayout::PLAIN), "m.csv").unwrap(),
             metrics
@@ -184,7 +187,7 @@ mod tests {
     #[test]
     fn an_older_metrics_csv_is_read_without_its_later_columns() {
         let row = MetricsRow {
-            run_id: 3,
+            run_id: RunId(3),
             params: ParamColumns::of("m.txt", &RunConfig::default()),
             seed: 1,
             metrics: RunMetrics {

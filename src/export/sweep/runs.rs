@@ -3,13 +3,13 @@
 
 use super::phase;
 use crate::export::columns::{ColumnKind, CsvRow, ParamColumns, TypedRow, field};
-use crate::run::{Counters, Window};
+use crate::run::{Counters, RunId, Window};
 
 /// `runs.csv`: one row per finished run and score window.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunsRow {
-    /// The run's id: `point * seeds + seed`.
-    pub run_id: u64,
+    /// The run's id (`point * seeds + seed`, see [`RunId`]).
+    pub run_id: RunId,
     /// The run's parameters, a column each.
     pub params: ParamColumns,
     /// The seed index.
@@ -71,7 +71,7 @@ impl TypedRow for RunsRow {
 /// Truncated episodes are counted here, never silent.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct StatusRow {
-    pub run_id: u64,
+    pub run_id: RunId,
     pub params: ParamColumns,
     pub seed: u64,
     pub ok: bool,

@@ -16,7 +16,7 @@ use crate::export::sweep::{
     EPISODES_FILE, EpisodesRow, METRICS_FILE, MetricsRow, RunsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow,
 };
 use crate::export::{CsvSink, ParamColumns, csv_body, csv_bytes};
-use crate::run::{Phase, Window};
+use crate::run::{Phase, RunId, Window};
 use crate::sweep::spec::{GridPoint, RunsFormat, SweepSpec};
 use crate::world::Maze;
 
@@ -31,7 +31,7 @@ pub(crate) const FILES_FORMAT: u32 = 2;
 fn push_window_rows(
     spec: &SweepSpec,
     params: &ParamColumns,
-    run_id: u64,
+    run_id: RunId,
     windows: &[Window],
     mut push: impl FnMut(&RunsRow) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
@@ -82,7 +82,7 @@ pub(crate) enum Entries<'a> {
 }
 
 impl Entries<'_> {
-    fn run_ids(&self) -> Vec<u64> {
+    fn run_ids(&self) -> Vec<RunId> {
         match self {
             Entries::InMemory(entries) => entries.iter().map(|e| e.run_id).collect(),
             Entries::Journal { spans, .. } => spans.iter().map(|s| s.run_id).collect(),
@@ -100,7 +100,7 @@ impl Entries<'_> {
 
 /// The positions of each grid point's entries, in point order (points without any are left out): runs
 /// are numbered point by point, so each point's entries are consecutive in run order.
-fn by_point(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<usize>)> {
+fn by_point(spec: &SweepSpec, run_ids: &[RunId]) -> Vec<(usize, std::ops::Range<usize>)> {
     let mut groups: Vec<(usize, std::ops::Range<usize>)> = Vec::new();
     let mut start = 0;
     for (i, &r) in run_ids.iter().enumerate() {
@@ -116,7 +116,7 @@ fn by_point(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<us
 
 /// Each grid point's entries (by their positions in run order) in pieces of at most [`RUNS_AT_ONCE`]
 /// runs, in point order.
-fn pieces(spec: &SweepSpec, run_ids: &[u64]) -> Vec<(usize, std::ops::Range<usize>)> {
+fn pieces(spec: &SweepSpec, run_ids: &[RunId]) -> Vec<(usize, std::ops::Range<usize>)> {
     by_point(spec, run_ids)
         .into_iter()
         .flat_map(|(p, range)| {
@@ -173,7 +173,7 @@ enum RunsPiece {
     /// piece's): the rows are made one at a time as they are written, so that a piece never holds a
     /// row's copy of the columns.
     #[cfg(feature = "parquet")]
-    Parquet(ParamColumns, Vec<u64>),
+    Parquet(ParamColumns, Vec<RunId>),
 }
 
 impl RunsSink {

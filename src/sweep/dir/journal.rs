@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use crate::base::fs::{RecordAppender, read_input_if_any};
 use crate::base::{ConfigError, FileError};
 use crate::run::record::RunRecord;
-use crate::run::{Counters, GreedyScores, RunConfig, RunResult, windows_from};
+use crate::run::{Counters, GreedyScores, RunConfig, RunId, RunResult, windows_from};
 use crate::sweep::shard::Shard;
 use crate::sweep::spec::{GridPoint, SweepSpec};
 use hdrhistogram::Histogram;
@@ -41,7 +41,7 @@ pub(crate) enum Status {
 pub(crate) struct Entry {
     /// The fingerprint of the sweep the run belongs to (see `Manifest::fingerprint`).
     pub sweep: String,
-    pub run_id: u64,
+    pub run_id: RunId,
     pub status: Status,
     /// Why a failed run failed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -71,7 +71,7 @@ fn buckets(h: &Histogram<u64>) -> Vec<(u64, u64)> {
 }
 
 impl Entry {
-    pub(crate) fn ok(sweep: &str, run_id: u64, record: &RunRecord) -> Entry {
+    pub(crate) fn ok(sweep: &str, run_id: RunId, record: &RunRecord) -> Entry {
         Entry {
             sweep: sweep.to_string(),
             run_id,
@@ -86,7 +86,7 @@ impl Entry {
         }
     }
 
-    pub(crate) fn failed(sweep: &str, run_id: u64, error: String) -> Entry {
+    pub(crate) fn failed(sweep: &str, run_id: RunId, error: String) -> Entry {
         Entry {
             sweep: sweep.to_string(),
             run_id,
@@ -177,10 +177,10 @@ pub(crate) struct Contents {
 
 /// Which of a sweep's `n_runs` runs are among `run_ids` (a journal's entries' or spans'), indexed by run
 /// id.
-pub(crate) fn done_runs(n_runs: u64, run_ids: impl IntoIterator<Item = u64>) -> Vec<bool> {
+pub(crate) fn done_runs(n_runs: u64, run_ids: impl IntoIterator<Item = RunId>) -> Vec<bool> {
     let mut done = vec![false; n_runs as usize];
     for r in run_ids {
-        done[r as usize] = true;
+        done[r.index()] = true;
     }
     done
 }
@@ -211,7 +211,7 @@ pub(crate) fn read(path: &Path, check: impl Fn(&Entry) -> Result<(), String>) ->
 /// Where a good entry of a journal is: its run, whether it failed, and its line's bytes in the file.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub(crate) struct Span {
-    pub run_id: u64,
+    pub run_id: RunId,
     pub failed: bool,
     offset: u64,
     len: u32,
@@ -389,7 +389,7 @@ pub(crate) fn fits(
             e.run_id, e.sweep
         ));
     }
-    if e.run_id >= spec.n_runs() {
+    if !spec.has_run(e.run_id) {
         return Err(format!(
             "run {} does not exist: the sweep has {} runs",
             e.run_id,

@@ -17,6 +17,7 @@ use crate::base::fs::read_input;
 use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{METRICS_FILE, MetricsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
+use crate::run::RunId;
 use crate::sweep::{SweepError, SweepSpec};
 
 /// The largest `metrics.csv`, `summary.csv` or `runs.csv` read (a sweep of a thousand points of 300
@@ -151,7 +152,7 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
     }
     let at = Locator::new(rows.iter(), source);
     let grid = sweep.map(|(m, spec)| (m, spec, spec.points().collect::<Vec<_>>()));
-    let mut lines: HashMap<u64, usize> = HashMap::with_capacity(rows.len());
+    let mut lines: HashMap<RunId, usize> = HashMap::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
         let m = &r.metrics;
         for (name, v) in [
@@ -191,7 +192,7 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
         let Some((manifest, spec, points)) = &grid else {
             continue;
         };
-        if r.run_id >= spec.n_runs() {
+        if !spec.has_run(r.run_id) {
             let message = format!(
                 "run {} does not exist: the sweep of the manifest has {} runs",
                 r.run_id,

@@ -13,6 +13,7 @@ use crate::base::hash::{FileSum, Summer};
 use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{RUNS_FILE, RUNS_PARQUET_FILE, RunsRow};
 use crate::export::{CsvRow, ParamColumns, RowReader, csv_header};
+use crate::run::RunId;
 use crate::sweep::{SweepError, SweepSpec};
 
 /// The rows of a sweep directory's `runs.csv` (or `runs.parquet`, in a sweep of that format), checked as
@@ -170,7 +171,7 @@ struct RowChecks<'a> {
     at: Locator<'a>,
     grid: Option<GridCheck<'a>>,
     /// Each run's last window's end step.
-    last: HashMap<u64, u64>,
+    last: HashMap<RunId, u64>,
 }
 
 impl RowChecks<'_> {
@@ -224,7 +225,7 @@ struct GridCheck<'a> {
     points: Vec<crate::sweep::GridPoint>,
     columns: HashMap<usize, ParamColumns>,
     /// Each run's first row and its count of windows.
-    windows: HashMap<u64, (usize, u64)>,
+    windows: HashMap<RunId, (usize, u64)>,
 }
 
 impl<'a> GridCheck<'a> {
@@ -240,7 +241,7 @@ impl<'a> GridCheck<'a> {
 
     fn row(&mut self, i: usize, r: &RunsRow, at: &Locator) -> Result<(), ConfigError> {
         let spec = self.spec;
-        if r.run_id >= spec.n_runs() {
+        if !spec.has_run(r.run_id) {
             let m = format!(
                 "run {} does not exist: the sweep of the manifest has {} runs",
                 r.run_id,
@@ -268,7 +269,7 @@ impl<'a> GridCheck<'a> {
     fn finish(self, source: &str) -> Result<(), ConfigError> {
         // The first run (by its first row) whose windows are not all there, as a reader of the file
         // would meet it.
-        let mut runs: Vec<(&u64, &(usize, u64))> = self.windows.iter().collect();
+        let mut runs: Vec<(&RunId, &(usize, u64))> = self.windows.iter().collect();
         runs.sort_by_key(|(_, (line, _))| *line);
         for (run, (line, n)) in runs {
             let want = self.points[self.spec.point_of(*run)].config.n_windows() as u64;
