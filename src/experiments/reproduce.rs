@@ -8,9 +8,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::baselines::{self, BASELINES};
-use super::registry::{LANDMARK_USE, PAPER_MAP, VARIANTS, config_path};
+use super::registry::{LANDMARK_USE, PAPER_MAP, VARIANTS, config_path, studies};
 pub use super::registry::{experiments, known_experiments};
-use super::studies::{Study, studies};
+use super::studies::Study;
 use super::variants;
 use crate::analysis::StudyError;
 use crate::base::fs::{DirLock, remove_stale_temps, write_file};

@@ -1,10 +1,8 @@
 //! The studies beyond the paper that `rgoal reproduce --all` (or `--only NAME`) runs, each a sweep of
-//! `scripts/sweeps/NAME.toml` and one figure drawn from it as `rgoal plot` would draw it. The registry
-//! is data, `scripts/sweeps/studies.toml` beside the configs (read when rgoal is built): a study is
-//! added with its config, its notes and an entry there. `docs/studies.md` reads each (from
-//! `scripts/sweeps/NAME.md`, the notes the report opens with).
-
-use std::sync::LazyLock;
+//! `scripts/sweeps/NAME.toml` and one figure drawn from it as `rgoal plot` would draw it: what a study
+//! is and how its entry in the registry (`scripts/sweeps/experiments.toml`, read by [`super::registry`])
+//! is read. A study is added with its config, its notes and an entry there. `docs/studies.md` reads
+//! each (from `scripts/sweeps/NAME.md`, the notes the report opens with).
 
 use crate::analysis::metric::Metric;
 use crate::figures::figure::{Kind, PlotOptions};
@@ -25,26 +23,10 @@ impl Study {
     }
 }
 
-/// The studies, in the order they run: `scripts/sweeps/studies.toml`.
-pub(crate) fn studies() -> &'static [Study] {
-    static STUDIES: LazyLock<Vec<Study>> = LazyLock::new(|| {
-        parse(include_str!("../../scripts/sweeps/studies.toml"))
-            .unwrap_or_else(|e| panic!("scripts/sweeps/studies.toml: {e} (the registry is checked by a test)"))
-    });
-    &STUDIES
-}
-
-/// The registry's file.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Registry {
-    study: Vec<Entry>,
-}
-
 /// A study of the registry, as written.
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Entry {
+pub(crate) struct Entry {
     name: String,
     question: String,
     figure: Figure,
@@ -64,14 +46,9 @@ struct Figure {
     log_y: bool,
 }
 
-/// The studies of a registry's text, or what is wrong with it.
-fn parse(text: &str) -> Result<Vec<Study>, String> {
-    let registry: Registry = toml::from_str(text).map_err(|e| e.to_string())?;
-    let mut studies: Vec<Study> = Vec::with_capacity(registry.study.len());
-    for Entry { name, question, figure } in registry.study {
-        if studies.iter().any(|s| s.name == name) {
-            return Err(format!("the study {name:?} is listed twice"));
-        }
+impl Study {
+    /// The study of a registry's entry, or what is wrong with its figure.
+    pub(crate) fn from_entry(Entry { name, question, figure }: Entry) -> Result<Study, String> {
         let kind = match figure.kind.as_deref() {
             None | Some("curves") => Kind::Curves,
             Some("final") => Kind::Final,
@@ -98,66 +75,6 @@ fn parse(text: &str) -> Result<Vec<Study>, String> {
             log_y: figure.log_y,
             ..PlotOptions::default()
         };
-        studies.push(Study { name, question, plot });
-    }
-    Ok(studies)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_registry_parses_and_names_every_study_once_with_its_config_and_notes() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/sweeps");
-        let studies = studies();
-        assert_eq!(studies.len(), 6);
-        for s in studies {
-            assert!(root.join(format!("{}.toml", s.name)).is_file(), "{}: no config", s.name);
-            assert!(
-                root.join(format!("{}-quick.toml", s.name)).is_file(),
-                "{}: no quick config",
-                s.name
-            );
-            assert!(root.join(format!("{}.md", s.name)).is_file(), "{}: no notes", s.name);
-        }
-        let heat = &studies[0];
-        assert_eq!(heat.name, "sensitivity");
-        let p = heat.plot_options();
-        assert_eq!(
-            (p.kind, p.x.as_deref(), p.y.as_deref(), p.facet.as_deref()),
-            (Kind::Heatmap, Some("alpha"), Some("beta"), Some("depth"))
-        );
-        let pretrain = studies
-            .iter()
-            .find(|s| s.name == "pretrain-size")
-            .unwrap()
-            .plot_options();
-        assert_eq!(
-            (pretrain.metric, pretrain.log_y),
-            (Metric::Mean { from: 0, to: 1_000_000 }, true)
-        );
-    }
-
-    #[test]
-    fn a_bad_registry_is_refused_by_what_is_wrong() {
-        let entry = |figure: &str| format!("[[study]]\nname = \"a\"\nquestion = \"q\"\nfigure = {{ {figure} }}\n");
-        assert!(
-            parse(&entry("kind = \"pie\""))
-                .unwrap_err()
-                .contains("figure.kind is \"pie\"")
-        );
-        assert!(
-            parse(&entry("metric = \"fastest\""))
-                .unwrap_err()
-                .contains("a: figure.metric")
-        );
-        assert!(
-            parse(&entry("colour = \"red\""))
-                .unwrap_err()
-                .contains("unknown field `colour`")
-        );
-        let twice = entry("") + &entry("");
-        assert!(parse(&twice).unwrap_err().contains("listed twice"));
+        Ok(Study { name, question, plot })
     }
 }

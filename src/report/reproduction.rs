@@ -11,8 +11,8 @@ use super::sweep::SectionOptions;
 use crate::analysis::StudyError;
 use crate::base::fs::read_input_if_any;
 use crate::experiments::baselines::{BASELINES, RGOAL};
+use crate::experiments::registry::studies;
 use crate::experiments::registry::{LANDMARK_USE, VARIANTS, experiments};
-use crate::experiments::studies::studies;
 use crate::figures::figure::PlotOptions;
 use crate::sweep::dir::manifest;
 
