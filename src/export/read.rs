@@ -61,6 +61,11 @@ impl<R: CsvRow, I: std::io::Read> RowReader<R, I> {
     pub fn header(&self) -> &[String] {
         &self.header
     }
+
+    /// The input the rows are read from (once every row has been, it has given every byte).
+    pub fn get_ref(&self) -> &I {
+        self.records.reader().get_ref()
+    }
 }
 
 impl<R: CsvRow, I: std::io::Read> Iterator for RowReader<R, I> {

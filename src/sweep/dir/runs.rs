@@ -102,9 +102,14 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
 /// a Parquet file parsed whole. `header` is the file's columns (a Parquet file's, as its CSV would have
 /// them), for errors' column numbers.
 struct PerWindowRows {
-    rows: Box<dyn Iterator<Item = Result<RunsRow, ConfigError>>>,
+    rows: Rows,
     header: Vec<String>,
-    sum: Option<std::rc::Rc<std::cell::RefCell<Summer>>>,
+}
+
+/// A per-window file's rows, by its format (the CSV reader boxed: it is one per file, and large).
+enum Rows {
+    Csv(Box<RowReader<RunsRow, SummedRead<std::io::BufReader<std::io::Take<std::fs::File>>>>>),
+    Parquet(std::vec::IntoIter<RunsRow>),
 }
 
 impl PerWindowRows {
@@ -115,31 +120,31 @@ impl PerWindowRows {
             let rows = parquet_rows(read_input(&path, MAX_CSV_BYTES, "the per-window rows")?, &source)?;
             let header = csv_header::<RunsRow>(ParamColumns::layout_of(rows.iter().map(CsvRow::params)));
             return Ok(PerWindowRows {
-                rows: Box::new(rows.into_iter().map(Ok)),
+                rows: Rows::Parquet(rows.into_iter()),
                 header,
-                sum: None,
             });
         }
         check_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
         let file = open_input_if_any(&path, "the per-window rows")?
             .ok_or_else(|| FileError::unusable(&path, "cannot read the per-window rows: it is missing"))?;
-        let sum = std::rc::Rc::new(std::cell::RefCell::new(Summer::new()));
         let input = SummedRead {
             inner: std::io::BufReader::with_capacity(1 << 16, std::io::Read::take(file, MAX_CSV_BYTES + 1)),
-            sum: sum.clone(),
+            sum: Summer::new(),
         };
         let reader = RowReader::<RunsRow, _>::new(input, &source)?;
         let header = reader.header().to_vec();
         Ok(PerWindowRows {
-            rows: Box::new(reader),
+            rows: Rows::Csv(Box::new(reader)),
             header,
-            sum: Some(sum),
         })
     }
 
     /// The checksum of the bytes read, once every row has been (`None` for a Parquet file).
     fn read_sum(&self) -> Option<FileSum> {
-        self.sum.as_ref().map(|s| s.borrow().finish())
+        match &self.rows {
+            Rows::Csv(reader) => Some(reader.get_ref().sum.finish()),
+            Rows::Parquet(_) => None,
+        }
     }
 }
 
@@ -147,20 +152,23 @@ impl Iterator for PerWindowRows {
     type Item = Result<RunsRow, ConfigError>;
 
     fn next(&mut self) -> Option<Self::Item> {
-        self.rows.next()
+        match &mut self.rows {
+            Rows::Csv(reader) => reader.next(),
+            Rows::Parquet(rows) => rows.next().map(Ok),
+        }
     }
 }
 
 /// A reader that sums the bytes it passes on.
 struct SummedRead<R> {
     inner: R,
-    sum: std::rc::Rc<std::cell::RefCell<Summer>>,
+    sum: Summer,
 }
 
 impl<R: std::io::Read> std::io::Read for SummedRead<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let n = self.inner.read(buf)?;
-        self.sum.borrow_mut().update(&buf[..n]);
+        self.sum.update(&buf[..n]);
         Ok(n)
     }
 }
