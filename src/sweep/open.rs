@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use super::dir::journal::{self, bad_journal, fits};
 use super::dir::manifest::{self, Manifest};
-use super::dir::verify::{only_missing, stale_files};
+use super::dir::verify::{Stale, stale_files};
 use super::error::SweepError;
 use super::grow::{grows, write_grown_journal};
 use super::keys::OUTPUT_KEYS;
@@ -282,13 +282,13 @@ pub(crate) fn open_dir(dir: &Path, spec: &SweepSpec, opts: &SweepOptions, envs: 
                 .iter()
                 .filter(|k| **k != "report")
                 .any(|k| old.config.get(*k) != manifest.config.get(*k));
-            remake = match outputs_changed {
-                true => Some("the config summarises or draws them otherwise (interval, bootstrap or [plot])".into()),
-                false if old.complete => stale_files(dir, &old, spec.format.file()),
-                false => None,
-            };
-            if remake.is_some() && !outputs_changed && only_missing(dir, &old) {
-                keep = Some(old.clone());
+            if outputs_changed {
+                remake = Some("the config summarises or draws them otherwise (interval, bootstrap or [plot])".into());
+            } else if old.complete
+                && let Stale::Yes { why, only_missing } = stale_files(dir, &old, spec.format.file())
+            {
+                remake = Some(why);
+                keep = only_missing.then(|| old.clone());
             }
             manifest.started = old.started;
             manifest.invocations = old.invocations;

@@ -163,47 +163,61 @@ fn same_sum(dir: &Path, manifest: &Manifest, name: &str, got: &FileSum, want: &F
     ))
 }
 
-/// Why the files of a complete directory must be made again, if they must: the first file (in the
-/// manifest's order) missing or not the one listed, or that an older rgoal, or an invocation stopped
-/// before its end, left them unlisted. `None` when every file is the manifest's.
-pub(crate) fn stale_files(dir: &Path, manifest: &Manifest, runs_file: &str) -> Option<String> {
+/// Why the files of a complete directory must be made again, if they must.
+pub(crate) enum Stale {
+    /// Every file is the one the manifest lists.
+    No,
+    /// The first file (in the manifest's order) missing or not the one listed, or that an older rgoal,
+    /// or an invocation stopped before its end, left them unlisted: `why` says which. `only_missing`
+    /// when the only files that differ are missing ones (none changed, the format this rgoal's):
+    /// remaking them restores the directory its manifest describes, so the manifest is kept as it is
+    /// when the remade files are the ones it lists.
+    Yes { why: String, only_missing: bool },
+}
+
+/// Whether the files of a complete directory are the ones its manifest lists, each file read once.
+pub(crate) fn stale_files(dir: &Path, manifest: &Manifest, runs_file: &str) -> Stale {
+    let stale = |why: String| Stale::Yes {
+        why,
+        only_missing: false,
+    };
     match manifest.files_made {
-        None => return Some("an older rgoal made its files, without checksums".into()),
-        Some(false) => return Some("the invocation that was making its files stopped before it ended".into()),
+        None => return stale("an older rgoal made its files, without checksums".into()),
+        Some(false) => return stale("the invocation that was making its files stopped before it ended".into()),
         Some(true) => {}
     }
     if manifest.files_format != Some(FILES_FORMAT) {
-        return Some(format!(
+        return stale(format!(
             "its files are of an older format than this rgoal's ({}; {FILES_FORMAT} adds metrics.csv's greedy columns)",
             manifest.files_format.map_or("1".to_string(), |f| f.to_string())
         ));
     }
     if !manifest.files.contains_key(runs_file) {
-        return Some(format!("its manifest lists no {runs_file}"));
+        return stale(format!("its manifest lists no {runs_file}"));
     }
+    let mut first = None;
+    let mut only_missing = true;
     for (name, want) in &manifest.files {
-        match FileSum::of_file(&dir.join(name)) {
-            Ok(got) if got == *want => {}
-            Ok(_) => return Some(format!("{name} is not the file rgoal made (changed, cut or replaced)")),
-            Err(_) => return Some(format!("{name} is missing")),
+        let why = match FileSum::of_file(&dir.join(name)) {
+            Ok(got) if got == *want => continue,
+            Ok(_) => {
+                only_missing = false;
+                format!("{name} is not the file rgoal made (changed, cut or replaced)")
+            }
+            Err(_) => {
+                only_missing &= !dir.join(name).exists();
+                format!("{name} is missing")
+            }
+        };
+        first.get_or_insert(why);
+        if !only_missing {
+            break;
         }
     }
-    None
-}
-
-/// Whether the only files of a complete directory that are not the ones its journal made are missing
-/// ones (none changed, the format this rgoal's): remaking them restores the directory its manifest
-/// describes, so the manifest is kept as it is when the remade files are the ones it lists.
-pub(crate) fn only_missing(dir: &Path, manifest: &Manifest) -> bool {
-    manifest.files_made == Some(true)
-        && manifest.files_format == Some(FILES_FORMAT)
-        && manifest
-            .files
-            .iter()
-            .all(|(name, want)| match FileSum::of_file(&dir.join(name)) {
-                Ok(got) => got == *want,
-                Err(_) => !dir.join(name).exists(),
-            })
+    match first {
+        None => Stale::No,
+        Some(why) => Stale::Yes { why, only_missing },
+    }
 }
 
 /// The command that mends a directory: the one its manifest says made it last, with its `--out` the
