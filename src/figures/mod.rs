@@ -2,6 +2,7 @@
 //! numbers are `analysis`'s; this layer chooses what to draw and hands it to `plot`.
 //!
 //! - `figure`: plot's options, checked against the sweep before anything is drawn.
+//! - `labels`: a figure's legend template filled in per series, and the words of curves over layouts.
 //! - `plotted`: the three kinds of figure and the numbers each draws.
 //! - `sweep_curves` and `layout_curves`: learning curves, over seeds and over layouts.
 //! - `final_score`: a per-run metric against a parameter, or a heat map over two.
@@ -16,6 +17,7 @@ pub mod drawn;
 pub mod effect;
 pub mod figure;
 pub(crate) mod final_score;
+pub(crate) mod labels;
 pub(crate) mod layout_curves;
 pub(crate) mod plotted;
 pub(crate) mod sweep_curves;
