@@ -242,63 +242,96 @@ pub(crate) fn parquet_bytes<R: TypedRow>(rows: &[R], map: ParamLayout) -> Vec<u8
 /// Reads the rows of a Parquet file of `R`; `source` names the file in errors, which give the row. Its
 /// columns must be those `ParquetSink` writes, by name and in order.
 pub fn parse_parquet_rows<R: TypedRow>(bytes: Vec<u8>, source: &str) -> Result<Vec<R>, ConfigError> {
-    let not_parquet = |e: parquet::errors::ParquetError| {
-        ConfigError::new(
-            source,
-            format!("not a Parquet file rgoal can read ({e}); it may be damaged or cut short"),
-        )
-    };
-    let reader = SerializedFileReader::new(bytes::Bytes::from(bytes)).map_err(not_parquet)?;
-    let got: Vec<String> = reader
-        .metadata()
-        .file_metadata()
-        .schema_descr()
-        .columns()
-        .iter()
-        .map(|c| c.name().to_string())
-        .collect();
-    let map = if got.get(R::LEADING.len() + 1).map(String::as_str) == Some(GENERATED_COLUMNS[0]) {
-        ParamLayout::GENERATED
-    } else {
-        ParamLayout::PLAIN
-    };
-    let map = map.with_methods(got.iter().any(|h| h == "method"));
-    let want = csv_header::<R>(map);
-    if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k)) {
-        return Err(ConfigError::new(
-            source,
-            format!(
-                "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
-                k + 1,
-                got.get(k).map_or("", String::as_str),
-                want.get(k).map_or("", String::as_str)
-            ),
-        ));
+    ParquetRows::new(bytes, source)?.collect()
+}
+
+/// The rows of a Parquet file of `R` read one at a time, as [`parse_parquet_rows`] reads them: the file's
+/// bytes are held (compressed, as written), its rows decoded a row group at a time.
+pub struct ParquetRows<R> {
+    rows: parquet::record::reader::RowIter<'static>,
+    map: ParamLayout,
+    source: String,
+    read: usize,
+    row: PhantomData<R>,
+}
+
+impl<R: TypedRow> ParquetRows<R> {
+    /// Reads the schema of the Parquet file `bytes` (named `source` in errors) and matches it to `R`'s.
+    pub fn new(bytes: Vec<u8>, source: &str) -> Result<Self, ConfigError> {
+        let reader = SerializedFileReader::new(bytes::Bytes::from(bytes)).map_err(|e| not_parquet(source, e))?;
+        let got: Vec<String> = reader
+            .metadata()
+            .file_metadata()
+            .schema_descr()
+            .columns()
+            .iter()
+            .map(|c| c.name().to_string())
+            .collect();
+        let map = if got.get(R::LEADING.len() + 1).map(String::as_str) == Some(GENERATED_COLUMNS[0]) {
+            ParamLayout::GENERATED
+        } else {
+            ParamLayout::PLAIN
+        };
+        let map = map.with_methods(got.iter().any(|h| h == "method"));
+        let want = csv_header::<R>(map);
+        if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k)) {
+            return Err(ConfigError::new(
+                source,
+                format!(
+                    "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
+                    k + 1,
+                    got.get(k).map_or("", String::as_str),
+                    want.get(k).map_or("", String::as_str)
+                ),
+            ));
+        }
+        Ok(ParquetRows {
+            rows: parquet::record::reader::RowIter::from_file_into(Box::new(reader)),
+            map,
+            source: source.to_string(),
+            read: 0,
+            row: PhantomData,
+        })
     }
-    let mut rows = Vec::new();
-    for (i, row) in reader.get_row_iter(None).map_err(not_parquet)?.enumerate() {
-        let at = format!("{source}: row {}", i + 1);
-        let row = row.map_err(|e| ConfigError::new(&at, e.to_string()))?;
-        let texts = row
-            .get_column_iter()
-            .map(|(name, field)| {
-                text_of(field).ok_or_else(|| {
-                    ConfigError::new(
-                        &at,
-                        format!("column {name} holds {field}, of a type rgoal never writes"),
-                    )
+
+    /// The file's columns, as its CSV would have them.
+    pub fn header(&self) -> Vec<String> {
+        csv_header::<R>(self.map)
+    }
+}
+
+impl<R: TypedRow> Iterator for ParquetRows<R> {
+    type Item = Result<R, ConfigError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let row = self.rows.next()?;
+        self.read += 1;
+        let at = format!("{}: row {}", self.source, self.read);
+        Some((|| {
+            let row = row.map_err(|e| ConfigError::new(&at, e.to_string()))?;
+            let texts = row
+                .get_column_iter()
+                .map(|(name, field)| {
+                    text_of(field).ok_or_else(|| {
+                        ConfigError::new(
+                            &at,
+                            format!("column {name} holds {field}, of a type rgoal never writes"),
+                        )
+                    })
                 })
-            })
-            .collect::<Result<Vec<String>, ConfigError>>()?;
-        let texts = in_memory_fields(map, R::LEADING.len(), texts);
-        rows.push(row_from_fields(
-            texts.iter().map(String::as_str).collect(),
-            map.in_memory(),
-            0,
-            &at,
-        )?);
+                .collect::<Result<Vec<String>, ConfigError>>()?;
+            let texts = in_memory_fields(self.map, R::LEADING.len(), texts);
+            row_from_fields(texts.iter().map(String::as_str).collect(), self.map.in_memory(), 0, &at)
+        })())
     }
-    Ok(rows)
+}
+
+/// The error of a file the Parquet reader cannot open.
+fn not_parquet(source: &str, e: parquet::errors::ParquetError) -> ConfigError {
+    ConfigError::new(
+        source,
+        format!("not a Parquet file rgoal can read ({e}); it may be damaged or cut short"),
+    )
 }
 
 /// The fields of a record of a file in `layout`, its first `lead` fields a row's own, with the
@@ -470,6 +503,36 @@ mod tests {
         assert_eq!(reader.metadata().num_row_groups(), 2);
         let back: Vec<RunsRow> = parse_parquet_rows(bytes, "runs.parquet").unwrap();
         assert!(back == through_csv(&rows, ParamLayout::PLAIN), "the rows differ");
+    }
+
+    /// The rows come a row at a time: a file whose second row group is damaged gives the first group's
+    /// rows, then an error that names the file and the row (a reader stops there).
+    #[test]
+    fn a_damaged_row_group_is_refused_at_its_first_row() {
+        let config = RunConfig::default();
+        let rows: Vec<RunsRow> = (0..ROWS_PER_GROUP as u64 + 10)
+            .map(|i| {
+                row(
+                    i / 4,
+                    "m.txt",
+                    None,
+                    &config,
+                    window(1000 * (i % 4 + 1), i % 17, Phase::Main),
+                )
+            })
+            .collect();
+        let mut bytes = parquet_bytes(&rows, ParamLayout::PLAIN);
+        let reader = SerializedFileReader::new(bytes::Bytes::from(bytes.clone())).unwrap();
+        let second = reader.metadata().row_group(1).column(0);
+        let (at, len) = second.byte_range();
+        for b in &mut bytes[at as usize..(at + len) as usize] {
+            *b = 0xff;
+        }
+        let mut read = ParquetRows::<RunsRow>::new(bytes, "d/runs.parquet").unwrap();
+        let good = read.by_ref().take(ROWS_PER_GROUP).filter(Result::is_ok).count();
+        assert_eq!(good, ROWS_PER_GROUP, "the first row group reads whole");
+        let e = read.next().expect("a row after the first group").unwrap_err();
+        assert_eq!(e.key, format!("d/runs.parquet: row {}", ROWS_PER_GROUP + 1), "{e}");
     }
 
     #[test]

@@ -12,7 +12,7 @@ use crate::base::fs::{check_input, open_input_if_any, read_input};
 use crate::base::hash::{FileSum, Summer};
 use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{RUNS_FILE, RUNS_PARQUET_FILE, RunsRow};
-use crate::export::{CsvRow, ParamColumns, RowReader, csv_header};
+use crate::export::{ParamColumns, RowReader};
 use crate::run::RunId;
 use crate::sweep::{SweepError, SweepSpec};
 
@@ -33,7 +33,8 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, SweepError> {
 /// the one its manifest names (of the sweep's format), checked whole by its checksum before any row is
 /// read (and again as it is read, so that a file changed meanwhile is refused), each run of it is a run
 /// of the grid with every window of its parameters, and the other format's file, if one is beside it,
-/// must hold the same rows. A CSV is read a row at a time (a Parquet file whole, as it is written).
+/// must hold the same rows. Either format is read a row at a time (a Parquet file's
+/// compressed bytes held whole, its rows decoded a row group at a time).
 /// When the rows are refused, `each` may have been given some of them: what it made of them is not to
 /// be used.
 pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepError> {
@@ -73,7 +74,8 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         checks.row(i, &mut r)?;
         each(r);
     }
-    if let Some(read) = rows.read_sum().filter(|s| s.bytes > MAX_CSV_BYTES) {
+    let read = rows.read_sum();
+    if read.bytes > MAX_CSV_BYTES {
         return Err(FileError::unusable(
             &dir.join(name),
             format!(
@@ -83,12 +85,12 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         )
         .into());
     }
-    if let (Some(want), Some(got)) = (want, rows.read_sum())
-        && got != want
+    if let Some(want) = want
+        && read != want
     {
         return Err(FileError::unusable(
             &dir.join(name),
-            format!("it changed while it was read ({got}; the manifest says {want}): read it again"),
+            format!("it changed while it was read ({read}; the manifest says {want}): read it again"),
         )
         .into());
     }
@@ -98,18 +100,20 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
     Ok(())
 }
 
-/// The rows of a per-window file as they are read: a CSV a row at a time, its bytes summed as they pass;
-/// a Parquet file parsed whole. `header` is the file's columns (a Parquet file's, as its CSV would have
-/// them), for errors' column numbers.
+/// The rows of a per-window file as they are read, a row at a time: a CSV's bytes summed as they pass, a
+/// Parquet file's summed as it is read whole (it is compressed; its rows are decoded a row group at a
+/// time). `header` is the file's columns (a Parquet file's, as its CSV would have them), for errors'
+/// column numbers.
 struct PerWindowRows {
     rows: Rows,
     header: Vec<String>,
 }
 
-/// A per-window file's rows, by its format (the CSV reader boxed: it is one per file, and large).
+/// A per-window file's rows, by its format (each reader boxed: it is one per file, and large), a
+/// Parquet file's with the checksum of its bytes.
 enum Rows {
     Csv(Box<RowReader<RunsRow, SummedRead<std::io::BufReader<std::io::Take<std::fs::File>>>>>),
-    Parquet(std::vec::IntoIter<RunsRow>),
+    Parquet(ParquetRowIter, FileSum),
 }
 
 impl PerWindowRows {
@@ -117,10 +121,11 @@ impl PerWindowRows {
         let path = dir.join(name);
         let source = path.display().to_string();
         if name == RUNS_PARQUET_FILE {
-            let rows = parquet_rows(read_input(&path, MAX_CSV_BYTES, "the per-window rows")?, &source)?;
-            let header = csv_header::<RunsRow>(ParamColumns::layout_of(rows.iter().map(CsvRow::params)));
+            let bytes = read_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
+            let sum = FileSum::of_bytes(&bytes);
+            let (rows, header) = parquet_rows(bytes, &source)?;
             return Ok(PerWindowRows {
-                rows: Rows::Parquet(rows.into_iter()),
+                rows: Rows::Parquet(rows, sum),
                 header,
             });
         }
@@ -139,11 +144,11 @@ impl PerWindowRows {
         })
     }
 
-    /// The checksum of the bytes read, once every row has been (`None` for a Parquet file).
-    fn read_sum(&self) -> Option<FileSum> {
+    /// The checksum of the bytes read, once every row has been.
+    fn read_sum(&self) -> FileSum {
         match &self.rows {
-            Rows::Csv(reader) => Some(reader.get_ref().sum.finish()),
-            Rows::Parquet(_) => None,
+            Rows::Csv(reader) => reader.get_ref().sum.finish(),
+            Rows::Parquet(_, sum) => sum.clone(),
         }
     }
 }
@@ -154,7 +159,7 @@ impl Iterator for PerWindowRows {
     fn next(&mut self) -> Option<Self::Item> {
         match &mut self.rows {
             Rows::Csv(reader) => reader.next(),
-            Rows::Parquet(rows) => rows.next().map(Ok),
+            Rows::Parquet(rows, _) => rows.next(),
         }
     }
 }
@@ -353,13 +358,18 @@ fn same_rows_beside(dir: &Path, name: &str, other: &str) -> Result<(), SweepErro
     }
 }
 
+/// A Parquet file's rows read a row at a time, and its columns as its CSV would have them.
+type ParquetRowIter = Box<dyn Iterator<Item = Result<RunsRow, ConfigError>>>;
+
 #[cfg(feature = "parquet")]
-fn parquet_rows(bytes: Vec<u8>, source: &str) -> Result<Vec<RunsRow>, ConfigError> {
-    crate::export::parquet::parse_parquet_rows(bytes, source)
+fn parquet_rows(bytes: Vec<u8>, source: &str) -> Result<(ParquetRowIter, Vec<String>), ConfigError> {
+    let rows = crate::export::parquet::ParquetRows::<RunsRow>::new(bytes, source)?;
+    let header = rows.header();
+    Ok((Box::new(rows), header))
 }
 
 #[cfg(not(feature = "parquet"))]
-fn parquet_rows(_: Vec<u8>, source: &str) -> Result<Vec<RunsRow>, ConfigError> {
+fn parquet_rows(_: Vec<u8>, source: &str) -> Result<(ParquetRowIter, Vec<String>), ConfigError> {
     Err(ConfigError::new(
         source,
         "this sweep's rows are in Parquet, and this rgoal was built without the parquet feature \
