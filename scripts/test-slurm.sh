@@ -4,7 +4,7 @@
 #     Slurm cuts both shards mid-run with SIGTERM (and the merge job is dropped);
 #  2. submit it again with the same arguments: every shard resumes, and the merge job follows;
 #  3. check that the merged files equal an unsharded sweep of the same config byte for byte.
-# About 4 minutes on 2 cores. It needs root (to install and start munge and Slurm); where the packages
+# About 6 minutes on 2 cores. It needs root (to install and start munge and Slurm); where the packages
 # cannot be installed it says SKIPPED and why, and exits 0 (with RGOAL_REQUIRE_ALL=1, as .ci/run sets it,
 # a skip is a failure: exit 1). Any other failure exits 1.
 #
@@ -91,20 +91,23 @@ say "single-node Slurm $(slurmctld -V | cut -d' ' -f2) up on $host with $(nproc)
 cargo build --release --quiet
 # Where cargo put it: under CARGO_TARGET_DIR when that is set (a CI's shared target), else target/.
 export RGOAL=${CARGO_TARGET_DIR:-$PWD/target}/release/rgoal
-# About 2 minutes of work per shard on one CPU here: more than the time limit (which Slurm enforces 60 to
-# 90 s after the start), so the shards are cut.
+# About 3 minutes of work per shard on one CPU here (4,000 runs of 0.04-0.05 s with the AVX-512 kernel,
+# December 2026): twice the time limit (which Slurm enforces 60 to 90 s after the start), so the shards
+# are cut about halfway. Fewer seeds cut too close: with 1,500 a shard could finish its last runs as the
+# limit came (2,868 of 3,000 runs were done at the cut), a race the check below allows but that leaves
+# nothing to resume; with 3,000, 3,891 of 6,000.
 config=$work/sweep.toml
 cat > "$config" <<TOML
 map = "$PWD/maps/paper-fig4.txt"
 steps = 3_000_000
 bin = 100_000
-seeds = 1500
+seeds = 4000
 depth = [0, 4]
 TOML
 out=$work/cluster
 
 # Waits for the queue to empty. This guards against a hang, not against a slow machine: the resubmitted
-# shards run about 1,300 runs of 3M steps each on one CPU, 2 minutes at 40 M steps/s but 7 to 10 minutes
+# shards run about 2,000 runs of 3M steps each on one CPU, 2 minutes at 40 M steps/s but 7 to 10 minutes
 # where the machine gives 8 to 11 M/s (measured on this VM, December 2026), so the bound is generous.
 wait_idle() {
     for _ in $(seq 2400); do
@@ -123,13 +126,19 @@ for k in 0 1; do
     cut=$((cut + 1))
     grep -q "SIGTERM: stopping" "$out"/logs/shard-*_"$k".log \
         || { say "FAILED: shard $k did not stop on SIGTERM"; cat "$out"/logs/*; exit 1; }
-    grep -q "complete = false" "$out/shard-$k/manifest.toml" \
-        || { say "FAILED: shard $k was cut but says it is complete"; exit 1; }
+    if ! grep -q "complete = false" "$out/shard-$k/manifest.toml"; then
+        # A shard whose last runs ended between the SIGTERM and its stop is complete, and right to say so:
+        # then its journal holds every one of its runs.
+        [ "$(wc -l < "$out/shard-$k/journal.jsonl")" = 4000 ] \
+            || { say "FAILED: shard $k was cut but says it is complete"; exit 1; }
+        say "   shard $k finished its last runs as the time limit came: complete, not cut"
+        cut=$((cut - 1))
+    fi
 done
 [ "$cut" -gt 0 ] || { say "FAILED: no shard was cut by its time limit (a faster machine: raise seeds)"; exit 1; }
 [ ! -e "$out/merged" ] || { say "FAILED: the merge ran after a shard failed"; exit 1; }
 done_first=$(cat "$out"/shard-*/journal.jsonl | wc -l)
-say "   $cut of 2 shards cut by Slurm's SIGTERM at the time limit, $done_first of 3000 runs kept; no merge"
+say "   $cut of 2 shards cut by Slurm's SIGTERM at the time limit, $done_first of 8000 runs kept; no merge"
 
 say "2. submitting again with the same arguments"
 scripts/slurm-submit.sh "$config" "$out" 2 1

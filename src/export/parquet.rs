@@ -482,11 +482,10 @@ mod tests {
         assert_eq!(back[0].params.get("method"), Some("rgoal"));
     }
 
-    /// More rows than a row group: several groups, the same rows back, and the same bytes every time.
-    #[test]
-    fn rows_span_row_groups_and_bytes_repeat() {
+    /// Ten rows more than a row group holds: a file of two groups.
+    fn two_groups_of_rows() -> Vec<RunsRow> {
         let config = RunConfig::default();
-        let rows: Vec<RunsRow> = (0..ROWS_PER_GROUP as u64 + 10)
+        (0..ROWS_PER_GROUP as u64 + 10)
             .map(|i| {
                 row(
                     i / 4,
@@ -496,7 +495,13 @@ mod tests {
                     window(1000 * (i % 4 + 1), i % 17, Phase::Main),
                 )
             })
-            .collect();
+            .collect()
+    }
+
+    /// More rows than a row group: several groups, the same rows back, and the same bytes every time.
+    #[test]
+    fn rows_span_row_groups_and_bytes_repeat() {
+        let rows = two_groups_of_rows();
         let bytes = parquet_bytes(&rows, ParamLayout::PLAIN);
         assert_eq!(bytes, parquet_bytes(&rows, ParamLayout::PLAIN));
         let reader = SerializedFileReader::new(bytes::Bytes::from(bytes.clone())).unwrap();
@@ -509,18 +514,7 @@ mod tests {
     /// rows, then an error that names the file and the row (a reader stops there).
     #[test]
     fn a_damaged_row_group_is_refused_at_its_first_row() {
-        let config = RunConfig::default();
-        let rows: Vec<RunsRow> = (0..ROWS_PER_GROUP as u64 + 10)
-            .map(|i| {
-                row(
-                    i / 4,
-                    "m.txt",
-                    None,
-                    &config,
-                    window(1000 * (i % 4 + 1), i % 17, Phase::Main),
-                )
-            })
-            .collect();
+        let rows = two_groups_of_rows();
         let mut bytes = parquet_bytes(&rows, ParamLayout::PLAIN);
         let reader = SerializedFileReader::new(bytes::Bytes::from(bytes.clone())).unwrap();
         let second = reader.metadata().row_group(1).column(0);
