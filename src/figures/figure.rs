@@ -6,7 +6,8 @@ use std::path::Path;
 
 use super::drawn::Drawn;
 use super::effect::{EffectOptions, effect_panel};
-use super::final_score::{final_figure, heatmap_figure};
+use super::final_score::final_figure;
+use super::heatmap::heatmap_figure;
 use super::labels::{over_layouts_labels, relabel};
 use super::layout_curves::{LAYOUT_KEYS, over_layouts, pools_layouts};
 use super::plotted::{Facets, check_log, place_x, style_by_label, tie_styles, with_logs};

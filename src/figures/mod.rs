@@ -5,7 +5,7 @@
 //! - `labels`: a figure's legend template filled in per series, and the words of curves over layouts.
 //! - `plotted`: the three kinds of figure and the numbers each draws.
 //! - `sweep_curves` and `layout_curves`: learning curves, over seeds and over layouts.
-//! - `final_score`: a per-run metric against a parameter, or a heat map over two.
+//! - `final_score`: a per-run metric against a parameter; `heatmap`: its heat map over two.
 //! - `effect`: the effect figure (a value's mean over a baseline's, with its interval).
 //! - `compare_view`: a comparison's performance profiles and its text table.
 //! - `drawn`: the numbers a figure draws, written beside it (`plot --data`).
@@ -17,6 +17,7 @@ pub mod drawn;
 pub mod effect;
 pub mod figure;
 pub(crate) mod final_score;
+pub(crate) mod heatmap;
 pub(crate) mod labels;
 pub(crate) mod layout_curves;
 pub(crate) mod plotted;
