@@ -213,6 +213,46 @@ fn a_runs_row_with_a_changed_parameter_is_refused_even_with_a_forged_checksum() 
     );
 }
 
+/// The grid check is one for both files of runs: a `metrics.csv` row with a changed parameter, and a row
+/// of either file naming a run the grid does not have, are refused by row (and column) even with the
+/// checksums forged.
+#[test]
+fn a_row_that_is_no_run_of_the_grid_is_refused_in_metrics_and_runs_alike() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = complete(dir.path(), "good");
+    // Row 1 of `name` with column `column` set to `value`, checksums forged.
+    let changed = |name: &str, column: &str, value: &str| {
+        let copy = copy(&good, &dir.path().join(format!("{name}-{column}")));
+        let text = std::fs::read_to_string(copy.join(name)).unwrap();
+        let k = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == column)
+            .unwrap();
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut cells: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+        cells[k] = value.into();
+        lines[1] = cells.join(",");
+        std::fs::write(copy.join(name), lines.join("\n") + "\n").unwrap();
+        forge_checksums(&copy);
+        copy
+    };
+    readers_of(
+        "metrics.csv",
+        &changed("metrics.csv", "depth", "77"),
+        "metrics.csv:2: the parameters or the seed of this row are not those of run 0 in the sweep's manifest",
+    );
+    for name in ["metrics.csv", "runs.csv"] {
+        readers_of(
+            name,
+            &changed(name, "run_id", "999"),
+            &format!("{name}:2:1: run 999 does not exist: the sweep of the manifest has 18 runs"),
+        );
+    }
+}
+
 /// With `plot --interval`, a run whose rows were missing from `runs.csv` was drawn with n = 3, without a
 /// word. With the checksum forged, the file is refused by its run count; with a window cut off, by that
 /// run's window count.

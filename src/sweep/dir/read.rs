@@ -18,7 +18,7 @@ use crate::base::{ConfigError, FileError};
 use crate::export::sweep::{METRICS_FILE, MetricsRow, STATUS_FILE, SUMMARY_FILE, StatusRow, SummaryRow};
 use crate::export::{CsvRow, ParamColumns, csv_header, parse_rows};
 use crate::run::RunId;
-use crate::sweep::{SweepError, SweepSpec};
+use crate::sweep::{GridPoint, SweepError, SweepSpec};
 
 /// The largest `metrics.csv`, `summary.csv` or `runs.csv` read (a sweep of a thousand points of 300
 /// windows has a summary of 100 MB).
@@ -125,6 +125,56 @@ impl<'a> Locator<'a> {
     }
 }
 
+/// A sweep's grid, against which a row of one of its files is checked to be one of its runs; each grid
+/// point's parameter columns are made once, when a row first names it.
+pub(super) struct GridRuns<'a> {
+    spec: &'a SweepSpec,
+    points: Vec<GridPoint>,
+    columns: HashMap<usize, ParamColumns>,
+}
+
+impl<'a> GridRuns<'a> {
+    pub(super) fn new(spec: &'a SweepSpec) -> GridRuns<'a> {
+        GridRuns {
+            spec,
+            points: spec.points().collect(),
+            columns: HashMap::new(),
+        }
+    }
+
+    /// The grid point of run `id`, the run of row `i`, once the row is checked to be that run: its id one
+    /// of the sweep's, its parameters and seed those of that id.
+    pub(super) fn point_of_row(
+        &mut self,
+        i: usize,
+        (id, params, seed): (RunId, &ParamColumns, u64),
+        at: &Locator,
+    ) -> Result<&GridPoint, ConfigError> {
+        let spec = self.spec;
+        if !spec.has_run(id) {
+            let message = format!(
+                "run {id} does not exist: the sweep of the manifest has {} runs",
+                spec.n_runs()
+            );
+            return Err(at.cell(i, "run_id", message));
+        }
+        let p = spec.point_of(id);
+        let points = &self.points;
+        let want = self.columns.entry(p).or_insert_with(|| spec.columns(&points[p]));
+        if params != want || seed != spec.seed_of(id) {
+            let message =
+                format!("the parameters or the seed of this row are not those of run {id} in the sweep's manifest");
+            return Err(at.row(i, message));
+        }
+        Ok(&self.points[p])
+    }
+
+    /// The grid point of run `id`, one of the sweep's.
+    pub(super) fn point(&self, id: RunId) -> &GridPoint {
+        &self.points[self.spec.point_of(id)]
+    }
+}
+
 pub(super) fn out_of_range(name: &str, v: f64) -> String {
     format!(
         "{name} is {}; a score is a finite number from 0 to {MAX_SCORE} episodes per step",
@@ -151,7 +201,7 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
         return Ok(());
     }
     let at = Locator::new(rows.iter(), source);
-    let grid = sweep.map(|(m, spec)| (m, spec, spec.points().collect::<Vec<_>>()));
+    let mut grid = sweep.map(|(m, spec)| (m, spec, GridRuns::new(spec)));
     let mut lines: HashMap<RunId, usize> = HashMap::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
         let m = &r.metrics;
@@ -189,25 +239,10 @@ fn check_metrics(rows: &[MetricsRow], sweep: Option<(&Manifest, &SweepSpec)>, so
             let message = format!("run {} is also on line {line}: each run has one row", r.run_id);
             return Err(at.cell(i, "run_id", message));
         }
-        let Some((manifest, spec, points)) = &grid else {
+        let Some((manifest, spec, runs)) = &mut grid else {
             continue;
         };
-        if !spec.has_run(r.run_id) {
-            let message = format!(
-                "run {} does not exist: the sweep of the manifest has {} runs",
-                r.run_id,
-                spec.n_runs()
-            );
-            return Err(at.cell(i, "run_id", message));
-        }
-        let point = &points[spec.point_of(r.run_id)];
-        if r.params != spec.columns(point) || r.seed != spec.seed_of(r.run_id) {
-            let message = format!(
-                "the parameters or the seed of this row are not those of run {} in the sweep's manifest",
-                r.run_id
-            );
-            return Err(at.row(i, message));
-        }
+        let point = runs.point_of_row(i, (r.run_id, &r.params, r.seed), &at)?;
         if let Some(s) = m.steps_to_half
             && s > point.config.steps
         {

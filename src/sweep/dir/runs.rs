@@ -6,13 +6,13 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use super::manifest::Manifest;
-use super::read::{Locator, MAX_CSV_BYTES, MAX_SCORE, number, open_input, out_of_range};
+use super::read::{GridRuns, Locator, MAX_CSV_BYTES, MAX_SCORE, number, open_input, out_of_range};
 use super::verify::check_made;
 use crate::base::fs::{check_input, open_input_if_any, read_input};
 use crate::base::hash::{FileSum, Summer};
 use crate::base::{ConfigError, FileError};
+use crate::export::RowReader;
 use crate::export::sweep::{RUNS_FILE, RUNS_PARQUET_FILE, RunsRow};
-use crate::export::{ParamColumns, RowReader};
 use crate::run::RunId;
 use crate::sweep::{SweepError, SweepSpec};
 
@@ -233,10 +233,8 @@ impl RowChecks<'_> {
 /// the parameters and seed of its id and as many windows as its steps make; and as many runs as the
 /// manifest says finished.
 struct GridCheck<'a> {
-    spec: &'a SweepSpec,
+    runs: GridRuns<'a>,
     manifest: &'a Manifest,
-    points: Vec<crate::sweep::GridPoint>,
-    columns: HashMap<usize, ParamColumns>,
     /// Each run's first row and its count of windows.
     windows: HashMap<RunId, (usize, u64)>,
 }
@@ -244,38 +242,19 @@ struct GridCheck<'a> {
 impl<'a> GridCheck<'a> {
     fn new(spec: &'a SweepSpec, manifest: &'a Manifest) -> GridCheck<'a> {
         GridCheck {
-            spec,
+            runs: GridRuns::new(spec),
             manifest,
-            points: spec.points().collect(),
-            columns: HashMap::new(),
             windows: HashMap::new(),
         }
     }
 
+    /// Checks a run's first row against the grid (a later row of a run already met has an id of the
+    /// grid), and counts the run's windows.
     fn row(&mut self, i: usize, r: &RunsRow, at: &Locator) -> Result<(), ConfigError> {
-        let spec = self.spec;
-        if !spec.has_run(r.run_id) {
-            let m = format!(
-                "run {} does not exist: the sweep of the manifest has {} runs",
-                r.run_id,
-                spec.n_runs()
-            );
-            return Err(at.cell(i, "run_id", m));
+        if !self.windows.contains_key(&r.run_id) {
+            self.runs.point_of_row(i, (r.run_id, &r.params, r.seed), at)?;
         }
-        let p = spec.point_of(r.run_id);
-        let entry = self.windows.entry(r.run_id).or_insert((i, 0));
-        if entry.1 == 0 {
-            let points = &self.points;
-            let want = self.columns.entry(p).or_insert_with(|| spec.columns(&points[p]));
-            if r.params != *want || r.seed != spec.seed_of(r.run_id) {
-                let m = format!(
-                    "the parameters or the seed of this row are not those of run {} in the sweep's manifest",
-                    r.run_id
-                );
-                return Err(at.row(i, m));
-            }
-        }
-        entry.1 += 1;
+        self.windows.entry(r.run_id).or_insert((i, 0)).1 += 1;
         Ok(())
     }
 
@@ -285,7 +264,7 @@ impl<'a> GridCheck<'a> {
         let mut runs: Vec<(&RunId, &(usize, u64))> = self.windows.iter().collect();
         runs.sort_by_key(|(_, (line, _))| *line);
         for (run, (line, n)) in runs {
-            let want = self.points[self.spec.point_of(*run)].config.n_windows() as u64;
+            let want = self.runs.point(*run).config.n_windows() as u64;
             if *n != want {
                 return Err(ConfigError::new(
                     format!("{source}:{}", line + 2),
