@@ -23,6 +23,7 @@ use parquet::schema::types::Type;
 
 use super::columns::{ColumnKind, TypedRow, column_kinds, csv_header, row_from_fields};
 use super::layout::ParamLayout;
+use super::read::wrong_column;
 use crate::base::ConfigError;
 use crate::run::{PARAMS, RunConfig};
 use crate::world::source::GENERATED_COLUMNS;
@@ -275,15 +276,11 @@ impl<R: TypedRow> ParquetRows<R> {
         let map = map.with_methods(got.iter().any(|h| h == "method"));
         let want = csv_header::<R>(map);
         if let Some(k) = (0..want.len().max(got.len())).find(|&k| got.get(k) != want.get(k)) {
-            return Err(ConfigError::new(
-                source,
-                format!(
-                    "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
-                    k + 1,
-                    got.get(k).map_or("", String::as_str),
-                    want.get(k).map_or("", String::as_str)
-                ),
-            ));
+            let (got, want) = (
+                got.get(k).map_or("", String::as_str),
+                want.get(k).map_or("", String::as_str),
+            );
+            return Err(ConfigError::new(source, wrong_column(k, got, want)));
         }
         Ok(ParquetRows {
             rows: parquet::record::reader::RowIter::from_file_into(Box::new(reader)),

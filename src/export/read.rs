@@ -110,12 +110,7 @@ fn column_plan<R: CsvRow>(got: &[&str], map: ParamLayout) -> Result<Vec<Take>, S
     let defaults = RunConfig::default();
     let default_of = |name: &str| PARAMS.iter().find(|p| p.name == name).map(|p| (p.show)(&defaults));
     let differs = |k: usize, got: Option<&&str>, want: Option<&String>| {
-        format!(
-            "column {} is {:?} but should be {:?}; this file was not written by this version of rgoal",
-            k + 1,
-            got.copied().unwrap_or(""),
-            want.map_or("", String::as_str)
-        )
+        wrong_column(k, got.copied().unwrap_or(""), want.map_or("", String::as_str))
     };
     let mut plan = Vec::with_capacity(want.len());
     let mut c = 0;
@@ -135,4 +130,13 @@ fn column_plan<R: CsvRow>(got: &[&str], map: ParamLayout) -> Result<Vec<Take>, S
         return Err(differs(c, got.get(c), None));
     }
     Ok(plan)
+}
+
+/// Why a file whose column `k` (0-based) is `got` where rgoal writes `want` (either empty past the
+/// header's end) is refused: it is of another kind or version.
+pub(crate) fn wrong_column(k: usize, got: &str, want: &str) -> String {
+    format!(
+        "column {} is {got:?} but should be {want:?}; this file was not written by this version of rgoal",
+        k + 1
+    )
 }
