@@ -154,34 +154,20 @@ mod tests {
         let entry = |figure: &str| format!("[[study]]\nname = \"a\"\nquestion = \"q\"\nfigure = {{ {figure} }}\n");
         let file = |curves: &str, studies: &str| format!("curves = [{curves}]\n{studies}");
         assert!(parse(&file("", &entry(""))).is_ok());
-        assert!(
-            parse(&file("", &entry("kind = \"pie\"")))
-                .unwrap_err()
-                .contains("figure.kind is \"pie\"")
-        );
-        assert!(
-            parse(&file("", &entry("metric = \"fastest\"")))
-                .unwrap_err()
-                .contains("a: figure.metric")
-        );
-        assert!(
-            parse(&file("", &entry("colour = \"red\"")))
-                .unwrap_err()
-                .contains("unknown field `colour`")
-        );
-        assert!(parse(&entry("")).unwrap_err().contains("missing field `curves`"));
         let twice = entry("") + &entry("");
-        assert!(parse(&file("", &twice)).unwrap_err().contains("listed twice"));
-        assert!(parse(&file("\"a\"", &entry(""))).unwrap_err().contains("listed twice"));
-        assert!(
-            parse(&file("\"variants\"", &entry("")))
-                .unwrap_err()
-                .contains("code of its own")
-        );
-        assert!(
-            parse(&file("\"../fig5\"", &entry("")))
-                .unwrap_err()
-                .contains("not a file stem")
-        );
+        let refused = [
+            (file("", &entry("kind = \"pie\"")), "figure.kind is \"pie\""),
+            (file("", &entry("metric = \"fastest\"")), "a: figure.metric"),
+            (file("", &entry("colour = \"red\"")), "unknown field `colour`"),
+            (entry(""), "missing field `curves`"),
+            (file("", &twice), "listed twice"),
+            (file("\"a\"", &entry("")), "listed twice"),
+            (file("\"variants\"", &entry("")), "code of its own"),
+            (file("\"../fig5\"", &entry("")), "not a file stem"),
+        ];
+        for (text, why) in refused {
+            let e = parse(&text).unwrap_err();
+            assert!(e.contains(why), "{text}\nwas refused with {e:?}, not for {why:?}");
+        }
     }
 }
