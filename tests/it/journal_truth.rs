@@ -468,6 +468,29 @@ fn a_sweep_of_an_older_rgoal_is_read_once_its_command_records_its_checksums() {
     assert_eq!(compare_json(&old), compare_json(&good));
 }
 
+/// A Parquet sweep's `runs.parquet` with one byte changed is refused by every reader of it, by the
+/// checksum of the bytes it then parses (they are read once, checked, then decoded).
+#[cfg(feature = "parquet")]
+#[test]
+fn a_changed_runs_parquet_is_refused_by_its_checksum() {
+    let dir = tempfile::tempdir().unwrap();
+    let config = dir.path().join("parquet.toml");
+    let text = std::fs::read_to_string(small_config(dir.path())).unwrap();
+    std::fs::write(&config, format!("{text}format = \"parquet\"\n")).unwrap();
+    let parquet = dir.path().join("parquet");
+    sweep(&config, &parquet, &["--quiet"]);
+    let path = parquet.join("runs.parquet");
+    let mut bytes = std::fs::read(&path).unwrap();
+    let middle = bytes.len() / 2;
+    bytes[middle] ^= 0x01;
+    std::fs::write(&path, bytes).unwrap();
+    readers_of(
+        "runs.parquet",
+        &parquet,
+        "runs.parquet: not the file rgoal made from the journal",
+    );
+}
+
 /// A Parquet sweep with a stale or foreign `runs.csv` beside its `runs.parquet`: the CSV was read
 /// silently. The file the manifest names is read, and a second file that disagrees with it is refused.
 #[cfg(feature = "parquet")]

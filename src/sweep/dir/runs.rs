@@ -7,7 +7,7 @@ use std::path::Path;
 
 use super::manifest::Manifest;
 use super::read::{GridRuns, Locator, MAX_CSV_BYTES, MAX_SCORE, number, open_input, out_of_range};
-use super::verify::check_made;
+use super::verify::{check_made, read_made};
 use crate::base::fs::{check_input, open_input_if_any, read_input};
 use crate::base::hash::{FileSum, Summer};
 use crate::base::{ConfigError, FileError};
@@ -15,6 +15,9 @@ use crate::export::RowReader;
 use crate::export::sweep::{RUNS_FILE, RUNS_PARQUET_FILE, RunsRow};
 use crate::run::RunId;
 use crate::sweep::{SweepError, SweepSpec};
+
+/// The file's name in errors.
+const WHAT: &str = "the per-window rows";
 
 /// The rows of a sweep directory's `runs.csv` (or `runs.parquet`, in a sweep of that format), checked as
 /// [`fold_runs`] checks them, all in memory. A reader that can fold the rows as they come should call
@@ -31,7 +34,7 @@ pub fn read_runs(dir: &Path) -> Result<Vec<RunsRow>, SweepError> {
 /// since the run's window before (the windows tile a run from step 0), which also holds for a window in
 /// which no episode ended, whose score tells nothing of its length. In a sweep rgoal made, the file is
 /// the one its manifest names (of the sweep's format), checked whole by its checksum before any row is
-/// read (and again as it is read, so that a file changed meanwhile is refused), each run of it is a run
+/// read (a CSV again as it is read, so that a file changed meanwhile is refused), each run of it is a run
 /// of the grid with every window of its parameters, and the other format's file, if one is beside it,
 /// must hold the same rows. Either format is read a row at a time (a Parquet file's
 /// compressed bytes held whole, its rows decoded a row group at a time).
@@ -45,9 +48,13 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         None if !dir.join(RUNS_FILE).exists() && dir.join(RUNS_PARQUET_FILE).exists() => RUNS_PARQUET_FILE,
         None => RUNS_FILE,
     };
-    let want = match &manifest {
-        Some(m) => Some(check_made(dir, m, name, MAX_CSV_BYTES, "the per-window rows")?),
-        None => None,
+    // In a sweep rgoal made, the file is checked whole by its checksum before any row is read: a CSV as
+    // it is summed from disk (and summed again as its rows are read), a Parquet file in the bytes that
+    // are then parsed, so that what is checked is what is read.
+    let (want, parquet) = match &manifest {
+        Some(m) if name == RUNS_PARQUET_FILE => (None, Some(read_made(dir, m, name, MAX_CSV_BYTES, WHAT)?)),
+        Some(m) => (Some(check_made(dir, m, name, MAX_CSV_BYTES, WHAT)?), None),
+        None => (None, None),
     };
     if spec.is_some() {
         let other = [RUNS_FILE, RUNS_PARQUET_FILE]
@@ -59,7 +66,10 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         }
     }
     let source = dir.join(name).display().to_string();
-    let mut rows = PerWindowRows::open(dir, name)?;
+    let mut rows = match parquet {
+        Some(bytes) => PerWindowRows::parquet(bytes, &source)?,
+        None => PerWindowRows::open(dir, name)?,
+    };
     let grid = spec.as_ref().zip(manifest.as_ref()).map(|(s, m)| GridCheck::new(s, m));
     let mut checks = RowChecks {
         at: Locator {
@@ -74,8 +84,7 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         checks.row(i, &mut r)?;
         each(r);
     }
-    let read = rows.read_sum();
-    if read.bytes > MAX_CSV_BYTES {
+    if let Some(read) = rows.read_sum().filter(|s| s.bytes > MAX_CSV_BYTES) {
         return Err(FileError::unusable(
             &dir.join(name),
             format!(
@@ -85,7 +94,7 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
         )
         .into());
     }
-    if let Some(want) = want
+    if let (Some(want), Some(read)) = (want, rows.read_sum())
         && read != want
     {
         return Err(FileError::unusable(
@@ -101,36 +110,32 @@ pub fn fold_runs(dir: &Path, mut each: impl FnMut(RunsRow)) -> Result<(), SweepE
 }
 
 /// The rows of a per-window file as they are read, a row at a time: a CSV's bytes summed as they pass, a
-/// Parquet file's summed as it is read whole (it is compressed; its rows are decoded a row group at a
-/// time). `header` is the file's columns (a Parquet file's, as its CSV would have them), for errors'
-/// column numbers.
+/// Parquet file's decoded a row group at a time from its bytes, read whole (it is compressed). `header`
+/// is the file's columns (a Parquet file's, as its CSV would have them), for errors' column numbers.
 struct PerWindowRows {
     rows: Rows,
     header: Vec<String>,
 }
 
-/// A per-window file's rows, by its format (each reader boxed: it is one per file, and large), a
-/// Parquet file's with the checksum of its bytes.
+/// A per-window file's rows, by its format (each reader boxed: it is one per file, and large).
 enum Rows {
     Csv(Box<RowReader<RunsRow, SummedRead<std::io::BufReader<std::io::Take<std::fs::File>>>>>),
-    Parquet(ParquetRowIter, FileSum),
+    Parquet(ParquetRowIter),
 }
 
 impl PerWindowRows {
+    /// The rows of the file `name` of `dir`, read from the start.
     fn open(dir: &Path, name: &str) -> Result<PerWindowRows, SweepError> {
         let path = dir.join(name);
         let source = path.display().to_string();
         if name == RUNS_PARQUET_FILE {
-            let bytes = read_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
-            let sum = FileSum::of_bytes(&bytes);
-            let (rows, header) = parquet_rows(bytes, &source)?;
-            return Ok(PerWindowRows {
-                rows: Rows::Parquet(rows, sum),
-                header,
-            });
+            return Ok(PerWindowRows::parquet(
+                read_input(&path, MAX_CSV_BYTES, WHAT)?,
+                &source,
+            )?);
         }
-        check_input(&path, MAX_CSV_BYTES, "the per-window rows")?;
-        let file = open_input_if_any(&path, "the per-window rows")?
+        check_input(&path, MAX_CSV_BYTES, WHAT)?;
+        let file = open_input_if_any(&path, WHAT)?
             .ok_or_else(|| FileError::unusable(&path, "cannot read the per-window rows: it is missing"))?;
         let input = SummedRead {
             inner: std::io::BufReader::with_capacity(1 << 16, std::io::Read::take(file, MAX_CSV_BYTES + 1)),
@@ -144,11 +149,21 @@ impl PerWindowRows {
         })
     }
 
-    /// The checksum of the bytes read, once every row has been.
-    fn read_sum(&self) -> FileSum {
+    /// The rows of the Parquet file `bytes` (named `source`).
+    fn parquet(bytes: Vec<u8>, source: &str) -> Result<PerWindowRows, ConfigError> {
+        let (rows, header) = parquet_rows(bytes, source)?;
+        Ok(PerWindowRows {
+            rows: Rows::Parquet(rows),
+            header,
+        })
+    }
+
+    /// The checksum of a CSV's bytes read, once every row has been; `None` for a Parquet file, whose
+    /// rows come from bytes read (and checked) whole before the first.
+    fn read_sum(&self) -> Option<FileSum> {
         match &self.rows {
-            Rows::Csv(reader) => reader.get_ref().sum.finish(),
-            Rows::Parquet(_, sum) => sum.clone(),
+            Rows::Csv(reader) => Some(reader.get_ref().sum.finish()),
+            Rows::Parquet(_) => None,
         }
     }
 }
@@ -159,7 +174,7 @@ impl Iterator for PerWindowRows {
     fn next(&mut self) -> Option<Self::Item> {
         match &mut self.rows {
             Rows::Csv(reader) => reader.next(),
-            Rows::Parquet(rows, _) => rows.next(),
+            Rows::Parquet(rows) => rows.next(),
         }
     }
 }
@@ -337,7 +352,7 @@ fn same_rows_beside(dir: &Path, name: &str, other: &str) -> Result<(), SweepErro
     }
 }
 
-/// A Parquet file's rows read a row at a time, and its columns as its CSV would have them.
+/// A Parquet file's rows, read a row at a time.
 type ParquetRowIter = Box<dyn Iterator<Item = Result<RunsRow, ConfigError>>>;
 
 #[cfg(feature = "parquet")]
